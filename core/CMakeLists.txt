@@ -1,0 +1,4 @@
+# core/: the planner library — scene graph, LTL missions, planning. No gRPC, no HTTP, no global state.
+# Each component is a library of its own; sgplan::core bundles them.
+add_library(sgplan_core INTERFACE)
+add_library(sgplan::core ALIAS sgplan_core)

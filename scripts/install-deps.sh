@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs, by Debian 12 package name, everything sgplan needs to build, test and run.
+# Idempotent: when every package is already present it only checks and returns.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev
+  # gRPC + protobuf (find_package(gRPC CONFIG) needs all of these)
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
+  # core libraries
+  libabsl-dev libeigen3-dev libpng-dev libyaml-cpp-dev
+  # LLM client: HTTP, cache stores, hashing
+  libcurl4-openssl-dev libsqlite3-dev libhiredis-dev libssl-dev
+  # tests: GoogleTest, mock LLM HTTP server, reflection client, cache server
+  libgtest-dev libgmock-dev libcpp-httplib-dev python3-grpcio python3-grpc-tools python3-protobuf
+  redis-server openssl procps ca-certificates
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,34 @@
+// The `sgplan` command-line client's command table: each command group (health, scene, ltl, ...)
+// contributes its commands from its own file, and cli_main dispatches on the leading words.
+#ifndef SGPLAN_SERVER_CLI_CLI_COMMAND_H_
+#define SGPLAN_SERVER_CLI_CLI_COMMAND_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sgplan::cli {
+
+// Exit codes scripts can rely on.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the operation ran and failed (e.g. server answered an error)
+inline constexpr int kExitUsage = 2;    // bad command line
+inline constexpr int kExitUnavailable = 3;  // the server could not be reached
+
+struct GlobalOptions {
+  std::string server = "127.0.0.1:50051";
+};
+
+struct CliCommand {
+  std::vector<std::string> words;  // e.g. {"scene", "inspect"}
+  std::string synopsis;            // argument summary, e.g. "PATH [--robot-radius M]"
+  std::string help;                // one line
+  // Receives the arguments after the command words.
+  std::function<int(const GlobalOptions&, const std::vector<std::string>&)> run;
+};
+
+std::vector<CliCommand> HealthCommands();
+
+}  // namespace sgplan::cli
+
+#endif  // SGPLAN_SERVER_CLI_CLI_COMMAND_H_

@@ -1,0 +1,31 @@
+// The server's settings: parsed once from the command line and SGPLAN_* environment variables,
+// validated, and then passed around as a typed value. Flags override the environment.
+#ifndef SGPLAN_SERVER_SERVER_CONFIG_H_
+#define SGPLAN_SERVER_SERVER_CONFIG_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "server/log.h"
+
+namespace sgplan::server {
+
+struct ServerConfig {
+  std::string listen_address = "127.0.0.1:50051";
+  std::vector<std::string> data_roots;  // canonical absolute paths, each an existing directory
+  LogLevel log_level = LogLevel::kInfo;
+  bool show_help = false;
+};
+
+// Reads `SGPLAN_LISTEN`, `SGPLAN_DATA_ROOTS` (':'-separated), `SGPLAN_LOG_LEVEL` through `getenv`,
+// then the flags in argv[1..]. Returns InvalidArgument naming the flag or variable on any problem.
+absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
+                                               const char* (*getenv)(const char*));
+
+// The --help text.
+std::string ServerUsage(const char* program);
+
+}  // namespace sgplan::server
+
+#endif  // SGPLAN_SERVER_SERVER_CONFIG_H_

@@ -1,0 +1,26 @@
+// sgplan-server: parses the configuration and runs the service until SIGINT/SIGTERM.
+#include <cstdio>
+#include <cstdlib>
+
+#include "server/log.h"
+#include "server/server_config.h"
+#include "server/server_runner.h"
+
+int main(int argc, char** argv) {
+  absl::StatusOr<sgplan::server::ServerConfig> config =
+      sgplan::server::ParseServerConfig(argc, argv, [](const char* name) -> const char* { return std::getenv(name); });
+  if (!config.ok()) {
+    std::fprintf(stderr, "sgplan-server: %s\n", std::string(config.status().message()).c_str());
+    return 2;
+  }
+  if (config->show_help) {
+    std::fputs(sgplan::server::ServerUsage(argv[0]).c_str(), stdout);
+    return 0;
+  }
+  sgplan::server::SetMinLogLevel(config->log_level);
+  if (absl::Status status = sgplan::server::RunServer(*config); !status.ok()) {
+    std::fprintf(stderr, "sgplan-server: %s\n", std::string(status.message()).c_str());
+    return 1;
+  }
+  return 0;
+}

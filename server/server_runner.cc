@@ -1,0 +1,75 @@
+#include "server/server_runner.h"
+
+#include <csignal>
+#include <memory>
+#include <semaphore>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "grpc/health/v1/health.pb.h"
+#include "server/log.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+// Signal handlers may only touch lock-free state; a semaphore release is async-signal-safe enough
+// on Linux (it is a futex wake), and it is the one thing the handler does.
+std::binary_semaphore* shutdown_signal = nullptr;
+
+extern "C" void OnTerminationSignal(int) {
+  if (shutdown_signal != nullptr) shutdown_signal->release();
+}
+
+constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
+
+}  // namespace
+
+absl::Status RunServer(const ServerConfig& config) {
+  // The default health service answers grpc.health.v1.Health; linking the generated health
+  // descriptors lets reflection describe it too.
+  grpc::EnableDefaultHealthCheckService(true);
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+
+  ScenePlannerService service(config);
+  grpc::ServerBuilder builder;
+  int selected_port = 0;
+  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &selected_port);
+  // Without this a second server could bind the same port (SO_REUSEPORT) and split the traffic.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (server == nullptr || selected_port == 0) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", config.listen_address, ": address in use or not available"));
+  }
+  server->GetHealthCheckService()->SetServingStatus(true);
+
+  std::binary_semaphore signal_received(0);
+  shutdown_signal = &signal_received;
+  std::signal(SIGINT, OnTerminationSignal);
+  std::signal(SIGTERM, OnTerminationSignal);
+
+  Log(LogLevel::kInfo, "serving",
+      {{"listen", config.listen_address},
+       {"port", absl::StrCat(selected_port)},
+       {"data_roots", absl::StrJoin(config.data_roots, ":")}});
+  signal_received.acquire();
+
+  Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
+  server->GetHealthCheckService()->SetServingStatus(false);
+  server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));
+  server->Wait();
+  shutdown_signal = nullptr;
+  Log(LogLevel::kInfo, "stopped");
+  return absl::OkStatus();
+}
+
+}  // namespace sgplan::server
