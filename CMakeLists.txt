@@ -22,6 +22,8 @@ endif()
 if(SGPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ under ASan instrumentation.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(Threads REQUIRED)
