@@ -1,5 +1,8 @@
 # server/: process concerns over core/ and llm_client/ — the gRPC service, its executable and the CLI.
 add_library(sgplan_server_lib STATIC
+  admission.cc
+  data_roots.cc
+  grpc_status.cc
   log.cc
   server_config.cc
   server_runner.cc)
@@ -7,7 +10,7 @@ add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
   sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection
-  absl::status absl::statusor absl::strings absl::str_format absl::time)
+  absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)
 target_link_libraries(sgplan-server PRIVATE sgplan::server)
