@@ -1,74 +1,151 @@
 #include "server/server_config.h"
 
 #include <filesystem>
-#include "absl/strings/string_view.h"
+#include <algorithm>
+#include <functional>
+#include <thread>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
 
 namespace sgplan::server {
 namespace {
 
 // HOST:PORT with a non-empty host and a port in 0..65535 (0 = any free port).
-absl::Status CheckListenAddress(absl::string_view address, absl::string_view source) {
+absl::Status CheckListenAddress(absl::string_view address) {
   const size_t colon = address.rfind(':');
   uint32_t port = 0;
   if (colon == absl::string_view::npos || colon == 0 || !absl::SimpleAtoi(address.substr(colon + 1), &port) ||
       port > 65535) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(source, ": '", address, "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
+    return absl::InvalidArgumentError(absl::StrCat("'", address, "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
   }
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::string> CanonicalDataRoot(absl::string_view path, absl::string_view source) {
+absl::StatusOr<std::string> CanonicalDirectory(absl::string_view path) {
   std::error_code error;
   const std::filesystem::path canonical = std::filesystem::canonical(std::filesystem::path(std::string(path)), error);
   if (error || !std::filesystem::is_directory(canonical, error)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(source, ": data root '", path, "' does not exist or is not a directory"));
+    return absl::InvalidArgumentError(absl::StrCat("data root '", path, "' does not exist or is not a directory"));
   }
   return canonical.string();
+}
+
+template <typename Int>
+absl::Status ParseCount(absl::string_view text, Int min, Int max, Int* out) {
+  uint64_t value = 0;
+  if (!absl::SimpleAtoi(text, &value) || value < static_cast<uint64_t>(min) || value > static_cast<uint64_t>(max)) {
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a whole number in ", min, "..", max));
+  }
+  *out = static_cast<Int>(value);
+  return absl::OkStatus();
+}
+
+// One setting: its flag, its environment variable and how a text value is applied.
+struct Option {
+  const char* flag;
+  const char* env;  // nullptr: flag only
+  const char* value_name;
+  const char* help;
+  std::function<absl::Status(ServerConfig&, absl::string_view, bool from_env)> apply;
+};
+
+const std::vector<Option>& Options() {
+  static const std::vector<Option> options = {
+      {"--listen", "SGPLAN_LISTEN", "HOST:PORT", "address to serve on (default 127.0.0.1:50051)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         if (absl::Status s = CheckListenAddress(v); !s.ok()) return s;
+         c.listen_address = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--data-root", "SGPLAN_DATA_ROOTS", "DIR",
+       "directory LoadScene paths may read; repeatable (env: a:b:c)",
+       [](ServerConfig& c, absl::string_view v, bool from_env) {
+         const std::vector<absl::string_view> roots =
+             from_env ? absl::StrSplit(v, ':', absl::SkipEmpty()) : std::vector<absl::string_view>{v};
+         for (absl::string_view root : roots) {
+           absl::StatusOr<std::string> canonical = CanonicalDirectory(root);
+           if (!canonical.ok()) return canonical.status();
+           c.data_roots.push_back(*std::move(canonical));
+         }
+         return absl::OkStatus();
+       }},
+      {"--log-level", "SGPLAN_LOG_LEVEL", "LEVEL", "debug, info, warning or error (default info)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         absl::StatusOr<LogLevel> level = ParseLogLevel(v);
+         if (!level.ok()) return level.status();
+         c.log_level = *level;
+         return absl::OkStatus();
+       }},
+      {"--max-plans", "SGPLAN_MAX_PLANS", "N", "Plan calls running at once (default: number of cores)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 4096, &c.max_plans); }},
+      {"--max-queued-plans", "SGPLAN_MAX_QUEUED_PLANS", "N",
+       "Plan calls waiting for a slot before RESOURCE_EXHAUSTED (default 64)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 0, 1 << 20, &c.max_queued_plans);
+       }},
+      {"--max-message-bytes", "SGPLAN_MAX_MESSAGE_BYTES", "N", "largest request accepted (default 64 MiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1024, 2047ull << 20, &c.max_message_bytes);
+       }},
+      {"--max-plan-seconds", "SGPLAN_MAX_PLAN_SECONDS", "S", "cap on a plan's time limit (default 600)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         double seconds = 0;
+         if (!absl::SimpleAtod(v, &seconds) || !(seconds > 0) || seconds > 86400) {
+           return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not a number of seconds in (0, 86400]"));
+         }
+         c.max_plan_seconds = seconds;
+         return absl::OkStatus();
+       }},
+      {"--state-dir", "SGPLAN_STATE_DIR", "DIR", "persistent state such as the LLM response cache (default: none)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.state_dir = std::string(v);
+         return absl::OkStatus();
+       }},
+  };
+  return options;
+}
+
+absl::Status Named(absl::string_view source, const absl::Status& status) {
+  return absl::InvalidArgumentError(absl::StrCat(source, ": ", status.message()));
 }
 
 }  // namespace
 
 std::string ServerUsage(const char* program) {
-  return absl::StrCat(
+  std::string text = absl::StrCat(
       "Usage: ", program, " [flags]\n",
       "sgplan-server: the ScenePlanner gRPC service (optimal LTL mission planning on 3D scene graphs).\n\n",
-      "Flags (each also read from the environment variable shown; flags win):\n",
-      "  --listen HOST:PORT   address to serve on (default 127.0.0.1:50051)      SGPLAN_LISTEN\n",
-      "  --data-root DIR      directory LoadScene paths may read; repeatable     SGPLAN_DATA_ROOTS (a:b:c)\n",
-      "  --log-level LEVEL    debug, info, warning or error (default info)       SGPLAN_LOG_LEVEL\n",
-      "  --help               print this text and exit\n");
+      "Flags (each also read from the environment variable shown; flags win):\n");
+  for (const Option& option : Options()) {
+    const std::string left = absl::StrCat(option.flag, " ", option.value_name);
+    absl::StrAppend(&text, "  ", left, std::string(left.size() < 26 ? 26 - left.size() : 1, ' '), option.help,
+                    option.env ? absl::StrCat("  [", option.env, "]") : "", "\n");
+  }
+  absl::StrAppend(&text, "  --help                    print this text and exit\n");
+  return text;
 }
 
 absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
                                                const char* (*getenv)(const char*)) {
   ServerConfig config;
-  if (const char* value = getenv("SGPLAN_LISTEN"); value != nullptr && *value != '\0') {
-    if (absl::Status s = CheckListenAddress(value, "SGPLAN_LISTEN"); !s.ok()) return s;
-    config.listen_address = value;
-  }
-  if (const char* value = getenv("SGPLAN_DATA_ROOTS"); value != nullptr && *value != '\0') {
-    for (absl::string_view root : absl::StrSplit(value, ':', absl::SkipEmpty())) {
-      absl::StatusOr<std::string> canonical = CanonicalDataRoot(root, "SGPLAN_DATA_ROOTS");
-      if (!canonical.ok()) return canonical.status();
-      config.data_roots.push_back(*std::move(canonical));
-    }
-  }
-  if (const char* value = getenv("SGPLAN_LOG_LEVEL"); value != nullptr && *value != '\0') {
-    absl::StatusOr<LogLevel> level = ParseLogLevel(value);
-    if (!level.ok()) return absl::InvalidArgumentError(absl::StrCat("SGPLAN_LOG_LEVEL: ", level.status().message()));
-    config.log_level = *level;
+  for (const Option& option : Options()) {
+    if (option.env == nullptr) continue;
+    const char* value = getenv(option.env);
+    if (value == nullptr || *value == '\0') continue;
+    if (absl::Status s = option.apply(config, value, /*from_env=*/true); !s.ok()) return Named(option.env, s);
   }
 
-  bool flag_data_roots_seen = false;
+  bool data_roots_from_flags = false;
   for (int i = 1; i < argc; ++i) {
     absl::string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      config.show_help = true;
+      continue;
+    }
     absl::string_view value;
     bool has_inline_value = false;
     if (const size_t eq = arg.find('='); absl::StartsWith(arg, "--") && eq != absl::string_view::npos) {
@@ -76,36 +153,22 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
       arg = arg.substr(0, eq);
       has_inline_value = true;
     }
-    auto take_value = [&]() -> absl::StatusOr<absl::string_view> {
-      if (has_inline_value) return value;
-      if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat("flag ", arg, " needs a value"));
-      return absl::string_view(argv[++i]);
-    };
-    if (arg == "--help" || arg == "-h") {
-      config.show_help = true;
-    } else if (arg == "--listen") {
-      absl::StatusOr<absl::string_view> v = take_value();
-      if (!v.ok()) return v.status();
-      if (absl::Status s = CheckListenAddress(*v, "--listen"); !s.ok()) return s;
-      config.listen_address = std::string(*v);
-    } else if (arg == "--data-root") {
-      absl::StatusOr<absl::string_view> v = take_value();
-      if (!v.ok()) return v.status();
-      if (!flag_data_roots_seen) config.data_roots.clear();  // flags replace the environment's list
-      flag_data_roots_seen = true;
-      absl::StatusOr<std::string> canonical = CanonicalDataRoot(*v, "--data-root");
-      if (!canonical.ok()) return canonical.status();
-      config.data_roots.push_back(*std::move(canonical));
-    } else if (arg == "--log-level") {
-      absl::StatusOr<absl::string_view> v = take_value();
-      if (!v.ok()) return v.status();
-      absl::StatusOr<LogLevel> level = ParseLogLevel(*v);
-      if (!level.ok()) return absl::InvalidArgumentError(absl::StrCat("--log-level: ", level.status().message()));
-      config.log_level = *level;
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("unknown flag '", argv[i], "' (see --help)"));
+    const Option* option = nullptr;
+    for (const Option& candidate : Options()) {
+      if (arg == candidate.flag) option = &candidate;
     }
+    if (option == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown flag '", argv[i], "' (see --help)"));
+    if (!has_inline_value) {
+      if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat("flag ", arg, " needs a value"));
+      value = argv[++i];
+    }
+    if (arg == "--data-root" && !data_roots_from_flags) {
+      config.data_roots.clear();  // flags replace the environment's list
+      data_roots_from_flags = true;
+    }
+    if (absl::Status s = option->apply(config, value, /*from_env=*/false); !s.ok()) return Named(option->flag, s);
   }
+  if (config.max_plans == 0) config.max_plans = std::max(1u, std::thread::hardware_concurrency());
   return config;
 }
 

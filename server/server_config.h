@@ -3,6 +3,7 @@
 #ifndef SGPLAN_SERVER_SERVER_CONFIG_H_
 #define SGPLAN_SERVER_SERVER_CONFIG_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,11 +16,16 @@ struct ServerConfig {
   std::string listen_address = "127.0.0.1:50051";
   std::vector<std::string> data_roots;  // canonical absolute paths, each an existing directory
   LogLevel log_level = LogLevel::kInfo;
+  uint32_t max_plans = 0;               // concurrent Plan calls; 0 = number of cores
+  uint32_t max_queued_plans = 64;       // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
+  uint64_t max_message_bytes = 64ull << 20;  // largest request accepted
+  double max_plan_seconds = 600;        // cap on PlanRequest.time_limit_s (0 there = this cap)
+  std::string state_dir;                // LLM cache and other persistent state; "" = none
   bool show_help = false;
 };
 
-// Reads `SGPLAN_LISTEN`, `SGPLAN_DATA_ROOTS` (':'-separated), `SGPLAN_LOG_LEVEL` through `getenv`,
-// then the flags in argv[1..]. Returns InvalidArgument naming the flag or variable on any problem.
+// Reads the SGPLAN_* variables through `getenv`, then the flags in argv[1..]. Returns
+// InvalidArgument naming the flag or variable on any problem.
 absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
                                                const char* (*getenv)(const char*));
 

@@ -44,6 +44,7 @@ absl::Status RunServer(const ServerConfig& config) {
   builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &selected_port);
   // Without this a second server could bind the same port (SO_REUSEPORT) and split the traffic.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || selected_port == 0) {
