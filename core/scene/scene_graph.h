@@ -1,0 +1,203 @@
+// The scene graph G = (V, E, {A_k}) of paper §II Def. 1 (design §2): nodes with 3-D positions, floors and
+// rooms; CSR out-edges with positive finite costs; attribute entities (floors, rooms, objects and any further
+// kind a scene declares) with ids, names, parents, centres and node sets; optional grid form per floor.
+//
+// Immutable once built (by SceneGraphBuilder, the importers or the generator) and stored in flat,
+// index-addressed arrays, so one instance can be shared by any number of concurrent plans: every method is
+// const and thread-safe.
+#ifndef SGPLAN_CORE_SCENE_SCENE_GRAPH_H_
+#define SGPLAN_CORE_SCENE_SCENE_GRAPH_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace sgplan::scene {
+
+// Index of a node in [0, num_nodes()).
+using NodeIndex = uint32_t;
+// Index of an entity in [0, num_entities()); kNoEntity where there is none (a node in no room, a floor's parent).
+using EntityIndex = int32_t;
+inline constexpr EntityIndex kNoEntity = -1;
+inline constexpr NodeIndex kNoNode = UINT32_MAX;
+
+enum class EntityKind : uint8_t { kFloor, kRoom, kObject, kCustom };
+absl::string_view EntityKindName(EntityKind kind);  // "floor", "room", "object", "custom"
+
+// One attribute a ∈ A_k. Node sets are spans into the graph's flat arrays.
+struct Entity {
+  uint64_t id = 0;  // unique across the scene (the paper's uuid); never 0
+  EntityKind kind = EntityKind::kCustom;
+  std::string kind_name;           // "floor", "room", "object" or the declared custom kind (e.g. "affordance")
+  std::string name;                // category, e.g. "bathroom", "chair"
+  EntityIndex parent = kNoEntity;  // object -> room -> floor; floors have none
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::vector<std::string> affordances;                         // objects: "sit on", "clean", ...
+  std::vector<std::pair<std::string, std::string>> properties;  // anything else (material, ...), sorted by key
+  int64_t external_id = -1;  // the id the source used (e.g. the PNG map id), -1 when none
+};
+
+// Why a grid cell is or is not a node (reference-grid semantics; see grid_import.h).
+enum class CellStatus : uint8_t {
+  kFree = 0,      // a node
+  kObstacle = 1,  // category is not ground (wall, object, stairs, n/a, ...)
+  kInflated = 2,  // ground, but within the robot radius of an obstacle
+  kNoRoom = 3,    // ground and clear, but in no room (room id <= 0)
+  kOutside = 4,   // (row, col) outside the floor's grid
+};
+absl::string_view CellStatusName(CellStatus status);
+
+// Grid form of one floor: cell (row, col) has its centre at
+//   x = origin.x() + (row + 0.5) * resolution.x(),  y = origin.y() + (col + 0.5) * resolution.y(),  z = ground_z
+// (rows run along x and columns along y, as in the reference building.yaml files).
+struct GridFloor {
+  EntityIndex floor = kNoEntity;
+  int32_t rows = 0;
+  int32_t cols = 0;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();      // metres
+  Eigen::Vector2d resolution = Eigen::Vector2d::Ones();  // metres per cell along (rows, cols)
+  double ground_z = 0.0;
+  std::vector<NodeIndex> cell_node;     // rows*cols, row-major; kNoNode where the cell is not a node
+  std::vector<CellStatus> cell_status;  // rows*cols, row-major
+  // Object footprints on this floor: cells (row-major index) of each object, CSR by footprint_entity.
+  std::vector<EntityIndex> footprint_entity;
+  std::vector<uint32_t> footprint_offsets;  // footprint_entity.size() + 1
+  std::vector<uint32_t> footprint_cells;
+};
+
+// A node's place in grid form.
+struct GridCell {
+  int32_t row = 0;
+  int32_t col = 0;
+  int32_t grid_floor = 0;  // index into grid_floors()
+};
+
+class SceneGraph {
+ public:
+  SceneGraph() = default;
+  SceneGraph(SceneGraph&&) noexcept = default;
+  SceneGraph& operator=(SceneGraph&&) noexcept = default;
+  // Copying a 10^7-node graph by accident would hurt; share it (e.g. by shared_ptr<const SceneGraph>) instead.
+  SceneGraph(const SceneGraph&) = delete;
+  SceneGraph& operator=(const SceneGraph&) = delete;
+
+  const std::string& name() const { return name_; }
+  double default_reach_distance() const { return default_reach_distance_; }
+
+  // --- Nodes and edges -----------------------------------------------------------------------------------
+  size_t num_nodes() const { return position_.size(); }
+  size_t num_edges() const { return edge_target_.size(); }  // directed edges (undirected ones count twice)
+  const Eigen::Vector3d& position(NodeIndex n) const { return position_[n]; }
+  EntityIndex node_floor(NodeIndex n) const { return node_floor_[n]; }
+  EntityIndex node_room(NodeIndex n) const { return node_room_[n]; }  // kNoEntity: in no room
+  // Out-edges of n: targets and costs, parallel contiguous spans.
+  std::span<const NodeIndex> out_targets(NodeIndex n) const {
+    return {edge_target_.data() + edge_offset_[n], edge_target_.data() + edge_offset_[n + 1]};
+  }
+  std::span<const double> out_costs(NodeIndex n) const {
+    return {edge_cost_.data() + edge_offset_[n], edge_cost_.data() + edge_offset_[n + 1]};
+  }
+  // Whole CSR arrays, for algorithms that walk them directly.
+  std::span<const uint64_t> edge_offsets() const { return edge_offset_; }
+  std::span<const NodeIndex> edge_targets() const { return edge_target_; }
+  std::span<const double> edge_costs() const { return edge_cost_; }
+
+  // --- Entities ------------------------------------------------------------------------------------------
+  size_t num_entities() const { return entities_.size(); }
+  const Entity& entity(EntityIndex e) const { return entities_[e]; }
+  std::span<const EntityIndex> floors() const { return floors_; }  // entity indices of each kind, id order
+  std::span<const EntityIndex> rooms() const { return rooms_; }
+  std::span<const EntityIndex> objects() const { return objects_; }
+  std::span<const EntityIndex> customs() const { return customs_; }
+  // The entity's node set V_a, sorted: a floor's or room's nodes; an object's or custom entity's member nodes
+  // (for grid objects the footprint is not free space: see GridFloor::footprint_cells).
+  std::span<const NodeIndex> members(EntityIndex e) const {
+    return {member_nodes_.data() + member_offset_[e], member_nodes_.data() + member_offset_[e + 1]};
+  }
+  // Rooms: the rooms connected to it (entity indices, sorted); empty for other kinds.
+  std::span<const EntityIndex> connected(EntityIndex e) const {
+    return {connected_.data() + connected_offset_[e], connected_.data() + connected_offset_[e + 1]};
+  }
+  std::span<const EntityIndex> children(EntityIndex e) const {
+    return {children_.data() + children_offset_[e], children_.data() + children_offset_[e + 1]};
+  }
+
+  // Lookup by unique id: Find* may return nothing; Get* returns NotFound (or InvalidArgument for the wrong
+  // kind) naming the id.
+  std::optional<EntityIndex> FindEntity(uint64_t id) const;
+  absl::StatusOr<EntityIndex> GetEntity(uint64_t id) const;
+  std::optional<EntityIndex> FindEntity(EntityKind kind, uint64_t id) const;
+  absl::StatusOr<EntityIndex> GetEntity(EntityKind kind, uint64_t id) const;
+  const Entity* FindFloor(uint64_t id) const { return FindOfKind(EntityKind::kFloor, id); }
+  const Entity* FindRoom(uint64_t id) const { return FindOfKind(EntityKind::kRoom, id); }
+  const Entity* FindObject(uint64_t id) const { return FindOfKind(EntityKind::kObject, id); }
+  absl::StatusOr<const Entity*> GetFloor(uint64_t id) const { return GetOfKind(EntityKind::kFloor, id); }
+  absl::StatusOr<const Entity*> GetRoom(uint64_t id) const { return GetOfKind(EntityKind::kRoom, id); }
+  absl::StatusOr<const Entity*> GetObject(uint64_t id) const { return GetOfKind(EntityKind::kObject, id); }
+
+  // --- Grid form (reference-grid scenes and generated buildings) -----------------------------------------
+  bool has_grid() const { return !grid_floors_.empty(); }
+  std::span<const GridFloor> grid_floors() const { return grid_floors_; }
+  // Grid floor index of a floor entity, if that floor has grid form.
+  std::optional<int32_t> GridFloorOf(EntityIndex floor) const;
+  // (row, col, floor) -> node. `floor_id` is the floor's unique id, or — as in the reference scenes'
+  // initial_positions.yaml — its external (map) id when no floor has that unique id. The status says why a
+  // cell is not a node: NotFound (no such floor / no grid), OutOfRange (outside the grid) or
+  // FailedPrecondition naming the cell's CellStatus ("inflated", "obstacle", "no room").
+  absl::StatusOr<NodeIndex> NodeAtCell(int32_t row, int32_t col, uint64_t floor_id) const;
+  CellStatus CellStatusAt(int32_t row, int32_t col, uint64_t floor_id) const;
+  // node -> (row, col, grid floor); nullopt for nodes without grid form.
+  std::optional<GridCell> CellOfNode(NodeIndex n) const;
+
+  // Nearest node to a point: on the floor whose height (ground_z, else its nodes' mean z) is closest to
+  // p.z(), by planar distance. nullopt only for an empty graph.
+  std::optional<NodeIndex> NearestNode(const Eigen::Vector3d& p) const;
+
+  // Approximate heap bytes held by this graph.
+  size_t MemoryBytes() const;
+  // Number of weakly connected components of (V, E).
+  size_t CountConnectedComponents() const;
+
+ private:
+  friend class SceneGraphBuilder;
+  const Entity* FindOfKind(EntityKind kind, uint64_t id) const;
+  absl::StatusOr<const Entity*> GetOfKind(EntityKind kind, uint64_t id) const;
+
+  std::string name_;
+  double default_reach_distance_ = 0.0;
+
+  std::vector<Eigen::Vector3d> position_;
+  std::vector<EntityIndex> node_floor_;
+  std::vector<EntityIndex> node_room_;
+  std::vector<uint64_t> edge_offset_{0};
+  std::vector<NodeIndex> edge_target_;
+  std::vector<double> edge_cost_;
+
+  std::vector<Entity> entities_;
+  std::vector<EntityIndex> floors_, rooms_, objects_, customs_;
+  std::vector<uint64_t> member_offset_{0};
+  std::vector<NodeIndex> member_nodes_;
+  std::vector<uint32_t> connected_offset_{0};
+  std::vector<EntityIndex> connected_;
+  std::vector<uint32_t> children_offset_{0};
+  std::vector<EntityIndex> children_;
+  absl::flat_hash_map<uint64_t, EntityIndex> index_of_id_;
+
+  std::vector<GridFloor> grid_floors_;
+  std::vector<int32_t> grid_floor_of_entity_;  // per entity: grid floor index or -1
+  std::vector<uint32_t> node_cell_;            // per node: row-major cell index (grid scenes only)
+};
+
+}  // namespace sgplan::scene
+
+#endif  // SGPLAN_CORE_SCENE_SCENE_GRAPH_H_

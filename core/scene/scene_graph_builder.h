@@ -1,0 +1,71 @@
+// Builds an immutable SceneGraph from nodes, edges, entities and grid floors, and validates it: every error
+// names the offending node, edge, entity or cell (dangling edge, cost <= 0 / NaN / inf, NaN position,
+// duplicate or zero id, missing parent or parent cycle, node in no floor, ...).
+#ifndef SGPLAN_CORE_SCENE_SCENE_GRAPH_BUILDER_H_
+#define SGPLAN_CORE_SCENE_SCENE_GRAPH_BUILDER_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/scene/scene_graph.h"
+
+namespace sgplan::scene {
+
+// An entity as given to the builder: links by unique id, resolved (and checked) in Build().
+struct EntitySpec {
+  Entity entity;                        // entity.parent is ignored; parent_id is used instead
+  uint64_t parent_id = 0;               // 0 = no parent
+  std::vector<uint64_t> connected_ids;  // rooms: connected rooms (made symmetric by Build)
+  std::vector<NodeIndex> member_nodes;  // objects and custom kinds; floors/rooms take theirs from the nodes
+};
+
+class SceneGraphBuilder {
+ public:
+  SceneGraphBuilder() = default;
+
+  void set_name(std::string name) { name_ = std::move(name); }
+  void set_default_reach_distance(double metres) { default_reach_distance_ = metres; }
+  void ReserveNodes(size_t n);
+  void ReserveEdges(size_t m);
+
+  // Entities are indexed in the order they are added; the returned index is what nodes refer to.
+  EntityIndex AddEntity(EntitySpec spec);
+  size_t num_entities() const { return entities_.size(); }
+
+  // `floor` must be a floor entity, `room` a room entity or kNoEntity.
+  NodeIndex AddNode(const Eigen::Vector3d& position, EntityIndex floor, EntityIndex room);
+  size_t num_nodes() const { return position_.size(); }
+
+  // A directed edge; out-edges of a node keep the order in which they were added.
+  void AddEdge(NodeIndex source, NodeIndex target, double cost);
+  // Both directions at the same cost.
+  void AddUndirectedEdge(NodeIndex a, NodeIndex b, double cost) {
+    AddEdge(a, b, cost);
+    AddEdge(b, a, cost);
+  }
+
+  // Grid form of a floor: cell_node/cell_status must be rows*cols long; footprints are optional.
+  void AddGridFloor(GridFloor grid);
+
+  // Validates and produces the graph; the builder is left empty. InvalidArgument naming the entity/edge/node
+  // on bad input, ResourceExhausted when counts exceed the index types.
+  absl::StatusOr<SceneGraph> Build() &&;
+
+ private:
+  std::string name_;
+  double default_reach_distance_ = 0.0;
+  std::vector<EntitySpec> entities_;
+  std::vector<Eigen::Vector3d> position_;
+  std::vector<EntityIndex> node_floor_;
+  std::vector<EntityIndex> node_room_;
+  std::vector<NodeIndex> edge_source_;
+  std::vector<NodeIndex> edge_target_;
+  std::vector<double> edge_cost_;
+  std::vector<GridFloor> grid_floors_;
+};
+
+}  // namespace sgplan::scene
+
+#endif  // SGPLAN_CORE_SCENE_SCENE_GRAPH_BUILDER_H_
