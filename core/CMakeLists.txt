@@ -5,3 +5,6 @@ add_library(sgplan::core ALIAS sgplan_core)
 
 add_subdirectory(scene)
 target_link_libraries(sgplan_core INTERFACE sgplan::scene)
+
+add_subdirectory(render)
+target_link_libraries(sgplan_core INTERFACE sgplan::render)

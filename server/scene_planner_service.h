@@ -1,21 +1,68 @@
-// The sgplan.v1.ScenePlanner gRPC service: a thin layer that maps requests onto the core planner
-// and the LLM client. Per-call state lives in each call's reactor; state shared between calls
-// (scene registry, missions, plan pool) lives here.
+// The sgplan.v1.ScenePlanner gRPC service: a thin layer that maps requests onto the core planner and the LLM
+// client. Per-call state lives in each call's reactor (see plan_reactor.h); state shared between calls — the
+// scene registry with its missions, the plan admission pool, the worker pool and the counters — lives here.
+// Implementations are split by concern: scene_rpcs.cc, mission_rpcs.cc, plan_reactor.cc, path_rpcs.cc.
 #ifndef SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 #define SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/time/time.h"
+#include "server/admission.h"
+#include "server/metrics.h"
+#include "server/scene_registry.h"
 #include "server/server_config.h"
+#include "server/worker_pool.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 
 namespace sgplan::server {
 
-// RPCs not yet overridden answer UNIMPLEMENTED (the generated base class does so).
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:
-  explicit ScenePlannerService(const ServerConfig& config) : config_(config) {}
+  explicit ScenePlannerService(const ServerConfig& config);
+  ~ScenePlannerService() override;
+
+  // Raised at shutdown: running plans stop at once (CANCELLED) so the server can drain.
+  void CancelAll() { shutting_down_.store(true); }
+
+  grpc::ServerUnaryReactor* LoadScene(grpc::CallbackServerContext* context, const sgplan::v1::LoadSceneRequest* request,
+                                      sgplan::v1::SceneInfo* response) override;
+  grpc::ServerUnaryReactor* ListScenes(grpc::CallbackServerContext* context,
+                                       const sgplan::v1::ListScenesRequest* request,
+                                       sgplan::v1::ListScenesResponse* response) override;
+  grpc::ServerUnaryReactor* GetScene(grpc::CallbackServerContext* context, const sgplan::v1::GetSceneRequest* request,
+                                     sgplan::v1::SceneInfo* response) override;
+  grpc::ServerUnaryReactor* DeleteScene(grpc::CallbackServerContext* context,
+                                        const sgplan::v1::DeleteSceneRequest* request,
+                                        sgplan::v1::DeleteSceneResponse* response) override;
+  grpc::ServerUnaryReactor* CompileMission(grpc::CallbackServerContext* context,
+                                           const sgplan::v1::CompileMissionRequest* request,
+                                           sgplan::v1::Mission* response) override;
+  grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* context, const sgplan::v1::GetStatsRequest* request,
+                                     sgplan::v1::ServerStats* response) override;
 
  private:
+  // Runs `work` on the worker pool and finishes the call with its status; logs and counts the call.
+  grpc::ServerUnaryReactor* Offload(grpc::CallbackServerContext* context, const char* method,
+                                    std::function<absl::Status()> work);
+  // Finishes at once (cheap calls), logging and counting like Offload.
+  grpc::ServerUnaryReactor* Answer(grpc::CallbackServerContext* context, const char* method,
+                                   const absl::Status& status, absl::Time start);
+
+  absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response);
+  absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response);
+
   const ServerConfig& config_;
+  const absl::Time started_ = absl::Now();
+  std::atomic<bool> shutting_down_{false};
+  std::atomic<uint64_t> next_request_id_{1};
+  SceneRegistry scenes_;
+  Admission plan_admission_;
+  Metrics metrics_;
+  WorkerPool workers_;  // last: joined first on destruction, while the rest still exists
 };
 
 }  // namespace sgplan::server

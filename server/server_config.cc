@@ -105,6 +105,14 @@ const std::vector<Option>& Options() {
          c.state_dir = std::string(v);
          return absl::OkStatus();
        }},
+      {"--scene-memory-budget-bytes", "SGPLAN_SCENE_MEMORY_BUDGET_BYTES", "N",
+       "memory for loaded scenes; least recently used ones are evicted beyond it (default 8 GiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1 << 20, 1ull << 50, &c.scene_memory_budget_bytes);
+       }},
+      {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
+       "threads for scene imports, compiles, renders and LLM calls (default 4)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},
   };
   return options;
 }

@@ -21,6 +21,8 @@ struct ServerConfig {
   uint64_t max_message_bytes = 64ull << 20;  // largest request accepted
   double max_plan_seconds = 600;        // cap on PlanRequest.time_limit_s (0 there = this cap)
   std::string state_dir;                // LLM cache and other persistent state; "" = none
+  uint64_t scene_memory_budget_bytes = 8ull << 30;  // loaded scenes beyond it are evicted, least recently used first
+  uint32_t worker_threads = 4;          // threads for scene imports, compiles, renders and LLM calls
   bool show_help = false;
 };
 

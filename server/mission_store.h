@@ -1,0 +1,43 @@
+// The compiled missions of one scene (and their LLM guides), kept so that Plan, GenerateGuidance,
+// ValidatePath and RenderPlan can refer to them by id. Entries are immutable once stored; the store is
+// internally synchronised.
+#ifndef SGPLAN_SERVER_MISSION_STORE_H_
+#define SGPLAN_SERVER_MISSION_STORE_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "core/ltl/dfa.h"
+#include "core/scene/labeling.h"
+#include "sgplan/v1/scene_planner.pb.h"
+
+namespace sgplan::server {
+
+struct MissionEntry {
+  std::string mission_id;
+  std::vector<std::string> propositions;  // bit i of a label mask = propositions[i]
+  ltl::Dfa dfa;
+  scene::Labeling labeling;
+  sgplan::v1::Mission reply;  // what CompileMission / TranslateMission answered
+};
+
+class MissionStore {
+ public:
+  void Put(std::shared_ptr<const MissionEntry> mission);
+  // NOT_FOUND naming the mission and the scene.
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> Get(const std::string& mission_id,
+                                                          const std::string& scene_id) const;
+  std::vector<std::string> Ids() const;
+
+ private:
+  mutable absl::Mutex mutex_;
+  absl::flat_hash_map<std::string, std::shared_ptr<const MissionEntry>> missions_ ABSL_GUARDED_BY(mutex_);
+};
+
+}  // namespace sgplan::server
+
+#endif  // SGPLAN_SERVER_MISSION_STORE_H_

@@ -1,0 +1,227 @@
+#include "server/scene_registry.h"
+
+#include <openssl/evp.h>
+
+#include <limits>
+
+#include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+
+namespace sgplan::server {
+
+// A load in progress: later requests for the same source wait on `done` and share the result.
+struct SceneRegistry::InFlight {
+  absl::Notification done;
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> result = absl::UnknownError("load did not finish");
+};
+
+namespace {
+
+class Sha256 {
+ public:
+  Sha256() : context_(EVP_MD_CTX_new()) { EVP_DigestInit_ex(context_, EVP_sha256(), nullptr); }
+  ~Sha256() { EVP_MD_CTX_free(context_); }
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+  template <typename T>
+  void Add(std::span<const T> values) {
+    EVP_DigestUpdate(context_, values.data(), values.size_bytes());
+  }
+  void Add(absl::string_view text) {
+    const uint64_t size = text.size();
+    EVP_DigestUpdate(context_, &size, sizeof size);
+    EVP_DigestUpdate(context_, text.data(), text.size());
+  }
+  std::string HexDigest() {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int length = 0;
+    EVP_DigestFinal_ex(context_, digest, &length);
+    return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(digest), length));
+  }
+
+ private:
+  EVP_MD_CTX* context_;
+};
+
+}  // namespace
+
+std::string SceneDigest(const scene::SceneGraph& graph) {
+  Sha256 sha;
+  std::vector<double> xyz;
+  xyz.reserve(graph.num_nodes() * 3);
+  std::vector<int32_t> places;
+  places.reserve(graph.num_nodes() * 2);
+  for (scene::NodeIndex n = 0; n < graph.num_nodes(); ++n) {
+    const Eigen::Vector3d& p = graph.position(n);
+    xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+    places.insert(places.end(), {graph.node_floor(n), graph.node_room(n)});
+  }
+  sha.Add(std::span<const double>(xyz));
+  sha.Add(std::span<const int32_t>(places));
+  sha.Add(graph.edge_offsets());
+  sha.Add(graph.edge_targets());
+  sha.Add(graph.edge_costs());
+  for (scene::EntityIndex e = 0; e < static_cast<scene::EntityIndex>(graph.num_entities()); ++e) {
+    const scene::Entity& entity = graph.entity(e);
+    sha.Add(absl::StrCat(entity.id, "/", static_cast<int>(entity.kind), "/", entity.kind_name, "/", entity.name, "/",
+                         entity.parent));
+    sha.Add(graph.members(e));
+  }
+  return sha.HexDigest();
+}
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std::string& scene_id,
+                                                                      const std::string& source_key,
+                                                                      const Loader& loader) {
+  std::shared_ptr<InFlight> flight;
+  bool leader = false;
+  {
+    absl::MutexLock lock(&mutex_);
+    if (!scene_id.empty()) {
+      auto it = scenes_.find(scene_id);
+      if (it != scenes_.end()) {
+        if (!source_key.empty() && it->second->source_key == source_key) {
+          Touch(scene_id);
+          return std::shared_ptr<const SceneEntry>(it->second);
+        }
+        return absl::AlreadyExistsError(absl::StrCat("scene_id '", scene_id, "' is already loaded from ",
+                                                     it->second->source_key, "; DeleteScene it first"));
+      }
+    }
+    if (!source_key.empty()) {
+      // Same source already loaded under another id: share the graph, bind the new id.
+      for (auto& [id, entry] : scenes_) {
+        if (entry->source_key != source_key) continue;
+        if (scene_id.empty() || scene_id == id) {
+          Touch(id);
+          return std::shared_ptr<const SceneEntry>(entry);
+        }
+        auto alias = std::make_shared<SceneEntry>(*entry);
+        alias->scene_id = scene_id;
+        alias->missions = std::make_shared<MissionStore>();
+        return Insert(std::move(alias));
+      }
+      auto it = loading_.find(source_key);
+      if (it == loading_.end()) {
+        flight = std::make_shared<InFlight>();
+        loading_[source_key] = flight;
+        leader = true;
+      } else {
+        flight = it->second;
+      }
+    }
+  }
+  if (flight != nullptr && !leader) {
+    flight->done.WaitForNotification();
+    if (!flight->result.ok() || scene_id.empty() || (*flight->result)->scene_id == scene_id) return flight->result;
+    return Load(scene_id, source_key, loader);  // bind our id to the now-loaded source
+  }
+
+  const absl::Time start = absl::Now();
+  absl::StatusOr<scene::SceneGraph> graph = loader();
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> result;
+  if (!graph.ok()) {
+    result = graph.status();
+  } else {
+    auto entry = std::make_shared<SceneEntry>();
+    entry->digest = SceneDigest(*graph);
+    entry->source_key = source_key.empty() ? absl::StrCat("inline:", entry->digest) : source_key;
+    entry->hierarchy = scene::BuildAttributeHierarchy(*graph);
+    entry->memory_bytes = graph->MemoryBytes();
+    entry->graph = std::make_shared<const scene::SceneGraph>(*std::move(graph));
+    entry->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
+    entry->scene_id = scene_id.empty() ? absl::StrCat("scene-", entry->digest.substr(0, 12)) : scene_id;
+    absl::MutexLock lock(&mutex_);
+    auto existing = scenes_.find(entry->scene_id);
+    if (existing != scenes_.end()) {
+      result = existing->second->digest == entry->digest
+                   ? absl::StatusOr<std::shared_ptr<const SceneEntry>>(existing->second)
+                   : absl::AlreadyExistsError(absl::StrCat("scene_id '", entry->scene_id,
+                                                           "' is already loaded with other content"));
+    } else {
+      result = Insert(std::move(entry));
+    }
+  }
+  if (leader) {
+    absl::MutexLock lock(&mutex_);
+    loading_.erase(source_key);
+    flight->result = result;
+    flight->done.Notify();
+  }
+  return result;
+}
+
+std::shared_ptr<const SceneEntry> SceneRegistry::Insert(std::shared_ptr<SceneEntry> entry) {
+  const std::string id = entry->scene_id;
+  evicted_.erase(id);
+  scenes_[id] = entry;
+  Touch(id);
+  EvictOverBudget(id);
+  return entry;
+}
+
+void SceneRegistry::Touch(const std::string& scene_id) { last_use_[scene_id] = ++clock_; }
+
+void SceneRegistry::EvictOverBudget(const std::string& keep) {
+  // Aliases share one graph; count each graph once.
+  auto total = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) {
+    absl::flat_hash_map<const scene::SceneGraph*, size_t> graphs;
+    for (const auto& [id, entry] : scenes_) graphs[entry->graph.get()] = entry->memory_bytes;
+    size_t sum = 0;
+    for (const auto& [graph, bytes] : graphs) sum += bytes;
+    return sum;
+  };
+  while (scenes_.size() > 1 && total() > memory_budget_bytes_) {
+    std::string oldest;
+    uint64_t oldest_use = std::numeric_limits<uint64_t>::max();
+    for (const auto& [id, use] : last_use_) {
+      if (id != keep && use < oldest_use) {
+        oldest = id;
+        oldest_use = use;
+      }
+    }
+    if (oldest.empty()) break;
+    evicted_[oldest] = absl::StrCat("evicted to stay within the scene memory budget of ", memory_budget_bytes_,
+                                    " bytes; LoadScene it again");
+    scenes_.erase(oldest);
+    last_use_.erase(oldest);
+  }
+}
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Get(const std::string& scene_id) {
+  absl::MutexLock lock(&mutex_);
+  auto it = scenes_.find(scene_id);
+  if (it == scenes_.end()) {
+    auto why = evicted_.find(scene_id);
+    return absl::NotFoundError(absl::StrCat("scene_id '", scene_id, "' is not loaded",
+                                            why == evicted_.end() ? "" : absl::StrCat(" (", why->second, ")")));
+  }
+  Touch(scene_id);
+  return std::shared_ptr<const SceneEntry>(it->second);
+}
+
+std::vector<std::shared_ptr<const SceneEntry>> SceneRegistry::List() const {
+  absl::MutexLock lock(&mutex_);
+  std::vector<std::shared_ptr<const SceneEntry>> out;
+  for (const auto& [id, entry] : scenes_) out.push_back(entry);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a->scene_id < b->scene_id; });
+  return out;
+}
+
+bool SceneRegistry::Delete(const std::string& scene_id) {
+  absl::MutexLock lock(&mutex_);
+  last_use_.erase(scene_id);
+  evicted_.erase(scene_id);
+  return scenes_.erase(scene_id) > 0;
+}
+
+size_t SceneRegistry::memory_bytes() const {
+  absl::MutexLock lock(&mutex_);
+  size_t sum = 0;
+  for (const auto& [id, entry] : scenes_) sum += entry->memory_bytes;
+  return sum;
+}
+
+}  // namespace sgplan::server

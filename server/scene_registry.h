@@ -1,0 +1,72 @@
+// The service's loaded scenes: shared read-only by concurrent calls (shared_ptr<const>), bounded by a
+// memory budget with least-recently-used eviction, and with loads of the same source deduplicated (a second
+// request for a source that is loading waits for the first and shares its result).
+#ifndef SGPLAN_SERVER_SCENE_REGISTRY_H_
+#define SGPLAN_SERVER_SCENE_REGISTRY_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "core/scene/attribute_hierarchy.h"
+#include "core/scene/scene_graph.h"
+#include "server/mission_store.h"
+
+namespace sgplan::server {
+
+// One loaded scene. Immutable except for its mission store, which is internally synchronised.
+struct SceneEntry {
+  std::string scene_id;
+  std::string source_key;  // what deduplicates loads: canonical path + import options, or "inline:<digest>"
+  std::string digest;      // SHA-256 of the graph's content
+  std::shared_ptr<const scene::SceneGraph> graph;
+  scene::AttributeHierarchy hierarchy;
+  double load_seconds = 0;
+  size_t memory_bytes = 0;
+  std::shared_ptr<MissionStore> missions = std::make_shared<MissionStore>();
+};
+
+class SceneRegistry {
+ public:
+  using Loader = std::function<absl::StatusOr<scene::SceneGraph>()>;
+
+  explicit SceneRegistry(size_t memory_budget_bytes) : memory_budget_bytes_(memory_budget_bytes) {}
+
+  // Loads (or reuses) the scene for `source_key` under `scene_id` ("" = derive one from the source).
+  // A scene id already bound to a different source is ALREADY_EXISTS. `source_key` empty means the
+  // source cannot be deduplicated before loading (inline scenes: deduplicated by digest afterwards).
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> Load(const std::string& scene_id, const std::string& source_key,
+                                                         const Loader& loader);
+  // NOT_FOUND naming the id (and saying when it was evicted).
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> Get(const std::string& scene_id);
+  std::vector<std::shared_ptr<const SceneEntry>> List() const;
+  bool Delete(const std::string& scene_id);
+  size_t memory_bytes() const;
+
+ private:
+  struct InFlight;
+
+  std::shared_ptr<const SceneEntry> Insert(std::shared_ptr<SceneEntry> entry) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  void EvictOverBudget(const std::string& keep) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  void Touch(const std::string& scene_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+
+  const size_t memory_budget_bytes_;
+  mutable absl::Mutex mutex_;
+  absl::flat_hash_map<std::string, std::shared_ptr<SceneEntry>> scenes_ ABSL_GUARDED_BY(mutex_);
+  absl::flat_hash_map<std::string, uint64_t> last_use_ ABSL_GUARDED_BY(mutex_);
+  absl::flat_hash_map<std::string, std::shared_ptr<InFlight>> loading_ ABSL_GUARDED_BY(mutex_);
+  absl::flat_hash_map<std::string, std::string> evicted_ ABSL_GUARDED_BY(mutex_);  // id -> why
+  uint64_t clock_ ABSL_GUARDED_BY(mutex_) = 0;
+};
+
+// SHA-256 over the graph's nodes, edges and entities (hex).
+std::string SceneDigest(const scene::SceneGraph& graph);
+
+}  // namespace sgplan::server
+
+#endif  // SGPLAN_SERVER_SCENE_REGISTRY_H_

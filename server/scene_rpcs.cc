@@ -1,0 +1,244 @@
+// ScenePlanner: LoadScene, ListScenes, GetScene, DeleteScene, GetStats; and the call plumbing shared by all RPCs.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "core/scene/grid_import.h"
+#include "core/scene/native_format.h"
+#include "core/scene/scene_loader.h"
+#include "server/data_roots.h"
+#include "server/grpc_status.h"
+#include "server/log.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+constexpr size_t kMaxSceneIdLength = 128;
+
+absl::Status CheckId(absl::string_view id, absl::string_view field) {
+  if (id.size() > kMaxSceneIdLength) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " is longer than ", kMaxSceneIdLength, " characters"));
+  }
+  for (char c : id) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " '", id, "' may contain only letters, digits, '-', '_' and '.'"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckDistance(double value, absl::string_view field) {
+  if (!std::isfinite(value) || value < 0 || value > 100) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " = ", value, " is not a distance in metres in [0, 100] (0 = default)"));
+  }
+  return absl::OkStatus();
+}
+
+void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* info) {
+  const scene::SceneGraph& graph = *entry.graph;
+  info->set_scene_id(entry.scene_id);
+  info->set_digest(entry.digest);
+  info->set_num_nodes(graph.num_nodes());
+  info->set_num_edges(graph.num_edges());
+  info->set_num_floors(static_cast<uint32_t>(graph.floors().size()));
+  info->set_num_rooms(static_cast<uint32_t>(graph.rooms().size()));
+  info->set_num_objects(static_cast<uint32_t>(graph.objects().size()));
+  if (with_hierarchy) info->set_attribute_hierarchy_yaml(entry.hierarchy.yaml);
+  info->set_memory_bytes(entry.memory_bytes);
+  info->set_load_seconds(entry.load_seconds);
+  info->set_hierarchy_tokens(entry.hierarchy.approx_tokens);
+}
+
+absl::StatusOr<std::string> ReadWholeFile(const std::string& path, uint64_t max_bytes) {
+  std::error_code error;
+  const uint64_t size = std::filesystem::file_size(path, error);
+  if (error) return absl::NotFoundError(absl::StrCat("cannot read '", path, "': ", error.message()));
+  if (size > max_bytes) {
+    return absl::InvalidArgumentError(absl::StrCat("'", path, "' has ", size, " bytes, over the limit of ", max_bytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in.good() && !in.eof()) return absl::DataLossError(absl::StrCat("error reading '", path, "'"));
+  return bytes.str();
+}
+
+}  // namespace
+
+ScenePlannerService::ScenePlannerService(const ServerConfig& config)
+    : config_(config),
+      scenes_(config.scene_memory_budget_bytes),
+      plan_admission_(config.max_plans, config.max_queued_plans),
+      workers_(static_cast<int>(config.worker_threads), /*max_queued=*/256) {}
+
+ScenePlannerService::~ScenePlannerService() = default;
+
+grpc::ServerUnaryReactor* ScenePlannerService::Answer(grpc::CallbackServerContext* context, const char* method,
+                                                      const absl::Status& status, absl::Time start) {
+  metrics_.CountCall(method, status.ok());
+  Log(status.ok() ? LogLevel::kDebug : LogLevel::kInfo, "rpc",
+      {{"method", method},
+       {"request_id", absl::StrCat(next_request_id_.fetch_add(1))},
+       {"peer", context->peer()},
+       {"code", absl::StatusCodeToString(status.code())},
+       {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
+       {"error", std::string(status.message())}});
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerContext* context, const char* method,
+                                                       std::function<absl::Status()> work) {
+  const absl::Time start = absl::Now();
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  const uint64_t request_id = next_request_id_.fetch_add(1);
+  const bool queued = workers_.TrySubmit([this, context, reactor, method, request_id, start, work = std::move(work)] {
+    const absl::Status status =
+        context->IsCancelled() ? absl::CancelledError("the client cancelled the call") : work();
+    metrics_.CountCall(method, status.ok());
+    Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
+        {{"method", method},
+         {"request_id", absl::StrCat(request_id)},
+         {"peer", context->peer()},
+         {"code", absl::StatusCodeToString(status.code())},
+         {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
+         {"error", std::string(status.message())}});
+    reactor->Finish(ToGrpcStatus(status));
+  });
+  if (!queued) {
+    metrics_.CountCall(method, false);
+    reactor->Finish(ToGrpcStatus(absl::ResourceExhaustedError(
+        absl::StrCat("server busy: the work queue is full (--worker-threads ", config_.worker_threads, ")"))));
+  }
+  return reactor;
+}
+
+absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response) {
+  if (absl::Status s = CheckId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
+  if (absl::Status s = CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"); !s.ok()) return s;
+  if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
+      !s.ok()) {
+    return s;
+  }
+  scene::GridImportOptions grid_options;
+  if (request.robot_radius() > 0) grid_options.robot_radius = request.robot_radius();
+  if (request.object_reach_distance() > 0) grid_options.default_reach_distance = request.object_reach_distance();
+
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> entry;
+  switch (request.source_case()) {
+    case v1::LoadSceneRequest::kScene: {
+      if (request.format() == v1::REFERENCE_GRID) {
+        return absl::InvalidArgumentError(
+            "LoadSceneRequest.format = REFERENCE_GRID needs LoadSceneRequest.path (an inline scene is native)");
+      }
+      entry = scenes_.Load(request.scene_id(), "", [&]() -> absl::StatusOr<scene::SceneGraph> {
+        if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
+        v1::SceneGraph copy = request.scene();
+        copy.set_default_reach_distance(request.object_reach_distance());
+        return scene::FromProto(copy);
+      });
+      break;
+    }
+    case v1::LoadSceneRequest::kPath: {
+      absl::StatusOr<std::string> path =
+          ResolveUnderDataRoots(request.path(), config_.data_roots, "LoadSceneRequest.path");
+      if (!path.ok()) return path.status();
+      v1::SceneFormat format = request.format();
+      if (format == v1::SCENE_FORMAT_UNSPECIFIED) {
+        format = scene::IsReferenceGridPath(*path) ? v1::REFERENCE_GRID
+                 : absl::EndsWith(*path, ".json")  ? v1::NATIVE_JSON
+                                                   : v1::NATIVE_BINARY;
+      }
+      const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", grid_options.robot_radius,
+                                           "|reach=", request.object_reach_distance());
+      entry = scenes_.Load(request.scene_id(), key, [&]() -> absl::StatusOr<scene::SceneGraph> {
+        if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
+        absl::StatusOr<std::string> bytes = ReadWholeFile(*path, config_.max_message_bytes * 4);
+        if (!bytes.ok()) return bytes.status();
+        absl::StatusOr<scene::SceneGraph> graph = scene::ParseScene(
+            *bytes, format == v1::NATIVE_JSON ? scene::NativeEncoding::kJson : scene::NativeEncoding::kBinary,
+            request.path());
+        if (!graph.ok() || request.object_reach_distance() <= 0) return graph;
+        v1::SceneGraph message;
+        scene::ToProto(*graph, &message);
+        message.set_default_reach_distance(request.object_reach_distance());
+        return scene::FromProto(message);
+      });
+      break;
+    }
+    default:
+      return absl::InvalidArgumentError("LoadSceneRequest.source: set either 'scene' (inline) or 'path'");
+  }
+  if (!entry.ok()) return entry.status();
+  FillSceneInfo(**entry, /*with_hierarchy=*/false, response);
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,
+                                                         const v1::LoadSceneRequest* request,
+                                                         v1::SceneInfo* response) {
+  return Offload(context, "LoadScene", [this, request, response] { return DoLoadScene(*request, response); });
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::ListScenes(grpc::CallbackServerContext* context,
+                                                          const v1::ListScenesRequest*,
+                                                          v1::ListScenesResponse* response) {
+  const absl::Time start = absl::Now();
+  for (const auto& entry : scenes_.List()) FillSceneInfo(*entry, /*with_hierarchy=*/false, response->add_scenes());
+  return Answer(context, "ListScenes", absl::OkStatus(), start);
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::GetScene(grpc::CallbackServerContext* context,
+                                                        const v1::GetSceneRequest* request, v1::SceneInfo* response) {
+  const absl::Time start = absl::Now();
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = scenes_.Get(request->scene_id());
+  if (entry.ok()) FillSceneInfo(**entry, /*with_hierarchy=*/true, response);
+  return Answer(context, "GetScene", entry.status(), start);
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::DeleteScene(grpc::CallbackServerContext* context,
+                                                           const v1::DeleteSceneRequest* request,
+                                                           v1::DeleteSceneResponse* response) {
+  const absl::Time start = absl::Now();
+  const bool deleted = scenes_.Delete(request->scene_id());
+  response->set_deleted(deleted);
+  return Answer(context, "DeleteScene",
+                deleted ? absl::OkStatus()
+                        : absl::NotFoundError(absl::StrCat("scene_id '", request->scene_id(), "' is not loaded")),
+                start);
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerContext* context,
+                                                        const v1::GetStatsRequest*, v1::ServerStats* response) {
+  const absl::Time start = absl::Now();
+  for (const auto& [method, counts] : metrics_.CallCounts()) {
+    v1::MethodStats* stats = response->add_methods();
+    stats->set_method(method);
+    stats->set_calls(counts.first);
+    stats->set_errors(counts.second);
+  }
+  response->set_plans_started(metrics_.plans_started.load());
+  response->set_plans_finished(metrics_.plans_finished.load());
+  response->set_plans_optimal(metrics_.plans_optimal.load());
+  response->set_plans_running(plan_admission_.running());
+  response->set_plans_queued(plan_admission_.queued());
+  response->set_expansions(metrics_.expansions.load());
+  response->set_llm_requests(metrics_.llm_requests.load());
+  response->set_llm_cache_hits(metrics_.llm_cache_hits.load());
+  const auto scenes = scenes_.List();
+  response->set_scenes_loaded(static_cast<uint32_t>(scenes.size()));
+  response->set_scene_memory_bytes(scenes_.memory_bytes());
+  response->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - started_));
+  return Answer(context, "GetStats", absl::OkStatus(), start);
+}
+
+}  // namespace sgplan::server
