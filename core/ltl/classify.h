@@ -16,7 +16,8 @@ FormulaId ToNnf(FormulaStore& store, FormulaId f);
 // True when the NNF of f uses only atoms, negated atoms, &, |, X, F, U (and true/false).
 bool IsSyntacticallyCoSafe(FormulaStore& store, FormulaId f);
 
-// Whether some non-empty finite word satisfies f (LTLf). Errors when f has more than 20 atoms.
+// Whether some non-empty finite word satisfies f (LTLf). Errors when f has more than
+// kMaxFullAlphabetPropositions atoms.
 absl::StatusOr<bool> IsSatisfiable(FormulaStore& store, FormulaId f);
 
 }  // namespace sgplan::ltl

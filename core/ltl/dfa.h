@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -75,6 +76,7 @@ class Dfa {
   std::vector<bool> accepting_;
   std::vector<bool> sink_;
   std::vector<bool> accepting_sink_;
+  std::vector<std::pair<uint64_t, uint32_t>> sorted_letters_;  // listed alphabet: (mask, letter), by mask
 };
 
 // A Dfa restricted to the label masks that occur (e.g. in a scene): next[q * num_letters + letter] where letter is

@@ -72,6 +72,8 @@ class FormulaStore {
   // Name of the atom at node f (which must be kAtom).
   const std::string& AtomNameOf(FormulaId f) const { return atom_names_[nodes_[f].atom]; }
   size_t num_nodes() const { return nodes_.size(); }
+  // Height of f as a tree: 1 for constants and atoms.
+  uint32_t depth(FormulaId f) const { return depths_[f]; }
 
   // Distinct atom names occurring in f, sorted.
   std::vector<std::string> Atoms(FormulaId f) const;
@@ -82,6 +84,7 @@ class FormulaStore {
   FormulaId Intern(const FormulaNode& node);
 
   std::vector<FormulaNode> nodes_;
+  std::vector<uint32_t> depths_;
   absl::flat_hash_map<FormulaNode, FormulaId> index_;
   std::vector<std::string> atom_names_;
   absl::flat_hash_map<std::string, uint32_t> atom_index_;
