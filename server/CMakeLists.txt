@@ -4,19 +4,30 @@ add_library(sgplan_server_lib STATIC
   data_roots.cc
   grpc_status.cc
   log.cc
+  metrics.cc
+  plan_stream.cc
+  mission_rpcs.cc
+  mission_store.cc
+  scene_registry.cc
+  scene_rpcs.cc
   server_config.cc
-  server_runner.cc)
+  server_runner.cc
+  worker_pool.cc)
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
-  sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection
+  sgplan::core sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)
 target_link_libraries(sgplan-server PRIVATE sgplan::server)
 
 add_executable(sgplan
+  cli/cli_args.cc
   cli/cli_main.cc
-  cli/health_commands.cc)
+  cli/health_commands.cc
+  cli/plan_commands.cc
+  cli/rpc_client.cc
+  cli/service_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings)

@@ -11,7 +11,9 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/ltl/atom_binding.h"
 #include "core/ltl/dfa.h"
+#include "core/ltl/syntax.h"
 #include "core/scene/labeling.h"
 #include "sgplan/v1/scene_planner.pb.h"
 
@@ -24,6 +26,22 @@ struct MissionEntry {
   scene::Labeling labeling;
   sgplan::v1::Mission reply;  // what CompileMission / TranslateMission answered
 };
+
+// What to compile: a formula text in a syntax, with aliases; `field` names it in errors.
+struct MissionSpec {
+  std::string field;
+  std::string formula;
+  ltl::Syntax syntax = ltl::Syntax::kInfix;
+  ltl::AtomAliases aliases;
+  std::string mission_id;  // "" = derived from the formula
+};
+
+struct SceneEntry;
+// Parses, binds the atoms to the scene (unknown ids are errors listing the closest ones), labels the scene
+// for the mission's propositions and builds the minimal DFA (full alphabet up to 16 propositions, else
+// over the scene's occurring labels).
+absl::StatusOr<std::shared_ptr<const MissionEntry>> CompileMissionForScene(const SceneEntry& scene,
+                                                                          const MissionSpec& spec);
 
 class MissionStore {
  public:

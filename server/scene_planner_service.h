@@ -20,6 +20,9 @@
 
 namespace sgplan::server {
 
+// Letters, digits, '-', '_', '.', at most 128 characters (scene and mission ids).
+absl::Status CheckRequestId(absl::string_view id, absl::string_view field);
+
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:
   explicit ScenePlannerService(const ServerConfig& config);

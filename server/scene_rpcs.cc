@@ -21,7 +21,9 @@ namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxSceneIdLength = 128;
 
-absl::Status CheckId(absl::string_view id, absl::string_view field) {
+}  // namespace
+
+absl::Status CheckRequestId(absl::string_view id, absl::string_view field) {
   if (id.size() > kMaxSceneIdLength) {
     return absl::InvalidArgumentError(absl::StrCat(field, " is longer than ", kMaxSceneIdLength, " characters"));
   }
@@ -33,6 +35,8 @@ absl::Status CheckId(absl::string_view id, absl::string_view field) {
   }
   return absl::OkStatus();
 }
+
+namespace {
 
 absl::Status CheckDistance(double value, absl::string_view field) {
   if (!std::isfinite(value) || value < 0 || value > 100) {
@@ -123,7 +127,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 }
 
 absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response) {
-  if (absl::Status s = CheckId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
+  if (absl::Status s = CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
       !s.ok()) {

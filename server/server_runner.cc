@@ -66,6 +66,7 @@ absl::Status RunServer(const ServerConfig& config) {
 
   Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
   server->GetHealthCheckService()->SetServingStatus(false);
+  service.CancelAll();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));
   server->Wait();
   shutdown_signal = nullptr;

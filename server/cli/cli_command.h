@@ -28,6 +28,8 @@ struct CliCommand {
 };
 
 std::vector<CliCommand> HealthCommands();
+std::vector<CliCommand> ServiceCommands();
+std::vector<CliCommand> PlanCommands();
 
 }  // namespace sgplan::cli
 

@@ -1,0 +1,127 @@
+// ScenePlanner: CompileMission (formula -> automaton over the scene's labels, no LLM).
+#include <openssl/sha.h>
+
+#include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
+#include "core/ltl/atom_binding.h"
+#include "core/ltl/classify.h"
+#include "core/ltl/hoa.h"
+#include "core/ltl/ltlf_to_dfa.h"
+#include "core/ltl/remaining_mission.h"
+#include "core/ltl/syntax.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+constexpr size_t kMaxFormulaBytes = 64 * 1024;
+
+absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
+}
+
+ltl::Syntax SyntaxOf(v1::FormulaSyntax syntax) {
+  switch (syntax) {
+    case v1::SPOT_PREFIX: return ltl::Syntax::kSpotPrefix;
+    case v1::WORD_PREFIX: return ltl::Syntax::kWordPrefix;
+    default: return ltl::Syntax::kInfix;
+  }
+}
+
+ltl::SceneIds IdsOf(const scene::SceneGraph& graph) {
+  ltl::SceneIds ids;
+  for (scene::EntityIndex e : graph.rooms()) ids.rooms.push_back(static_cast<int64_t>(graph.entity(e).id));
+  for (scene::EntityIndex e : graph.objects()) ids.objects.push_back(static_cast<int64_t>(graph.entity(e).id));
+  for (scene::EntityIndex e : graph.floors()) ids.floors.push_back(static_cast<int64_t>(graph.entity(e).id));
+  return ids;
+}
+
+std::string DefaultMissionId(absl::string_view formula_infix) {
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(formula_infix.data()), formula_infix.size(), digest);
+  return absl::StrCat("m-", absl::BytesToHexString(absl::string_view(reinterpret_cast<char*>(digest), 6)));
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const MissionEntry>> CompileMissionForScene(const SceneEntry& scene,
+                                                                          const MissionSpec& spec) {
+  if (spec.formula.empty()) return absl::InvalidArgumentError(absl::StrCat(spec.field, " is empty"));
+  if (spec.formula.size() > kMaxFormulaBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(spec.field, " has ", spec.formula.size(), " bytes, over the limit of ", kMaxFormulaBytes));
+  }
+  const scene::SceneGraph& graph = *scene.graph;
+  ltl::FormulaStore store;
+  absl::StatusOr<ltl::FormulaId> parsed = ltl::ParseFormula(spec.syntax, spec.formula, store);
+  if (!parsed.ok()) return Prefixed(spec.field, parsed.status());
+  absl::StatusOr<ltl::FormulaId> formula = ltl::RenameAtoms(store, *parsed, spec.aliases, /*require_all=*/false);
+  if (!formula.ok()) return Prefixed(spec.field, formula.status());
+  if (absl::Status s = ltl::CheckAtomsAgainstScene(store, *formula, IdsOf(graph)); !s.ok()) {
+    return Prefixed(spec.field, s);
+  }
+
+  auto mission = std::make_shared<MissionEntry>();
+  mission->propositions = store.Atoms(*formula);
+  absl::StatusOr<scene::Labeling> labeling = scene::ComputeLabeling(graph, mission->propositions);
+  if (!labeling.ok()) return Prefixed(spec.field, labeling.status());
+  mission->labeling = *std::move(labeling);
+
+  const bool full_alphabet = mission->propositions.size() <= ltl::kMaxFullAlphabetPropositions;
+  absl::StatusOr<ltl::Dfa> dfa =
+      ltl::BuildDfa(store, *formula, mission->propositions,
+                    full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask));
+  if (!dfa.ok()) return Prefixed(spec.field, dfa.status());
+  mission->dfa = *std::move(dfa);
+
+  v1::Mission& reply = mission->reply;
+  const std::string infix = ltl::ToInfix(store, *formula);
+  mission->mission_id = spec.mission_id.empty() ? DefaultMissionId(infix) : spec.mission_id;
+  reply.set_mission_id(mission->mission_id);
+  reply.set_scene_id(scene.scene_id);
+  reply.set_formula_infix(infix);
+  reply.set_formula_prefix(ltl::ToSpotPrefix(store, *formula));
+  for (const std::string& p : mission->propositions) reply.add_propositions(p);
+  reply.set_automaton_states(mission->dfa.num_states());
+  reply.set_co_safe(ltl::IsSyntacticallyCoSafe(store, *formula));
+  if (!mission->labeling.label_mask.empty()) {
+    absl::StatusOr<std::vector<ltl::RemainingMission>> remaining =
+        ltl::ComputeRemainingMissions(mission->dfa, mission->labeling.label_mask);
+    if (remaining.ok()) {
+      for (const ltl::RemainingMission& r : *remaining) reply.add_remaining_mission(r.text);
+    }
+  }
+  if (full_alphabet) {
+    absl::StatusOr<std::string> hoa = ltl::WriteHoa(mission->dfa, mission->mission_id);
+    if (hoa.ok()) reply.set_automaton_hoa(*hoa);
+  }
+  return mission;
+}
+
+absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response) {
+  if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
+  if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
+  if (!scene.ok()) return scene.status();
+  MissionSpec spec;
+  spec.field = "CompileMissionRequest.formula";
+  spec.formula = request.formula();
+  spec.syntax = SyntaxOf(request.syntax());
+  spec.mission_id = request.mission_id();
+  for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = CompileMissionForScene(**scene, spec);
+  if (!mission.ok()) return mission.status();
+  (*scene)->missions->Put(*mission);
+  *response = (*mission)->reply;
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::CompileMission(grpc::CallbackServerContext* context,
+                                                              const v1::CompileMissionRequest* request,
+                                                              v1::Mission* response) {
+  return Offload(context, "CompileMission", [this, request, response] { return DoCompileMission(*request, response); });
+}
+
+}  // namespace sgplan::server

@@ -1,0 +1,89 @@
+#include "server/plan_stream.h"
+
+#include <thread>
+
+#include "server/grpc_status.h"
+
+namespace sgplan::server {
+
+class PlanStreamReactor::Sink final : public PlanSink {
+ public:
+  explicit Sink(PlanStreamReactor* reactor) : reactor_(reactor) {}
+  void Send(sgplan::v1::PlanUpdate update) override {
+    absl::MutexLock lock(&reactor_->mutex_);
+    if (reactor_->finished_) return;
+    auto& pending = reactor_->pending_;
+    // The front is being written when writing_; anything behind it may be replaced.
+    const size_t first_replaceable = reactor_->writing_ ? 1 : 0;
+    if (update.status() == sgplan::v1::IMPROVED && pending.size() > first_replaceable &&
+        pending.back().status() == sgplan::v1::IMPROVED) {
+      pending.back() = std::move(update);
+    } else {
+      pending.push_back(std::move(update));
+    }
+    reactor_->StartNextWriteLocked();
+  }
+  const std::atomic<bool>& cancelled() const override { return cancelled_view_; }
+  void Poll() {
+    if (reactor_->cancelled_.load() ||
+        (reactor_->extra_cancel_ != nullptr && reactor_->extra_cancel_->load())) {
+      cancelled_view_.store(true);
+    }
+  }
+  std::atomic<bool> cancelled_view_{false};
+
+ private:
+  PlanStreamReactor* reactor_;
+};
+
+PlanStreamReactor::PlanStreamReactor(PlanBody body, const std::atomic<bool>* extra_cancel)
+    : extra_cancel_(extra_cancel), sink_(std::make_unique<Sink>(this)) {
+  // The planner polls sink_->cancelled(); a watcher folds the call's and the server's flags into it.
+  std::thread([this, body = std::move(body)] {
+    std::atomic<bool> body_running{true};
+    std::thread watcher([this, &body_running] {
+      while (body_running.load()) {
+        sink_->Poll();
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    });
+    absl::Status status = body(*sink_);
+    body_running.store(false);
+    watcher.join();
+    absl::MutexLock lock(&mutex_);
+    body_done_ = true;
+    final_status_ = std::move(status);
+    StartNextWriteLocked();
+  }).detach();
+}
+
+void PlanStreamReactor::StartNextWriteLocked() {
+  if (writing_ || finished_) return;
+  if (!pending_.empty() && !cancelled_.load()) {
+    writing_ = true;
+    StartWrite(&pending_.front());
+    return;
+  }
+  if (body_done_) {
+    finished_ = true;
+    Finish(ToGrpcStatus(final_status_));
+  }
+}
+
+void PlanStreamReactor::OnWriteDone(bool ok) {
+  absl::MutexLock lock(&mutex_);
+  writing_ = false;
+  pending_.pop_front();
+  if (!ok) cancelled_.store(true);  // the stream is broken: stop planning
+  StartNextWriteLocked();
+}
+
+void PlanStreamReactor::OnCancel() { cancelled_.store(true); }
+
+void PlanStreamReactor::OnDone() {
+  // Finish() may have been called under mutex_ by another thread; wait for it to let go before deleting.
+  { absl::MutexLock lock(&mutex_); }
+  delete this;
+}
+
+}  // namespace sgplan::server
