@@ -1,0 +1,16 @@
+# core/plan: hierarchical product domain, h_LTL, h_LLM, AMRA*, Dijkstra oracle and path validator.
+add_library(sgplan_plan STATIC
+  amra_star.cc
+  automaton_table.cc
+  dijkstra_oracle.cc
+  distance_fields.cc
+  llm_heuristic.cc
+  ltl_heuristic.cc
+  path_validator.cc
+  planner_options.cc
+  product_domain.cc
+  planner_config.cc
+  product_graph.cc)
+add_library(sgplan::plan ALIAS sgplan_plan)
+target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_plan PUBLIC absl::status absl::statusor absl::strings Eigen3::Eigen)

@@ -1,0 +1,91 @@
+// AMRA* (Saxena, Kusnur, Likhachev, ICRA 2022): anytime, multi-resolution, multi-heuristic A*. One anchor queue
+// ordered by a consistent heuristic over the level-0 actions, any number of inadmissible queues each at a level
+// with its own heuristic, a w1/w2 schedule decaying to 1 and reuse of all search effort across iterations
+// (g-values kept; OPEN and INCONS re-keyed). State data is flat and index-addressed: a lazily touched table
+// state id -> slot, per-slot records and intrusive heaps; no per-state allocation.
+#ifndef SGPLAN_CORE_PLAN_AMRA_STAR_H_
+#define SGPLAN_CORE_PLAN_AMRA_STAR_H_
+
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/plan/intrusive_heap.h"
+#include "core/plan/planner_options.h"
+#include "core/plan/search_domain.h"
+#include "core/plan/search_outcome.h"
+
+namespace sgplan::plan {
+
+class AmraStar {
+ public:
+  // `domain` and the heuristics in `options` must outlive the object.
+  AmraStar(SearchDomain& domain, SearchOptions options);
+
+  // Runs the anytime search from `start`; `on_solution` (may be empty) fires on every improved solution and on
+  // the proof of optimality. InvalidArgument for bad options or a start id outside the domain.
+  absl::StatusOr<SearchResult> Run(StateId start, const SolutionCallback& on_solution);
+
+  // After Run(): every state given a g-value, with it (for diagnostics such as "how far did it get").
+  template <typename Fn>
+  void ForEachStored(Fn fn) const {
+    for (const Slot& s : slots_) fn(s.state, s.g);
+  }
+
+ private:
+  struct Slot {
+    double g;
+    StateId state;
+    uint32_t parent;  // slot index, kNone for the start
+    uint32_t action;
+    uint8_t closed;  // bit 0: anchor; bit 1 + r: closed at level r
+    uint8_t incons;
+  };
+  struct FreeDeleter {
+    void operator()(uint32_t* p) const { std::free(p); }
+  };
+  enum class Step { kContinue, kFound, kExhausted, kTimeLimit, kCancelled };
+
+  uint32_t SlotOf(StateId state);  // creates the slot (g = +inf) when missing
+  double H(uint32_t slot, int queue);
+  double Key(uint32_t slot, int queue) { return slots_[slot].g + w1_ * H(slot, queue); }
+  void Expand(uint32_t slot, int queue);
+  void Enqueue(uint32_t slot);
+  Step ImprovePath();
+  bool OutOfTime();
+  double LowerBound();
+  void StartIteration();
+  SearchSolution MakeSolution(double bound);
+  SearchStats Stats() const;
+
+  SearchDomain& domain_;
+  SearchOptions options_;
+  int num_queues_ = 1;                                // anchor + inadmissible
+  std::vector<int> queue_level_;                      // per queue
+  std::vector<int> queue_heuristic_;                  // per queue: index into heuristics_
+  std::vector<Heuristic*> heuristics_;                // distinct
+  std::unique_ptr<uint32_t[], FreeDeleter> slot_of_;  // state -> slot + 1; 0 = none (calloc: pages on demand)
+  uint64_t num_states_ = 0;
+  std::vector<Slot> slots_;
+  std::vector<double> h_cache_;  // [slot * heuristics_.size() + k], NaN until computed
+  std::vector<IntrusiveHeap> open_;
+  std::vector<uint32_t> incons_;
+  std::vector<Successor> successors_;
+  double w1_ = 1.0, w2_ = 1.0;
+  double best_cost_ = 0.0;
+  uint32_t best_slot_ = 0;
+  uint32_t iteration_ = 0;
+  size_t next_queue_ = 1;
+  uint32_t poll_counter_ = 0;
+  bool stop_time_ = false, stop_cancel_ = false;
+  std::vector<uint64_t> queue_expansions_;
+  uint64_t expansions_ = 0, generated_ = 0;
+  std::chrono::steady_clock::time_point start_time_;
+};
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_AMRA_STAR_H_

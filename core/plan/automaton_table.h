@@ -1,0 +1,36 @@
+// The mission automaton restricted to the labels that occur in the scene: a flat table q × label id → q, with
+// accepting flags and "dead" flags (no accepting state reachable over occurring labels — wider than the DFA's own
+// sink). Built once per (mission, scene) from any DFA through its Next(q, mask) function.
+#ifndef SGPLAN_CORE_PLAN_AUTOMATON_TABLE_H_
+#define SGPLAN_CORE_PLAN_AUTOMATON_TABLE_H_
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace sgplan::plan {
+
+struct AutomatonTable {
+  uint32_t num_states = 0;
+  uint32_t num_labels = 0;
+  uint32_t initial = 0;
+  std::vector<uint32_t> next;      // [q * num_labels + label]
+  std::vector<uint8_t> accepting;  // per q
+  std::vector<uint8_t> dead;       // per q: no accepting state reachable
+
+  uint32_t Next(uint32_t q, uint32_t label) const { return next[static_cast<size_t>(q) * num_labels + label]; }
+};
+
+// `next(q, mask)` must be defined for every q < num_states and every mask in `label_masks`. InvalidArgument
+// naming the state and mask for a transition outside [0, num_states).
+absl::StatusOr<AutomatonTable> MakeAutomatonTable(uint32_t num_states, uint32_t initial,
+                                                  std::span<const uint8_t> accepting,
+                                                  std::span<const uint64_t> label_masks,
+                                                  const std::function<uint32_t(uint32_t, uint64_t)>& next);
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_AUTOMATON_TABLE_H_

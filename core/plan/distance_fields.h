@@ -1,0 +1,58 @@
+// Geodesic distance fields over the scene graph: for a node set (a proposition's nodes, a room, a floor), the
+// shortest-path distance from every node to the set and the first edge of such a path. Registered cheaply and
+// computed on first use (multi-source Dijkstra on the reversed graph), so only the fields a query touches cost
+// time; computed fields and their time and memory are counted for the preprocessing report.
+#ifndef SGPLAN_CORE_PLAN_DISTANCE_FIELDS_H_
+#define SGPLAN_CORE_PLAN_DISTANCE_FIELDS_H_
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "core/plan/product_graph.h"
+
+namespace sgplan::plan {
+
+inline constexpr uint32_t kNoEdge = std::numeric_limits<uint32_t>::max();
+
+struct DistanceField {
+  // Distance to the set; +inf when the set is unreachable.
+  std::vector<double> dist;
+  // Per node: the CSR index of the first edge on a shortest path to the set; kNoEdge inside the set or when
+  // unreachable.
+  std::vector<uint32_t> next_edge;
+};
+
+class DistanceFields {
+ public:
+  explicit DistanceFields(const ProductGraph& graph);
+
+  // Registers a node set; an identical set registered before returns the same id.
+  int AddSource(std::vector<uint32_t> nodes);
+  // The field of a registered set, computed on first use.
+  const DistanceField& Get(int id);
+  bool IsComputed(int id) const { return fields_[id] != nullptr; }
+
+  size_t num_sources() const { return sources_.size(); }
+  size_t num_computed() const { return computed_; }
+  double compute_seconds() const { return seconds_; }
+  size_t MemoryBytes() const;
+
+ private:
+  void BuildReverse();
+
+  const ProductGraph& graph_;
+  std::vector<std::vector<uint32_t>> sources_;
+  std::vector<std::unique_ptr<DistanceField>> fields_;
+  // Reversed CSR: for node v, the forward edges u -> v as (u, forward edge index).
+  std::vector<uint64_t> rev_offsets_;
+  std::vector<uint32_t> rev_from_;
+  std::vector<uint32_t> rev_edge_;
+  size_t computed_ = 0;
+  double seconds_ = 0.0;
+};
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_DISTANCE_FIELDS_H_

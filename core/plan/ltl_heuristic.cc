@@ -1,0 +1,168 @@
+#include "core/plan/ltl_heuristic.h"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+
+namespace sgplan::plan {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Distances are summed in a different order than the search sums edge costs; shrinking h by this factor keeps
+// h(s) <= c(s, s') + h(s') exact under floating-point rounding (a positively scaled consistent heuristic stays
+// consistent) at no measurable loss of strength.
+constexpr double kRoundingShrink = 1.0 - 1e-10;
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductGraph& graph,
+                                                                  const AutomatonTable& automaton,
+                                                                  std::span<const uint64_t> label_masks,
+                                                                  std::span<const int> proposition_fields,
+                                                                  LabelDistance mode, DistanceFields& fields) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (label_masks.size() != automaton.num_labels || graph.num_labels != automaton.num_labels) {
+    return absl::InvalidArgumentError(absl::StrCat("label counts disagree: ", label_masks.size(), " masks, ",
+                                                   graph.num_labels, " in the graph, ", automaton.num_labels,
+                                                   " in the automaton table"));
+  }
+  std::unique_ptr<LtlHeuristic> h(new LtlHeuristic());
+  h->automaton_ = &automaton;
+  h->num_q_ = automaton.num_states;
+  h->mode_ = mode;
+  const uint32_t nq = automaton.num_states;
+  const uint32_t nl = automaton.num_labels;
+  const size_t n = graph.num_nodes();
+
+  // Active labels: those that move some live automaton state.
+  h->active_index_.assign(nl, -1);
+  for (uint32_t l = 0; l < nl; ++l) {
+    bool moves = false;
+    for (uint32_t q = 0; q < nq && !moves; ++q) moves = !automaton.dead[q] && automaton.Next(q, l) != q;
+    if (moves) {
+      h->active_index_[l] = static_cast<int32_t>(h->active_.size());
+      h->active_.push_back(l);
+    }
+  }
+  const size_t na = h->active_.size();
+
+  // Distance columns.
+  if (mode == LabelDistance::kPerProposition) {
+    uint64_t used = 0;
+    for (uint32_t l : h->active_) used |= label_masks[l];
+    std::vector<int> used_props;
+    for (int p = 0; p < 64; ++p) {
+      if (!(used >> p & 1)) continue;
+      if (p >= static_cast<int>(proposition_fields.size())) {
+        return absl::InvalidArgumentError(absl::StrCat("label mask uses proposition ", p, " but only ",
+                                                       proposition_fields.size(), " proposition fields are given"));
+      }
+      used_props.push_back(p);
+    }
+    for (uint32_t l : h->active_) {
+      uint64_t m = 0;
+      for (size_t i = 0; i < used_props.size(); ++i) {
+        if (label_masks[l] >> used_props[i] & 1) m |= uint64_t{1} << i;
+      }
+      h->active_mask_.push_back(m);
+    }
+    h->width_ = used_props.size();
+    h->node_dist_.resize(n * h->width_);
+    for (size_t i = 0; i < used_props.size(); ++i) {
+      const DistanceField& f = fields.Get(proposition_fields[used_props[i]]);
+      for (size_t v = 0; v < n; ++v) h->node_dist_[v * h->width_ + i] = f.dist[v];
+    }
+  } else {
+    std::vector<std::vector<uint32_t>> label_nodes(na);
+    for (uint32_t v = 0; v < n; ++v) {
+      const int32_t a = h->active_index_[graph.node_label[v]];
+      if (a >= 0) label_nodes[a].push_back(v);
+    }
+    h->width_ = na;
+    h->node_dist_.resize(n * na);
+    for (size_t a = 0; a < na; ++a) {
+      const DistanceField& f = fields.Get(fields.AddSource(std::move(label_nodes[a])));
+      for (size_t v = 0; v < n; ++v) h->node_dist_[v * na + a] = f.dist[v];
+    }
+  }
+
+  // c_l(a, b) = min over nodes labelled a of D_b.
+  std::vector<double> cl(na * na, kInf);
+  for (uint32_t v = 0; v < n; ++v) {
+    const int32_t a = h->active_index_[graph.node_label[v]];
+    if (a < 0) continue;
+    for (size_t b = 0; b < na; ++b) cl[a * na + b] = std::min(cl[a * na + b], h->Dist(v, b));
+  }
+
+  // g(a, q): fixpoint of Eq. 4 over the label abstraction (Bellman-Ford; |active| x |Q| is small).
+  h->g_.assign(na * nq, kInf);
+  for (size_t a = 0; a < na; ++a) {
+    for (uint32_t q = 0; q < nq; ++q) {
+      if (automaton.accepting[q]) h->g_[a * nq + q] = 0.0;
+    }
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t a = 0; a < na; ++a) {
+      for (uint32_t q = 0; q < nq; ++q) {
+        if (automaton.accepting[q] || automaton.dead[q]) continue;
+        double best = h->g_[a * nq + q];
+        for (size_t b = 0; b < na; ++b) {
+          const uint32_t to = automaton.Next(q, h->active_[b]);
+          const double c = cl[a * na + b] + h->g_[b * nq + to];
+          if (c < best) best = c;
+        }
+        if (best < h->g_[a * nq + q]) {
+          h->g_[a * nq + q] = best;
+          changed = true;
+        }
+      }
+    }
+  }
+  h->next_cost_.assign(static_cast<size_t>(nq) * na, kInf);
+  for (uint32_t q = 0; q < nq; ++q) {
+    for (size_t a = 0; a < na; ++a) {
+      const uint32_t to = automaton.Next(q, h->active_[a]);
+      if (!automaton.dead[to]) h->next_cost_[q * na + a] = h->g_[a * nq + to];
+    }
+  }
+  h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return h;
+}
+
+double LtlHeuristic::Dist(uint32_t node, size_t a) const {
+  const double* row = node_dist_.data() + static_cast<size_t>(node) * width_;
+  if (mode_ == LabelDistance::kPerLabel) return row[a];
+  double d = 0.0;
+  for (uint64_t m = active_mask_[a]; m != 0; m &= m - 1) d = std::max(d, row[std::countr_zero(m)]);
+  return d;
+}
+
+double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
+  if (automaton_->accepting[q]) return 0.0;
+  if (automaton_->dead[q]) return kInf;
+  const size_t na = active_.size();
+  const double* cost = next_cost_.data() + static_cast<size_t>(q) * na;
+  double best = kInf;
+  for (size_t a = 0; a < na; ++a) {
+    if (cost[a] == kInf) continue;
+    const double v = Dist(node, a) + cost[a];
+    if (v < best) best = v;
+  }
+  return best * kRoundingShrink;
+}
+
+double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
+  const int32_t a = active_index_[label];
+  return a < 0 ? kInf : g_[static_cast<size_t>(a) * num_q_ + q];
+}
+
+size_t LtlHeuristic::MemoryBytes() const {
+  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity()) * sizeof(double) +
+         (active_.capacity() + active_index_.capacity()) * 4 + active_mask_.capacity() * 8;
+}
+
+}  // namespace sgplan::plan

@@ -1,0 +1,64 @@
+// h_LTL of paper §IV-C (Eq. 3–5), consistent on the anchor level:
+//   h(s, q) = 0 for accepting q, else min over active labels l of  D_l(s) + g(l, T(q, l)),
+// where D_l(s) is a geodesic lower bound on the distance from s to a node labelled l, g(l, q) is the cheapest
+// label sequence to acceptance in the label abstraction (edge cost c_l(l1, l2) = min over nodes labelled l1 of
+// D_l2), found by a fixpoint over the small automaton, and the active labels are those that change some
+// automaton state (labels that never do cannot bring acceptance closer, so dropping them keeps h admissible and
+// consistent while making it stronger). D_l comes either from one distance field per proposition
+// (D_l = max over the label's propositions; few Dijkstras) or from one field per active label (exact, more).
+#ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
+#define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/plan/automaton_table.h"
+#include "core/plan/distance_fields.h"
+#include "core/plan/product_graph.h"
+#include "core/plan/search_domain.h"
+
+namespace sgplan::plan {
+
+enum class LabelDistance { kPerProposition, kPerLabel };
+
+class LtlHeuristic : public Heuristic {
+ public:
+  // `proposition_fields[p]`: the field id (in `fields`) of proposition p's node set (bit p of the masks).
+  static absl::StatusOr<std::unique_ptr<LtlHeuristic>> Build(const ProductGraph& graph, const AutomatonTable& automaton,
+                                                             std::span<const uint64_t> label_masks,
+                                                             std::span<const int> proposition_fields,
+                                                             LabelDistance mode, DistanceFields& fields);
+
+  // State id = node * num_states + q.
+  double Value(StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
+  double NodeValue(uint32_t node, uint32_t q) const;
+
+  size_t num_active_labels() const { return active_.size(); }
+  // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state).
+  double LabelCost(uint32_t label, uint32_t q) const;
+  double build_seconds() const { return build_seconds_; }
+  size_t MemoryBytes() const;
+
+ private:
+  LtlHeuristic() = default;
+  double Dist(uint32_t node, size_t a) const;
+
+  uint32_t num_q_ = 1;
+  const AutomatonTable* automaton_ = nullptr;
+  std::vector<uint32_t> active_;       // active label ids
+  std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
+  std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
+  LabelDistance mode_ = LabelDistance::kPerProposition;
+  size_t width_ = 0;               // columns of node_dist_
+  std::vector<double> node_dist_;  // [node * width_ + column]: per proposition used, or per active label
+  std::vector<double> g_;          // [a * num_q + q]: g(l_a, q)
+  std::vector<double> next_cost_;  // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
+  double build_seconds_ = 0.0;
+};
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_

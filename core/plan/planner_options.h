@@ -1,0 +1,46 @@
+// Typed, validated-once options of the anytime search (AMRA*): the weight schedule, the queues (one anchor plus
+// any number of inadmissible queues, each at a resolution level with a heuristic), time limit and cancellation.
+#ifndef SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_
+#define SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace sgplan::plan {
+
+class Heuristic;
+
+// An inadmissible queue: expansions use the level's actions, keys g + w1 * h.
+struct QueueSpec {
+  int level = 0;
+  Heuristic* heuristic = nullptr;
+  std::string name;  // for reports, e.g. "room/llm"
+};
+
+struct SearchOptions {
+  // Weight schedule: start at w1, w2 and multiply by the decay factors after every iteration until both reach 1.
+  double w1 = 10.0;
+  double w2 = 10.0;
+  double w1_decay = 0.5;
+  double w2_decay = 0.5;
+  // Consistent heuristic of the anchor queue (level 0 actions); required.
+  Heuristic* anchor_heuristic = nullptr;
+  std::vector<QueueSpec> queues;
+  // 0 = no limit. Measured from the start of Search().
+  double time_limit_s = 0.0;
+  // Polled at least every millisecond of search work; true stops the search with CANCELLED.
+  const std::atomic<bool>* cancel = nullptr;
+  // 0 = no limit; a hard cap on expansions (all queues), reported as TIME_LIMIT.
+  uint64_t max_expansions = 0;
+
+  // InvalidArgument naming the field.
+  absl::Status Validate(int num_levels) const;
+};
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_

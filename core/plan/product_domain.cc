@@ -1,0 +1,98 @@
+#include "core/plan/product_domain.h"
+
+#include <limits>
+
+namespace sgplan::plan {
+
+ProductDomain::ProductDomain(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                             std::vector<HierarchyLevel> levels)
+    : graph_(graph),
+      automaton_(automaton),
+      fields_(fields),
+      levels_(std::move(levels)),
+      nq_(automaton.num_states),
+      blocked_(automaton.num_labels, 0) {}
+
+bool ProductDomain::InLevel(int level, StateId state) const {
+  if (level == 0) return true;
+  const HierarchyLevel& l = levels_[level - 1];
+  return l.member.empty() || l.member[state / nq_] != 0;
+}
+
+bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<StateId>* trace,
+                             StateId* end, double* cost) {
+  double c = 0.0;
+  uint32_t v = node;
+  while (field.next_edge[v] != kNoEdge) {
+    const uint32_t e = field.next_edge[v];
+    v = graph_.edge_targets[e];
+    c += graph_.edge_costs[e];
+    const uint32_t label = graph_.node_label[v];
+    q = automaton_.Next(q, label);
+    if (automaton_.dead[q]) {
+      ++blocked_[label];
+      return false;
+    }
+    if (trace != nullptr) trace->push_back(Encode(v, q));
+    if (automaton_.accepting[q]) break;
+  }
+  *end = Encode(v, q);
+  *cost = c;
+  return true;
+}
+
+void ProductDomain::Successors(int level, StateId state, std::vector<Successor>* out) {
+  const uint32_t node = state / nq_;
+  const uint32_t q = state % nq_;
+  if (level == 0) {
+    for (uint64_t e = graph_.edge_offsets[node]; e < graph_.edge_offsets[node + 1]; ++e) {
+      const uint32_t t = graph_.edge_targets[e];
+      const uint32_t label = graph_.node_label[t];
+      const uint32_t nq = automaton_.Next(q, label);
+      if (automaton_.dead[nq]) {
+        ++blocked_[label];
+        continue;
+      }
+      out->push_back({Encode(t, nq), graph_.edge_costs[e], 0});
+    }
+    return;
+  }
+  const HierarchyLevel& l = levels_[level - 1];
+  if (!l.member.empty() && !l.member[node]) return;
+  for (int target : l.targets) {
+    const DistanceField& field = fields_.Get(target);
+    // Already inside the target, or it is unreachable: no jump.
+    if (field.next_edge[node] == kNoEdge) continue;
+    StateId end;
+    double cost;
+    if (!WalkJump(node, q, field, nullptr, &end, &cost)) continue;
+    ++jumps_;
+    out->push_back({end, cost, static_cast<uint32_t>(target) + 1});
+  }
+}
+
+void ProductDomain::AppendActionStates(StateId from, uint32_t action, StateId to, std::vector<StateId>* out) {
+  if (action == 0) {
+    out->push_back(to);
+    return;
+  }
+  StateId end;
+  double cost;
+  WalkJump(from / nq_, from % nq_, fields_.Get(static_cast<int>(action - 1)), out, &end, &cost);
+}
+
+ProductDomain::NodePath ProductDomain::ToNodePath(std::span<const StateId> states, std::span<const uint32_t> actions) {
+  std::vector<StateId> walked;
+  if (!states.empty()) walked.push_back(states[0]);
+  for (size_t i = 1; i < states.size(); ++i) AppendActionStates(states[i - 1], actions[i], states[i], &walked);
+  NodePath path;
+  path.nodes.reserve(walked.size());
+  path.states.reserve(walked.size());
+  for (StateId s : walked) {
+    path.nodes.push_back(NodeOf(s));
+    path.states.push_back(QOf(s));
+  }
+  return path;
+}
+
+}  // namespace sgplan::plan

@@ -1,0 +1,2 @@
+sgplan_add_test(plan_search_engine_test unit SOURCES intrusive_heap_test.cc amra_star_synthetic_test.cc
+  LIBS sgplan::plan)

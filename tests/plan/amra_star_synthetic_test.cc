@@ -1,0 +1,225 @@
+// AMRA* on a synthetic grid mission: every configuration ends at the Dijkstra oracle's optimum, the stream of
+// solutions is valid, monotone and within its proven bounds, h_LTL is consistent on every edge, and
+// cancellation, infeasibility and time limits end the search with the matching status.
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "core/plan/amra_star.h"
+#include "core/plan/dijkstra_oracle.h"
+#include "core/plan/distance_fields.h"
+#include "core/plan/llm_heuristic.h"
+#include "core/plan/ltl_heuristic.h"
+#include "core/plan/path_validator.h"
+#include "core/plan/planner_config.h"
+#include "core/plan/product_domain.h"
+#include "tests/plan/synthetic_scene.h"
+
+namespace sgplan::plan {
+namespace {
+
+using testing::MakeGridScene;
+using testing::Rect;
+using testing::SyntheticScene;
+
+// 40 x 60 grid; a wall down the middle with two gaps; a (top right), b (bottom left), c (a band next to the
+// lower gap that the mission forbids).
+SyntheticScene MissionScene(bool wall_off_b = false) {
+  std::vector<Rect> walls = {{0, 30, 14, 30}, {17, 30, 30, 30}, {34, 30, 39, 30}};
+  if (wall_off_b) {
+    walls.push_back({28, 0, 28, 12});
+    walls.push_back({28, 12, 39, 12});
+  }
+  const std::vector<Rect> regions = {{2, 50, 6, 56}, {33, 2, 37, 8}, {29, 26, 33, 34}};
+  return MakeGridScene(40, 60, walls, regions);
+}
+
+struct Fixture {
+  SyntheticScene scene;
+  ProductGraph graph;
+  AutomatonTable automaton;
+  std::unique_ptr<DistanceFields> fields;
+  std::vector<int> prop_fields;
+  std::unique_ptr<LtlHeuristic> ltl;
+  std::unique_ptr<LlmHeuristic> llm;
+  std::unique_ptr<ProductDomain> domain;
+
+  explicit Fixture(SyntheticScene s, LabelDistance mode = LabelDistance::kPerProposition) : scene(std::move(s)) {
+    graph = scene.Graph();
+    EXPECT_TRUE(graph.Validate().ok());
+    automaton = testing::SequenceAvoidTable(scene);
+    fields = std::make_unique<DistanceFields>(graph);
+    for (const auto& nodes : scene.prop_nodes) prop_fields.push_back(fields->AddSource(nodes));
+    ltl = *LtlHeuristic::Build(graph, automaton, scene.label_mask, prop_fields, mode, *fields);
+    // Guide costs per (quadrant, q): a made-up but informative guess.
+    std::vector<double> guide(4 * automaton.num_states, std::nan(""));
+    for (int room = 0; room < 4; ++room) {
+      guide[room * 4 + 0] = 9.0 - room;
+      guide[room * 4 + 1] = 4.0 + room;
+    }
+    llm = std::make_unique<LlmHeuristic>(scene.node_room, guide, automaton, ltl.get());
+    std::vector<HierarchyLevel> levels(2);
+    levels[0].name = "object";
+    levels[0].member.assign(graph.num_nodes(), 0);
+    for (int p = 0; p < 2; ++p) {
+      for (uint32_t v : scene.prop_nodes[p]) levels[0].member[v] = 1;
+      levels[0].targets.push_back(prop_fields[p]);
+    }
+    levels[1].name = "room";
+    std::vector<std::vector<uint32_t>> rooms(4);
+    for (uint32_t v = 0; v < graph.num_nodes(); ++v) rooms[scene.node_room[v]].push_back(v);
+    for (auto& r : rooms) levels[1].targets.push_back(fields->AddSource(std::move(r)));
+    domain = std::make_unique<ProductDomain>(graph, automaton, *fields, std::move(levels));
+  }
+
+  ValidatorInputs Validator() const {
+    ValidatorInputs in;
+    in.edge_offsets = scene.offsets;
+    in.edge_targets = scene.targets;
+    in.edge_costs = scene.costs;
+    in.node_mask = [this](uint32_t v) { return scene.node_mask[v]; };
+    in.next = testing::SequenceAvoidNext;
+    in.accepting = [](uint32_t q) { return q == 2; };
+    in.initial = 0;
+    return in;
+  }
+
+  StateId Start(uint32_t node) const {
+    return domain->Encode(node, automaton.Next(automaton.initial, graph.node_label[node]));
+  }
+};
+
+TEST(AmraStarSyntheticTest, EveryConfigurationReachesTheOracleOptimumWithAValidMonotoneStream) {
+  Fixture f(MissionScene());
+  const uint32_t start = f.scene.Node(20, 3);
+  const OracleResult oracle = SolveWithDijkstra(f.graph, f.automaton, start);
+  ASSERT_TRUE(oracle.feasible);
+  ASSERT_TRUE(ValidatePath(f.Validator(), oracle.path_nodes, oracle.cost, oracle.path_states).ok());
+  for (PlannerConfig config : kAllPlannerConfigs) {
+    SCOPED_TRACE(std::string(PlannerConfigName(config)));
+    SearchOptions opt;
+    opt.anchor_heuristic = f.ltl.get();
+    opt.queues = QueuesFor(config, *f.domain, f.ltl.get(), f.llm.get());
+    AmraStar search(*f.domain, opt);
+    std::vector<SearchSolution> stream;
+    auto result = search.Run(f.Start(start), [&](const SearchSolution& s) { stream.push_back(s); });
+    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_EQ(result->status, SearchStatus::kOptimal);
+    ASSERT_FALSE(stream.empty());
+    EXPECT_NEAR(stream.back().cost, oracle.cost, 1e-9 * oracle.cost);
+    EXPECT_EQ(stream.back().bound, 1.0);
+    for (size_t i = 0; i < stream.size(); ++i) {
+      const auto path = f.domain->ToNodePath(stream[i].states, stream[i].actions);
+      EXPECT_TRUE(ValidatePath(f.Validator(), path.nodes, stream[i].cost, path.states).ok())
+          << ValidatePath(f.Validator(), path.nodes, stream[i].cost, path.states);
+      EXPECT_LE(stream[i].cost, stream[i].bound * oracle.cost * (1 + 1e-12));
+      if (i > 0) {
+        EXPECT_LE(stream[i].cost, stream[i - 1].cost);
+      }
+    }
+    if (config != PlannerConfig::kAStar) {
+      EXPECT_GT(result->stats.queue_expansions.size(), 1u);
+    }
+  }
+}
+
+TEST(AmraStarSyntheticTest, LtlHeuristicIsConsistentOnEveryEdgeAndAdmissibleAtTheStart) {
+  for (LabelDistance mode : {LabelDistance::kPerProposition, LabelDistance::kPerLabel}) {
+    Fixture f(MissionScene(), mode);
+    size_t checked = 0;
+    for (uint32_t v = 0; v < f.graph.num_nodes(); ++v) {
+      for (uint32_t q = 0; q < f.automaton.num_states; ++q) {
+        if (f.automaton.dead[q]) continue;
+        const double h = f.ltl->NodeValue(v, q);
+        if (f.automaton.accepting[q]) {
+          EXPECT_EQ(h, 0.0);
+        }
+        for (uint64_t e = f.graph.edge_offsets[v]; e < f.graph.edge_offsets[v + 1]; ++e) {
+          const uint32_t t = f.graph.edge_targets[e];
+          const uint32_t tq = f.automaton.Next(q, f.graph.node_label[t]);
+          if (f.automaton.dead[tq]) continue;
+          ASSERT_LE(h, f.graph.edge_costs[e] + f.ltl->NodeValue(t, tq)) << "node " << v << " q " << q;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 10000u);
+    const uint32_t start = f.scene.Node(20, 3);
+    const OracleResult oracle = SolveWithDijkstra(f.graph, f.automaton, start);
+    const double h0 = f.ltl->Value(f.Start(start));
+    EXPECT_LE(h0, oracle.cost);
+    EXPECT_GT(h0, 0.5 * oracle.cost);  // informative, not trivially zero
+  }
+}
+
+TEST(AmraStarSyntheticTest, PerLabelDistancesAreAtLeastAsStrongAsPerProposition) {
+  Fixture by_prop(MissionScene(), LabelDistance::kPerProposition);
+  Fixture by_label(MissionScene(), LabelDistance::kPerLabel);
+  for (uint32_t v = 0; v < by_prop.graph.num_nodes(); v += 7) {
+    for (uint32_t q = 0; q < 3; ++q) EXPECT_GE(by_label.ltl->NodeValue(v, q), by_prop.ltl->NodeValue(v, q) - 1e-9);
+  }
+}
+
+TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
+  Fixture f(MissionScene(/*wall_off_b=*/true));
+  const uint32_t start = f.scene.Node(20, 3);
+  EXPECT_FALSE(SolveWithDijkstra(f.graph, f.automaton, start).feasible);
+  SearchOptions opt;
+  opt.anchor_heuristic = f.ltl.get();
+  opt.queues = QueuesFor(PlannerConfig::kAll, *f.domain, f.ltl.get(), f.llm.get());
+  AmraStar search(*f.domain, opt);
+  auto result = search.Run(f.Start(start), nullptr);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->status, SearchStatus::kInfeasible);
+  EXPECT_FALSE(result->has_solution);
+}
+
+TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution) {
+  Fixture f(MissionScene());
+  std::atomic<bool> cancel{false};
+  SearchOptions opt;
+  opt.anchor_heuristic = f.ltl.get();
+  opt.queues = QueuesFor(PlannerConfig::kNoLlm, *f.domain, f.ltl.get(), nullptr);
+  opt.w1 = 50;
+  opt.w1_decay = 0.9;
+  opt.cancel = &cancel;
+  AmraStar search(*f.domain, opt);
+  int calls = 0;
+  auto result = search.Run(f.Start(f.scene.Node(20, 3)), [&](const SearchSolution&) {
+    ++calls;
+    cancel = true;
+  });
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->status, SearchStatus::kCancelled);
+  EXPECT_TRUE(result->has_solution);
+  EXPECT_EQ(calls, 1);
+}
+
+TEST(AmraStarSyntheticTest, ExpansionLimitEndsWithTimeLimitStatus) {
+  Fixture f(MissionScene());
+  SearchOptions opt;
+  opt.anchor_heuristic = f.ltl.get();
+  opt.w1 = 1.0;
+  opt.max_expansions = 50;
+  AmraStar search(*f.domain, opt);
+  auto result = search.Run(f.Start(f.scene.Node(20, 3)), nullptr);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->status, SearchStatus::kTimeLimit);
+  EXPECT_LE(result->stats.expansions, 50u + 16u);
+}
+
+TEST(AmraStarSyntheticTest, InvalidOptionsAreRejectedNamingTheField) {
+  Fixture f(MissionScene());
+  SearchOptions opt;
+  opt.anchor_heuristic = f.ltl.get();
+  opt.w1 = 0.5;
+  AmraStar search(*f.domain, opt);
+  auto result = search.Run(0, nullptr);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("w1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sgplan::plan
