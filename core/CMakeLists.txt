@@ -3,5 +3,11 @@
 add_library(sgplan_core INTERFACE)
 add_library(sgplan::core ALIAS sgplan_core)
 
+add_subdirectory(scene)
+target_link_libraries(sgplan_core INTERFACE sgplan::scene)
+add_subdirectory(ltl)
+target_link_libraries(sgplan_core INTERFACE sgplan::ltl)
+add_subdirectory(guide)
+target_link_libraries(sgplan_core INTERFACE sgplan::guide)
 add_subdirectory(plan)
 target_link_libraries(sgplan_core INTERFACE sgplan::plan)
