@@ -2,3 +2,6 @@
 # Each component is a library of its own; sgplan::core bundles them.
 add_library(sgplan_core INTERFACE)
 add_library(sgplan::core ALIAS sgplan_core)
+
+add_subdirectory(guide)
+target_link_libraries(sgplan_core INTERFACE sgplan::guide)

@@ -1,0 +1,167 @@
+#include "llm_client/curl_transport.h"
+
+#include <curl/curl.h>
+
+#include <mutex>
+
+#include "absl/status/status.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
+
+namespace sgplan::llm {
+namespace {
+
+// How often a transfer in flight looks at the cancellation token.
+constexpr int kPollSliceMs = 20;
+
+void GlobalInitOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+}
+
+size_t WriteBody(char* data, size_t size, size_t count, void* user) {
+  static_cast<std::string*>(user)->append(data, size * count);
+  return size * count;
+}
+
+size_t WriteHeader(char* data, size_t size, size_t count, void* user) {
+  auto* headers = static_cast<absl::flat_hash_map<std::string, std::string>*>(user);
+  absl::string_view line(data, size * count);
+  if (absl::StartsWith(line, "HTTP/")) headers->clear();  // a new response (e.g. after 100 Continue)
+  size_t colon = line.find(':');
+  if (colon != absl::string_view::npos) {
+    std::string name = absl::AsciiStrToLower(absl::StripAsciiWhitespace(line.substr(0, colon)));
+    (*headers)[name] = std::string(absl::StripAsciiWhitespace(line.substr(colon + 1)));
+  }
+  return size * count;
+}
+
+absl::Status TransferError(CURLcode code, const char* detail, const std::string& url) {
+  std::string what = absl::StrCat(curl_easy_strerror(code), detail[0] ? ": " : "", detail);
+  switch (code) {
+    case CURLE_OPERATION_TIMEDOUT:
+      return absl::DeadlineExceededError(absl::StrCat("POST ", url, " timed out (", what, ")"));
+    case CURLE_URL_MALFORMAT:
+    case CURLE_UNSUPPORTED_PROTOCOL:
+      return absl::InvalidArgumentError(absl::StrCat("POST ", url, ": ", what));
+    default:
+      return absl::UnavailableError(absl::StrCat("POST ", url, " failed (", what, ")"));
+  }
+}
+
+}  // namespace
+
+struct CurlTransport::Handle {
+  CURLM* multi = nullptr;
+  CURL* easy = nullptr;
+  Handle() : multi(curl_multi_init()), easy(curl_easy_init()) {}
+  ~Handle() {
+    if (easy) curl_easy_cleanup(easy);
+    if (multi) curl_multi_cleanup(multi);
+  }
+};
+
+CurlTransport::CurlTransport(CurlTransportOptions options) : options_(std::move(options)) { GlobalInitOnce(); }
+
+CurlTransport::~CurlTransport() = default;
+
+std::unique_ptr<CurlTransport::Handle> CurlTransport::Acquire() {
+  {
+    absl::MutexLock lock(&mutex_);
+    if (!idle_.empty()) {
+      std::unique_ptr<Handle> handle = std::move(idle_.back());
+      idle_.pop_back();
+      return handle;
+    }
+  }
+  return std::make_unique<Handle>();
+}
+
+void CurlTransport::Release(std::unique_ptr<Handle> handle) {
+  absl::MutexLock lock(&mutex_);
+  idle_.push_back(std::move(handle));
+}
+
+absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, const TransferOptions& options) {
+  if (options.cancel != nullptr && options.cancel->IsCancelled()) {
+    return absl::CancelledError(absl::StrCat("POST ", request.url, " cancelled before it started"));
+  }
+  std::unique_ptr<Handle> handle = Acquire();
+  if (handle->multi == nullptr || handle->easy == nullptr) {
+    return absl::ResourceExhaustedError("libcurl could not allocate a handle");
+  }
+  CURL* easy = handle->easy;
+  curl_easy_reset(easy);  // keeps the multi handle's connection cache: keep-alive survives
+
+  HttpResponse response;
+  char error_buffer[CURL_ERROR_SIZE] = {0};
+  curl_slist* headers = nullptr;
+  for (const std::string& h : request.headers) headers = curl_slist_append(headers, h.c_str());
+
+  curl_easy_setopt(easy, CURLOPT_URL, request.url.c_str());
+  curl_easy_setopt(easy, CURLOPT_POST, 1L);
+  curl_easy_setopt(easy, CURLOPT_POSTFIELDS, request.body.data());
+  curl_easy_setopt(easy, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
+  curl_easy_setopt(easy, CURLOPT_HTTPHEADER, headers);
+  curl_easy_setopt(easy, CURLOPT_WRITEFUNCTION, WriteBody);
+  curl_easy_setopt(easy, CURLOPT_WRITEDATA, &response.body);
+  curl_easy_setopt(easy, CURLOPT_HEADERFUNCTION, WriteHeader);
+  curl_easy_setopt(easy, CURLOPT_HEADERDATA, &response.headers);
+  curl_easy_setopt(easy, CURLOPT_ERRORBUFFER, error_buffer);
+  curl_easy_setopt(easy, CURLOPT_CONNECTTIMEOUT_MS,
+                   static_cast<long>(absl::ToInt64Milliseconds(options.connect_timeout)));
+  curl_easy_setopt(easy, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(options.total_timeout)));
+  curl_easy_setopt(easy, CURLOPT_NOSIGNAL, 1L);
+  curl_easy_setopt(easy, CURLOPT_TCP_KEEPALIVE, 1L);
+  curl_easy_setopt(easy, CURLOPT_ACCEPT_ENCODING, "");
+  curl_easy_setopt(easy, CURLOPT_USERAGENT, options_.user_agent.c_str());
+  curl_easy_setopt(easy, CURLOPT_FOLLOWLOCATION, 0L);
+  // TLS verification is not configurable off; only the trust store is.
+  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYPEER, 1L);
+  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYHOST, 2L);
+  if (!options_.ca_bundle_path.empty()) curl_easy_setopt(easy, CURLOPT_CAINFO, options_.ca_bundle_path.c_str());
+
+  curl_multi_add_handle(handle->multi, easy);
+  bool cancelled = false;
+  CURLcode result = CURLE_OK;
+  CURLMcode multi_code = CURLM_OK;
+  int running = 1;
+  while (true) {
+    multi_code = curl_multi_perform(handle->multi, &running);
+    if (multi_code != CURLM_OK || running == 0) break;
+    if (options.cancel != nullptr && options.cancel->IsCancelled()) {
+      cancelled = true;
+      break;
+    }
+    multi_code = curl_multi_poll(handle->multi, nullptr, 0, kPollSliceMs, nullptr);
+    if (multi_code != CURLM_OK) break;
+  }
+  if (!cancelled && multi_code == CURLM_OK) {
+    int queued = 0;
+    while (CURLMsg* message = curl_multi_info_read(handle->multi, &queued)) {
+      if (message->msg == CURLMSG_DONE && message->easy_handle == easy) result = message->data.result;
+    }
+  }
+  long status = 0;
+  long new_connections = 0;
+  curl_easy_getinfo(easy, CURLINFO_RESPONSE_CODE, &status);
+  curl_easy_getinfo(easy, CURLINFO_NUM_CONNECTS, &new_connections);
+  connections_opened_ += new_connections;
+  curl_multi_remove_handle(handle->multi, easy);
+  curl_easy_setopt(easy, CURLOPT_HTTPHEADER, nullptr);
+  curl_slist_free_all(headers);
+  Release(std::move(handle));
+
+  if (cancelled) return absl::CancelledError(absl::StrCat("POST ", request.url, " cancelled by the caller"));
+  if (multi_code != CURLM_OK) {
+    return absl::InternalError(
+        absl::StrCat("POST ", request.url, ": libcurl multi error ", curl_multi_strerror(multi_code)));
+  }
+  if (result != CURLE_OK) return TransferError(result, error_buffer, request.url);
+  response.status = static_cast<int>(status);
+  return response;
+}
+
+}  // namespace sgplan::llm

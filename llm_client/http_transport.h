@@ -1,0 +1,41 @@
+// llm_client: the HTTP POST seam between the chat client and the network. `CurlTransport` (curl_transport.h)
+// is the real one; tests may substitute their own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "llm_client/cancellation.h"
+
+namespace sgplan::llm {
+
+struct HttpRequest {
+  std::string url;
+  std::vector<std::string> headers;  // "Name: value"
+  std::string body;
+};
+
+struct HttpResponse {
+  int status = 0;
+  std::string body;
+  absl::flat_hash_map<std::string, std::string> headers;  // names lower-cased
+};
+
+struct TransferOptions {
+  absl::Duration connect_timeout = absl::Seconds(10);
+  absl::Duration total_timeout = absl::Seconds(120);
+  const CancellationToken* cancel = nullptr;  // optional
+};
+
+class HttpTransport {
+ public:
+  virtual ~HttpTransport() = default;
+  // Any HTTP status is a response; only transport failures are errors: kDeadlineExceeded (timeout),
+  // kCancelled (the token), kUnavailable (connection refused/dropped, DNS, TLS).
+  virtual absl::StatusOr<HttpResponse> Post(const HttpRequest& request, const TransferOptions& options) = 0;
+};
+
+}  // namespace sgplan::llm

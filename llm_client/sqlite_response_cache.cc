@@ -1,0 +1,146 @@
+#include "llm_client/sqlite_response_cache.h"
+
+#include <sqlite3.h>
+
+#include "absl/strings/str_cat.h"
+
+namespace sgplan::llm {
+namespace {
+
+// Finalises a prepared statement on every path out of a function.
+struct Statement {
+  sqlite3_stmt* stmt = nullptr;
+  ~Statement() { sqlite3_finalize(stmt); }
+};
+
+absl::Status SqliteError(sqlite3* db, absl::string_view what, const std::string& path) {
+  return absl::UnavailableError(absl::StrCat("llm cache sqlite://", path, ": ", what, ": ", sqlite3_errmsg(db)));
+}
+
+void BindText(sqlite3_stmt* stmt, int index, absl::string_view text) {
+  sqlite3_bind_text(stmt, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<ResponseCache>> SqliteResponseCache::Open(const std::string& path, CacheLimits limits) {
+  sqlite3* db = nullptr;
+  int rc =
+      sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr);
+  if (rc != SQLITE_OK) {
+    absl::Status status = absl::UnavailableError(
+        absl::StrCat("llm cache sqlite://", path, ": cannot open: ", db ? sqlite3_errmsg(db) : sqlite3_errstr(rc)));
+    sqlite3_close(db);
+    return status;
+  }
+  sqlite3_busy_timeout(db, 5000);
+  std::unique_ptr<SqliteResponseCache> cache(new SqliteResponseCache(db, path, std::move(limits)));
+  absl::MutexLock lock(&cache->mutex_);
+  for (const char* sql : {"PRAGMA journal_mode=WAL",
+                          "CREATE TABLE IF NOT EXISTS llm_responses (key TEXT PRIMARY KEY, value BLOB NOT NULL, "
+                          "stored_at_ms INTEGER NOT NULL)",
+                          "CREATE INDEX IF NOT EXISTS llm_responses_by_age ON llm_responses (stored_at_ms)"}) {
+    if (absl::Status s = cache->Exec(sql); !s.ok()) return s;
+  }
+  return std::unique_ptr<ResponseCache>(std::move(cache));
+}
+
+SqliteResponseCache::~SqliteResponseCache() {
+  absl::MutexLock lock(&mutex_);
+  sqlite3_close(db_);
+}
+
+absl::Status SqliteResponseCache::Exec(const char* sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    absl::Status status =
+        absl::UnavailableError(absl::StrCat("llm cache sqlite://", path_, ": ", error ? error : "error", " in ", sql));
+    sqlite3_free(error);
+    return status;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status SqliteResponseCache::Delete(absl::string_view key) {
+  Statement del;
+  if (sqlite3_prepare_v2(db_, "DELETE FROM llm_responses WHERE key = ?", -1, &del.stmt, nullptr) != SQLITE_OK) {
+    return SqliteError(db_, "prepare delete", path_);
+  }
+  BindText(del.stmt, 1, key);
+  if (sqlite3_step(del.stmt) != SQLITE_DONE) return SqliteError(db_, "delete", path_);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<CachedAnswer>> SqliteResponseCache::Lookup(absl::string_view key) {
+  absl::MutexLock lock(&mutex_);
+  Statement select;
+  if (sqlite3_prepare_v2(db_, "SELECT value FROM llm_responses WHERE key = ?", -1, &select.stmt, nullptr) !=
+      SQLITE_OK) {
+    errors_++;
+    return SqliteError(db_, "prepare lookup", path_);
+  }
+  BindText(select.stmt, 1, key);
+  int rc = sqlite3_step(select.stmt);
+  if (rc == SQLITE_DONE) {
+    misses_++;
+    return std::optional<CachedAnswer>();
+  }
+  if (rc != SQLITE_ROW) {
+    errors_++;
+    return SqliteError(db_, "lookup", path_);
+  }
+  const void* blob = sqlite3_column_blob(select.stmt, 0);
+  absl::string_view encoded(static_cast<const char*>(blob), static_cast<size_t>(sqlite3_column_bytes(select.stmt, 0)));
+  absl::StatusOr<CachedAnswer> answer = DecodeCacheEntry(key, encoded);
+  if (!answer.ok()) {
+    corrupt_++;
+    misses_++;
+    (void)Delete(key);  // a corrupt entry is replaced by the next store
+    return std::optional<CachedAnswer>();
+  }
+  if (limits_.clock() - answer->stored_at > limits_.ttl) {
+    expired_++;
+    misses_++;
+    (void)Delete(key);
+    return std::optional<CachedAnswer>();
+  }
+  hits_++;
+  return std::optional<CachedAnswer>(*std::move(answer));
+}
+
+absl::Status SqliteResponseCache::Store(absl::string_view key, const CachedAnswer& answer) {
+  const std::string encoded = EncodeCacheEntry(key, answer);
+  absl::MutexLock lock(&mutex_);
+  Statement insert;
+  if (sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO llm_responses (key, value, stored_at_ms) VALUES (?, ?, ?)", -1,
+                         &insert.stmt, nullptr) != SQLITE_OK) {
+    errors_++;
+    return SqliteError(db_, "prepare store", path_);
+  }
+  BindText(insert.stmt, 1, key);
+  sqlite3_bind_blob(insert.stmt, 2, encoded.data(), static_cast<int>(encoded.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int64(insert.stmt, 3, absl::ToUnixMillis(answer.stored_at));
+  if (sqlite3_step(insert.stmt) != SQLITE_DONE) {
+    errors_++;
+    return SqliteError(db_, "store", path_);
+  }
+  stores_++;
+  // Size limit: drop the oldest entries beyond max_entries.
+  Statement trim;
+  if (sqlite3_prepare_v2(db_,
+                         "DELETE FROM llm_responses WHERE key IN (SELECT key FROM llm_responses ORDER BY "
+                         "stored_at_ms ASC LIMIT max(0, (SELECT COUNT(*) FROM llm_responses) - ?))",
+                         -1, &trim.stmt, nullptr) != SQLITE_OK) {
+    errors_++;
+    return SqliteError(db_, "prepare trim", path_);
+  }
+  sqlite3_bind_int64(trim.stmt, 1, limits_.max_entries);
+  if (sqlite3_step(trim.stmt) != SQLITE_DONE) {
+    errors_++;
+    return SqliteError(db_, "trim", path_);
+  }
+  evicted_ += sqlite3_changes(db_);
+  return absl::OkStatus();
+}
+
+}  // namespace sgplan::llm

@@ -1,0 +1,36 @@
+// llm_client: the embedded, persistent response cache — one SQLite database file (WAL mode, so several
+// processes on one host may share it). Default location: the server's state directory.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "absl/synchronization/mutex.h"
+#include "llm_client/response_cache.h"
+
+struct sqlite3;
+
+namespace sgplan::llm {
+
+class SqliteResponseCache : public ResponseCache {
+ public:
+  static absl::StatusOr<std::unique_ptr<ResponseCache>> Open(const std::string& path, CacheLimits limits);
+  ~SqliteResponseCache() override;
+
+  absl::StatusOr<std::optional<CachedAnswer>> Lookup(absl::string_view key) override;
+  absl::Status Store(absl::string_view key, const CachedAnswer& answer) override;
+  std::string Describe() const override { return "sqlite://" + path_; }
+
+ private:
+  SqliteResponseCache(sqlite3* db, std::string path, CacheLimits limits)
+      : db_(db), path_(std::move(path)), limits_(std::move(limits)) {}
+  absl::Status Exec(const char* sql) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  absl::Status Delete(absl::string_view key) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+
+  absl::Mutex mutex_;
+  sqlite3* db_ ABSL_GUARDED_BY(mutex_);
+  const std::string path_;
+  const CacheLimits limits_;
+};
+
+}  // namespace sgplan::llm
