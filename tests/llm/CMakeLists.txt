@@ -1,0 +1,11 @@
+# tests/llm: the LLM client against a scripted mock server (mock_llm_server.*, a test double).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(sgplan_llm_test_support STATIC mock_llm_server.cc)
+target_include_directories(sgplan_llm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_llm_test_support PUBLIC PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  absl::synchronization absl::time absl::strings)
+
+sgplan_add_test(llm_chat_client_retry_test unit SOURCES chat_client_retry_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support)
