@@ -6,11 +6,14 @@ add_library(sgplan_plan STATIC
   distance_fields.cc
   llm_heuristic.cc
   ltl_heuristic.cc
+  mission_planner.cc
   path_validator.cc
   planner_options.cc
   product_domain.cc
   planner_config.cc
-  product_graph.cc)
+  product_graph.cc
+  start_cell.cc)
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_plan PUBLIC absl::status absl::statusor absl::strings Eigen3::Eigen)
+target_link_libraries(sgplan_plan PUBLIC sgplan::scene sgplan::ltl sgplan::guide
+  absl::status absl::statusor absl::strings Eigen3::Eigen)

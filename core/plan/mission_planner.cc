@@ -1,0 +1,284 @@
+#include "core/plan/mission_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/ltl/remaining_mission.h"
+#include "core/plan/amra_star.h"
+#include "core/plan/product_domain.h"
+
+namespace sgplan::plan {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Cost of one guide call: Euclidean distance between the entities' centres; nullopt when an id is unknown.
+std::optional<double> CallCost(const scene::SceneGraph& scene, const guide::GuideCall& call) {
+  const auto a = scene.FindEntity(static_cast<uint64_t>(call.first));
+  const auto b = scene.FindEntity(static_cast<uint64_t>(call.second));
+  if (!a || !b) return std::nullopt;
+  return (scene.entity(*a).centre - scene.entity(*b).centre).norm();
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(const scene::SceneGraph& scene,
+                                                                        const scene::Labeling& labeling,
+                                                                        std::vector<std::string> propositions,
+                                                                        const ltl::Dfa& dfa,
+                                                                        const guide::GuideTable* guide,
+                                                                        const MissionPlannerOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (dfa.propositions().size() != propositions.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
+                                                   " propositions but the mission lists ", propositions.size()));
+  }
+  if (labeling.proposition_nodes.size() != propositions.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("the labeling has ", labeling.proposition_nodes.size(),
+                                                   " propositions but the mission lists ", propositions.size()));
+  }
+  std::unique_ptr<MissionPlanner> p(new MissionPlanner(scene, labeling, dfa));
+  p->propositions_ = std::move(propositions);
+  p->options_ = options;
+  ProductGraph& g = p->graph_;
+  g.edge_offsets = scene.edge_offsets();
+  g.edge_targets = scene.edge_targets();
+  g.edge_costs = scene.edge_costs();
+  g.node_label = labeling.node_label;
+  g.num_labels = static_cast<uint32_t>(labeling.num_labels());
+  if (absl::Status st = g.Validate(); !st.ok()) return st;
+
+  std::vector<uint8_t> accepting(dfa.num_states());
+  for (uint32_t q = 0; q < dfa.num_states(); ++q) accepting[q] = dfa.is_accepting(q) ? 1 : 0;
+  auto table = MakeAutomatonTable(dfa.num_states(), dfa.initial_state(), accepting, labeling.label_mask,
+                                  [&dfa](uint32_t q, uint64_t m) { return dfa.Next(q, m); });
+  if (!table.ok()) return table.status();
+  p->automaton_ = *std::move(table);
+  if (p->automaton_.dead[p->automaton_.initial] && !p->automaton_.accepting[p->automaton_.initial]) {
+    // Not an error of the request: Plan() reports it per start. Nothing else to precompute.
+  }
+
+  p->fields_ = std::make_unique<DistanceFields>(p->graph_);
+  for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
+  auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
+                                 options.label_distance, *p->fields_);
+  if (!ltl.ok()) return ltl.status();
+  p->ltl_ = *std::move(ltl);
+
+  // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
+  std::vector<scene::EntityIndex> target_rooms;
+  p->object_member_.assign(scene.num_nodes(), 0);
+  for (size_t i = 0; i < p->propositions_.size(); ++i) {
+    auto prop = scene::ParseProposition(p->propositions_[i]);
+    if (!prop.ok()) return prop.status();
+    auto e = scene.GetEntity(prop->entity_id);
+    if (!e.ok()) return e.status();
+    if (prop->kind == scene::PropositionKind::kReachObject) {
+      p->object_targets_.push_back(p->proposition_fields_[i]);
+      for (scene::NodeIndex v : labeling.proposition_nodes[i]) p->object_member_[v] = 1;
+      const scene::EntityIndex room = scene.entity(*e).parent;
+      if (room != scene::kNoEntity && scene.entity(room).kind == scene::EntityKind::kRoom) target_rooms.push_back(room);
+    } else if (prop->kind == scene::PropositionKind::kEnterRoom) {
+      target_rooms.push_back(*e);
+    }
+  }
+  std::sort(target_rooms.begin(), target_rooms.end());
+  target_rooms.erase(std::unique(target_rooms.begin(), target_rooms.end()), target_rooms.end());
+  std::vector<scene::EntityIndex> target_floors;
+  for (scene::EntityIndex r : target_rooms) {
+    const auto members = scene.members(r);
+    if (members.empty()) continue;
+    p->room_targets_.push_back(p->fields_->AddSource({members.begin(), members.end()}));
+    if (scene.entity(r).parent != scene::kNoEntity) target_floors.push_back(scene.entity(r).parent);
+  }
+  std::sort(target_floors.begin(), target_floors.end());
+  target_floors.erase(std::unique(target_floors.begin(), target_floors.end()), target_floors.end());
+  if (scene.floors().size() > 1) {
+    for (scene::EntityIndex f : target_floors) {
+      const auto members = scene.members(f);
+      if (!members.empty()) p->floor_targets_.push_back(p->fields_->AddSource({members.begin(), members.end()}));
+    }
+  }
+
+  // h_LLM: guide cost per (room, automaton state).
+  std::vector<int32_t> room_ordinal(scene.num_entities(), -1);
+  for (size_t i = 0; i < scene.rooms().size(); ++i) room_ordinal[scene.rooms()[i]] = static_cast<int32_t>(i);
+  p->node_room_ordinal_.resize(scene.num_nodes());
+  for (scene::NodeIndex v = 0; v < scene.num_nodes(); ++v) {
+    const scene::EntityIndex r = scene.node_room(v);
+    p->node_room_ordinal_[v] = r == scene::kNoEntity ? -1 : room_ordinal[r];
+  }
+  if (guide != nullptr) {
+    const uint32_t nq = dfa.num_states();
+    std::vector<double> cost(scene.rooms().size() * nq, std::numeric_limits<double>::quiet_NaN());
+    for (size_t i = 0; i < scene.rooms().size(); ++i) {
+      const uint64_t room_id = scene.entity(scene.rooms()[i]).id;
+      for (uint32_t q = 0; q < nq; ++q) {
+        const guide::Guide* gd = guide->Find(static_cast<int64_t>(room_id), static_cast<int32_t>(q));
+        if (gd == nullptr || !gd->answered) continue;
+        double sum = 0.0;
+        for (const guide::GuideCall& call : gd->calls) sum += CallCost(scene, call).value_or(0.0);
+        cost[i * nq + q] = sum;
+      }
+    }
+    p->llm_ = std::make_unique<LlmHeuristic>(p->node_room_ordinal_, std::move(cost), p->automaton_, p->ltl_.get());
+  }
+  p->preprocess_seconds_ = Seconds(t0);
+  return p;
+}
+
+PreprocessStats MissionPlanner::preprocess_stats() const {
+  PreprocessStats s;
+  s.seconds = preprocess_seconds_;
+  s.fields_computed = fields_->num_computed();
+  s.fields_seconds = fields_->compute_seconds();
+  s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +
+                   node_room_ordinal_.capacity() * 4 + object_member_.capacity();
+  s.active_labels = ltl_->num_active_labels();
+  return s;
+}
+
+ValidatorInputs MissionPlanner::Validator() const {
+  ValidatorInputs in;
+  in.edge_offsets = scene_.edge_offsets();
+  in.edge_targets = scene_.edge_targets();
+  in.edge_costs = scene_.edge_costs();
+  in.node_mask = [this](uint32_t v) { return labeling_.MaskOf(v); };
+  in.next = [this](uint32_t q, uint64_t m) { return dfa_.Next(q, m); };
+  in.accepting = [this](uint32_t q) { return dfa_.is_accepting(q); };
+  in.initial = dfa_.initial_state();
+  return in;
+}
+
+PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const SearchSolution& solution,
+                                      const std::vector<QueueSpec>& queues) const {
+  PlanUpdate u;
+  u.iteration = solution.iteration;
+  u.cost = solution.cost;
+  u.bound = solution.bound;
+  u.elapsed_s = solution.stats.elapsed_s;
+  u.stats = solution.stats;
+  u.queue_names.push_back("anchor");
+  for (const QueueSpec& q : queues) u.queue_names.push_back(q.name);
+  const ProductDomain::NodePath path = domain.ToNodePath(solution.states, solution.actions);
+  u.path.reserve(path.nodes.size());
+  uint64_t last_room = 0, last_floor = 0, reached = 0;
+  for (size_t i = 0; i < path.nodes.size(); ++i) {
+    Waypoint w;
+    w.node = path.nodes[i];
+    w.position = scene_.position(w.node);
+    const scene::EntityIndex f = scene_.node_floor(w.node), r = scene_.node_room(w.node);
+    w.floor_id = f == scene::kNoEntity ? 0 : scene_.entity(f).id;
+    w.room_id = r == scene::kNoEntity ? 0 : scene_.entity(r).id;
+    w.automaton_state = path.states[i];
+    if (w.floor_id != 0 && w.floor_id != last_floor) u.entities_entered.push_back(w.floor_id);
+    if (w.room_id != 0 && w.room_id != last_room) u.entities_entered.push_back(w.room_id);
+    last_floor = w.floor_id;
+    last_room = w.room_id;
+    // Objects: a reach proposition that turns true for the first time.
+    const uint64_t mask = labeling_.MaskOf(w.node);
+    for (uint64_t m = mask & ~reached; m != 0; m &= m - 1) {
+      const int bit = std::countr_zero(m);
+      auto prop = scene::ParseProposition(propositions_[bit]);
+      if (prop.ok() && prop->kind == scene::PropositionKind::kReachObject) {
+        u.entities_entered.push_back(prop->entity_id);
+        reached |= uint64_t{1} << bit;
+      }
+    }
+    u.path.push_back(w);
+  }
+  return u;
+}
+
+std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const ProductDomain& domain,
+                                             scene::NodeIndex start) const {
+  std::vector<uint8_t> reached(automaton_.num_states, 0);
+  uint64_t stored = 0;
+  search.ForEachStored([&](StateId s, double) {
+    reached[domain.QOf(s)] = 1;
+    ++stored;
+  });
+  std::string text = absl::StrCat("no path from node ", start, " satisfies the mission: all ", stored,
+                                  " reachable (node, automaton state) pairs were explored");
+  auto remaining = ltl::ComputeRemainingMissions(dfa_, labeling_.label_mask);
+  if (remaining.ok()) {
+    int best = -1;
+    for (uint32_t q = 0; q < automaton_.num_states; ++q) {
+      if (!reached[q] || !(*remaining)[q].reachable) continue;
+      if (best < 0 || (*remaining)[q].letters.size() < (*remaining)[best].letters.size()) best = static_cast<int>(q);
+    }
+    if (best >= 0) {
+      absl::StrAppend(&text, "; the furthest it got is automaton state ", best, ", from which the mission still needs: ",
+                      ltl::DescribeWord(propositions_, (*remaining)[best].masks));
+    }
+  }
+  // The labels whose moves the mission forbade most often.
+  const auto& blocked = domain.blocked_by_label();
+  std::vector<uint32_t> order(blocked.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return blocked[a] > blocked[b]; });
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < order.size() && i < 3 && blocked[order[i]] > 0; ++i) {
+    parts.push_back(absl::StrCat("'", ltl::DescribeLetter(propositions_, labeling_.label_mask[order[i]]), "' (",
+                                 blocked[order[i]], " moves)"));
+  }
+  if (!parts.empty()) {
+    absl::StrAppend(&text, "; every way on was cut off by moves the mission forbids: ", absl::StrJoin(parts, ", "));
+  }
+  return text;
+}
+
+absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const PlanOptions& options,
+                                                 const std::function<void(const PlanUpdate&)>& on_update) {
+  if (start >= scene_.num_nodes()) {
+    return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
+  }
+  PlanOutcome outcome;
+  const double fields_before = fields_->compute_seconds();
+  const uint32_t q0 = automaton_.Next(automaton_.initial, graph_.node_label[start]);
+  if (automaton_.dead[q0]) {
+    outcome.status = SearchStatus::kInfeasible;
+    outcome.reason = absl::StrCat("the start's own label already violates the mission: at node ", start, " '",
+                                  ltl::DescribeLetter(propositions_, labeling_.MaskOf(start)),
+                                  "' holds, and no continuation can satisfy the mission after it");
+    return outcome;
+  }
+  std::vector<HierarchyLevel> levels;
+  if (options_.object_level && !object_targets_.empty()) levels.push_back({"object", object_member_, object_targets_});
+  if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
+  if (options_.floor_level && !floor_targets_.empty()) levels.push_back({"floor", {}, floor_targets_});
+  ProductDomain domain(graph_, automaton_, *fields_, std::move(levels));
+
+  SearchOptions so;
+  so.w1 = options.w1;
+  so.w2 = options.w2;
+  so.w1_decay = options.w1_decay;
+  so.w2_decay = options.w2_decay;
+  so.time_limit_s = options.time_limit_s;
+  so.cancel = options.cancel;
+  so.max_expansions = options.max_expansions;
+  so.anchor_heuristic = ltl_.get();
+  so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
+  const std::vector<QueueSpec> queues = so.queues;
+  AmraStar search(domain, std::move(so));
+  auto result = search.Run(domain.Encode(start, q0), [&](const SearchSolution& s) {
+    if (on_update) on_update(MakeUpdate(domain, s, queues));
+  });
+  if (!result.ok()) return result.status();
+  outcome.status = result->status;
+  outcome.stats = result->stats;
+  outcome.has_solution = result->has_solution;
+  if (result->has_solution) outcome.best = MakeUpdate(domain, result->best, queues);
+  if (result->status == SearchStatus::kInfeasible) outcome.reason = InfeasibleReason(search, domain, start);
+  outcome.fields_seconds = fields_->compute_seconds() - fields_before;
+  return outcome;
+}
+
+}  // namespace sgplan::plan

@@ -1,0 +1,138 @@
+// Planning one mission on one scene: builds the hierarchical product domain (object, room and floor levels),
+// h_LTL and h_LLM from a scene graph, its labeling, the mission DFA and an optional LLM guide table, then runs
+// AMRA* per request and streams improved paths as scene-level waypoints. Precomputation (distance fields) is
+// lazy and reported; infeasible requests come back with a reason a user can act on.
+//
+// One MissionPlanner serves one Plan() at a time (distance fields are filled in lazily); build one per thread.
+#ifndef SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
+#define SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "core/guide/guide_table.h"
+#include "core/ltl/dfa.h"
+#include "core/plan/automaton_table.h"
+#include "core/plan/dijkstra_oracle.h"
+#include "core/plan/distance_fields.h"
+#include "core/plan/llm_heuristic.h"
+#include "core/plan/ltl_heuristic.h"
+#include "core/plan/path_validator.h"
+#include "core/plan/planner_config.h"
+#include "core/plan/product_graph.h"
+#include "core/plan/search_outcome.h"
+#include "core/scene/labeling.h"
+#include "core/scene/scene_graph.h"
+
+namespace sgplan::plan {
+
+struct MissionPlannerOptions {
+  LabelDistance label_distance = LabelDistance::kPerProposition;
+  bool object_level = true;
+  bool room_level = true;
+  bool floor_level = true;
+};
+
+struct PlanOptions {
+  PlannerConfig config = PlannerConfig::kAll;
+  double w1 = 10.0, w2 = 10.0, w1_decay = 0.5, w2_decay = 0.5;
+  double time_limit_s = 0.0;  // 0 = until optimal
+  const std::atomic<bool>* cancel = nullptr;
+  uint64_t max_expansions = 0;
+};
+
+struct Waypoint {
+  scene::NodeIndex node = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  uint64_t floor_id = 0;  // 0 when the node has no floor
+  uint64_t room_id = 0;   // 0 when the node is in no room
+  uint32_t automaton_state = 0;
+};
+
+struct PlanUpdate {
+  uint32_t iteration = 0;
+  double cost = 0.0;
+  double bound = 0.0;       // proven: cost <= bound * optimum
+  double elapsed_s = 0.0;   // search time since Plan() started
+  SearchStats stats;        // expansions per queue ([0] anchor), ...
+  std::vector<std::string> queue_names;
+  std::vector<Waypoint> path;
+  std::vector<uint64_t> entities_entered;  // ids of rooms, floors entered and objects reached, in order
+};
+
+struct PlanOutcome {
+  SearchStatus status = SearchStatus::kInfeasible;
+  std::string reason;       // for INFEASIBLE: why, and how far the search got
+  bool has_solution = false;
+  PlanUpdate best;          // the last solution when has_solution
+  SearchStats stats;
+  double fields_seconds = 0.0;  // distance fields computed during this request
+};
+
+struct PreprocessStats {
+  double seconds = 0.0;            // Create(): tables, proposition fields, h_LTL
+  size_t fields_computed = 0;      // so far (lazy jump fields included)
+  double fields_seconds = 0.0;     // so far
+  size_t memory_bytes = 0;         // fields + heuristic tables
+  size_t active_labels = 0;
+};
+
+class MissionPlanner {
+ public:
+  // `dfa` must be over the labeling's propositions in the same order; `guide` (may be null) is keyed by room id and
+  // the DFA's state numbers. All references must outlive the planner.
+  static absl::StatusOr<std::unique_ptr<MissionPlanner>> Create(const scene::SceneGraph& scene,
+                                                                const scene::Labeling& labeling,
+                                                                std::vector<std::string> propositions,
+                                                                const ltl::Dfa& dfa, const guide::GuideTable* guide,
+                                                                const MissionPlannerOptions& options = {});
+
+  // Plans from a node. Errors (absl::Status) are for bad requests; an unsolvable one is an INFEASIBLE outcome
+  // with a reason. `on_update` (may be empty) fires on every improved solution.
+  absl::StatusOr<PlanOutcome> Plan(scene::NodeIndex start, const PlanOptions& options,
+                                   const std::function<void(const PlanUpdate&)>& on_update);
+
+  PreprocessStats preprocess_stats() const;
+  const ProductGraph& graph() const { return graph_; }
+  const AutomatonTable& automaton() const { return automaton_; }
+  const LtlHeuristic& ltl_heuristic() const { return *ltl_; }
+  // Plain Dijkstra on V × Q from `start`, for checks.
+  OracleResult SolveWithOracle(scene::NodeIndex start) const { return SolveWithDijkstra(graph_, automaton_, start); }
+  // Inputs for ValidatePath built from the scene's CSR, the labeling and the DFA itself.
+  ValidatorInputs Validator() const;
+
+ private:
+  MissionPlanner(const scene::SceneGraph& scene, const scene::Labeling& labeling, const ltl::Dfa& dfa)
+      : scene_(scene), labeling_(labeling), dfa_(dfa) {}
+  PlanUpdate MakeUpdate(class ProductDomain& domain, const SearchSolution& solution,
+                        const std::vector<QueueSpec>& queues) const;
+  std::string InfeasibleReason(const class AmraStar& search, const class ProductDomain& domain,
+                               scene::NodeIndex start) const;
+
+  const scene::SceneGraph& scene_;
+  const scene::Labeling& labeling_;
+  const ltl::Dfa& dfa_;
+  std::vector<std::string> propositions_;
+  MissionPlannerOptions options_;
+  ProductGraph graph_;
+  AutomatonTable automaton_;
+  std::unique_ptr<DistanceFields> fields_;
+  std::vector<int> proposition_fields_;
+  std::unique_ptr<LtlHeuristic> ltl_;
+  std::vector<int32_t> node_room_ordinal_;  // per node: index into scene.rooms(), -1 none
+  std::unique_ptr<LlmHeuristic> llm_;
+  std::vector<int> object_targets_, room_targets_, floor_targets_;
+  std::vector<uint8_t> object_member_;
+  double preprocess_seconds_ = 0.0;
+};
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
