@@ -1,2 +1,3 @@
 sgplan_add_test(plan_search_engine_test unit SOURCES intrusive_heap_test.cc amra_star_synthetic_test.cc
   LIBS sgplan::plan)
+sgplan_add_test(plan_paper_scenes_test unit SOURCES paper_scenes_test.cc LIBS sgplan::plan)
