@@ -1,1 +1,7 @@
 # bench/: benchmark executables (Release figures; see docs/benchmarks.md). Each prints its figures and ratios.
+
+# Scene graph: reference-grid import (+ labels) and generator scaling.
+add_executable(scene_import_bench scene_import_bench.cc)
+target_include_directories(scene_import_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(scene_import_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(scene_import_bench PRIVATE sgplan::scene yaml-cpp absl::strings)

@@ -2,7 +2,17 @@
 # labeling and the attribute hierarchy.
 add_library(sgplan_scene STATIC
   scene_graph.cc
-  scene_graph_builder.cc)
+  scene_graph_builder.cc
+  png_gray_image.cc
+  distance_transform.cc
+  reference_building.cc
+  grid_reach.cc
+  grid_scene_assembly.cc
+  grid_import.cc
+  labeling.cc
+  attribute_hierarchy.cc
+  native_format.cc
+  scene_loader.cc)
 add_library(sgplan::scene ALIAS sgplan_scene)
 target_include_directories(sgplan_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_scene

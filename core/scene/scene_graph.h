@@ -20,6 +20,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/scene/big_array.h"
 
 namespace sgplan::scene {
 
@@ -176,17 +177,17 @@ class SceneGraph {
   std::string name_;
   double default_reach_distance_ = 0.0;
 
-  std::vector<Eigen::Vector3d> position_;
-  std::vector<EntityIndex> node_floor_;
-  std::vector<EntityIndex> node_room_;
-  std::vector<uint64_t> edge_offset_{0};
-  std::vector<NodeIndex> edge_target_;
-  std::vector<double> edge_cost_;
+  BigVector<Eigen::Vector3d> position_;
+  BigVector<EntityIndex> node_floor_;
+  BigVector<EntityIndex> node_room_;
+  BigVector<uint64_t> edge_offset_{0};
+  BigVector<NodeIndex> edge_target_;
+  BigVector<double> edge_cost_;
 
   std::vector<Entity> entities_;
   std::vector<EntityIndex> floors_, rooms_, objects_, customs_;
   std::vector<uint64_t> member_offset_{0};
-  std::vector<NodeIndex> member_nodes_;
+  BigVector<NodeIndex> member_nodes_;
   std::vector<uint32_t> connected_offset_{0};
   std::vector<EntityIndex> connected_;
   std::vector<uint32_t> children_offset_{0};
@@ -195,7 +196,7 @@ class SceneGraph {
 
   std::vector<GridFloor> grid_floors_;
   std::vector<int32_t> grid_floor_of_entity_;  // per entity: grid floor index or -1
-  std::vector<uint32_t> node_cell_;            // per node: row-major cell index (grid scenes only)
+  BigVector<uint32_t> node_cell_;              // per node: row-major cell index (grid scenes only)
 };
 
 }  // namespace sgplan::scene

@@ -20,8 +20,9 @@ std::string Describe(const EntitySpec& spec) {
 bool FiniteVector(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 // Turns per-item keys into CSR offsets; returns the fill cursor (= offsets without the last entry).
-template <typename Offset>
-std::vector<Offset> OffsetsFromCounts(std::vector<Offset>& counts_then_offsets) {
+template <typename Vector>
+Vector OffsetsFromCounts(Vector& counts_then_offsets) {
+  using Offset = typename Vector::value_type;
   Offset running = 0;
   for (Offset& c : counts_then_offsets) {
     const Offset count = c;
@@ -29,7 +30,7 @@ std::vector<Offset> OffsetsFromCounts(std::vector<Offset>& counts_then_offsets) 
     running += count;
   }
   counts_then_offsets.push_back(running);
-  return std::vector<Offset>(counts_then_offsets.begin(), counts_then_offsets.end() - 1);
+  return Vector(counts_then_offsets.begin(), counts_then_offsets.end() - 1);
 }
 
 }  // namespace
@@ -62,6 +63,14 @@ void SceneGraphBuilder::AddEdge(NodeIndex source, NodeIndex target, double cost)
   edge_source_.push_back(source);
   edge_target_.push_back(target);
   edge_cost_.push_back(cost);
+}
+
+void SceneGraphBuilder::SetCsrEdges(BigVector<uint64_t> offsets, BigVector<NodeIndex> targets,
+                                    BigVector<double> costs) {
+  csr_edges_ = true;
+  csr_offsets_ = std::move(offsets);
+  edge_target_ = std::move(targets);
+  edge_cost_ = std::move(costs);
 }
 
 void SceneGraphBuilder::AddGridFloor(GridFloor grid) { grid_floors_.push_back(std::move(grid)); }
@@ -171,24 +180,51 @@ absl::StatusOr<SceneGraph> SceneGraphBuilder::Build() && {
   }
 
   // Edges -> CSR, stable per source.
-  const size_t num_edges = edge_source_.size();
+  const size_t num_edges = edge_target_.size();
+  if (csr_edges_) {
+    if (!edge_source_.empty()) return absl::InternalError("SetCsrEdges cannot be combined with AddEdge");
+    if (csr_offsets_.size() != num_nodes + 1 || csr_offsets_.front() != 0 || csr_offsets_.back() != num_edges ||
+        edge_cost_.size() != num_edges) {
+      return absl::InvalidArgumentError("CSR edge arrays do not match the node count");
+    }
+    for (size_t n = 0; n < num_nodes; ++n) {
+      if (csr_offsets_[n] > csr_offsets_[n + 1]) {
+        return absl::InvalidArgumentError(absl::StrCat("CSR offsets decrease at node ", n));
+      }
+    }
+  } else if (edge_source_.size() != num_edges || edge_cost_.size() != num_edges) {
+    return absl::InternalError("edge arrays differ in length");
+  }
   for (size_t k = 0; k < num_edges; ++k) {
-    const NodeIndex s = edge_source_[k], t = edge_target_[k];
+    const NodeIndex t = edge_target_[k];
+    const double c = edge_cost_[k];
+    if (t < num_nodes && c > 0.0 && c <= std::numeric_limits<double>::max() &&
+        (csr_edges_ || edge_source_[k] < num_nodes)) {
+      continue;  // the common case, checked cheaply
+    }
+    NodeIndex s = 0;
+    if (csr_edges_) {
+      s = static_cast<NodeIndex>(std::upper_bound(csr_offsets_.begin(), csr_offsets_.end(), k) - csr_offsets_.begin() -
+                                 1);
+    } else {
+      s = edge_source_[k];
+    }
     if (s >= num_nodes || t >= num_nodes) {
       return absl::InvalidArgumentError(absl::StrCat("edge ", k, " (", s, " -> ", t, "): dangling, ",
                                                      s >= num_nodes ? "source " : "target ", s >= num_nodes ? s : t,
                                                      " is not a node (scene has ", num_nodes, " nodes)"));
     }
-    const double c = edge_cost_[k];
-    if (!(c > 0.0) || !std::isfinite(c)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("edge ", k, " (", s, " -> ", t, "): cost ", c, " is not positive and finite"));
-    }
+    return absl::InvalidArgumentError(
+        absl::StrCat("edge ", k, " (", s, " -> ", t, "): cost ", c, " is not positive and finite"));
   }
-  {
-    std::vector<uint64_t> offsets(num_nodes, 0);
+  if (csr_edges_) {
+    g.edge_offset_ = std::move(csr_offsets_);
+    g.edge_target_ = std::move(edge_target_);
+    g.edge_cost_ = std::move(edge_cost_);
+  } else {
+    BigVector<uint64_t> offsets(num_nodes, 0);
     for (NodeIndex s : edge_source_) ++offsets[s];
-    std::vector<uint64_t> cursor = OffsetsFromCounts(offsets);
+    BigVector<uint64_t> cursor = OffsetsFromCounts(offsets);
     g.edge_offset_ = std::move(offsets);
     g.edge_target_.resize(num_edges);
     g.edge_cost_.resize(num_edges);
@@ -198,8 +234,8 @@ absl::StatusOr<SceneGraph> SceneGraphBuilder::Build() && {
       g.edge_cost_[slot] = edge_cost_[k];
     }
     std::vector<NodeIndex>().swap(edge_source_);
-    std::vector<NodeIndex>().swap(edge_target_);
-    std::vector<double>().swap(edge_cost_);
+    BigVector<NodeIndex>().swap(edge_target_);
+    BigVector<double>().swap(edge_cost_);
   }
 
   // Member node sets: floors and rooms from the nodes, other kinds from their specs.

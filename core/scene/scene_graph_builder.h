@@ -33,6 +33,10 @@ class SceneGraphBuilder {
   // Entities are indexed in the order they are added; the returned index is what nodes refer to.
   EntityIndex AddEntity(EntitySpec spec);
   size_t num_entities() const { return entities_.size(); }
+  const EntitySpec& entity_spec(EntityIndex e) const { return entities_[e]; }
+  // Objects and custom kinds: replaces the member nodes (e.g. once the nodes exist).
+  void SetMemberNodes(EntityIndex e, std::vector<NodeIndex> nodes) { entities_[e].member_nodes = std::move(nodes); }
+  double default_reach_distance() const { return default_reach_distance_; }
 
   // `floor` must be a floor entity, `room` a room entity or kNoEntity.
   NodeIndex AddNode(const Eigen::Vector3d& position, EntityIndex floor, EntityIndex room);
@@ -46,6 +50,10 @@ class SceneGraphBuilder {
     AddEdge(b, a, cost);
   }
 
+  // All edges at once as CSR (offsets: num_nodes + 1 entries), for producers that emit them in source order;
+  // cannot be combined with AddEdge.
+  void SetCsrEdges(BigVector<uint64_t> offsets, BigVector<NodeIndex> targets, BigVector<double> costs);
+
   // Grid form of a floor: cell_node/cell_status must be rows*cols long; footprints are optional.
   void AddGridFloor(GridFloor grid);
 
@@ -57,12 +65,14 @@ class SceneGraphBuilder {
   std::string name_;
   double default_reach_distance_ = 0.0;
   std::vector<EntitySpec> entities_;
-  std::vector<Eigen::Vector3d> position_;
-  std::vector<EntityIndex> node_floor_;
-  std::vector<EntityIndex> node_room_;
+  BigVector<Eigen::Vector3d> position_;
+  BigVector<EntityIndex> node_floor_;
+  BigVector<EntityIndex> node_room_;
   std::vector<NodeIndex> edge_source_;
-  std::vector<NodeIndex> edge_target_;
-  std::vector<double> edge_cost_;
+  BigVector<NodeIndex> edge_target_;
+  BigVector<double> edge_cost_;
+  bool csr_edges_ = false;
+  BigVector<uint64_t> csr_offsets_;
   std::vector<GridFloor> grid_floors_;
 };
 

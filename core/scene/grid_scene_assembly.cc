@@ -1,0 +1,143 @@
+// Grid layouts -> nodes, 8-connected edges, stairs edges, object reach sets -> SceneGraphBuilder.
+#include "core/scene/grid_scene_assembly.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "core/scene/grid_reach.h"
+
+namespace sgplan::scene {
+namespace {
+
+constexpr int kNeighbourRow[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+constexpr int kNeighbourCol[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+
+}  // namespace
+
+absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
+                                             std::span<const StairsLink> stairs) {
+  // Nodes: free cells, floor by floor, row-major.
+  size_t num_nodes = 0;
+  for (const GridFloorLayout& f : floors) {
+    const size_t cells = static_cast<size_t>(f.rows) * f.cols;
+    if (f.status.size() != cells || f.room.size() != cells) {
+      return absl::InternalError(absl::StrCat("grid layout of floor index ", f.floor, " has wrong array sizes"));
+    }
+    num_nodes += static_cast<size_t>(std::count(f.status.begin(), f.status.end(), CellStatus::kFree));
+  }
+  if (num_nodes >= kNoNode) {
+    return absl::ResourceExhaustedError(absl::StrCat("grid scene has ", num_nodes, " free cells; too many"));
+  }
+  builder.ReserveNodes(num_nodes);
+  std::vector<GridFloor> grids(floors.size());
+  for (size_t fi = 0; fi < floors.size(); ++fi) {
+    const GridFloorLayout& f = floors[fi];
+    GridFloor& grid = grids[fi];
+    grid.floor = f.floor;
+    grid.rows = f.rows;
+    grid.cols = f.cols;
+    grid.origin = f.origin;
+    grid.resolution = f.resolution;
+    grid.ground_z = f.ground_z;
+    grid.cell_node.assign(static_cast<size_t>(f.rows) * f.cols, kNoNode);
+    for (int32_t r = 0; r < f.rows; ++r) {
+      const double x = f.origin.x() + (r + 0.5) * f.resolution.x();
+      for (int32_t c = 0; c < f.cols; ++c) {
+        const size_t cell = static_cast<size_t>(r) * f.cols + c;
+        if (f.status[cell] != CellStatus::kFree) continue;
+        grid.cell_node[cell] = builder.AddNode(
+            Eigen::Vector3d(x, f.origin.y() + (c + 0.5) * f.resolution.y(), f.ground_z), f.floor, f.room[cell]);
+      }
+    }
+  }
+  // Stairs edges per portal node, emitted right after that node's grid moves.
+  std::vector<std::pair<NodeIndex, std::pair<NodeIndex, double>>> stairs_edges;
+  for (const StairsLink& s : stairs) {
+    if (s.floor_a >= grids.size() || s.floor_b >= grids.size() || s.cell_a >= grids[s.floor_a].cell_node.size() ||
+        s.cell_b >= grids[s.floor_b].cell_node.size()) {
+      return absl::InternalError("stairs link outside the grids");
+    }
+    const NodeIndex a = grids[s.floor_a].cell_node[s.cell_a], b = grids[s.floor_b].cell_node[s.cell_b];
+    if (a == kNoNode || b == kNoNode) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("stairs portal cell ", a == kNoNode ? s.cell_a : s.cell_b, " is not free"));
+    }
+    stairs_edges.push_back({a, {b, s.cost}});
+    stairs_edges.push_back({b, {a, s.cost}});
+  }
+  std::sort(stairs_edges.begin(), stairs_edges.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  // Edges straight into CSR: nodes are visited in index order. Counted first so each array is sized once.
+  size_t num_edges = stairs_edges.size();
+  for (const GridFloor& grid : grids) {
+    for (int32_t r = 0; r < grid.rows; ++r) {
+      for (int32_t c = 0; c < grid.cols; ++c) {
+        if (grid.cell_node[static_cast<size_t>(r) * grid.cols + c] == kNoNode) continue;
+        for (int k = 0; k < 8; ++k) {
+          const int32_t rr = r + kNeighbourRow[k], cc = c + kNeighbourCol[k];
+          num_edges += rr >= 0 && cc >= 0 && rr < grid.rows && cc < grid.cols &&
+                       grid.cell_node[static_cast<size_t>(rr) * grid.cols + cc] != kNoNode;
+        }
+      }
+    }
+  }
+  BigVector<uint64_t> offsets;
+  BigVector<NodeIndex> targets;
+  BigVector<double> costs;
+  offsets.reserve(num_nodes + 1);
+  targets.reserve(num_edges);
+  costs.reserve(num_edges);
+  offsets.push_back(0);
+  size_t next_stairs = 0;
+  for (size_t fi = 0; fi < floors.size(); ++fi) {
+    const GridFloorLayout& f = floors[fi];
+    const GridFloor& grid = grids[fi];
+    double step_cost[8];
+    for (int k = 0; k < 8; ++k) {
+      step_cost[k] = std::hypot(kNeighbourRow[k] * f.resolution.x(), kNeighbourCol[k] * f.resolution.y());
+    }
+    for (int32_t r = 0; r < f.rows; ++r) {
+      for (int32_t c = 0; c < f.cols; ++c) {
+        const NodeIndex n = grid.cell_node[static_cast<size_t>(r) * f.cols + c];
+        if (n == kNoNode) continue;
+        for (int k = 0; k < 8; ++k) {
+          const int32_t rr = r + kNeighbourRow[k], cc = c + kNeighbourCol[k];
+          if (rr < 0 || cc < 0 || rr >= f.rows || cc >= f.cols) continue;
+          const NodeIndex m = grid.cell_node[static_cast<size_t>(rr) * f.cols + cc];
+          if (m == kNoNode) continue;
+          targets.push_back(m);
+          costs.push_back(step_cost[k]);
+        }
+        while (next_stairs < stairs_edges.size() && stairs_edges[next_stairs].first == n) {
+          targets.push_back(stairs_edges[next_stairs].second.first);
+          costs.push_back(stairs_edges[next_stairs].second.second);
+          ++next_stairs;
+        }
+        offsets.push_back(targets.size());
+      }
+    }
+  }
+  builder.SetCsrEdges(std::move(offsets), std::move(targets), std::move(costs));
+  // Objects: the nodes that reach them at the default distance.
+  const double reach = builder.default_reach_distance();
+  for (size_t fi = 0; fi < floors.size(); ++fi) {
+    GridFloorLayout& f = floors[fi];
+    GridFloor& grid = grids[fi];
+    const int32_t hr = ReachHalfWindow(reach, f.resolution.x()), hc = ReachHalfWindow(reach, f.resolution.y());
+    for (size_t k = 0; k < f.footprint_entity.size(); ++k) {
+      std::span<const uint32_t> cells(f.footprint_cells.data() + f.footprint_offsets[k],
+                                      f.footprint_offsets[k + 1] - f.footprint_offsets[k]);
+      builder.SetMemberNodes(f.footprint_entity[k], ReachWindowNodes(f.rows, f.cols, grid.cell_node, cells, hr, hc));
+    }
+    grid.cell_status = std::move(f.status);
+    grid.footprint_entity = std::move(f.footprint_entity);
+    grid.footprint_offsets = std::move(f.footprint_offsets);
+    grid.footprint_cells = std::move(f.footprint_cells);
+    std::vector<EntityIndex>().swap(f.room);
+    builder.AddGridFloor(std::move(grid));
+  }
+  return std::move(builder).Build();
+}
+
+}  // namespace sgplan::scene
