@@ -22,3 +22,5 @@ function(sgplan_add_test name label)
 endfunction()
 
 add_subdirectory(server)
+add_subdirectory(llm)
+add_subdirectory(plan)
