@@ -5,6 +5,8 @@ add_library(sgplan_server_lib STATIC
   grpc_status.cc
   log.cc
   metrics.cc
+  path_rpcs.cc
+  plan_rpcs.cc
   plan_stream.cc
   mission_rpcs.cc
   mission_store.cc

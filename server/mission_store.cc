@@ -6,6 +6,41 @@
 
 namespace sgplan::server {
 
+absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene,
+                                                        const MissionEntry& mission) {
+  Lease lease;
+  {
+    absl::MutexLock lock(&mutex_);
+    if (!idle_.empty()) {
+      lease = std::move(idle_.back());
+      idle_.pop_back();
+      return lease;
+    }
+    lease.guide = guide_;
+  }
+  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
+      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get());
+  if (!planner.ok()) return planner.status();
+  lease.planner = *std::move(planner);
+  return lease;
+}
+
+void PlannerPool::Release(Lease lease) {
+  absl::MutexLock lock(&mutex_);
+  if (lease.guide == guide_ && idle_.size() < kMaxIdle) idle_.push_back(std::move(lease));
+}
+
+void PlannerPool::SetGuide(std::shared_ptr<const guide::GuideTable> guide) {
+  absl::MutexLock lock(&mutex_);
+  guide_ = std::move(guide);
+  idle_.clear();
+}
+
+std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
+  absl::MutexLock lock(&mutex_);
+  return guide_;
+}
+
 void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
   absl::MutexLock lock(&mutex_);
   missions_[mission->mission_id] = std::move(mission);

@@ -14,10 +14,34 @@
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/dfa.h"
 #include "core/ltl/syntax.h"
+#include "core/guide/guide_table.h"
+#include "core/plan/mission_planner.h"
 #include "core/scene/labeling.h"
 #include "sgplan/v1/scene_planner.pb.h"
 
 namespace sgplan::server {
+
+// Planners for one mission, reused between calls: a MissionPlanner's precomputation (distance fields) is
+// the expensive part, and one planner serves one plan at a time, so idle ones wait here. Setting new
+// guidance drops the idle planners built with the old one.
+class PlannerPool {
+ public:
+  struct Lease {
+    std::shared_ptr<const guide::GuideTable> guide;  // keeps the table the planner points to alive
+    std::unique_ptr<plan::MissionPlanner> planner;
+  };
+  // An idle planner, or a new one built for (scene, mission) with the current guidance.
+  absl::StatusOr<Lease> Acquire(const scene::SceneGraph& scene, const struct MissionEntry& mission);
+  void Release(Lease lease);
+  void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
+  std::shared_ptr<const guide::GuideTable> guide() const;
+
+ private:
+  static constexpr size_t kMaxIdle = 4;
+  mutable absl::Mutex mutex_;
+  std::shared_ptr<const guide::GuideTable> guide_ ABSL_GUARDED_BY(mutex_);
+  std::vector<Lease> idle_ ABSL_GUARDED_BY(mutex_);
+};
 
 struct MissionEntry {
   std::string mission_id;
@@ -25,6 +49,7 @@ struct MissionEntry {
   ltl::Dfa dfa;
   scene::Labeling labeling;
   sgplan::v1::Mission reply;  // what CompileMission / TranslateMission answered
+  mutable PlannerPool planners;
 };
 
 // What to compile: a formula text in a syntax, with aliases; `field` names it in errors.

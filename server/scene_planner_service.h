@@ -44,6 +44,14 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   grpc::ServerUnaryReactor* CompileMission(grpc::CallbackServerContext* context,
                                            const sgplan::v1::CompileMissionRequest* request,
                                            sgplan::v1::Mission* response) override;
+  grpc::ServerWriteReactor<sgplan::v1::PlanUpdate>* Plan(grpc::CallbackServerContext* context,
+                                                        const sgplan::v1::PlanRequest* request) override;
+  grpc::ServerUnaryReactor* ValidatePath(grpc::CallbackServerContext* context,
+                                         const sgplan::v1::ValidatePathRequest* request,
+                                         sgplan::v1::ValidatePathResponse* response) override;
+  grpc::ServerUnaryReactor* RenderPlan(grpc::CallbackServerContext* context,
+                                       const sgplan::v1::RenderPlanRequest* request,
+                                       sgplan::v1::RenderPlanResponse* response) override;
   grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* context, const sgplan::v1::GetStatsRequest* request,
                                      sgplan::v1::ServerStats* response) override;
 
@@ -56,6 +64,12 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
                                    const absl::Status& status, absl::Time start);
 
   absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response);
+  // Scene and mission of a request, NOT_FOUND naming whichever is missing.
+  absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>> FindMission(
+      const std::string& scene_id, const std::string& mission_id, absl::string_view request_name);
+  absl::Status DoValidatePath(const sgplan::v1::ValidatePathRequest& request,
+                              sgplan::v1::ValidatePathResponse* response);
+  absl::Status DoRenderPlan(const sgplan::v1::RenderPlanRequest& request, sgplan::v1::RenderPlanResponse* response);
   absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response);
 
   const ServerConfig& config_;

@@ -1,0 +1,141 @@
+// ScenePlanner: ValidatePath (an independent check of any path against a mission) and RenderPlan (SVG/PNG
+// per floor of a path over the scene).
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "core/plan/path_validator.h"
+#include "core/render/plan_render.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+constexpr size_t kMaxPathNodes = 10'000'000;
+
+absl::StatusOr<std::vector<uint32_t>> CheckedNodes(const google::protobuf::RepeatedField<uint64_t>& nodes,
+                                                   const scene::SceneGraph& graph, absl::string_view field,
+                                                   bool allow_empty) {
+  if (nodes.empty() && !allow_empty) return absl::InvalidArgumentError(absl::StrCat(field, " is empty"));
+  if (static_cast<size_t>(nodes.size()) > kMaxPathNodes) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", nodes.size(), " nodes, over ", kMaxPathNodes));
+  }
+  std::vector<uint32_t> out;
+  out.reserve(nodes.size());
+  for (int i = 0; i < nodes.size(); ++i) {
+    if (nodes[i] >= graph.num_nodes()) {
+      return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "] = ", nodes[i], " is not a node (the scene has ",
+                                                     graph.num_nodes(), ")"));
+    }
+    out.push_back(static_cast<uint32_t>(nodes[i]));
+  }
+  return out;
+}
+
+// Automaton state after each node of the path, from the mission's own DFA.
+std::vector<uint32_t> RunAutomaton(const MissionEntry& mission, const std::vector<uint32_t>& nodes) {
+  std::vector<uint32_t> states;
+  states.reserve(nodes.size());
+  uint32_t q = mission.dfa.initial_state();
+  for (uint32_t n : nodes) {
+    q = mission.dfa.Next(q, mission.labeling.MaskOf(n));
+    states.push_back(q);
+  }
+  return states;
+}
+
+// Sum of the cheapest edge between consecutive nodes; infinity when some step has no edge.
+double WalkCost(const scene::SceneGraph& graph, const std::vector<uint32_t>& nodes) {
+  double cost = 0;
+  for (size_t i = 1; i < nodes.size(); ++i) {
+    const auto targets = graph.out_targets(nodes[i - 1]);
+    const auto costs = graph.out_costs(nodes[i - 1]);
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < targets.size(); ++k) {
+      if (targets[k] == nodes[i]) best = std::min(best, costs[k]);
+    }
+    cost += best;
+  }
+  return cost;
+}
+
+}  // namespace
+
+absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& request,
+                                                 v1::ValidatePathResponse* response) {
+  auto found = FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest");
+  if (!found.ok()) return found.status();
+  const auto& [scene, mission] = *found;
+  absl::StatusOr<std::vector<uint32_t>> nodes =
+      CheckedNodes(request.nodes(), *scene->graph, "ValidatePathRequest.nodes", /*allow_empty=*/false);
+  if (!nodes.ok()) return nodes.status();
+  const double cost = WalkCost(*scene->graph, *nodes);
+  const std::vector<uint32_t> states = RunAutomaton(*mission, *nodes);
+  response->set_cost(cost);
+  response->set_accepted(mission->dfa.is_accepting(states.back()));
+
+  plan::ValidatorInputs inputs;
+  inputs.edge_offsets = scene->graph->edge_offsets();
+  inputs.edge_targets = scene->graph->edge_targets();
+  inputs.edge_costs = scene->graph->edge_costs();
+  inputs.node_mask = [&](uint32_t n) { return mission->labeling.MaskOf(n); };
+  inputs.next = [&](uint32_t q, uint64_t mask) { return mission->dfa.Next(q, mask); };
+  inputs.accepting = [&](uint32_t q) { return mission->dfa.is_accepting(q); };
+  inputs.initial = mission->dfa.initial_state();
+  const double claimed = request.claimed_cost() > 0 ? request.claimed_cost() : cost;
+  const absl::Status verdict = plan::ValidatePath(inputs, *nodes, claimed);
+  response->set_valid(verdict.ok());
+  response->set_reason(std::string(verdict.message()));
+  return absl::OkStatus();
+}
+
+absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& request,
+                                               v1::RenderPlanResponse* response) {
+  render::ImageFormat format = render::ImageFormat::kSvg;
+  if (request.image_format() == "png") {
+    format = render::ImageFormat::kPng;
+  } else if (!request.image_format().empty() && request.image_format() != "svg") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("RenderPlanRequest.image_format '", request.image_format(), "' is not svg or png"));
+  }
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
+  if (!scene.ok()) return scene.status();
+  render::PlanDrawing drawing;
+  absl::StatusOr<std::vector<uint32_t>> nodes =
+      CheckedNodes(request.nodes(), *(*scene)->graph, "RenderPlanRequest.nodes", /*allow_empty=*/true);
+  if (!nodes.ok()) return nodes.status();
+  drawing.nodes = *std::move(nodes);
+  if (!request.mission_id().empty()) {
+    absl::StatusOr<std::shared_ptr<const MissionEntry>> mission =
+        (*scene)->missions->Get(request.mission_id(), request.scene_id());
+    if (!mission.ok()) return mission.status();
+    drawing.automaton_states = RunAutomaton(**mission, drawing.nodes);
+    drawing.title = absl::StrCat((*mission)->reply.formula_infix(), " on ", request.scene_id());
+  } else {
+    drawing.title = request.scene_id();
+  }
+  absl::StatusOr<std::vector<render::FloorImage>> images = render::RenderPlan(*(*scene)->graph, drawing, format);
+  if (!images.ok()) return images.status();
+  for (render::FloorImage& image : *images) {
+    v1::RenderedFloor* floor = response->add_floors();
+    floor->set_floor_id((*scene)->graph->entity(image.floor).id);
+    floor->set_mime_type(image.mime_type);
+    floor->set_image(std::move(image.bytes));
+  }
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::ValidatePath(grpc::CallbackServerContext* context,
+                                                            const v1::ValidatePathRequest* request,
+                                                            v1::ValidatePathResponse* response) {
+  return Offload(context, "ValidatePath", [this, request, response] { return DoValidatePath(*request, response); });
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::RenderPlan(grpc::CallbackServerContext* context,
+                                                          const v1::RenderPlanRequest* request,
+                                                          v1::RenderPlanResponse* response) {
+  return Offload(context, "RenderPlan", [this, request, response] { return DoRenderPlan(*request, response); });
+}
+
+}  // namespace sgplan::server

@@ -1,0 +1,233 @@
+// ScenePlanner: Plan — validates the request, then streams the anytime planner's improved solutions from a
+// planner thread (admission-controlled) through a PlanStreamReactor, ending with OPTIMAL / TIME_LIMIT /
+// CANCELLED / INFEASIBLE.
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "core/plan/start_cell.h"
+#include "server/grpc_status.h"
+#include "server/log.h"
+#include "server/plan_stream.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+// A stream that ends at once with an error (request rejected before planning).
+class RejectedStream final : public grpc::ServerWriteReactor<v1::PlanUpdate> {
+ public:
+  explicit RejectedStream(const absl::Status& status) { Finish(ToGrpcStatus(status)); }
+  void OnDone() override { delete this; }
+};
+
+plan::PlannerConfig ConfigOf(v1::PlannerConfig config) {
+  switch (config) {
+    case v1::NO_LLM: return plan::PlannerConfig::kNoLlm;
+    case v1::ASTAR: return plan::PlannerConfig::kAStar;
+    case v1::OCC: return plan::PlannerConfig::kOcc;
+    case v1::OBJ: return plan::PlannerConfig::kObj;
+    case v1::ROOM: return plan::PlannerConfig::kRoom;
+    case v1::FLR: return plan::PlannerConfig::kFlr;
+    default: return plan::PlannerConfig::kAll;
+  }
+}
+
+absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
+}
+
+absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, const v1::PlanRequest& request) {
+  switch (request.start_case()) {
+    case v1::PlanRequest::kStartNode:
+      if (request.start_node() >= graph.num_nodes()) {
+        return absl::InvalidArgumentError(absl::StrCat("PlanRequest.start_node ", request.start_node(),
+                                                       " is not a node (the scene has ", graph.num_nodes(), ")"));
+      }
+      return static_cast<scene::NodeIndex>(request.start_node());
+    case v1::PlanRequest::kStartCell: {
+      const v1::GridCell& cell = request.start_cell();
+      if (cell.floor() < 0) return absl::InvalidArgumentError("PlanRequest.start_cell.floor is negative");
+      absl::StatusOr<scene::NodeIndex> node =
+          plan::ResolveStartCell(graph, cell.row(), cell.col(), static_cast<uint64_t>(cell.floor()));
+      if (!node.ok()) return Prefixed("PlanRequest.start_cell", node.status());
+      return node;
+    }
+    case v1::PlanRequest::kStartPosition: {
+      const v1::Point& p = request.start_position();
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
+        return absl::InvalidArgumentError("PlanRequest.start_position has a non-finite coordinate");
+      }
+      std::optional<scene::NodeIndex> node = graph.NearestNode(Eigen::Vector3d(p.x(), p.y(), p.z()));
+      if (!node) return absl::FailedPreconditionError("PlanRequest.start_position: the scene has no nodes");
+      return *node;
+    }
+    default:
+      return absl::InvalidArgumentError("PlanRequest.start: set start_node, start_cell or start_position");
+  }
+}
+
+v1::PlanStatus StatusOf(plan::SearchStatus status) {
+  switch (status) {
+    case plan::SearchStatus::kOptimal: return v1::OPTIMAL;
+    case plan::SearchStatus::kTimeLimit: return v1::TIME_LIMIT;
+    case plan::SearchStatus::kCancelled: return v1::CANCELLED;
+    case plan::SearchStatus::kInfeasible: return v1::INFEASIBLE;
+  }
+  return v1::INFEASIBLE;
+}
+
+}  // namespace
+
+// Converts a planner update to the wire form; `since_request` is added to its search time.
+v1::PlanUpdate ToWire(const plan::PlanUpdate& update, const scene::SceneGraph& graph, const MissionEntry& mission,
+                      double since_request_s, double preprocessing_s, const std::string& config) {
+  v1::PlanUpdate out;
+  out.set_iteration(update.iteration);
+  out.set_cost(update.cost);
+  out.set_suboptimality_bound(update.bound);
+  out.set_elapsed_s(since_request_s);
+  out.set_search_s(update.elapsed_s);
+  out.set_preprocessing_s(preprocessing_s);
+  out.set_expansions(update.stats.expansions);
+  for (uint64_t e : update.stats.queue_expansions) out.add_queue_expansions(e);
+  out.set_config(config);
+  out.set_status(v1::IMPROVED);
+  for (const plan::Waypoint& w : update.path) {
+    v1::Waypoint* waypoint = out.add_path();
+    waypoint->set_node(w.node);
+    waypoint->mutable_position()->set_x(w.position.x());
+    waypoint->mutable_position()->set_y(w.position.y());
+    waypoint->mutable_position()->set_z(w.position.z());
+    waypoint->set_floor_id(w.floor_id);
+    waypoint->set_room_id(w.room_id);
+    waypoint->set_automaton_state(w.automaton_state);
+    if (const scene::EntityIndex room = graph.node_room(w.node); room != scene::kNoEntity) {
+      waypoint->set_room_name(graph.entity(room).name);
+    }
+    const uint64_t mask = mission.labeling.MaskOf(w.node);
+    for (size_t i = 0; i < mission.propositions.size(); ++i) {
+      if ((mask >> i) & 1) waypoint->add_propositions(mission.propositions[i]);
+    }
+    if (auto cell = graph.CellOfNode(w.node)) {
+      waypoint->mutable_cell()->set_row(cell->row);
+      waypoint->mutable_cell()->set_col(cell->col);
+      const scene::Entity& floor = graph.entity(graph.grid_floors()[cell->grid_floor].floor);
+      waypoint->mutable_cell()->set_floor(static_cast<int32_t>(floor.external_id >= 0 ? floor.external_id : floor.id));
+    }
+  }
+  for (uint64_t id : update.entities_entered) out.add_entities_entered(id);
+  return out;
+}
+
+absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>>
+ScenePlannerService::FindMission(const std::string& scene_id, const std::string& mission_id,
+                                 absl::string_view request_name) {
+  if (scene_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".scene_id is required"));
+  if (mission_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".mission_id is required"));
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
+  if (!scene.ok()) return scene.status();
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
+  if (!mission.ok()) return mission.status();
+  return std::make_pair(*std::move(scene), *std::move(mission));
+}
+
+grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::CallbackServerContext* context,
+                                                                    const v1::PlanRequest* request) {
+  const absl::Time start = absl::Now();
+  const uint64_t request_id = next_request_id_.fetch_add(1);
+  auto found = FindMission(request->scene_id(), request->mission_id(), "PlanRequest");
+  absl::StatusOr<scene::NodeIndex> start_node =
+      found.ok() ? ResolveStart(*found->first->graph, *request) : absl::StatusOr<scene::NodeIndex>(found.status());
+  absl::Status valid = start_node.status();
+  if (valid.ok() && (!std::isfinite(request->time_limit_s()) || request->time_limit_s() < 0)) {
+    valid = absl::InvalidArgumentError(
+        absl::StrCat("PlanRequest.time_limit_s = ", request->time_limit_s(), " must be >= 0 (0 = until optimal)"));
+  }
+  if (valid.ok() && request->time_limit_s() > config_.max_plan_seconds) {
+    valid = absl::InvalidArgumentError(absl::StrCat("PlanRequest.time_limit_s = ", request->time_limit_s(),
+                                                    " exceeds the server's cap of ", config_.max_plan_seconds,
+                                                    " s (--max-plan-seconds)"));
+  }
+  if (!valid.ok()) {
+    metrics_.CountCall("Plan", false);
+    Log(LogLevel::kInfo, "rpc",
+        {{"method", "Plan"},
+         {"request_id", absl::StrCat(request_id)},
+         {"peer", context->peer()},
+         {"code", absl::StatusCodeToString(valid.code())},
+         {"error", std::string(valid.message())}});
+    return new RejectedStream(valid);
+  }
+  metrics_.plans_started.fetch_add(1);
+
+  auto scene = found->first;
+  auto mission = found->second;
+  const v1::PlanRequest copy = *request;
+  const scene::NodeIndex from = *start_node;
+  const std::string peer = context->peer();
+  PlanBody body = [this, scene, mission, copy, from, start, request_id, peer](PlanSink& sink) -> absl::Status {
+    absl::StatusOr<Admission::Slot> slot = plan_admission_.Acquire([&sink] { return sink.cancelled().load(); });
+    absl::Status status = slot.status();
+    plan::SearchStatus outcome_status = plan::SearchStatus::kInfeasible;
+    uint64_t expansions = 0;
+    if (status.ok()) {
+      absl::StatusOr<PlannerPool::Lease> lease = mission->planners.Acquire(*scene->graph, *mission);
+      status = lease.status();
+      if (status.ok()) {
+        const double preprocessing_s = lease->planner->preprocess_stats().seconds;
+        const std::string config_name =
+            v1::PlannerConfig_Name(copy.config() == v1::PLANNER_CONFIG_UNSPECIFIED ? v1::ALL : copy.config());
+        plan::PlanOptions options;
+        options.config = ConfigOf(copy.config());
+        options.time_limit_s = copy.time_limit_s() > 0 ? copy.time_limit_s() : config_.max_plan_seconds;
+        options.cancel = &sink.cancelled();
+        auto send = [&](const plan::PlanUpdate& update) {
+          sink.Send(ToWire(update, *scene->graph, *mission, absl::ToDoubleSeconds(absl::Now() - start),
+                           preprocessing_s, config_name));
+        };
+        absl::StatusOr<plan::PlanOutcome> outcome = lease->planner->Plan(from, options, send);
+        status = outcome.status();
+        if (outcome.ok()) {
+          outcome_status = outcome->status;
+          expansions = outcome->stats.expansions;
+          v1::PlanUpdate last;
+          if (outcome->has_solution) {
+            last = ToWire(outcome->best, *scene->graph, *mission, absl::ToDoubleSeconds(absl::Now() - start),
+                          preprocessing_s, config_name);
+          }
+          last.set_status(StatusOf(outcome->status));
+          last.set_message(outcome->reason);
+          last.set_expansions(outcome->stats.expansions);
+          last.set_elapsed_s(absl::ToDoubleSeconds(absl::Now() - start));
+          last.set_search_s(outcome->stats.elapsed_s);
+          last.set_config(config_name);
+          if (outcome->status == plan::SearchStatus::kCancelled) {
+            status = shutting_down_.load() ? absl::UnavailableError("the server is shutting down")
+                                           : absl::CancelledError("the plan was cancelled");
+          }
+          sink.Send(std::move(last));
+        }
+        mission->planners.Release(*std::move(lease));
+      }
+    }
+    metrics_.AddPlan(expansions, outcome_status == plan::SearchStatus::kOptimal);
+    metrics_.CountCall("Plan", status.ok());
+    Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
+        {{"method", "Plan"},
+         {"request_id", absl::StrCat(request_id)},
+         {"peer", peer},
+         {"scene", scene->scene_id},
+         {"mission", mission->mission_id},
+         {"outcome", std::string(plan::SearchStatusName(outcome_status))},
+         {"expansions", absl::StrCat(expansions)},
+         {"code", absl::StatusCodeToString(status.code())},
+         {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
+         {"error", std::string(status.message())}});
+    return status;
+  };
+  return new PlanStreamReactor(std::move(body), &shutting_down_);
+}
+
+}  // namespace sgplan::server
