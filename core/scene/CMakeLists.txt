@@ -12,7 +12,8 @@ add_library(sgplan_scene STATIC
   labeling.cc
   attribute_hierarchy.cc
   native_format.cc
-  scene_loader.cc)
+  scene_loader.cc
+  generator.cc)
 add_library(sgplan::scene ALIAS sgplan_scene)
 target_include_directories(sgplan_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_scene

@@ -34,6 +34,7 @@ class SceneGraphBuilder {
   EntityIndex AddEntity(EntitySpec spec);
   size_t num_entities() const { return entities_.size(); }
   const EntitySpec& entity_spec(EntityIndex e) const { return entities_[e]; }
+  EntitySpec& mutable_entity_spec(EntityIndex e) { return entities_[e]; }
   // Objects and custom kinds: replaces the member nodes (e.g. once the nodes exist).
   void SetMemberNodes(EntityIndex e, std::vector<NodeIndex> nodes) { entities_[e].member_nodes = std::move(nodes); }
   double default_reach_distance() const { return default_reach_distance_; }

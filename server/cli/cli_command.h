@@ -28,6 +28,7 @@ struct CliCommand {
 };
 
 std::vector<CliCommand> HealthCommands();
+std::vector<CliCommand> SceneCommands();
 
 }  // namespace sgplan::cli
 
