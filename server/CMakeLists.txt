@@ -30,6 +30,7 @@ add_executable(sgplan
   cli/health_commands.cc
   cli/plan_commands.cc
   cli/rpc_client.cc
+  cli/scene_commands.cc
   cli/service_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings)
+target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)

@@ -30,6 +30,7 @@ struct CliCommand {
 std::vector<CliCommand> HealthCommands();
 std::vector<CliCommand> ServiceCommands();
 std::vector<CliCommand> PlanCommands();
+std::vector<CliCommand> SceneCommands();
 
 }  // namespace sgplan::cli
 
