@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: installs dependencies, builds Release and starts sgplan-server on 127.0.0.1:50051.
-# Extra arguments go to the server (e.g. --data-root DIR). Stop it with Ctrl-C.
+# The main job: installs dependencies, builds Release, generates the bundled demo scene, starts
+# sgplan-server on 127.0.0.1:50051 (SGPLAN_LISTEN overrides) and runs the demo client against it; the
+# server then keeps serving until Ctrl-C. Extra arguments go to the server (e.g. --data-root DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,4 +9,20 @@ bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"${SGPLAN_JOBS:-2}" --target sgplan-server sgplan
 
-exec build/bin/sgplan-server --listen "${SGPLAN_LISTEN:-127.0.0.1:50051}" "$@"
+mkdir -p build/demo
+build/bin/sgplan scene generate --demo build/demo/demo_scene.pb
+roots=(--data-root build/demo)
+if [ -d ../shared/data/paper-scenes ]; then roots+=(--data-root ../shared/data/paper-scenes); fi
+
+listen="${SGPLAN_LISTEN:-127.0.0.1:50051}"
+build/bin/sgplan-server --listen "$listen" "${roots[@]}" "$@" &
+server_pid=$!
+trap 'kill -TERM "$server_pid" 2> /dev/null || true' INT TERM EXIT
+
+if ! bash scripts/demo.sh --server "$listen" --out build/demo/render; then
+  echo "run.sh: the demo failed" >&2
+  exit 1
+fi
+echo
+echo "sgplan-server is serving on $listen (pid $server_pid); Ctrl-C stops it."
+wait "$server_pid"

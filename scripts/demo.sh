@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The demo client: against a running sgplan-server whose data root holds demo_scene.pb (the bundled
+# generated building), loads the scene, compiles three missions (or translates their text when an LLM
+# endpoint is configured through SGPLAN_LLM_BASE_URL), plans each, and renders the last plan to SVG.
+#   scripts/demo.sh [--server HOST:PORT] [--bin DIR] [--out DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+server=127.0.0.1:50051
+bin=build/bin
+out=build/demo/render
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --server) server=$2; shift 2 ;;
+    --bin) bin=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+sgplan() { "$bin/sgplan" --server "$server" "$@"; }
+
+for _ in $(seq 1 100); do
+  if sgplan health > /dev/null 2>&1; then break; fi
+  sleep 0.1
+done
+sgplan health
+
+echo "== loading the demo scene"
+sgplan scene load demo_scene.pb --id demo
+
+# Three missions over the demo building (its ids are fixed by the generator's seed): text and formula.
+texts=(
+  "Go to the kitchen on the ground floor, then reach the laptop in the office upstairs."
+  "Use a toilet in the ground-floor bathroom, but never enter the bedroom."
+  "Reach a bathtub in an upstairs bathroom and the box in the storage room; never enter the living room."
+)
+formulas=(
+  "F(enter(room_20) & F reach(object_32))"
+  "F reach(object_14) & G !enter(room_6)"
+  "F reach(object_36) & F reach(object_26) & G !enter(room_33)"
+)
+starts=(0 9000 100)
+for i in 0 1 2; do
+  id="demo-$((i + 1))"
+  echo
+  echo "== mission $id: ${texts[$i]}"
+  if [ -n "${SGPLAN_LLM_BASE_URL:-}" ]; then
+    sgplan mission translate demo "${texts[$i]}" --id "$id"
+  else
+    sgplan mission compile demo "${formulas[$i]}" --id "$id"
+  fi
+  render_args=()
+  if [ "$i" = 2 ]; then render_args=(--render "$out"); fi
+  sgplan plan demo "$id" --start-node "${starts[$i]}" --config ALL "${render_args[@]}"
+done
+echo
+echo "demo done: the last plan is drawn in $out/"
