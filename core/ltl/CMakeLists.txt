@@ -15,7 +15,8 @@ add_library(sgplan_ltl STATIC
   prefix_parser.cc
   printers.cc
   remaining_mission.cc
-  syntax_tokens.cc)
+  syntax_tokens.cc
+  word.cc)
 add_library(sgplan::ltl ALIAS sgplan_ltl)
 target_include_directories(sgplan_ltl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_ltl PUBLIC

@@ -1,0 +1,7 @@
+# tests/ltl: parsers, LTLf semantics, DFA construction and minimality, HOA, paper missions, remaining mission.
+add_library(sgplan_ltl_test_support STATIC ltlf_reference.cc)
+target_include_directories(sgplan_ltl_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_ltl_test_support PUBLIC sgplan::ltl)
+
+sgplan_add_test(ltl_syntax_test unit SOURCES syntax_test.cc LIBS sgplan::ltl GTest::gmock)
+sgplan_add_test(ltl_semantics_test unit SOURCES ltlf_semantics_test.cc LIBS sgplan_ltl_test_support)
