@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/ltl/dfa_export.h"
@@ -184,12 +184,12 @@ class Parser {
     };
     while (Peek().kind == T::kHeader && Peek().text == "State") {
       ++pos_;
+      if (Peek().kind == T::kPunct && Peek().text == "[") return Err("state labels are not supported");
       if (Peek().kind != T::kInt) return Err("State: needs a number");
       const int64_t q = t_[pos_++].value;
       if (states >= 0 && q >= states) return Err(absl::StrCat("state ", q, " >= States: ", states));
       if (q >= kMaxHoaStates) return Err("state number too large");
       ensure(q);
-      if (Peek().kind == T::kPunct && Peek().text == "[") return Err("state labels are not supported");
       if (Peek().kind == T::kString) ++pos_;
       if (Peek().kind == T::kPunct && Peek().text == "{") {
         auto marks = ParseMarks();
