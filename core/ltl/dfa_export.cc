@@ -73,8 +73,45 @@ std::string JsonString(absl::string_view s) {
 
 }  // namespace
 
+namespace {
+
+// Merges cubes that differ in the sign of exactly one literal (a&b | !a&b -> b) until none do.
+std::vector<std::vector<Literal>> MergeCubes(const std::vector<std::vector<Literal>>& input) {
+  std::vector<std::pair<uint64_t, uint64_t>> cubes;  // (care bits, values)
+  for (const auto& cube : input) {
+    uint64_t care = 0, value = 0;
+    for (const Literal& l : cube) care |= uint64_t{1} << l.bit, value |= uint64_t{l.positive} << l.bit;
+    cubes.push_back({care, value});
+  }
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (size_t i = 0; i < cubes.size() && !merged; ++i) {
+      for (size_t j = i + 1; j < cubes.size() && !merged; ++j) {
+        const uint64_t diff = cubes[i].second ^ cubes[j].second;
+        if (cubes[i].first == cubes[j].first && diff != 0 && (diff & (diff - 1)) == 0) {
+          cubes[i] = {cubes[i].first & ~diff, cubes[i].second & ~diff};
+          cubes.erase(cubes.begin() + j);
+          merged = true;
+        }
+      }
+    }
+  }
+  std::vector<std::vector<Literal>> out;
+  for (const auto& [care, value] : cubes) {
+    std::vector<Literal> cube;
+    for (size_t bit = 0; bit < 64; ++bit) {
+      if ((care >> bit) & 1) cube.push_back({bit, ((value >> bit) & 1) != 0});
+    }
+    out.push_back(std::move(cube));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string TransitionLabel(const Dfa& dfa, uint32_t from, uint32_t to, bool use_indices) {
-  const auto cubes = CubeCover(dfa, from, to).Run();
+  const auto cubes = MergeCubes(CubeCover(dfa, from, to).Run());
   if (cubes.empty()) return use_indices ? "f" : "false";
   std::vector<std::string> terms;
   for (const auto& cube : cubes) {

@@ -8,3 +8,7 @@ sgplan_add_test(ltl_semantics_test unit SOURCES ltlf_semantics_test.cc LIBS sgpl
 sgplan_add_test(ltl_random_formula_property_test unit SOURCES random_formula_property_test.cc
   LIBS sgplan_ltl_test_support)
 sgplan_add_test(ltl_paper_missions_test unit SOURCES paper_missions_test.cc LIBS sgplan::ltl)
+sgplan_add_test(ltl_hoa_test unit SOURCES hoa_test.cc LIBS sgplan::ltl GTest::gmock)
+sgplan_add_test(ltl_dfa_contract_test unit SOURCES dfa_contract_test.cc LIBS sgplan::ltl GTest::gmock)
+sgplan_add_test(ltl_remaining_mission_test unit SOURCES remaining_mission_test.cc LIBS sgplan::ltl)
+sgplan_add_test(ltl_atom_binding_test unit SOURCES atom_binding_test.cc LIBS sgplan::ltl GTest::gmock)
