@@ -14,6 +14,8 @@ target_link_libraries(sgplan-server PRIVATE sgplan::server)
 
 add_executable(sgplan
   cli/cli_main.cc
-  cli/health_commands.cc)
+  cli/health_commands.cc
+  cli/ltl_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings)
+target_link_libraries(sgplan PRIVATE sgplan::ltl)

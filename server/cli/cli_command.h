@@ -11,8 +11,8 @@ namespace sgplan::cli {
 
 // Exit codes scripts can rely on.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;  // the operation ran and failed (e.g. server answered an error)
-inline constexpr int kExitUsage = 2;    // bad command line
+inline constexpr int kExitFailure = 1;      // the operation ran and failed (e.g. server answered an error)
+inline constexpr int kExitUsage = 2;        // bad command line
 inline constexpr int kExitUnavailable = 3;  // the server could not be reached
 
 struct GlobalOptions {
@@ -28,6 +28,8 @@ struct CliCommand {
 };
 
 std::vector<CliCommand> HealthCommands();
+// `sgplan ltl ...`: offline mission formula tools (server/cli/ltl_commands.cc).
+std::vector<CliCommand> LtlCommands();
 
 }  // namespace sgplan::cli
 

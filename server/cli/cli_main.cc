@@ -11,7 +11,7 @@ namespace {
 
 std::vector<sgplan::cli::CliCommand> AllCommands() {
   std::vector<sgplan::cli::CliCommand> all;
-  for (auto group : {sgplan::cli::HealthCommands}) {
+  for (auto group : {sgplan::cli::HealthCommands, sgplan::cli::LtlCommands}) {
     for (auto& command : group()) all.push_back(std::move(command));
   }
   return all;
