@@ -56,6 +56,8 @@ class Progressor {
   }
 
   Dnf And(const Dnf& a, const Dnf& b) const {
+    if (a.size() == 1 && a[0].empty()) return b;  // true & b
+    if (b.size() == 1 && b[0].empty()) return a;
     Dnf out;
     out.reserve(a.size() * b.size());
     for (const Clause& x : a) {
@@ -98,7 +100,7 @@ class Progressor {
     return minimal;
   }
 
- private:
+  // Propositions (as a mask) that g's progression can depend on.
   uint64_t RelevantBits(FormulaId g) {
     if (auto it = relevant_.find(g); it != relevant_.end()) return it->second;
     const FormulaNode n = store_.node(g);
@@ -114,6 +116,7 @@ class Progressor {
     return bits;
   }
 
+ private:
   Dnf Single(FormulaId g, bool strong) { return Dnf{Clause{Obligation(g, strong)}}; }
 
   Dnf Compute(FormulaId g, uint64_t mask) {
@@ -197,14 +200,31 @@ absl::StatusOr<Dfa> BuildDfa(FormulaStore& store, FormulaId f, std::vector<std::
   const uint32_t initial = intern(Dnf{Clause{progressor.Obligation(nnf, true)}});
   const uint32_t reject = alphabet.full ? 0 : intern(Dnf{});
 
+  // A state's successor depends only on the letter's propositions its obligations mention, so successors are
+  // computed once per distinct (mask & relevant) and shared by all letters that agree there.
   std::vector<uint32_t> next;
+  absl::flat_hash_map<uint64_t, uint32_t> successor_of_relevant;
   for (uint32_t q = 0; q < state_dnfs.size(); ++q) {
     next.resize((q + 1) * num_letters);
+    const Dnf current = state_dnfs[q];  // copy: intern() may grow state_dnfs
+    uint64_t relevant = 0;
+    for (const Clause& clause : current) {
+      for (uint32_t o : clause) relevant |= progressor.RelevantBits(progressor.FormulaOf(o));
+    }
+    successor_of_relevant.clear();
     for (size_t a = 0; a < real_letters; ++a) {
-      const uint64_t mask = mask_of(a);
+      const uint64_t mask = mask_of(a) & relevant;
+      if (auto it = successor_of_relevant.find(mask); it != successor_of_relevant.end()) {
+        next[q * num_letters + a] = it->second;
+        continue;
+      }
       Dnf successor;
-      const Dnf current = state_dnfs[q];  // copy: intern() may grow state_dnfs
       for (const Clause& clause : current) {
+        if (clause.size() == 1) {
+          const Dnf& only = progressor.Progress(progressor.FormulaOf(clause[0]), mask);
+          successor.insert(successor.end(), only.begin(), only.end());
+          continue;
+        }
         Dnf conjunction = TrueDnf();
         for (uint32_t o : clause) {
           conjunction = progressor.And(conjunction, progressor.Progress(progressor.FormulaOf(o), mask));
@@ -212,7 +232,9 @@ absl::StatusOr<Dfa> BuildDfa(FormulaStore& store, FormulaId f, std::vector<std::
         }
         successor.insert(successor.end(), conjunction.begin(), conjunction.end());
       }
-      next[q * num_letters + a] = intern(Progressor::Canonical(std::move(successor)));
+      const uint32_t target = intern(Progressor::Canonical(std::move(successor)));
+      successor_of_relevant.emplace(mask, target);
+      next[q * num_letters + a] = target;
     }
     if (!alphabet.full) next[q * num_letters + real_letters] = reject;
   }
