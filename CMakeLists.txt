@@ -14,6 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SGPLAN_WERROR "Treat warnings as errors" OFF)
 option(SGPLAN_SANITIZE "Build with ASan + UBSan" OFF)
 option(SGPLAN_BUILD_TESTS "Build the test suite" ON)
+option(SGPLAN_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SGPLAN_WERROR)
@@ -21,6 +22,15 @@ if(SGPLAN_WERROR)
 endif()
 if(SGPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SGPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SGPLAN_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # Coverage instrumentation everywhere; the fuzz executables add the libFuzzer runtime.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -2,6 +2,7 @@
 # The test command: installs dependencies, builds (warnings as errors) and runs the whole suite with ctest.
 #   SGPLAN_SANITIZE=1  build with ASan + UBSan into build-asan/ instead
 #   SGPLAN_TEST_LABEL  run only tests with this ctest label (unit, integration)
+#   SGPLAN_FUZZ=1      afterwards run scripts/fuzz.sh (bounded libFuzzer runs, clang)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,3 +23,6 @@ cmake --build "$build_dir" -j"${SGPLAN_JOBS:-2}"
 ctest_args=(--test-dir "$build_dir" --output-on-failure -j"${SGPLAN_JOBS:-2}" --timeout 600)
 if [ -n "${SGPLAN_TEST_LABEL:-}" ]; then ctest_args+=(-L "$SGPLAN_TEST_LABEL"); fi
 ctest "${ctest_args[@]}"
+
+# SGPLAN_FUZZ=1: also run the bounded fuzz targets (clang, build-fuzz/).
+if [ "${SGPLAN_FUZZ:-0}" = "1" ]; then bash scripts/fuzz.sh; fi

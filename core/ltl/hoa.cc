@@ -16,7 +16,9 @@ namespace sgplan::ltl {
 namespace {
 
 constexpr size_t kMaxLabelDepth = 200;
-constexpr int64_t kMaxHoaStates = 1 << 22;
+constexpr int64_t kMaxHoaStates = 1 << 20;
+// Cap on states x 2^AP table entries (64 MiB), so hostile headers cannot exhaust memory.
+constexpr int64_t kMaxTableEntries = int64_t{1} << 24;
 
 enum class T { kHeader, kString, kInt, kIdent, kPunct, kBody, kEnd, kAbort, kEof };
 
@@ -229,6 +231,9 @@ class Parser {
     if (start < 0) return Err("missing Start: header");
     if (start >= n) return Err(absl::StrCat("Start: state ", start, " does not exist"));
     const size_t letters = size_t{1} << num_ap;
+    if ((n + 1) * static_cast<int64_t>(letters) > kMaxTableEntries) {
+      return Err(absl::StrCat(n, " states x 2^", num_ap, " letters exceed the supported table size"));
+    }
     const uint32_t sink = static_cast<uint32_t>(n);
     bool need_sink = false;
     std::vector<uint32_t> next(n * letters, sink);
