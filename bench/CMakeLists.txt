@@ -8,3 +8,7 @@ target_link_libraries(scene_import_bench PRIVATE sgplan::scene yaml-cpp absl::st
 add_executable(scene_generate_bench scene_generate_bench.cc)
 target_include_directories(scene_generate_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scene_generate_bench PRIVATE sgplan::scene)
+add_executable(ltl_dfa_bench ltl_dfa_bench.cc)
+target_include_directories(ltl_dfa_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ltl_dfa_bench PRIVATE sgplan::ltl)
+target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

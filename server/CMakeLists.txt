@@ -28,9 +28,11 @@ add_executable(sgplan
   cli/cli_args.cc
   cli/cli_main.cc
   cli/health_commands.cc
+  cli/ltl_commands.cc
   cli/plan_commands.cc
   cli/rpc_client.cc
   cli/scene_commands.cc
   cli/service_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)
+target_link_libraries(sgplan PRIVATE sgplan::ltl)

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/ltl/dfa_export.h"
@@ -16,7 +16,9 @@ namespace sgplan::ltl {
 namespace {
 
 constexpr size_t kMaxLabelDepth = 200;
-constexpr int64_t kMaxHoaStates = 1 << 22;
+constexpr int64_t kMaxHoaStates = 1 << 20;
+// Cap on states x 2^AP table entries (64 MiB), so hostile headers cannot exhaust memory.
+constexpr int64_t kMaxTableEntries = int64_t{1} << 24;
 
 enum class T { kHeader, kString, kInt, kIdent, kPunct, kBody, kEnd, kAbort, kEof };
 
@@ -184,12 +186,12 @@ class Parser {
     };
     while (Peek().kind == T::kHeader && Peek().text == "State") {
       ++pos_;
+      if (Peek().kind == T::kPunct && Peek().text == "[") return Err("state labels are not supported");
       if (Peek().kind != T::kInt) return Err("State: needs a number");
       const int64_t q = t_[pos_++].value;
       if (states >= 0 && q >= states) return Err(absl::StrCat("state ", q, " >= States: ", states));
       if (q >= kMaxHoaStates) return Err("state number too large");
       ensure(q);
-      if (Peek().kind == T::kPunct && Peek().text == "[") return Err("state labels are not supported");
       if (Peek().kind == T::kString) ++pos_;
       if (Peek().kind == T::kPunct && Peek().text == "{") {
         auto marks = ParseMarks();
@@ -229,6 +231,9 @@ class Parser {
     if (start < 0) return Err("missing Start: header");
     if (start >= n) return Err(absl::StrCat("Start: state ", start, " does not exist"));
     const size_t letters = size_t{1} << num_ap;
+    if ((n + 1) * static_cast<int64_t>(letters) > kMaxTableEntries) {
+      return Err(absl::StrCat(n, " states x 2^", num_ap, " letters exceed the supported table size"));
+    }
     const uint32_t sink = static_cast<uint32_t>(n);
     bool need_sink = false;
     std::vector<uint32_t> next(n * letters, sink);
