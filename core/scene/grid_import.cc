@@ -2,7 +2,9 @@
 // footprints and stairs links -> AssembleGridScene.
 #include "core/scene/grid_import.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -220,31 +222,31 @@ absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const Gr
       layout.status[static_cast<size_t>(portal->row) * cols + portal->col] = CellStatus::kFree;
     }
 
-    // Object footprints: cells with category id >= 1, grouped per object (count, then fill).
-    std::vector<int32_t> object_of_pixel(256, -1);
-    for (int v = kPixelOffset + 1; v < 256; ++v) {
-      const EntityIndex object = FindById(object_by_id, fi, v - kPixelOffset);
-      if (object == kNoEntity) continue;
-      object_of_pixel[v] = static_cast<int32_t>(layout.footprint_entity.size());
-      layout.footprint_entity.push_back(object);
-    }
-    std::vector<uint32_t> counts(layout.footprint_entity.size() + 1, 0);
+    // Object footprints: cells with category id >= 1, grouped per object present on this floor.
+    uint32_t pixel_count[256] = {0};
+    uint32_t first_cell[256] = {0};
     for (size_t cell = 0; cell < cells; ++cell) {
-      const uint8_t v = cat_px[cell];
-      if (v <= kPixelOffset) continue;
-      if (object_of_pixel[v] < 0) {
+      if (pixel_count[cat_px[cell]]++ == 0) first_cell[cat_px[cell]] = static_cast<uint32_t>(cell);
+    }
+    int32_t object_of_pixel[256];
+    std::fill(std::begin(object_of_pixel), std::end(object_of_pixel), -1);
+    for (int v = kPixelOffset + 1; v < 256; ++v) {
+      if (pixel_count[v] == 0) continue;
+      const EntityIndex object = FindById(object_by_id, fi, v - kPixelOffset);
+      if (object == kNoEntity) {
         return absl::InvalidArgumentError(absl::StrCat((dir / f.cat_map).string(), ": object id ", v - kPixelOffset,
-                                                       " at cell [", cell / cols, ", ", cell % cols,
+                                                       " at cell [", first_cell[v] / cols, ", ", first_cell[v] % cols,
                                                        "] is not an object in building.yaml (floor ", f.id, ")"));
       }
-      ++counts[object_of_pixel[v] + 1];
+      object_of_pixel[v] = static_cast<int32_t>(layout.footprint_entity.size());
+      layout.footprint_entity.push_back(object);
+      layout.footprint_offsets.push_back(layout.footprint_offsets.back() + pixel_count[v]);
     }
-    for (size_t k = 1; k < counts.size(); ++k) counts[k] += counts[k - 1];
-    layout.footprint_offsets = counts;
-    layout.footprint_cells.resize(counts.back());
+    std::vector<uint32_t> cursor(layout.footprint_offsets.begin(), layout.footprint_offsets.end() - 1);
+    layout.footprint_cells.resize(layout.footprint_offsets.back());
     for (size_t cell = 0; cell < cells; ++cell) {
       const uint8_t v = cat_px[cell];
-      if (v > kPixelOffset) layout.footprint_cells[counts[object_of_pixel[v]]++] = static_cast<uint32_t>(cell);
+      if (v > kPixelOffset) layout.footprint_cells[cursor[object_of_pixel[v]]++] = static_cast<uint32_t>(cell);
     }
   }
 

@@ -128,7 +128,11 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     for (size_t k = 0; k < f.footprint_entity.size(); ++k) {
       std::span<const uint32_t> cells(f.footprint_cells.data() + f.footprint_offsets[k],
                                       f.footprint_offsets[k + 1] - f.footprint_offsets[k]);
-      builder.SetMemberNodes(f.footprint_entity[k], ReachWindowNodes(f.rows, f.cols, grid.cell_node, cells, hr, hc));
+      // An object may have footprints on several floors (a staircase's): its members are all of their reach.
+      std::vector<NodeIndex> nodes = builder.entity_spec(f.footprint_entity[k]).member_nodes;
+      const std::vector<NodeIndex> more = ReachWindowNodes(f.rows, f.cols, grid.cell_node, cells, hr, hc);
+      nodes.insert(nodes.end(), more.begin(), more.end());
+      builder.SetMemberNodes(f.footprint_entity[k], std::move(nodes));
     }
     grid.cell_status = std::move(f.status);
     grid.footprint_entity = std::move(f.footprint_entity);

@@ -1,6 +1,7 @@
 // Propositions -> node sets -> per-node masks -> distinct label ids (first occurrence order) with CSR node lists.
 #include "core/scene/labeling.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/container/flat_hash_map.h"
@@ -61,14 +62,24 @@ std::vector<NodeIndex> NodesNear(const SceneGraph& graph, EntityIndex floor,
 }
 
 std::vector<NodeIndex> ReachNodes(const SceneGraph& graph, EntityIndex object, double d) {
+  // Grid footprints, on every floor the object has one (nodes of different floors never coincide).
+  std::vector<NodeIndex> out;
+  bool has_footprint = false;
   for (const GridFloor& grid : graph.grid_floors()) {
     for (size_t k = 0; k < grid.footprint_entity.size(); ++k) {
       if (grid.footprint_entity[k] != object) continue;
+      has_footprint = true;
       std::span<const uint32_t> cells(grid.footprint_cells.data() + grid.footprint_offsets[k],
                                       grid.footprint_offsets[k + 1] - grid.footprint_offsets[k]);
-      return ReachWindowNodes(grid.rows, grid.cols, grid.cell_node, cells, ReachHalfWindow(d, grid.resolution.x()),
-                              ReachHalfWindow(d, grid.resolution.y()));
+      const std::vector<NodeIndex> nodes =
+          ReachWindowNodes(grid.rows, grid.cols, grid.cell_node, cells, ReachHalfWindow(d, grid.resolution.x()),
+                           ReachHalfWindow(d, grid.resolution.y()));
+      out.insert(out.end(), nodes.begin(), nodes.end());
     }
+  }
+  if (has_footprint) {
+    std::sort(out.begin(), out.end());
+    return out;
   }
   std::vector<Eigen::Vector2d> anchors;
   for (NodeIndex n : graph.members(object)) anchors.push_back(graph.position(n).head<2>());

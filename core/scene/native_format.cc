@@ -1,6 +1,8 @@
 // SceneGraph <-> sgplan.v1.SceneGraph, and the message <-> binary / JSON bytes and files.
 #include "core/scene/native_format.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/util/json_util.h>
 
 #include <fstream>
@@ -241,7 +243,13 @@ absl::StatusOr<std::string> SerializeScene(const SceneGraph& graph, NativeEncodi
       return absl::ResourceExhaustedError(
           absl::StrCat("scene '", graph.name(), "' is ", message.ByteSizeLong(), " bytes; protobuf's limit is 2 GiB"));
     }
-    if (!message.SerializeToString(&out)) return absl::InternalError("protobuf serialization failed");
+    // Deterministic: map fields in key order, so equal graphs give equal bytes.
+    {
+      google::protobuf::io::StringOutputStream stream(&out);
+      google::protobuf::io::CodedOutputStream coded(&stream);
+      coded.SetSerializationDeterministic(true);
+      if (!message.SerializeToCodedStream(&coded)) return absl::InternalError("protobuf serialization failed");
+    }
     return out;
   }
   google::protobuf::util::JsonPrintOptions options;

@@ -1,0 +1,68 @@
+// Attribute hierarchy: valid YAML holding every floor, room (with connections) and object with its id, and
+// its size report.
+#include "core/scene/attribute_hierarchy.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
+#include "core/scene/generator.h"
+#include "core/scene/scene_graph_builder.h"
+
+namespace sgplan::scene {
+namespace {
+
+TEST(AttributeHierarchy, ListsEveryEntityWithItsIdAndParsesAsYaml) {
+  absl::StatusOr<SceneGraph> g = DemoScene();
+  ASSERT_TRUE(g.ok());
+  const AttributeHierarchy h = BuildAttributeHierarchy(*g);
+  EXPECT_EQ(h.bytes, h.yaml.size());
+  EXPECT_EQ(h.approx_tokens, (h.bytes + 3) / 4);
+  const YAML::Node root = YAML::Load(h.yaml);
+  ASSERT_EQ(root["floors"].size(), g->floors().size());
+  std::set<uint64_t> rooms, objects;
+  for (const YAML::Node& floor : root["floors"]) {
+    const Entity* f = g->FindFloor(floor["id"].as<uint64_t>());
+    ASSERT_NE(f, nullptr);
+    for (const YAML::Node& room : floor["rooms"]) {
+      const uint64_t id = room["id"].as<uint64_t>();
+      rooms.insert(id);
+      const EntityIndex r = *g->FindEntity(EntityKind::kRoom, id);
+      EXPECT_EQ(room["name"].as<std::string>(), g->entity(r).name);
+      EXPECT_EQ(room["conn"].size(), g->connected(r).size());
+      if (room["objs"]) {
+        for (const YAML::Node& o : room["objs"]) {
+          objects.insert(o["id"].as<uint64_t>());
+          EXPECT_EQ(g->entity(g->FindObject(o["id"].as<uint64_t>())->parent).id, id);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(rooms.size(), g->rooms().size());
+  EXPECT_EQ(objects.size(), g->objects().size());
+}
+
+TEST(AttributeHierarchy, QuotesNamesYamlWouldMisread) {
+  SceneGraphBuilder b;
+  EntitySpec floor;
+  floor.entity.kind = EntityKind::kFloor;
+  floor.entity.id = 1;
+  floor.entity.name = "ground: main";
+  const EntityIndex f = b.AddEntity(floor);
+  EntitySpec room;
+  room.entity.kind = EntityKind::kRoom;
+  room.entity.id = 2;
+  room.entity.name = "kid's room, [blue]";
+  room.parent_id = 1;
+  b.AddEntity(room);
+  b.AddNode({0, 0, 0}, f, kNoEntity);
+  absl::StatusOr<SceneGraph> g = std::move(b).Build();
+  ASSERT_TRUE(g.ok());
+  const YAML::Node root = YAML::Load(BuildAttributeHierarchy(*g).yaml);
+  EXPECT_EQ(root["floors"][0]["name"].as<std::string>(), "ground: main");
+  EXPECT_EQ(root["floors"][0]["rooms"][0]["name"].as<std::string>(), "kid's room, [blue]");
+}
+
+}  // namespace
+}  // namespace sgplan::scene
