@@ -22,4 +22,5 @@ function(sgplan_add_test name label)
 endfunction()
 
 add_subdirectory(server)
+add_subdirectory(guide)
 add_subdirectory(llm)
