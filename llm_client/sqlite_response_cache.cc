@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <filesystem>
+
 #include "absl/strings/str_cat.h"
 
 namespace sgplan::llm {
@@ -24,6 +26,11 @@ void BindText(sqlite3_stmt* stmt, int index, absl::string_view text) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<ResponseCache>> SqliteResponseCache::Open(const std::string& path, CacheLimits limits) {
+  // The state directory may not exist yet on a fresh server.
+  std::error_code ignored;
+  if (auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
+    std::filesystem::create_directories(parent, ignored);
+  }
   sqlite3* db = nullptr;
   int rc =
       sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr);

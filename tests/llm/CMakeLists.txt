@@ -9,3 +9,10 @@ target_link_libraries(sgplan_llm_test_support PUBLIC PkgConfig::HTTPLIB nlohmann
 
 sgplan_add_test(llm_chat_client_retry_test unit SOURCES chat_client_retry_test.cc
   LIBS sgplan::llm sgplan_llm_test_support)
+
+add_library(sgplan_redis_test_support STATIC redis_server_process.cc)
+target_include_directories(sgplan_redis_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_redis_test_support PUBLIC PkgConfig::HIREDIS absl::time)
+
+sgplan_add_test(llm_response_cache_test unit SOURCES response_cache_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3 PkgConfig::HIREDIS)

@@ -8,6 +8,7 @@
 namespace sgplan::llm::testing {
 
 MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
+  server_->set_tcp_nodelay(true);  // no Nagle stalls between the header and body writes
   server_->Post("/v1/chat/completions", [this](const httplib::Request& req, httplib::Response& res) {
     RecordedRequest record;
     record.arrived = absl::Now();

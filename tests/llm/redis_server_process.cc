@@ -1,0 +1,115 @@
+#include "tests/llm/redis_server_process.h"
+
+#include <hiredis/hiredis.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "absl/time/clock.h"
+
+namespace sgplan::llm::testing {
+namespace {
+
+constexpr const char* kRedisServer = "/usr/bin/redis-server";
+
+int FreeLoopbackPort() {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof(addr);
+  int port = 0;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+      getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+    port = ntohs(addr.sin_port);
+  }
+  close(fd);
+  return port;
+}
+
+bool Pings(int port) {
+  timeval timeout{0, 200000};
+  redisContext* c = redisConnectWithTimeout("127.0.0.1", port, timeout);
+  bool ok = false;
+  if (c != nullptr && c->err == 0) {
+    auto* reply = static_cast<redisReply*>(redisCommand(c, "PING"));
+    ok = reply != nullptr && reply->type == REDIS_REPLY_STATUS;
+    if (reply) freeReplyObject(reply);
+  }
+  if (c) redisFree(c);
+  return ok;
+}
+
+}  // namespace
+
+bool RedisServerProcess::Start(std::string* error) {
+  if (access(kRedisServer, X_OK) != 0) {
+    *error = std::string(kRedisServer) + " is missing: run scripts/install-deps.sh (package redis-server)";
+    return false;
+  }
+  char dir_template[] = "/tmp/sgplan-redis-XXXXXX";
+  if (mkdtemp(dir_template) == nullptr) {
+    *error = "cannot create a temporary directory";
+    return false;
+  }
+  dir_ = dir_template;
+  for (int tries = 0; tries < 5; ++tries) {
+    port_ = FreeLoopbackPort();
+    std::vector<std::string> args = {
+        kRedisServer,       "--port", std::to_string(port_), "--bind", "127.0.0.1",   "--dir", dir_,
+        "--save",           "",       "--appendonly",        "no",     "--daemonize", "no",    "--logfile",
+        dir_ + "/redis.log"};
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test, even when it crashes
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(kRedisServer, argv.data());
+      _exit(127);
+    }
+    for (int i = 0; i < 100; ++i) {
+      if (Pings(port_)) return true;
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        break;  // exited (port taken?): try another port
+      }
+      absl::SleepFor(absl::Milliseconds(20));
+    }
+    Stop();
+  }
+  *error = "redis-server did not answer PING; see " + dir_ + "/redis.log";
+  return false;
+}
+
+void RedisServerProcess::Stop() {
+  if (pid_ > 0) {
+    kill(pid_, SIGTERM);
+    int status = 0;
+    for (int i = 0; i < 200 && waitpid(pid_, &status, WNOHANG) == 0; ++i) absl::SleepFor(absl::Milliseconds(10));
+    if (waitpid(pid_, &status, WNOHANG) == 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, &status, 0);
+    }
+    pid_ = -1;
+  }
+}
+
+RedisServerProcess::~RedisServerProcess() {
+  Stop();
+  if (!dir_.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+}
+
+}  // namespace sgplan::llm::testing

@@ -1,0 +1,30 @@
+// tests/llm: a private redis-server on a free loopback port, in a temporary directory, without persistence;
+// started by the test that needs it and stopped with it. Never a system service.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+
+namespace sgplan::llm::testing {
+
+class RedisServerProcess {
+ public:
+  RedisServerProcess() = default;
+  ~RedisServerProcess();
+  RedisServerProcess(const RedisServerProcess&) = delete;
+  RedisServerProcess& operator=(const RedisServerProcess&) = delete;
+
+  // Starts /usr/bin/redis-server and waits until it answers PING; the error text on failure.
+  bool Start(std::string* error);
+  void Stop();
+  int port() const { return port_; }
+  std::string url(int db = 0) const { return "redis://127.0.0.1:" + std::to_string(port_) + "/" + std::to_string(db); }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+  std::string dir_;
+};
+
+}  // namespace sgplan::llm::testing
