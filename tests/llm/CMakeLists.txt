@@ -16,3 +16,11 @@ target_link_libraries(sgplan_redis_test_support PUBLIC PkgConfig::HIREDIS absl::
 
 sgplan_add_test(llm_response_cache_test unit SOURCES response_cache_test.cc
   LIBS sgplan::llm sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3 PkgConfig::HIREDIS)
+
+add_library(sgplan_llm_paper_fixture STATIC paper_scene_fixture.cc word_prefix_checker.cc)
+target_include_directories(sgplan_llm_paper_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan_llm_paper_fixture PRIVATE SGPLAN_SHARED_DIR="${SGPLAN_SHARED_DIR}")
+target_link_libraries(sgplan_llm_paper_fixture PUBLIC sgplan::llm yaml-cpp absl::strings absl::flat_hash_map)
+
+sgplan_add_test(llm_mission_translation_test unit SOURCES mission_translation_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
