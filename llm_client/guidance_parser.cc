@@ -17,7 +17,7 @@ struct IdToken {
 };
 
 std::vector<IdToken> IdTokens(const std::string& text) {
-  static const std::regex kId(R"((?:\b(room|object|floor)[_ ]?)?\b(\d+)\b)", std::regex::icase);
+  static const std::regex kId(R"(\b(?:(room|object|floor)[_ ]?)?(\d+)\b)", std::regex::icase);
   std::vector<IdToken> tokens;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), kId); it != std::sregex_iterator(); ++it) {
     IdToken token;

@@ -24,3 +24,5 @@ target_link_libraries(sgplan_llm_paper_fixture PUBLIC sgplan::llm yaml-cpp absl:
 
 sgplan_add_test(llm_mission_translation_test unit SOURCES mission_translation_test.cc
   LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
+
+sgplan_add_test(llm_guidance_parser_test unit SOURCES guidance_parser_test.cc LIBS sgplan::llm)

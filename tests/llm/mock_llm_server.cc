@@ -10,6 +10,14 @@ namespace sgplan::llm::testing {
 MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
   server_->set_tcp_nodelay(true);  // no Nagle stalls between the header and body writes
   server_->Post("/v1/chat/completions", [this](const httplib::Request& req, httplib::Response& res) {
+    const int now_in_flight = ++in_flight_;
+    for (int seen = max_in_flight_.load();
+         now_in_flight > seen && !max_in_flight_.compare_exchange_weak(seen, now_in_flight);) {
+    }
+    struct Leave {
+      std::atomic<int>* counter;
+      ~Leave() { --*counter; }
+    } leave{&in_flight_};
     RecordedRequest record;
     record.arrived = absl::Now();
     record.body = req.body;

@@ -62,6 +62,7 @@ class MockLlmServer {
   int port() const { return port_; }
   std::vector<RecordedRequest> requests() const;
   int request_count() const;
+  int max_in_flight() const { return max_in_flight_.load(); }  // most requests being answered at once
 
  private:
   struct Rule {
@@ -75,6 +76,8 @@ class MockLlmServer {
   std::thread thread_;
   int port_ = 0;
   std::atomic<bool> stopping_{false};
+  std::atomic<int> in_flight_{0};
+  std::atomic<int> max_in_flight_{0};
   mutable absl::Mutex mutex_;
   std::vector<Rule> rules_ ABSL_GUARDED_BY(mutex_);
   std::vector<RecordedRequest> requests_ ABSL_GUARDED_BY(mutex_);
