@@ -22,6 +22,7 @@ function(sgplan_add_test name label)
 endfunction()
 
 add_subdirectory(server)
+add_subdirectory(guide)
 add_subdirectory(llm)
 add_subdirectory(plan)
 add_subdirectory(ltl)

@@ -9,3 +9,22 @@ target_link_libraries(sgplan_llm_test_support PUBLIC PkgConfig::HTTPLIB nlohmann
 
 sgplan_add_test(llm_chat_client_retry_test unit SOURCES chat_client_retry_test.cc
   LIBS sgplan::llm sgplan_llm_test_support)
+
+add_library(sgplan_redis_test_support STATIC redis_server_process.cc)
+target_include_directories(sgplan_redis_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_redis_test_support PUBLIC PkgConfig::HIREDIS absl::time)
+
+sgplan_add_test(llm_response_cache_test unit SOURCES response_cache_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3 PkgConfig::HIREDIS)
+
+add_library(sgplan_llm_paper_fixture STATIC paper_scene_fixture.cc word_prefix_checker.cc)
+target_include_directories(sgplan_llm_paper_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan_llm_paper_fixture PRIVATE SGPLAN_SHARED_DIR="${SGPLAN_SHARED_DIR}")
+target_link_libraries(sgplan_llm_paper_fixture PUBLIC sgplan::llm yaml-cpp absl::strings absl::flat_hash_map)
+
+sgplan_add_test(llm_mission_translation_test unit SOURCES mission_translation_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
+
+sgplan_add_test(llm_guidance_parser_test unit SOURCES guidance_parser_test.cc LIBS sgplan::llm)
+sgplan_add_test(llm_guidance_generation_test unit SOURCES guidance_generation_test.cc
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
