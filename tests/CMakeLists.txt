@@ -22,5 +22,6 @@ function(sgplan_add_test name label)
 endfunction()
 
 add_subdirectory(server)
+add_subdirectory(ltl)
 add_subdirectory(llm)
 add_subdirectory(plan)
