@@ -81,6 +81,21 @@ void ProductDomain::AppendActionStates(StateId from, uint32_t action, StateId to
   WalkJump(from / nq_, from % nq_, fields_.Get(static_cast<int>(action - 1)), out, &end, &cost);
 }
 
+double ProductDomain::ActionCost(StateId from, uint32_t action, StateId to) {
+  const uint32_t node = from / nq_;
+  if (action == 0) {
+    double best = std::numeric_limits<double>::infinity();
+    for (uint64_t e = graph_.edge_offsets[node]; e < graph_.edge_offsets[node + 1]; ++e) {
+      if (graph_.edge_targets[e] == to / nq_ && graph_.edge_costs[e] < best) best = graph_.edge_costs[e];
+    }
+    return best;
+  }
+  StateId end;
+  double cost;
+  WalkJump(node, from % nq_, fields_.Get(static_cast<int>(action - 1)), nullptr, &end, &cost);
+  return cost;
+}
+
 ProductDomain::NodePath ProductDomain::ToNodePath(std::span<const StateId> states, std::span<const uint32_t> actions) {
   std::vector<StateId> walked;
   if (!states.empty()) walked.push_back(states[0]);

@@ -38,6 +38,7 @@ class ProductDomain : public SearchDomain {
   bool InLevel(int level, StateId state) const override;
   void Successors(int level, StateId state, std::vector<Successor>* out) override;
   bool IsGoal(StateId state) const override { return automaton_.accepting[state % nq_] != 0; }
+  double ActionCost(StateId from, uint32_t action, StateId to) override;
 
   StateId Encode(uint32_t node, uint32_t q) const { return node * nq_ + q; }
   uint32_t NodeOf(StateId s) const { return s / nq_; }

@@ -31,6 +31,8 @@ class SearchDomain {
   // Appends the successors of `state` under the level's actions. Non-const: domains may build data lazily.
   virtual void Successors(int level, StateId state, std::vector<Successor>* out) = 0;
   virtual bool IsGoal(StateId state) const = 0;
+  // The cost of an action Successors() produced from `from` to `to` (for exact path costs after parents changed).
+  virtual double ActionCost(StateId from, uint32_t action, StateId to) = 0;
 };
 
 // A heuristic: estimated cost-to-goal of a state; +inf means no goal is reachable from it.
