@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command: installs dependencies, builds (warnings as errors) and runs the whole suite with ctest.
 #   SGPLAN_SANITIZE=1  build with ASan + UBSan into build-asan/ instead
-#   SGPLAN_TEST_LABEL  run only tests with this ctest label (unit, integration)
+#   SGPLAN_TEST_LABEL  run only tests with this ctest label (unit, integration, container); without it every
+#                      label but `container` runs (that one builds the container image: scripts/container-test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +21,5 @@ cmake -S . -B "$build_dir" "${cmake_args[@]}"
 cmake --build "$build_dir" -j"${SGPLAN_JOBS:-2}"
 
 ctest_args=(--test-dir "$build_dir" --output-on-failure -j"${SGPLAN_JOBS:-2}" --timeout 600)
-if [ -n "${SGPLAN_TEST_LABEL:-}" ]; then ctest_args+=(-L "$SGPLAN_TEST_LABEL"); fi
+if [ -n "${SGPLAN_TEST_LABEL:-}" ]; then ctest_args+=(-L "$SGPLAN_TEST_LABEL"); else ctest_args+=(-LE container); fi
 ctest "${ctest_args[@]}"

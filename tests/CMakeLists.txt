@@ -22,3 +22,4 @@ function(sgplan_add_test name label)
 endfunction()
 
 add_subdirectory(server)
+add_subdirectory(deploy)

@@ -1,0 +1,230 @@
+// The loopback scale-out topology (scripts/cluster-up.sh): two sgplan-server replicas behind nginx's gRPC
+// load balancer. Proves that nginx spreads health and reflection calls over both replicas, that a stream on
+// a replica killed mid-stream fails while the other replica's stream lives on, and that the client's retry
+// and every later call land on the survivor.
+#include <signal.h>
+
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "tests/deploy/loopback_cluster.h"
+#include "tests/support/server_process.h"
+
+namespace sgplan {
+namespace {
+
+using ::grpc::health::v1::Health;
+using ::grpc::health::v1::HealthCheckRequest;
+using ::grpc::health::v1::HealthCheckResponse;
+using ::sgplan::testing::LoopbackCluster;
+using ::sgplan::testing::ReadFileText;
+using ::sgplan::testing::RunCommand;
+
+const std::string kReflect = std::string(SGPLAN_SOURCE_DIR) + "/tests/tools/grpc_reflect.py";
+constexpr char kUpstreamHeader[] = "x-sgplan-upstream";
+
+std::chrono::system_clock::time_point In(std::chrono::seconds seconds) {
+  return std::chrono::system_clock::now() + seconds;
+}
+
+// The replica nginx says answered: the last address of its x-sgplan-upstream header ("A, B" after a failover).
+std::string AnsweringReplica(const grpc::ClientContext& context) {
+  const auto& metadata = context.GetServerInitialMetadata();
+  const auto it = metadata.find(kUpstreamHeader);
+  if (it == metadata.end()) return "";
+  const std::string value(it->second.data(), it->second.size());
+  const size_t comma = value.rfind(", ");
+  return comma == std::string::npos ? value : value.substr(comma + 2);
+}
+
+struct CheckResult {
+  grpc::Status status;
+  HealthCheckResponse::ServingStatus serving = HealthCheckResponse::UNKNOWN;
+  std::string replica;
+};
+
+CheckResult Check(Health::Stub& stub) {
+  grpc::ClientContext context;
+  context.set_deadline(In(std::chrono::seconds(5)));
+  HealthCheckResponse response;
+  CheckResult result;
+  result.status = stub.Check(&context, HealthCheckRequest(), &response);
+  result.serving = response.status();
+  result.replica = AnsweringReplica(context);
+  return result;
+}
+
+// A Health/Watch server stream through the load balancer, opened and past its first (SERVING) message.
+struct WatchStream {
+  grpc::ClientContext context;
+  std::unique_ptr<grpc::ClientReader<HealthCheckResponse>> reader;
+  HealthCheckResponse first;
+  std::string replica;
+};
+
+std::unique_ptr<WatchStream> OpenWatch(Health::Stub& stub) {
+  auto stream = std::make_unique<WatchStream>();
+  stream->context.set_deadline(In(std::chrono::seconds(60)));
+  stream->reader = stub.Watch(&stream->context, HealthCheckRequest());
+  if (!stream->reader->Read(&stream->first)) return nullptr;
+  stream->replica = AnsweringReplica(stream->context);
+  return stream;
+}
+
+// The client side of failover: reopen the watch until one delivers its first message (or attempts run out).
+std::unique_ptr<WatchStream> OpenWatchWithRetry(Health::Stub& stub, int attempts) {
+  for (int i = 0; i < attempts; ++i) {
+    if (auto stream = OpenWatch(stub)) return stream;
+  }
+  return nullptr;
+}
+
+std::unique_ptr<Health::Stub> StubFor(const std::string& address) {
+  return Health::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+}
+
+class ClusterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(cluster_.Start(2)) << cluster_.error();
+    replicas_ = {cluster_.replica_address(1), cluster_.replica_address(2)};
+    ASSERT_NE(replicas_[0], replicas_[1]);
+    lb_ = StubFor(cluster_.load_balancer());
+  }
+
+  // Diagnostics for a failure: what nginx and the replicas logged.
+  std::string Logs() {
+    return "--- nginx access log\n" + ReadFileText(cluster_.nginx_access_log()) + "--- nginx error log\n" +
+           ReadFileText(cluster_.dir() + "/nginx/error.log") + "--- replica 1\n" +
+           ReadFileText(cluster_.replica_log(1)) + "--- replica 2\n" + ReadFileText(cluster_.replica_log(2));
+  }
+
+  // Replica number (1 or 2) of an address, 0 if it is neither.
+  int ReplicaNumber(const std::string& address) const {
+    for (int i = 0; i < 2; ++i) {
+      if (replicas_[i] == address) return i + 1;
+    }
+    return 0;
+  }
+
+  LoopbackCluster cluster_;
+  std::vector<std::string> replicas_;
+  std::unique_ptr<Health::Stub> lb_;
+};
+
+TEST_F(ClusterTest, EveryReplicaIsServingOnItsOwnPort) {
+  for (const std::string& address : replicas_) {
+    auto stub = StubFor(address);
+    const CheckResult result = Check(*stub);
+    ASSERT_TRUE(result.status.ok()) << address << ": " << result.status.error_message();
+    EXPECT_EQ(result.serving, HealthCheckResponse::SERVING) << address;
+    EXPECT_EQ(result.replica, "") << "a direct call has no load balancer header";
+  }
+}
+
+TEST_F(ClusterTest, LoadBalancerSpreadsHealthChecksOverBothReplicas) {
+  std::multiset<std::string> answered_by;
+  for (int i = 0; i < 6; ++i) {
+    const CheckResult result = Check(*lb_);
+    ASSERT_TRUE(result.status.ok()) << result.status.error_message() << "\n" << Logs();
+    EXPECT_EQ(result.serving, HealthCheckResponse::SERVING);
+    EXPECT_NE(ReplicaNumber(result.replica), 0) << "unknown upstream '" << result.replica << "'";
+    answered_by.insert(result.replica);
+  }
+  // Round-robin over two healthy replicas: three calls each.
+  EXPECT_EQ(answered_by.count(replicas_[0]), 3u) << Logs();
+  EXPECT_EQ(answered_by.count(replicas_[1]), 3u) << Logs();
+}
+
+TEST_F(ClusterTest, ReflectionThroughLoadBalancerListsTheServicesFromBothReplicas) {
+  // Round-robin alternates, so two consecutive calls reach both replicas.
+  for (int i = 0; i < 2; ++i) {
+    std::string listing;
+    ASSERT_EQ(RunCommand({"/usr/bin/python3", kReflect, "list", cluster_.load_balancer()}, &listing), 0) << listing;
+    EXPECT_NE(listing.find("sgplan.v1.ScenePlanner"), std::string::npos) << listing;
+    EXPECT_NE(listing.find("grpc.health.v1.Health"), std::string::npos) << listing;
+  }
+  // nginx logs a line per call, when it ends, naming the replica that answered.
+  const std::string access_log = ReadFileText(cluster_.nginx_access_log());
+  for (const std::string& address : replicas_) {
+    const std::string line_part =
+        "method=/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo status=200 "
+        "grpc_status=0 upstream=\"" +
+        address + "\"";
+    EXPECT_NE(access_log.find(line_part), std::string::npos) << "no reflection call answered by " << address << "\n"
+                                                             << Logs();
+  }
+}
+
+TEST_F(ClusterTest, StreamOnKilledReplicaFailsWhileTheOtherLivesOnAndTheRetryLandsOnTheSurvivor) {
+  // One open Watch stream on each replica (round-robin alternates, so a few opens suffice).
+  std::unique_ptr<WatchStream> on_replica[3];
+  for (int i = 0; i < 6 && !(on_replica[1] && on_replica[2]); ++i) {
+    auto stream = OpenWatch(*lb_);
+    ASSERT_NE(stream, nullptr) << Logs();
+    ASSERT_EQ(stream->first.status(), HealthCheckResponse::SERVING);
+    const int n = ReplicaNumber(stream->replica);
+    ASSERT_NE(n, 0) << "unknown upstream '" << stream->replica << "'";
+    if (!on_replica[n]) on_replica[n] = std::move(stream);
+  }
+  ASSERT_TRUE(on_replica[1] && on_replica[2]) << "streams did not reach both replicas\n" << Logs();
+
+  // Replica 1 dies without a goodbye, mid-stream.
+  ASSERT_EQ(kill(cluster_.replica_pid(1), SIGKILL), 0);
+  HealthCheckResponse update;
+  EXPECT_FALSE(on_replica[1]->reader->Read(&update)) << "the stream on the killed replica still delivers";
+  const grpc::Status broken = on_replica[1]->reader->Finish();
+  EXPECT_FALSE(broken.ok());
+  EXPECT_NE(broken.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << "the break was not noticed, only timed out";
+
+  // The client retries through the same load balancer and lands on replica 2.
+  auto retried = OpenWatchWithRetry(*lb_, 3);
+  ASSERT_NE(retried, nullptr) << Logs();
+  EXPECT_EQ(retried->first.status(), HealthCheckResponse::SERVING);
+  EXPECT_EQ(retried->replica, replicas_[1]) << Logs();
+
+  // Replica 2's original stream was never interrupted: it still sees replica 2 going NOT_SERVING at shutdown.
+  ASSERT_EQ(kill(cluster_.replica_pid(2), SIGTERM), 0);
+  ASSERT_TRUE(on_replica[2]->reader->Read(&update)) << "replica 2's stream ended early\n" << Logs();
+  EXPECT_EQ(update.status(), HealthCheckResponse::NOT_SERVING);
+  on_replica[2]->context.TryCancel();
+  on_replica[2]->reader->Finish();
+  retried->context.TryCancel();
+  retried->reader->Finish();
+}
+
+TEST_F(ClusterTest, LoadBalancerKeepsAnsweringFromTheSurvivorAfterAReplicaIsKilled) {
+  ASSERT_TRUE(Check(*lb_).status.ok()) << Logs();
+  ASSERT_EQ(kill(cluster_.replica_pid(2), SIGKILL), 0);
+  // The dead replica is now unreachable directly...
+  auto direct = StubFor(replicas_[1]);
+  EXPECT_FALSE(Check(*direct).status.ok());
+  // ...and every call through nginx is answered, by replica 1 (nginx skips the refused connection itself).
+  for (int i = 0; i < 6; ++i) {
+    const CheckResult result = Check(*lb_);
+    ASSERT_TRUE(result.status.ok()) << "call " << i << ": " << result.status.error_message() << "\n" << Logs();
+    EXPECT_EQ(result.serving, HealthCheckResponse::SERVING);
+    EXPECT_EQ(result.replica, replicas_[0]) << "call " << i;
+  }
+}
+
+TEST(ClusterScriptsTest, DownStopsEveryProcessUpStarted) {
+  LoopbackCluster cluster;
+  ASSERT_TRUE(cluster.Start(2)) << cluster.error();
+  const auto pids = cluster.pids();
+  // Two replicas, nginx, redis, the LLM and the watchdog that ties them to this test.
+  EXPECT_EQ(pids.size(), 6u);
+  for (const auto& [name, pid] : pids) EXPECT_EQ(kill(pid, 0), 0) << name << " " << pid << " not running";
+  ASSERT_TRUE(cluster.Stop()) << cluster.error();
+  for (const auto& [name, pid] : pids) EXPECT_NE(kill(pid, 0), 0) << name << " " << pid << " still running";
+}
+
+}  // namespace
+}  // namespace sgplan

@@ -1,0 +1,51 @@
+// tests/deploy: drives scripts/cluster-up.sh / cluster-down.sh — N sgplan-server replicas behind nginx with
+// Redis and the replay LLM on loopback — and exposes what they recorded in cluster.env to a test.
+#ifndef SGPLAN_TESTS_DEPLOY_LOOPBACK_CLUSTER_H_
+#define SGPLAN_TESTS_DEPLOY_LOOPBACK_CLUSTER_H_
+
+#include <sys/types.h>
+
+#include <map>
+#include <string>
+
+namespace sgplan::testing {
+
+class LoopbackCluster {
+ public:
+  LoopbackCluster() = default;
+  ~LoopbackCluster();  // stops whatever is still running
+  LoopbackCluster(const LoopbackCluster&) = delete;
+  LoopbackCluster& operator=(const LoopbackCluster&) = delete;
+
+  // Runs cluster-up.sh in a fresh temporary directory, tied to this process (--owner-pid) so nothing
+  // outlives the test. False on failure; `error()` then has the script's output.
+  bool Start(int replicas = 2);
+  // Runs cluster-down.sh; false if it failed.
+  bool Stop();
+
+  const std::string& error() const { return error_; }
+  const std::string& dir() const { return dir_; }
+  // A value from cluster.env, "" when absent.
+  std::string Get(const std::string& key) const;
+  std::string load_balancer() const { return Get("SGPLAN_CLUSTER_LB"); }
+  // Replicas are numbered from 1, as in cluster.env.
+  std::string replica_address(int i) const;
+  pid_t replica_pid(int i) const;
+  std::string replica_log(int i) const;
+  std::string nginx_access_log() const { return Get("SGPLAN_CLUSTER_NGINX_ACCESS_LOG"); }
+  // Every SGPLAN_CLUSTER_*_PID value.
+  std::map<std::string, pid_t> pids() const;
+
+ private:
+  std::string dir_;
+  std::map<std::string, std::string> env_;
+  std::string error_;
+  bool running_ = false;
+};
+
+// The whole text of a file, "" when it cannot be read.
+std::string ReadFileText(const std::string& path);
+
+}  // namespace sgplan::testing
+
+#endif  // SGPLAN_TESTS_DEPLOY_LOOPBACK_CLUSTER_H_
