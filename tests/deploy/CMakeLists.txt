@@ -13,3 +13,7 @@ add_dependencies(cluster_test sgplan-server sgplan)
 
 add_test(NAME container_image_test COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)
 set_tests_properties(container_image_test PROPERTIES LABELS container TIMEOUT 5400)
+
+sgplan_add_test(deployment_manifests_test integration SOURCES deployment_manifests_test.cc
+  LIBS sgplan_deploy_test_support yaml-cpp)
+add_dependencies(deployment_manifests_test sgplan-server)

@@ -1,0 +1,72 @@
+# sgplan scaled out: N sgplan-server replicas behind nginx (gRPC round-robin, long stream timeouts), Redis as
+# their shared LLM response cache, and optionally the replay LLM for trying it without an API key.
+#
+#   docker compose -f docker/compose.yaml up --build                         # real LLM: set OPENAI_API_KEY
+#   docker compose -f docker/compose.yaml --profile mock-llm up --build      # replay LLM, no key
+#   grpcurl -plaintext 127.0.0.1:50051 list                                  # clients talk to nginx only
+#
+# Settings come from the environment (or an .env file next to this one): SGPLAN_REPLICAS, SGPLAN_PORT,
+# SGPLAN_LLM_BASE_URL, SGPLAN_LLM_MODEL, OPENAI_API_KEY, SGPLAN_SCENES_DIR, SGPLAN_MOCK_REPLIES.
+name: sgplan
+
+services:
+  sgplan:
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    image: sgplan:latest
+    deploy:
+      replicas: ${SGPLAN_REPLICAS:-3}
+    environment:
+      SGPLAN_LLM_BASE_URL: ${SGPLAN_LLM_BASE_URL:-http://mock-llm:8000/v1}
+      SGPLAN_LLM_MODEL: ${SGPLAN_LLM_MODEL:-gpt-4o}
+      OPENAI_API_KEY: ${OPENAI_API_KEY:-}
+      SGPLAN_LLM_CACHE_URL: redis://redis:6379/0
+      SGPLAN_LOG_LEVEL: ${SGPLAN_LOG_LEVEL:-info}
+    volumes:
+      # Scene files LoadScene may read, the same for every replica; each replica keeps its own /var/lib/sgplan.
+      - ${SGPLAN_SCENES_DIR:-./scenes}:/data:ro
+    expose:
+      - "50051"
+    depends_on:
+      redis:
+        condition: service_healthy
+    restart: unless-stopped
+    stop_grace_period: 5s
+
+  nginx:
+    image: nginx:1.25
+    ports:
+      - "${SGPLAN_PORT:-50051}:50051"
+    volumes:
+      - ./nginx/compose.conf:/etc/nginx/conf.d/default.conf:ro
+      - ./nginx/grpc-proxy.conf:/etc/nginx/sgplan/grpc-proxy.conf:ro
+      - ./nginx/log-format.conf:/etc/nginx/sgplan/log-format.conf:ro
+    depends_on:
+      sgplan:
+        condition: service_healthy
+    restart: unless-stopped
+
+  redis:
+    image: redis:7
+    # A cache, not a database: memory only, least recently used answers go first when it is full.
+    command: ["redis-server", "--save", "", "--appendonly", "no", "--maxmemory", "256mb",
+              "--maxmemory-policy", "allkeys-lru"]
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 5s
+      timeout: 3s
+      retries: 5
+    restart: unless-stopped
+
+  mock-llm:
+    profiles: ["mock-llm"]
+    image: python:3.12-slim
+    command: ["python3", "/opt/mock-llm/mock_llm.py", "--listen", "0.0.0.0:8000",
+              "--replies", "/opt/mock-llm/replies.json"]
+    volumes:
+      - ./mock-llm/mock_llm.py:/opt/mock-llm/mock_llm.py:ro
+      - ${SGPLAN_MOCK_REPLIES:-./mock-llm/replies.example.json}:/opt/mock-llm/replies.json:ro
+    expose:
+      - "8000"
+    restart: unless-stopped
