@@ -31,8 +31,15 @@ run_args=(--detach --name "$name" --network=host --pull=never
   --env "SGPLAN_LISTEN=127.0.0.1:$port"
   --volume "$state:/var/lib/sgplan")
 # Podman schedules HEALTHCHECK runs with systemd timers; without systemd they cannot be scheduled (and podman
-# complains), so `podman healthcheck run NAME` runs the image's check on demand instead.
-if [ ! -d /run/systemd/system ]; then run_args+=(--health-interval=disable); fi
+# complains), so the image's own check is kept but unscheduled: `podman healthcheck run NAME` runs it.
+# (Podman 4.3 only honours an interval given together with the command.)
+if [ ! -d /run/systemd/system ]; then
+  image_check="$(podman image inspect --format '{{json .HealthCheck.Test}}' "$SGPLAN_IMAGE")"
+  if [ -n "$image_check" ] && [ "$image_check" != "null" ]; then
+    run_args+=(--health-cmd "$image_check" --health-interval=disable
+      --health-timeout "$(podman image inspect --format '{{.HealthCheck.Timeout}}' "$SGPLAN_IMAGE")")
+  fi
+fi
 if [ -n "$data" ]; then run_args+=(--volume "$(cd "$data" && pwd):/data:ro"); fi
 # Configuration by environment: the caller's settings go in, except those that name host paths.
 while IFS='=' read -r key _; do

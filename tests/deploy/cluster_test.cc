@@ -181,8 +181,10 @@ TEST_F(ClusterTest, StreamOnKilledReplicaFailsWhileTheOtherLivesOnAndTheRetryLan
   HealthCheckResponse update;
   EXPECT_FALSE(on_replica[1]->reader->Read(&update)) << "the stream on the killed replica still delivers";
   const grpc::Status broken = on_replica[1]->reader->Finish();
-  EXPECT_FALSE(broken.ok());
-  EXPECT_NE(broken.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << "the break was not noticed, only timed out";
+  // nginx resets the client's stream when its upstream vanishes after answering started (RST_STREAM
+  // INTERNAL_ERROR, which gRPC reports as INTERNAL); before that it would be UNAVAILABLE. Both mean "retry".
+  EXPECT_TRUE(broken.error_code() == grpc::StatusCode::INTERNAL || broken.error_code() == grpc::StatusCode::UNAVAILABLE)
+      << broken.error_code() << ": " << broken.error_message();
 
   // The client retries through the same load balancer and lands on replica 2.
   auto retried = OpenWatchWithRetry(*lb_, 3);
