@@ -12,3 +12,7 @@ add_executable(ltl_dfa_bench ltl_dfa_bench.cc)
 target_include_directories(ltl_dfa_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltl_dfa_bench PRIVATE sgplan::ltl)
 target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+# Deployment: the latency a gRPC load-balancer hop adds (run against scripts/cluster-up.sh).
+add_executable(grpc_hop_bench grpc_hop_bench.cc)
+target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
