@@ -16,12 +16,16 @@ while IFS='=' read -r key value; do
   esac
 done <"$env_file"
 
-alive() { kill -0 "$1" 2>/dev/null; }
+# A process that has exited but not yet been reaped (a zombie) counts as stopped.
+alive() { kill -0 "$1" 2>/dev/null && ! grep -q '^[0-9]* ([^)]*) Z' "/proc/$1/stat" 2>/dev/null; }
 for pid in ${pids[@]+"${pids[@]}"}; do alive "$pid" && kill -TERM "$pid" 2>/dev/null || true; done
 deadline=$((SECONDS + 3))
 for pid in ${pids[@]+"${pids[@]}"}; do
   while alive "$pid" && [ $SECONDS -lt $deadline ]; do sleep 0.05; done
   if alive "$pid"; then kill -KILL "$pid" 2>/dev/null || true; fi
+  kill_deadline=$((SECONDS + 2))
+  while alive "$pid" && [ $SECONDS -lt $kill_deadline ]; do sleep 0.05; done
+  if alive "$pid"; then echo "cluster-down: pid $pid survived SIGKILL" >&2; fi
 done
 if [ "${2:-}" = "--remove" ]; then rm -rf "$dir"; fi
 echo "cluster-down: stopped ${#pids[@]} processes of $dir"

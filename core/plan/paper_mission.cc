@@ -54,13 +54,13 @@ absl::StatusOr<PaperMission> LoadPaperMission(const std::string& mission_dir, in
   auto desc = LoadYaml(desc_path);
   if (!desc.ok()) return desc.status();
   try {
-    for (const std::string& alias : m.aliases) {
-      const YAML::Node d = (*desc)[alias];
-      if (!d) return absl::NotFoundError(absl::StrCat(desc_path, ": no entry for proposition ", alias));
+    // Every described proposition, also those Spot simplified out of the automaton (Allensville 3's p3).
+    for (const auto& entry : *desc) {
+      const std::string alias = entry.first.as<std::string>();
+      const YAML::Node& d = entry.second;
       const std::string type = d["type"].as<std::string>();
-      const uint64_t uuid = d["uuid"].as<uint64_t>();
       scene::Proposition p;
-      p.entity_id = uuid;
+      p.entity_id = d["uuid"].as<uint64_t>();
       if (type == "kReachObject") {
         p.kind = scene::PropositionKind::kReachObject;
         if (d["reach_distance"] && d["reach_distance"].as<double>() >= 0.0) {
@@ -71,8 +71,15 @@ absl::StatusOr<PaperMission> LoadPaperMission(const std::string& mission_dir, in
       } else {
         return absl::InvalidArgumentError(absl::StrCat(desc_path, ": ", alias, " has unknown type '", type, "'"));
       }
-      m.propositions.push_back(scene::FormatProposition(p));
-      m.scene_propositions.push_back(p);
+      m.described[alias] = p;
+    }
+    for (const std::string& alias : m.aliases) {
+      auto it = m.described.find(alias);
+      if (it == m.described.end()) {
+        return absl::NotFoundError(absl::StrCat(desc_path, ": no entry for proposition ", alias));
+      }
+      m.propositions.push_back(scene::FormatProposition(it->second));
+      m.scene_propositions.push_back(it->second);
     }
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(desc_path, ":", e.mark.line + 1, ": ", e.what()));

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct PaperMission {
   std::vector<std::string> aliases;              // "p1", "p2", ... in the automaton's AP order
   std::vector<std::string> propositions;         // "reach(object_21)", ... in the same order
   std::vector<scene::Proposition> scene_propositions;  // with per-proposition reach distances
+  std::map<std::string, scene::Proposition> described;  // every ap_desc.yaml entry, by alias
   ltl::Dfa hoa_dfa;                              // automaton.aut, read as a finite-word automaton
   guide::GuideTable guide;                       // llm_heuristic.yaml (state numbers of automaton.aut)
 };

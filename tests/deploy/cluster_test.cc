@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <set>
 #include <string>
@@ -217,15 +218,25 @@ TEST_F(ClusterTest, LoadBalancerKeepsAnsweringFromTheSurvivorAfterAReplicaIsKill
   }
 }
 
+// Running and not a zombie (exited, waiting to be reaped by its parent).
+bool Running(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const size_t close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'Z';
+}
+
 TEST(ClusterScriptsTest, DownStopsEveryProcessUpStarted) {
   LoopbackCluster cluster;
   ASSERT_TRUE(cluster.Start(2)) << cluster.error();
   const auto pids = cluster.pids();
   // Two replicas, nginx, redis, the LLM and the watchdog that ties them to this test.
   EXPECT_EQ(pids.size(), 6u);
-  for (const auto& [name, pid] : pids) EXPECT_EQ(kill(pid, 0), 0) << name << " " << pid << " not running";
+  for (const auto& [name, pid] : pids) EXPECT_TRUE(Running(pid)) << name << " " << pid << " not running";
   ASSERT_TRUE(cluster.Stop()) << cluster.error();
-  for (const auto& [name, pid] : pids) EXPECT_NE(kill(pid, 0), 0) << name << " " << pid << " still running";
+  for (const auto& [name, pid] : pids) EXPECT_FALSE(Running(pid)) << name << " " << pid << " still running";
 }
 
 }  // namespace

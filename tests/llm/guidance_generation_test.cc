@@ -68,7 +68,9 @@ TEST_F(GuidanceGenerationTest, ReproducesTheReferenceGuideTableOfAPaperMission) 
   job.mission = "Visit room_2 and avoid object_27, then go to room_13 and sit on object_43.";
   std::set<int32_t> states;
   std::set<int64_t> rooms;
+  int unanswered = 0;
   for (const auto& [key, guide] : reference->entries()) {
+    if (!guide.answered) ++unanswered;
     rooms.insert(key.room);
     states.insert(key.state);
     const std::string label = absl::StrCat("room_", key.room, " (", scene->room_names[key.room], ")");
@@ -88,7 +90,7 @@ TEST_F(GuidanceGenerationTest, ReproducesTheReferenceGuideTableOfAPaperMission) 
   EXPECT_EQ(guide::GuideTableToYaml(result->table), guide::GuideTableToYaml(*reference));
   EXPECT_EQ(result->stats.requests, static_cast<int>(reference->size()));
   EXPECT_EQ(result->stats.calls_dropped_invalid + result->stats.calls_dropped_unknown, 0);
-  EXPECT_GT(result->stats.failed, 0);  // the reference's unanswered guides
+  EXPECT_EQ(result->stats.failed, unanswered);  // the reference's unanswered guides, scripted as refusals
   EXPECT_GT(server_.max_in_flight(), 1);
   EXPECT_LE(server_.max_in_flight(), 4);
 }

@@ -141,12 +141,21 @@ TEST_P(PaperSceneTest, OwnDfaAndImportedSpotAutomatonGiveTheSameOptima) {
   for (const auto& lm : scene_->missions) {
     SCOPED_TRACE(absl::StrCat("mission ", lm.mission.number));
     ltl::FormulaStore store;
-    auto own = ltl::CompileMission(store, ltl::Syntax::kSpotPrefix, lm.mission.spot_formula, {}, lm.mission.aliases);
+    // Over the formula's own atoms: Spot may have simplified some out of its automaton (Allensville 3's p3).
+    auto own = ltl::CompileMission(store, ltl::Syntax::kSpotPrefix, lm.mission.spot_formula);
     ASSERT_TRUE(own.ok()) << own.status();
+    std::vector<scene::Proposition> own_props;
+    std::vector<std::string> own_names;
+    for (const std::string& alias : own->dfa.propositions()) {
+      ASSERT_TRUE(lm.mission.described.contains(alias)) << alias;
+      own_props.push_back(lm.mission.described.at(alias));
+      own_names.push_back(scene::FormatProposition(own_props.back()));
+    }
+    auto own_labeling = scene::ComputeLabeling(scene_->graph, own_props);
+    ASSERT_TRUE(own_labeling.ok()) << own_labeling.status();
     auto hoa_planner =
         MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, nullptr);
-    auto own_planner =
-        MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, own->dfa, nullptr);
+    auto own_planner = MissionPlanner::Create(scene_->graph, *own_labeling, own_names, own->dfa, nullptr);
     ASSERT_TRUE(hoa_planner.ok() && own_planner.ok());
     for (const auto& cell : scene_->starts) {
       auto start = ResolveStartCell(scene_->graph, cell[0], cell[1], static_cast<uint64_t>(cell[2]));
