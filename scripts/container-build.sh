@@ -7,7 +7,7 @@ set -euo pipefail
 source "$(dirname "$0")/container-env.sh"
 container_require_root
 
-bash "$SGPLAN_REPO/scripts/install-container-deps.sh"
+bash "$SGPLAN_REPO/scripts/install-deps.sh" --container
 bash "$SGPLAN_REPO/scripts/container-base.sh"
 
 start=$(date +%s)

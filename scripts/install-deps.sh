@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs, by Debian 12 package name, everything sgplan needs to build, test and run.
 # Idempotent: when every package is already present it only checks and returns.
+#   install-deps.sh              build, test and runtime packages
+#   install-deps.sh --container  also what building and running the container image with rootful podman needs
+#                                (runc, its network stack, debootstrap for the base image: there is no registry)
 set -euo pipefail
 
 PACKAGES=(
@@ -16,6 +19,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libcpp-httplib-dev python3-grpcio python3-grpc-tools python3-protobuf
   redis-server nginx-light openssl procps ca-certificates
 )
+CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit)
+
+case "${1:-}" in
+  "") ;;
+  --container) PACKAGES+=("${CONTAINER_PACKAGES[@]}") ;;
+  *) echo "install-deps: unknown argument $1 (only --container)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

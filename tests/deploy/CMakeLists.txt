@@ -8,7 +8,7 @@ target_compile_definitions(sgplan_deploy_test_support PRIVATE
   SGPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 sgplan_add_test(cluster_test integration SOURCES cluster_test.cc
-  LIBS sgplan_deploy_test_support sgplan::proto gRPC::grpc++)
+  LIBS sgplan_deploy_test_support sgplan::proto sgplan::scene gRPC::grpc++)
 add_dependencies(cluster_test sgplan-server sgplan)
 
 add_test(NAME container_image_test COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)

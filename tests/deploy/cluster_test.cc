@@ -1,7 +1,8 @@
 // The loopback scale-out topology (scripts/cluster-up.sh): two sgplan-server replicas behind nginx's gRPC
 // load balancer. Proves that nginx spreads health and reflection calls over both replicas, that a stream on
-// a replica killed mid-stream fails while the other replica's stream lives on, and that the client's retry
-// and every later call land on the survivor.
+// a replica killed mid-stream fails while the other replica's stream lives on, that the client's retry
+// and every later call land on the survivor, and that Plan streams through nginx are answered by both replicas
+// with the same optimum.
 #include <signal.h>
 
 #include <chrono>
@@ -14,7 +15,10 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include "core/scene/generator.h"
+#include "core/scene/native_format.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "sgplan/v1/scene_planner.grpc.pb.h"
 #include "tests/deploy/loopback_cluster.h"
 #include "tests/support/server_process.h"
 
@@ -201,6 +205,64 @@ TEST_F(ClusterTest, StreamOnKilledReplicaFailsWhileTheOtherLivesOnAndTheRetryLan
   on_replica[2]->reader->Finish();
   retried->context.TryCancel();
   retried->reader->Finish();
+}
+
+// Each replica has its own scene registry: the client loads the scene and compiles the mission on every
+// replica under the same ids (as a deployment does from a shared data root), then plans through nginx.
+TEST_F(ClusterTest, PlansThroughTheLoadBalancerAreAnsweredByBothReplicasWithTheSameOptimum) {
+  absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
+  ASSERT_TRUE(demo.ok()) << demo.status();
+  v1::LoadSceneRequest load;
+  load.set_scene_id("demo");
+  scene::ToProto(*demo, load.mutable_scene());
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("demo");
+  compile.set_mission_id("m1");
+  compile.set_formula("F(enter(room_20) & F reach(object_32))");
+  compile.set_syntax(v1::INFIX);
+  for (const std::string& replica : replicas_) {
+    auto stub = v1::ScenePlanner::NewStub(grpc::CreateChannel(replica, grpc::InsecureChannelCredentials()));
+    grpc::ClientContext load_context, compile_context;
+    load_context.set_deadline(In(std::chrono::seconds(30)));
+    compile_context.set_deadline(In(std::chrono::seconds(30)));
+    v1::SceneInfo info;
+    v1::Mission mission;
+    grpc::Status status = stub->LoadScene(&load_context, load, &info);
+    ASSERT_TRUE(status.ok()) << replica << ": " << status.error_message();
+    status = stub->CompileMission(&compile_context, compile, &mission);
+    ASSERT_TRUE(status.ok()) << replica << ": " << status.error_message();
+  }
+
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  auto lb = v1::ScenePlanner::NewStub(
+      grpc::CreateCustomChannel(cluster_.load_balancer(), grpc::InsecureChannelCredentials(), args));
+  std::set<std::string> answered_by;
+  std::vector<double> optima;
+  for (int i = 0; i < 4; ++i) {
+    grpc::ClientContext context;
+    context.set_deadline(In(std::chrono::seconds(60)));
+    v1::PlanRequest request;
+    request.set_scene_id("demo");
+    request.set_mission_id("m1");
+    request.set_start_node(0);
+    request.set_config(v1::ALL);
+    auto reader = lb->Plan(&context, request);
+    v1::PlanUpdate update, last;
+    int updates = 0;
+    while (reader->Read(&update)) {
+      last = update;
+      ++updates;
+    }
+    const grpc::Status status = reader->Finish();
+    ASSERT_TRUE(status.ok()) << "plan " << i << ": " << status.error_message() << "\n" << Logs();
+    ASSERT_GE(updates, 1);
+    EXPECT_EQ(last.status(), v1::OPTIMAL) << "plan " << i;
+    optima.push_back(last.cost());
+    answered_by.insert(AnsweringReplica(context));
+  }
+  EXPECT_EQ(answered_by, std::set<std::string>(replicas_.begin(), replicas_.end()));
+  for (double cost : optima) EXPECT_DOUBLE_EQ(cost, optima.front());
 }
 
 TEST_F(ClusterTest, LoadBalancerKeepsAnsweringFromTheSurvivorAfterAReplicaIsKilled) {
