@@ -4,3 +4,13 @@ sgplan_add_test(admission_test unit SOURCES admission_test.cc LIBS sgplan::serve
 sgplan_add_test(grpc_status_test unit SOURCES grpc_status_test.cc LIBS sgplan::server)
 sgplan_add_test(server_process_test integration SOURCES server_process_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(server_process_test sgplan-server sgplan)
+
+# Integration tests of the ScenePlanner RPCs against real sgplan-server processes.
+add_library(sgplan_service_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/service_client.cc)
+target_include_directories(sgplan_service_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_service_test_support PUBLIC sgplan::proto sgplan::scene gRPC::grpc++)
+foreach(topic scene)
+  sgplan_add_test(service_${topic}_test integration SOURCES service_${topic}_test.cc
+    LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+  add_dependencies(service_${topic}_test sgplan-server)
+endforeach()

@@ -1,0 +1,61 @@
+// Test support for integration tests of the ScenePlanner service: a gRPC client stub to a real
+// sgplan-server, a Plan call collected to its end (every streamed update and the final status), the
+// demo scene as an inline native message, and a process's CPU time from /proc.
+#ifndef SGPLAN_TESTS_SUPPORT_SERVICE_CLIENT_H_
+#define SGPLAN_TESTS_SUPPORT_SERVICE_CLIENT_H_
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "sgplan/v1/scene_planner.grpc.pb.h"
+
+namespace sgplan::testing {
+
+// A stub on a fresh channel to `address`, allowed to receive up to 256 MiB (rendered images, long paths).
+std::unique_ptr<sgplan::v1::ScenePlanner::Stub> NewPlannerStub(const std::string& address);
+
+// A client context whose deadline is `timeout` from now.
+std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout);
+
+struct PlanRun {
+  std::vector<sgplan::v1::PlanUpdate> updates;
+  grpc::Status status;
+  std::chrono::milliseconds duration{0};  // from the call's start to its final status
+  std::chrono::milliseconds first_update{-1};
+};
+
+// Runs one Plan call to its end. `on_update` (may be empty) sees each update as it arrives with the call's
+// context, e.g. to cancel it. `timeout` is the client deadline.
+PlanRun RunPlan(sgplan::v1::ScenePlanner::Stub& stub, const sgplan::v1::PlanRequest& request,
+                std::chrono::milliseconds timeout = std::chrono::seconds(120),
+                const std::function<void(const sgplan::v1::PlanUpdate&, grpc::ClientContext&)>& on_update = {});
+
+// The bundled demo scene (core/scene DemoScene) as a native message; empty message on failure.
+sgplan::v1::SceneGraph DemoSceneMessage();
+
+// utime + stime of `pid` in clock ticks (from /proc/<pid>/stat); -1 when unreadable.
+long ProcessCpuTicks(pid_t pid);
+
+// A fresh empty directory under the system temp dir, removed by the returned object's destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace sgplan::testing
+
+#endif  // SGPLAN_TESTS_SUPPORT_SERVICE_CLIENT_H_
