@@ -1,0 +1,315 @@
+// Integration: a real sgplan-server under load — cancelling a long plan on a large generated scene mid-stream
+// stops its planner (the process goes back to idle and serves the next call at once), a short client deadline
+// ends a stream that has already delivered paths with DEADLINE_EXCEEDED, and admission control (--max-plans 2
+// --max-queued-plans 14) serves 16 concurrent streams and refuses a 17th with RESOURCE_EXHAUSTED while health
+// checks and ListScenes keep answering. Timing is made deterministic by gates: long plans whose state is
+// observed through GetStats, not by sleeping.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/ltl/ltlf_to_dfa.h"
+#include "core/ltl/syntax.h"
+#include "core/plan/mission_planner.h"
+#include "core/scene/generator.h"
+#include "core/scene/labeling.h"
+#include "core/scene/native_format.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "tests/support/server_process.h"
+#include "tests/support/service_client.h"
+
+namespace sgplan {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using ::sgplan::testing::ContextWithTimeout;
+using ::sgplan::testing::NewPlannerStub;
+using ::sgplan::testing::PlanRun;
+using ::sgplan::testing::ProcessCpuTicks;
+using ::sgplan::testing::RunPlan;
+using ::sgplan::testing::ServerProcess;
+using ::sgplan::testing::TempDir;
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+
+const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
+constexpr char kDemoFormula[] = "F(enter(room_20) & F reach(object_32))";
+
+double OracleCost(const scene::SceneGraph& graph, const std::string& formula, scene::NodeIndex start) {
+  ltl::FormulaStore store;
+  absl::StatusOr<ltl::FormulaId> f = ltl::ParseFormula(ltl::Syntax::kInfix, formula, store);
+  EXPECT_TRUE(f.ok()) << f.status();
+  std::vector<std::string> propositions = store.Atoms(*f);
+  absl::StatusOr<scene::Labeling> labeling = scene::ComputeLabeling(graph, propositions);
+  EXPECT_TRUE(labeling.ok()) << labeling.status();
+  absl::StatusOr<ltl::Dfa> dfa = ltl::BuildDfa(store, *f, propositions);
+  EXPECT_TRUE(dfa.ok()) << dfa.status();
+  auto planner = plan::MissionPlanner::Create(graph, *labeling, propositions, *dfa, nullptr);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  const plan::OracleResult oracle = (*planner)->SolveWithOracle(start);
+  EXPECT_TRUE(oracle.feasible);
+  return oracle.cost;
+}
+
+class ServiceLimitsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new TempDir();
+    // A large building (about 3.6e5 nodes on 2 floors); a mission over six objects spread through it has 64
+    // automaton states, so the search to the optimum takes seconds while the first path comes at once.
+    absl::StatusOr<scene::SceneGraph> big =
+        scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(300000, 2, /*seed=*/7));
+    ASSERT_TRUE(big.ok()) << big.status();
+    ASSERT_TRUE(scene::WriteSceneFile(*big, root_->path() + "/big.pb").ok());
+    const auto& objects = big->objects();
+    ASSERT_GE(objects.size(), 12u);
+    long_formula_ = new std::string();
+    for (size_t i = 0; i < 6; ++i) {
+      const scene::EntityIndex object = objects[(2 * i + 1) * objects.size() / 12];
+      absl::StrAppend(long_formula_, i > 0 ? " & " : "", "F reach(object_", big->entity(object).id, ")");
+    }
+    absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
+    ASSERT_TRUE(demo.ok()) << demo.status();
+    demo_optimum_ = OracleCost(*demo, kDemoFormula, 0);
+
+    server_ =
+        new ServerProcess(kServer, {"--data-root", root_->path(), "--max-plans", "2", "--max-queued-plans", "14"});
+    ASSERT_TRUE(server_->Start()) << server_->output();
+    auto stub = NewPlannerStub(server_->address());
+    v1::LoadSceneRequest load;
+    load.set_scene_id("big");
+    load.set_path("big.pb");
+    auto context = ContextWithTimeout(std::chrono::seconds(300));
+    v1::SceneInfo info;
+    grpc::Status status = stub->LoadScene(context.get(), load, &info);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    load.set_scene_id("demo");
+    *load.mutable_scene() = testing::DemoSceneMessage();
+    context = ContextWithTimeout(std::chrono::seconds(60));
+    status = stub->LoadScene(context.get(), load, &info);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    for (const auto& [scene_id, mission_id, formula] : {std::make_tuple("big", "long", *long_formula_),
+                                                        std::make_tuple("demo", "demo-1", std::string(kDemoFormula))}) {
+      v1::CompileMissionRequest compile;
+      compile.set_scene_id(scene_id);
+      compile.set_mission_id(mission_id);
+      compile.set_formula(formula);
+      context = ContextWithTimeout(std::chrono::seconds(60));
+      v1::Mission mission;
+      status = stub->CompileMission(context.get(), compile, &mission);
+      ASSERT_TRUE(status.ok()) << formula << ": " << status.error_message();
+    }
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete root_;
+    delete long_formula_;
+  }
+  void SetUp() override {
+    ASSERT_NE(server_, nullptr);
+    stub_ = NewPlannerStub(server_->address());
+  }
+
+  static v1::PlanRequest LongPlan() {
+    v1::PlanRequest request;
+    request.set_scene_id("big");
+    request.set_mission_id("long");
+    request.set_start_node(0);
+    request.set_config(v1::ALL);
+    return request;
+  }
+  static v1::PlanRequest DemoPlan() {
+    v1::PlanRequest request;
+    request.set_scene_id("demo");
+    request.set_mission_id("demo-1");
+    request.set_start_node(0);
+    return request;
+  }
+
+  v1::ServerStats Stats() {
+    auto context = ContextWithTimeout(std::chrono::seconds(10));
+    v1::ServerStats stats;
+    const grpc::Status status = stub_->GetStats(context.get(), v1::GetStatsRequest(), &stats);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return stats;
+  }
+  // Polls GetStats until `done` holds or `timeout` passes; returns whether it held.
+  template <typename Predicate>
+  bool WaitForStats(Predicate done, std::chrono::milliseconds timeout) {
+    const auto until = Clock::now() + timeout;
+    while (Clock::now() < until) {
+      if (done(Stats())) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return done(Stats());
+  }
+  // The server's CPU time over a one-second pause, in clock ticks.
+  long CpuTicksOverOneSecond() {
+    const long before = ProcessCpuTicks(server_->pid());
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const long after = ProcessCpuTicks(server_->pid());
+    EXPECT_GE(before, 0);
+    return after - before;
+  }
+  void ExpectDemoOptimal(const PlanRun& run, const std::string& what) {
+    ASSERT_TRUE(run.status.ok()) << what << ": " << run.status.error_message();
+    ASSERT_GE(run.updates.size(), 2u) << what;
+    EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL) << what;
+    EXPECT_NEAR(run.updates.back().cost(), demo_optimum_, 1e-6 * demo_optimum_) << what;
+  }
+
+  static TempDir* root_;
+  static std::string* long_formula_;
+  static double demo_optimum_;
+  static ServerProcess* server_;
+  std::unique_ptr<v1::ScenePlanner::Stub> stub_;
+};
+
+TempDir* ServiceLimitsTest::root_ = nullptr;
+std::string* ServiceLimitsTest::long_formula_ = nullptr;
+double ServiceLimitsTest::demo_optimum_ = 0;
+ServerProcess* ServiceLimitsTest::server_ = nullptr;
+
+TEST_F(ServiceLimitsTest, CancellingMidStreamStopsThePlannerAndTheNextCallIsServedAtOnce) {
+  Clock::time_point cancelled_at;
+  const PlanRun run = RunPlan(*stub_, LongPlan(), std::chrono::seconds(300),
+                              [&](const v1::PlanUpdate& update, grpc::ClientContext& context) {
+                                if (update.status() == v1::IMPROVED && cancelled_at == Clock::time_point()) {
+                                  cancelled_at = Clock::now();
+                                  context.TryCancel();
+                                }
+                              });
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::CANCELLED) << run.status.error_message();
+  ASSERT_GE(run.updates.size(), 1u);
+  EXPECT_EQ(run.updates.front().status(), v1::IMPROVED);
+  EXPECT_FALSE(run.updates.front().path().empty());
+
+  // The server's planner notices within a fraction of a second and gives its slot back.
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)))
+      << "the cancelled plan still holds its slot";
+  EXPECT_LT(Clock::now() - cancelled_at, std::chrono::seconds(2));
+  // Idle: well under a tenth of a core over a second (a running planner would use a whole one).
+  const long ticks = CpuTicksOverOneSecond();
+  EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
+
+  const PlanRun next = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(30));
+  ExpectDemoOptimal(next, "the call after the cancellation");
+  EXPECT_LT(next.first_update, std::chrono::seconds(2));
+}
+
+TEST_F(ServiceLimitsTest, ShortDeadlineEndsWithDeadlineExceededAfterPathsStreamed) {
+  const PlanRun run = RunPlan(*stub_, LongPlan(), std::chrono::seconds(3));
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << run.status.error_message();
+  ASSERT_GE(run.updates.size(), 1u) << "no path arrived within the deadline";
+  for (const v1::PlanUpdate& update : run.updates) {
+    EXPECT_EQ(update.status(), v1::IMPROVED);
+    EXPECT_FALSE(update.path().empty());
+  }
+  EXPECT_LT(run.duration, std::chrono::seconds(4));
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)))
+      << "the expired plan still holds its slot";
+  const long ticks = CpuTicksOverOneSecond();
+  EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
+}
+
+TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
+  // Gates: two long plans take both running slots.
+  std::vector<std::future<PlanRun>> gates;
+  std::atomic<bool> release{false};
+  for (int i = 0; i < 2; ++i) {
+    gates.push_back(std::async(std::launch::async, [this, &release] {
+      auto stub = NewPlannerStub(server_->address());
+      std::unique_ptr<grpc::ClientContext> context = ContextWithTimeout(std::chrono::seconds(300));
+      PlanRun run;
+      auto reader = stub->Plan(context.get(), LongPlan());
+      v1::PlanUpdate update;
+      while (reader->Read(&update)) {
+        run.updates.push_back(update);
+        if (update.status() == v1::IMPROVED && run.updates.size() == 1) {
+          // Hold the slot until the test has checked the full queue (the plan itself runs for many seconds more).
+          const auto until = Clock::now() + std::chrono::seconds(120);
+          while (!release.load() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          context->TryCancel();
+        }
+      }
+      run.status = reader->Finish();
+      return run;
+    }));
+  }
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 2; }, std::chrono::seconds(60)));
+
+  // Fourteen demo plans queue behind them.
+  std::vector<std::future<PlanRun>> queued;
+  for (int i = 0; i < 14; ++i) {
+    queued.push_back(std::async(std::launch::async, [this] {
+      auto stub = NewPlannerStub(server_->address());
+      return RunPlan(*stub, DemoPlan(), std::chrono::seconds(300));
+    }));
+  }
+  const bool full =
+      WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 2 && s.plans_queued() == 14; },
+                   std::chrono::seconds(30));
+  EXPECT_TRUE(full) << "running " << Stats().plans_running() << ", queued " << Stats().plans_queued();
+
+  // The seventeenth is refused at once, naming the limits.
+  const PlanRun refused = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(10));
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.status.error_message();
+  EXPECT_THAT(refused.status.error_message(), HasSubstr("--max-queued-plans 14"));
+  EXPECT_TRUE(refused.updates.empty());
+  EXPECT_LT(refused.duration, std::chrono::seconds(2));
+
+  // Health and ListScenes answer while the slots and the queue are full.
+  {
+    auto health =
+        grpc::health::v1::Health::NewStub(grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials()));
+    auto context = ContextWithTimeout(std::chrono::seconds(2));
+    grpc::health::v1::HealthCheckResponse response;
+    const grpc::Status status = health->Check(context.get(), grpc::health::v1::HealthCheckRequest(), &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+    context = ContextWithTimeout(std::chrono::seconds(2));
+    v1::ListScenesResponse scenes;
+    EXPECT_TRUE(stub_->ListScenes(context.get(), v1::ListScenesRequest(), &scenes).ok());
+    EXPECT_EQ(scenes.scenes_size(), 2);
+  }
+
+  // Release the gates: they end CANCELLED, and every queued plan runs to the optimum.
+  release.store(true);
+  for (auto& gate : gates) {
+    const PlanRun run = gate.get();
+    EXPECT_EQ(run.status.error_code(), grpc::StatusCode::CANCELLED) << run.status.error_message();
+    EXPECT_GE(run.updates.size(), 1u);
+  }
+  for (size_t i = 0; i < queued.size(); ++i) ExpectDemoOptimal(queued[i].get(), absl::StrCat("queued plan ", i));
+  EXPECT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0 && s.plans_queued() == 0; },
+                           std::chrono::seconds(5)));
+}
+
+TEST_F(ServiceLimitsTest, SixteenConcurrentDemoStreamsAllEndOptimal) {
+  std::vector<std::future<PlanRun>> runs;
+  for (int i = 0; i < 16; ++i) {
+    runs.push_back(std::async(std::launch::async, [this] {
+      auto stub = NewPlannerStub(server_->address());
+      return RunPlan(*stub, DemoPlan(), std::chrono::seconds(300));
+    }));
+  }
+  auto context = ContextWithTimeout(std::chrono::seconds(2));
+  v1::ListScenesResponse scenes;
+  EXPECT_TRUE(stub_->ListScenes(context.get(), v1::ListScenesRequest(), &scenes).ok());
+  for (size_t i = 0; i < runs.size(); ++i) ExpectDemoOptimal(runs[i].get(), absl::StrCat("stream ", i));
+  const v1::ServerStats stats = Stats();
+  EXPECT_EQ(stats.plans_running(), 0u);
+  EXPECT_EQ(stats.plans_queued(), 0u);
+}
+
+}  // namespace
+}  // namespace sgplan
