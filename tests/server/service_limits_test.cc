@@ -64,17 +64,18 @@ class ServiceLimitsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new TempDir();
-    // A large building (about 3.6e5 nodes on 2 floors); a mission over six objects spread through it has 64
-    // automaton states, so the search to the optimum takes seconds while the first path comes at once.
+    // A large building (about 3.6e5 nodes on 2 floors); a mission over seven objects spread through it has 128
+    // automaton states, so even plain A* takes seconds to the optimum (about 5 s here, 5.8e5 expansions) while
+    // the first path comes within a fraction of a second.
     absl::StatusOr<scene::SceneGraph> big =
         scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(300000, 2, /*seed=*/7));
     ASSERT_TRUE(big.ok()) << big.status();
     ASSERT_TRUE(scene::WriteSceneFile(*big, root_->path() + "/big.pb").ok());
     const auto& objects = big->objects();
-    ASSERT_GE(objects.size(), 12u);
+    ASSERT_GE(objects.size(), 14u);
     long_formula_ = new std::string();
-    for (size_t i = 0; i < 6; ++i) {
-      const scene::EntityIndex object = objects[(2 * i + 1) * objects.size() / 12];
+    for (size_t i = 0; i < 7; ++i) {
+      const scene::EntityIndex object = objects[(2 * i + 1) * objects.size() / 14];
       absl::StrAppend(long_formula_, i > 0 ? " & " : "", "F reach(object_", big->entity(object).id, ")");
     }
     absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
@@ -124,7 +125,7 @@ class ServiceLimitsTest : public ::testing::Test {
     request.set_scene_id("big");
     request.set_mission_id("long");
     request.set_start_node(0);
-    request.set_config(v1::ALL);
+    request.set_config(v1::ASTAR);
     return request;
   }
   static v1::PlanRequest DemoPlan() {
