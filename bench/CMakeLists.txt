@@ -16,3 +16,10 @@ target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SO
 add_executable(grpc_hop_bench grpc_hop_bench.cc)
 target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
+
+# Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
+add_executable(sgplan-stream-bench stream_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
+target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server)
+add_dependencies(sgplan-stream-bench sgplan-server)

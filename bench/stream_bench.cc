@@ -1,0 +1,365 @@
+// sgplan-stream-bench: what the service costs on top of the planner. (1) Streaming overhead: one paper mission
+// from one start planned to the optimum in this process (MissionPlanner::Plan on a warm planner) and through a
+// real sgplan-server's Plan stream (warm planner pool), median time to the optimum both ways and their ratio.
+// (2) Concurrency: N simultaneous Plan streams of the demo missions on the demo scene: throughput and p50/p99
+// time to the first and to the optimal solution, as a client sees them.
+//   sgplan-stream-bench [--shared DIR] [--scene Allensville] [--mission 1] [--start 0] [--repeats 5]
+//                       [--streams 64] [--max-plans 0] [--server-bin PATH]
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "core/plan/mission_planner.h"
+#include "core/plan/paper_mission.h"
+#include "core/plan/start_cell.h"
+#include "core/scene/generator.h"
+#include "core/scene/grid_import.h"
+#include "core/scene/native_format.h"
+#include "server/mission_store.h"
+#include "server/scene_registry.h"
+#include "sgplan/v1/scene_planner.grpc.pb.h"
+#include "tests/support/server_process.h"
+
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string shared = SGPLAN_SHARED_DIR;
+  std::string scene = "Allensville";
+  int mission = 1;
+  int start = 0;
+  int repeats = 5;
+  int streams = 64;
+  int max_plans = 0;
+  std::string server_bin;
+};
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t index = std::min(values.size() - 1, static_cast<size_t>(p * static_cast<double>(values.size())));
+  return values[index];
+}
+
+double Median(std::vector<double> values) { return Percentile(std::move(values), 0.5); }
+
+std::unique_ptr<v1::ScenePlanner::Stub> NewStub(const std::string& address) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(256 << 20);
+  args.SetInt("grpc.use_local_subchannel_pool", 1);  // one connection per stub, like independent clients
+  return v1::ScenePlanner::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+}
+
+bool Check(const grpc::Status& status, const char* what) {
+  if (status.ok()) return true;
+  std::fprintf(stderr, "sgplan-stream-bench: %s: %s: %s\n", what, std::to_string(status.error_code()).c_str(),
+               status.error_message().c_str());
+  return false;
+}
+
+struct StreamTimes {
+  bool ok = false;
+  double first_s = 0;    // first update received
+  double optimal_s = 0;  // OPTIMAL update received
+  double cost = 0;
+  double server_search_s = 0;
+  int updates = 0;
+};
+
+StreamTimes TimedPlan(v1::ScenePlanner::Stub& stub, const v1::PlanRequest& request) {
+  StreamTimes times;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
+  const auto start = Clock::now();
+  auto reader = stub.Plan(&context, request);
+  v1::PlanUpdate update;
+  while (reader->Read(&update)) {
+    const double at = Seconds(Clock::now() - start);
+    if (times.updates++ == 0) times.first_s = at;
+    if (update.status() == v1::OPTIMAL) {
+      times.optimal_s = at;
+      times.cost = update.cost();
+      times.server_search_s = update.search_s();
+    }
+  }
+  times.ok = Check(reader->Finish(), "Plan") && times.optimal_s > 0;
+  return times;
+}
+
+// Part 1. Returns false on any failure.
+bool StreamingOverhead(const Options& o, const std::string& server_bin) {
+  namespace plan = ::sgplan::plan;
+  namespace scene = ::sgplan::scene;
+  namespace server = ::sgplan::server;
+  const std::string scene_dir = std::filesystem::path(o.shared + "/data/paper-scenes/" + o.scene).lexically_normal();
+  if (!std::filesystem::exists(scene_dir + "/building.yaml")) {
+    std::printf("streaming overhead: skipped, %s not found (--shared DIR)\n", scene_dir.c_str());
+    return true;
+  }
+  const plan::PaperRadii radii = plan::PaperRadiiFor(o.scene);
+  scene::GridImportOptions grid;
+  grid.robot_radius = radii.robot_radius;
+  grid.default_reach_distance = radii.reach_distance;
+  absl::StatusOr<scene::SceneGraph> graph = scene::ImportReferenceGrid(scene_dir, grid);
+  absl::StatusOr<plan::PaperMission> paper =
+      plan::LoadPaperMission(absl::StrCat(scene_dir, "/missions/", o.mission), o.mission);
+  absl::StatusOr<std::vector<std::array<int32_t, 3>>> starts =
+      plan::LoadPaperStarts(scene_dir + "/initial_positions.yaml");
+  if (!graph.ok() || !paper.ok() || !starts.ok() || o.start >= static_cast<int>(starts->size())) {
+    std::fprintf(stderr, "sgplan-stream-bench: cannot read %s mission %d start %d\n", o.scene.c_str(), o.mission,
+                 o.start);
+    return false;
+  }
+  const auto cell = (*starts)[static_cast<size_t>(o.start)];
+
+  // In process: the same compilation the server does, then a warm planner.
+  server::SceneEntry entry;
+  entry.scene_id = o.scene;
+  entry.graph = std::make_shared<const scene::SceneGraph>(*std::move(graph));
+  server::MissionSpec spec;
+  spec.field = "formula";
+  spec.formula = paper->spot_formula;
+  spec.syntax = sgplan::ltl::Syntax::kSpotPrefix;
+  for (size_t i = 0; i < paper->aliases.size(); ++i) spec.aliases[paper->aliases[i]] = paper->propositions[i];
+  absl::StatusOr<std::shared_ptr<const server::MissionEntry>> mission = server::CompileMissionForScene(entry, spec);
+  if (!mission.ok()) {
+    std::fprintf(stderr, "sgplan-stream-bench: %s\n", std::string(mission.status().message()).c_str());
+    return false;
+  }
+  absl::StatusOr<scene::NodeIndex> start_node = plan::ResolveStartCell(*entry.graph, cell[0], cell[1], cell[2]);
+  auto planner = plan::MissionPlanner::Create(*entry.graph, (*mission)->labeling, (*mission)->propositions,
+                                              (*mission)->dfa, nullptr);
+  if (!start_node.ok() || !planner.ok()) {
+    std::fprintf(stderr, "sgplan-stream-bench: start or planner: %s %s\n", start_node.status().ToString().c_str(),
+                 planner.status().ToString().c_str());
+    return false;
+  }
+  // Through the service.
+  sgplan::testing::ServerProcess process(server_bin, {
+                                                         "--data-root",
+                                                         std::filesystem::path(scene_dir).parent_path(),
+                                                     });
+  if (!process.Start()) {
+    std::fprintf(stderr, "sgplan-stream-bench: the server did not start:\n%s\n", process.output().c_str());
+    return false;
+  }
+  auto stub = NewStub(process.address());
+  {
+    grpc::ClientContext context;
+    v1::LoadSceneRequest load;
+    load.set_scene_id("paper");
+    load.set_path(o.scene);
+    load.set_format(v1::REFERENCE_GRID);
+    load.set_robot_radius(radii.robot_radius);
+    load.set_object_reach_distance(radii.reach_distance);
+    v1::SceneInfo info;
+    if (!Check(stub->LoadScene(&context, load, &info), "LoadScene")) return false;
+  }
+  {
+    grpc::ClientContext context;
+    v1::CompileMissionRequest compile;
+    compile.set_scene_id("paper");
+    compile.set_mission_id("m");
+    compile.set_formula(paper->spot_formula);
+    compile.set_syntax(v1::SPOT_PREFIX);
+    for (size_t i = 0; i < paper->aliases.size(); ++i) {
+      (*compile.mutable_propositions())[paper->aliases[i]] = paper->propositions[i];
+    }
+    v1::Mission reply;
+    if (!Check(stub->CompileMission(&context, compile, &reply), "CompileMission")) return false;
+  }
+  v1::PlanRequest request;
+  request.set_scene_id("paper");
+  request.set_mission_id("m");
+  request.mutable_start_cell()->set_row(cell[0]);
+  request.mutable_start_cell()->set_col(cell[1]);
+  request.mutable_start_cell()->set_floor(cell[2]);
+  // Interleaved (in process, then through the service) so that load from other processes hits both alike.
+  std::vector<double> local_s, service_s, server_search_s, stream_cost_s;
+  double local_cost = 0, service_cost = 0;
+  int updates = 0;
+  for (int i = 0; i <= o.repeats; ++i) {  // run 0 warms the lazy distance fields and the server's pool
+    plan::PlanOptions options;
+    const auto t0 = Clock::now();
+    absl::StatusOr<plan::PlanOutcome> outcome = (*planner)->Plan(*start_node, options, {});
+    const double s = Seconds(Clock::now() - t0);
+    if (!outcome.ok() || outcome->status != plan::SearchStatus::kOptimal) {
+      std::fprintf(stderr, "sgplan-stream-bench: in-process plan did not reach the optimum\n");
+      return false;
+    }
+    local_cost = outcome->best.cost;
+    const StreamTimes t = TimedPlan(*stub, request);
+    if (!t.ok) return false;
+    service_cost = t.cost;
+    updates = t.updates;
+    if (i > 0) {
+      local_s.push_back(s);
+      service_s.push_back(t.optimal_s);
+      server_search_s.push_back(t.server_search_s);
+      stream_cost_s.push_back(t.optimal_s - t.server_search_s);
+    }
+  }
+  process.Stop(SIGTERM, std::chrono::seconds(5));
+
+  const double local = Median(local_s), remote = Median(service_s);
+  std::printf("streaming overhead: %s mission %d start %d (cell %d,%d,%d), config ALL, median of %d warm runs\n",
+              o.scene.c_str(), o.mission, o.start, cell[0], cell[1], cell[2], o.repeats);
+  std::printf("  in-process  MissionPlanner::Plan  %8.1f ms to optimum  cost %.6f\n", 1e3 * local, local_cost);
+  std::printf(
+      "  service     Plan stream (client)  %8.1f ms to optimum  cost %.6f  (%d updates; server search %.1f ms)\n",
+      1e3 * remote, service_cost, updates, 1e3 * Median(server_search_s));
+  std::printf("  fastest run: in-process %.1f ms, service %.1f ms\n", 1e3 * Percentile(local_s, 0),
+              1e3 * Percentile(service_s, 0));
+  // The planner's own time varies with the machine's load; what the service adds on top of its search in the
+  // same run (request, admission, planner lease, wire conversion, streaming) is the stable figure.
+  std::printf("  service cost on top of the server's search: median %.1f ms = %.2f%% of the in-process time\n",
+              1e3 * Median(stream_cost_s), 100.0 * Median(stream_cost_s) / local);
+  std::printf("  ratio service / in-process (medians): %.3f  (overhead %+.1f%%, %+.1f ms)\n", remote / local,
+              100.0 * (remote / local - 1.0), 1e3 * (remote - local));
+  if (std::abs(service_cost - local_cost) > 1e-6 * local_cost) {
+    std::fprintf(stderr, "sgplan-stream-bench: the two optima differ\n");
+    return false;
+  }
+  return true;
+}
+
+// Part 2.
+bool ConcurrentStreams(const Options& o, const std::string& server_bin) {
+  std::vector<std::string> args = {"--max-queued-plans", std::to_string(o.streams)};
+  if (o.max_plans > 0) {
+    args.push_back("--max-plans");
+    args.push_back(std::to_string(o.max_plans));
+  }
+  sgplan::testing::ServerProcess process(server_bin, args);
+  if (!process.Start()) {
+    std::fprintf(stderr, "sgplan-stream-bench: the server did not start:\n%s\n", process.output().c_str());
+    return false;
+  }
+  auto stub = NewStub(process.address());
+  absl::StatusOr<sgplan::scene::SceneGraph> demo = sgplan::scene::DemoScene();
+  if (!demo.ok()) return false;
+  {
+    grpc::ClientContext context;
+    v1::LoadSceneRequest load;
+    load.set_scene_id("demo");
+    sgplan::scene::ToProto(*demo, load.mutable_scene());
+    v1::SceneInfo info;
+    if (!Check(stub->LoadScene(&context, load, &info), "LoadScene")) return false;
+  }
+  struct Mission {
+    const char* formula;
+    uint64_t start;
+  };
+  const Mission missions[] = {{"F(enter(room_20) & F reach(object_32))", 0},
+                              {"F reach(object_14) & G !enter(room_6)", 9000},
+                              {"F reach(object_36) & F reach(object_26) & G !enter(room_33)", 100}};
+  for (int m = 0; m < 3; ++m) {
+    grpc::ClientContext context;
+    v1::CompileMissionRequest compile;
+    compile.set_scene_id("demo");
+    compile.set_mission_id(absl::StrCat("demo-", m));
+    compile.set_formula(missions[m].formula);
+    v1::Mission reply;
+    if (!Check(stub->CompileMission(&context, compile, &reply), "CompileMission")) return false;
+  }
+  auto request_of = [&](int i) {
+    v1::PlanRequest request;
+    request.set_scene_id("demo");
+    request.set_mission_id(absl::StrCat("demo-", i % 3));
+    request.set_start_node(missions[i % 3].start);
+    return request;
+  };
+  // Warm-up: one plan per mission fills the planner pools (their precomputation is not streaming cost).
+  for (int m = 0; m < 3; ++m) {
+    if (!TimedPlan(*stub, request_of(m)).ok) return false;
+  }
+  std::vector<StreamTimes> times(static_cast<size_t>(o.streams));
+  std::vector<std::thread> clients;
+  const auto start = Clock::now();
+  for (int i = 0; i < o.streams; ++i) {
+    clients.emplace_back([&, i] {
+      auto own = NewStub(process.address());
+      times[static_cast<size_t>(i)] = TimedPlan(*own, request_of(i));
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  const double wall = Seconds(Clock::now() - start);
+  process.Stop(SIGTERM, std::chrono::seconds(5));
+  std::vector<double> first, optimal;
+  for (const StreamTimes& t : times) {
+    if (!t.ok) return false;
+    first.push_back(t.first_s);
+    optimal.push_back(t.optimal_s);
+  }
+  std::printf(
+      "concurrent streams: %d Plan streams of the 3 demo missions at once on the demo scene (%zu nodes), "
+      "--max-plans %s, warm planner pools\n",
+      o.streams, demo->num_nodes(), o.max_plans > 0 ? std::to_string(o.max_plans).c_str() : "cores");
+  std::printf("  all optimal in %.3f s: %.1f plans/s\n", wall, o.streams / wall);
+  std::printf("  time to first solution   p50 %7.1f ms   p99 %7.1f ms\n", 1e3 * Percentile(first, 0.5),
+              1e3 * Percentile(first, 0.99));
+  std::printf("  time to optimal solution p50 %7.1f ms   p99 %7.1f ms\n", 1e3 * Percentile(optimal, 0.5),
+              1e3 * Percentile(optimal, 0.99));
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    const bool has_value = i + 1 < argc;
+    auto int_flag = [&](int* out) { return has_value && absl::SimpleAtoi(argv[++i], out) && *out >= 0; };
+    bool ok = true;
+    if (flag == "--shared" && has_value) {
+      o.shared = argv[++i];
+    } else if (flag == "--scene" && has_value) {
+      o.scene = argv[++i];
+    } else if (flag == "--server-bin" && has_value) {
+      o.server_bin = argv[++i];
+    } else if (flag == "--mission") {
+      ok = int_flag(&o.mission);
+    } else if (flag == "--start") {
+      ok = int_flag(&o.start);
+    } else if (flag == "--repeats") {
+      ok = int_flag(&o.repeats) && o.repeats > 0;
+    } else if (flag == "--streams") {
+      ok = int_flag(&o.streams) && o.streams > 0;
+    } else if (flag == "--max-plans") {
+      ok = int_flag(&o.max_plans);
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      std::fprintf(stderr,
+                   "usage: sgplan-stream-bench [--shared DIR] [--scene NAME] [--mission N] [--start N] "
+                   "[--repeats N] [--streams N] [--max-plans N] [--server-bin PATH]\n");
+      return 2;
+    }
+  }
+  std::string server_bin = o.server_bin;
+  if (server_bin.empty()) {
+    server_bin = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();
+  }
+  std::printf("sgplan-stream-bench (%u hardware threads)\n", std::thread::hardware_concurrency());
+  if (!StreamingOverhead(o, server_bin)) return 1;
+  if (!ConcurrentStreams(o, server_bin)) return 1;
+  return 0;
+}
