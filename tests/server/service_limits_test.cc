@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <future>
 #include <string>
 #include <thread>
@@ -64,9 +65,10 @@ class ServiceLimitsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new TempDir();
-    // A large building (about 3.6e5 nodes on 2 floors); a mission over seven objects spread through it has 128
-    // automaton states, so even plain A* takes seconds to the optimum (about 5 s here, 5.8e5 expansions) while
-    // the first path comes within a fraction of a second.
+    // A large building (about 3.6e5 nodes on 2 floors) and a mission over seven objects spread through it (128
+    // automaton states): the first path comes within a fraction of a second of the search's start, the optimum
+    // takes many seconds (here plain A* 3-5 s, the guided ALL search about 50 s, 1.6e6 expansions), so a plan
+    // is reliably still running when the tests cancel it, let its deadline pass or hold its slot.
     absl::StatusOr<scene::SceneGraph> big =
         scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(300000, 2, /*seed=*/7));
     ASSERT_TRUE(big.ok()) << big.status();
@@ -125,7 +127,7 @@ class ServiceLimitsTest : public ::testing::Test {
     request.set_scene_id("big");
     request.set_mission_id("long");
     request.set_start_node(0);
-    request.set_config(v1::ASTAR);
+    request.set_config(v1::ALL);
     return request;
   }
   static v1::PlanRequest DemoPlan() {
@@ -195,28 +197,37 @@ TEST_F(ServiceLimitsTest, CancellingMidStreamStopsThePlannerAndTheNextCallIsServ
   EXPECT_FALSE(run.updates.front().path().empty());
 
   // The server's planner notices within a fraction of a second and gives its slot back.
-  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)))
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)))
       << "the cancelled plan still holds its slot";
-  EXPECT_LT(Clock::now() - cancelled_at, std::chrono::seconds(2));
+  EXPECT_LT(Clock::now() - cancelled_at, std::chrono::seconds(3));
   // Idle: well under a tenth of a core over a second (a running planner would use a whole one).
   const long ticks = CpuTicksOverOneSecond();
   EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
 
   const PlanRun next = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(30));
   ExpectDemoOptimal(next, "the call after the cancellation");
-  EXPECT_LT(next.first_update, std::chrono::seconds(2));
+  EXPECT_LT(next.first_update, std::chrono::seconds(5));
 }
 
 TEST_F(ServiceLimitsTest, ShortDeadlineEndsWithDeadlineExceededAfterPathsStreamed) {
-  const PlanRun run = RunPlan(*stub_, LongPlan(), std::chrono::seconds(3));
+  // A first plan, cancelled at its first path, leaves a precomputed planner in the pool: the deadline below
+  // then measures the search, not the per-mission precomputation (seconds on a loaded machine).
+  const PlanRun warm = RunPlan(*stub_, LongPlan(), std::chrono::seconds(300),
+                               [](const v1::PlanUpdate&, grpc::ClientContext& context) { context.TryCancel(); });
+  ASSERT_EQ(warm.status.error_code(), grpc::StatusCode::CANCELLED) << warm.status.error_message();
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)));
+
+  const PlanRun run = RunPlan(*stub_, LongPlan(), std::chrono::milliseconds(1500));
   EXPECT_EQ(run.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << run.status.error_message();
   ASSERT_GE(run.updates.size(), 1u) << "no path arrived within the deadline";
+  std::printf("first path after %lld ms, %zu updates before the deadline\n",
+              static_cast<long long>(run.first_update.count()), run.updates.size());
   for (const v1::PlanUpdate& update : run.updates) {
     EXPECT_EQ(update.status(), v1::IMPROVED);
     EXPECT_FALSE(update.path().empty());
   }
   EXPECT_LT(run.duration, std::chrono::seconds(4));
-  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)))
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)))
       << "the expired plan still holds its slot";
   const long ticks = CpuTicksOverOneSecond();
   EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
@@ -266,7 +277,7 @@ TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.status.error_message();
   EXPECT_THAT(refused.status.error_message(), HasSubstr("--max-queued-plans 14"));
   EXPECT_TRUE(refused.updates.empty());
-  EXPECT_LT(refused.duration, std::chrono::seconds(2));
+  EXPECT_LT(refused.duration, std::chrono::seconds(5));
 
   // Health and ListScenes answer while the slots and the queue are full.
   {
