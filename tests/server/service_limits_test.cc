@@ -4,6 +4,7 @@
 // --max-queued-plans 14) serves 16 concurrent streams and refuses a 17th with RESOURCE_EXHAUSTED while health
 // checks and ListScenes keep answering. Timing is made deterministic by gates: long plans whose state is
 // observed through GetStats, not by sleeping.
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -231,6 +232,41 @@ TEST_F(ServiceLimitsTest, ShortDeadlineEndsWithDeadlineExceededAfterPathsStreame
       << "the expired plan still holds its slot";
   const long ticks = CpuTicksOverOneSecond();
   EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
+}
+
+TEST_F(ServiceLimitsTest, SigtermDuringAPlanEndsTheStreamAndExitsPromptly) {
+  ServerProcess server(kServer, {"--data-root", root_->path()});
+  ASSERT_TRUE(server.Start()) << server.output();
+  auto stub = NewPlannerStub(server.address());
+  v1::LoadSceneRequest load;
+  load.set_scene_id("big");
+  load.set_path("big.pb");
+  auto context = ContextWithTimeout(std::chrono::seconds(300));
+  v1::SceneInfo info;
+  grpc::Status status = stub->LoadScene(context.get(), load, &info);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("big");
+  compile.set_mission_id("long");
+  compile.set_formula(*long_formula_);
+  context = ContextWithTimeout(std::chrono::seconds(60));
+  v1::Mission mission;
+  status = stub->CompileMission(context.get(), compile, &mission);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+
+  testing::ProcessExit exit;
+  const PlanRun run =
+      RunPlan(*stub, LongPlan(), std::chrono::seconds(300), [&](const v1::PlanUpdate& update, grpc::ClientContext&) {
+        if (update.status() == v1::IMPROVED && !exit.exited && exit.waited.count() == 0) {
+          exit = server.Stop(SIGTERM, std::chrono::seconds(10));
+        }
+      });
+  EXPECT_TRUE(exit.exited) << server.output();
+  EXPECT_EQ(exit.exit_code, 0) << server.output();
+  EXPECT_LT(exit.waited, std::chrono::seconds(3)) << "the running plan held up the shutdown";
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::UNAVAILABLE) << run.status.error_message();
+  ASSERT_GE(run.updates.size(), 1u);
+  EXPECT_NE(run.updates.back().status(), v1::OPTIMAL);
 }
 
 TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
