@@ -46,6 +46,7 @@ struct Options {
   int streams = 64;
   int max_plans = 0;
   std::string server_bin;
+  bool local_thread = false;  // plan in process on a fresh thread per run (as the server does) instead of main
 };
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -196,9 +197,18 @@ bool StreamingOverhead(const Options& o, const std::string& server_bin) {
   int updates = 0;
   for (int i = 0; i <= o.repeats; ++i) {  // run 0 warms the lazy distance fields and the server's pool
     plan::PlanOptions options;
-    const auto t0 = Clock::now();
-    absl::StatusOr<plan::PlanOutcome> outcome = (*planner)->Plan(*start_node, options, {});
-    const double s = Seconds(Clock::now() - t0);
+    absl::StatusOr<plan::PlanOutcome> outcome = absl::UnknownError("not run");
+    double s = 0;
+    auto run_local = [&] {
+      const auto t0 = Clock::now();
+      outcome = (*planner)->Plan(*start_node, options, {});
+      s = Seconds(Clock::now() - t0);
+    };
+    if (o.local_thread) {
+      std::thread(run_local).join();
+    } else {
+      run_local();
+    }
     if (!outcome.ok() || outcome->status != plan::SearchStatus::kOptimal) {
       std::fprintf(stderr, "sgplan-stream-bench: in-process plan did not reach the optimum\n");
       return false;
@@ -332,6 +342,8 @@ int main(int argc, char** argv) {
       o.shared = argv[++i];
     } else if (flag == "--scene" && has_value) {
       o.scene = argv[++i];
+    } else if (flag == "--local-thread") {
+      o.local_thread = true;
     } else if (flag == "--server-bin" && has_value) {
       o.server_bin = argv[++i];
     } else if (flag == "--mission") {
