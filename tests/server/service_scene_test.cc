@@ -300,5 +300,48 @@ TEST(ServiceMessageLimitTest, OversizedRequestIsResourceExhausted) {
   EXPECT_EQ(listed.scenes_size(), 0);
 }
 
+TEST(ServiceSceneBudgetTest, LeastRecentlyUsedSceneIsEvictedBeyondTheMemoryBudget) {
+  // Two demo-sized buildings (about 2.9 MiB each) under a 5 MiB budget: the second load evicts the first.
+  ServerProcess server(kServer, {"--scene-memory-budget-bytes", "5242880"});
+  ASSERT_TRUE(server.Start()) << server.output();
+  auto stub = NewPlannerStub(server.address());
+  auto load = [&](const std::string& id, uint64_t seed, v1::SceneInfo* info) {
+    scene::GeneratorParams params = scene::DemoSceneParams();
+    params.seed = seed;
+    absl::StatusOr<scene::SceneGraph> graph = scene::GenerateBuilding(params);
+    EXPECT_TRUE(graph.ok()) << graph.status();
+    v1::LoadSceneRequest request;
+    request.set_scene_id(id);
+    scene::ToProto(*graph, request.mutable_scene());
+    auto context = ContextWithTimeout(std::chrono::seconds(60));
+    return stub->LoadScene(context.get(), request, info);
+  };
+  v1::SceneInfo first, second;
+  ASSERT_TRUE(load("first", 11, &first).ok());
+  ASSERT_GT(first.memory_bytes(), 5242880u / 2) << "the scenes must not both fit for this test";
+  ASSERT_LT(first.memory_bytes(), 5242880u);
+  ASSERT_TRUE(load("second", 12, &second).ok());
+  EXPECT_NE(first.digest(), second.digest());
+
+  auto get = [&](const std::string& id) {
+    auto context = ContextWithTimeout(std::chrono::seconds(10));
+    v1::GetSceneRequest request;
+    request.set_scene_id(id);
+    v1::SceneInfo info;
+    return stub->GetScene(context.get(), request, &info);
+  };
+  EXPECT_TRUE(get("second").ok());
+  const grpc::Status evicted = get("first");
+  EXPECT_EQ(evicted.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(evicted.error_message(), HasSubstr("'first'"));
+  EXPECT_THAT(evicted.error_message(), HasSubstr("evicted"));
+
+  auto context = ContextWithTimeout(std::chrono::seconds(10));
+  v1::ServerStats stats;
+  ASSERT_TRUE(stub->GetStats(context.get(), v1::GetStatsRequest(), &stats).ok());
+  EXPECT_EQ(stats.scenes_loaded(), 1u);
+  EXPECT_LE(stats.scene_memory_bytes(), 5242880u);
+}
+
 }  // namespace
 }  // namespace sgplan
