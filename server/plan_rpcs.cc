@@ -24,13 +24,20 @@ class RejectedStream final : public grpc::ServerWriteReactor<v1::PlanUpdate> {
 
 plan::PlannerConfig ConfigOf(v1::PlannerConfig config) {
   switch (config) {
-    case v1::NO_LLM: return plan::PlannerConfig::kNoLlm;
-    case v1::ASTAR: return plan::PlannerConfig::kAStar;
-    case v1::OCC: return plan::PlannerConfig::kOcc;
-    case v1::OBJ: return plan::PlannerConfig::kObj;
-    case v1::ROOM: return plan::PlannerConfig::kRoom;
-    case v1::FLR: return plan::PlannerConfig::kFlr;
-    default: return plan::PlannerConfig::kAll;
+    case v1::NO_LLM:
+      return plan::PlannerConfig::kNoLlm;
+    case v1::ASTAR:
+      return plan::PlannerConfig::kAStar;
+    case v1::OCC:
+      return plan::PlannerConfig::kOcc;
+    case v1::OBJ:
+      return plan::PlannerConfig::kObj;
+    case v1::ROOM:
+      return plan::PlannerConfig::kRoom;
+    case v1::FLR:
+      return plan::PlannerConfig::kFlr;
+    default:
+      return plan::PlannerConfig::kAll;
   }
 }
 
@@ -70,10 +77,14 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
 
 v1::PlanStatus StatusOf(plan::SearchStatus status) {
   switch (status) {
-    case plan::SearchStatus::kOptimal: return v1::OPTIMAL;
-    case plan::SearchStatus::kTimeLimit: return v1::TIME_LIMIT;
-    case plan::SearchStatus::kCancelled: return v1::CANCELLED;
-    case plan::SearchStatus::kInfeasible: return v1::INFEASIBLE;
+    case plan::SearchStatus::kOptimal:
+      return v1::OPTIMAL;
+    case plan::SearchStatus::kTimeLimit:
+      return v1::TIME_LIMIT;
+    case plan::SearchStatus::kCancelled:
+      return v1::CANCELLED;
+    case plan::SearchStatus::kInfeasible:
+      return v1::INFEASIBLE;
   }
   return v1::INFEASIBLE;
 }
@@ -184,8 +195,8 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
         options.time_limit_s = copy.time_limit_s() > 0 ? copy.time_limit_s() : config_.max_plan_seconds;
         options.cancel = &sink.cancelled();
         auto send = [&](const plan::PlanUpdate& update) {
-          sink.Send(ToWire(update, *scene->graph, *mission, absl::ToDoubleSeconds(absl::Now() - start),
-                           preprocessing_s, config_name));
+          sink.Send(ToWire(update, *scene->graph, *mission, absl::ToDoubleSeconds(absl::Now() - start), preprocessing_s,
+                           config_name));
         };
         absl::StatusOr<plan::PlanOutcome> outcome = lease->planner->Plan(from, options, send);
         status = outcome.status();
@@ -199,6 +210,12 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
           }
           last.set_status(StatusOf(outcome->status));
           last.set_message(outcome->reason);
+          last.set_preprocessing_s(preprocessing_s);
+          if (!outcome->has_solution && outcome->reason.empty() && outcome->status == plan::SearchStatus::kTimeLimit) {
+            // Without this the client gets a bare TIME_LIMIT with no path and no hint of what to change.
+            last.set_message(absl::StrCat("no solution within the time limit of ", options.time_limit_s, " s (",
+                                          outcome->stats.expansions, " expansions); raise PlanRequest.time_limit_s"));
+          }
           last.set_expansions(outcome->stats.expansions);
           last.set_elapsed_s(absl::ToDoubleSeconds(absl::Now() - start));
           last.set_search_s(outcome->stats.elapsed_s);

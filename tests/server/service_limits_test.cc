@@ -234,6 +234,47 @@ TEST_F(ServiceLimitsTest, ShortDeadlineEndsWithDeadlineExceededAfterPathsStreame
   EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
 }
 
+TEST_F(ServiceLimitsTest, TimeLimitEndsWithTheBestPathSoFar) {
+  // A cold planner spends its first seconds on lazily computed distance fields, which count against the time
+  // limit; warm the pool first so that the limit bounds the search.
+  const PlanRun warm = RunPlan(*stub_, LongPlan(), std::chrono::seconds(300),
+                               [](const v1::PlanUpdate&, grpc::ClientContext& context) { context.TryCancel(); });
+  ASSERT_EQ(warm.status.error_code(), grpc::StatusCode::CANCELLED) << warm.status.error_message();
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)));
+
+  v1::PlanRequest request = LongPlan();
+  request.set_time_limit_s(1.0);
+  const PlanRun run = RunPlan(*stub_, request, std::chrono::seconds(300));
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_FALSE(run.updates.empty());
+  ASSERT_GE(run.updates.size(), 2u) << "only " << v1::PlanStatus_Name(run.updates[0].status()) << ": "
+                                    << run.updates[0].message() << " after " << run.updates[0].search_s()
+                                    << " s of search, " << run.updates[0].preprocessing_s() << " s preprocessing";
+  const v1::PlanUpdate& last = run.updates.back();
+  EXPECT_EQ(last.status(), v1::TIME_LIMIT) << last.message();
+  EXPECT_FALSE(last.path().empty());
+  EXPECT_GT(last.suboptimality_bound(), 1.0);  // not proven optimal
+  EXPECT_LE(last.cost(), run.updates.front().cost());
+  EXPECT_GE(last.search_s(), 1.0);
+  EXPECT_LT(last.search_s(), 3.0);
+  EXPECT_EQ(last.preprocessing_s(), run.updates.front().preprocessing_s());
+
+  // A limit too short for any solution: the final update says so instead of ending bare.
+  request.set_time_limit_s(1e-6);
+  const PlanRun bare = RunPlan(*stub_, request, std::chrono::seconds(60));
+  ASSERT_TRUE(bare.status.ok()) << bare.status.error_message();
+  ASSERT_FALSE(bare.updates.empty());
+  EXPECT_EQ(bare.updates.back().status(), v1::TIME_LIMIT);
+  std::printf("time limit 1e-6 s: %zu updates, final message '%s'\n", bare.updates.size(),
+              bare.updates.back().message().c_str());
+  if (bare.updates.back().path().empty()) {
+    EXPECT_THAT(bare.updates.back().message(), HasSubstr("no solution within the time limit"));
+    EXPECT_THAT(bare.updates.back().message(), HasSubstr("PlanRequest.time_limit_s"));
+  } else {
+    EXPECT_GT(bare.updates.back().suboptimality_bound(), 1.0);
+  }
+}
+
 TEST_F(ServiceLimitsTest, SigtermDuringAPlanEndsTheStreamAndExitsPromptly) {
   ServerProcess server(kServer, {"--data-root", root_->path()});
   ASSERT_TRUE(server.Start()) << server.output();

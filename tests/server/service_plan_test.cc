@@ -363,6 +363,10 @@ TEST_F(ServicePlanTest, RequestErrorsNameTheFieldOrToken) {
   run = RunPlan(*stub_, plan);
   EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(run.status.error_message(), HasSubstr("PlanRequest.time_limit_s"));
+  plan.set_time_limit_s(601);  // over the default --max-plan-seconds 600
+  run = RunPlan(*stub_, plan);
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(run.status.error_message(), HasSubstr("--max-plan-seconds"));
 
   // A demo-scene start cell on a wall: refused with the reason.
   absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
