@@ -4,6 +4,7 @@
 // errors a client can cause, counters that move, and a Plan stream as JSON through server reflection.
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/syntax.h"
 #include "core/plan/mission_planner.h"
@@ -38,6 +40,8 @@ const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 const std::string kReflect = std::string(SGPLAN_SOURCE_DIR) + "/tests/tools/grpc_reflect.py";
 const std::string kPaperScenes =
     std::filesystem::path(std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes").lexically_normal().string();
+
+bool HavePaperScenes() { return std::filesystem::exists(kPaperScenes + "/Allensville/building.yaml"); }
 
 struct DemoMission {
   const char* id;
@@ -73,7 +77,7 @@ class ServicePlanTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     std::vector<std::string> args;
-    if (std::filesystem::exists(kPaperScenes + "/Allensville/building.yaml")) {
+    if (HavePaperScenes()) {
       args = {"--data-root", kPaperScenes};
     }
     server_ = new ServerProcess(kServer, args);
@@ -184,37 +188,44 @@ TEST_F(ServicePlanTest, EveryConfigurationReachesTheSameOptimum) {
   }
 }
 
-TEST_F(ServicePlanTest, PaperMissionFromItsSpotFormulaMatchesTheExactResult) {
-  if (!std::filesystem::exists(kPaperScenes + "/Allensville/building.yaml")) {
-    GTEST_SKIP() << "paper scenes not found under " << kPaperScenes << " (SGPLAN_SHARED_DIR)";
-  }
+// Loads a paper scene (radii from its README), compiles one of its missions from the Spot formula and the
+// ap_desc.yaml aliases, plans from one of its starts and checks the stream against exact-results.json. Returns
+// the request, for further calls from other starts.
+v1::PlanRequest PlanPaperCase(
+    v1::ScenePlanner::Stub& stub, const std::string& scene, int number, int start,
+    const std::function<void(const std::string&, const std::string&, const v1::PlanUpdate&)>& validate) {
+  v1::PlanRequest request;
   absl::StatusOr<std::vector<plan::ExactResult>> exact = plan::LoadExactResults(kPaperScenes + "/exact-results.json");
-  ASSERT_TRUE(exact.ok()) << exact.status();
-  absl::StatusOr<plan::PaperMission> paper = plan::LoadPaperMission(kPaperScenes + "/Allensville/missions/1", 1);
-  ASSERT_TRUE(paper.ok()) << paper.status();
+  EXPECT_TRUE(exact.ok()) << exact.status();
+  absl::StatusOr<plan::PaperMission> paper =
+      plan::LoadPaperMission(absl::StrCat(kPaperScenes, "/", scene, "/missions/", number), number);
+  EXPECT_TRUE(paper.ok()) << paper.status();
   absl::StatusOr<std::vector<std::array<int32_t, 3>>> starts =
-      plan::LoadPaperStarts(kPaperScenes + "/Allensville/initial_positions.yaml");
-  ASSERT_TRUE(starts.ok()) << starts.status();
+      plan::LoadPaperStarts(kPaperScenes + "/" + scene + "/initial_positions.yaml");
+  EXPECT_TRUE(starts.ok()) << starts.status();
+  if (!exact.ok() || !paper.ok() || !starts.ok()) return request;
   std::optional<double> expected;
   for (const plan::ExactResult& r : *exact) {
-    if (r.scene == "Allensville" && r.mission == 1 && r.start == 0) expected = r.optimal_cost;
+    if (r.scene == scene && r.mission == number && r.start == start) expected = r.optimal_cost;
   }
-  ASSERT_TRUE(expected.has_value());
+  EXPECT_TRUE(expected.has_value()) << scene << " " << number << " " << start;
 
+  const plan::PaperRadii radii = plan::PaperRadiiFor(scene);
   v1::LoadSceneRequest load;
-  load.set_scene_id("allensville");
-  load.set_path("Allensville");
+  load.set_scene_id(scene);
+  load.set_path(scene);
   load.set_format(v1::REFERENCE_GRID);
-  load.set_robot_radius(0.15);
-  load.set_object_reach_distance(0.7);
+  load.set_robot_radius(radii.robot_radius);
+  load.set_object_reach_distance(radii.reach_distance);
   auto context = ContextWithTimeout(std::chrono::seconds(120));
   v1::SceneInfo info;
-  grpc::Status status = stub_->LoadScene(context.get(), load, &info);
-  ASSERT_TRUE(status.ok()) << status.error_message();
+  grpc::Status status = stub.LoadScene(context.get(), load, &info);
+  EXPECT_TRUE(status.ok()) << status.error_message();
 
+  const std::string mission_id = absl::StrCat(scene, "-", number);
   v1::CompileMissionRequest compile;
-  compile.set_scene_id("allensville");
-  compile.set_mission_id("allensville-1");
+  compile.set_scene_id(scene);
+  compile.set_mission_id(mission_id);
   compile.set_formula(paper->spot_formula);
   compile.set_syntax(v1::SPOT_PREFIX);
   for (size_t i = 0; i < paper->aliases.size(); ++i) {
@@ -222,26 +233,44 @@ TEST_F(ServicePlanTest, PaperMissionFromItsSpotFormulaMatchesTheExactResult) {
   }
   context = ContextWithTimeout(std::chrono::seconds(60));
   v1::Mission mission;
-  status = stub_->CompileMission(context.get(), compile, &mission);
-  ASSERT_TRUE(status.ok()) << status.error_message();
+  status = stub.CompileMission(context.get(), compile, &mission);
+  EXPECT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(mission.propositions_size(), static_cast<int>(paper->propositions.size()));
 
-  v1::PlanRequest request;
-  request.set_scene_id("allensville");
-  request.set_mission_id("allensville-1");
-  request.mutable_start_cell()->set_row((*starts)[0][0]);
-  request.mutable_start_cell()->set_col((*starts)[0][1]);
-  request.mutable_start_cell()->set_floor((*starts)[0][2]);
-  const PlanRun run = RunPlan(*stub_, request);
-  ExpectAnytimeStream(run, "Allensville mission 1 start 0");
-  ASSERT_FALSE(run.updates.empty());
+  const auto cell = (*starts)[static_cast<size_t>(start)];
+  request.set_scene_id(scene);
+  request.set_mission_id(mission_id);
+  request.mutable_start_cell()->set_row(cell[0]);
+  request.mutable_start_cell()->set_col(cell[1]);
+  request.mutable_start_cell()->set_floor(cell[2]);
+  const PlanRun run = RunPlan(stub, request);
+  const std::string what = absl::StrCat(scene, " mission ", number, " start ", start);
+  EXPECT_TRUE(run.status.ok()) << what << ": " << run.status.error_message();
+  EXPECT_GE(run.updates.size(), 2u) << what;
+  if (run.updates.empty() || !expected) return request;
+  for (size_t i = 0; i + 1 < run.updates.size(); ++i) {
+    EXPECT_EQ(run.updates[i].status(), v1::IMPROVED) << what;
+    EXPECT_LE(run.updates[i + 1].cost(), run.updates[i].cost() + 1e-9) << what;
+  }
   const v1::PlanUpdate& last = run.updates.back();
-  EXPECT_NEAR(last.cost(), *expected, 0.005 * *expected);
-  EXPECT_EQ(last.path(0).cell().row(), (*starts)[0][0]);
-  EXPECT_EQ(last.path(0).cell().col(), (*starts)[0][1]);
-  for (const v1::PlanUpdate& update : run.updates) ExpectValid("allensville", "allensville-1", update);
+  EXPECT_EQ(last.status(), v1::OPTIMAL) << what << ": " << last.message();
+  EXPECT_NEAR(last.cost(), *expected, 0.005 * *expected) << what;
+  EXPECT_EQ(last.path(0).cell().row(), cell[0]) << what;
+  EXPECT_EQ(last.path(0).cell().col(), cell[1]) << what;
+  EXPECT_EQ(last.path(0).cell().floor(), cell[2]) << what;
+  for (const v1::PlanUpdate& update : run.updates) validate(scene, mission_id, update);
+  return request;
+}
+
+TEST_F(ServicePlanTest, PaperMissionFromItsSpotFormulaMatchesTheExactResult) {
+  if (!HavePaperScenes()) GTEST_SKIP() << "paper scenes not found under " << kPaperScenes << " (SGPLAN_SHARED_DIR)";
+  auto validate = [this](const std::string& s, const std::string& m, const v1::PlanUpdate& u) { ExpectValid(s, m, u); };
+  v1::PlanRequest request = PlanPaperCase(*stub_, "Allensville", 1, 0, validate);
 
   // The paper's start 2 lies within the robot radius of an obstacle: refused with the reason and a way out.
+  absl::StatusOr<std::vector<std::array<int32_t, 3>>> starts =
+      plan::LoadPaperStarts(kPaperScenes + "/Allensville/initial_positions.yaml");
+  ASSERT_TRUE(starts.ok()) << starts.status();
   request.mutable_start_cell()->set_row((*starts)[2][0]);
   request.mutable_start_cell()->set_col((*starts)[2][1]);
   const PlanRun refused = RunPlan(*stub_, request);
@@ -250,6 +279,13 @@ TEST_F(ServicePlanTest, PaperMissionFromItsSpotFormulaMatchesTheExactResult) {
   EXPECT_THAT(refused.status.error_message(), HasSubstr("within the robot radius"));
   EXPECT_THAT(refused.status.error_message(), HasSubstr("nearest free cell"));
   EXPECT_TRUE(refused.updates.empty());
+}
+
+TEST_F(ServicePlanTest, ThreeFloorPaperSceneFromStartsOnTwoFloors) {
+  if (!HavePaperScenes()) GTEST_SKIP() << "paper scenes not found under " << kPaperScenes << " (SGPLAN_SHARED_DIR)";
+  auto validate = [this](const std::string& s, const std::string& m, const v1::PlanUpdate& u) { ExpectValid(s, m, u); };
+  PlanPaperCase(*stub_, "Benevolence", 2, 3, validate);  // starts on floor 2
+  PlanPaperCase(*stub_, "Benevolence", 2, 0, validate);  // starts on floor 0
 }
 
 TEST_F(ServicePlanTest, RenderPlanGivesSvgAndPngPerFloor) {
