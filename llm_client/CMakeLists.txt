@@ -20,11 +20,13 @@ add_library(sgplan_llm STATIC
   guidance_generator.cc
   guidance_parser.cc
   llm_config.cc
+  ltl_formula_checker.cc
   mission_translator.cc
   prompt_template.cc
   redis_response_cache.cc
   response_cache.cc
   retry_policy.cc
+  scene_context_builder.cc
   sha256.cc
   sqlite_response_cache.cc
   ${CMAKE_CURRENT_BINARY_DIR}/prompt_files.cc)

@@ -51,7 +51,8 @@ ChatClient::ChatClient(LlmConfig config, HttpTransport* transport, ResponseCache
       random_(std::random_device{}()) {}
 
 ChatClientStats ChatClient::stats() const {
-  return {requests_.load(), http_attempts_.load(), retries_.load(), cache_hits_.load(), failures_.load()};
+  return {requests_.load(),   http_attempts_.load(), retries_.load(),
+          cache_hits_.load(), failures_.load(),      total_tokens_.load()};
 }
 
 std::string ChatClient::Redact(absl::string_view text) const {
@@ -102,6 +103,7 @@ absl::StatusOr<ChatResponse> ChatClient::Complete(ChatRequest request, const Can
     failures_++;
     return RedactStatus(response.status());
   }
+  total_tokens_ += response->usage.total_tokens;
   if (cacheable) {
     CachedAnswer answer{response->content, response->finish_reason, response->usage, absl::Now()};
     if (absl::Status s = cache_->Store(key, answer); !s.ok()) {

@@ -26,7 +26,8 @@ struct ChatClientStats {
   int64_t http_attempts = 0;  // POSTs made
   int64_t retries = 0;        // POSTs after the first, per request
   int64_t cache_hits = 0;
-  int64_t failures = 0;  // Complete() calls that returned an error
+  int64_t failures = 0;      // Complete() calls that returned an error
+  int64_t total_tokens = 0;  // spent by the endpoint (cached answers cost none)
 };
 
 class ChatClient {
@@ -55,7 +56,7 @@ class ChatClient {
   const LogFn log_;
   absl::Mutex random_mutex_;
   std::mt19937_64 random_ ABSL_GUARDED_BY(random_mutex_);
-  std::atomic<int64_t> requests_{0}, http_attempts_{0}, retries_{0}, cache_hits_{0}, failures_{0};
+  std::atomic<int64_t> requests_{0}, http_attempts_{0}, retries_{0}, cache_hits_{0}, failures_{0}, total_tokens_{0};
 };
 
 }  // namespace sgplan::llm

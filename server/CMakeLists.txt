@@ -1,8 +1,12 @@
 # server/: process concerns over core/ and llm_client/ — the gRPC service, its executable and the CLI.
 add_library(sgplan_server_lib STATIC
   admission.cc
+  call_cancellation.cc
   data_roots.cc
   grpc_status.cc
+  guide_import.cc
+  llm_rpcs.cc
+  llm_service_state.cc
   log.cc
   metrics.cc
   path_rpcs.cc
@@ -18,7 +22,7 @@ add_library(sgplan_server_lib STATIC
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
-  sgplan::core sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
+  sgplan::core sgplan::llm sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)

@@ -24,9 +24,12 @@ absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
 
 ltl::Syntax SyntaxOf(v1::FormulaSyntax syntax) {
   switch (syntax) {
-    case v1::SPOT_PREFIX: return ltl::Syntax::kSpotPrefix;
-    case v1::WORD_PREFIX: return ltl::Syntax::kWordPrefix;
-    default: return ltl::Syntax::kInfix;
+    case v1::SPOT_PREFIX:
+      return ltl::Syntax::kSpotPrefix;
+    case v1::WORD_PREFIX:
+      return ltl::Syntax::kWordPrefix;
+    default:
+      return ltl::Syntax::kInfix;
   }
 }
 
@@ -46,8 +49,7 @@ std::string DefaultMissionId(absl::string_view formula_infix) {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const MissionEntry>> CompileMissionForScene(const SceneEntry& scene,
-                                                                          const MissionSpec& spec) {
+absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const SceneEntry& scene, const MissionSpec& spec) {
   if (spec.formula.empty()) return absl::InvalidArgumentError(absl::StrCat(spec.field, " is empty"));
   if (spec.formula.size() > kMaxFormulaBytes) {
     return absl::InvalidArgumentError(
@@ -111,7 +113,7 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
-  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = CompileMissionForScene(**scene, spec);
+  absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
   (*scene)->missions->Put(*mission);
   *response = (*mission)->reply;

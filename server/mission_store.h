@@ -11,10 +11,10 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/guide/guide_table.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/dfa.h"
 #include "core/ltl/syntax.h"
-#include "core/guide/guide_table.h"
 #include "core/plan/mission_planner.h"
 #include "core/scene/labeling.h"
 #include "sgplan/v1/scene_planner.pb.h"
@@ -65,8 +65,8 @@ struct SceneEntry;
 // Parses, binds the atoms to the scene (unknown ids are errors listing the closest ones), labels the scene
 // for the mission's propositions and builds the minimal DFA (full alphabet up to 16 propositions, else
 // over the scene's occurring labels).
-absl::StatusOr<std::shared_ptr<const MissionEntry>> CompileMissionForScene(const SceneEntry& scene,
-                                                                          const MissionSpec& spec);
+// The entry is not yet stored: the caller may add to its reply before MissionStore::Put.
+absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const SceneEntry& scene, const MissionSpec& spec);
 
 class MissionStore {
  public:

@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "llm_client/cancellation.h"
 #include "server/admission.h"
 #include "server/metrics.h"
 #include "server/scene_registry.h"
@@ -20,12 +21,15 @@
 
 namespace sgplan::server {
 
+class LlmServiceState;
+
 // Letters, digits, '-', '_', '.', at most 128 characters (scene and mission ids).
 absl::Status CheckRequestId(absl::string_view id, absl::string_view field);
 
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:
-  explicit ScenePlannerService(const ServerConfig& config);
+  // `llm` null: no endpoint configured, TranslateMission/GenerateGuidance answer FAILED_PRECONDITION.
+  explicit ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm = nullptr);
   ~ScenePlannerService() override;
 
   // Raised at shutdown: running plans stop at once (CANCELLED) so the server can drain.
@@ -44,8 +48,14 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   grpc::ServerUnaryReactor* CompileMission(grpc::CallbackServerContext* context,
                                            const sgplan::v1::CompileMissionRequest* request,
                                            sgplan::v1::Mission* response) override;
+  grpc::ServerUnaryReactor* TranslateMission(grpc::CallbackServerContext* context,
+                                             const sgplan::v1::TranslateMissionRequest* request,
+                                             sgplan::v1::Mission* response) override;
+  grpc::ServerUnaryReactor* GenerateGuidance(grpc::CallbackServerContext* context,
+                                             const sgplan::v1::GenerateGuidanceRequest* request,
+                                             sgplan::v1::Guidance* response) override;
   grpc::ServerWriteReactor<sgplan::v1::PlanUpdate>* Plan(grpc::CallbackServerContext* context,
-                                                        const sgplan::v1::PlanRequest* request) override;
+                                                         const sgplan::v1::PlanRequest* request) override;
   grpc::ServerUnaryReactor* ValidatePath(grpc::CallbackServerContext* context,
                                          const sgplan::v1::ValidatePathRequest* request,
                                          sgplan::v1::ValidatePathResponse* response) override;
@@ -60,8 +70,8 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   grpc::ServerUnaryReactor* Offload(grpc::CallbackServerContext* context, const char* method,
                                     std::function<absl::Status()> work);
   // Finishes at once (cheap calls), logging and counting like Offload.
-  grpc::ServerUnaryReactor* Answer(grpc::CallbackServerContext* context, const char* method,
-                                   const absl::Status& status, absl::Time start);
+  grpc::ServerUnaryReactor* Answer(grpc::CallbackServerContext* context, const char* method, const absl::Status& status,
+                                   absl::Time start);
 
   absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response);
   // Scene and mission of a request, NOT_FOUND naming whichever is missing.
@@ -71,6 +81,10 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
                               sgplan::v1::ValidatePathResponse* response);
   absl::Status DoRenderPlan(const sgplan::v1::RenderPlanRequest& request, sgplan::v1::RenderPlanResponse* response);
   absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response);
+  absl::Status DoTranslateMission(const sgplan::v1::TranslateMissionRequest& request, sgplan::v1::Mission* response,
+                                  const llm::CancellationToken* cancel);
+  absl::Status DoGenerateGuidance(const sgplan::v1::GenerateGuidanceRequest& request, sgplan::v1::Guidance* response,
+                                  const llm::CancellationToken* cancel);
 
   const ServerConfig& config_;
   const absl::Time started_ = absl::Now();
@@ -79,6 +93,7 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   SceneRegistry scenes_;
   Admission plan_admission_;
   Metrics metrics_;
+  std::unique_ptr<LlmServiceState> llm_;
   WorkerPool workers_;  // last: joined first on destruction, while the rest still exists
 };
 

@@ -11,6 +11,7 @@
 #include "core/scene/scene_loader.h"
 #include "server/data_roots.h"
 #include "server/grpc_status.h"
+#include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/scene_planner_service.h"
 
@@ -77,10 +78,11 @@ absl::StatusOr<std::string> ReadWholeFile(const std::string& path, uint64_t max_
 
 }  // namespace
 
-ScenePlannerService::ScenePlannerService(const ServerConfig& config)
+ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm)
     : config_(config),
       scenes_(config.scene_memory_budget_bytes),
       plan_admission_(config.max_plans, config.max_queued_plans),
+      llm_(std::move(llm)),
       workers_(static_cast<int>(config.worker_threads), /*max_queued=*/256) {}
 
 ScenePlannerService::~ScenePlannerService() = default;
@@ -238,6 +240,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
   response->set_expansions(metrics_.expansions.load());
   response->set_llm_requests(metrics_.llm_requests.load());
   response->set_llm_cache_hits(metrics_.llm_cache_hits.load());
+  if (llm_ != nullptr) FillLlmStats(*llm_, response);
   const auto scenes = scenes_.List();
   response->set_scenes_loaded(static_cast<uint32_t>(scenes.size()));
   response->set_scene_memory_bytes(scenes_.memory_bytes());

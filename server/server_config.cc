@@ -1,10 +1,12 @@
 #include "server/server_config.h"
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <thread>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -51,7 +53,48 @@ struct Option {
   const char* value_name;
   const char* help;
   std::function<absl::Status(ServerConfig&, absl::string_view, bool from_env)> apply;
+  const char* fallback_env = nullptr;  // read when `env` is unset (e.g. OPENAI_BASE_URL)
 };
+
+absl::Status ParseSeconds(absl::string_view text, double max, absl::Duration* out) {
+  double seconds = 0;
+  if (!absl::SimpleAtod(text, &seconds) || !(seconds > 0) || seconds > max) {
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not a number of seconds in (0, ", max, "]"));
+  }
+  *out = absl::Seconds(seconds);
+  return absl::OkStatus();
+}
+
+// "none", "sqlite:///abs.db", "redis://host:port[/db]" or a plain path (made absolute, sqlite).
+absl::StatusOr<std::string> CacheUrlOf(absl::string_view value) {
+  if (value == "none" || absl::StartsWith(value, "redis://")) return std::string(value);
+  if (absl::StartsWith(value, "sqlite://")) {
+    if (value.size() == std::string_view("sqlite://").size()) {
+      return absl::InvalidArgumentError(absl::StrCat("'", value, "' lacks the database path"));
+    }
+    return std::string(value);
+  }
+  if (value.find("://") != absl::string_view::npos) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("'", value, "' is not none, a sqlite path, sqlite:///PATH or redis://HOST:PORT[/DB]"));
+  }
+  std::error_code error;
+  const std::filesystem::path path = std::filesystem::absolute(std::filesystem::path(std::string(value)), error);
+  if (error) return absl::InvalidArgumentError(absl::StrCat("'", value, "' is not a usable path"));
+  return absl::StrCat("sqlite://", path.string());
+}
+
+// The first line of the key file; its content never appears in an error.
+absl::StatusOr<llm::SecretString> ReadKeyFile(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    return absl::InvalidArgumentError(absl::StrCat("'", path, "' cannot be read"));
+  }
+  const std::string key(absl::StripAsciiWhitespace(line));
+  if (key.empty()) return absl::InvalidArgumentError(absl::StrCat("'", path, "' has an empty first line"));
+  return llm::SecretString(key);
+}
 
 const std::vector<Option>& Options() {
   static const std::vector<Option> options = {
@@ -61,8 +104,7 @@ const std::vector<Option>& Options() {
          c.listen_address = std::string(v);
          return absl::OkStatus();
        }},
-      {"--data-root", "SGPLAN_DATA_ROOTS", "DIR",
-       "directory LoadScene paths may read; repeatable (env: a:b:c)",
+      {"--data-root", "SGPLAN_DATA_ROOTS", "DIR", "directory LoadScene paths may read; repeatable (env: a:b:c)",
        [](ServerConfig& c, absl::string_view v, bool from_env) {
          const std::vector<absl::string_view> roots =
              from_env ? absl::StrSplit(v, ':', absl::SkipEmpty()) : std::vector<absl::string_view>{v};
@@ -113,12 +155,76 @@ const std::vector<Option>& Options() {
       {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
        "threads for scene imports, compiles, renders and LLM calls (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},
+      {"--llm-base-url", "SGPLAN_LLM_BASE_URL", "URL",
+       "OpenAI-compatible endpoint, e.g. https://api.openai.com/v1 (default: none, no LLM RPCs)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         if (!absl::StartsWith(v, "http://") && !absl::StartsWith(v, "https://")) {
+           return absl::InvalidArgumentError(absl::StrCat("'", v, "' must start with http:// or https://"));
+         }
+         c.llm.base_url = std::string(v);
+         return absl::OkStatus();
+       },
+       "OPENAI_BASE_URL"},
+      {"--llm-model", "SGPLAN_LLM_MODEL", "NAME", "chat model (default gpt-4)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.llm.model = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--llm-api-key-file", "SGPLAN_LLM_API_KEY_FILE", "FILE",
+       "file whose first line is the API key (else OPENAI_API_KEY; none for local servers)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.llm_api_key_file = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--llm-cache", "SGPLAN_LLM_CACHE", "CACHE",
+       "response cache: none, a sqlite path, or redis://HOST:PORT[/DB] (default: STATE_DIR/llm_cache.db)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         absl::StatusOr<std::string> url = CacheUrlOf(v);
+         if (!url.ok()) return url.status();
+         c.llm_cache = *std::move(url);
+         return absl::OkStatus();
+       },
+       "SGPLAN_LLM_CACHE_URL"},
+      {"--llm-timeout-s", "SGPLAN_LLM_TIMEOUT_S", "S", "per HTTP attempt (default 120)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseSeconds(v, 3600, &c.llm.request_timeout); }},
+      {"--llm-max-attempts", "SGPLAN_LLM_MAX_ATTEMPTS", "N",
+       "HTTP attempts per LLM request, with backoff on 429/5xx/timeouts (default 4)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<int>(v, 1, 20, &c.llm.retry.max_attempts); }},
+      {"--llm-translation-attempts", "SGPLAN_LLM_TRANSLATION_ATTEMPTS", "N",
+       "formula candidates per translation before giving up (default 3)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<int>(v, 1, 10, &c.llm.translation_attempts);
+       }},
+      {"--llm-concurrency", "SGPLAN_LLM_CONCURRENCY", "N", "guidance requests in flight at once (default 4)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<int>(v, 1, 64, &c.llm.guidance_concurrency);
+       }},
   };
   return options;
 }
 
 absl::Status Named(absl::string_view source, const absl::Status& status) {
   return absl::InvalidArgumentError(absl::StrCat(source, ": ", status.message()));
+}
+
+// Key, cache default and a final consistency check, once every row is applied.
+absl::Status FinishLlmSettings(const char* (*getenv)(const char*), ServerConfig& config) {
+  if (!config.llm_api_key_file.empty()) {
+    absl::StatusOr<llm::SecretString> key = ReadKeyFile(config.llm_api_key_file);
+    if (!key.ok()) return Named("--llm-api-key-file", key.status());
+    config.llm.api_key = *std::move(key);
+  } else if (const char* key = getenv("OPENAI_API_KEY"); key != nullptr && *key != '\0') {
+    config.llm.api_key = llm::SecretString(std::string(absl::StripAsciiWhitespace(key)));
+  }
+  if (config.llm_cache.empty()) {
+    config.llm.cache_url = config.state_dir.empty() ? "" : absl::StrCat("sqlite://", config.state_dir, "/llm_cache.db");
+  } else {
+    config.llm.cache_url = config.llm_cache == "none" ? "" : config.llm_cache;
+  }
+  if (!LlmEnabled(config)) return absl::OkStatus();
+  if (config.llm.model.empty()) return absl::InvalidArgumentError("--llm-model: the model name is empty");
+  if (absl::Status s = llm::ValidateLlmConfig(config.llm); !s.ok()) return Named("LLM settings", s);
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -131,20 +237,27 @@ std::string ServerUsage(const char* program) {
   for (const Option& option : Options()) {
     const std::string left = absl::StrCat(option.flag, " ", option.value_name);
     absl::StrAppend(&text, "  ", left, std::string(left.size() < 26 ? 26 - left.size() : 1, ' '), option.help,
-                    option.env ? absl::StrCat("  [", option.env, "]") : "", "\n");
+                    option.env ? absl::StrCat("  [", option.env,
+                                              option.fallback_env ? absl::StrCat(" or ", option.fallback_env) : "", "]")
+                               : "",
+                    "\n");
   }
   absl::StrAppend(&text, "  --help                    print this text and exit\n");
   return text;
 }
 
-absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
-                                               const char* (*getenv)(const char*)) {
+absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv, const char* (*getenv)(const char*)) {
   ServerConfig config;
   for (const Option& option : Options()) {
     if (option.env == nullptr) continue;
-    const char* value = getenv(option.env);
+    const char* name = option.env;
+    const char* value = getenv(name);
+    if ((value == nullptr || *value == '\0') && option.fallback_env != nullptr) {
+      name = option.fallback_env;
+      value = getenv(name);
+    }
     if (value == nullptr || *value == '\0') continue;
-    if (absl::Status s = option.apply(config, value, /*from_env=*/true); !s.ok()) return Named(option.env, s);
+    if (absl::Status s = option.apply(config, value, /*from_env=*/true); !s.ok()) return Named(name, s);
   }
 
   bool data_roots_from_flags = false;
@@ -177,6 +290,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
     if (absl::Status s = option->apply(config, value, /*from_env=*/false); !s.ok()) return Named(option->flag, s);
   }
   if (config.max_plans == 0) config.max_plans = std::max(1u, std::thread::hardware_concurrency());
+  if (absl::Status s = FinishLlmSettings(getenv, config); !s.ok()) return s;
   return config;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "llm_client/llm_config.h"
 #include "server/log.h"
 
 namespace sgplan::server {
@@ -16,20 +17,27 @@ struct ServerConfig {
   std::string listen_address = "127.0.0.1:50051";
   std::vector<std::string> data_roots;  // canonical absolute paths, each an existing directory
   LogLevel log_level = LogLevel::kInfo;
-  uint32_t max_plans = 0;               // concurrent Plan calls; 0 = number of cores
-  uint32_t max_queued_plans = 64;       // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
-  uint64_t max_message_bytes = 64ull << 20;  // largest request accepted
-  double max_plan_seconds = 600;        // cap on PlanRequest.time_limit_s (0 there = this cap)
-  std::string state_dir;                // LLM cache and other persistent state; "" = none
+  uint32_t max_plans = 0;                           // concurrent Plan calls; 0 = number of cores
+  uint32_t max_queued_plans = 64;                   // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
+  uint64_t max_message_bytes = 64ull << 20;         // largest request accepted
+  double max_plan_seconds = 600;                    // cap on PlanRequest.time_limit_s (0 there = this cap)
+  std::string state_dir;                            // LLM cache and other persistent state; "" = none
   uint64_t scene_memory_budget_bytes = 8ull << 30;  // loaded scenes beyond it are evicted, least recently used first
-  uint32_t worker_threads = 4;          // threads for scene imports, compiles, renders and LLM calls
+  uint32_t worker_threads = 4;                      // threads for scene imports, compiles, renders and LLM calls
+  // The LLM endpoint for TranslateMission / GenerateGuidance. llm.base_url empty = none configured: those
+  // RPCs answer FAILED_PRECONDITION. The key (from --llm-api-key-file or OPENAI_API_KEY) is read at start.
+  llm::LlmConfig llm;
+  std::string llm_api_key_file;
+  std::string llm_cache;  // as given: "none", a sqlite path or URL, redis://host:port[/db]; "" = default
   bool show_help = false;
 };
 
+// True when an LLM endpoint is configured.
+inline bool LlmEnabled(const ServerConfig& config) { return !config.llm.base_url.empty(); }
+
 // Reads the SGPLAN_* variables through `getenv`, then the flags in argv[1..]. Returns
 // InvalidArgument naming the flag or variable on any problem.
-absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
-                                               const char* (*getenv)(const char*));
+absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv, const char* (*getenv)(const char*));
 
 // The --help text.
 std::string ServerUsage(const char* program);

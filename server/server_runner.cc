@@ -13,6 +13,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "grpc/health/v1/health.pb.h"
+#include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/scene_planner_service.h"
 
@@ -38,7 +39,14 @@ absl::Status RunServer(const ServerConfig& config) {
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
-  ScenePlannerService service(config);
+  // The LLM side is built before listening so a bad cache setting stops the start, not a later call.
+  std::unique_ptr<LlmServiceState> llm;
+  if (LlmEnabled(config)) {
+    absl::StatusOr<std::unique_ptr<LlmServiceState>> state = LlmServiceState::Create(config.llm);
+    if (!state.ok()) return state.status();
+    llm = *std::move(state);
+  }
+  ScenePlannerService service(config, std::move(llm));
   grpc::ServerBuilder builder;
   int selected_port = 0;
   builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &selected_port);
@@ -61,7 +69,11 @@ absl::Status RunServer(const ServerConfig& config) {
   Log(LogLevel::kInfo, "serving",
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
-       {"data_roots", absl::StrJoin(config.data_roots, ":")}});
+       {"data_roots", absl::StrJoin(config.data_roots, ":")},
+       {"llm", LlmEnabled(config) ? absl::StrCat(config.llm.base_url, " model=", config.llm.model,
+                                                 " key=", config.llm.api_key.empty() ? "none" : "set", " cache=",
+                                                 config.llm.cache_url.empty() ? "none" : config.llm.cache_url)
+                                  : "none"}});
   signal_received.acquire();
 
   Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});

@@ -2,6 +2,7 @@
 // guidance, stats.
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <google/protobuf/util/json_util.h>
@@ -18,11 +19,12 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 void PrintSceneInfo(const v1::SceneInfo& info) {
-  std::printf("scene %s  digest %.12s  nodes %llu  edges %llu  floors %u  rooms %u  objects %u  memory %.1f MiB"
-              "  load %.3f s\n",
-              info.scene_id().c_str(), info.digest().c_str(), static_cast<unsigned long long>(info.num_nodes()),
-              static_cast<unsigned long long>(info.num_edges()), info.num_floors(), info.num_rooms(),
-              info.num_objects(), info.memory_bytes() / 1048576.0, info.load_seconds());
+  std::printf(
+      "scene %s  digest %.12s  nodes %llu  edges %llu  floors %u  rooms %u  objects %u  memory %.1f MiB"
+      "  load %.3f s\n",
+      info.scene_id().c_str(), info.digest().c_str(), static_cast<unsigned long long>(info.num_nodes()),
+      static_cast<unsigned long long>(info.num_edges()), info.num_floors(), info.num_rooms(), info.num_objects(),
+      info.memory_bytes() / 1048576.0, info.load_seconds());
 }
 
 int SceneLoad(const GlobalOptions& options, const std::vector<std::string>& raw) {
@@ -161,12 +163,17 @@ int MissionCompile(const GlobalOptions& options, const std::vector<std::string>&
   return kExitOk;
 }
 
+// SCENE and TEXT as positionals or as --scene / --text.
 int MissionTranslate(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  auto args = ParseArgs(raw, {"id"}, {"json"});
-  if (!args.ok() || args->positionals.size() != 2) return ReportUsage("mission translate", "give SCENE_ID and TEXT");
+  auto args = ParseArgs(raw, {"id", "scene", "text"}, {"json"});
+  if (!args.ok()) return ReportUsage("mission translate", std::string(args.status().message()));
+  std::vector<std::string> values = args->positionals;
+  if (auto text = args->Get("text")) values.insert(values.begin(), *text);
+  if (auto scene = args->Get("scene")) values.insert(values.begin(), *scene);
+  if (values.size() != 2) return ReportUsage("mission translate", "give SCENE_ID and TEXT (or --scene S --text T)");
   v1::TranslateMissionRequest request;
-  request.set_scene_id(args->positionals[0]);
-  request.set_text(args->positionals[1]);
+  request.set_scene_id(values[0]);
+  request.set_text(values[1]);
   request.set_mission_id(args->Get("id").value_or(""));
   grpc::ClientContext context;
   v1::Mission mission;
@@ -174,24 +181,79 @@ int MissionTranslate(const GlobalOptions& options, const std::vector<std::string
   if (!status.ok()) return ReportRpcError("mission translate", status);
   if (args->Has("json")) {
     std::printf("%s\n", ToJsonLine(mission).c_str());
-  } else {
-    PrintMission(mission);
+    return kExitOk;
   }
+  if (!mission.grounded_text().empty()) std::printf("grounded: %s\n", mission.grounded_text().c_str());
+  PrintMission(mission);
+  const v1::LlmUsage& usage = mission.llm_usage();
+  std::printf("  llm: %u requests, %u cache hits, %llu tokens\n", usage.requests(), usage.cache_hits(),
+              static_cast<unsigned long long>(usage.total_tokens()));
   return kExitOk;
 }
 
+std::optional<std::string> ReadLocalFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// SCENE and MISSION as positionals or as --scene / --mission; --import FILE (llm_heuristic.yaml) with
+// optional --automaton FILE (its automaton.aut) and --aliases p1=enter(room_2),..; --yaml prints the table.
 int Guidance(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  if (raw.size() != 2) return ReportUsage("guidance", "give SCENE_ID and MISSION_ID");
+  auto args = ParseArgs(raw, {"scene", "mission", "import", "automaton", "aliases"}, {"yaml", "json"});
+  if (!args.ok()) return ReportUsage("guidance", std::string(args.status().message()));
+  std::vector<std::string> values = args->positionals;
+  if (auto mission = args->Get("mission")) values.insert(values.begin(), *mission);
+  if (auto scene = args->Get("scene")) values.insert(values.begin(), *scene);
+  if (values.size() != 2) return ReportUsage("guidance", "give SCENE_ID and MISSION_ID (or --scene S --mission M)");
   v1::GenerateGuidanceRequest request;
-  request.set_scene_id(raw[0]);
-  request.set_mission_id(raw[1]);
+  request.set_scene_id(values[0]);
+  request.set_mission_id(values[1]);
+  request.set_include_yaml(args->Has("yaml"));
+  if (auto file = args->Get("import")) {
+    std::optional<std::string> text = ReadLocalFile(*file);
+    if (!text) return ReportUsage("guidance", "cannot read " + *file);
+    request.set_reference_guide_yaml(*text);
+  }
+  if (auto file = args->Get("automaton")) {
+    std::optional<std::string> text = ReadLocalFile(*file);
+    if (!text) return ReportUsage("guidance", "cannot read " + *file);
+    request.set_reference_automaton_hoa(*text);
+  }
+  if (auto aliases = args->Get("aliases")) {
+    for (absl::string_view pair : absl::StrSplit(*aliases, ',', absl::SkipWhitespace())) {
+      std::vector<std::string> parts = absl::StrSplit(pair, absl::MaxSplits('=', 1));
+      if (parts.size() != 2) return ReportUsage("guidance", "--aliases takes p1=enter(room_2),p2=...");
+      (*request.mutable_reference_propositions())[parts[0]] = parts[1];
+    }
+  }
   grpc::ClientContext context;
   v1::Guidance guidance;
   const grpc::Status status = PlannerStub(options)->GenerateGuidance(&context, request, &guidance);
   if (!status.ok()) return ReportRpcError("guidance", status);
-  std::printf("guidance for %s: %d entries, %u prompts, %u cache hits, %u calls dropped\n",
-              guidance.mission_id().c_str(), guidance.entries_size(), guidance.prompts_sent(), guidance.cache_hits(),
-              guidance.calls_dropped());
+  if (args->Has("json")) {
+    std::printf("%s\n", ToJsonLine(guidance).c_str());
+    return kExitOk;
+  }
+  if (guidance.imported()) {
+    std::printf("guidance for %s imported: %d entries, %u reference entries on unreached states dropped\n",
+                guidance.mission_id().c_str(), guidance.entries_size(), guidance.calls_dropped());
+  } else {
+    std::printf(
+        "guidance for %s: %d entries; %u prompts (%u answered, %u failed, %u cache hits); calls %u kept, %u dropped "
+        "(%u invalid, %u unknown ids); %llu tokens\n",
+        guidance.mission_id().c_str(), guidance.entries_size(), guidance.prompts_sent(), guidance.prompts_answered(),
+        guidance.prompts_failed(), guidance.cache_hits(), guidance.calls_kept(), guidance.calls_dropped(),
+        guidance.calls_dropped_invalid(), guidance.calls_dropped_unknown(),
+        static_cast<unsigned long long>(guidance.llm_usage().total_tokens()));
+    if (!guidance.first_error().empty()) std::printf("  first error: %s\n", guidance.first_error().c_str());
+  }
+  if (args->Has("yaml")) {
+    std::printf("%s", guidance.guide_yaml().c_str());
+    return kExitOk;
+  }
   for (const auto& entry : guidance.entries()) {
     std::printf("  room_%llu state %u:", static_cast<unsigned long long>(entry.room_id()), entry.automaton_state());
     for (const auto& call : entry.calls()) {
@@ -217,16 +279,26 @@ int Stats(const GlobalOptions& options, const std::vector<std::string>& raw) {
 
 std::vector<CliCommand> ServiceCommands() {
   return {
-      {{"scene", "load"}, "PATH | --inline FILE [--id ID] [--format F] [--robot-radius M] [--reach M]",
-       "load a scene (server-side path under a data root, or a local native file)", SceneLoad},
+      {{"scene", "load"},
+       "PATH | --inline FILE [--id ID] [--format F] [--robot-radius M] [--reach M]",
+       "load a scene (server-side path under a data root, or a local native file)",
+       SceneLoad},
       {{"scene", "list"}, "", "list loaded scenes", SceneList},
       {{"scene", "show"}, "SCENE_ID [--json]", "a scene's summary and attribute hierarchy", SceneShow},
       {{"scene", "delete"}, "SCENE_ID", "unload a scene", SceneDelete},
-      {{"mission", "compile"}, "SCENE_ID FORMULA [--syntax S] [--aliases p1=..,..] [--id ID] [--json]",
-       "compile an LTL formula to an automaton (no LLM)", MissionCompile},
-      {{"mission", "translate"}, "SCENE_ID TEXT [--id ID] [--json]", "translate natural language with the LLM",
+      {{"mission", "compile"},
+       "SCENE_ID FORMULA [--syntax S] [--aliases p1=..,..] [--id ID] [--json]",
+       "compile an LTL formula to an automaton (no LLM)",
+       MissionCompile},
+      {{"mission", "translate"},
+       "SCENE_ID TEXT | --scene S --text T [--id ID] [--json]",
+       "translate natural language with the LLM (prints every attempt and the checker's verdict)",
        MissionTranslate},
-      {{"guidance"}, "SCENE_ID MISSION_ID", "generate the LLM heuristic guides for a mission", Guidance},
+      {{"guidance"},
+       "SCENE_ID MISSION_ID | --scene S --mission M [--import llm_heuristic.yaml [--automaton A.aut] "
+       "[--aliases p1=..]] [--yaml] [--json]",
+       "generate the LLM heuristic guides for a mission (or import a reference table)",
+       Guidance},
       {{"stats"}, "", "the server's counters", Stats},
   };
 }
