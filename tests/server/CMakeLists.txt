@@ -4,3 +4,6 @@ sgplan_add_test(admission_test unit SOURCES admission_test.cc LIBS sgplan::serve
 sgplan_add_test(grpc_status_test unit SOURCES grpc_status_test.cc LIBS sgplan::server)
 sgplan_add_test(server_process_test integration SOURCES server_process_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(server_process_test sgplan-server sgplan)
+sgplan_add_test(llm_rpcs_test integration SOURCES llm_rpcs_test.cc
+  LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_llm_paper_fixture)
+add_dependencies(llm_rpcs_test sgplan-server sgplan)
