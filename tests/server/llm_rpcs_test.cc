@@ -464,18 +464,24 @@ TEST_F(LlmRpcsTest, PaperMissionTranslatesToTheSpotFormulaAndPlansWithTheReferen
   ASSERT_TRUE(imported.ok()) << imported.error_message();
   EXPECT_TRUE(guidance.imported());
   EXPECT_GT(guidance.entries_size(), 0);
+  EXPECT_EQ(guidance.calls_dropped(), 0u) << "reference states that the mission never reaches";
   EXPECT_EQ(mock_.request_count(), 2) << "importing asked the LLM";
 
-  // Without the automaton the reference state numbers do not fit this mission's automaton.
+  // Without the automaton the reference's own state numbers are taken as the mission's: another table
+  // (automaton.aut starts in state 2, the mission's automaton elsewhere), or an error when they do not fit.
+  const v1::Guidance mapped = guidance;
   import.clear_reference_automaton_hoa();
-  grpc::ClientContext bad_context;
-  const grpc::Status unmapped = stub_->GenerateGuidance(&bad_context, import, &guidance);
-  if (!unmapped.ok()) {
+  grpc::ClientContext unmapped_context;
+  v1::Guidance unmapped_guidance;
+  const grpc::Status unmapped = stub_->GenerateGuidance(&unmapped_context, import, &unmapped_guidance);
+  if (unmapped.ok()) {
+    EXPECT_NE(unmapped_guidance.SerializeAsString(), mapped.SerializeAsString());
+  } else {
     EXPECT_EQ(unmapped.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_TRUE(absl::StrContains(unmapped.error_message(), "reference_guide_yaml")) << unmapped.error_message();
   }
 
-  // Re-import with the mapping (the failed call above stored nothing; a succeeded one would be replaced).
+  // Re-import with the mapping: the table Plan uses is the last one stored.
   import.set_reference_automaton_hoa(llm::testing::ReadFileText(paper->dir + "/automaton.aut"));
   grpc::ClientContext reimport_context;
   ASSERT_TRUE(stub_->GenerateGuidance(&reimport_context, import, &guidance).ok());
