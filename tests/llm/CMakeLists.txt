@@ -28,3 +28,5 @@ sgplan_add_test(llm_mission_translation_test unit SOURCES mission_translation_te
 sgplan_add_test(llm_guidance_parser_test unit SOURCES guidance_parser_test.cc LIBS sgplan::llm)
 sgplan_add_test(llm_guidance_generation_test unit SOURCES guidance_generation_test.cc
   LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
+sgplan_add_test(llm_ltl_formula_checker_test unit SOURCES ltl_formula_checker_test.cc
+  LIBS sgplan::llm sgplan_llm_paper_fixture)

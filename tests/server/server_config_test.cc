@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -71,6 +72,73 @@ TEST_F(ServerConfigTest, RejectsUnknownFlagsAndBadValues) {
   EXPECT_NE(Parse({"--listen", "nohost"}).status().message().find("HOST:PORT"), std::string::npos);
   EXPECT_NE(Parse({"--listen", "h:70000"}).status().message().find("HOST:PORT"), std::string::npos);
   EXPECT_NE(Parse({"--log-level", "loud"}).status().message().find("--log-level"), std::string::npos);
+}
+
+TEST_F(ServerConfigTest, NoLlmEndpointByDefault) {
+  auto config = Parse({});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_FALSE(LlmEnabled(*config));
+  EXPECT_TRUE(config->llm.cache_url.empty());
+}
+
+TEST_F(ServerConfigTest, LlmRowsFromFlagsAndEnvironment) {
+  env_["OPENAI_BASE_URL"] = "http://127.0.0.1:8000/v1";
+  env_["OPENAI_API_KEY"] = "sk-env";
+  env_["SGPLAN_LLM_CONCURRENCY"] = "7";
+  auto config = Parse({"--llm-model", "gpt-4o", "--llm-timeout-s", "30", "--llm-max-attempts", "2",
+                       "--llm-translation-attempts", "5", "--state-dir", "/var/lib/sgplan"});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_TRUE(LlmEnabled(*config));
+  EXPECT_EQ(config->llm.base_url, "http://127.0.0.1:8000/v1");
+  EXPECT_EQ(config->llm.model, "gpt-4o");
+  EXPECT_EQ(config->llm.api_key.Reveal(), "sk-env");
+  EXPECT_EQ(config->llm.request_timeout, absl::Seconds(30));
+  EXPECT_EQ(config->llm.retry.max_attempts, 2);
+  EXPECT_EQ(config->llm.translation_attempts, 5);
+  EXPECT_EQ(config->llm.guidance_concurrency, 7);
+  EXPECT_EQ(config->llm.cache_url, "sqlite:///var/lib/sgplan/llm_cache.db");
+  // SGPLAN_LLM_BASE_URL wins over OPENAI_BASE_URL, a flag over both.
+  env_["SGPLAN_LLM_BASE_URL"] = "https://api.example.com/v1";
+  EXPECT_EQ(Parse({})->llm.base_url, "https://api.example.com/v1");
+  EXPECT_EQ(Parse({"--llm-base-url", "http://localhost:1/v1"})->llm.base_url, "http://localhost:1/v1");
+}
+
+TEST_F(ServerConfigTest, LlmCacheSettings) {
+  EXPECT_EQ(Parse({"--llm-cache", "redis://cache:6379/2"})->llm.cache_url, "redis://cache:6379/2");
+  EXPECT_EQ(Parse({"--llm-cache", "/tmp/c.db"})->llm.cache_url, "sqlite:///tmp/c.db");
+  EXPECT_EQ(Parse({"--llm-cache", "none", "--state-dir", "/tmp"})->llm.cache_url, "");
+  auto bad = Parse({"--llm-cache", "memcached://x"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("--llm-cache"), std::string::npos) << bad.status();
+}
+
+TEST_F(ServerConfigTest, LlmKeyFileIsReadAtStartAndNeverQuoted) {
+  const std::string path = (std::filesystem::temp_directory_path() / "sgplan_config_test_key").string();
+  std::ofstream(path) << "  sk-from-file  \nsecond line\n";
+  env_["OPENAI_API_KEY"] = "sk-env";
+  auto config = Parse({"--llm-base-url", "http://127.0.0.1:9/v1", "--llm-api-key-file", path.c_str()});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->llm.api_key.Reveal(), "sk-from-file");
+  std::filesystem::remove(path);
+  auto missing = Parse({"--llm-base-url", "http://127.0.0.1:9/v1", "--llm-api-key-file", path.c_str()});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("--llm-api-key-file"), std::string::npos) << missing.status();
+}
+
+TEST_F(ServerConfigTest, BadLlmValuesNameTheirFlagOrVariable) {
+  for (const std::vector<const char*>& args : std::vector<std::vector<const char*>>{{"--llm-base-url", "ftp://x"},
+                                                                                    {"--llm-timeout-s", "0"},
+                                                                                    {"--llm-max-attempts", "99"},
+                                                                                    {"--llm-translation-attempts", "0"},
+                                                                                    {"--llm-concurrency", "x"}}) {
+    auto config = Parse(args);
+    ASSERT_FALSE(config.ok()) << args[0];
+    EXPECT_NE(config.status().message().find(args[0]), std::string::npos) << config.status();
+  }
+  env_["SGPLAN_LLM_TIMEOUT_S"] = "-1";
+  auto config = Parse({});
+  ASSERT_FALSE(config.ok());
+  EXPECT_NE(config.status().message().find("SGPLAN_LLM_TIMEOUT_S"), std::string::npos) << config.status();
 }
 
 TEST_F(ServerConfigTest, HelpIsRecognised) { EXPECT_TRUE(Parse({"--help"})->show_help); }
