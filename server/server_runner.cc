@@ -41,10 +41,14 @@ absl::Status RunServer(const ServerConfig& config) {
 
   // The LLM side is built before listening so a bad cache setting stops the start, not a later call.
   std::unique_ptr<LlmServiceState> llm;
+  std::string llm_summary = "none";  // for the log: no key, no cache password
   if (LlmEnabled(config)) {
     absl::StatusOr<std::unique_ptr<LlmServiceState>> state = LlmServiceState::Create(config.llm);
     if (!state.ok()) return state.status();
     llm = *std::move(state);
+    llm_summary = absl::StrCat(config.llm.base_url, " model=", config.llm.model,
+                               " key=", config.llm.api_key.empty() ? "none" : "set",
+                               " cache=", llm->cache() != nullptr ? llm->cache()->Describe() : "none");
   }
   ScenePlannerService service(config, std::move(llm));
   grpc::ServerBuilder builder;
@@ -70,10 +74,7 @@ absl::Status RunServer(const ServerConfig& config) {
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
        {"data_roots", absl::StrJoin(config.data_roots, ":")},
-       {"llm", LlmEnabled(config) ? absl::StrCat(config.llm.base_url, " model=", config.llm.model,
-                                                 " key=", config.llm.api_key.empty() ? "none" : "set", " cache=",
-                                                 config.llm.cache_url.empty() ? "none" : config.llm.cache_url)
-                                  : "none"}});
+       {"llm", llm_summary}});
   signal_received.acquire();
 
   Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
