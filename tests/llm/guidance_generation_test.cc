@@ -77,7 +77,10 @@ TEST_F(GuidanceGenerationTest, ReproducesTheReferenceGuideTableOfAPaperMission) 
     const std::string when =
         absl::StrCat("The robot is in ", label, ".\nRemaining mission: ", RemainingText(key.state));
     // A reference guide without an answer is scripted as an endpoint refusal.
-    server_.AddRule(when, {guide.answered ? MockReply::Answer(AsXml(guide)) : MockReply::Error(400, "refused")});
+    MockReply reply = guide.answered ? MockReply::Answer(AsXml(guide)) : MockReply::Error(400, "refused");
+    // Long enough that requests overlap even on a loaded machine (the bound is what is checked).
+    reply.delay = absl::Milliseconds(30);
+    server_.AddRule(when, {reply});
   }
   job.rooms.assign(rooms.begin(), rooms.end());
   for (int32_t q : states) job.states.push_back({q, RemainingText(q)});

@@ -339,8 +339,9 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
   StartServer({"--llm-concurrency", "3"});
   LoadDemo();
   // Guidance prompts first (they also carry the grounded mission text).
-  mock_.AddRule(kGuidancePrompt,
-                {MockReply::Answer("<plan>\n<reach room=\"room_20\" object=\"object_999\"/>\n</plan>")});
+  MockReply guide = MockReply::Answer("<plan>\n<reach room=\"room_20\" object=\"object_999\"/>\n</plan>");
+  guide.delay = absl::Milliseconds(30);  // so that requests overlap: the bound is what is checked
+  mock_.AddRule(kGuidancePrompt, {guide});
   ScriptDemoMission({MockReply::Answer(kDemoFormula)});
   v1::Mission mission;
   ASSERT_TRUE(Translate("demo", kDemoText, "m", &mission).ok());
@@ -368,6 +369,7 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
   EXPECT_EQ(guidance.calls_dropped_unknown(), guidance.prompts_sent()) << "object_999 is not in the scene";
   EXPECT_EQ(guidance.calls_dropped(), guidance.calls_dropped_invalid() + guidance.calls_dropped_unknown());
   EXPECT_TRUE(absl::StrContains(guidance.guide_yaml(), ":")) << guidance.guide_yaml();
+  EXPECT_GT(mock_.max_in_flight(), 1);
   EXPECT_LE(mock_.max_in_flight(), 3);
 
   // The same guidance again: every prompt from the cache.
