@@ -307,6 +307,17 @@ TEST_F(LlmRpcsTest, TheApiKeyAppearsInNoLogErrorOrCacheFile) {
   EXPECT_GT(files, 0) << "no cache file was written";
 }
 
+TEST_F(LlmRpcsTest, UnreachableEndpointIsUnavailable) {
+  // A port nothing listens on (the mock's own port once that server is gone would race; port 1 is privileged).
+  StartServer({"--llm-base-url", "http://127.0.0.1:1/v1", "--llm-max-attempts", "2"});
+  LoadDemo();
+  v1::Mission mission;
+  const grpc::Status status = Translate("demo", kDemoText, "", &mission);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
+  EXPECT_TRUE(absl::StrContains(status.error_message(), "grounding")) << status.error_message();
+  EXPECT_EQ(mock_.request_count(), 0);
+}
+
 TEST_F(LlmRpcsTest, ClientDeadlineStopsTheLlmCall) {
   StartServer();
   LoadDemo();
