@@ -187,6 +187,17 @@ const std::vector<Option>& Options() {
        "SGPLAN_LLM_CACHE_URL"},
       {"--llm-timeout-s", "SGPLAN_LLM_TIMEOUT_S", "S", "per HTTP attempt (default 120)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseSeconds(v, 3600, &c.llm.request_timeout); }},
+      {"--llm-connect-timeout-s", "SGPLAN_LLM_CONNECT_TIMEOUT_S", "S", "TCP/TLS connect timeout (default 10)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseSeconds(v, 600, &c.llm.connect_timeout); }},
+      {"--llm-ca-bundle", "SGPLAN_LLM_CA_BUNDLE", "FILE", "CA certificates for https endpoints (default: system)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         std::error_code error;
+         if (!std::filesystem::is_regular_file(std::filesystem::path(std::string(v)), error)) {
+           return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not a readable file"));
+         }
+         c.llm.ca_bundle_path = std::string(v);
+         return absl::OkStatus();
+       }},
       {"--llm-max-attempts", "SGPLAN_LLM_MAX_ATTEMPTS", "N",
        "HTTP attempts per LLM request, with backoff on 429/5xx/timeouts (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<int>(v, 1, 20, &c.llm.retry.max_attempts); }},
