@@ -400,6 +400,53 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
   EXPECT_EQ(updates.back().config(), "ALL");
 }
 
+TEST_F(LlmRpcsTest, ImportedGuideInTheMissionsOwnNumberingNeedsNoEndpoint) {
+  StartServer({}, /*with_llm=*/false);
+  LoadDemo();
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("demo");
+  compile.set_formula("F(enter(room_20) & F reach(object_32))");
+  compile.set_mission_id("m");
+  grpc::ClientContext compile_context;
+  v1::Mission compiled;
+  ASSERT_TRUE(stub_->CompileMission(&compile_context, compile, &compiled).ok());
+
+  v1::GenerateGuidanceRequest request;
+  request.set_scene_id("demo");
+  request.set_mission_id("m");
+  request.set_include_yaml(true);
+  request.set_reference_guide_yaml("20:\n  0: []\n2:\n  0:\n  - move(2, 20)\n");
+  grpc::ClientContext context;
+  v1::Guidance guidance;
+  grpc::Status status = stub_->GenerateGuidance(&context, request, &guidance);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_TRUE(guidance.imported());
+  ASSERT_EQ(guidance.entries_size(), 2);
+  EXPECT_EQ(guidance.entries(0).room_id(), 2u);
+  ASSERT_EQ(guidance.entries(0).calls_size(), 1);
+  EXPECT_EQ(guidance.entries(0).calls(0).function(), "move");
+  EXPECT_EQ(guidance.entries(0).calls(0).to_id(), 20u);
+  EXPECT_TRUE(absl::StrContains(guidance.guide_yaml(), "move(2, 20)")) << guidance.guide_yaml();
+
+  // A state the automaton does not have, and a room the scene does not have: errors naming the field.
+  for (const char* yaml : {"20:\n  9: []\n", "777:\n  0: []\n"}) {
+    request.set_reference_guide_yaml(yaml);
+    grpc::ClientContext bad_context;
+    status = stub_->GenerateGuidance(&bad_context, request, &guidance);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << yaml;
+    EXPECT_TRUE(absl::StrContains(status.error_message(), "reference_guide_yaml")) << status.error_message();
+  }
+
+  v1::PlanRequest plan;
+  plan.set_scene_id("demo");
+  plan.set_mission_id("m");
+  plan.set_start_node(0);
+  plan.set_config(v1::ROOM);
+  const std::vector<v1::PlanUpdate> updates = PlanAll(plan);
+  ASSERT_FALSE(updates.empty());
+  EXPECT_EQ(updates.back().status(), v1::OPTIMAL);
+}
+
 TEST_F(LlmRpcsTest, CliTranslateAndGuidancePrintAttemptsAndCounts) {
   StartServer();
   LoadDemo();
