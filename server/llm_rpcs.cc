@@ -143,7 +143,7 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
     if (!imported.ok()) return imported.status();
     table = std::move(imported->table);
     response->set_imported(true);
-    response->set_calls_dropped(imported->entries_dropped);
+    response->set_reference_entries_dropped(imported->entries_dropped);
   } else {
     const llm::SceneContext context = llm::SceneContextFromGraph(*scene->graph, scene->hierarchy);
     llm::GuidanceJob job;

@@ -239,7 +239,7 @@ int Guidance(const GlobalOptions& options, const std::vector<std::string>& raw) 
   }
   if (guidance.imported()) {
     std::printf("guidance for %s imported: %d entries, %u reference entries on unreached states dropped\n",
-                guidance.mission_id().c_str(), guidance.entries_size(), guidance.calls_dropped());
+                guidance.mission_id().c_str(), guidance.entries_size(), guidance.reference_entries_dropped());
   } else {
     std::printf(
         "guidance for %s: %d entries; %u prompts (%u answered, %u failed, %u cache hits); calls %u kept, %u dropped "

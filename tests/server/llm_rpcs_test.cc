@@ -524,7 +524,7 @@ TEST_F(LlmRpcsTest, PaperMissionTranslatesToTheSpotFormulaAndPlansWithTheReferen
   ASSERT_TRUE(imported.ok()) << imported.error_message();
   EXPECT_TRUE(guidance.imported());
   EXPECT_GT(guidance.entries_size(), 0);
-  EXPECT_EQ(guidance.calls_dropped(), 0u) << "reference states that the mission never reaches";
+  EXPECT_EQ(guidance.reference_entries_dropped(), 0u) << "reference states that the mission never reaches";
   EXPECT_EQ(mock_.request_count(), 2) << "importing asked the LLM";
 
   // Without the automaton the reference's own state numbers are taken as the mission's: another table
