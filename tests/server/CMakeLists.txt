@@ -14,3 +14,6 @@ foreach(topic scene plan limits)
     LIBS sgplan_service_test_support sgplan::core GTest::gmock)
   add_dependencies(service_${topic}_test sgplan-server)
 endforeach()
+sgplan_add_test(llm_rpcs_test integration SOURCES llm_rpcs_test.cc
+  LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_llm_paper_fixture)
+add_dependencies(llm_rpcs_test sgplan-server sgplan)
