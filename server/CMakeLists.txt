@@ -14,6 +14,10 @@ add_library(sgplan_server_lib STATIC
   scene_rpcs.cc
   server_config.cc
   server_runner.cc
+  auth_credentials.cc
+  auth_tokens.cc
+  request_limits.cc
+  tls_credentials.cc
   worker_pool.cc)
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
+#include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
 namespace sgplan::server {
@@ -113,6 +114,11 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
   absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
+  if (absl::Status s = CheckMissionLimits(config_, spec.formula.size(), (*mission)->dfa.num_states(),
+                                          "CompileMissionRequest");
+      !s.ok()) {
+    return s;
+  }
   (*scene)->missions->Put(*mission);
   *response = (*mission)->reply;
   return absl::OkStatus();

@@ -12,6 +12,7 @@
 #include "server/data_roots.h"
 #include "server/grpc_status.h"
 #include "server/log.h"
+#include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
 namespace sgplan::server {
@@ -144,12 +145,12 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         return absl::InvalidArgumentError(
             "LoadSceneRequest.format = REFERENCE_GRID needs LoadSceneRequest.path (an inline scene is native)");
       }
-      entry = scenes_.Load(request.scene_id(), "", [&]() -> absl::StatusOr<scene::SceneGraph> {
+      entry = scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
         v1::SceneGraph copy = request.scene();
         copy.set_default_reach_distance(request.object_reach_distance());
         return scene::FromProto(copy);
-      });
+      }, "LoadSceneRequest.scene"));
       break;
     }
     case v1::LoadSceneRequest::kPath: {
@@ -164,7 +165,7 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
       }
       const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", grid_options.robot_radius,
                                            "|reach=", request.object_reach_distance());
-      entry = scenes_.Load(request.scene_id(), key, [&]() -> absl::StatusOr<scene::SceneGraph> {
+      entry = scenes_.Load(request.scene_id(), key, WithSceneLimits(config_, [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
         absl::StatusOr<std::string> bytes = ReadWholeFile(*path, config_.max_message_bytes * 4);
         if (!bytes.ok()) return bytes.status();
@@ -176,7 +177,7 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         scene::ToProto(*graph, &message);
         message.set_default_reach_distance(request.object_reach_distance());
         return scene::FromProto(message);
-      });
+      }, "LoadSceneRequest.path"));
       break;
     }
     default:

@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "server/auth_tokens.h"
 
 namespace sgplan::server {
 namespace {
@@ -51,7 +52,19 @@ struct Option {
   const char* value_name;
   const char* help;
   std::function<absl::Status(ServerConfig&, absl::string_view, bool from_env)> apply;
+  bool boolean = false;  // `--flag` alone means true; `--flag=false` and env 0/1/true/false also work
 };
+
+absl::Status ParseBool(absl::string_view text, bool* out) {
+  if (text == "true" || text == "1" || text == "yes") {
+    *out = true;
+  } else if (text == "false" || text == "0" || text == "no") {
+    *out = false;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("'", text, "' is not true or false"));
+  }
+  return absl::OkStatus();
+}
 
 const std::vector<Option>& Options() {
   static const std::vector<Option> options = {
@@ -113,6 +126,66 @@ const std::vector<Option>& Options() {
       {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
        "threads for scene imports, compiles, renders and LLM calls (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},
+      // Transport security and authentication.
+      {"--tls-cert", "SGPLAN_TLS_CERT", "FILE", "PEM certificate chain: serve TLS (with --tls-key)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.tls_cert_file = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--tls-key", "SGPLAN_TLS_KEY", "FILE", "PEM private key of --tls-cert",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.tls_key_file = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--tls-client-ca", "SGPLAN_TLS_CLIENT_CA", "FILE", "require client certificates signed by this PEM CA (mTLS)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.tls_client_ca_file = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--allow-insecure-remote", "SGPLAN_ALLOW_INSECURE_REMOTE", "[=BOOL]",
+       "allow plaintext on a non-loopback --listen address (default false)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.allow_insecure_remote); }, true},
+      {"--auth-token-file", "SGPLAN_AUTH_TOKEN_FILE", "FILE",
+       "accepted bearer tokens, one a line (blank and # lines ignored)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.auth_token_file = std::string(v);
+         return absl::OkStatus();
+       }},
+      {nullptr, "SGPLAN_AUTH_TOKENS", "TOKENS", "accepted bearer tokens, comma separated (environment only)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         absl::StatusOr<std::vector<std::string>> tokens = ParseTokens(v, "value", /*commas=*/true);
+         if (!tokens.ok()) return tokens.status();
+         c.auth_tokens = *std::move(tokens);
+         return absl::OkStatus();
+       }},
+      {"--auth-public-health", "SGPLAN_AUTH_PUBLIC_HEALTH", "[=BOOL]", "health checks need no token (default true)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.auth_public_health); }, true},
+      {"--auth-public-reflection", "SGPLAN_AUTH_PUBLIC_REFLECTION", "[=BOOL]",
+       "server reflection needs no token (default true)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.auth_public_reflection); }, true},
+      // Request size limits.
+      {"--max-scene-nodes", "SGPLAN_MAX_SCENE_NODES", "N", "largest scene accepted, in nodes (default 50000000)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1, 1ull << 40, &c.max_scene_nodes);
+       }},
+      {"--max-scene-edges", "SGPLAN_MAX_SCENE_EDGES", "N", "largest scene accepted, in directed edges (default 5e8)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 0, 1ull << 42, &c.max_scene_edges);
+       }},
+      {"--max-scene-entities", "SGPLAN_MAX_SCENE_ENTITIES", "N",
+       "largest scene accepted, in floors+rooms+objects (default 1000000)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1, 1ull << 32, &c.max_scene_entities);
+       }},
+      {"--max-formula-bytes", "SGPLAN_MAX_FORMULA_BYTES", "N", "longest mission formula accepted (default 65536)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 16, 64 * 1024, &c.max_formula_bytes);
+       }},
+      {"--max-automaton-states", "SGPLAN_MAX_AUTOMATON_STATES", "N",
+       "largest mission automaton kept, in states (default 1048576)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 2, 1u << 30, &c.max_automaton_states);
+       }},
   };
   return options;
 }
@@ -129,7 +202,7 @@ std::string ServerUsage(const char* program) {
       "sgplan-server: the ScenePlanner gRPC service (optimal LTL mission planning on 3D scene graphs).\n\n",
       "Flags (each also read from the environment variable shown; flags win):\n");
   for (const Option& option : Options()) {
-    const std::string left = absl::StrCat(option.flag, " ", option.value_name);
+    const std::string left = absl::StrCat(option.flag != nullptr ? option.flag : "(env)", option.boolean ? "" : " ", option.value_name);
     absl::StrAppend(&text, "  ", left, std::string(left.size() < 26 ? 26 - left.size() : 1, ' '), option.help,
                     option.env ? absl::StrCat("  [", option.env, "]") : "", "\n");
   }
@@ -163,10 +236,12 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
     }
     const Option* option = nullptr;
     for (const Option& candidate : Options()) {
-      if (arg == candidate.flag) option = &candidate;
+      if (candidate.flag != nullptr && arg == candidate.flag) option = &candidate;
     }
     if (option == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown flag '", argv[i], "' (see --help)"));
-    if (!has_inline_value) {
+    if (option->boolean && !has_inline_value) {
+      value = "true";
+    } else if (!has_inline_value) {
       if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat("flag ", arg, " needs a value"));
       value = argv[++i];
     }

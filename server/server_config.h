@@ -24,6 +24,23 @@ struct ServerConfig {
   uint64_t scene_memory_budget_bytes = 8ull << 30;  // loaded scenes beyond it are evicted, least recently used first
   uint32_t worker_threads = 4;          // threads for scene imports, compiles, renders and LLM calls
   bool show_help = false;
+
+  // Transport security and authentication (tls_credentials.h, auth_tokens.h).
+  std::string tls_cert_file;              // PEM certificate chain; set with tls_key_file to serve TLS
+  std::string tls_key_file;               // PEM private key (unencrypted)
+  std::string tls_client_ca_file;         // PEM CA: clients must present a certificate it signed (mTLS)
+  bool allow_insecure_remote = false;     // plaintext on a non-loopback address
+  std::string auth_token_file;            // bearer tokens, one a line; "" = none
+  std::vector<std::string> auth_tokens;   // from SGPLAN_AUTH_TOKENS (comma or newline separated)
+  bool auth_public_health = true;         // health checks need no token
+  bool auth_public_reflection = true;     // reflection needs no token
+
+  // Request size limits (request_limits.h): RESOURCE_EXHAUSTED beyond them.
+  uint64_t max_scene_nodes = 50'000'000;
+  uint64_t max_scene_edges = 500'000'000;  // directed
+  uint64_t max_scene_entities = 1'000'000;
+  uint64_t max_formula_bytes = 64 * 1024;  // the compiler's own hard cap is also 64 KiB
+  uint32_t max_automaton_states = 1 << 20;
 };
 
 // Reads the SGPLAN_* variables through `getenv`, then the flags in argv[1..]. Returns

@@ -15,6 +15,7 @@
 #include "grpc/health/v1/health.pb.h"
 #include "server/log.h"
 #include "server/scene_planner_service.h"
+#include "server/tls_credentials.h"
 
 namespace sgplan::server {
 namespace {
@@ -38,10 +39,17 @@ absl::Status RunServer(const ServerConfig& config) {
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  // Transport and token checks come first: a refused configuration must not leave a half-started server.
+  absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> authenticator = MakeAuthenticator(config);
+  if (!authenticator.ok()) return authenticator.status();
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      MakeServerCredentials(config, *authenticator);
+  if (!credentials.ok()) return credentials.status();
+
   ScenePlannerService service(config);
   grpc::ServerBuilder builder;
   int selected_port = 0;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &selected_port);
+  builder.AddListeningPort(config.listen_address, *credentials, &selected_port);
   // Without this a second server could bind the same port (SO_REUSEPORT) and split the traffic.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
@@ -61,7 +69,11 @@ absl::Status RunServer(const ServerConfig& config) {
   Log(LogLevel::kInfo, "serving",
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
-       {"data_roots", absl::StrJoin(config.data_roots, ":")}});
+       {"data_roots", absl::StrJoin(config.data_roots, ":")},
+       {"transport", config.tls_cert_file.empty() ? "plaintext"
+                     : config.tls_client_ca_file.empty() ? "tls"
+                                                         : "mtls"},
+       {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});
   signal_received.acquire();
 
   Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});

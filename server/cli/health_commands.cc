@@ -6,6 +6,7 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/cli/cli_command.h"
+#include "server/cli/rpc_client.h"
 
 namespace sgplan::cli {
 namespace {
@@ -15,7 +16,7 @@ int RunHealth(const GlobalOptions& options, const std::vector<std::string>& args
     std::fprintf(stderr, "sgplan health: unexpected argument '%s'\n", args.front().c_str());
     return kExitUsage;
   }
-  auto channel = grpc::CreateChannel(options.server, grpc::InsecureChannelCredentials());
+  auto channel = ServerChannel(options);
   auto stub = grpc::health::v1::Health::NewStub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));

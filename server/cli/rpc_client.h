@@ -15,7 +15,14 @@
 
 namespace sgplan::cli {
 
+// A channel to --server with the configured TLS credentials and bearer token (added to every call).
+std::shared_ptr<grpc::Channel> ServerChannel(const GlobalOptions& options);
 std::unique_ptr<sgplan::v1::ScenePlanner::Stub> PlannerStub(const GlobalOptions& options);
+
+// Reads the files of the global security options (--tls-ca, --tls-cert, --tls-key, --token-file) into
+// `options`; InvalidArgument naming the option when a file is unreadable or the combination is incomplete.
+absl::Status LoadSecurityFiles(const std::string& tls_ca_file, const std::string& tls_cert_file,
+                               const std::string& tls_key_file, const std::string& token_file, GlobalOptions* options);
 
 // Prints "sgplan <command>: CODE: message" to stderr; UNAVAILABLE -> kExitUnavailable, else kExitFailure.
 int ReportRpcError(const std::string& command, const grpc::Status& status);

@@ -4,3 +4,6 @@ sgplan_add_test(admission_test unit SOURCES admission_test.cc LIBS sgplan::serve
 sgplan_add_test(grpc_status_test unit SOURCES grpc_status_test.cc LIBS sgplan::server)
 sgplan_add_test(server_process_test integration SOURCES server_process_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(server_process_test sgplan-server sgplan)
+sgplan_add_test(auth_tokens_test unit SOURCES auth_tokens_test.cc LIBS sgplan::server)
+sgplan_add_test(security_test integration SOURCES security_test.cc LIBS sgplan::proto gRPC::grpc++)
+add_dependencies(security_test sgplan-server sgplan)

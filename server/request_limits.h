@@ -1,0 +1,28 @@
+// Configurable size limits on what a client may make the server build: scene node/edge/entity counts and
+// mission formula length and automaton states. Each error is RESOURCE_EXHAUSTED and names the request field
+// and the server flag that sets the limit, so an operator knows what to raise.
+#ifndef SGPLAN_SERVER_REQUEST_LIMITS_H_
+#define SGPLAN_SERVER_REQUEST_LIMITS_H_
+
+#include <cstddef>
+#include <cstdint>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "server/scene_registry.h"
+#include "server/server_config.h"
+
+namespace sgplan::server {
+
+absl::Status CheckSceneLimits(const ServerConfig& config, const scene::SceneGraph& graph, absl::string_view field);
+
+// `loader` followed by CheckSceneLimits: an oversized scene is refused before the registry keeps it.
+SceneRegistry::Loader WithSceneLimits(const ServerConfig& config, SceneRegistry::Loader loader,
+                                      absl::string_view field);
+
+absl::Status CheckMissionLimits(const ServerConfig& config, size_t formula_bytes, uint32_t automaton_states,
+                                absl::string_view request);
+
+}  // namespace sgplan::server
+
+#endif  // SGPLAN_SERVER_REQUEST_LIMITS_H_
