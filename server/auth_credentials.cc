@@ -56,7 +56,9 @@ AuthenticatingServerCredentials::AuthenticatingServerCredentials(
   grpc_server_credentials_set_auth_metadata_processor(core_credentials_, processor);
 }
 
-AuthenticatingServerCredentials::~AuthenticatingServerCredentials() { grpc_server_credentials_release(core_credentials_); }
+AuthenticatingServerCredentials::~AuthenticatingServerCredentials() {
+  grpc_server_credentials_release(core_credentials_);
+}
 
 void AuthenticatingServerCredentials::SetAuthMetadataProcessor(
     const std::shared_ptr<grpc::AuthMetadataProcessor>& /*processor*/) {

@@ -34,7 +34,8 @@ absl::StatusOr<std::vector<std::string>> ParseTokens(absl::string_view text, abs
     }
     tokens.emplace_back(token);
   }
-  if (tokens.empty()) return absl::InvalidArgumentError(absl::StrCat(source, ": no token (blank and # lines are ignored)"));
+  if (tokens.empty())
+    return absl::InvalidArgumentError(absl::StrCat(source, ": no token (blank and # lines are ignored)"));
   return tokens;
 }
 
@@ -52,8 +53,7 @@ bool TokenAuthenticator::IsPublic(absl::string_view method) const {
 absl::Status TokenAuthenticator::Check(absl::string_view method, absl::string_view authorization) const {
   if (IsPublic(method)) return absl::OkStatus();
   if (authorization.empty()) {
-    return absl::UnauthenticatedError(
-        absl::StrCat(method, ": missing 'authorization: Bearer <token>' metadata"));
+    return absl::UnauthenticatedError(absl::StrCat(method, ": missing 'authorization: Bearer <token>' metadata"));
   }
   constexpr absl::string_view kScheme = "Bearer ";
   if (!absl::StartsWithIgnoreCase(authorization, kScheme)) {

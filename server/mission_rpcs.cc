@@ -112,13 +112,10 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
+  if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
-  if (absl::Status s = CheckMissionLimits(config_, spec.formula.size(), (*mission)->dfa.num_states(),
-                                          "CompileMissionRequest");
-      !s.ok()) {
-    return s;
-  }
+  if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
   (*scene)->missions->Put(*mission);
   *response = (*mission)->reply;
   return absl::OkStatus();

@@ -38,17 +38,14 @@ SceneRegistry::Loader WithSceneLimits(const ServerConfig& config, SceneRegistry:
   };
 }
 
-absl::Status CheckMissionLimits(const ServerConfig& config, size_t formula_bytes, uint32_t automaton_states,
-                                absl::string_view request) {
-  if (formula_bytes > config.max_formula_bytes) {
-    return Over(absl::StrCat(request, ".formula"), formula_bytes, "bytes", config.max_formula_bytes,
-                "--max-formula-bytes");
-  }
-  if (automaton_states > config.max_automaton_states) {
-    return Over(absl::StrCat(request, ".formula"), automaton_states, "automaton states", config.max_automaton_states,
-                "--max-automaton-states");
-  }
-  return absl::OkStatus();
+absl::Status CheckFormulaLimit(const ServerConfig& config, size_t formula_bytes, absl::string_view field) {
+  if (formula_bytes <= config.max_formula_bytes) return absl::OkStatus();
+  return Over(field, formula_bytes, "bytes", config.max_formula_bytes, "--max-formula-bytes");
+}
+
+absl::Status CheckAutomatonLimit(const ServerConfig& config, uint32_t automaton_states, absl::string_view field) {
+  if (automaton_states <= config.max_automaton_states) return absl::OkStatus();
+  return Over(field, automaton_states, "automaton states", config.max_automaton_states, "--max-automaton-states");
 }
 
 }  // namespace sgplan::server

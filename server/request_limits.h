@@ -20,8 +20,10 @@ absl::Status CheckSceneLimits(const ServerConfig& config, const scene::SceneGrap
 SceneRegistry::Loader WithSceneLimits(const ServerConfig& config, SceneRegistry::Loader loader,
                                       absl::string_view field);
 
-absl::Status CheckMissionLimits(const ServerConfig& config, size_t formula_bytes, uint32_t automaton_states,
-                                absl::string_view request);
+// Before compiling (`field` names the formula, e.g. "CompileMissionRequest.formula") ...
+absl::Status CheckFormulaLimit(const ServerConfig& config, size_t formula_bytes, absl::string_view field);
+// ... and after: the automaton is built over a bounded formula, then refused if too large to keep.
+absl::Status CheckAutomatonLimit(const ServerConfig& config, uint32_t automaton_states, absl::string_view field);
 
 }  // namespace sgplan::server
 

@@ -145,12 +145,13 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         return absl::InvalidArgumentError(
             "LoadSceneRequest.format = REFERENCE_GRID needs LoadSceneRequest.path (an inline scene is native)");
       }
-      entry = scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, [&]() -> absl::StatusOr<scene::SceneGraph> {
+      const SceneRegistry::Loader load_inline = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
         v1::SceneGraph copy = request.scene();
         copy.set_default_reach_distance(request.object_reach_distance());
         return scene::FromProto(copy);
-      }, "LoadSceneRequest.scene"));
+      };
+      entry = scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, load_inline, "LoadSceneRequest.scene"));
       break;
     }
     case v1::LoadSceneRequest::kPath: {
@@ -165,7 +166,7 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
       }
       const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", grid_options.robot_radius,
                                            "|reach=", request.object_reach_distance());
-      entry = scenes_.Load(request.scene_id(), key, WithSceneLimits(config_, [&]() -> absl::StatusOr<scene::SceneGraph> {
+      const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
         absl::StatusOr<std::string> bytes = ReadWholeFile(*path, config_.max_message_bytes * 4);
         if (!bytes.ok()) return bytes.status();
@@ -177,7 +178,8 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         scene::ToProto(*graph, &message);
         message.set_default_reach_distance(request.object_reach_distance());
         return scene::FromProto(message);
-      }, "LoadSceneRequest.path"));
+      };
+      entry = scenes_.Load(request.scene_id(), key, WithSceneLimits(config_, load_path, "LoadSceneRequest.path"));
       break;
     }
     default:

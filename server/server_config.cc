@@ -1,7 +1,7 @@
 #include "server/server_config.h"
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <thread>
 
@@ -74,8 +74,7 @@ const std::vector<Option>& Options() {
          c.listen_address = std::string(v);
          return absl::OkStatus();
        }},
-      {"--data-root", "SGPLAN_DATA_ROOTS", "DIR",
-       "directory LoadScene paths may read; repeatable (env: a:b:c)",
+      {"--data-root", "SGPLAN_DATA_ROOTS", "DIR", "directory LoadScene paths may read; repeatable (env: a:b:c)",
        [](ServerConfig& c, absl::string_view v, bool from_env) {
          const std::vector<absl::string_view> roots =
              from_env ? absl::StrSplit(v, ':', absl::SkipEmpty()) : std::vector<absl::string_view>{v};
@@ -202,7 +201,8 @@ std::string ServerUsage(const char* program) {
       "sgplan-server: the ScenePlanner gRPC service (optimal LTL mission planning on 3D scene graphs).\n\n",
       "Flags (each also read from the environment variable shown; flags win):\n");
   for (const Option& option : Options()) {
-    const std::string left = absl::StrCat(option.flag != nullptr ? option.flag : "(env)", option.boolean ? "" : " ", option.value_name);
+    const std::string left =
+        absl::StrCat(option.flag != nullptr ? option.flag : "(env)", option.boolean ? "" : " ", option.value_name);
     absl::StrAppend(&text, "  ", left, std::string(left.size() < 26 ? 26 - left.size() : 1, ' '), option.help,
                     option.env ? absl::StrCat("  [", option.env, "]") : "", "\n");
   }
@@ -210,8 +210,7 @@ std::string ServerUsage(const char* program) {
   return text;
 }
 
-absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
-                                               const char* (*getenv)(const char*)) {
+absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv, const char* (*getenv)(const char*)) {
   ServerConfig config;
   for (const Option& option : Options()) {
     if (option.env == nullptr) continue;

@@ -16,24 +16,24 @@ struct ServerConfig {
   std::string listen_address = "127.0.0.1:50051";
   std::vector<std::string> data_roots;  // canonical absolute paths, each an existing directory
   LogLevel log_level = LogLevel::kInfo;
-  uint32_t max_plans = 0;               // concurrent Plan calls; 0 = number of cores
-  uint32_t max_queued_plans = 64;       // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
-  uint64_t max_message_bytes = 64ull << 20;  // largest request accepted
-  double max_plan_seconds = 600;        // cap on PlanRequest.time_limit_s (0 there = this cap)
-  std::string state_dir;                // LLM cache and other persistent state; "" = none
+  uint32_t max_plans = 0;                           // concurrent Plan calls; 0 = number of cores
+  uint32_t max_queued_plans = 64;                   // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
+  uint64_t max_message_bytes = 64ull << 20;         // largest request accepted
+  double max_plan_seconds = 600;                    // cap on PlanRequest.time_limit_s (0 there = this cap)
+  std::string state_dir;                            // LLM cache and other persistent state; "" = none
   uint64_t scene_memory_budget_bytes = 8ull << 30;  // loaded scenes beyond it are evicted, least recently used first
-  uint32_t worker_threads = 4;          // threads for scene imports, compiles, renders and LLM calls
+  uint32_t worker_threads = 4;                      // threads for scene imports, compiles, renders and LLM calls
   bool show_help = false;
 
   // Transport security and authentication (tls_credentials.h, auth_tokens.h).
-  std::string tls_cert_file;              // PEM certificate chain; set with tls_key_file to serve TLS
-  std::string tls_key_file;               // PEM private key (unencrypted)
-  std::string tls_client_ca_file;         // PEM CA: clients must present a certificate it signed (mTLS)
-  bool allow_insecure_remote = false;     // plaintext on a non-loopback address
-  std::string auth_token_file;            // bearer tokens, one a line; "" = none
-  std::vector<std::string> auth_tokens;   // from SGPLAN_AUTH_TOKENS (comma or newline separated)
-  bool auth_public_health = true;         // health checks need no token
-  bool auth_public_reflection = true;     // reflection needs no token
+  std::string tls_cert_file;             // PEM certificate chain; set with tls_key_file to serve TLS
+  std::string tls_key_file;              // PEM private key (unencrypted)
+  std::string tls_client_ca_file;        // PEM CA: clients must present a certificate it signed (mTLS)
+  bool allow_insecure_remote = false;    // plaintext on a non-loopback address
+  std::string auth_token_file;           // bearer tokens, one a line; "" = none
+  std::vector<std::string> auth_tokens;  // from SGPLAN_AUTH_TOKENS (comma or newline separated)
+  bool auth_public_health = true;        // health checks need no token
+  bool auth_public_reflection = true;    // reflection needs no token
 
   // Request size limits (request_limits.h): RESOURCE_EXHAUSTED beyond them.
   uint64_t max_scene_nodes = 50'000'000;
@@ -45,8 +45,7 @@ struct ServerConfig {
 
 // Reads the SGPLAN_* variables through `getenv`, then the flags in argv[1..]. Returns
 // InvalidArgument naming the flag or variable on any problem.
-absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
-                                               const char* (*getenv)(const char*));
+absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv, const char* (*getenv)(const char*));
 
 // The --help text.
 std::string ServerUsage(const char* program);

@@ -42,8 +42,7 @@ absl::Status RunServer(const ServerConfig& config) {
   // Transport and token checks come first: a refused configuration must not leave a half-started server.
   absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> authenticator = MakeAuthenticator(config);
   if (!authenticator.ok()) return authenticator.status();
-  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
-      MakeServerCredentials(config, *authenticator);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = MakeServerCredentials(config, *authenticator);
   if (!credentials.ok()) return credentials.status();
 
   ScenePlannerService service(config);
@@ -70,7 +69,7 @@ absl::Status RunServer(const ServerConfig& config) {
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
        {"data_roots", absl::StrJoin(config.data_roots, ":")},
-       {"transport", config.tls_cert_file.empty() ? "plaintext"
+       {"transport", config.tls_cert_file.empty()        ? "plaintext"
                      : config.tls_client_ca_file.empty() ? "tls"
                                                          : "mtls"},
        {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});

@@ -31,7 +31,9 @@ absl::StatusOr<std::string> ReadSmallFile(const std::string& path, absl::string_
 
 using BioPtr = std::unique_ptr<BIO, decltype(&BIO_free)>;
 
-BioPtr MemoryBio(const std::string& pem) { return BioPtr(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())), &BIO_free); }
+BioPtr MemoryBio(const std::string& pem) {
+  return BioPtr(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())), &BIO_free);
+}
 
 // The certificate and key must parse and belong together; the CA file must hold at least one certificate.
 absl::Status CheckPem(const std::string& cert_pem, const std::string& key_pem, const ServerConfig& config) {
@@ -39,7 +41,8 @@ absl::Status CheckPem(const std::string& cert_pem, const std::string& key_pem, c
   std::unique_ptr<X509, decltype(&X509_free)> cert(PEM_read_bio_X509(cert_bio.get(), nullptr, nullptr, nullptr),
                                                    &X509_free);
   if (cert == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat("--tls-cert: '", config.tls_cert_file, "' holds no PEM certificate"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tls-cert: '", config.tls_cert_file, "' holds no PEM certificate"));
   }
   BioPtr key_bio = MemoryBio(key_pem);
   std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)> key(
@@ -50,9 +53,8 @@ absl::Status CheckPem(const std::string& cert_pem, const std::string& key_pem, c
   }
   if (X509_check_private_key(cert.get(), key.get()) != 1) {
     ERR_clear_error();
-    return absl::InvalidArgumentError(absl::StrCat("--tls-key: '", config.tls_key_file,
-                                                   "' is not the private key of --tls-cert '", config.tls_cert_file,
-                                                   "'"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--tls-key: '", config.tls_key_file, "' is not the private key of --tls-cert '", config.tls_cert_file, "'"));
   }
   ERR_clear_error();
   return absl::OkStatus();

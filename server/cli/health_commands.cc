@@ -33,8 +33,6 @@ int RunHealth(const GlobalOptions& options, const std::vector<std::string>& args
 
 }  // namespace
 
-std::vector<CliCommand> HealthCommands() {
-  return {{{"health"}, "", "check that the server is SERVING", RunHealth}};
-}
+std::vector<CliCommand> HealthCommands() { return {{{"health"}, "", "check that the server is SERVING", RunHealth}}; }
 
 }  // namespace sgplan::cli

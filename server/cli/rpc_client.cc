@@ -53,8 +53,7 @@ absl::StatusOr<std::string> ReadFile(const std::string& path, const std::string&
 }  // namespace
 
 absl::Status LoadSecurityFiles(const std::string& tls_ca_file, const std::string& tls_cert_file,
-                               const std::string& tls_key_file, const std::string& token_file,
-                               GlobalOptions* options) {
+                               const std::string& tls_key_file, const std::string& token_file, GlobalOptions* options) {
   if (tls_cert_file.empty() != tls_key_file.empty()) {
     return absl::InvalidArgumentError("--tls-cert and --tls-key: give both or neither");
   }
@@ -102,7 +101,7 @@ std::shared_ptr<grpc::Channel> ServerChannel(const GlobalOptions& options) {
   std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
   if (!options.token.empty()) interceptors.push_back(std::make_unique<BearerTokenFactory>(options.token));
   return grpc::experimental::CreateCustomChannelWithInterceptors(options.server, credentials, arguments,
-                                                                  std::move(interceptors));
+                                                                 std::move(interceptors));
 }
 
 std::unique_ptr<sgplan::v1::ScenePlanner::Stub> PlannerStub(const GlobalOptions& options) {
@@ -110,10 +109,11 @@ std::unique_ptr<sgplan::v1::ScenePlanner::Stub> PlannerStub(const GlobalOptions&
 }
 
 int ReportRpcError(const std::string& command, const grpc::Status& status) {
-  static const char* kNames[] = {"OK",      "CANCELLED",          "UNKNOWN",           "INVALID_ARGUMENT",
-                                 "DEADLINE_EXCEEDED", "NOT_FOUND", "ALREADY_EXISTS",   "PERMISSION_DENIED",
-                                 "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE",
-                                 "UNIMPLEMENTED", "INTERNAL", "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  static const char* kNames[] = {
+      "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+      "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+      "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+      "DATA_LOSS", "UNAUTHENTICATED"};
   const int code = static_cast<int>(status.error_code());
   std::fprintf(stderr, "sgplan %s: %s: %s\n", command.c_str(), code >= 0 && code <= 16 ? kNames[code] : "?",
                status.error_message().c_str());

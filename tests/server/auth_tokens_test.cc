@@ -68,7 +68,11 @@ TEST(TransportPolicyTest, PlaintextOnlyOnLoopbackUnlessAllowed) {
 }
 
 TEST(SecurityConfigTest, FlagsAndEnvironment) {
-  const char* argv[] = {"sgplan-server", "--tls-cert", "c.pem", "--tls-key=k.pem", "--allow-insecure-remote",
+  const char* argv[] = {"sgplan-server",
+                        "--tls-cert",
+                        "c.pem",
+                        "--tls-key=k.pem",
+                        "--allow-insecure-remote",
                         "--auth-public-health=false"};
   absl::StatusOr<ServerConfig> config = ParseServerConfig(6, argv, [](const char* name) -> const char* {
     return absl::string_view(name) == "SGPLAN_AUTH_TOKENS" ? "x,y" : nullptr;
