@@ -1,0 +1,55 @@
+// Replays the saved inputs of the scene, grid and LLM-answer fuzz targets (seeds and every input that once
+// broke a property) through the same checks, in every build.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/fuzz/input_checks.h"
+
+namespace sgplan::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+void Replay(const std::string& kind, const std::function<std::string(absl::string_view)>& check) {
+  const fs::path dir = fs::path(SGPLAN_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / kind;
+  ASSERT_TRUE(fs::exists(dir)) << dir;
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    EXPECT_EQ(check(buffer.str()), "") << entry.path();
+    ++files;
+  }
+  EXPECT_GT(files, 0) << dir;
+}
+
+TEST(InputFuzzRegressions, SceneBinary) { Replay("scene_binary", CheckSceneBinary); }
+TEST(InputFuzzRegressions, SceneJson) { Replay("scene_json", CheckSceneJson); }
+TEST(InputFuzzRegressions, GridYaml) { Replay("grid_yaml", CheckGridYaml); }
+TEST(InputFuzzRegressions, GridPng) { Replay("grid_png", CheckGridPng); }
+TEST(InputFuzzRegressions, LlmAnswer) { Replay("llm_answer", CheckLlmAnswer); }
+
+std::string ReadSeed(const std::string& kind, const std::string& name) {
+  std::ifstream in(fs::path(SGPLAN_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / kind / name, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+// The seeds must reach the accepting paths too, not only the error paths.
+TEST(InputFuzzRegressions, SeedsIncludeAcceptedScenesAndGrids) {
+  EXPECT_TRUE(ImportGridYaml(ReadSeed("grid_yaml", "synthetic.yaml")).ok());
+  EXPECT_FALSE(ImportGridYaml(ReadSeed("grid_yaml", "truncated.yaml")).ok());
+  EXPECT_TRUE(DecodeScene(ReadSeed("scene_binary", "generated_1room.pb"), /*json=*/false).ok());
+  EXPECT_TRUE(DecodeScene(ReadSeed("scene_json", "generated_1room.json"), /*json=*/true).ok());
+  const absl::Status tiny = DecodeScene(ReadSeed("scene_json", "tiny.json"), /*json=*/true);
+  EXPECT_TRUE(tiny.ok()) << tiny;
+}
+
+}  // namespace
+}  // namespace sgplan::fuzz
