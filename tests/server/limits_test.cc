@@ -111,5 +111,18 @@ TEST_F(LimitsTest, LongFormulasAndLargeAutomataAreRefused) {
       << sequence.error_message();
 }
 
+TEST_F(LimitsTest, OversizedMessagesAreRefusedByTransport) {
+  auto server = Start({"--max-message-bytes", "2048"});
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+  v1::LoadSceneRequest request;
+  request.set_scene_id("big");
+  request.mutable_scene()->set_name(std::string(4096, 'x'));
+  v1::SceneInfo info;
+  const grpc::Status status = stub_->LoadScene(&context, request, &info);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
+  EXPECT_EQ(LoadedScenes(), 0);
+}
+
 }  // namespace
 }  // namespace sgplan
