@@ -31,9 +31,11 @@ RUN apt-get update -qq \
 COPY --from=build /opt/sgplan /opt/sgplan
 
 # Configuration is by environment (see `sgplan-server --help`); these are the in-container defaults.
-# Only here does the server listen on every interface: the container's network is its boundary.
+# Only here does the server listen on every interface: the container's network is its boundary, so plaintext
+# there is allowed explicitly (set SGPLAN_TLS_CERT/SGPLAN_TLS_KEY to serve TLS instead).
 ENV PATH=/opt/sgplan/bin:$PATH \
     SGPLAN_LISTEN=0.0.0.0:50051 \
+    SGPLAN_ALLOW_INSECURE_REMOTE=true \
     SGPLAN_DATA_ROOTS=/data:/opt/sgplan/share \
     SGPLAN_STATE_DIR=/var/lib/sgplan \
     SGPLAN_LOG_LEVEL=info

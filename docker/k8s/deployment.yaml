@@ -33,6 +33,8 @@ spec:
             - configMapRef: {name: sgplan-config}
           env:
             - {name: SGPLAN_LISTEN, value: "0.0.0.0:50051"}
+            # Plaintext inside the cluster network; mount a certificate and set SGPLAN_TLS_CERT/KEY for TLS.
+            - {name: SGPLAN_ALLOW_INSECURE_REMOTE, value: "true"}
             - {name: SGPLAN_LLM_API_KEY_FILE, value: /var/run/secrets/sgplan/api-key}
           volumeMounts:
             - {name: scenes, mountPath: /data, readOnly: true}
