@@ -275,6 +275,21 @@ TEST_F(SecurityTest, HealthIsPublicUnlessMadePrivate) {
   EXPECT_TRUE(Health(PlainChannel(server.address()), kToken).ok());
 }
 
+TEST_F(SecurityTest, ReflectionIsPublicUnlessMadePrivate) {
+  const std::string method = "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
+  {
+    ServerProcess server(ServerBinary(), {"--auth-token-file", File("tokens")});
+    ASSERT_TRUE(server.Start()) << server.output();
+    const grpc::Status status = CallEmpty(PlainChannel(server.address()), method, nullptr);
+    EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << status.error_message();
+  }
+  ServerProcess server(ServerBinary(), {"--auth-token-file", File("tokens"), "--auth-public-reflection=false"});
+  ASSERT_TRUE(server.Start()) << server.output();
+  const auto channel = PlainChannel(server.address());
+  EXPECT_EQ(CallEmpty(channel, method, nullptr).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_NE(CallEmpty(channel, method, kToken).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+}
+
 TEST_F(SecurityTest, RemotePlaintextNeedsTheExplicitFlag) {
   ServerProcess refused(ServerBinary(), {"--listen", "0.0.0.0:0"});
   EXPECT_FALSE(refused.Start(std::chrono::seconds(10)));
