@@ -84,9 +84,10 @@ absl::Status DecodeScene(absl::string_view bytes, bool json) {
 std::string CheckLlmAnswer(absl::string_view answer) {
   llm::SceneContext scene;
   scene.floor_ids = {0, 1};
-  scene.room_ids = {1, 2, 3, 10};
-  scene.object_ids = {5, 7};
-  scene.object_room = {{5, 1}, {7, 10}};
+  // Some ids of the seeds (Allensville mission 1 among them), so kept calls are exercised too.
+  scene.room_ids = {1, 2, 3, 4, 9, 10};
+  scene.object_ids = {5, 7, 21, 22, 41};
+  scene.object_room = {{5, 1}, {7, 10}, {21, 10}, {22, 10}, {41, 2}};
   const llm::ParsedGuidance parsed = llm::ParseGuidanceAnswer(answer, scene);
   for (const auto& call : parsed.calls) {
     const bool known = call.kind == guide::GuideCall::Kind::kMove
