@@ -16,6 +16,12 @@ bool NeedsQuotes(const std::string& atom) {
 
 std::string InfixAtom(const std::string& atom) { return NeedsQuotes(atom) ? absl::StrCat("\"", atom, "\"") : atom; }
 
+// Spot prefix tokens are separated by blanks, so an atom whose arguments hold one (`enter(r oom_2)`, bare in
+// infix) must be quoted there.
+std::string SpotAtom(const std::string& atom) {
+  return NeedsQuotes(atom) || atom.find(' ') != std::string::npos ? absl::StrCat("\"", atom, "\"") : atom;
+}
+
 absl::string_view InfixOp(Op op) {
   switch (op) {
     case Op::kNot:
@@ -146,7 +152,7 @@ void AppendPrefix(const FormulaStore& store, FormulaId f, bool spot, std::vector
       out.push_back(spot ? "f" : "FALSE");
       return;
     case Op::kAtom:
-      out.push_back(spot ? InfixAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
+      out.push_back(spot ? SpotAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
       return;
     default:
       break;
