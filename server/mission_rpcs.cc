@@ -9,6 +9,7 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
+#include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
 namespace sgplan::server {
@@ -113,8 +114,10 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
+  if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
+  if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
   (*scene)->missions->Put(*mission);
   *response = (*mission)->reply;
   return absl::OkStatus();

@@ -16,6 +16,7 @@
 #include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/scene_planner_service.h"
+#include "server/tls_credentials.h"
 
 namespace sgplan::server {
 namespace {
@@ -39,6 +40,12 @@ absl::Status RunServer(const ServerConfig& config) {
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  // Transport and token checks come first: a refused configuration must not leave a half-started server.
+  absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> authenticator = MakeAuthenticator(config);
+  if (!authenticator.ok()) return authenticator.status();
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = MakeServerCredentials(config, *authenticator);
+  if (!credentials.ok()) return credentials.status();
+
   // The LLM side is built before listening so a bad cache setting stops the start, not a later call.
   std::unique_ptr<LlmServiceState> llm;
   std::string llm_summary = "none";  // for the log: no key, no cache password
@@ -53,7 +60,7 @@ absl::Status RunServer(const ServerConfig& config) {
   ScenePlannerService service(config, std::move(llm));
   grpc::ServerBuilder builder;
   int selected_port = 0;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &selected_port);
+  builder.AddListeningPort(config.listen_address, *credentials, &selected_port);
   // Without this a second server could bind the same port (SO_REUSEPORT) and split the traffic.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
@@ -74,7 +81,11 @@ absl::Status RunServer(const ServerConfig& config) {
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
        {"data_roots", absl::StrJoin(config.data_roots, ":")},
-       {"llm", llm_summary}});
+       {"llm", llm_summary},
+       {"transport", config.tls_cert_file.empty()        ? "plaintext"
+                     : config.tls_client_ca_file.empty() ? "tls"
+                                                         : "mtls"},
+       {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});
   signal_received.acquire();
 
   Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
