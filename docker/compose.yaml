@@ -66,7 +66,7 @@ services:
               "--replies", "/opt/mock-llm/replies.json"]
     volumes:
       - ./mock-llm/mock_llm.py:/opt/mock-llm/mock_llm.py:ro
-      - ${SGPLAN_MOCK_REPLIES:-./mock-llm/replies.example.json}:/opt/mock-llm/replies.json:ro
+      - ${SGPLAN_MOCK_REPLIES:-./mock-llm/demo-replies.json}:/opt/mock-llm/replies.json:ro
     expose:
       - "8000"
     restart: unless-stopped

@@ -2,7 +2,7 @@
 // load balancer. Proves that nginx spreads health and reflection calls over both replicas, that a stream on
 // a replica killed mid-stream fails while the other replica's stream lives on, that the client's retry
 // and every later call land on the survivor, and that Plan streams through nginx are answered by both replicas
-// with the same optimum.
+// with the same optimum; and that a translation made on one replica is a cache hit on the other.
 #include <signal.h>
 
 #include <chrono>
@@ -15,6 +15,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/ascii.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -299,6 +300,58 @@ TEST(ClusterScriptsTest, DownStopsEveryProcessUpStarted) {
   for (const auto& [name, pid] : pids) EXPECT_TRUE(Running(pid)) << name << " " << pid << " not running";
   ASSERT_TRUE(cluster.Stop()) << cluster.error();
   for (const auto& [name, pid] : pids) EXPECT_FALSE(Running(pid)) << name << " " << pid << " still running";
+}
+
+// The replicas share one Redis response cache: a translation first made on replica 1 is answered from the cache
+// on replica 2, without a request to the LLM.
+TEST(ClusterCacheTest, TranslationMadeOnOneReplicaIsACacheHitOnTheOther) {
+  const std::string text = "Go to the kitchen on the ground floor, then reach the laptop in the office upstairs.";
+  const std::string replies = std::string(SGPLAN_SOURCE_DIR) + "/docker/mock-llm/demo-replies.json";
+  LoopbackCluster cluster;
+  ASSERT_TRUE(cluster.Start(2, replies)) << cluster.error();
+  absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
+  ASSERT_TRUE(demo.ok()) << demo.status();
+  v1::LoadSceneRequest load;
+  load.set_scene_id("demo");
+  scene::ToProto(*demo, load.mutable_scene());
+
+  std::vector<v1::Mission> missions;
+  for (int i = 1; i <= 2; ++i) {
+    auto stub =
+        v1::ScenePlanner::NewStub(grpc::CreateChannel(cluster.replica_address(i), grpc::InsecureChannelCredentials()));
+    grpc::ClientContext load_context, translate_context;
+    load_context.set_deadline(In(std::chrono::seconds(30)));
+    translate_context.set_deadline(In(std::chrono::seconds(60)));
+    v1::SceneInfo info;
+    grpc::Status status = stub->LoadScene(&load_context, load, &info);
+    ASSERT_TRUE(status.ok()) << "replica " << i << ": " << status.error_message();
+    v1::TranslateMissionRequest translate;
+    translate.set_scene_id("demo");
+    translate.set_text(text);
+    translate.set_mission_id("kitchen-then-laptop");
+    v1::Mission mission;
+    status = stub->TranslateMission(&translate_context, translate, &mission);
+    ASSERT_TRUE(status.ok()) << "replica " << i << ": " << status.error_message() << "\n"
+                             << ReadFileText(cluster.replica_log(i));
+    missions.push_back(mission);
+  }
+  EXPECT_EQ(missions[0].llm_usage().cache_hits(), 0u);
+  EXPECT_EQ(missions[1].llm_usage().cache_hits(), missions[1].llm_usage().requests());
+  EXPECT_GT(missions[1].llm_usage().requests(), 0u);
+  EXPECT_EQ(missions[0].formula_prefix(), missions[1].formula_prefix());
+  EXPECT_EQ(missions[1].propositions_size(), 2);
+
+  // The LLM itself saw only replica 1's requests.
+  const std::string llm_url = cluster.Get("SGPLAN_CLUSTER_LLM_URL");
+  std::string stats;
+  ASSERT_EQ(RunCommand({"/usr/bin/python3", "-c",
+                        "import json, sys, urllib.request; "
+                        "print(json.load(urllib.request.urlopen(sys.argv[1]))['requests'])",
+                        llm_url.substr(0, llm_url.rfind("/v1")) + "/stats"},
+                       &stats),
+            0)
+      << stats;
+  EXPECT_EQ(std::string(absl::StripAsciiWhitespace(stats)), std::to_string(missions[0].llm_usage().requests()));
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ LoopbackCluster::~LoopbackCluster() {
   }
 }
 
-bool LoopbackCluster::Start(int replicas) {
+bool LoopbackCluster::Start(int replicas, const std::string& llm_replies) {
   char pattern[] = "/tmp/sgplan-cluster-test.XXXXXX";
   if (mkdtemp(pattern) == nullptr) {
     error_ = "mkdtemp failed";
@@ -40,10 +40,14 @@ bool LoopbackCluster::Start(int replicas) {
   }
   dir_ = pattern;
   std::string output;
-  const int rc =
-      RunCommand({"/bin/bash", kScripts + "/cluster-up.sh", "--dir", dir_, "--replicas", std::to_string(replicas),
-                  "--bin-dir", SGPLAN_BIN_DIR, "--owner-pid", std::to_string(getpid())},
-                 &output, std::chrono::seconds(90));
+  std::vector<std::string> argv = {"/bin/bash",   kScripts + "/cluster-up.sh", "--dir",     dir_,
+                                   "--replicas",  std::to_string(replicas),    "--bin-dir", SGPLAN_BIN_DIR,
+                                   "--owner-pid", std::to_string(getpid())};
+  if (!llm_replies.empty()) {
+    argv.push_back("--llm-replies");
+    argv.push_back(llm_replies);
+  }
+  const int rc = RunCommand(argv, &output, std::chrono::seconds(90));
   running_ = true;  // even a failed start may have left processes for Stop() to end
   if (rc != 0) {
     error_ = "cluster-up.sh exited " + std::to_string(rc) + ":\n" + output;

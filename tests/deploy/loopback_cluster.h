@@ -19,7 +19,8 @@ class LoopbackCluster {
 
   // Runs cluster-up.sh in a fresh temporary directory, tied to this process (--owner-pid) so nothing
   // outlives the test. False on failure; `error()` then has the script's output.
-  bool Start(int replicas = 2);
+  // `llm_replies`: the replay LLM's recorded answers (cluster-up.sh --llm-replies), "" for its default.
+  bool Start(int replicas = 2, const std::string& llm_replies = "");
   // Runs cluster-down.sh; false if it failed.
   bool Stop();
 
