@@ -111,7 +111,9 @@ TEST_P(NativeRoundTrip, HandMadeSceneIsLossless) {
   absl::StatusOr<SceneGraph> back = ParseScene(*bytes, GetParam(), "test");
   ASSERT_TRUE(back.ok()) << back.status();
   ExpectSameGraph(g, *back);
-  EXPECT_EQ(*SerializeScene(*back, GetParam()), *bytes);
+  // Byte equality on the deterministic binary form: JSON prints map entries in the map's own iteration order,
+  // which protobuf does not fix between two messages.
+  EXPECT_EQ(*SerializeScene(*back, NativeEncoding::kBinary), *SerializeScene(g, NativeEncoding::kBinary));
 }
 
 TEST_P(NativeRoundTrip, GeneratedGridSceneIsLosslessThroughAFile) {
