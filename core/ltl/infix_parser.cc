@@ -189,6 +189,10 @@ class Parser {
         return store_.Unary(op, *operand);
       }
       case Tok::kAtom:
+        if (const absl::string_view op = internal::WordOperatorSpelledBy(t.text); !op.empty()) {
+          return Error(absl::StrCat("atom ", QuoteForMessage(t.text), " is spelled like the word-list operator ", op,
+                                    " (in some letter case); name it like p1 or enter(room_2)"));
+        }
         ++pos_;
         return store_.Atom(t.text);
       case Tok::kTrue:

@@ -134,6 +134,11 @@ absl::StatusOr<FormulaId> EvaluatePrefix(const std::vector<PrefixToken>& tokens,
     }
     switch (meaning->kind) {
       case Meaning::kAtom:
+        if (const absl::string_view op = internal::WordOperatorSpelledBy(tokens[k].text); !op.empty()) {
+          return absl::InvalidArgumentError(absl::StrCat(dialect.name, ", ", Describe(tokens, k),
+                                                         ": an atom may not be spelled like the operator ", op,
+                                                         " in any letter case; name it like p1 or enter(room_2)"));
+        }
         stack.push_back({store.Atom(tokens[k].text), k});
         break;
       case Meaning::kConstant:

@@ -37,14 +37,18 @@ bool IsKeywordOfAnySyntax(absl::string_view word) {
   for (absl::string_view k : kExact) {
     if (word == k) return true;
   }
+  return !WordOperatorSpelledBy(word).empty();
+}
+
+absl::string_view WordOperatorSpelledBy(absl::string_view word) {
   static constexpr absl::string_view kWords[] = {
       "NEGATION", "NOT",     "AND",  "OR",   "IMPLY", "IMPLIES",    "EQUAL",   "EQUIV", "UNTIL",      "ALWAYS",
       "GLOBALLY", "FINALLY", "NEXT", "TRUE", "FALSE", "EVENTUALLY", "RELEASE", "XOR",   "WEAK_UNTIL", "STRONG_RELEASE"};
   const std::string upper = absl::AsciiStrToUpper(word);
   for (absl::string_view k : kWords) {
-    if (upper == k) return true;
+    if (upper == k) return k;
   }
-  return false;
+  return "";
 }
 
 std::string QuoteForMessage(absl::string_view text) {

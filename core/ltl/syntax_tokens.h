@@ -21,6 +21,11 @@ bool IsBareAtom(absl::string_view text);
 // Keywords of any syntax (true, F, U, i, e, t, AND, NEGATION, ...): atoms spelled like them are quoted in output.
 bool IsKeywordOfAnySyntax(absl::string_view word);
 
+// The word-list operator (NEGATION, AND, TRUE, ...) `word` spells in some letter case, "" if none. Word lists
+// read operators in any case, so an atom spelled like one could not be printed back as a word list: every
+// parser refuses such atoms.
+absl::string_view WordOperatorSpelledBy(absl::string_view word);
+
 // `'text'` with control characters escaped, for error messages.
 std::string QuoteForMessage(absl::string_view text);
 

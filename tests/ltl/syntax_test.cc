@@ -131,5 +131,21 @@ TEST(LtlSyntax, DeepNestingIsAnErrorNotACrash) {
   EXPECT_FALSE(ParseInfix(chain, s).ok());
 }
 
+// Word lists read operators in any letter case, so an atom spelled like one could not be printed back as a word
+// list; every syntax refuses it, naming the operator.
+TEST(LtlSyntax, AtomsSpelledLikeWordOperatorsAreRefusedInEverySyntax) {
+  FormulaStore s;
+  auto spot = ParseFormula(Syntax::kSpotPrefix, "& F truE p1", s);
+  ASSERT_FALSE(spot.ok());
+  EXPECT_THAT(spot.status().message(), HasSubstr("operator TRUE"));
+  auto infix = ParseFormula(Syntax::kInfix, "F \"Always\" & p1", s);
+  ASSERT_FALSE(infix.ok());
+  EXPECT_THAT(infix.status().message(), HasSubstr("operator ALWAYS"));
+  auto words = ParseFormula(Syntax::kWordPrefix, "['EVENTUALLY', 'negation']", s);
+  ASSERT_FALSE(words.ok());  // read as the operator, which then lacks its operand
+  // Atoms that merely contain an operator's letters stay atoms.
+  EXPECT_TRUE(ParseFormula(Syntax::kSpotPrefix, "& F trueish p_and", s).ok());
+}
+
 }  // namespace
 }  // namespace sgplan::ltl
