@@ -16,3 +16,9 @@ target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SO
 add_executable(grpc_hop_bench grpc_hop_bench.cc)
 target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
+# Planner: paper scenes and generated buildings against the plain-Dijkstra oracle (docs/benchmarks.md, planner).
+add_executable(sgplan-bench sgplan_bench.cc)
+target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(sgplan-bench PRIVATE sgplan::plan sgplan::scene sgplan::ltl absl::strings)
+set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -17,4 +17,4 @@ add_library(sgplan_plan STATIC
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_plan PUBLIC sgplan::scene sgplan::ltl sgplan::guide
-  absl::status absl::statusor absl::strings Eigen3::Eigen yaml-cpp protobuf::libprotobuf)
+  absl::status absl::statusor absl::strings Eigen3::Eigen yaml-cpp protobuf::libprotobuf Threads::Threads)

@@ -212,7 +212,8 @@ SearchSolution AmraStar::MakeSolution(double bound) {
   // Parents may have improved since the goal got its g-value: the path they spell is then cheaper than g(goal).
   // Its exact cost is what is reported, and it is an upper bound on the optimum like any real path.
   double cost = 0.0;
-  for (size_t i = 1; i < sol.states.size(); ++i) cost += domain_.ActionCost(sol.states[i - 1], sol.actions[i], sol.states[i]);
+  for (size_t i = 1; i < sol.states.size(); ++i)
+    cost += domain_.ActionCost(sol.states[i - 1], sol.actions[i], sol.states[i]);
   sol.cost = cost;
   if (cost < best_cost_) best_cost_ = cost;
   sol.stats = Stats();

@@ -1,11 +1,14 @@
 #include "core/plan/dijkstra_oracle.h"
 
+#include <cstdint>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <memory>
-#include <queue>
 #include <utility>
+
+#include "core/plan/radix_heap.h"
 
 namespace sgplan::plan {
 namespace {
@@ -32,22 +35,32 @@ OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& 
     return r;
   };
   if (automaton.dead[q0]) return finish();
-  // Zero-filled on demand: parent == 0 means "not reached", else parent state + 1.
+  if (n >= UINT32_MAX) {
+    r.error = "the product graph has 2^32 states or more";
+    return finish();
+  }
+  // Zero-filled on demand, so only the states reached cost memory. parent == 0 means "not reached", else parent
+  // state + 1; a popped entry whose key exceeds the state's distance is stale (keys only ever decrease).
   CallocArray<double> dist(n);
-  CallocArray<uint64_t> parent(n);
-  CallocArray<uint8_t> done(n);
-  using Item = std::pair<double, uint64_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  const uint64_t s0 = start_node * nq + q0;
+  CallocArray<uint32_t> parent(n);
+  RadixHeap open;
+  const uint32_t s0 = static_cast<uint32_t>(start_node * nq + q0);
   dist.p[s0] = 0.0;
   parent.p[s0] = s0 + 1;
-  open.push({0.0, s0});
+  open.Push(0.0, s0);
   uint64_t goal = n;
+  const uint64_t* offsets = graph.edge_offsets.data();
+  const uint32_t* targets = graph.edge_targets.data();
+  const double* costs = graph.edge_costs.data();
+  const uint32_t* labels = graph.node_label.data();
+  const uint32_t nl = automaton.num_labels;
+  const uint32_t* next = automaton.next.data();
+  const uint8_t* dead = automaton.dead.data();
   while (!open.empty()) {
-    const auto [d, s] = open.top();
-    open.pop();
-    if (done.p[s]) continue;
-    done.p[s] = 1;
+    const RadixHeap::Item item = open.Pop();
+    const uint32_t s = item.id;
+    const double d = RadixHeap::DoubleOf(item.key);
+    if (d > dist.p[s]) continue;
     ++r.settled;
     const uint64_t v = s / nq;
     const uint32_t q = static_cast<uint32_t>(s % nq);
@@ -55,16 +68,17 @@ OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& 
       goal = s;
       break;
     }
-    for (uint64_t e = graph.edge_offsets[v]; e < graph.edge_offsets[v + 1]; ++e) {
-      const uint32_t t = graph.edge_targets[e];
-      const uint32_t tq = automaton.Next(q, graph.node_label[t]);
-      if (automaton.dead[tq]) continue;
-      const uint64_t ts = t * nq + tq;
-      const double nd = d + graph.edge_costs[e];
+    const uint32_t* row = next + static_cast<size_t>(q) * nl;
+    for (uint64_t e = offsets[v]; e < offsets[v + 1]; ++e) {
+      const uint32_t t = targets[e];
+      const uint32_t tq = row[labels[t]];
+      if (dead[tq]) continue;
+      const uint32_t ts = static_cast<uint32_t>(t * nq + tq);
+      const double nd = d + costs[e];
       if (parent.p[ts] == 0 || nd < dist.p[ts]) {
         dist.p[ts] = nd;
         parent.p[ts] = s + 1;
-        open.push({nd, ts});
+        open.Push(nd, ts);
       }
     }
   }

@@ -4,6 +4,7 @@
 #define SGPLAN_CORE_PLAN_DIJKSTRA_ORACLE_H_
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/plan/automaton_table.h"
@@ -18,6 +19,7 @@ struct OracleResult {
   std::vector<uint32_t> path_states;  // automaton state after each node
   uint64_t settled = 0;
   double seconds = 0.0;
+  std::string error;  // set when the product graph is too large to solve
 };
 
 // Start state (start_node, T(initial, l(start_node))); goal: the first accepting state.

@@ -1,13 +1,24 @@
 #include "core/plan/distance_fields.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <queue>
+#include <thread>
 #include <utility>
 
+#include "core/plan/radix_heap.h"
+
 namespace sgplan::plan {
+
+// Per-thread work arrays of one Dijkstra, reused across fields.
+struct DijkstraScratch {
+  RadixHeap heap;
+  std::vector<uint32_t> order;  // nodes in settling order
+};
+
 DistanceFields::DistanceFields(const ProductGraph& graph) : graph_(graph) {}
+DistanceFields::~DistanceFields() = default;
 
 int DistanceFields::AddSource(std::vector<uint32_t> nodes) {
   std::sort(nodes.begin(), nodes.end());
@@ -37,48 +48,95 @@ void DistanceFields::BuildReverse() {
   }
 }
 
+std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch) const {
+  const size_t n = graph_.num_nodes();
+  auto field = std::make_unique<DistanceField>();
+  field->dist.assign(n, std::numeric_limits<double>::infinity());
+  field->next_edge.assign(n, kNoEdge);
+  double* d = field->dist.data();
+  uint32_t* next = field->next_edge.data();
+  RadixHeap& heap = scratch.heap;
+  heap.Clear();
+  scratch.order.clear();
+  scratch.order.reserve(n);
+  for (uint32_t s : sources_[id]) {
+    d[s] = 0.0;
+    heap.Push(0.0, s);
+  }
+  const uint64_t* roff = rev_offsets_.data();
+  const uint32_t* rfrom = rev_from_.data();
+  const uint32_t* redge = rev_edge_.data();
+  const double* cost = graph_.edge_costs.data();
+  while (!heap.empty()) {
+    const RadixHeap::Item item = heap.Pop();
+    const uint32_t v = item.id;
+    const double dv = RadixHeap::DoubleOf(item.key);
+    if (dv > d[v]) continue;  // stale: v settled earlier at a smaller distance
+    scratch.order.push_back(v);
+    for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
+      const uint32_t u = rfrom[r];
+      const double du = dv + cost[redge[r]];
+      if (du < d[u]) {
+        d[u] = du;
+        next[u] = redge[r];
+        heap.Push(du, u);
+      }
+    }
+  }
+  // Stretches of equal labels, in settling order (a node's successor settles before it).
+  field->run_end.assign(n, kNoEdge);
+  uint32_t* run = field->run_end.data();
+  for (uint32_t v : scratch.order) {
+    if (next[v] == kNoEdge) continue;
+    const uint32_t w = graph_.edge_targets[next[v]];
+    if (next[w] == kNoEdge) {
+      run[v] = w;
+      continue;
+    }
+    const uint32_t x = graph_.edge_targets[next[w]];
+    run[v] = graph_.node_label[x] == graph_.node_label[w] ? run[w] : w;
+  }
+  return field;
+}
+
 const DistanceField& DistanceFields::Get(int id) {
   if (fields_[id] != nullptr) return *fields_[id];
   const auto t0 = std::chrono::steady_clock::now();
   if (rev_offsets_.empty()) BuildReverse();
-  const size_t n = graph_.num_nodes();
-  auto field = std::make_unique<DistanceField>();
-  field->dist.assign(n, std::numeric_limits<double>::infinity());
-  std::vector<double>& d = field->dist;
-  field->next_edge.assign(n, kNoEdge);
-  using Item = std::pair<double, uint32_t>;
-  std::vector<Item> storage;
-  storage.reserve(n);
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap(std::greater<Item>(), std::move(storage));
-  for (uint32_t s : sources_[id]) {
-    d[s] = 0.0;
-    heap.push({0.0, s});
-  }
-  while (!heap.empty()) {
-    const auto [dv, v] = heap.top();
-    heap.pop();
-    if (dv > d[v]) continue;
-    for (uint64_t r = rev_offsets_[v]; r < rev_offsets_[v + 1]; ++r) {
-      const uint32_t u = rev_from_[r];
-      const double du = dv + graph_.edge_costs[rev_edge_[r]];
-      if (du < d[u]) {
-        d[u] = du;
-        field->next_edge[u] = rev_edge_[r];
-        heap.push({du, u});
-      }
-    }
-  }
-  fields_[id] = std::move(field);
+  DijkstraScratch scratch;
+  fields_[id] = Compute(id, scratch);
   ++computed_;
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return *fields_[id];
+}
+
+void DistanceFields::ComputeAll(int threads) {
+  std::vector<int> todo;
+  for (size_t i = 0; i < fields_.size(); ++i) {
+    if (fields_[i] == nullptr) todo.push_back(static_cast<int>(i));
+  }
+  if (todo.empty()) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (rev_offsets_.empty()) BuildReverse();
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    DijkstraScratch scratch;
+    for (size_t k; (k = next.fetch_add(1)) < todo.size();) fields_[todo[k]] = Compute(todo[k], scratch);
+  };
+  const int extra = std::max(0, std::min<int>(threads, static_cast<int>(todo.size())) - 1);
+  std::vector<std::thread> pool;
+  for (int i = 0; i < extra; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  computed_ += todo.size();
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 size_t DistanceFields::MemoryBytes() const {
   size_t bytes = (rev_offsets_.capacity() * 8) + (rev_from_.capacity() + rev_edge_.capacity()) * 4;
   for (const auto& s : sources_) bytes += s.capacity() * 4;
   for (const auto& f : fields_) {
-    if (f != nullptr) bytes += f->dist.capacity() * 8 + f->next_edge.capacity() * 4;
+    if (f != nullptr) bytes += f->dist.capacity() * 8 + (f->next_edge.capacity() + f->run_end.capacity()) * 4;
   }
   return bytes;
 }

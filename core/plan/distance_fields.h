@@ -22,16 +22,23 @@ struct DistanceField {
   // Per node: the CSR index of the first edge on a shortest path to the set; kNoEdge inside the set or when
   // unreachable.
   std::vector<uint32_t> next_edge;
+  // Per node v outside the set: the last node u of the longest stretch of the shortest path after v whose nodes
+  // all carry the label of v's successor (u = v's successor when the next label differs). A jump walks these
+  // stretches, one automaton step each where the state is stable under the label, instead of every node.
+  std::vector<uint32_t> run_end;
 };
 
 class DistanceFields {
  public:
   explicit DistanceFields(const ProductGraph& graph);
+  ~DistanceFields();
 
   // Registers a node set; an identical set registered before returns the same id.
   int AddSource(std::vector<uint32_t> nodes);
   // The field of a registered set, computed on first use.
   const DistanceField& Get(int id);
+  // Computes every registered field not computed yet, on up to `threads` threads (fields are independent).
+  void ComputeAll(int threads);
   bool IsComputed(int id) const { return fields_[id] != nullptr; }
 
   size_t num_sources() const { return sources_.size(); }
@@ -41,6 +48,7 @@ class DistanceFields {
 
  private:
   void BuildReverse();
+  std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch) const;
 
   const ProductGraph& graph_;
   std::vector<std::vector<uint32_t>> sources_;

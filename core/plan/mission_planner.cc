@@ -29,12 +29,9 @@ std::optional<double> CallCost(const scene::SceneGraph& scene, const guide::Guid
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(const scene::SceneGraph& scene,
-                                                                        const scene::Labeling& labeling,
-                                                                        std::vector<std::string> propositions,
-                                                                        const ltl::Dfa& dfa,
-                                                                        const guide::GuideTable* guide,
-                                                                        const MissionPlannerOptions& options) {
+absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
+    const scene::SceneGraph& scene, const scene::Labeling& labeling, std::vector<std::string> propositions,
+    const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (dfa.propositions().size() != propositions.size()) {
     return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
@@ -67,10 +64,6 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(const sce
 
   p->fields_ = std::make_unique<DistanceFields>(p->graph_);
   for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
-  auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_);
-  if (!ltl.ok()) return ltl.status();
-  p->ltl_ = *std::move(ltl);
 
   // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
   std::vector<scene::EntityIndex> target_rooms;
@@ -106,6 +99,12 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(const sce
       if (!members.empty()) p->floor_targets_.push_back(p->fields_->AddSource({members.begin(), members.end()}));
     }
   }
+
+  if (options.precompute_fields) p->fields_->ComputeAll(options.field_threads);
+  auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
+                                 options.label_distance, *p->fields_);
+  if (!ltl.ok()) return ltl.status();
+  p->ltl_ = *std::move(ltl);
 
   // h_LLM: guide cost per (room, automaton state).
   std::vector<int32_t> room_ordinal(scene.num_entities(), -1);
@@ -215,8 +214,9 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
       if (best < 0 || (*remaining)[q].letters.size() < (*remaining)[best].letters.size()) best = static_cast<int>(q);
     }
     if (best >= 0) {
-      absl::StrAppend(&text, "; the furthest it got is automaton state ", best, ", from which the mission still needs: ",
-                      ltl::DescribeWord(propositions_, (*remaining)[best].masks));
+      absl::StrAppend(
+          &text, "; the furthest it got is automaton state ", best,
+          ", from which the mission still needs: ", ltl::DescribeWord(propositions_, (*remaining)[best].masks));
     }
   }
   // The labels whose moves the mission forbade most often.

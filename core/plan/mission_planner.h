@@ -38,6 +38,10 @@ struct MissionPlannerOptions {
   bool object_level = true;
   bool room_level = true;
   bool floor_level = true;
+  // Compute every distance field in Create() (on up to `field_threads` threads) rather than on first use, so no
+  // Plan() pays for one inside its search.
+  bool precompute_fields = true;
+  int field_threads = 2;
 };
 
 struct PlanOptions {
@@ -59,9 +63,9 @@ struct Waypoint {
 struct PlanUpdate {
   uint32_t iteration = 0;
   double cost = 0.0;
-  double bound = 0.0;       // proven: cost <= bound * optimum
-  double elapsed_s = 0.0;   // search time since Plan() started
-  SearchStats stats;        // expansions per queue ([0] anchor), ...
+  double bound = 0.0;      // proven: cost <= bound * optimum
+  double elapsed_s = 0.0;  // search time since Plan() started
+  SearchStats stats;       // expansions per queue ([0] anchor), ...
   std::vector<std::string> queue_names;
   std::vector<Waypoint> path;
   std::vector<uint64_t> entities_entered;  // ids of rooms, floors entered and objects reached, in order
@@ -69,18 +73,18 @@ struct PlanUpdate {
 
 struct PlanOutcome {
   SearchStatus status = SearchStatus::kInfeasible;
-  std::string reason;       // for INFEASIBLE: why, and how far the search got
+  std::string reason;  // for INFEASIBLE: why, and how far the search got
   bool has_solution = false;
-  PlanUpdate best;          // the last solution when has_solution
+  PlanUpdate best;  // the last solution when has_solution
   SearchStats stats;
   double fields_seconds = 0.0;  // distance fields computed during this request
 };
 
 struct PreprocessStats {
-  double seconds = 0.0;            // Create(): tables, proposition fields, h_LTL
-  size_t fields_computed = 0;      // so far (lazy jump fields included)
-  double fields_seconds = 0.0;     // so far
-  size_t memory_bytes = 0;         // fields + heuristic tables
+  double seconds = 0.0;         // Create(): tables, proposition fields, h_LTL
+  size_t fields_computed = 0;   // so far (lazy jump fields included)
+  double fields_seconds = 0.0;  // so far
+  size_t memory_bytes = 0;      // fields + heuristic tables
   size_t active_labels = 0;
 };
 

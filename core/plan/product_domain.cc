@@ -25,14 +25,31 @@ bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& fie
   uint32_t v = node;
   while (field.next_edge[v] != kNoEdge) {
     const uint32_t e = field.next_edge[v];
-    v = graph_.edge_targets[e];
-    c += graph_.edge_costs[e];
-    const uint32_t label = graph_.node_label[v];
-    q = automaton_.Next(q, label);
-    if (automaton_.dead[q]) {
+    const uint32_t w = graph_.edge_targets[e];
+    const uint32_t label = graph_.node_label[w];
+    const uint32_t qw = automaton_.Next(q, label);
+    if (automaton_.dead[qw]) {
       ++blocked_[label];
       return false;
     }
+    // The mission ends at its first accepting state; a state the stretch's label keeps in place lets the walk
+    // skip the whole stretch of that label in one step.
+    const uint32_t u = field.run_end[v];
+    if (!automaton_.accepting[qw] && u != w && automaton_.Next(qw, label) == qw) {
+      if (trace != nullptr) {
+        for (uint32_t x = w;; x = graph_.edge_targets[field.next_edge[x]]) {
+          trace->push_back(Encode(x, qw));
+          if (x == u) break;
+        }
+      }
+      c += field.dist[v] - field.dist[u];
+      v = u;
+      q = qw;
+      continue;
+    }
+    c += graph_.edge_costs[e];
+    v = w;
+    q = qw;
     if (trace != nullptr) trace->push_back(Encode(v, q));
     if (automaton_.accepting[q]) break;
   }

@@ -1,0 +1,435 @@
+// sgplan-bench: the planner against its own plain-Dijkstra oracle, side by side, in the columns of the paper's
+// Table IV (time to the first path, first cost / optimal cost, time to the proven optimum) plus expansions,
+// preprocessing and peak RSS. Scenes: the paper's (../shared/data/paper-scenes; imported automaton and LLM guides)
+// and generated buildings of growing size and growing |Q| (sequential reach missions). Every final cost is
+// checked against the oracle: exit status 1 on any mismatch.
+//
+//   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
+//                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
+//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--json FILE] [--data DIR]
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "core/ltl/mission.h"
+#include "core/plan/mission_planner.h"
+#include "core/plan/paper_mission.h"
+#include "core/plan/start_cell.h"
+#include "core/scene/generator.h"
+#include "core/scene/grid_import.h"
+#include "core/scene/labeling.h"
+
+namespace {
+
+using sgplan::plan::MissionPlanner;
+using sgplan::plan::PlannerConfig;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the calling thread: on a machine shared with other work, the figure wall time cannot give.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+double PeakRssMib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+struct Flags {
+  std::vector<std::string> scenes = {"Allensville", "Benevolence"};
+  std::vector<PlannerConfig> configs = {PlannerConfig::kAll, PlannerConfig::kNoLlm, PlannerConfig::kAStar};
+  std::vector<int> missions = {1, 2, 3, 4, 5};
+  std::vector<int> starts = {0, 1, 2, 3, 4};
+  std::vector<uint64_t> generated_sizes = {10000, 100000, 1000000};
+  std::vector<int> generated_goals = {2, 4, 8};
+  double time_limit_s = 120.0;
+  double w1 = 10.0, w2 = 10.0;
+  std::string json_path;
+  std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
+};
+
+bool ParseFlags(int argc, char** argv, Flags* f) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "sgplan-bench: flag %s needs a value\n", a.c_str());
+      return false;
+    }
+    const std::string v = argv[++i];
+    const std::vector<std::string> items =
+        v == "none" ? std::vector<std::string>{} : std::vector<std::string>(absl::StrSplit(v, ',', absl::SkipEmpty()));
+    auto ints = [&](auto* out) {
+      out->clear();
+      for (const std::string& s : items) {
+        int64_t x;
+        if (!absl::SimpleAtoi(s, &x)) {
+          std::fprintf(stderr, "sgplan-bench: %s: '%s' is not an integer\n", a.c_str(), s.c_str());
+          return false;
+        }
+        out->push_back(static_cast<typename std::remove_reference_t<decltype(*out)>::value_type>(x));
+      }
+      return true;
+    };
+    if (a == "--scenes") {
+      f->scenes = items;
+    } else if (a == "--configs") {
+      f->configs.clear();
+      for (const std::string& s : items) {
+        auto c = sgplan::plan::ParsePlannerConfig(s);
+        if (!c.ok()) {
+          std::fprintf(stderr, "sgplan-bench: --configs: %s\n", c.status().ToString().c_str());
+          return false;
+        }
+        f->configs.push_back(*c);
+      }
+    } else if (a == "--missions") {
+      if (!ints(&f->missions)) return false;
+    } else if (a == "--starts") {
+      if (!ints(&f->starts)) return false;
+    } else if (a == "--generated-sizes") {
+      if (!ints(&f->generated_sizes)) return false;
+    } else if (a == "--generated-goals") {
+      if (!ints(&f->generated_goals)) return false;
+    } else if (a == "--time-limit") {
+      if (!absl::SimpleAtod(v, &f->time_limit_s) || f->time_limit_s < 0) {
+        std::fprintf(stderr, "sgplan-bench: --time-limit: '%s' is not a non-negative number\n", v.c_str());
+        return false;
+      }
+    } else if (a == "--w1" || a == "--w2") {
+      double w;
+      if (!absl::SimpleAtod(v, &w) || w < 1.0) {
+        std::fprintf(stderr, "sgplan-bench: %s: '%s' is not a number >= 1\n", a.c_str(), v.c_str());
+        return false;
+      }
+      (a == "--w1" ? f->w1 : f->w2) = w;
+    } else if (a == "--json") {
+      f->json_path = v;
+    } else if (a == "--data") {
+      f->data_dir = v;
+    } else {
+      std::fprintf(stderr, "sgplan-bench: unknown flag %s\n", a.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+// One (scene, mission, start, config) row.
+struct Row {
+  std::string scene, mission, config;
+  int start = 0;
+  size_t nodes = 0;
+  uint32_t num_q = 0;
+  double import_s = 0, mission_s = 0;  // scene import (shared by the scene's missions); per-mission preprocessing
+  bool feasible = false;
+  double h_start = 0;
+  double oracle_s = 0, oracle_cost = 0, oracle_cpu_s = 0, plan_cpu_s = 0;
+  uint64_t oracle_settled = 0;
+  std::string status;
+  double first_s = 0, first_cost = 0, final_s = 0, final_cost = 0;
+  uint64_t first_expansions = 0, expansions = 0;
+  double search_mib = 0, rss_mib = 0;
+  bool match = true;
+};
+
+// A JSON number; null for inf / NaN, which JSON cannot spell.
+std::string Num(double x) { return std::isfinite(x) ? absl::StrCat(x) : std::string("null"); }
+
+std::string Json(const Row& r) {
+  return absl::StrCat(
+      "{\"scene\":\"", r.scene, "\",\"mission\":\"", r.mission, "\",\"start\":", r.start, ",\"config\":\"", r.config,
+      "\",\"nodes\":", r.nodes, ",\"num_q\":", r.num_q, ",\"import_s\":", Num(r.import_s),
+      ",\"mission_s\":", Num(r.mission_s), ",\"feasible\":", r.feasible ? "true" : "false",
+      ",\"oracle_s\":", Num(r.oracle_s), ",\"oracle_cost\":", Num(r.oracle_cost), ",\"h_start\":", Num(r.h_start),
+      ",\"oracle_cpu_s\":", Num(r.oracle_cpu_s), ",\"plan_cpu_s\":", Num(r.plan_cpu_s),
+      ",\"oracle_settled\":", r.oracle_settled, ",\"status\":\"", r.status, "\",\"first_s\":", Num(r.first_s),
+      ",\"first_cost\":", Num(r.first_cost), ",\"final_s\":", Num(r.final_s), ",\"final_cost\":", Num(r.final_cost),
+      ",\"first_expansions\":", r.first_expansions, ",\"expansions\":", r.expansions,
+      ",\"search_mib\":", Num(r.search_mib), ",\"peak_rss_mib\":", Num(r.rss_mib),
+      ",\"match\":", r.match ? "true" : "false", "}");
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+class Bench {
+ public:
+  explicit Bench(const Flags& flags) : flags_(flags) {
+    if (!flags.json_path.empty()) json_.open(flags.json_path);
+    std::printf("%-12s %-4s %-2s %-7s %8s %3s | %9s %9s %8s | %-10s %9s %7s %9s %10s %10s %9s %8s %6s | %7s %7s\n",
+                "scene", "mis", "st", "config", "nodes", "|Q|", "prep_s", "oracle_ms", "settled", "status", "first_ms",
+                "1st/opt", "opt_ms", "exp_first", "exp_total", "opt/orcl", "cpu_rat", "match", "srchMiB", "rssMiB");
+  }
+
+  // Runs every start and config of one mission; false on a cost mismatch.
+  void RunMission(const sgplan::scene::SceneGraph& scene, const std::string& scene_name, const std::string& mission,
+                  MissionPlanner& planner, double import_s, double mission_s,
+                  const std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>>& starts) {
+    for (const auto& [si, start] : starts) {
+      Row base;
+      base.scene = scene_name;
+      base.mission = mission;
+      base.start = si;
+      base.nodes = scene.num_nodes();
+      base.num_q = planner.automaton().num_states;
+      base.import_s = import_s;
+      base.mission_s = mission_s;
+      if (!start) {
+        std::printf("%-12s %-4s %-2d start not free (inside the inflated obstacles): skipped\n", scene_name.c_str(),
+                    mission.c_str(), si);
+        continue;
+      }
+      const double c0 = ThreadCpuSeconds();
+      const sgplan::plan::OracleResult oracle = planner.SolveWithOracle(*start);
+      base.oracle_cpu_s = ThreadCpuSeconds() - c0;
+      {
+        const auto& a = planner.automaton();
+        base.h_start = planner.ltl_heuristic().NodeValue(*start, a.Next(a.initial, planner.graph().node_label[*start]));
+      }
+      base.feasible = oracle.feasible;
+      base.oracle_s = oracle.seconds;
+      base.oracle_cost = oracle.cost;
+      base.oracle_settled = oracle.settled;
+      for (PlannerConfig config : flags_.configs) {
+        Row r = base;
+        r.config = std::string(sgplan::plan::PlannerConfigName(config));
+        sgplan::plan::PlanOptions opt;
+        opt.config = config;
+        opt.time_limit_s = flags_.time_limit_s;
+        opt.w1 = flags_.w1;
+        opt.w2 = flags_.w2;
+        bool have_first = false;
+        const double c1 = ThreadCpuSeconds();
+        auto outcome = planner.Plan(*start, opt, [&](const sgplan::plan::PlanUpdate& u) {
+          if (have_first) return;
+          have_first = true;
+          r.first_s = u.elapsed_s;
+          r.first_cost = u.cost;
+          r.first_expansions = u.stats.expansions;
+        });
+        r.plan_cpu_s = ThreadCpuSeconds() - c1;
+        if (!outcome.ok()) {
+          std::fprintf(stderr, "%s mission %s start %d: %s\n", scene_name.c_str(), mission.c_str(), si,
+                       outcome.status().ToString().c_str());
+          r.match = false;
+        } else {
+          r.status = std::string(sgplan::plan::SearchStatusName(outcome->status));
+          r.expansions = outcome->stats.expansions;
+          r.search_mib = outcome->stats.memory_bytes / 1048576.0;
+          r.final_s = outcome->has_solution ? outcome->stats.elapsed_s : outcome->stats.elapsed_s;
+          r.final_cost = outcome->has_solution ? outcome->best.cost : 0.0;
+          if (oracle.feasible) {
+            r.match = outcome->status == sgplan::plan::SearchStatus::kOptimal &&
+                      std::abs(r.final_cost - oracle.cost) <= 1e-9 * oracle.cost;
+          } else {
+            r.match = outcome->status == sgplan::plan::SearchStatus::kInfeasible;
+          }
+        }
+        r.rss_mib = PeakRssMib();
+        if (!r.match) ++mismatches_;
+        Print(r);
+        rows_.push_back(r);
+      }
+    }
+  }
+
+  void Print(const Row& r) {
+    const double ratio = r.oracle_s > 0 ? r.final_s / r.oracle_s : 0.0;
+    std::printf(
+        "%-12s %-4s %-2d %-7s %8zu %3u | %9.3f %9.1f %8llu | %-10s %9.2f %7.4f %9.1f %10llu %10llu %9.3f %8.3f %6s | "
+        "%7.1f "
+        "%7.0f\n",
+        r.scene.c_str(), r.mission.c_str(), r.start, r.config.c_str(), r.nodes, r.num_q, r.import_s + r.mission_s,
+        r.oracle_s * 1e3, static_cast<unsigned long long>(r.oracle_settled), r.status.c_str(), r.first_s * 1e3,
+        r.feasible && r.final_cost > 0 ? r.first_cost / r.final_cost : 0.0, r.final_s * 1e3,
+        static_cast<unsigned long long>(r.first_expansions), static_cast<unsigned long long>(r.expansions), ratio,
+        r.oracle_cpu_s > 0 ? r.plan_cpu_s / r.oracle_cpu_s : 0.0, r.match ? "ok" : "MISMATCH", r.search_mib, r.rss_mib);
+    std::fflush(stdout);
+    if (json_.is_open()) json_ << Json(r) << "\n";
+  }
+
+  void Summary() {
+    std::printf("\nMedians over solvable (mission, start), per scene and configuration:\n");
+    std::printf("%-22s %-7s %5s %9s %10s %9s %9s %9s %10s %9s %9s\n", "scene", "config", "runs", "prep_s", "first_ms",
+                "1st/opt", "opt_ms", "oracle_ms", "exp_first", "opt/orcl", "cpu_rat");
+    std::map<std::pair<std::string, std::string>, std::vector<const Row*>> groups;
+    for (const Row& r : rows_) {
+      if (r.feasible) groups[{r.scene, r.config}].push_back(&r);
+    }
+    for (const auto& [key, rows] : groups) {
+      std::vector<double> prep, first, ratio1, opt, orc, exp1, rel, cpu;
+      for (const Row* r : rows) {
+        prep.push_back(r->import_s + r->mission_s);
+        first.push_back(r->first_s * 1e3);
+        ratio1.push_back(r->final_cost > 0 ? r->first_cost / r->final_cost : 1.0);
+        opt.push_back(r->final_s * 1e3);
+        orc.push_back(r->oracle_s * 1e3);
+        exp1.push_back(static_cast<double>(r->first_expansions));
+        rel.push_back(r->oracle_s > 0 ? r->final_s / r->oracle_s : 0.0);
+        cpu.push_back(r->oracle_cpu_s > 0 ? r->plan_cpu_s / r->oracle_cpu_s : 0.0);
+      }
+      std::printf("%-22s %-7s %5zu %9.3f %10.2f %9.4f %9.1f %9.1f %10.0f %9.3f %9.3f\n", key.first.c_str(),
+                  key.second.c_str(), rows.size(), Median(prep), Median(first), Median(ratio1), Median(opt),
+                  Median(orc), Median(exp1), Median(rel), Median(cpu));
+    }
+    std::printf("peak RSS %.0f MiB; %d cost mismatches against the oracle\n", PeakRssMib(), mismatches_);
+  }
+
+  int mismatches() const { return mismatches_; }
+
+ private:
+  const Flags& flags_;
+  std::ofstream json_;
+  std::vector<Row> rows_;
+  int mismatches_ = 0;
+};
+
+void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
+  const std::string dir = flags.data_dir + "/" + name;
+  if (!std::filesystem::exists(dir + "/building.yaml")) {
+    std::printf("%s: skipped: %s/building.yaml not found (the shared paper-scene data is absent)\n", name.c_str(),
+                dir.c_str());
+    return;
+  }
+  const auto t0 = Clock::now();
+  const sgplan::plan::PaperRadii radii = sgplan::plan::PaperRadiiFor(name);
+  auto scene = sgplan::scene::ImportReferenceGrid(dir, {radii.robot_radius, radii.reach_distance});
+  if (!scene.ok()) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), scene.status().ToString().c_str());
+    std::exit(2);
+  }
+  const double import_s = Since(t0);
+  auto cells = sgplan::plan::LoadPaperStarts(dir + "/initial_positions.yaml");
+  if (!cells.ok()) {
+    std::fprintf(stderr, "%s\n", cells.status().ToString().c_str());
+    std::exit(2);
+  }
+  std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;
+  for (int si : flags.starts) {
+    if (si < 0 || si >= static_cast<int>(cells->size())) continue;
+    const auto& c = (*cells)[si];
+    auto node = sgplan::plan::ResolveStartCell(*scene, c[0], c[1], static_cast<uint64_t>(c[2]));
+    starts.push_back({si, node.ok() ? std::optional(*node) : std::nullopt});
+  }
+  for (int m : flags.missions) {
+    const std::string mdir = absl::StrCat(dir, "/missions/", m);
+    if (!std::filesystem::exists(mdir)) continue;
+    const auto t1 = Clock::now();
+    auto mission = sgplan::plan::LoadPaperMission(mdir, m);
+    if (!mission.ok()) {
+      std::fprintf(stderr, "%s\n", mission.status().ToString().c_str());
+      std::exit(2);
+    }
+    auto labeling = sgplan::scene::ComputeLabeling(*scene, mission->scene_propositions);
+    if (!labeling.ok()) {
+      std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
+      std::exit(2);
+    }
+    auto planner = MissionPlanner::Create(*scene, *labeling, mission->propositions, mission->hoa_dfa, &mission->guide);
+    if (!planner.ok()) {
+      std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
+      std::exit(2);
+    }
+    const double mission_s = Since(t1);
+    const auto pre = (*planner)->preprocess_stats();
+    std::printf(
+        "%s mission %d: import %.3f s, mission %.3f s (%zu distance fields in %.3f s, %zu active labels, "
+        "%.0f MiB)\n",
+        name.c_str(), m, import_s, mission_s, pre.fields_computed, pre.fields_seconds, pre.active_labels,
+        pre.memory_bytes / 1048576.0);
+    bench.RunMission(*scene, name, std::to_string(m), **planner, import_s, mission_s, starts);
+  }
+}
+
+// Generated building of about `size` nodes; missions "visit k objects in order" (|Q| = k + 1).
+void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
+  const int floors = size >= 1000000 ? 3 : 2;
+  const auto t0 = Clock::now();
+  auto scene = sgplan::scene::GenerateBuilding(sgplan::scene::GeneratorParams::ForNodeCount(size, floors, 7));
+  if (!scene.ok()) {
+    std::fprintf(stderr, "generated %llu: %s\n", static_cast<unsigned long long>(size),
+                 scene.status().ToString().c_str());
+    std::exit(2);
+  }
+  const double import_s = Since(t0);
+  const std::string name = absl::StrCat("gen-", size);
+  const auto objects = scene->objects();
+  std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;
+  for (int si : flags.starts) {
+    starts.push_back({si, static_cast<sgplan::scene::NodeIndex>((scene->num_nodes() - 1) * (2 * si + 1) / 10)});
+  }
+  for (int k : flags.generated_goals) {
+    if (k < 1 || static_cast<size_t>(k) > objects.size()) continue;
+    const auto t1 = Clock::now();
+    // F (p1 & F (p2 & ... F pk)) over objects spread through the building.
+    std::string formula = absl::StrCat("p", k);
+    for (int i = k - 1; i >= 1; --i) formula = absl::StrCat("& p", i, " F ", formula);
+    formula = absl::StrCat("F ", formula);
+    sgplan::ltl::FormulaStore store;
+    auto compiled = sgplan::ltl::CompileMission(store, sgplan::ltl::Syntax::kSpotPrefix, formula);
+    if (!compiled.ok()) {
+      std::fprintf(stderr, "%s\n", compiled.status().ToString().c_str());
+      std::exit(2);
+    }
+    std::vector<std::string> props;
+    for (const std::string& alias : compiled->dfa.propositions()) {
+      const size_t i = std::stoul(alias.substr(1)) - 1;
+      const size_t obj = objects[(i * 7919 + 13) % objects.size()];
+      props.push_back(absl::StrCat("reach(object_", scene->entity(obj).id, ")"));
+    }
+    auto labeling = sgplan::scene::ComputeLabeling(*scene, props);
+    if (!labeling.ok()) {
+      std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
+      std::exit(2);
+    }
+    auto planner = MissionPlanner::Create(*scene, *labeling, props, compiled->dfa, nullptr);
+    if (!planner.ok()) {
+      std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
+      std::exit(2);
+    }
+    const double mission_s = Since(t1);
+    const auto pre = (*planner)->preprocess_stats();
+    std::printf(
+        "%s seq%d: generate %.3f s, mission %.3f s (%zu distance fields in %.3f s, %zu active labels, "
+        "%.0f MiB)\n",
+        name.c_str(), k, import_s, mission_s, pre.fields_computed, pre.fields_seconds, pre.active_labels,
+        pre.memory_bytes / 1048576.0);
+    bench.RunMission(*scene, name, absl::StrCat("seq", k), **planner, import_s, mission_s, starts);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  if (!ParseFlags(argc, argv, &flags)) return 2;
+  Bench bench(flags);
+  for (const std::string& s : flags.scenes) RunPaperScene(bench, flags, s);
+  for (uint64_t n : flags.generated_sizes) RunGenerated(bench, flags, n);
+  bench.Summary();
+  return bench.mismatches() == 0 ? 0 : 1;
+}
