@@ -6,7 +6,7 @@
 //
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
-//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--json FILE] [--data DIR]
+//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -63,7 +63,7 @@ struct Flags {
   std::vector<uint64_t> generated_sizes = {10000, 100000, 1000000};
   std::vector<int> generated_goals = {2, 4, 8};
   double time_limit_s = 120.0;
-  double w1 = 10.0, w2 = 10.0;
+  double w1 = 10.0, w2 = 10.0, decay = 0.2;
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -122,6 +122,11 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
         return false;
       }
       (a == "--w1" ? f->w1 : f->w2) = w;
+    } else if (a == "--decay") {
+      if (!absl::SimpleAtod(v, &f->decay) || !(f->decay > 0.0 && f->decay < 1.0)) {
+        std::fprintf(stderr, "sgplan-bench: --decay: '%s' is not in (0, 1)\n", v.c_str());
+        return false;
+      }
     } else if (a == "--json") {
       f->json_path = v;
     } else if (a == "--data") {
@@ -222,6 +227,7 @@ class Bench {
         opt.time_limit_s = flags_.time_limit_s;
         opt.w1 = flags_.w1;
         opt.w2 = flags_.w2;
+        opt.w1_decay = opt.w2_decay = flags_.decay;
         bool have_first = false;
         const double c1 = ThreadCpuSeconds();
         auto outcome = planner.Plan(*start, opt, [&](const sgplan::plan::PlanUpdate& u) {

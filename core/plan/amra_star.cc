@@ -64,7 +64,8 @@ void AmraStar::Enqueue(uint32_t slot) {
   } else {
     open_[0].Push(slot, Key(slot, 0));
   }
-  for (int q = 1; q < num_queues_; ++q) {
+  const int queues = anchor_only_ ? 1 : num_queues_;
+  for (int q = 1; q < queues; ++q) {
     const int level = queue_level_[q];
     if (level != 0 && !domain_.InLevel(level, slots_[slot].state)) continue;
     if (slots_[slot].closed & (2u << level)) {
@@ -140,7 +141,7 @@ AmraStar::Step AmraStar::ImprovePath() {
     if (OutOfTime()) return stop_cancel_ ? Step::kCancelled : Step::kTimeLimit;
     const double anchor_min = open_[0].MinKey();
     if (anchor_min == kInf) return best_cost_ < kInf ? Step::kFound : Step::kExhausted;
-    if (num_queues_ > 1) {
+    if (num_queues_ > 1 && !anchor_only_) {
       const size_t q = next_queue_;
       next_queue_ = next_queue_ + 1 < static_cast<size_t>(num_queues_) ? next_queue_ + 1 : 1;
       const double queue_min = open_[q].MinKey();
@@ -169,7 +170,14 @@ double AmraStar::LowerBound() {
 
 void AmraStar::StartIteration() {
   for (Slot& s : slots_) s.closed = 0;
+  // At w1 = w2 = 1 the anchor alone proves the optimum (ARA*'s last iteration); the inadmissible queues could only
+  // spend expansions on states the anchor has to expand anyway, so they are dropped.
+  anchor_only_ = w1_ == 1.0 && w2_ == 1.0;
   for (int q = 0; q < num_queues_; ++q) {
+    if (q > 0 && anchor_only_) {
+      open_[q] = IntrusiveHeap();
+      continue;
+    }
     open_[q].Rekey([&](uint32_t slot) { return Key(slot, q); });
   }
   std::vector<uint32_t> incons;
@@ -190,7 +198,7 @@ SearchStats AmraStar::Stats() const {
   st.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
   st.memory_bytes =
       slots_.capacity() * sizeof(Slot) + h_cache_.capacity() * sizeof(double) + incons_.capacity() * sizeof(uint32_t);
-  // The state table is calloc'd: only touched pages cost memory; count them as at most one page per slot.
+  // The state table is mapped lazily: only touched pages cost memory; count them as at most one page per slot.
   st.memory_bytes += std::min<uint64_t>(num_states_ * sizeof(uint32_t), slots_.size() * uint64_t{4096});
   for (const IntrusiveHeap& h : open_) st.memory_bytes += h.MemoryBytes();
   return st;
@@ -234,8 +242,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     return absl::InvalidArgumentError(absl::StrCat("start state ", start, " outside [0, ", num_states_, ")"));
   }
   start_time_ = std::chrono::steady_clock::now();
-  slot_of_.reset(static_cast<uint32_t*>(std::calloc(std::max<uint64_t>(num_states_, 1), sizeof(uint32_t))));
-  if (slot_of_ == nullptr) return absl::ResourceExhaustedError("cannot allocate the state table");
+  slot_of_ = ZeroedTable<uint32_t>(num_states_);
+  if (!slot_of_.ok()) return absl::ResourceExhaustedError("cannot allocate the state table");
 
   num_queues_ = 1 + static_cast<int>(options_.queues.size());
   heuristics_ = {options_.anchor_heuristic};
@@ -248,9 +256,12 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     if (it == heuristics_.end()) heuristics_.push_back(q.heuristic);
   }
   open_.assign(num_queues_, IntrusiveHeap());
+  slots_.reserve(std::min<uint64_t>(num_states_, uint64_t{1} << 16));
+  h_cache_.reserve(slots_.capacity() * heuristics_.size());
   queue_expansions_.assign(num_queues_, 0);
   w1_ = options_.w1;
   w2_ = options_.w2;
+  anchor_only_ = w1_ == 1.0 && w2_ == 1.0;
   best_cost_ = kInf;
   iteration_ = 0;
 

@@ -17,6 +17,7 @@
 #include "core/plan/planner_options.h"
 #include "core/plan/search_domain.h"
 #include "core/plan/search_outcome.h"
+#include "core/plan/zeroed_table.h"
 
 namespace sgplan::plan {
 
@@ -44,9 +45,6 @@ class AmraStar {
     uint8_t closed;  // bit 0: anchor; bit 1 + r: closed at level r
     uint8_t incons;
   };
-  struct FreeDeleter {
-    void operator()(uint32_t* p) const { std::free(p); }
-  };
   enum class Step { kContinue, kFound, kExhausted, kTimeLimit, kCancelled };
 
   uint32_t SlotOf(StateId state);  // creates the slot (g = +inf) when missing
@@ -63,11 +61,11 @@ class AmraStar {
 
   SearchDomain& domain_;
   SearchOptions options_;
-  int num_queues_ = 1;                                // anchor + inadmissible
-  std::vector<int> queue_level_;                      // per queue
-  std::vector<int> queue_heuristic_;                  // per queue: index into heuristics_
-  std::vector<Heuristic*> heuristics_;                // distinct
-  std::unique_ptr<uint32_t[], FreeDeleter> slot_of_;  // state -> slot + 1; 0 = none (calloc: pages on demand)
+  int num_queues_ = 1;                  // anchor + inadmissible
+  std::vector<int> queue_level_;        // per queue
+  std::vector<int> queue_heuristic_;    // per queue: index into heuristics_
+  std::vector<Heuristic*> heuristics_;  // distinct
+  ZeroedTable<uint32_t> slot_of_;       // state -> slot + 1; 0 = none (pages on demand)
   uint64_t num_states_ = 0;
   std::vector<Slot> slots_;
   std::vector<double> h_cache_;  // [slot * heuristics_.size() + k], NaN until computed
@@ -81,6 +79,7 @@ class AmraStar {
   size_t next_queue_ = 1;
   uint32_t poll_counter_ = 0;
   bool stop_time_ = false, stop_cancel_ = false;
+  bool anchor_only_ = false;  // the last iteration (w1 = w2 = 1): anchor expansions only
   std::vector<uint64_t> queue_expansions_;
   uint64_t expansions_ = 0, generated_ = 0;
   std::chrono::steady_clock::time_point start_time_;

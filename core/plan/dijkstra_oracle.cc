@@ -9,20 +9,10 @@
 #include <utility>
 
 #include "core/plan/radix_heap.h"
+#include "core/plan/zeroed_table.h"
 
 namespace sgplan::plan {
-namespace {
-
-template <typename T>
-struct CallocArray {
-  explicit CallocArray(size_t n) : p(static_cast<T*>(std::calloc(std::max<size_t>(n, 1), sizeof(T)))) {}
-  ~CallocArray() { std::free(p); }
-  CallocArray(const CallocArray&) = delete;
-  CallocArray& operator=(const CallocArray&) = delete;
-  T* p;
-};
-
-}  // namespace
+namespace {}  // namespace
 
 OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -41,12 +31,18 @@ OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& 
   }
   // Zero-filled on demand, so only the states reached cost memory. parent == 0 means "not reached", else parent
   // state + 1; a popped entry whose key exceeds the state's distance is stale (keys only ever decrease).
-  CallocArray<double> dist(n);
-  CallocArray<uint32_t> parent(n);
+  ZeroedTable<double> dist_table(n, /*dense=*/true);
+  ZeroedTable<uint32_t> parent_table(n, /*dense=*/true);
+  if (!dist_table.ok() || !parent_table.ok()) {
+    r.error = "cannot map the state tables";
+    return finish();
+  }
+  double* dist = dist_table.data();
+  uint32_t* parent = parent_table.data();
   RadixHeap open;
   const uint32_t s0 = static_cast<uint32_t>(start_node * nq + q0);
-  dist.p[s0] = 0.0;
-  parent.p[s0] = s0 + 1;
+  dist[s0] = 0.0;
+  parent[s0] = s0 + 1;
   open.Push(0.0, s0);
   uint64_t goal = n;
   const uint64_t* offsets = graph.edge_offsets.data();
@@ -60,7 +56,7 @@ OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& 
     const RadixHeap::Item item = open.Pop();
     const uint32_t s = item.id;
     const double d = RadixHeap::DoubleOf(item.key);
-    if (d > dist.p[s]) continue;
+    if (d > dist[s]) continue;
     ++r.settled;
     const uint64_t v = s / nq;
     const uint32_t q = static_cast<uint32_t>(s % nq);
@@ -75,20 +71,20 @@ OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& 
       if (dead[tq]) continue;
       const uint32_t ts = static_cast<uint32_t>(t * nq + tq);
       const double nd = d + costs[e];
-      if (parent.p[ts] == 0 || nd < dist.p[ts]) {
-        dist.p[ts] = nd;
-        parent.p[ts] = s + 1;
+      if (parent[ts] == 0 || nd < dist[ts]) {
+        dist[ts] = nd;
+        parent[ts] = s + 1;
         open.Push(nd, ts);
       }
     }
   }
   if (goal == n) return finish();
   r.feasible = true;
-  r.cost = dist.p[goal];
-  for (uint64_t s = goal;; s = parent.p[s] - 1) {
+  r.cost = dist[goal];
+  for (uint64_t s = goal;; s = parent[s] - 1) {
     r.path_nodes.push_back(static_cast<uint32_t>(s / nq));
     r.path_states.push_back(static_cast<uint32_t>(s % nq));
-    if (parent.p[s] - 1 == s) break;
+    if (parent[s] - 1 == s) break;
   }
   std::reverse(r.path_nodes.begin(), r.path_nodes.end());
   std::reverse(r.path_states.begin(), r.path_states.end());

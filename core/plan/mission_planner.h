@@ -46,7 +46,8 @@ struct MissionPlannerOptions {
 
 struct PlanOptions {
   PlannerConfig config = PlannerConfig::kAll;
-  double w1 = 10.0, w2 = 10.0, w1_decay = 0.5, w2_decay = 0.5;
+  // 10 -> 2 -> 1: one greedy solution, one refinement, then the proof; slower decays re-expand more.
+  double w1 = 10.0, w2 = 10.0, w1_decay = 0.2, w2_decay = 0.2;
   double time_limit_s = 0.0;  // 0 = until optimal
   const std::atomic<bool>* cancel = nullptr;
   uint64_t max_expansions = 0;

@@ -1,5 +1,5 @@
 // Loads one paper scene (reference grid import, missions, starts, exact results) once per test binary, so the
-// paper-scene suites share the import.
+// paper-scene suites share the import and the oracle's answers.
 #ifndef SGPLAN_TESTS_PLAN_PAPER_SCENE_FIXTURE_H_
 #define SGPLAN_TESTS_PLAN_PAPER_SCENE_FIXTURE_H_
 
@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/plan/mission_planner.h"
 #include "core/plan/paper_mission.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/labeling.h"
@@ -31,6 +32,14 @@ struct LoadedPaperScene {
   std::vector<std::array<int32_t, 3>> starts;
   std::vector<LoadedMission> missions;  // missions[i] is mission i + 1
   std::vector<ExactResult> exact;
+
+  // The oracle's answer per (mission, start), computed once per test binary and shared by the suites.
+  mutable std::map<std::pair<int, int>, OracleResult> oracle;
+  const OracleResult& Oracle(int mission, int start, const MissionPlanner& planner, scene::NodeIndex node) const {
+    auto it = oracle.find({mission, start});
+    if (it == oracle.end()) it = oracle.emplace(std::make_pair(mission, start), planner.SolveWithOracle(node)).first;
+    return it->second;
+  }
 
   const ExactResult* Exact(int mission, int start) const {
     for (const ExactResult& r : exact) {

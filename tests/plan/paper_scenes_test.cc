@@ -3,8 +3,11 @@
 // independent validator, costs never increase along the stream and every proven bound holds. Also: h_LTL is
 // consistent on every anchor edge of a real scene, our own DFA and the imported Spot automaton give the same
 // optima, and infeasible requests say why.
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,6 +47,35 @@ std::vector<uint32_t> States(const PlanUpdate& u) {
   return states;
 }
 
+// One configuration's run: its outcome and every streamed update.
+struct ConfigRun {
+  PlannerConfig config = PlannerConfig::kAll;
+  absl::StatusOr<PlanOutcome> outcome = absl::UnknownError("not run");
+  std::vector<PlanUpdate> stream;
+};
+
+// Plans every configuration from one start on two threads: with its fields precomputed, a MissionPlanner is
+// read-only during Plan(), so concurrent requests are safe (and this is the test that shows it).
+std::vector<ConfigRun> RunAllConfigs(MissionPlanner& planner, scene::NodeIndex start) {
+  std::vector<ConfigRun> runs;
+  for (PlannerConfig config : kAllPlannerConfigs) {
+    runs.emplace_back();
+    runs.back().config = config;
+  }
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < runs.size();) {
+      PlanOptions opt;
+      opt.config = runs[i].config;
+      runs[i].outcome = planner.Plan(start, opt, [&runs, i](const PlanUpdate& u) { runs[i].stream.push_back(u); });
+    }
+  };
+  std::thread helper(work);
+  work();
+  helper.join();
+  return runs;
+}
+
 TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
   size_t solved = 0, infeasible = 0;
   for (const auto& lm : scene_->missions) {
@@ -62,7 +94,7 @@ TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
         EXPECT_NE(start.status().message().find("nearest free cell"), std::string::npos) << start.status();
         continue;
       }
-      const OracleResult oracle = (*planner)->SolveWithOracle(*start);
+      const OracleResult& oracle = scene_->Oracle(m, static_cast<int>(si), **planner, *start);
       if (exact->status != "ok") {
         EXPECT_EQ(exact->status, "infeasible");
         EXPECT_FALSE(oracle.feasible);
@@ -71,21 +103,19 @@ TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
         ASSERT_TRUE(exact->optimal_cost.has_value());
         EXPECT_NEAR(oracle.cost, *exact->optimal_cost, 0.005 * *exact->optimal_cost);
       }
-      for (PlannerConfig config : kAllPlannerConfigs) {
-        SCOPED_TRACE(std::string(PlannerConfigName(config)));
-        std::vector<PlanUpdate> stream;
-        PlanOptions opt;
-        opt.config = config;
-        auto outcome = (*planner)->Plan(*start, opt, [&](const PlanUpdate& u) { stream.push_back(u); });
-        ASSERT_TRUE(outcome.ok()) << outcome.status();
+      for (ConfigRun& run : RunAllConfigs(**planner, *start)) {
+        SCOPED_TRACE(std::string(PlannerConfigName(run.config)));
+        const std::vector<PlanUpdate>& stream = run.stream;
+        ASSERT_TRUE(run.outcome.ok()) << run.outcome.status();
+        const PlanOutcome& outcome = *run.outcome;
         if (!oracle.feasible) {
-          EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
-          EXPECT_FALSE(outcome->reason.empty());
+          EXPECT_EQ(outcome.status, SearchStatus::kInfeasible);
+          EXPECT_FALSE(outcome.reason.empty());
           EXPECT_TRUE(stream.empty());
           ++infeasible;
           continue;
         }
-        ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
+        ASSERT_EQ(outcome.status, SearchStatus::kOptimal);
         ASSERT_FALSE(stream.empty());
         EXPECT_NEAR(stream.back().cost, oracle.cost, 1e-9 * oracle.cost);
         EXPECT_EQ(stream.back().bound, 1.0);
@@ -157,10 +187,11 @@ TEST_P(PaperSceneTest, OwnDfaAndImportedSpotAutomatonGiveTheSameOptima) {
         MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, nullptr);
     auto own_planner = MissionPlanner::Create(scene_->graph, *own_labeling, own_names, own->dfa, nullptr);
     ASSERT_TRUE(hoa_planner.ok() && own_planner.ok());
-    for (const auto& cell : scene_->starts) {
+    for (size_t si = 0; si < scene_->starts.size(); ++si) {
+      const auto& cell = scene_->starts[si];
       auto start = ResolveStartCell(scene_->graph, cell[0], cell[1], static_cast<uint64_t>(cell[2]));
       if (!start.ok()) continue;
-      const OracleResult ref = (*hoa_planner)->SolveWithOracle(*start);
+      const OracleResult& ref = scene_->Oracle(lm.mission.number, static_cast<int>(si), **hoa_planner, *start);
       PlanOptions opt;
       opt.config = PlannerConfig::kNoLlm;
       auto outcome = (*own_planner)->Plan(*start, opt, nullptr);
@@ -229,8 +260,8 @@ TEST_F(PaperInfeasibleTest, UnreachableAcceptanceSaysHowFarTheSearchGot) {
   const LoadedPaperScene* s = Scene("Benevolence");
   if (s == nullptr) GTEST_SKIP() << skip_;
   const auto& lm = s->missions[0];  // mission 1 from start 3: every way off floor 2 crosses a forbidden room
-  auto planner = MissionPlanner::Create(s->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa,
-                                        &lm.mission.guide);
+  auto planner =
+      MissionPlanner::Create(s->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, &lm.mission.guide);
   ASSERT_TRUE(planner.ok());
   const auto& cell = s->starts[3];
   auto start = ResolveStartCell(s->graph, cell[0], cell[1], static_cast<uint64_t>(cell[2]));
