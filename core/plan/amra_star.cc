@@ -14,6 +14,7 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 // Clock reads are amortised over this many expansions; one expansion costs microseconds, so the flags are
 // polled well within a millisecond.
 constexpr uint32_t kPollEvery = 16;
+constexpr double kKeyQuantum = 1e-9;
 
 double Decay(double w, double factor) {
   const double next = w * factor;
@@ -48,6 +49,14 @@ uint32_t AmraStar::SlotOf(StateId state) {
   return slot;
 }
 
+double AmraStar::Key(uint32_t slot, int queue) {
+  const double f = slots_[slot].g + w1_ * H(slot, queue);
+  if (f == kInf) return f;
+  double k = std::floor(f / kKeyQuantum) * kKeyQuantum;
+  while (k > f) k = std::nextafter(k, -kInf);
+  return k;
+}
+
 double AmraStar::H(uint32_t slot, int queue) {
   const size_t k = static_cast<size_t>(queue_heuristic_[queue]);
   double& h = h_cache_[static_cast<size_t>(slot) * heuristics_.size() + k];
@@ -62,7 +71,7 @@ void AmraStar::Enqueue(uint32_t slot) {
   if (slots_[slot].closed & 1u) {
     incons = true;
   } else {
-    open_[0].Push(slot, Key(slot, 0));
+    open_[0].Push(slot, Key(slot, 0), H(slot, 0));
   }
   const int queues = anchor_only_ ? 1 : num_queues_;
   for (int q = 1; q < queues; ++q) {
@@ -73,7 +82,7 @@ void AmraStar::Enqueue(uint32_t slot) {
       continue;
     }
     const double key = Key(slot, q);
-    if (key < kInf) open_[q].Push(slot, key);
+    if (key < kInf) open_[q].Push(slot, key, H(slot, q));
   }
   if (incons && !slots_[slot].incons) {
     slots_[slot].incons = 1;
@@ -178,7 +187,7 @@ void AmraStar::StartIteration() {
       open_[q] = IntrusiveHeap();
       continue;
     }
-    open_[q].Rekey([&](uint32_t slot) { return Key(slot, q); });
+    open_[q].RekeyWithTie([&](uint32_t slot) { return std::pair<double, double>(Key(slot, q), H(slot, q)); });
   }
   std::vector<uint32_t> incons;
   incons.swap(incons_);
@@ -226,6 +235,21 @@ SearchSolution AmraStar::MakeSolution(double bound) {
   if (cost < best_cost_) best_cost_ = cost;
   sol.stats = Stats();
   return sol;
+}
+
+// A new report: the current best path, or — when re-spelling it from the parents gives no cheaper path than the
+// one reported last (the same solution, a rounding apart) — that last path again with the new bound, so reported
+// costs never increase.
+SearchSolution AmraStar::Report(double bound, const SearchSolution* previous) {
+  SearchSolution sol = MakeSolution(bound);
+  if (previous == nullptr || sol.cost < previous->cost) return sol;
+  SearchSolution again = *previous;
+  again.bound = bound;
+  again.iteration = sol.iteration;
+  again.w1 = sol.w1;
+  again.w2 = sol.w2;
+  again.stats = sol.stats;
+  return again;
 }
 
 absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution) {
@@ -291,8 +315,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
       if (best_cost_ < reported_cost) {
         const double lb = LowerBound();
         const double bound = lb > 0.0 && lb < kInf ? best_cost_ / lb : kInf;
+        result.best = Report(std::max(1.0, bound), result.has_solution ? &result.best : nullptr);
         result.has_solution = true;
-        result.best = MakeSolution(std::max(1.0, bound));
         if (on_solution) on_solution(result.best);
       }
       break;
@@ -311,8 +335,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     }
     bound = std::max(1.0, bound);
     if (best_cost_ < reported_cost || (bound == 1.0 && reported_bound > 1.0)) {
+      result.best = Report(bound, result.has_solution ? &result.best : nullptr);
       result.has_solution = true;
-      result.best = MakeSolution(bound);
       reported_cost = best_cost_;
       reported_bound = bound;
       if (on_solution) on_solution(result.best);

@@ -49,7 +49,10 @@ class AmraStar {
 
   uint32_t SlotOf(StateId state);  // creates the slot (g = +inf) when missing
   double H(uint32_t slot, int queue);
-  double Key(uint32_t slot, int queue) { return slots_[slot].g + w1_ * H(slot, queue); }
+  // g + w1 h, rounded down to a multiple of kKeyQuantum: keys that differ by rounding (or by the heuristic's
+  // shrink) tie, and ties go to the smaller h — deeper along a path — instead of spreading over every
+  // equal-cost path of a grid. Rounded down, a queue's minimum key stays a lower bound of its g + w1 h.
+  double Key(uint32_t slot, int queue);
   void Expand(uint32_t slot, int queue);
   void Enqueue(uint32_t slot);
   Step ImprovePath();
@@ -57,6 +60,7 @@ class AmraStar {
   double LowerBound();
   void StartIteration();
   SearchSolution MakeSolution(double bound);
+  SearchSolution Report(double bound, const SearchSolution* previous);
   SearchStats Stats() const;
 
   SearchDomain& domain_;

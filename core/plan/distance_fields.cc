@@ -99,6 +99,37 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   return field;
 }
 
+void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d) {
+  if (rev_offsets_.empty()) BuildReverse();
+  const size_t n = graph_.num_nodes();
+  std::fill(d, d + n, std::numeric_limits<double>::infinity());
+  RadixHeap heap;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (values[i] < d[nodes[i]]) {
+      d[nodes[i]] = values[i];
+      heap.Push(values[i], nodes[i]);
+    }
+  }
+  const uint64_t* roff = rev_offsets_.data();
+  const uint32_t* rfrom = rev_from_.data();
+  const uint32_t* redge = rev_edge_.data();
+  const double* cost = graph_.edge_costs.data();
+  while (!heap.empty()) {
+    const RadixHeap::Item item = heap.Pop();
+    const uint32_t v = item.id;
+    const double dv = RadixHeap::DoubleOf(item.key);
+    if (dv > d[v]) continue;
+    for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
+      const uint32_t u = rfrom[r];
+      const double du = dv + cost[redge[r]];
+      if (du < d[u]) {
+        d[u] = du;
+        heap.Push(du, u);
+      }
+    }
+  }
+}
+
 const DistanceField& DistanceFields::Get(int id) {
   if (fields_[id] != nullptr) return *fields_[id];
   const auto t0 = std::chrono::steady_clock::now();

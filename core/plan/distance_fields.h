@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/plan/product_graph.h"
@@ -37,6 +38,9 @@ class DistanceFields {
   int AddSource(std::vector<uint32_t> nodes);
   // The field of a registered set, computed on first use.
   const DistanceField& Get(int id);
+  // Multi-source Dijkstra toward seeds with initial values: dist[v] = min over seeds i of d(v, nodes[i]) +
+  // values[i] (+inf when none is reachable). `dist` has num_nodes entries. Not counted as a field.
+  void SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist);
   // Computes every registered field not computed yet, on up to `threads` threads (fields are independent).
   void ComputeAll(int threads);
   bool IsComputed(int id) const { return fields_[id] != nullptr; }

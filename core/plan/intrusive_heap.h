@@ -1,5 +1,6 @@
 // Binary min-heap over dense integer ids whose positions live in a caller-visible flat array, so a search can
-// decrease a key, test membership or remove an element in O(log n) without any per-element allocation.
+// decrease a key, test membership or remove an element in O(log n) without any per-element allocation. Equal
+// keys are ordered by a second value (`tie`, smaller first; 0 when not given).
 #ifndef SGPLAN_CORE_PLAN_INTRUSIVE_HEAP_H_
 #define SGPLAN_CORE_PLAN_INTRUSIVE_HEAP_H_
 
@@ -23,19 +24,20 @@ class IntrusiveHeap {
   bool Contains(uint32_t id) const { return id < pos_.size() && pos_[id] != kAbsent; }
 
   // Inserts id, or moves it to `key` (up or down) when present.
-  void Push(uint32_t id, double key) {
+  void Push(uint32_t id, double key, double tie = 0.0) {
     if (id >= pos_.size()) pos_.resize(static_cast<size_t>(id) + 1 + pos_.size() / 2, kAbsent);
     uint32_t p = pos_[id];
     if (p == kAbsent) {
       p = static_cast<uint32_t>(entries_.size());
-      entries_.push_back({key, id});
+      entries_.push_back({key, tie, id});
       pos_[id] = p;
       SiftUp(p);
       return;
     }
-    const double old = entries_[p].key;
+    const Entry old = entries_[p];
     entries_[p].key = key;
-    if (key < old) {
+    entries_[p].tie = tie;
+    if (Less(entries_[p], old)) {
       SiftUp(p);
     } else {
       SiftDown(p);
@@ -55,9 +57,15 @@ class IntrusiveHeap {
   // Recomputes every key with `key_of(id)` and restores the heap in O(n) (Floyd); ids whose key is +inf drop out.
   template <typename KeyOf>
   void Rekey(KeyOf key_of) {
+    RekeyWithTie([&](uint32_t id) { return std::pair<double, double>(key_of(id), 0.0); });
+  }
+  // The same with (key, tie) pairs.
+  template <typename KeyTieOf>
+  void RekeyWithTie(KeyTieOf key_tie_of) {
     size_t kept = 0;
     for (size_t i = 0; i < entries_.size(); ++i) {
-      const Entry e{key_of(entries_[i].id), entries_[i].id};
+      const auto [key, tie] = key_tie_of(entries_[i].id);
+      const Entry e{key, tie, entries_[i].id};
       if (e.key == std::numeric_limits<double>::infinity()) {
         pos_[e.id] = kAbsent;
         continue;
@@ -84,18 +92,20 @@ class IntrusiveHeap {
  private:
   struct Entry {
     double key;
+    double tie;
     uint32_t id;
   };
+  static bool Less(const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.tie < b.tie); }
 
   void RemoveAt(uint32_t p) {
     pos_[entries_[p].id] = kAbsent;
     const Entry last = entries_.back();
     entries_.pop_back();
     if (p == entries_.size()) return;
-    const double old = entries_[p].key;
+    const Entry old = entries_[p];
     entries_[p] = last;
     pos_[last.id] = p;
-    if (last.key < old) {
+    if (Less(last, old)) {
       SiftUp(p);
     } else {
       SiftDown(p);
@@ -106,7 +116,7 @@ class IntrusiveHeap {
     const Entry e = entries_[p];
     while (p > 0) {
       const uint32_t parent = (p - 1) / 2;
-      if (!(e.key < entries_[parent].key)) break;
+      if (!Less(e, entries_[parent])) break;
       entries_[p] = entries_[parent];
       pos_[entries_[p].id] = p;
       p = parent;
@@ -121,8 +131,8 @@ class IntrusiveHeap {
     while (true) {
       uint32_t child = 2 * p + 1;
       if (child >= n) break;
-      if (child + 1 < n && entries_[child + 1].key < entries_[child].key) ++child;
-      if (!(entries_[child].key < e.key)) break;
+      if (child + 1 < n && Less(entries_[child + 1], entries_[child])) ++child;
+      if (!Less(entries_[child], e)) break;
       entries_[p] = entries_[child];
       pos_[entries_[p].id] = p;
       p = child;

@@ -22,7 +22,8 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
                                                                   const AutomatonTable& automaton,
                                                                   std::span<const uint64_t> label_masks,
                                                                   std::span<const int> proposition_fields,
-                                                                  LabelDistance mode, DistanceFields& fields) {
+                                                                  LabelDistance mode, DistanceFields& fields,
+                                                                  const LtlHeuristicOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (label_masks.size() != automaton.num_labels || graph.num_labels != automaton.num_labels) {
     return absl::InvalidArgumentError(absl::StrCat("label counts disagree: ", label_masks.size(), " masks, ",
@@ -129,8 +130,87 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
       if (!automaton.dead[to]) h->next_cost_[q * na + a] = h->g_[a * nq + to];
     }
   }
+  h->num_nodes_ = n;
+  if (options.product_fields) h->BuildProductFields(graph, automaton, fields, options);
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
+}
+
+void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
+                                      DistanceFields& fields, const LtlHeuristicOptions& options) {
+  const uint32_t nq = automaton.num_states;
+  const uint32_t nl = automaton.num_labels;
+  const size_t n = graph.num_nodes();
+  std::vector<uint32_t> rows;  // live, non-accepting states
+  product_row_.assign(nq, -1);
+  for (uint32_t q = 0; q < nq; ++q) {
+    if (automaton.dead[q] || automaton.accepting[q]) continue;
+    product_row_[q] = static_cast<int32_t>(rows.size());
+    rows.push_back(q);
+  }
+  if (rows.empty() || rows.size() * n * sizeof(double) > options.product_fields_max_bytes) {
+    product_row_.clear();
+    return;
+  }
+  // Successors of each row state over the occurring labels (self-loops and dead targets left out); a post-order
+  // DFS puts every state after the states it leads to, so one pass is exact when there is no cycle.
+  std::vector<std::vector<uint32_t>> succ(nq);
+  for (uint32_t q : rows) {
+    for (uint32_t l = 0; l < nl; ++l) {
+      const uint32_t t = automaton.Next(q, l);
+      if (t != q && !automaton.dead[t]) succ[q].push_back(t);
+    }
+    std::sort(succ[q].begin(), succ[q].end());
+    succ[q].erase(std::unique(succ[q].begin(), succ[q].end()), succ[q].end());
+  }
+  std::vector<uint8_t> mark(nq, 0);  // 0 new, 1 on the stack, 2 done
+  std::vector<uint32_t> order;
+  bool cyclic = false;
+  for (uint32_t root : rows) {
+    if (mark[root]) continue;
+    std::vector<std::pair<uint32_t, size_t>> stack = {{root, 0}};
+    mark[root] = 1;
+    while (!stack.empty()) {
+      auto& [q, i] = stack.back();
+      if (i < succ[q].size()) {
+        const uint32_t t = succ[q][i++];
+        if (mark[t] == 1) cyclic = true;
+        if (mark[t] == 0 && product_row_[t] >= 0) {
+          mark[t] = 1;
+          stack.push_back({t, 0});
+        }
+        continue;
+      }
+      mark[q] = 2;
+      order.push_back(q);
+      stack.pop_back();
+    }
+  }
+  product_.assign(rows.size() * n, 0.0);  // 0: a lower bound every pass raises
+  std::vector<uint32_t> seed_nodes;
+  std::vector<double> seed_values;
+  std::vector<double> next(n);
+  const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    bool changed = false;
+    for (uint32_t q : order) {
+      seed_nodes.clear();
+      seed_values.clear();
+      for (uint32_t v = 0; v < n; ++v) {
+        const uint32_t t = automaton.Next(q, graph.node_label[v]);
+        if (t == q || automaton.dead[t]) continue;
+        seed_nodes.push_back(v);
+        seed_values.push_back(automaton.accepting[t] ? 0.0 : product_[static_cast<size_t>(product_row_[t]) * n + v]);
+      }
+      double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+      fields.SeededDistances(seed_nodes, seed_values, next.data());
+      if (!std::equal(next.begin(), next.end(), row)) {
+        changed = true;
+        std::copy(next.begin(), next.end(), row);
+      }
+    }
+    if (!changed) break;
+  }
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {
@@ -152,6 +232,7 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
     const double v = Dist(node, a) + cost[a];
     if (v < best) best = v;
   }
+  if (!product_row_.empty()) best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
   return best * kRoundingShrink;
 }
 
@@ -161,7 +242,7 @@ double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
 }
 
 size_t LtlHeuristic::MemoryBytes() const {
-  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity()) * sizeof(double) +
+  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity() + product_.capacity()) * sizeof(double) +
          (active_.capacity() + active_index_.capacity()) * 4 + active_mask_.capacity() * 8;
 }
 

@@ -6,6 +6,15 @@
 // automaton state (labels that never do cannot bring acceptance closer, so dropping them keeps h admissible and
 // consistent while making it stronger). D_l comes either from one distance field per proposition
 // (D_l = max over the label's propositions; few Dijkstras) or from one field per active label (exact, more).
+//
+// Strengthening (optional, on by default): per automaton state q, a field H_q over the nodes — the cost-to-go of
+// the product relaxed so that the automaton moves only where the search could move it, never is blocked:
+//   H_acc = 0;  H_q(s) = min over nodes v with q' = T(q, l(v)) != q, q' live, of d(s, v) + H_q'(v),
+// one multi-source Dijkstra per state, seeded at those nodes with H_q'(v). It is consistent on every product
+// edge (s, q) -> (s', T(q, l(s'))): the same field's triangle inequality when q is kept, the seed at s' when it
+// changes. Unlike the label abstraction it cannot jump across a label's region, so it is much tighter on
+// missions over large regions. Automaton cycles are handled by passes from H = 0 upwards (every pass keeps H a
+// lower bound and consistent). h = max(label-abstraction h, H_q), which stays consistent.
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
@@ -24,13 +33,20 @@ namespace sgplan::plan {
 
 enum class LabelDistance { kPerProposition, kPerLabel };
 
+struct LtlHeuristicOptions {
+  bool product_fields = true;                           // build the H_q fields (see above)
+  size_t product_fields_max_bytes = size_t{384} << 20;  // skip them when |live Q| x |V| doubles would exceed this
+  int max_cycle_passes = 4;                             // passes over the automaton's cycles (1 suffices for a DAG)
+};
+
 class LtlHeuristic : public Heuristic {
  public:
   // `proposition_fields[p]`: the field id (in `fields`) of proposition p's node set (bit p of the masks).
   static absl::StatusOr<std::unique_ptr<LtlHeuristic>> Build(const ProductGraph& graph, const AutomatonTable& automaton,
                                                              std::span<const uint64_t> label_masks,
                                                              std::span<const int> proposition_fields,
-                                                             LabelDistance mode, DistanceFields& fields);
+                                                             LabelDistance mode, DistanceFields& fields,
+                                                             const LtlHeuristicOptions& options = {});
 
   // State id = node * num_states + q.
   double Value(StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
@@ -40,6 +56,7 @@ class LtlHeuristic : public Heuristic {
   // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state).
   double LabelCost(uint32_t label, uint32_t q) const;
   double build_seconds() const { return build_seconds_; }
+  bool has_product_fields() const { return !product_.empty(); }
   size_t MemoryBytes() const;
 
  private:
@@ -52,11 +69,17 @@ class LtlHeuristic : public Heuristic {
   std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
-  size_t width_ = 0;               // columns of node_dist_
-  std::vector<double> node_dist_;  // [node * width_ + column]: per proposition used, or per active label
-  std::vector<double> g_;          // [a * num_q + q]: g(l_a, q)
-  std::vector<double> next_cost_;  // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
+  size_t width_ = 0;                  // columns of node_dist_
+  std::vector<double> node_dist_;     // [node * width_ + column]: per proposition used, or per active label
+  std::vector<double> g_;             // [a * num_q + q]: g(l_a, q)
+  std::vector<double> next_cost_;     // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
+  std::vector<int32_t> product_row_;  // per q: row of product_ (-1: none)
+  std::vector<double> product_;       // [row * num_nodes + node]: H_q
+  size_t num_nodes_ = 0;
   double build_seconds_ = 0.0;
+
+  void BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                          const LtlHeuristicOptions& options);
 };
 
 }  // namespace sgplan::plan
