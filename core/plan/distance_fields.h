@@ -40,7 +40,11 @@ class DistanceFields {
   const DistanceField& Get(int id);
   // Multi-source Dijkstra toward seeds with initial values: dist[v] = min over seeds i of d(v, nodes[i]) +
   // values[i] (+inf when none is reachable). `dist` has num_nodes entries. Not counted as a field.
+  // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks).
   void SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist);
+  void PrepareReverse() {
+    if (rev_offsets_.empty()) BuildReverse();
+  }
   // Computes every registered field not computed yet, on up to `threads` threads (fields are independent).
   void ComputeAll(int threads);
   bool IsComputed(int id) const { return fields_[id] != nullptr; }

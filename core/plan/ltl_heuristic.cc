@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 
@@ -187,30 +190,79 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     }
   }
   product_.assign(rows.size() * n, 0.0);  // 0: a lower bound every pass raises
+  fields.PrepareReverse();
+  if (!cyclic && options.threads > 1 && order.size() > 1) {
+    // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
+    std::vector<int> pending(nq, 0);
+    std::vector<std::vector<uint32_t>> preds(nq);
+    for (uint32_t q : rows) {
+      for (uint32_t t : succ[q]) {
+        if (product_row_[t] < 0) continue;
+        ++pending[q];
+        preds[t].push_back(q);
+      }
+    }
+    std::vector<uint32_t> ready;
+    for (uint32_t q : rows) {
+      if (pending[q] == 0) ready.push_back(q);
+    }
+    std::mutex mu;
+    std::condition_variable cv;
+    size_t done = 0;
+    auto work = [&] {
+      std::vector<uint32_t> seed_nodes;
+      std::vector<double> seed_values;
+      std::vector<double> next(n);
+      std::unique_lock<std::mutex> lock(mu);
+      while (true) {
+        cv.wait(lock, [&] { return !ready.empty() || done == rows.size(); });
+        if (ready.empty()) return;
+        const uint32_t q = ready.back();
+        ready.pop_back();
+        lock.unlock();
+        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+        lock.lock();
+        ++done;
+        for (uint32_t p : preds[q]) {
+          if (--pending[p] == 0) ready.push_back(p);
+        }
+        cv.notify_all();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < options.threads; ++i) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return;
+  }
   std::vector<uint32_t> seed_nodes;
   std::vector<double> seed_values;
   std::vector<double> next(n);
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
-    for (uint32_t q : order) {
-      seed_nodes.clear();
-      seed_values.clear();
-      for (uint32_t v = 0; v < n; ++v) {
-        const uint32_t t = automaton.Next(q, graph.node_label[v]);
-        if (t == q || automaton.dead[t]) continue;
-        seed_nodes.push_back(v);
-        seed_values.push_back(automaton.accepting[t] ? 0.0 : product_[static_cast<size_t>(product_row_[t]) * n + v]);
-      }
-      double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
-      fields.SeededDistances(seed_nodes, seed_values, next.data());
-      if (!std::equal(next.begin(), next.end(), row)) {
-        changed = true;
-        std::copy(next.begin(), next.end(), row);
-      }
-    }
+    for (uint32_t q : order) changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
     if (!changed) break;
   }
+}
+
+bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
+                                     DistanceFields& fields, std::vector<uint32_t>& seed_nodes,
+                                     std::vector<double>& seed_values, std::vector<double>& next) {
+  const size_t n = graph.num_nodes();
+  seed_nodes.clear();
+  seed_values.clear();
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t t = automaton.Next(q, graph.node_label[v]);
+    if (t == q || automaton.dead[t]) continue;
+    seed_nodes.push_back(v);
+    seed_values.push_back(automaton.accepting[t] ? 0.0 : product_[static_cast<size_t>(product_row_[t]) * n + v]);
+  }
+  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+  fields.SeededDistances(seed_nodes, seed_values, next.data());
+  if (std::equal(next.begin(), next.end(), row)) return false;
+  std::copy(next.begin(), next.end(), row);
+  return true;
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {

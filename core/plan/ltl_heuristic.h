@@ -37,6 +37,7 @@ struct LtlHeuristicOptions {
   bool product_fields = true;                           // build the H_q fields (see above)
   size_t product_fields_max_bytes = size_t{384} << 20;  // skip them when |live Q| x |V| doubles would exceed this
   int max_cycle_passes = 4;                             // passes over the automaton's cycles (1 suffices for a DAG)
+  int threads = 2;                                      // an acyclic automaton's fields are built in parallel
 };
 
 class LtlHeuristic : public Heuristic {
@@ -80,6 +81,10 @@ class LtlHeuristic : public Heuristic {
 
   void BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                           const LtlHeuristicOptions& options);
+  // H_q from the current rows of q's successors; true when it changed.
+  bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                         std::vector<uint32_t>& seed_nodes, std::vector<double>& seed_values,
+                         std::vector<double>& next);
 };
 
 }  // namespace sgplan::plan

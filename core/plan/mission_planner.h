@@ -1,9 +1,11 @@
 // Planning one mission on one scene: builds the hierarchical product domain (object, room and floor levels),
 // h_LTL and h_LLM from a scene graph, its labeling, the mission DFA and an optional LLM guide table, then runs
-// AMRA* per request and streams improved paths as scene-level waypoints. Precomputation (distance fields) is
-// lazy and reported; infeasible requests come back with a reason a user can act on.
+// AMRA* per request and streams improved paths as scene-level waypoints. Precomputation (distance fields, h_LTL's
+// per-state fields) happens in Create() and is reported; infeasible requests come back with a reason a user can
+// act on.
 //
-// One MissionPlanner serves one Plan() at a time (distance fields are filled in lazily); build one per thread.
+// With precompute_fields (the default) every field is built in Create() and Plan() only reads the planner, so
+// concurrent Plan() calls are safe; without it fields are filled in lazily and one Plan() may run at a time.
 #ifndef SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 #define SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 

@@ -35,6 +35,10 @@ struct LoadedPaperScene {
 
   // The oracle's answer per (mission, start), computed once per test binary and shared by the suites.
   mutable std::map<std::pair<int, int>, OracleResult> oracle;
+  const OracleResult* CachedOracle(int mission, int start) const {
+    auto it = oracle.find({mission, start});
+    return it == oracle.end() ? nullptr : &it->second;
+  }
   const OracleResult& Oracle(int mission, int start, const MissionPlanner& planner, scene::NodeIndex node) const {
     auto it = oracle.find({mission, start});
     if (it == oracle.end()) it = oracle.emplace(std::make_pair(mission, start), planner.SolveWithOracle(node)).first;

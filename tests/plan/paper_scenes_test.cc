@@ -183,15 +183,23 @@ TEST_P(PaperSceneTest, OwnDfaAndImportedSpotAutomatonGiveTheSameOptima) {
     }
     auto own_labeling = scene::ComputeLabeling(scene_->graph, own_props);
     ASSERT_TRUE(own_labeling.ok()) << own_labeling.status();
-    auto hoa_planner =
-        MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, nullptr);
     auto own_planner = MissionPlanner::Create(scene_->graph, *own_labeling, own_names, own->dfa, nullptr);
-    ASSERT_TRUE(hoa_planner.ok() && own_planner.ok());
+    ASSERT_TRUE(own_planner.ok()) << own_planner.status();
+    // The imported automaton's optima: from the shared oracle answers, or a planner made for the oracle only.
+    std::unique_ptr<MissionPlanner> hoa_planner;
     for (size_t si = 0; si < scene_->starts.size(); ++si) {
       const auto& cell = scene_->starts[si];
       auto start = ResolveStartCell(scene_->graph, cell[0], cell[1], static_cast<uint64_t>(cell[2]));
       if (!start.ok()) continue;
-      const OracleResult& ref = scene_->Oracle(lm.mission.number, static_cast<int>(si), **hoa_planner, *start);
+      const OracleResult* cached = scene_->CachedOracle(lm.mission.number, static_cast<int>(si));
+      if (cached == nullptr && hoa_planner == nullptr) {
+        auto made =
+            MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, nullptr);
+        ASSERT_TRUE(made.ok()) << made.status();
+        hoa_planner = *std::move(made);
+      }
+      const OracleResult& ref =
+          cached != nullptr ? *cached : scene_->Oracle(lm.mission.number, static_cast<int>(si), *hoa_planner, *start);
       PlanOptions opt;
       opt.config = PlannerConfig::kNoLlm;
       auto outcome = (*own_planner)->Plan(*start, opt, nullptr);
