@@ -144,14 +144,19 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   const uint32_t nq = automaton.num_states;
   const uint32_t nl = automaton.num_labels;
   const size_t n = graph.num_nodes();
-  std::vector<uint32_t> rows;  // live, non-accepting states
-  product_row_.assign(nq, -1);
+  std::vector<uint32_t> rows;  // live, non-accepting states: candidates for a field
+  std::vector<uint8_t> candidate(nq, 0);
   for (uint32_t q = 0; q < nq; ++q) {
     if (automaton.dead[q] || automaton.accepting[q]) continue;
-    product_row_[q] = static_cast<int32_t>(rows.size());
+    candidate[q] = 1;
     rows.push_back(q);
   }
-  if (rows.empty() || rows.size() * n * sizeof(double) > options.product_fields_max_bytes) {
+  // Within the memory budget, fields go to a down-closed set of states (every successor of a state with a field
+  // has one), nearest acceptance first; the other states keep the label abstraction alone, which is consistent
+  // with them (see the header).
+  const size_t budget_rows = std::min(rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
+  product_row_.assign(nq, -1);
+  if (rows.empty() || budget_rows == 0) {
     product_row_.clear();
     return;
   }
@@ -178,7 +183,7 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
       if (i < succ[q].size()) {
         const uint32_t t = succ[q][i++];
         if (mark[t] == 1) cyclic = true;
-        if (mark[t] == 0 && product_row_[t] >= 0) {
+        if (mark[t] == 0 && candidate[t]) {
           mark[t] = 1;
           stack.push_back({t, 0});
         }
@@ -189,7 +194,7 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
       stack.pop_back();
     }
   }
-  product_.assign(rows.size() * n, 0.0);  // 0: a lower bound every pass raises
+  product_.assign(budget_rows * n, 0.0);  // 0: a lower bound every pass raises
   fields.PrepareReverse();
   if (!cyclic && options.threads > 1 && order.size() > 1) {
     // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
@@ -197,7 +202,7 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     std::vector<std::vector<uint32_t>> preds(nq);
     for (uint32_t q : rows) {
       for (uint32_t t : succ[q]) {
-        if (product_row_[t] < 0) continue;
+        if (!candidate[t]) continue;
         ++pending[q];
         preds[t].push_back(q);
       }
@@ -208,21 +213,23 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     }
     std::mutex mu;
     std::condition_variable cv;
-    size_t done = 0;
+    size_t assigned = 0, in_flight = 0;
     auto work = [&] {
       std::vector<uint32_t> seed_nodes;
       std::vector<double> seed_values;
       std::vector<double> next(n);
       std::unique_lock<std::mutex> lock(mu);
       while (true) {
-        cv.wait(lock, [&] { return !ready.empty() || done == rows.size(); });
-        if (ready.empty()) return;
+        cv.wait(lock, [&] { return (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
+        if (ready.empty() || assigned >= budget_rows) return;
         const uint32_t q = ready.back();
         ready.pop_back();
+        product_row_[q] = static_cast<int32_t>(assigned++);
+        ++in_flight;
         lock.unlock();
         ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
         lock.lock();
-        ++done;
+        --in_flight;
         for (uint32_t p : preds[q]) {
           if (--pending[p] == 0) ready.push_back(p);
         }
@@ -235,13 +242,17 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     for (std::thread& t : pool) t.join();
     return;
   }
+  for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
   std::vector<uint32_t> seed_nodes;
   std::vector<double> seed_values;
   std::vector<double> next(n);
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
-    for (uint32_t q : order) changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+    for (uint32_t q : order) {
+      if (product_row_[q] >= 0)
+        changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+    }
     if (!changed) break;
   }
 }
@@ -256,7 +267,9 @@ bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, cons
     const uint32_t t = automaton.Next(q, graph.node_label[v]);
     if (t == q || automaton.dead[t]) continue;
     seed_nodes.push_back(v);
-    seed_values.push_back(automaton.accepting[t] ? 0.0 : product_[static_cast<size_t>(product_row_[t]) * n + v]);
+    // A successor without a field (outside the budget, or later on a cycle) counts as 0: still a lower bound.
+    const int32_t r = product_row_[t];
+    seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }
   double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
   fields.SeededDistances(seed_nodes, seed_values, next.data());
@@ -284,7 +297,9 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
     const double v = Dist(node, a) + cost[a];
     if (v < best) best = v;
   }
-  if (!product_row_.empty()) best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
+  if (!product_row_.empty() && product_row_[q] >= 0) {
+    best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
+  }
   return best * kRoundingShrink;
 }
 

@@ -14,7 +14,8 @@
 // edge (s, q) -> (s', T(q, l(s'))): the same field's triangle inequality when q is kept, the seed at s' when it
 // changes. Unlike the label abstraction it cannot jump across a label's region, so it is much tighter on
 // missions over large regions. Automaton cycles are handled by passes from H = 0 upwards (every pass keeps H a
-// lower bound and consistent). h = max(label-abstraction h, H_q), which stays consistent.
+// lower bound and consistent). h = max(label-abstraction h, H_q), which stays consistent. Under a memory budget
+// only a down-closed set of states (all successors included) gets fields; the rest use the label abstraction.
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
@@ -34,10 +35,11 @@ namespace sgplan::plan {
 enum class LabelDistance { kPerProposition, kPerLabel };
 
 struct LtlHeuristicOptions {
-  bool product_fields = true;                           // build the H_q fields (see above)
-  size_t product_fields_max_bytes = size_t{384} << 20;  // skip them when |live Q| x |V| doubles would exceed this
-  int max_cycle_passes = 4;                             // passes over the automaton's cycles (1 suffices for a DAG)
-  int threads = 2;                                      // an acyclic automaton's fields are built in parallel
+  bool product_fields = true;  // build the H_q fields (see above)
+  // Memory for the fields (|V| doubles each); states beyond it, farthest from acceptance first, go without.
+  size_t product_fields_max_bytes = size_t{24} << 20;
+  int max_cycle_passes = 4;  // passes over the automaton's cycles (1 suffices for a DAG)
+  int threads = 2;           // an acyclic automaton's fields are built in parallel
 };
 
 class LtlHeuristic : public Heuristic {
