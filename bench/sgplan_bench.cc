@@ -49,6 +49,13 @@ double ThreadCpuSeconds() {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+// CPU time of the whole process (all threads), for multi-threaded preprocessing.
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 double PeakRssMib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -322,6 +329,7 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     return;
   }
   const auto t0 = Clock::now();
+  const double cpu0 = ProcessCpuSeconds();
   const sgplan::plan::PaperRadii radii = sgplan::plan::PaperRadiiFor(name);
   auto scene = sgplan::scene::ImportReferenceGrid(dir, {radii.robot_radius, radii.reach_distance});
   if (!scene.ok()) {
@@ -329,6 +337,8 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     std::exit(2);
   }
   const double import_s = Since(t0);
+  std::printf("%s: import %.3f s (CPU %.3f s), %zu nodes\n", name.c_str(), import_s, ProcessCpuSeconds() - cpu0,
+              scene->num_nodes());
   auto cells = sgplan::plan::LoadPaperStarts(dir + "/initial_positions.yaml");
   if (!cells.ok()) {
     std::fprintf(stderr, "%s\n", cells.status().ToString().c_str());
@@ -345,6 +355,7 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     const std::string mdir = absl::StrCat(dir, "/missions/", m);
     if (!std::filesystem::exists(mdir)) continue;
     const auto t1 = Clock::now();
+    const double cpu1 = ProcessCpuSeconds();
     auto mission = sgplan::plan::LoadPaperMission(mdir, m);
     if (!mission.ok()) {
       std::fprintf(stderr, "%s\n", mission.status().ToString().c_str());
@@ -363,10 +374,10 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     const double mission_s = Since(t1);
     const auto pre = (*planner)->preprocess_stats();
     std::printf(
-        "%s mission %d: import %.3f s, mission %.3f s (%zu distance fields in %.3f s, %zu active labels, "
-        "%.0f MiB)\n",
-        name.c_str(), m, import_s, mission_s, pre.fields_computed, pre.fields_seconds, pre.active_labels,
-        pre.memory_bytes / 1048576.0);
+        "%s mission %d: import %.3f s, mission %.3f s (CPU %.3f s; %zu distance fields in %.3f s, %zu active "
+        "labels, %.0f MiB)\n",
+        name.c_str(), m, import_s, mission_s, ProcessCpuSeconds() - cpu1, pre.fields_computed, pre.fields_seconds,
+        pre.active_labels, pre.memory_bytes / 1048576.0);
     bench.RunMission(*scene, name, std::to_string(m), **planner, import_s, mission_s, starts);
   }
 }
