@@ -1,3 +1,4 @@
 sgplan_add_test(plan_search_engine_test unit SOURCES intrusive_heap_test.cc amra_star_synthetic_test.cc
+  ltl_product_fields_test.cc
   LIBS sgplan::plan)
 sgplan_add_test(plan_paper_scenes_test unit SOURCES paper_scenes_test.cc LIBS sgplan::plan)
