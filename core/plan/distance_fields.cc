@@ -38,12 +38,14 @@ void DistanceFields::BuildReverse() {
   for (size_t v = 0; v < n; ++v) rev_offsets_[v + 1] += rev_offsets_[v];
   rev_from_.resize(graph_.edge_targets.size());
   rev_edge_.resize(graph_.edge_targets.size());
+  rev_cost_.resize(graph_.edge_targets.size());
   std::vector<uint64_t> fill(rev_offsets_.begin(), rev_offsets_.end() - 1);
   for (uint32_t u = 0; u < n; ++u) {
     for (uint64_t e = graph_.edge_offsets[u]; e < graph_.edge_offsets[u + 1]; ++e) {
       const uint64_t slot = fill[graph_.edge_targets[e]]++;
       rev_from_[slot] = u;
       rev_edge_[slot] = static_cast<uint32_t>(e);
+      rev_cost_[slot] = graph_.edge_costs[e];
     }
   }
 }
@@ -66,7 +68,7 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   const uint64_t* roff = rev_offsets_.data();
   const uint32_t* rfrom = rev_from_.data();
   const uint32_t* redge = rev_edge_.data();
-  const double* cost = graph_.edge_costs.data();
+  const double* rcost = rev_cost_.data();
   while (!heap.empty()) {
     const RadixHeap::Item item = heap.Pop();
     const uint32_t v = item.id;
@@ -75,7 +77,7 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
     scratch.order.push_back(v);
     for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
       const uint32_t u = rfrom[r];
-      const double du = dv + cost[redge[r]];
+      const double du = dv + rcost[r];
       if (du < d[u]) {
         d[u] = du;
         next[u] = redge[r];
@@ -112,8 +114,7 @@ void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<
   }
   const uint64_t* roff = rev_offsets_.data();
   const uint32_t* rfrom = rev_from_.data();
-  const uint32_t* redge = rev_edge_.data();
-  const double* cost = graph_.edge_costs.data();
+  const double* rcost = rev_cost_.data();
   while (!heap.empty()) {
     const RadixHeap::Item item = heap.Pop();
     const uint32_t v = item.id;
@@ -121,7 +122,7 @@ void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<
     if (dv > d[v]) continue;
     for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
       const uint32_t u = rfrom[r];
-      const double du = dv + cost[redge[r]];
+      const double du = dv + rcost[r];
       if (du < d[u]) {
         d[u] = du;
         heap.Push(du, u);
@@ -164,7 +165,8 @@ void DistanceFields::ComputeAll(int threads) {
 }
 
 size_t DistanceFields::MemoryBytes() const {
-  size_t bytes = (rev_offsets_.capacity() * 8) + (rev_from_.capacity() + rev_edge_.capacity()) * 4;
+  size_t bytes =
+      (rev_offsets_.capacity() + rev_cost_.capacity()) * 8 + (rev_from_.capacity() + rev_edge_.capacity()) * 4;
   for (const auto& s : sources_) bytes += s.capacity() * 4;
   for (const auto& f : fields_) {
     if (f != nullptr) bytes += f->dist.capacity() * 8 + (f->next_edge.capacity() + f->run_end.capacity()) * 4;

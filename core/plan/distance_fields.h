@@ -65,6 +65,7 @@ class DistanceFields {
   std::vector<uint64_t> rev_offsets_;
   std::vector<uint32_t> rev_from_;
   std::vector<uint32_t> rev_edge_;
+  std::vector<double> rev_cost_;  // the forward edge's cost, stored in reversed order: no indirection in Dijkstra
   size_t computed_ = 0;
   double seconds_ = 0.0;
 };
