@@ -6,7 +6,7 @@
 //
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
-//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--json FILE] [--data DIR]
+//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -71,6 +71,7 @@ struct Flags {
   std::vector<int> generated_goals = {2, 4, 8};
   double time_limit_s = 120.0;
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
+  bool paper_hltl = false;  // h_LTL without its per-state fields, as in the paper
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -78,6 +79,10 @@ struct Flags {
 bool ParseFlags(int argc, char** argv, Flags* f) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--paper-hltl") {
+      f->paper_hltl = true;
+      continue;
+    }
     if (i + 1 >= argc) {
       std::fprintf(stderr, "sgplan-bench: flag %s needs a value\n", a.c_str());
       return false;
@@ -321,6 +326,12 @@ class Bench {
   int mismatches_ = 0;
 };
 
+sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags) {
+  sgplan::plan::MissionPlannerOptions o;
+  o.ltl.product_fields = !flags.paper_hltl;
+  return o;
+}
+
 void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
   const std::string dir = flags.data_dir + "/" + name;
   if (!std::filesystem::exists(dir + "/building.yaml")) {
@@ -366,7 +377,8 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
       std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
       std::exit(2);
     }
-    auto planner = MissionPlanner::Create(*scene, *labeling, mission->propositions, mission->hoa_dfa, &mission->guide);
+    auto planner = MissionPlanner::Create(*scene, *labeling, mission->propositions, mission->hoa_dfa, &mission->guide,
+                                          PlannerOptions(flags));
     if (!planner.ok()) {
       std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
       std::exit(2);
@@ -423,7 +435,7 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
       std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
       std::exit(2);
     }
-    auto planner = MissionPlanner::Create(*scene, *labeling, props, compiled->dfa, nullptr);
+    auto planner = MissionPlanner::Create(*scene, *labeling, props, compiled->dfa, nullptr, PlannerOptions(flags));
     if (!planner.ok()) {
       std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
       std::exit(2);

@@ -102,7 +102,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 
   if (options.precompute_fields) p->fields_->ComputeAll(options.field_threads);
   auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_);
+                                 options.label_distance, *p->fields_, options.ltl);
   if (!ltl.ok()) return ltl.status();
   p->ltl_ = *std::move(ltl);
 

@@ -44,6 +44,8 @@ struct MissionPlannerOptions {
   // Plan() pays for one inside its search.
   bool precompute_fields = true;
   int field_threads = 2;
+  // h_LTL's per-automaton-state fields (on by default; off = the paper's label abstraction alone).
+  LtlHeuristicOptions ltl;
 };
 
 struct PlanOptions {
