@@ -14,6 +14,7 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 // Clock reads are amortised over this many expansions; one expansion costs microseconds, so the flags are
 // polled well within a millisecond.
 constexpr uint32_t kPollEvery = 16;
+constexpr double kKeyQuantum = 1e-9;
 
 double Decay(double w, double factor) {
   const double next = w * factor;
@@ -48,6 +49,14 @@ uint32_t AmraStar::SlotOf(StateId state) {
   return slot;
 }
 
+double AmraStar::Key(uint32_t slot, int queue) {
+  const double f = slots_[slot].g + w1_ * H(slot, queue);
+  if (f == kInf) return f;
+  double k = std::floor(f / kKeyQuantum) * kKeyQuantum;
+  while (k > f) k = std::nextafter(k, -kInf);
+  return k;
+}
+
 double AmraStar::H(uint32_t slot, int queue) {
   const size_t k = static_cast<size_t>(queue_heuristic_[queue]);
   double& h = h_cache_[static_cast<size_t>(slot) * heuristics_.size() + k];
@@ -62,9 +71,10 @@ void AmraStar::Enqueue(uint32_t slot) {
   if (slots_[slot].closed & 1u) {
     incons = true;
   } else {
-    open_[0].Push(slot, Key(slot, 0));
+    open_[0].Push(slot, Key(slot, 0), H(slot, 0));
   }
-  for (int q = 1; q < num_queues_; ++q) {
+  const int queues = anchor_only_ ? 1 : num_queues_;
+  for (int q = 1; q < queues; ++q) {
     const int level = queue_level_[q];
     if (level != 0 && !domain_.InLevel(level, slots_[slot].state)) continue;
     if (slots_[slot].closed & (2u << level)) {
@@ -72,7 +82,7 @@ void AmraStar::Enqueue(uint32_t slot) {
       continue;
     }
     const double key = Key(slot, q);
-    if (key < kInf) open_[q].Push(slot, key);
+    if (key < kInf) open_[q].Push(slot, key, H(slot, q));
   }
   if (incons && !slots_[slot].incons) {
     slots_[slot].incons = 1;
@@ -140,7 +150,7 @@ AmraStar::Step AmraStar::ImprovePath() {
     if (OutOfTime()) return stop_cancel_ ? Step::kCancelled : Step::kTimeLimit;
     const double anchor_min = open_[0].MinKey();
     if (anchor_min == kInf) return best_cost_ < kInf ? Step::kFound : Step::kExhausted;
-    if (num_queues_ > 1) {
+    if (num_queues_ > 1 && !anchor_only_) {
       const size_t q = next_queue_;
       next_queue_ = next_queue_ + 1 < static_cast<size_t>(num_queues_) ? next_queue_ + 1 : 1;
       const double queue_min = open_[q].MinKey();
@@ -169,8 +179,15 @@ double AmraStar::LowerBound() {
 
 void AmraStar::StartIteration() {
   for (Slot& s : slots_) s.closed = 0;
+  // At w1 = w2 = 1 the anchor alone proves the optimum (ARA*'s last iteration); the inadmissible queues could only
+  // spend expansions on states the anchor has to expand anyway, so they are dropped.
+  anchor_only_ = w1_ == 1.0 && w2_ == 1.0;
   for (int q = 0; q < num_queues_; ++q) {
-    open_[q].Rekey([&](uint32_t slot) { return Key(slot, q); });
+    if (q > 0 && anchor_only_) {
+      open_[q] = IntrusiveHeap();
+      continue;
+    }
+    open_[q].RekeyWithTie([&](uint32_t slot) { return std::pair<double, double>(Key(slot, q), H(slot, q)); });
   }
   std::vector<uint32_t> incons;
   incons.swap(incons_);
@@ -190,7 +207,7 @@ SearchStats AmraStar::Stats() const {
   st.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
   st.memory_bytes =
       slots_.capacity() * sizeof(Slot) + h_cache_.capacity() * sizeof(double) + incons_.capacity() * sizeof(uint32_t);
-  // The state table is calloc'd: only touched pages cost memory; count them as at most one page per slot.
+  // The state table is mapped lazily: only touched pages cost memory; count them as at most one page per slot.
   st.memory_bytes += std::min<uint64_t>(num_states_ * sizeof(uint32_t), slots_.size() * uint64_t{4096});
   for (const IntrusiveHeap& h : open_) st.memory_bytes += h.MemoryBytes();
   return st;
@@ -212,11 +229,27 @@ SearchSolution AmraStar::MakeSolution(double bound) {
   // Parents may have improved since the goal got its g-value: the path they spell is then cheaper than g(goal).
   // Its exact cost is what is reported, and it is an upper bound on the optimum like any real path.
   double cost = 0.0;
-  for (size_t i = 1; i < sol.states.size(); ++i) cost += domain_.ActionCost(sol.states[i - 1], sol.actions[i], sol.states[i]);
+  for (size_t i = 1; i < sol.states.size(); ++i)
+    cost += domain_.ActionCost(sol.states[i - 1], sol.actions[i], sol.states[i]);
   sol.cost = cost;
   if (cost < best_cost_) best_cost_ = cost;
   sol.stats = Stats();
   return sol;
+}
+
+// A new report: the current best path, or — when re-spelling it from the parents gives no cheaper path than the
+// one reported last (the same solution, a rounding apart) — that last path again with the new bound, so reported
+// costs never increase.
+SearchSolution AmraStar::Report(double bound, const SearchSolution* previous) {
+  SearchSolution sol = MakeSolution(bound);
+  if (previous == nullptr || sol.cost < previous->cost) return sol;
+  SearchSolution again = *previous;
+  again.bound = bound;
+  again.iteration = sol.iteration;
+  again.w1 = sol.w1;
+  again.w2 = sol.w2;
+  again.stats = sol.stats;
+  return again;
 }
 
 absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution) {
@@ -233,8 +266,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     return absl::InvalidArgumentError(absl::StrCat("start state ", start, " outside [0, ", num_states_, ")"));
   }
   start_time_ = std::chrono::steady_clock::now();
-  slot_of_.reset(static_cast<uint32_t*>(std::calloc(std::max<uint64_t>(num_states_, 1), sizeof(uint32_t))));
-  if (slot_of_ == nullptr) return absl::ResourceExhaustedError("cannot allocate the state table");
+  slot_of_ = ZeroedTable<uint32_t>(num_states_);
+  if (!slot_of_.ok()) return absl::ResourceExhaustedError("cannot allocate the state table");
 
   num_queues_ = 1 + static_cast<int>(options_.queues.size());
   heuristics_ = {options_.anchor_heuristic};
@@ -247,9 +280,12 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     if (it == heuristics_.end()) heuristics_.push_back(q.heuristic);
   }
   open_.assign(num_queues_, IntrusiveHeap());
+  slots_.reserve(std::min<uint64_t>(num_states_, uint64_t{1} << 16));
+  h_cache_.reserve(slots_.capacity() * heuristics_.size());
   queue_expansions_.assign(num_queues_, 0);
   w1_ = options_.w1;
   w2_ = options_.w2;
+  anchor_only_ = w1_ == 1.0 && w2_ == 1.0;
   best_cost_ = kInf;
   iteration_ = 0;
 
@@ -279,8 +315,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
       if (best_cost_ < reported_cost) {
         const double lb = LowerBound();
         const double bound = lb > 0.0 && lb < kInf ? best_cost_ / lb : kInf;
+        result.best = Report(std::max(1.0, bound), result.has_solution ? &result.best : nullptr);
         result.has_solution = true;
-        result.best = MakeSolution(std::max(1.0, bound));
         if (on_solution) on_solution(result.best);
       }
       break;
@@ -299,8 +335,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     }
     bound = std::max(1.0, bound);
     if (best_cost_ < reported_cost || (bound == 1.0 && reported_bound > 1.0)) {
+      result.best = Report(bound, result.has_solution ? &result.best : nullptr);
       result.has_solution = true;
-      result.best = MakeSolution(bound);
       reported_cost = best_cost_;
       reported_bound = bound;
       if (on_solution) on_solution(result.best);

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 
@@ -22,7 +25,8 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
                                                                   const AutomatonTable& automaton,
                                                                   std::span<const uint64_t> label_masks,
                                                                   std::span<const int> proposition_fields,
-                                                                  LabelDistance mode, DistanceFields& fields) {
+                                                                  LabelDistance mode, DistanceFields& fields,
+                                                                  const LtlHeuristicOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (label_masks.size() != automaton.num_labels || graph.num_labels != automaton.num_labels) {
     return absl::InvalidArgumentError(absl::StrCat("label counts disagree: ", label_masks.size(), " masks, ",
@@ -129,8 +133,149 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
       if (!automaton.dead[to]) h->next_cost_[q * na + a] = h->g_[a * nq + to];
     }
   }
+  h->num_nodes_ = n;
+  if (options.product_fields) h->BuildProductFields(graph, automaton, fields, options);
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
+}
+
+void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
+                                      DistanceFields& fields, const LtlHeuristicOptions& options) {
+  const uint32_t nq = automaton.num_states;
+  const uint32_t nl = automaton.num_labels;
+  const size_t n = graph.num_nodes();
+  std::vector<uint32_t> rows;  // live, non-accepting states: candidates for a field
+  std::vector<uint8_t> candidate(nq, 0);
+  for (uint32_t q = 0; q < nq; ++q) {
+    if (automaton.dead[q] || automaton.accepting[q]) continue;
+    candidate[q] = 1;
+    rows.push_back(q);
+  }
+  // Within the memory budget, fields go to a down-closed set of states (every successor of a state with a field
+  // has one), nearest acceptance first; the other states keep the label abstraction alone, which is consistent
+  // with them (see the header).
+  const size_t budget_rows = std::min(rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
+  product_row_.assign(nq, -1);
+  if (rows.empty() || budget_rows == 0) {
+    product_row_.clear();
+    return;
+  }
+  // Successors of each row state over the occurring labels (self-loops and dead targets left out); a post-order
+  // DFS puts every state after the states it leads to, so one pass is exact when there is no cycle.
+  std::vector<std::vector<uint32_t>> succ(nq);
+  for (uint32_t q : rows) {
+    for (uint32_t l = 0; l < nl; ++l) {
+      const uint32_t t = automaton.Next(q, l);
+      if (t != q && !automaton.dead[t]) succ[q].push_back(t);
+    }
+    std::sort(succ[q].begin(), succ[q].end());
+    succ[q].erase(std::unique(succ[q].begin(), succ[q].end()), succ[q].end());
+  }
+  std::vector<uint8_t> mark(nq, 0);  // 0 new, 1 on the stack, 2 done
+  std::vector<uint32_t> order;
+  bool cyclic = false;
+  for (uint32_t root : rows) {
+    if (mark[root]) continue;
+    std::vector<std::pair<uint32_t, size_t>> stack = {{root, 0}};
+    mark[root] = 1;
+    while (!stack.empty()) {
+      auto& [q, i] = stack.back();
+      if (i < succ[q].size()) {
+        const uint32_t t = succ[q][i++];
+        if (mark[t] == 1) cyclic = true;
+        if (mark[t] == 0 && candidate[t]) {
+          mark[t] = 1;
+          stack.push_back({t, 0});
+        }
+        continue;
+      }
+      mark[q] = 2;
+      order.push_back(q);
+      stack.pop_back();
+    }
+  }
+  product_.assign(budget_rows * n, 0.0);  // 0: a lower bound every pass raises
+  fields.PrepareReverse();
+  if (!cyclic && options.threads > 1 && order.size() > 1) {
+    // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
+    std::vector<int> pending(nq, 0);
+    std::vector<std::vector<uint32_t>> preds(nq);
+    for (uint32_t q : rows) {
+      for (uint32_t t : succ[q]) {
+        if (!candidate[t]) continue;
+        ++pending[q];
+        preds[t].push_back(q);
+      }
+    }
+    std::vector<uint32_t> ready;
+    for (uint32_t q : rows) {
+      if (pending[q] == 0) ready.push_back(q);
+    }
+    std::mutex mu;
+    std::condition_variable cv;
+    size_t assigned = 0, in_flight = 0;
+    auto work = [&] {
+      std::vector<uint32_t> seed_nodes;
+      std::vector<double> seed_values;
+      std::vector<double> next(n);
+      std::unique_lock<std::mutex> lock(mu);
+      while (true) {
+        cv.wait(lock, [&] { return (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
+        if (ready.empty() || assigned >= budget_rows) return;
+        const uint32_t q = ready.back();
+        ready.pop_back();
+        product_row_[q] = static_cast<int32_t>(assigned++);
+        ++in_flight;
+        lock.unlock();
+        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+        lock.lock();
+        --in_flight;
+        for (uint32_t p : preds[q]) {
+          if (--pending[p] == 0) ready.push_back(p);
+        }
+        cv.notify_all();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < options.threads; ++i) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return;
+  }
+  for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
+  std::vector<uint32_t> seed_nodes;
+  std::vector<double> seed_values;
+  std::vector<double> next(n);
+  const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    bool changed = false;
+    for (uint32_t q : order) {
+      if (product_row_[q] >= 0)
+        changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+    }
+    if (!changed) break;
+  }
+}
+
+bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
+                                     DistanceFields& fields, std::vector<uint32_t>& seed_nodes,
+                                     std::vector<double>& seed_values, std::vector<double>& next) {
+  const size_t n = graph.num_nodes();
+  seed_nodes.clear();
+  seed_values.clear();
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t t = automaton.Next(q, graph.node_label[v]);
+    if (t == q || automaton.dead[t]) continue;
+    seed_nodes.push_back(v);
+    // A successor without a field (outside the budget, or later on a cycle) counts as 0: still a lower bound.
+    const int32_t r = product_row_[t];
+    seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
+  }
+  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+  fields.SeededDistances(seed_nodes, seed_values, next.data());
+  if (std::equal(next.begin(), next.end(), row)) return false;
+  std::copy(next.begin(), next.end(), row);
+  return true;
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {
@@ -152,6 +297,9 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
     const double v = Dist(node, a) + cost[a];
     if (v < best) best = v;
   }
+  if (!product_row_.empty() && product_row_[q] >= 0) {
+    best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
+  }
   return best * kRoundingShrink;
 }
 
@@ -161,7 +309,7 @@ double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
 }
 
 size_t LtlHeuristic::MemoryBytes() const {
-  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity()) * sizeof(double) +
+  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity() + product_.capacity()) * sizeof(double) +
          (active_.capacity() + active_index_.capacity()) * 4 + active_mask_.capacity() * 8;
 }
 

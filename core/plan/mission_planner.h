@@ -1,9 +1,11 @@
 // Planning one mission on one scene: builds the hierarchical product domain (object, room and floor levels),
 // h_LTL and h_LLM from a scene graph, its labeling, the mission DFA and an optional LLM guide table, then runs
-// AMRA* per request and streams improved paths as scene-level waypoints. Precomputation (distance fields) is
-// lazy and reported; infeasible requests come back with a reason a user can act on.
+// AMRA* per request and streams improved paths as scene-level waypoints. Precomputation (distance fields, h_LTL's
+// per-state fields) happens in Create() and is reported; infeasible requests come back with a reason a user can
+// act on.
 //
-// One MissionPlanner serves one Plan() at a time (distance fields are filled in lazily); build one per thread.
+// With precompute_fields (the default) every field is built in Create() and Plan() only reads the planner, so
+// concurrent Plan() calls are safe; without it fields are filled in lazily and one Plan() may run at a time.
 #ifndef SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 #define SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 
@@ -38,11 +40,18 @@ struct MissionPlannerOptions {
   bool object_level = true;
   bool room_level = true;
   bool floor_level = true;
+  // Compute every distance field in Create() (on up to `field_threads` threads) rather than on first use, so no
+  // Plan() pays for one inside its search.
+  bool precompute_fields = true;
+  int field_threads = 2;
+  // h_LTL's per-automaton-state fields (on by default; off = the paper's label abstraction alone).
+  LtlHeuristicOptions ltl;
 };
 
 struct PlanOptions {
   PlannerConfig config = PlannerConfig::kAll;
-  double w1 = 10.0, w2 = 10.0, w1_decay = 0.5, w2_decay = 0.5;
+  // 10 -> 2 -> 1: one greedy solution, one refinement, then the proof; slower decays re-expand more.
+  double w1 = 10.0, w2 = 10.0, w1_decay = 0.2, w2_decay = 0.2;
   double time_limit_s = 0.0;  // 0 = until optimal
   const std::atomic<bool>* cancel = nullptr;
   uint64_t max_expansions = 0;
@@ -59,9 +68,9 @@ struct Waypoint {
 struct PlanUpdate {
   uint32_t iteration = 0;
   double cost = 0.0;
-  double bound = 0.0;       // proven: cost <= bound * optimum
-  double elapsed_s = 0.0;   // search time since Plan() started
-  SearchStats stats;        // expansions per queue ([0] anchor), ...
+  double bound = 0.0;      // proven: cost <= bound * optimum
+  double elapsed_s = 0.0;  // search time since Plan() started
+  SearchStats stats;       // expansions per queue ([0] anchor), ...
   std::vector<std::string> queue_names;
   std::vector<Waypoint> path;
   std::vector<uint64_t> entities_entered;  // ids of rooms, floors entered and objects reached, in order
@@ -69,18 +78,18 @@ struct PlanUpdate {
 
 struct PlanOutcome {
   SearchStatus status = SearchStatus::kInfeasible;
-  std::string reason;       // for INFEASIBLE: why, and how far the search got
+  std::string reason;  // for INFEASIBLE: why, and how far the search got
   bool has_solution = false;
-  PlanUpdate best;          // the last solution when has_solution
+  PlanUpdate best;  // the last solution when has_solution
   SearchStats stats;
   double fields_seconds = 0.0;  // distance fields computed during this request
 };
 
 struct PreprocessStats {
-  double seconds = 0.0;            // Create(): tables, proposition fields, h_LTL
-  size_t fields_computed = 0;      // so far (lazy jump fields included)
-  double fields_seconds = 0.0;     // so far
-  size_t memory_bytes = 0;         // fields + heuristic tables
+  double seconds = 0.0;         // Create(): tables, proposition fields, h_LTL
+  size_t fields_computed = 0;   // so far (lazy jump fields included)
+  double fields_seconds = 0.0;  // so far
+  size_t memory_bytes = 0;      // fields + heuristic tables
   size_t active_labels = 0;
 };
 
