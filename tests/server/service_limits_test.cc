@@ -62,23 +62,27 @@ double OracleCost(const scene::SceneGraph& graph, const std::string& formula, sc
   return oracle.cost;
 }
 
+// Objects the long mission must reach, in any order (2^N automaton states).
+constexpr size_t kLongMissionObjects = 10;
+
 class ServiceLimitsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new TempDir();
-    // A large building (about 3.6e5 nodes on 2 floors) and a mission over seven objects spread through it (128
-    // automaton states): the first path comes within a fraction of a second of the search's start, the optimum
-    // takes many seconds (here plain A* 3-5 s, the guided ALL search about 50 s, 1.6e6 expansions), so a plan
-    // is reliably still running when the tests cancel it, let its deadline pass or hold its slot.
+    // A large building (about 3.6e5 nodes on 2 floors) and a mission over kLongMissionObjects objects spread
+    // through it (1024 automaton states): the first path comes within milliseconds of the search's start, the
+    // proven optimum only after seconds even with h_LTL's per-state product fields (they fit the states nearest
+    // acceptance only), so a plan is reliably still running when the tests cancel it, let its deadline pass or
+    // hold its slot. With 7 objects (128 states) the guided search proves the optimum within the 1.5 s deadline.
     absl::StatusOr<scene::SceneGraph> big =
         scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(300000, 2, /*seed=*/7));
     ASSERT_TRUE(big.ok()) << big.status();
     ASSERT_TRUE(scene::WriteSceneFile(*big, root_->path() + "/big.pb").ok());
     const auto& objects = big->objects();
-    ASSERT_GE(objects.size(), 14u);
+    ASSERT_GE(objects.size(), 2 * kLongMissionObjects);
     long_formula_ = new std::string();
-    for (size_t i = 0; i < 7; ++i) {
-      const scene::EntityIndex object = objects[(2 * i + 1) * objects.size() / 14];
+    for (size_t i = 0; i < kLongMissionObjects; ++i) {
+      const scene::EntityIndex object = objects[(2 * i + 1) * objects.size() / (2 * kLongMissionObjects)];
       absl::StrAppend(long_formula_, i > 0 ? " & " : "", "F reach(object_", big->entity(object).id, ")");
     }
     absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
