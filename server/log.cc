@@ -16,10 +16,14 @@ std::atomic<int> min_level{static_cast<int>(LogLevel::kInfo)};
 
 absl::string_view LevelName(LogLevel level) {
   switch (level) {
-    case LogLevel::kDebug: return "debug";
-    case LogLevel::kInfo: return "info";
-    case LogLevel::kWarning: return "warning";
-    case LogLevel::kError: return "error";
+    case LogLevel::kDebug:
+      return "debug";
+    case LogLevel::kInfo:
+      return "info";
+    case LogLevel::kWarning:
+      return "warning";
+    case LogLevel::kError:
+      return "error";
   }
   return "info";
 }
@@ -37,8 +41,7 @@ absl::StatusOr<LogLevel> ParseLogLevel(absl::string_view text) {
   if (lower == "info") return LogLevel::kInfo;
   if (lower == "warning" || lower == "warn") return LogLevel::kWarning;
   if (lower == "error") return LogLevel::kError;
-  return absl::InvalidArgumentError(
-      absl::StrCat("log level '", text, "' is not one of debug, info, warning, error"));
+  return absl::InvalidArgumentError(absl::StrCat("log level '", text, "' is not one of debug, info, warning, error"));
 }
 
 void SetMinLogLevel(LogLevel level) { min_level.store(static_cast<int>(level)); }

@@ -6,8 +6,7 @@
 
 namespace sgplan::server {
 
-absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene,
-                                                        const MissionEntry& mission) {
+absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission) {
   Lease lease;
   {
     absl::MutexLock lock(&mutex_);
@@ -18,8 +17,8 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     }
     lease.guide = guide_;
   }
-  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
-      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get());
+  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner =
+      plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get());
   if (!planner.ok()) return planner.status();
   lease.planner = *std::move(planner);
   return lease;

@@ -25,8 +25,8 @@ absl::StatusOr<std::vector<uint32_t>> CheckedNodes(const google::protobuf::Repea
   out.reserve(nodes.size());
   for (int i = 0; i < nodes.size(); ++i) {
     if (nodes[i] >= graph.num_nodes()) {
-      return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "] = ", nodes[i], " is not a node (the scene has ",
-                                                     graph.num_nodes(), ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, "[", i, "] = ", nodes[i], " is not a node (the scene has ", graph.num_nodes(), ")"));
     }
     out.push_back(static_cast<uint32_t>(nodes[i]));
   }
@@ -90,8 +90,7 @@ absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& 
   return absl::OkStatus();
 }
 
-absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& request,
-                                               v1::RenderPlanResponse* response) {
+absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& request, v1::RenderPlanResponse* response) {
   render::ImageFormat format = render::ImageFormat::kSvg;
   if (request.image_format() == "png") {
     format = render::ImageFormat::kPng;

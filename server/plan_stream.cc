@@ -25,8 +25,7 @@ class PlanStreamReactor::Sink final : public PlanSink {
   }
   const std::atomic<bool>& cancelled() const override { return cancelled_view_; }
   void Poll() {
-    if (reactor_->cancelled_.load() ||
-        (reactor_->extra_cancel_ != nullptr && reactor_->extra_cancel_->load())) {
+    if (reactor_->cancelled_.load() || (reactor_->extra_cancel_ != nullptr && reactor_->extra_cancel_->load())) {
       cancelled_view_.store(true);
     }
   }

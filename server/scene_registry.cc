@@ -138,8 +138,8 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
     if (existing != scenes_.end()) {
       result = existing->second->digest == entry->digest
                    ? absl::StatusOr<std::shared_ptr<const SceneEntry>>(existing->second)
-                   : absl::AlreadyExistsError(absl::StrCat("scene_id '", entry->scene_id,
-                                                           "' is already loaded with other content"));
+                   : absl::AlreadyExistsError(
+                         absl::StrCat("scene_id '", entry->scene_id, "' is already loaded with other content"));
     } else {
       result = Insert(std::move(entry));
     }

@@ -109,8 +109,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const uint64_t request_id = next_request_id_.fetch_add(1);
   const bool queued = workers_.TrySubmit([this, context, reactor, method, request_id, start, work = std::move(work)] {
-    const absl::Status status =
-        context->IsCancelled() ? absl::CancelledError("the client cancelled the call") : work();
+    const absl::Status status = context->IsCancelled() ? absl::CancelledError("the client cancelled the call") : work();
     metrics_.CountCall(method, status.ok());
     Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
         {{"method", method},
@@ -193,8 +192,7 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,
-                                                         const v1::LoadSceneRequest* request,
-                                                         v1::SceneInfo* response) {
+                                                         const v1::LoadSceneRequest* request, v1::SceneInfo* response) {
   return Offload(context, "LoadScene", [this, request, response] { return DoLoadScene(*request, response); });
 }
 

@@ -1,8 +1,9 @@
 #include "server/server_runner.h"
 
-#include <csignal>
+#include <pthread.h>
+#include <signal.h>
+
 #include <memory>
-#include <semaphore>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -21,12 +22,15 @@
 namespace sgplan::server {
 namespace {
 
-// Signal handlers may only touch lock-free state; a semaphore release is async-signal-safe enough
-// on Linux (it is a futex wake), and it is the one thing the handler does.
-std::binary_semaphore* shutdown_signal = nullptr;
-
-extern "C" void OnTerminationSignal(int) {
-  if (shutdown_signal != nullptr) shutdown_signal->release();
+// SIGINT/SIGTERM are blocked in every thread and taken synchronously by sigwait() in the serving thread:
+// no handler runs at an arbitrary point (a semaphore released from a handler can deadlock against the
+// waiter's own lock), and no other thread can be killed by the default action.
+sigset_t TerminationSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
 }
 
 constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
@@ -34,6 +38,10 @@ constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
 }  // namespace
 
 absl::Status RunServer(const ServerConfig& config) {
+  // Before any thread exists, so that every thread inherits the mask (kept for the process's life: a signal
+  // arriving during shutdown stays pending instead of killing the process mid-way).
+  const sigset_t termination = TerminationSignals();
+  pthread_sigmask(SIG_BLOCK, &termination, nullptr);
   // The default health service answers grpc.health.v1.Health; linking the generated health
   // descriptors lets reflection describe it too.
   grpc::EnableDefaultHealthCheckService(true);
@@ -72,11 +80,6 @@ absl::Status RunServer(const ServerConfig& config) {
   }
   server->GetHealthCheckService()->SetServingStatus(true);
 
-  std::binary_semaphore signal_received(0);
-  shutdown_signal = &signal_received;
-  std::signal(SIGINT, OnTerminationSignal);
-  std::signal(SIGTERM, OnTerminationSignal);
-
   Log(LogLevel::kInfo, "serving",
       {{"listen", config.listen_address},
        {"port", absl::StrCat(selected_port)},
@@ -86,14 +89,16 @@ absl::Status RunServer(const ServerConfig& config) {
                      : config.tls_client_ca_file.empty() ? "tls"
                                                          : "mtls"},
        {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});
-  signal_received.acquire();
+  int received = 0;
+  sigwait(&termination, &received);
 
-  Log(LogLevel::kInfo, "shutting down", {{"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
+  Log(LogLevel::kInfo, "shutting down",
+      {{"signal", received == SIGINT ? "SIGINT" : "SIGTERM"},
+       {"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
   server->GetHealthCheckService()->SetServingStatus(false);
   service.CancelAll();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));
   server->Wait();
-  shutdown_signal = nullptr;
   Log(LogLevel::kInfo, "stopped");
   return absl::OkStatus();
 }

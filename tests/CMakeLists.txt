@@ -29,3 +29,7 @@ add_subdirectory(ltl)
 add_subdirectory(scene)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)
+
+# The tree is clang-formatted (.clang-format at the root).
+add_test(NAME source_format_check COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(source_format_check PROPERTIES LABELS unit)

@@ -21,13 +21,13 @@ namespace sgplan::plan {
 struct PaperMission {
   int number = 0;
   std::string dir;
-  std::string spot_formula;                      // prefix, over p<k>
-  std::vector<std::string> aliases;              // "p1", "p2", ... in the automaton's AP order
-  std::vector<std::string> propositions;         // "reach(object_21)", ... in the same order
-  std::vector<scene::Proposition> scene_propositions;  // with per-proposition reach distances
+  std::string spot_formula;                             // prefix, over p<k>
+  std::vector<std::string> aliases;                     // "p1", "p2", ... in the automaton's AP order
+  std::vector<std::string> propositions;                // "reach(object_21)", ... in the same order
+  std::vector<scene::Proposition> scene_propositions;   // with per-proposition reach distances
   std::map<std::string, scene::Proposition> described;  // every ap_desc.yaml entry, by alias
-  ltl::Dfa hoa_dfa;                              // automaton.aut, read as a finite-word automaton
-  guide::GuideTable guide;                       // llm_heuristic.yaml (state numbers of automaton.aut)
+  ltl::Dfa hoa_dfa;                                     // automaton.aut, read as a finite-word automaton
+  guide::GuideTable guide;                              // llm_heuristic.yaml (state numbers of automaton.aut)
 };
 
 // `mission_dir` is <scene>/missions/<n>. Errors name the file.

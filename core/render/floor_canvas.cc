@@ -24,12 +24,24 @@ Rgb FloorCanvas::RoomColour(uint64_t room_id) {
   const double x = 1.0 - std::fabs(std::fmod(hue, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(hue)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
   }
   auto pastel = [](double v) { return static_cast<uint8_t>(150 + 100 * v); };
   return {pastel(r), pastel(g), pastel(b)};

@@ -47,8 +47,8 @@ absl::StatusOr<std::string> RenderPng(const scene::SceneGraph& scene, const Plan
     for (size_t i = first; i < last; ++i) {
       const Eigen::Vector2d a = canvas.PixelOfNode(drawing.nodes[i]);
       const Eigen::Vector2d b = canvas.PixelOfNode(drawing.nodes[i + 1]);
-      image.DrawLine(static_cast<int>(a.x()), static_cast<int>(a.y()), static_cast<int>(b.x()),
-                     static_cast<int>(b.y()), stroke, kPath);
+      image.DrawLine(static_cast<int>(a.x()), static_cast<int>(a.y()), static_cast<int>(b.x()), static_cast<int>(b.y()),
+                     stroke, kPath);
     }
   }
   auto disc = [&](size_t i, Rgb colour, int radius) {
@@ -99,8 +99,10 @@ absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const Plan
   }
   absl::StrAppend(&svg, "</g>\n");
 
-  absl::StrAppendFormat(&svg, "<g id=\"path\" fill=\"none\" stroke=\"%s\" stroke-width=\"%d\" "
-                        "stroke-linejoin=\"round\">\n", Hex(kPath), stroke);
+  absl::StrAppendFormat(&svg,
+                        "<g id=\"path\" fill=\"none\" stroke=\"%s\" stroke-width=\"%d\" "
+                        "stroke-linejoin=\"round\">\n",
+                        Hex(kPath), stroke);
   for (const auto& [first, last] : SegmentsOnFloor(scene, drawing, floor)) {
     absl::StrAppend(&svg, "<polyline points=\"");
     for (size_t i = first; i <= last; ++i) {

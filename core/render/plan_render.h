@@ -16,9 +16,9 @@ namespace sgplan::render {
 enum class ImageFormat { kSvg, kPng };
 
 struct PlanDrawing {
-  std::vector<scene::NodeIndex> nodes;      // the path; may be empty (scene only)
-  std::vector<uint32_t> automaton_states;   // per node, or empty
-  std::string title;                        // e.g. the mission text
+  std::vector<scene::NodeIndex> nodes;     // the path; may be empty (scene only)
+  std::vector<uint32_t> automaton_states;  // per node, or empty
+  std::string title;                       // e.g. the mission text
 };
 
 struct FloorImage {

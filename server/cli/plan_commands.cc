@@ -98,9 +98,10 @@ absl::Status SetStart(const ParsedArgs& args, v1::PlanRequest* request) {
 }
 
 int Plan(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  auto args = ParseArgs(raw, {"start-node", "start-cell", "start-position", "config", "time-limit", "render",
-                              "render-format", "deadline"},
-                        {"json", "quiet"});
+  auto args = ParseArgs(
+      raw,
+      {"start-node", "start-cell", "start-position", "config", "time-limit", "render", "render-format", "deadline"},
+      {"json", "quiet"});
   if (!args.ok()) return ReportUsage("plan", std::string(args.status().message()));
   if (args->positionals.size() != 2) return ReportUsage("plan", "give SCENE_ID and MISSION_ID");
   v1::PlanRequest request;
@@ -197,8 +198,8 @@ int Render(const GlobalOptions& options, const std::vector<std::string>& raw) {
     if (!parsed.ok()) return ReportUsage("render", std::string(parsed.status().message()));
     nodes = *parsed;
   }
-  return WriteRenders(options, args->positionals[0], args->positionals[1], nodes,
-                      args->Get("format").value_or("svg"), args->Get("out").value_or("."));
+  return WriteRenders(options, args->positionals[0], args->positionals[1], nodes, args->Get("format").value_or("svg"),
+                      args->Get("out").value_or("."));
 }
 
 }  // namespace
@@ -208,10 +209,10 @@ std::vector<CliCommand> PlanCommands() {
       {{"plan"},
        "SCENE_ID MISSION_ID --start-node N|--start-cell R,C,F|--start-position X,Y,Z [--config C] "
        "[--time-limit S] [--deadline S] [--render DIR] [--json]",
-       "plan; prints each improved solution as it streams, then the path room by room", Plan},
+       "plan; prints each improved solution as it streams, then the path room by room",
+       Plan},
       {{"validate"}, "SCENE_ID MISSION_ID --nodes N1,N2,... [--cost C]", "check a path independently", Validate},
-      {{"render"}, "SCENE_ID MISSION_ID [--nodes ...] [--format svg|png] [--out DIR]", "draw a path per floor",
-       Render},
+      {{"render"}, "SCENE_ID MISSION_ID [--nodes ...] [--format svg|png] [--out DIR]", "draw a path per floor", Render},
   };
 }
 

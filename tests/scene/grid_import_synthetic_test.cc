@@ -28,16 +28,16 @@ TEST(GridImportSynthetic, CellStatusesFollowTheReadmeRules) {
   const SyntheticBuilding b = WriteSyntheticBuilding("statuses");
   absl::StatusOr<SceneGraph> g = ImportReferenceGrid(b.dir.string(), Options());
   ASSERT_TRUE(g.ok()) << g.status();
-  EXPECT_EQ(g->CellStatusAt(0, 0, 0), CellStatus::kObstacle);      // border wall
-  EXPECT_EQ(g->CellStatusAt(1, 5, 0), CellStatus::kInflated);      // next to the wall
-  EXPECT_EQ(g->CellStatusAt(2, 2, 0), CellStatus::kFree);          // two cells from the walls
-  EXPECT_EQ(g->CellStatusAt(5, 5, 0), CellStatus::kObstacle);      // object footprint
-  EXPECT_EQ(g->CellStatusAt(4, 5, 0), CellStatus::kInflated);      // next to the object
-  EXPECT_EQ(g->CellStatusAt(4, 4, 0), CellStatus::kFree);          // diagonal to the object
-  EXPECT_EQ(g->CellStatusAt(10, 15, 0), CellStatus::kFree);        // the middle of the door
-  EXPECT_EQ(g->CellStatusAt(9, 15, 0), CellStatus::kInflated);     // door cell next to the wall
-  EXPECT_EQ(g->CellStatusAt(17, 25, 0), CellStatus::kFree);        // stairs portal is free
-  EXPECT_EQ(g->CellStatusAt(17, 24, 0), CellStatus::kFree);        // stairs do not inflate
+  EXPECT_EQ(g->CellStatusAt(0, 0, 0), CellStatus::kObstacle);   // border wall
+  EXPECT_EQ(g->CellStatusAt(1, 5, 0), CellStatus::kInflated);   // next to the wall
+  EXPECT_EQ(g->CellStatusAt(2, 2, 0), CellStatus::kFree);       // two cells from the walls
+  EXPECT_EQ(g->CellStatusAt(5, 5, 0), CellStatus::kObstacle);   // object footprint
+  EXPECT_EQ(g->CellStatusAt(4, 5, 0), CellStatus::kInflated);   // next to the object
+  EXPECT_EQ(g->CellStatusAt(4, 4, 0), CellStatus::kFree);       // diagonal to the object
+  EXPECT_EQ(g->CellStatusAt(10, 15, 0), CellStatus::kFree);     // the middle of the door
+  EXPECT_EQ(g->CellStatusAt(9, 15, 0), CellStatus::kInflated);  // door cell next to the wall
+  EXPECT_EQ(g->CellStatusAt(17, 25, 0), CellStatus::kFree);     // stairs portal is free
+  EXPECT_EQ(g->CellStatusAt(17, 24, 0), CellStatus::kFree);     // stairs do not inflate
   EXPECT_EQ(g->CellStatusAt(-1, 0, 0), CellStatus::kOutside);
   // Floors can be named by unique id (200) or by map id (1).
   EXPECT_EQ(g->CellStatusAt(17, 25, 200), CellStatus::kFree);
@@ -89,7 +89,7 @@ TEST(GridImportSynthetic, EntitiesPositionsAndStairs) {
   const EntityIndex kitchen = *g->FindEntity(101);
   ASSERT_EQ(g->connected(kitchen).size(), 1u);
   EXPECT_EQ(g->entity(g->connected(kitchen)[0]).id, 102u);
-  EXPECT_FALSE(g->FindRoom(103));                     // an object is not a room
+  EXPECT_FALSE(g->FindRoom(103));  // an object is not a room
   EXPECT_FALSE(g->GetRoom(999).ok());
 
   absl::StatusOr<NodeIndex> n = g->NodeAtCell(10, 10, 0);
@@ -145,7 +145,7 @@ TEST(GridImportSynthetic, ReachUsesTheSquareWindowAroundTheFootprint) {
   ASSERT_TRUE(l.ok()) << l.status();
   auto mask_at = [&](int r, int c, int f) { return l->MaskOf(*g->NodeAtCell(r, c, f)); };
   // Window half-size floor(0.3 / 0.1) = 3 around the footprint rows 5..6, cols 5..6.
-  EXPECT_EQ(mask_at(9, 9, 0), 0b011u);   // corner of the window: reached, in the kitchen
+  EXPECT_EQ(mask_at(9, 9, 0), 0b011u);  // corner of the window: reached, in the kitchen
   EXPECT_EQ(mask_at(2, 2, 0), 0b011u);
   EXPECT_EQ(mask_at(10, 9, 0), 0b010u);  // one row further: not reached
   EXPECT_EQ(mask_at(9, 10, 0), 0b010u);
@@ -172,7 +172,8 @@ TEST(GridImportSynthetic, MissingMapNamesTheFile) {
 
 TEST(GridImportSynthetic, SizeMismatchWithGridMapSizeIsRefused) {
   SyntheticBuilding b = WriteSyntheticBuilding("mismatch");
-  b.yaml = absl::StrReplaceAll(b.yaml, {{"grid_map_size: [20, 30]\n    ground_z: 3.0", "grid_map_size: [20, 31]\n    ground_z: 3.0"}});
+  b.yaml = absl::StrReplaceAll(
+      b.yaml, {{"grid_map_size: [20, 30]\n    ground_z: 3.0", "grid_map_size: [20, 31]\n    ground_z: 3.0"}});
   WriteSyntheticFiles(b);
   absl::Status s = ImportReferenceGrid(b.dir.string(), Options()).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
@@ -221,7 +222,8 @@ TEST(GridImportSynthetic, TruncatedPngIsRefusedCleanly) {
 
 TEST(GridImportSynthetic, HugeGridMapSizeIsRefusedWithoutAllocating) {
   SyntheticBuilding b = WriteSyntheticBuilding("huge");
-  b.yaml = absl::StrReplaceAll(b.yaml, {{"grid_map_size: [20, 30]\n    ground_z: 0.0", "grid_map_size: [40000, 25000]\n    ground_z: 0.0"}});
+  b.yaml = absl::StrReplaceAll(
+      b.yaml, {{"grid_map_size: [20, 30]\n    ground_z: 0.0", "grid_map_size: [40000, 25000]\n    ground_z: 0.0"}});
   WriteSyntheticFiles(b);
   absl::Status s = ImportReferenceGrid(b.dir.string(), Options()).status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
@@ -246,8 +248,7 @@ TEST(GridImportSynthetic, UnknownPropositionIdIsNotFound) {
   EXPECT_EQ(s.code(), absl::StatusCode::kNotFound);
   EXPECT_NE(s.message().find("reach(object_555)"), std::string::npos) << s;
   const std::vector<std::string> wrong_kind = {"enter(room_103)"};  // 103 is an object
-  EXPECT_EQ(ComputeLabeling(*g, std::span<const std::string>(wrong_kind)).status().code(),
-            absl::StatusCode::kNotFound);
+  EXPECT_EQ(ComputeLabeling(*g, std::span<const std::string>(wrong_kind)).status().code(), absl::StatusCode::kNotFound);
 }
 
 }  // namespace

@@ -95,8 +95,7 @@ TEST(Labeling, ErrorsNameTheProposition) {
   const std::vector<std::string> wrong_kind = {"reach(object_2)"};
   EXPECT_EQ(ComputeLabeling(g, std::span<const std::string>(wrong_kind)).status().code(), absl::StatusCode::kNotFound);
   const std::vector<Proposition> many(65, Proposition{PropositionKind::kEnterFloor, 1, std::nullopt});
-  EXPECT_EQ(ComputeLabeling(g, std::span<const Proposition>(many)).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ComputeLabeling(g, std::span<const Proposition>(many)).status().code(), absl::StatusCode::kInvalidArgument);
   const std::vector<Proposition> all64(64, Proposition{PropositionKind::kEnterFloor, 1, std::nullopt});
   absl::StatusOr<Labeling> l = ComputeLabeling(g, std::span<const Proposition>(all64));
   ASSERT_TRUE(l.ok());

@@ -74,7 +74,8 @@ TEST_P(PaperSceneTest, FreeCellsMatchAnIndependentCountFromTheMaps) {
     ASSERT_FALSE(cat.empty());
     ASSERT_EQ(w, w2);
     ASSERT_EQ(h, h2);
-    const double res = std::max(floor["grid_map_resolution"][0].as<double>(), floor["grid_map_resolution"][1].as<double>());
+    const double res =
+        std::max(floor["grid_map_resolution"][0].as<double>(), floor["grid_map_resolution"][1].as<double>());
     const int radius = static_cast<int>(std::floor(GetParam().robot_radius / res + 1e-9));
     // Stamp the disk around every obstacle cell that touches a non-obstacle cell (interior obstacle cells'
     // disks are covered by those of the boundary).
@@ -129,11 +130,11 @@ TEST_P(PaperSceneTest, StairsEdgesCarryTheGivenCosts) {
           g.second["down_stairs_id"].as<int>() != floor["up_stairs_id"].as<int>()) {
         continue;
       }
-      absl::StatusOr<NodeIndex> a = graph_->NodeAtCell(floor["up_stairs_portal"][0].as<int>(),
-                                                       floor["up_stairs_portal"][1].as<int>(), floor["uuid"].as<uint64_t>());
-      absl::StatusOr<NodeIndex> b = graph_->NodeAtCell(g.second["down_stairs_portal"][0].as<int>(),
-                                                       g.second["down_stairs_portal"][1].as<int>(),
-                                                       g.second["uuid"].as<uint64_t>());
+      absl::StatusOr<NodeIndex> a = graph_->NodeAtCell(
+          floor["up_stairs_portal"][0].as<int>(), floor["up_stairs_portal"][1].as<int>(), floor["uuid"].as<uint64_t>());
+      absl::StatusOr<NodeIndex> b =
+          graph_->NodeAtCell(g.second["down_stairs_portal"][0].as<int>(), g.second["down_stairs_portal"][1].as<int>(),
+                             g.second["uuid"].as<uint64_t>());
       ASSERT_TRUE(a.ok() && b.ok());
       for (auto [from, to] : {std::pair{*a, *b}, std::pair{*b, *a}}) {
         bool found = false;
@@ -153,7 +154,8 @@ TEST_P(PaperSceneTest, StairsEdgesCarryTheGivenCosts) {
 
 TEST_P(PaperSceneTest, StartCellsAreFreeUnlessTheExactResultsSayOtherwise) {
   // exact-results.json marks the starts that are inside the inflated obstacles.
-  const std::string exact = testing::ReadText(std::filesystem::path(SGPLAN_SHARED_DIR) / "data" / "paper-scenes" / "exact-results.json");
+  const std::string exact =
+      testing::ReadText(std::filesystem::path(SGPLAN_SHARED_DIR) / "data" / "paper-scenes" / "exact-results.json");
   const YAML::Node starts = YAML::LoadFile((dir_ / "initial_positions.yaml").string());
   const std::set<int> not_free = std::string(GetParam().name) == "Allensville" ? std::set<int>{2} : std::set<int>{1};
   ASSERT_NE(exact.find("start not free"), std::string::npos);
@@ -195,7 +197,8 @@ TEST_P(PaperSceneTest, LabelsOfCellsNearAnObjectMatchABruteForceWindow) {
   std::vector<uint8_t> footprint(grid->cell_status.size(), 0);
   int rmin = grid->rows, rmax = 0, cmin = grid->cols, cmax = 0;
   for (uint32_t i = grid->footprint_offsets[k]; i < grid->footprint_offsets[k + 1]; ++i) {
-    const int r = static_cast<int>(grid->footprint_cells[i] / grid->cols), c = static_cast<int>(grid->footprint_cells[i] % grid->cols);
+    const int r = static_cast<int>(grid->footprint_cells[i] / grid->cols),
+              c = static_cast<int>(grid->footprint_cells[i] % grid->cols);
     footprint[grid->footprint_cells[i]] = 1;
     rmin = std::min(rmin, r);
     rmax = std::max(rmax, r);
@@ -221,7 +224,8 @@ TEST_P(PaperSceneTest, LabelsOfCellsNearAnObjectMatchABruteForceWindow) {
       reached += got;
       just_outside += !got;
       // enter(room) agrees with the node's room.
-      ASSERT_EQ((l->MaskOf(n) & 1u) != 0, graph_->node_room(n) != kNoEntity && graph_->entity(graph_->node_room(n)).id == room_id);
+      ASSERT_EQ((l->MaskOf(n) & 1u) != 0,
+                graph_->node_room(n) != kNoEntity && graph_->entity(graph_->node_room(n)).id == room_id);
     }
   }
   EXPECT_GT(reached, 0u);
@@ -239,10 +243,10 @@ TEST_P(PaperSceneTest, MissionPropositionsAllResolve) {
     std::vector<Proposition> props;
     for (int k = 1; ap[absl::StrCat("p", k)]; ++k) {
       const YAML::Node p = ap[absl::StrCat("p", k)];
-      props.push_back({p["type"].as<std::string>() == "kReachObject" ? PropositionKind::kReachObject
-                                                                      : PropositionKind::kEnterRoom,
-                       p["uuid"].as<uint64_t>(),
-                       p["reach_distance"] ? std::optional<double>(p["reach_distance"].as<double>()) : std::nullopt});
+      props.push_back(
+          {p["type"].as<std::string>() == "kReachObject" ? PropositionKind::kReachObject : PropositionKind::kEnterRoom,
+           p["uuid"].as<uint64_t>(),
+           p["reach_distance"] ? std::optional<double>(p["reach_distance"].as<double>()) : std::nullopt});
     }
     absl::StatusOr<Labeling> l = ComputeLabeling(*graph_, std::span<const Proposition>(props));
     ASSERT_TRUE(l.ok()) << "mission " << m << ": " << l.status();

@@ -13,8 +13,9 @@ namespace sgplan::scene::testing {
 
 std::filesystem::path MakeTempDir(const std::string& tag) {
   static int counter = 0;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("sgplan_scene_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("sgplan_scene_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -155,7 +156,7 @@ SyntheticBuilding WriteSyntheticBuilding(const std::string& tag) {
       for (int c = 1; c < cols - 1; ++c) {
         const int cell = r * cols + c;
         if (f == 0 && c == 15 && (r < 9 || r > 11)) continue;  // the wall between the rooms, door at 9..11
-        b.cats[f][cell] = 5;                                       // ground
+        b.cats[f][cell] = 5;                                   // ground
         b.rooms[f][cell] = static_cast<uint8_t>(5 + (f == 1 ? 3 : (c <= 15 ? 1 : 2)));
       }
     }

@@ -25,9 +25,9 @@ std::vector<uint8_t> ReadGrayPngForTest(const std::filesystem::path& path, int* 
 // cols 1..28. Stairs: floor 0 up portal [17, 25] joins floor 1 down portal [17, 25], cost 3.5.
 struct SyntheticBuilding {
   std::filesystem::path dir;
-  std::string yaml;                 // building.yaml text as written
-  std::vector<uint8_t> rooms[2];    // room map pixels per floor
-  std::vector<uint8_t> cats[2];     // category map pixels per floor
+  std::string yaml;               // building.yaml text as written
+  std::vector<uint8_t> rooms[2];  // room map pixels per floor
+  std::vector<uint8_t> cats[2];   // category map pixels per floor
   static constexpr int kRows = 20;
   static constexpr int kCols = 30;
 };

@@ -53,8 +53,7 @@ TEST_F(DataRootsTest, DotDotIsRefused) {
 TEST_F(DataRootsTest, AbsolutePathOutsideIsRefused) {
   auto resolved = ResolveUnderDataRoots((base_ / "outside" / "secret.txt").string(), roots_, "path");
   EXPECT_EQ(resolved.status().code(), absl::StatusCode::kPermissionDenied);
-  EXPECT_EQ(ResolveUnderDataRoots("/etc/passwd", roots_, "path").status().code(),
-            absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(ResolveUnderDataRoots("/etc/passwd", roots_, "path").status().code(), absl::StatusCode::kPermissionDenied);
 }
 
 TEST_F(DataRootsTest, SymlinkLeadingOutIsRefused) {

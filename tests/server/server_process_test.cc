@@ -1,8 +1,8 @@
 // The real sgplan-server process: serves health and reflection, refuses bad starts with one clear
 // line, and exits 0 promptly on SIGTERM/SIGINT.
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <netinet/in.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -64,19 +64,17 @@ TEST(ServerProcessTest, ReflectionListsAndDescribesEveryService) {
   EXPECT_NE(listing.find("grpc.reflection.v1alpha.ServerReflection"), std::string::npos) << listing;
 
   std::string planner;
-  ASSERT_EQ(RunCommand({"/usr/bin/python3", kReflect, "describe", server.address(), "sgplan.v1.ScenePlanner"},
-                       &planner),
-            0)
+  ASSERT_EQ(
+      RunCommand({"/usr/bin/python3", kReflect, "describe", server.address(), "sgplan.v1.ScenePlanner"}, &planner), 0)
       << planner;
-  for (const char* rpc : {"LoadScene", "ListScenes", "GetScene", "DeleteScene", "TranslateMission",
-                          "CompileMission", "GenerateGuidance", "Plan", "ValidatePath", "RenderPlan"}) {
+  for (const char* rpc : {"LoadScene", "ListScenes", "GetScene", "DeleteScene", "TranslateMission", "CompileMission",
+                          "GenerateGuidance", "Plan", "ValidatePath", "RenderPlan"}) {
     EXPECT_NE(planner.find(std::string("rpc ") + rpc + "("), std::string::npos) << rpc << "\n" << planner;
   }
   EXPECT_NE(planner.find("returns (stream sgplan.v1.PlanUpdate)"), std::string::npos) << planner;
 
   std::string health;
-  ASSERT_EQ(RunCommand({"/usr/bin/python3", kReflect, "describe", server.address(), "grpc.health.v1.Health"},
-                       &health),
+  ASSERT_EQ(RunCommand({"/usr/bin/python3", kReflect, "describe", server.address(), "grpc.health.v1.Health"}, &health),
             0)
       << health;
   EXPECT_NE(health.find("rpc Check(grpc.health.v1.HealthCheckRequest)"), std::string::npos) << health;

@@ -12,7 +12,7 @@
 namespace sgplan::testing {
 
 struct ProcessExit {
-  bool exited = false;    // false: still running after the wait, or killed by a signal
+  bool exited = false;  // false: still running after the wait, or killed by a signal
   int exit_code = -1;
   int signal = 0;
   std::chrono::milliseconds waited{0};
