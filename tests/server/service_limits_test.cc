@@ -168,6 +168,18 @@ class ServiceLimitsTest : public ::testing::Test {
     EXPECT_GE(before, 0);
     return after - before;
   }
+  // Expects the server to go idle (under a tenth of a core over one second) within `windows` consecutive
+  // one-second windows: a planner still running uses a whole core in every window, while releasing a stopped
+  // plan's large tables may take a fraction of the first one.
+  void ExpectIdleWithin(int windows, const std::string& what) {
+    std::string seen;
+    for (int i = 0; i < windows; ++i) {
+      const long ticks = CpuTicksOverOneSecond();
+      absl::StrAppend(&seen, i > 0 ? ", " : "", ticks);
+      if (ticks < sysconf(_SC_CLK_TCK) / 10) return;
+    }
+    ADD_FAILURE() << what << ": the server never idled; CPU ticks per second: " << seen;
+  }
   void ExpectDemoOptimal(const PlanRun& run, const std::string& what) {
     ASSERT_TRUE(run.status.ok()) << what << ": " << run.status.error_message();
     ASSERT_GE(run.updates.size(), 2u) << what;
@@ -205,9 +217,7 @@ TEST_F(ServiceLimitsTest, CancellingMidStreamStopsThePlannerAndTheNextCallIsServ
   ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)))
       << "the cancelled plan still holds its slot";
   EXPECT_LT(Clock::now() - cancelled_at, std::chrono::seconds(3));
-  // Idle: well under a tenth of a core over a second (a running planner would use a whole one).
-  const long ticks = CpuTicksOverOneSecond();
-  EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
+  ExpectIdleWithin(3, "after the cancellation");
 
   const PlanRun next = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(30));
   ExpectDemoOptimal(next, "the call after the cancellation");
@@ -234,8 +244,7 @@ TEST_F(ServiceLimitsTest, ShortDeadlineEndsWithDeadlineExceededAfterPathsStreame
   EXPECT_LT(run.duration, std::chrono::seconds(4));
   ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(3)))
       << "the expired plan still holds its slot";
-  const long ticks = CpuTicksOverOneSecond();
-  EXPECT_LT(ticks, sysconf(_SC_CLK_TCK) / 10) << ticks << " ticks of CPU in one idle second";
+  ExpectIdleWithin(3, "after the deadline");
 }
 
 TEST_F(ServiceLimitsTest, TimeLimitEndsWithTheBestPathSoFar) {
