@@ -3,10 +3,12 @@
 # generated building), loads the scene, compiles three missions (or translates their text when an LLM
 # endpoint is configured through SGPLAN_LLM_BASE_URL), plans each, and renders the last plan to SVG.
 #   scripts/demo.sh [--server HOST:PORT] [--bin DIR] [--out DIR]
+#   SGPLAN_SERVER  default for --server; SGPLAN_CLI  the client command to use instead of DIR/sgplan
+#                  (e.g. "podman exec NAME sgplan": the CLI inside a container)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-server=127.0.0.1:50051
+server=${SGPLAN_SERVER:-127.0.0.1:50051}
 bin=build/bin
 out=build/demo/render
 while [ $# -gt 0 ]; do
@@ -17,7 +19,14 @@ while [ $# -gt 0 ]; do
     *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-sgplan() { "$bin/sgplan" --server "$server" "$@"; }
+sgplan() {
+  if [ -n "${SGPLAN_CLI:-}" ]; then
+    # shellcheck disable=SC2086  # a command line with arguments, split on purpose
+    ${SGPLAN_CLI} --server "$server" "$@"
+  else
+    "$bin/sgplan" --server "$server" "$@"
+  fi
+}
 
 for _ in $(seq 1 100); do
   if sgplan health > /dev/null 2>&1; then break; fi
