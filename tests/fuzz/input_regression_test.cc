@@ -4,10 +4,12 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "tests/fuzz/input_checks.h"
+#include "tests/support/corpus_replay.h"
 
 namespace sgplan::fuzz {
 namespace {
@@ -15,17 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 void Replay(const std::string& kind, const std::function<std::string(absl::string_view)>& check) {
-  const fs::path dir = fs::path(SGPLAN_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / kind;
-  ASSERT_TRUE(fs::exists(dir)) << dir;
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    EXPECT_EQ(check(buffer.str()), "") << entry.path();
-    ++files;
-  }
-  EXPECT_GT(files, 0) << dir;
+  testing::ReplayCorpus(std::string(SGPLAN_SOURCE_DIR) + "/tests/fuzz/corpus/" + kind, check);
 }
 
 TEST(InputFuzzRegressions, SceneBinary) { Replay("scene_binary", CheckSceneBinary); }

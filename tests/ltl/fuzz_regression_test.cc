@@ -1,30 +1,18 @@
 // Replays saved fuzz inputs (seeds and every input that once crashed or broke a property) through the same checks
 // the fuzz targets run, in every build.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <functional>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "tests/ltl/fuzz/fuzz_checks.h"
+#include "tests/support/corpus_replay.h"
 
 namespace sgplan::ltl {
 namespace {
 
-namespace fs = std::filesystem;
-
 void ReplayDirectory(const std::string& kind, const std::function<std::string(absl::string_view)>& check) {
-  const fs::path dir = fs::path(SGPLAN_SOURCE_DIR) / "tests" / "ltl" / "fuzz" / "corpus" / kind;
-  ASSERT_TRUE(fs::exists(dir)) << dir;
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    EXPECT_EQ(check(buffer.str()), "") << entry.path();
-    ++files;
-  }
-  EXPECT_GT(files, 0);
+  testing::ReplayCorpus(std::string(SGPLAN_SOURCE_DIR) + "/tests/ltl/fuzz/corpus/" + kind, check);
 }
 
 TEST(LtlFuzzRegressions, InfixInputs) {
