@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Bounded fuzzing of untrusted inputs: the LTL parsers and HOA import (tests/ltl/fuzz), the native scene decoder,
 # the reference-grid importer and LLM answer parsing (tests/fuzz). Builds the libFuzzer targets with clang into
-# build-fuzz/ and runs each for SGPLAN_FUZZ_SECONDS (default 20) through ctest (label `fuzz`). Seeds come from
+# build-fuzz/ and runs each through ctest (label `fuzz`): SGPLAN_FUZZ_RUNS inputs from seed 1 when set (deterministic:
+# what the test command does), else for SGPLAN_FUZZ_SECONDS (default 20). Seeds come from
 # the checked-in corpora, plus the paper scenes' building.yaml files when SGPLAN_SHARED_DIR (default /work/shared)
 # has them. libFuzzer's final stats (executions, coverage) are written to build-fuzz/fuzz-stats.txt.
 # A crash leaves its input in build-fuzz/tests/*/crash-*; copy it into the target's corpus directory so the
@@ -12,14 +13,15 @@ cd "$(dirname "$0")/.."
 build_dir=build-fuzz
 shared_dir=${SGPLAN_SHARED_DIR:-/work/shared}
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSGPLAN_WERROR=ON -DSGPLAN_FUZZ=ON \
-  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DSGPLAN_FUZZ_SECONDS="${SGPLAN_FUZZ_SECONDS:-20}"
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DSGPLAN_FUZZ_SECONDS="${SGPLAN_FUZZ_SECONDS:-20}" \
+  -DSGPLAN_FUZZ_RUNS="${SGPLAN_FUZZ_RUNS:-0}"
 cmake --build "$build_dir" -j"${SGPLAN_JOBS:-2}" \
   --target ltl_fuzz_infix ltl_fuzz_spot_prefix ltl_fuzz_word_prefix ltl_fuzz_hoa \
   input_fuzz_scene_binary input_fuzz_scene_json input_fuzz_grid_yaml input_fuzz_grid_png input_fuzz_llm_answer
 
 # Extra seeds from the shared data (read-only there, so copied into the scratch corpus).
 if [ -d "$shared_dir/data/paper-scenes" ]; then
-  work="$build_dir/tests/fuzz/fuzz-grid_yaml"
+  work="$build_dir/tests/fuzz/fuzz-grid_yaml-extra"
   mkdir -p "$work"
   for yaml in "$shared_dir"/data/paper-scenes/*/building.yaml; do
     [ -f "$yaml" ] && cp -n "$yaml" "$work/$(basename "$(dirname "$yaml")").yaml"

@@ -3,7 +3,8 @@
 #   SGPLAN_SANITIZE=1  build with ASan + UBSan into build-asan/ instead
 #   SGPLAN_TEST_LABEL  run only tests with this ctest label (unit, integration, container); without it every
 #                      label but `container` runs (that one builds the container image: scripts/container-test.sh)
-#   SGPLAN_FUZZ=1      afterwards run scripts/fuzz.sh (bounded libFuzzer runs, clang)
+#   SGPLAN_FUZZ=0      skip the bounded fuzz runs that follow the suite (scripts/fuzz.sh: clang, build-fuzz/, each
+#                      target SGPLAN_FUZZ_RUNS inputs (default 2000) from seed 1, so the outcome is reproducible)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,5 +26,7 @@ ctest_args=(--test-dir "$build_dir" --output-on-failure -j"${SGPLAN_JOBS:-2}" --
 if [ -n "${SGPLAN_TEST_LABEL:-}" ]; then ctest_args+=(-L "$SGPLAN_TEST_LABEL"); else ctest_args+=(-LE container); fi
 ctest "${ctest_args[@]}"
 
-# SGPLAN_FUZZ=1: also run the bounded fuzz targets (clang, build-fuzz/).
-if [ "${SGPLAN_FUZZ:-0}" = "1" ]; then bash scripts/fuzz.sh; fi
+# The bounded, deterministic fuzz runs (not for a single-label run).
+if [ "${SGPLAN_FUZZ:-1}" = "1" ] && [ -z "${SGPLAN_TEST_LABEL:-}" ]; then
+  SGPLAN_FUZZ_RUNS="${SGPLAN_FUZZ_RUNS:-2000}" bash scripts/fuzz.sh
+fi

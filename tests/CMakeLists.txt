@@ -21,6 +21,29 @@ function(sgplan_add_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# sgplan_add_fuzz_run(NAME TARGET CORPUS MAX_LEN): a bounded libFuzzer run of TARGET (ctest label `fuzz`) on a
+# scratch copy of the CORPUS seeds; crashes land in the build dir as crash-NAME-*. With SGPLAN_FUZZ_RUNS > 0 the
+# run is that many inputs from seed 1 (deterministic, for the test command); otherwise SGPLAN_FUZZ_SECONDS long.
+if(SGPLAN_FUZZ)
+  set(SGPLAN_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs under ctest -L fuzz")
+  set(SGPLAN_FUZZ_RUNS 0 CACHE STRING "inputs each fuzz target runs from seed 1 (0: time-bounded instead)")
+endif()
+function(sgplan_add_fuzz_run name target corpus max_len)
+  if(SGPLAN_FUZZ_RUNS GREATER 0)
+    set(bound "-runs=${SGPLAN_FUZZ_RUNS} -seed=1")
+  else()
+    set(bound "-max_total_time=${SGPLAN_FUZZ_SECONDS}")
+  endif()
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz-${name})
+  add_test(NAME ${target}
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+      sh -c "rm -rf '${work}' && mkdir -p '${work}' && cp '${corpus}'/* '${work}/' && \
+{ cp '${work}-extra'/* '${work}/' 2>/dev/null || true; } && \
+exec '$<TARGET_FILE:${target}>' ${bound} -max_len=${max_len} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+-artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-' '${work}'")
+  set_tests_properties(${target} PROPERTIES LABELS fuzz TIMEOUT 600)
+endfunction()
+
 add_subdirectory(server)
 add_subdirectory(guide)
 add_subdirectory(llm)

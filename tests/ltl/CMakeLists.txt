@@ -20,7 +20,6 @@ target_link_libraries(sgplan_ltl_fuzz_checks PUBLIC sgplan::ltl)
 sgplan_add_test(ltl_fuzz_regression_test unit SOURCES fuzz_regression_test.cc LIBS sgplan_ltl_fuzz_checks)
 
 if(SGPLAN_FUZZ)
-  set(SGPLAN_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs under ctest -L fuzz")
   set(fuzz_kinds infix spot_prefix word_prefix hoa)  # index = SGPLAN_FUZZ_TARGET
   foreach(target IN LISTS fuzz_kinds)
     list(FIND fuzz_kinds ${target} index)
@@ -29,14 +28,7 @@ if(SGPLAN_FUZZ)
     target_compile_definitions(${name} PRIVATE SGPLAN_FUZZ_TARGET=${index})
     target_link_libraries(${name} PRIVATE sgplan_ltl_fuzz_checks)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-    # Runs on a scratch copy of the seed corpus; new crashes are written to the build dir as crash-*.
-    set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz-${target})
-    add_test(NAME ${name}
-      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-        sh -c "mkdir -p '${work}' && cp -n '${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}'/* '${work}/' ; \
-exec '$<TARGET_FILE:${name}>' -max_total_time=${SGPLAN_FUZZ_SECONDS} -max_len=4096 -timeout=10 \
--rss_limit_mb=2048 -artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/crash-${target}-' '${work}'")
-    set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+    sgplan_add_fuzz_run(${target} ${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target} 4096)
   endforeach()
 endif()
 
