@@ -134,6 +134,10 @@ absl::StatusOr<FormulaId> EvaluatePrefix(const std::vector<PrefixToken>& tokens,
     }
     switch (meaning->kind) {
       case Meaning::kAtom:
+        if (internal::HasControlCharacter(tokens[k].text)) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(dialect.name, ", ", Describe(tokens, k), ": an atom may not contain control characters"));
+        }
         if (const absl::string_view op = internal::WordOperatorSpelledBy(tokens[k].text); !op.empty()) {
           return absl::InvalidArgumentError(absl::StrCat(dialect.name, ", ", Describe(tokens, k),
                                                          ": an atom may not be spelled like the operator ", op,

@@ -51,6 +51,14 @@ absl::string_view WordOperatorSpelledBy(absl::string_view word) {
   return "";
 }
 
+bool HasControlCharacter(absl::string_view text) {
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) return true;
+  }
+  return false;
+}
+
 std::string QuoteForMessage(absl::string_view text) {
   std::string out = "'";
   for (char c : text.substr(0, 60)) {

@@ -147,5 +147,17 @@ TEST(LtlSyntax, AtomsSpelledLikeWordOperatorsAreRefusedInEverySyntax) {
   EXPECT_TRUE(ParseFormula(Syntax::kSpotPrefix, "& F trueish p_and", s).ok());
 }
 
+// No syntax can print an atom with control characters back, so none reads one (found by the word-list fuzzer).
+TEST(LtlSyntax, AtomsWithControlCharactersAreRefused) {
+  FormulaStore s;
+  const std::string words = std::string("['EVENTUALLY', 'a") + '\0' + "b']";
+  auto parsed = ParseFormula(Syntax::kWordPrefix, words, s);
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_THAT(parsed.status().message(), HasSubstr("control characters"));
+  auto infix = ParseFormula(Syntax::kInfix, "F \"a\tb\"", s);
+  ASSERT_FALSE(infix.ok());
+  EXPECT_THAT(infix.status().message(), HasSubstr("control characters"));
+}
+
 }  // namespace
 }  // namespace sgplan::ltl
