@@ -189,7 +189,8 @@ class Parser {
         return store_.Unary(op, *operand);
       }
       case Tok::kAtom:
-        if (internal::HasControlCharacter(t.text)) return Error("an atom may not contain control characters");
+        if (internal::HasUnprintableAtomCharacter(t.text))
+          return Error("an atom may contain only printable ASCII characters other than \"");
         if (const absl::string_view op = internal::WordOperatorSpelledBy(t.text); !op.empty()) {
           return Error(absl::StrCat("atom ", QuoteForMessage(t.text), " is spelled like the word-list operator ", op,
                                     " (in some letter case); name it like p1 or enter(room_2)"));

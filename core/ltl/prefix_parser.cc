@@ -134,9 +134,10 @@ absl::StatusOr<FormulaId> EvaluatePrefix(const std::vector<PrefixToken>& tokens,
     }
     switch (meaning->kind) {
       case Meaning::kAtom:
-        if (internal::HasControlCharacter(tokens[k].text)) {
+        if (internal::HasUnprintableAtomCharacter(tokens[k].text)) {
           return absl::InvalidArgumentError(
-              absl::StrCat(dialect.name, ", ", Describe(tokens, k), ": an atom may not contain control characters"));
+              absl::StrCat(dialect.name, ", ", Describe(tokens, k),
+                           ": an atom may contain only printable ASCII characters other than \""));
         }
         if (const absl::string_view op = internal::WordOperatorSpelledBy(tokens[k].text); !op.empty()) {
           return absl::InvalidArgumentError(absl::StrCat(dialect.name, ", ", Describe(tokens, k),

@@ -51,10 +51,10 @@ absl::string_view WordOperatorSpelledBy(absl::string_view word) {
   return "";
 }
 
-bool HasControlCharacter(absl::string_view text) {
+bool HasUnprintableAtomCharacter(absl::string_view text) {
   for (char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) return true;
+    if (u < 0x20 || u >= 0x7f || c == '"') return true;
   }
   return false;
 }

@@ -26,8 +26,9 @@ bool IsKeywordOfAnySyntax(absl::string_view word);
 // parser refuses such atoms.
 absl::string_view WordOperatorSpelledBy(absl::string_view word);
 
-// Whether `text` has a byte below 0x20 or 0x7f: atoms may not (no syntax could print them back).
-bool HasControlCharacter(absl::string_view text);
+// Whether `text` has a byte outside printable ASCII, or a double quote: atoms may not (no syntax could print
+// them back: infix and Spot prefix quote atoms with ", word lists with ').
+bool HasUnprintableAtomCharacter(absl::string_view text);
 
 // `'text'` with control characters escaped, for error messages.
 std::string QuoteForMessage(absl::string_view text);

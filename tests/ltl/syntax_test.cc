@@ -153,10 +153,10 @@ TEST(LtlSyntax, AtomsWithControlCharactersAreRefused) {
   const std::string words = std::string("['EVENTUALLY', 'a") + '\0' + "b']";
   auto parsed = ParseFormula(Syntax::kWordPrefix, words, s);
   ASSERT_FALSE(parsed.ok());
-  EXPECT_THAT(parsed.status().message(), HasSubstr("control characters"));
+  EXPECT_THAT(parsed.status().message(), HasSubstr("printable ASCII"));
   auto infix = ParseFormula(Syntax::kInfix, "F \"a\tb\"", s);
   ASSERT_FALSE(infix.ok());
-  EXPECT_THAT(infix.status().message(), HasSubstr("control characters"));
+  EXPECT_THAT(infix.status().message(), HasSubstr("printable ASCII"));
 }
 
 }  // namespace
