@@ -2,6 +2,7 @@
 add_library(sgplan_server_lib STATIC
   admission.cc
   call_cancellation.cc
+  client_quota.cc
   data_roots.cc
   grpc_status.cc
   guide_import.cc

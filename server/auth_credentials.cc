@@ -7,6 +7,7 @@
 #include <grpc/slice.h>
 
 #include "absl/strings/string_view.h"
+#include "server/client_quota.h"
 
 namespace sgplan::server {
 namespace {
@@ -16,9 +17,10 @@ absl::string_view View(const grpc_slice& slice) {
 }
 
 // Runs on the call's path before any handler; the check is cheap and never blocks, so it answers inline.
-void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_metadata* md, size_t num_md,
+void ProcessMetadata(void* state, grpc_auth_context* context, const grpc_metadata* md, size_t num_md,
                      grpc_process_auth_metadata_done_cb done, void* user_data) {
-  const auto& authenticator = *static_cast<std::shared_ptr<const TokenAuthenticator>*>(state);
+  const std::shared_ptr<const TokenAuthenticator> authenticator =
+      (*static_cast<std::shared_ptr<const TokenAuthenticatorSource>*>(state))->Get();
   absl::string_view method;
   absl::string_view authorization;
   const grpc_metadata* authorization_md = nullptr;
@@ -37,22 +39,26 @@ void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_met
     done(user_data, nullptr, 0, nullptr, 0, GRPC_STATUS_UNAUTHENTICATED, message.c_str());
     return;
   }
+  // Handlers learn who the client is from the digest, never the token.
+  if (const std::string id = ClientIdOfAuthorization(authorization); !id.empty() && context != nullptr) {
+    grpc_auth_context_add_property(context, kClientIdProperty, id.data(), id.size());
+  }
   // The token is consumed here so handlers (and their logs) never see it.
   done(user_data, authorization_md, authorization_md != nullptr ? 1 : 0, nullptr, 0, GRPC_STATUS_OK, nullptr);
 }
 
-void DestroyState(void* state) { delete static_cast<std::shared_ptr<const TokenAuthenticator>*>(state); }
+void DestroyState(void* state) { delete static_cast<std::shared_ptr<const TokenAuthenticatorSource>*>(state); }
 
 }  // namespace
 
 AuthenticatingServerCredentials::AuthenticatingServerCredentials(
-    grpc_server_credentials* core_credentials, std::shared_ptr<const TokenAuthenticator> authenticator)
+    grpc_server_credentials* core_credentials, std::shared_ptr<const TokenAuthenticatorSource> authenticator)
     : core_credentials_(core_credentials) {
   if (authenticator == nullptr) return;
   grpc_auth_metadata_processor processor{};
   processor.process = ProcessMetadata;
   processor.destroy = DestroyState;
-  processor.state = new std::shared_ptr<const TokenAuthenticator>(std::move(authenticator));
+  processor.state = new std::shared_ptr<const TokenAuthenticatorSource>(std::move(authenticator));
   grpc_server_credentials_set_auth_metadata_processor(core_credentials_, processor);
 }
 

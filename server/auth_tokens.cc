@@ -50,6 +50,21 @@ bool TokenAuthenticator::IsPublic(absl::string_view method) const {
   return false;
 }
 
+std::string ClientIdOfAuthorization(absl::string_view authorization) {
+  constexpr absl::string_view kScheme = "Bearer ";
+  if (!absl::StartsWithIgnoreCase(authorization, kScheme)) return "";
+  const absl::string_view token = absl::StripAsciiWhitespace(authorization.substr(kScheme.size()));
+  if (token.empty()) return "";
+  const std::array<unsigned char, 32> digest = Sha256(token);
+  constexpr char kHex[] = "0123456789abcdef";
+  std::string id = "token:";
+  for (size_t i = 0; i < 8; ++i) {
+    id.push_back(kHex[digest[i] >> 4]);
+    id.push_back(kHex[digest[i] & 15]);
+  }
+  return id;
+}
+
 absl::Status TokenAuthenticator::Check(absl::string_view method, absl::string_view authorization) const {
   if (IsPublic(method)) return absl::OkStatus();
   if (authorization.empty()) {

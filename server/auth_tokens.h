@@ -5,12 +5,14 @@
 #define SGPLAN_SERVER_AUTH_TOKENS_H_
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 
 namespace sgplan::server {
 
@@ -41,6 +43,30 @@ class TokenAuthenticator {
   // time whatever the token's length or how much of it matches.
   std::vector<Digest> digests_;
   Options options_;
+};
+
+// "token:<first 16 hex digits of SHA-256>" of the token in an `authorization: Bearer <token>` value: names a
+// client (per-client limits, logs) without revealing the token. "" when the value holds no bearer token.
+std::string ClientIdOfAuthorization(absl::string_view authorization);
+
+// The authenticator in force, replaceable while calls are checked (tokens re-read on SIGHUP): each check
+// takes the current one, so a replaced token is refused from the next call on.
+class TokenAuthenticatorSource {
+ public:
+  explicit TokenAuthenticatorSource(std::shared_ptr<const TokenAuthenticator> initial)
+      : current_(std::move(initial)) {}
+  std::shared_ptr<const TokenAuthenticator> Get() const {
+    absl::MutexLock lock(&mutex_);
+    return current_;
+  }
+  void Set(std::shared_ptr<const TokenAuthenticator> next) {
+    absl::MutexLock lock(&mutex_);
+    current_ = std::move(next);
+  }
+
+ private:
+  mutable absl::Mutex mutex_;
+  std::shared_ptr<const TokenAuthenticator> current_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace sgplan::server

@@ -17,7 +17,9 @@ class Metrics {
   void CountCall(const std::string& method, bool ok);
   void AddPlan(uint64_t expansions, bool optimal);
   void AddLlm(uint64_t requests, uint64_t cache_hits);
-  std::atomic<uint64_t> plans_started{0};
+  std::atomic<uint64_t> plans_started{0};  // admitted (given a running slot)
+  std::atomic<uint64_t> plans_refused{0};  // RESOURCE_EXHAUSTED by admission or the per-client limit
+  std::atomic<double> last_plan_stopped_unix_s{0};
   std::atomic<uint64_t> plans_finished{0};
   std::atomic<uint64_t> plans_optimal{0};
   std::atomic<uint64_t> plans_running{0};

@@ -1,6 +1,8 @@
 // ScenePlanner: Plan — validates the request, then streams the anytime planner's improved solutions from a
 // planner thread (admission-controlled) through a PlanStreamReactor, ending with OPTIMAL / TIME_LIMIT /
 // CANCELLED / INFEASIBLE.
+#include <malloc.h>
+
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -73,6 +75,14 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
     default:
       return absl::InvalidArgumentError("PlanRequest.start: set start_node, start_cell or start_position");
   }
+}
+
+// The authenticated client id the token check left in the call's auth context, "" without one.
+std::string AuthenticatedId(const grpc::CallbackServerContext& context) {
+  const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
+  if (auth == nullptr) return "";
+  const std::vector<grpc::string_ref> values = auth->FindPropertyValues(kClientIdProperty);
+  return values.empty() ? "" : std::string(values.front().data(), values.front().size());
 }
 
 v1::PlanStatus StatusOf(plan::SearchStatus status) {
@@ -161,29 +171,38 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
                                                     " exceeds the server's cap of ", config_.max_plan_seconds,
                                                     " s (--max-plan-seconds)"));
   }
-  if (!valid.ok()) {
+  const std::string client = ClientKeyOf(AuthenticatedId(*context), context->peer());
+  absl::StatusOr<ClientQuota::Ticket> ticket =
+      valid.ok() ? client_quota_.Acquire(client) : absl::StatusOr<ClientQuota::Ticket>(valid);
+  if (!ticket.ok()) {
+    if (absl::IsResourceExhausted(ticket.status())) metrics_.plans_refused.fetch_add(1);
     metrics_.CountCall("Plan", false);
     Log(LogLevel::kInfo, "rpc",
         {{"method", "Plan"},
          {"request_id", absl::StrCat(request_id)},
          {"peer", context->peer()},
-         {"code", absl::StatusCodeToString(valid.code())},
-         {"error", std::string(valid.message())}});
-    return new RejectedStream(valid);
+         {"client", client},
+         {"code", absl::StatusCodeToString(ticket.status().code())},
+         {"error", std::string(ticket.status().message())}});
+    return new RejectedStream(ticket.status());
   }
-  metrics_.plans_started.fetch_add(1);
+  // Shared so the body stays copyable; reset when the plan ends, before the stream finishes.
+  auto held = std::make_shared<ClientQuota::Ticket>(*std::move(ticket));
 
   auto scene = found->first;
   auto mission = found->second;
   const v1::PlanRequest copy = *request;
   const scene::NodeIndex from = *start_node;
   const std::string peer = context->peer();
-  PlanBody body = [this, scene, mission, copy, from, start, request_id, peer](PlanSink& sink) -> absl::Status {
+  PlanBody body = [this, scene, mission, copy, from, start, request_id, peer, client,
+                   held](PlanSink& sink) mutable -> absl::Status {
     absl::StatusOr<Admission::Slot> slot = plan_admission_.Acquire([&sink] { return sink.cancelled().load(); });
     absl::Status status = slot.status();
     plan::SearchStatus outcome_status = plan::SearchStatus::kInfeasible;
     uint64_t expansions = 0;
+    if (absl::IsResourceExhausted(status)) metrics_.plans_refused.fetch_add(1);
     if (status.ok()) {
+      metrics_.plans_started.fetch_add(1);
       absl::StatusOr<PlannerPool::Lease> lease = mission->planners.Acquire(*scene->graph, *mission);
       status = lease.status();
       if (status.ok()) {
@@ -228,13 +247,21 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
         }
         mission->planners.Release(*std::move(lease));
       }
+      metrics_.AddPlan(expansions, outcome_status == plan::SearchStatus::kOptimal);
+      // The search's tables are gone (and a cancelled precomputation's); the slot goes back before the
+      // stream's last write, then freed pages go back to the system — glibc keeps them otherwise, and a
+      // server that ran one big plan would look as large as at its peak for ever.
+      *slot = Admission::Slot();
+      metrics_.last_plan_stopped_unix_s.store(absl::ToDoubleSeconds(absl::Now() - absl::UnixEpoch()));
+      malloc_trim(0);
     }
-    metrics_.AddPlan(expansions, outcome_status == plan::SearchStatus::kOptimal);
+    held.reset();
     metrics_.CountCall("Plan", status.ok());
     Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
         {{"method", "Plan"},
          {"request_id", absl::StrCat(request_id)},
          {"peer", peer},
+         {"client", client},
          {"scene", scene->scene_id},
          {"mission", mission->mission_id},
          {"outcome", std::string(plan::SearchStatusName(outcome_status))},

@@ -13,6 +13,7 @@
 #include "absl/time/time.h"
 #include "llm_client/cancellation.h"
 #include "server/admission.h"
+#include "server/client_quota.h"
 #include "server/metrics.h"
 #include "server/scene_registry.h"
 #include "server/server_config.h"
@@ -92,6 +93,7 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   std::atomic<uint64_t> next_request_id_{1};
   SceneRegistry scenes_;
   Admission plan_admission_;
+  ClientQuota client_quota_;
   Metrics metrics_;
   std::unique_ptr<LlmServiceState> llm_;
   WorkerPool workers_;  // last: joined first on destruction, while the rest still exists

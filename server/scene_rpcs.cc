@@ -83,6 +83,7 @@ ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique
     : config_(config),
       scenes_(config.scene_memory_budget_bytes),
       plan_admission_(config.max_plans, config.max_queued_plans),
+      client_quota_(static_cast<uint32_t>(config.max_plans_per_client)),
       llm_(std::move(llm)),
       workers_(static_cast<int>(config.worker_threads), /*max_queued=*/256) {}
 
@@ -234,6 +235,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
     stats->set_errors(counts.second);
   }
   response->set_plans_started(metrics_.plans_started.load());
+  response->set_plans_refused(metrics_.plans_refused.load());
+  response->set_last_plan_stopped_unix_s(metrics_.last_plan_stopped_unix_s.load());
   response->set_plans_finished(metrics_.plans_finished.load());
   response->set_plans_optimal(metrics_.plans_optimal.load());
   response->set_plans_running(plan_admission_.running());

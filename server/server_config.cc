@@ -142,6 +142,15 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 0, 1 << 20, &c.max_queued_plans);
        }},
+      {"--max-plans-per-client", "SGPLAN_MAX_PLANS_PER_CLIENT", "N",
+       "Plan calls one client (bearer token, else IP address) may have running or queued; 0 = unlimited "
+       "(default: max-plans + half of max-queued-plans)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         uint32_t value = 0;
+         if (absl::Status s = ParseCount<uint32_t>(v, 0, 1 << 21, &value); !s.ok()) return s;
+         c.max_plans_per_client = value;
+         return absl::OkStatus();
+       }},
       {"--max-message-bytes", "SGPLAN_MAX_MESSAGE_BYTES", "N", "largest request accepted (default 64 MiB)",
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 1024, 2047ull << 20, &c.max_message_bytes);
@@ -239,12 +248,17 @@ const std::vector<Option>& Options() {
          c.tls_client_ca_file = std::string(v);
          return absl::OkStatus();
        }},
+      {"--tls-reload-interval-s", "SGPLAN_TLS_RELOAD_INTERVAL_S", "S",
+       "re-read --tls-cert/--tls-key/--tls-client-ca this often; new handshakes use the new files (default 60)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 1, 86400, &c.tls_reload_interval_s);
+       }},
       {"--allow-insecure-remote", "SGPLAN_ALLOW_INSECURE_REMOTE", "[=BOOL]",
        "allow plaintext on a non-loopback --listen address (default false)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.allow_insecure_remote); }, nullptr,
        true},
       {"--auth-token-file", "SGPLAN_AUTH_TOKEN_FILE", "FILE",
-       "accepted bearer tokens, one a line (blank and # lines ignored)",
+       "accepted bearer tokens, one a line (blank and # lines ignored); re-read on SIGHUP",
        [](ServerConfig& c, absl::string_view v, bool) {
          c.auth_token_file = std::string(v);
          return absl::OkStatus();
@@ -379,6 +393,9 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
     if (absl::Status s = option->apply(config, value, /*from_env=*/false); !s.ok()) return Named(option->flag, s);
   }
   if (config.max_plans == 0) config.max_plans = std::max(1u, std::thread::hardware_concurrency());
+  if (config.max_plans_per_client < 0) {
+    config.max_plans_per_client = int64_t{config.max_plans} + (int64_t{config.max_queued_plans} + 1) / 2;
+  }
   if (absl::Status s = FinishLlmSettings(getenv, config); !s.ok()) return s;
   return config;
 }

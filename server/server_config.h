@@ -19,6 +19,9 @@ struct ServerConfig {
   LogLevel log_level = LogLevel::kInfo;
   uint32_t max_plans = 0;                           // concurrent Plan calls; 0 = number of cores
   uint32_t max_queued_plans = 64;                   // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
+  // Plan calls one client (token, else IP address) may have running or queued; 0 = unlimited. Unset (-1):
+  // max_plans + ceil(max_queued_plans / 2), so one client can fill every slot but only half the queue.
+  int64_t max_plans_per_client = -1;
   uint64_t max_message_bytes = 64ull << 20;         // largest request accepted
   double max_plan_seconds = 600;                    // cap on PlanRequest.time_limit_s (0 there = this cap)
   std::string state_dir;                            // LLM cache and other persistent state; "" = none
@@ -35,6 +38,7 @@ struct ServerConfig {
   std::string tls_cert_file;             // PEM certificate chain; set with tls_key_file to serve TLS
   std::string tls_key_file;              // PEM private key (unencrypted)
   std::string tls_client_ca_file;        // PEM CA: clients must present a certificate it signed (mTLS)
+  uint32_t tls_reload_interval_s = 60;   // the three files above are re-read this often (rotation)
   bool allow_insecure_remote = false;    // plaintext on a non-loopback address
   std::string auth_token_file;           // bearer tokens, one a line; "" = none
   std::vector<std::string> auth_tokens;  // from SGPLAN_AUTH_TOKENS (comma or newline separated)

@@ -22,15 +22,36 @@
 namespace sgplan::server {
 namespace {
 
-// SIGINT/SIGTERM are blocked in every thread and taken synchronously by sigwait() in the serving thread:
-// no handler runs at an arbitrary point (a semaphore released from a handler can deadlock against the
-// waiter's own lock), and no other thread can be killed by the default action.
-sigset_t TerminationSignals() {
+// SIGINT/SIGTERM (stop) and SIGHUP (re-read the token file) are blocked in every thread and taken
+// synchronously by sigwait() in the serving thread: no handler runs at an arbitrary point (a semaphore
+// released from a handler can deadlock against the waiter's own lock), and no other thread can be killed
+// by the default action.
+sigset_t HandledSignals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   return set;
+}
+
+// SIGHUP: the token file and SGPLAN_AUTH_TOKENS are read again; calls from now on are checked against the
+// new set. A file that no longer parses keeps the old tokens in force (and says so in the log) rather than
+// locking every client out or opening the server.
+void ReloadTokens(const ServerConfig& config, TokenAuthenticatorSource* source) {
+  if (source == nullptr) {
+    Log(LogLevel::kWarning, "SIGHUP ignored", {{"reason", "no bearer tokens are configured"}});
+    return;
+  }
+  absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> next = MakeAuthenticator(config);
+  if (next.ok() && *next == nullptr) next = absl::InvalidArgumentError("no token left");
+  if (!next.ok()) {
+    Log(LogLevel::kError, "tokens not reloaded",
+        {{"error", std::string(next.status().message())}, {"kept", absl::StrCat(source->Get()->token_count())}});
+    return;
+  }
+  source->Set(*next);
+  Log(LogLevel::kInfo, "tokens reloaded", {{"tokens", absl::StrCat((*next)->token_count())}});
 }
 
 constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
@@ -40,8 +61,8 @@ constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
 absl::Status RunServer(const ServerConfig& config) {
   // Before any thread exists, so that every thread inherits the mask (kept for the process's life: a signal
   // arriving during shutdown stays pending instead of killing the process mid-way).
-  const sigset_t termination = TerminationSignals();
-  pthread_sigmask(SIG_BLOCK, &termination, nullptr);
+  const sigset_t handled = HandledSignals();
+  pthread_sigmask(SIG_BLOCK, &handled, nullptr);
   // The default health service answers grpc.health.v1.Health; linking the generated health
   // descriptors lets reflection describe it too.
   grpc::EnableDefaultHealthCheckService(true);
@@ -51,7 +72,9 @@ absl::Status RunServer(const ServerConfig& config) {
   // Transport and token checks come first: a refused configuration must not leave a half-started server.
   absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> authenticator = MakeAuthenticator(config);
   if (!authenticator.ok()) return authenticator.status();
-  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = MakeServerCredentials(config, *authenticator);
+  std::shared_ptr<TokenAuthenticatorSource> tokens;
+  if (*authenticator != nullptr) tokens = std::make_shared<TokenAuthenticatorSource>(*authenticator);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = MakeServerCredentials(config, tokens);
   if (!credentials.ok()) return credentials.status();
 
   // The LLM side is built before listening so a bad cache setting stops the start, not a later call.
@@ -90,7 +113,7 @@ absl::Status RunServer(const ServerConfig& config) {
                                                          : "mtls"},
        {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});
   int received = 0;
-  sigwait(&termination, &received);
+  while (sigwait(&handled, &received) == 0 && received == SIGHUP) ReloadTokens(config, tokens.get());
 
   Log(LogLevel::kInfo, "shutting down",
       {{"signal", received == SIGINT ? "SIGINT" : "SIGTERM"},

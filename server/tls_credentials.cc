@@ -119,7 +119,7 @@ absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> MakeAuthenticator(cons
 }
 
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
-    const ServerConfig& config, std::shared_ptr<const TokenAuthenticator> authenticator) {
+    const ServerConfig& config, std::shared_ptr<const TokenAuthenticatorSource> authenticator) {
   if (absl::Status s = CheckTransportPolicy(config); !s.ok()) return s;
   if (config.tls_cert_file.empty()) {
     return std::make_shared<AuthenticatingServerCredentials>(grpc_insecure_server_credentials_create(),
@@ -130,20 +130,27 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   absl::StatusOr<std::string> key = ReadSmallFile(config.tls_key_file, "--tls-key");
   if (!key.ok()) return key.status();
   if (absl::Status s = CheckPem(*cert, *key, config); !s.ok()) return s;
-  std::string client_ca;
-  if (!config.tls_client_ca_file.empty()) {
+  const bool mutual = !config.tls_client_ca_file.empty();
+  if (mutual) {
     absl::StatusOr<std::string> ca = ReadSmallFile(config.tls_client_ca_file, "--tls-client-ca");
     if (!ca.ok()) return ca.status();
     if (absl::Status s = CheckCaPem(*ca, config); !s.ok()) return s;
-    client_ca = *std::move(ca);
   }
-  grpc_ssl_pem_key_cert_pair pair{key->c_str(), cert->c_str()};
-  // Core credentials copy the PEM strings, so the locals may go.
-  grpc_server_credentials* core = grpc_ssl_server_credentials_create_ex(
-      client_ca.empty() ? nullptr : client_ca.c_str(), &pair, 1,
-      client_ca.empty() ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
-                        : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY,
-      nullptr);
+  // The watcher reads the files once now and again every interval; a rotation that leaves a mismatched or
+  // unreadable pair is ignored by it (the previous pair stays in use) until the files are consistent again.
+  grpc_tls_certificate_provider* provider = grpc_tls_certificate_provider_file_watcher_create(
+      config.tls_key_file.c_str(), config.tls_cert_file.c_str(), mutual ? config.tls_client_ca_file.c_str() : nullptr,
+      config.tls_reload_interval_s);
+  if (provider == nullptr) return absl::InvalidArgumentError("--tls-cert/--tls-key: gRPC rejected the files");
+  grpc_tls_credentials_options* options = grpc_tls_credentials_options_create();
+  grpc_tls_credentials_options_set_certificate_provider(options, provider);  // takes its own reference
+  grpc_tls_certificate_provider_release(provider);
+  grpc_tls_credentials_options_watch_identity_key_cert_pairs(options);
+  if (mutual) grpc_tls_credentials_options_watch_root_certs(options);
+  grpc_tls_credentials_options_set_cert_request_type(
+      options, mutual ? GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY
+                      : GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  grpc_server_credentials* core = grpc_tls_server_credentials_create(options);  // owns `options`
   if (core == nullptr) return absl::InvalidArgumentError("--tls-cert/--tls-key: gRPC rejected the key pair");
   return std::make_shared<AuthenticatingServerCredentials>(core, std::move(authenticator));
 }

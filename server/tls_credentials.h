@@ -1,6 +1,8 @@
 // The listener's transport security: TLS (optionally requiring client certificates signed by a given CA)
 // or plaintext, which is refused on non-loopback addresses unless explicitly allowed. Certificates and keys
-// are read and checked once at startup so a bad file is reported by name instead of as a failed listen.
+// are read and checked at startup so a bad file is reported by name instead of as a failed listen; after
+// that gRPC's file watcher re-reads them every --tls-reload-interval-s, so a rotated certificate, key or
+// client CA is used by new handshakes without a restart.
 #ifndef SGPLAN_SERVER_TLS_CREDENTIALS_H_
 #define SGPLAN_SERVER_TLS_CREDENTIALS_H_
 
@@ -26,9 +28,10 @@ absl::Status CheckTransportPolicy(const ServerConfig& config);
 absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> MakeAuthenticator(const ServerConfig& config);
 
 // Credentials for config.listen_address, TLS when a certificate is configured, checking tokens when
-// `authenticator` is set. Errors name the flag whose file is missing or invalid.
+// `authenticator` is set (its current authenticator checks each call). Errors name the flag whose file is
+// missing or invalid.
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
-    const ServerConfig& config, std::shared_ptr<const TokenAuthenticator> authenticator);
+    const ServerConfig& config, std::shared_ptr<const TokenAuthenticatorSource> authenticator);
 
 }  // namespace sgplan::server
 
