@@ -50,7 +50,8 @@ void DistanceFields::BuildReverse() {
   }
 }
 
-std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch) const {
+std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch, const Interrupt* stop) const {
+  if (stop != nullptr && stop->Stopped()) return nullptr;  // before allocating anything
   const size_t n = graph_.num_nodes();
   auto field = std::make_unique<DistanceField>();
   field->dist.assign(n, std::numeric_limits<double>::infinity());
@@ -69,7 +70,9 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   const uint32_t* rfrom = rev_from_.data();
   const uint32_t* redge = rev_edge_.data();
   const double* rcost = rev_cost_.data();
+  uint32_t polls = 0;
   while (!heap.empty()) {
+    if (stop != nullptr && stop->Poll(polls)) return nullptr;
     const RadixHeap::Item item = heap.Pop();
     const uint32_t v = item.id;
     const double dv = RadixHeap::DoubleOf(item.key);
@@ -101,7 +104,8 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   return field;
 }
 
-void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d) {
+bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
+                                     const Interrupt* stop) {
   if (rev_offsets_.empty()) BuildReverse();
   const size_t n = graph_.num_nodes();
   std::fill(d, d + n, std::numeric_limits<double>::infinity());
@@ -115,7 +119,9 @@ void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<
   const uint64_t* roff = rev_offsets_.data();
   const uint32_t* rfrom = rev_from_.data();
   const double* rcost = rev_cost_.data();
+  uint32_t polls = 0;
   while (!heap.empty()) {
+    if (stop != nullptr && stop->Poll(polls)) return false;
     const RadixHeap::Item item = heap.Pop();
     const uint32_t v = item.id;
     const double dv = RadixHeap::DoubleOf(item.key);
@@ -129,39 +135,49 @@ void DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<
       }
     }
   }
+  return true;
 }
 
-const DistanceField& DistanceFields::Get(int id) {
-  if (fields_[id] != nullptr) return *fields_[id];
+const DistanceField& DistanceFields::Get(int id) { return *TryGet(id, nullptr); }
+
+const DistanceField* DistanceFields::TryGet(int id, const Interrupt* stop) {
+  if (fields_[id] != nullptr) return fields_[id].get();
   const auto t0 = std::chrono::steady_clock::now();
   if (rev_offsets_.empty()) BuildReverse();
   DijkstraScratch scratch;
-  fields_[id] = Compute(id, scratch);
-  ++computed_;
+  fields_[id] = Compute(id, scratch, stop);
+  if (fields_[id] != nullptr) ++computed_;
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return *fields_[id];
+  return fields_[id].get();
 }
 
-void DistanceFields::ComputeAll(int threads) {
+bool DistanceFields::ComputeAll(int threads, const Interrupt* stop) {
   std::vector<int> todo;
   for (size_t i = 0; i < fields_.size(); ++i) {
     if (fields_[i] == nullptr) todo.push_back(static_cast<int>(i));
   }
-  if (todo.empty()) return;
+  if (todo.empty()) return true;
   const auto t0 = std::chrono::steady_clock::now();
   if (rev_offsets_.empty()) BuildReverse();
   std::atomic<size_t> next{0};
+  std::atomic<size_t> done{0};
   auto work = [&] {
     DijkstraScratch scratch;
-    for (size_t k; (k = next.fetch_add(1)) < todo.size();) fields_[todo[k]] = Compute(todo[k], scratch);
+    for (size_t k; (k = next.fetch_add(1)) < todo.size();) {
+      if (stop != nullptr && stop->Stopped()) return;
+      fields_[todo[k]] = Compute(todo[k], scratch, stop);
+      if (fields_[todo[k]] == nullptr) return;
+      done.fetch_add(1, std::memory_order_relaxed);
+    }
   };
   const int extra = std::max(0, std::min<int>(threads, static_cast<int>(todo.size())) - 1);
   std::vector<std::thread> pool;
   for (int i = 0; i < extra; ++i) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
-  computed_ += todo.size();
+  computed_ += done.load();
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return done.load() == todo.size();
 }
 
 size_t DistanceFields::MemoryBytes() const {

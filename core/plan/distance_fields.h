@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
 
 namespace sgplan::plan {
@@ -38,15 +39,20 @@ class DistanceFields {
   int AddSource(std::vector<uint32_t> nodes);
   // The field of a registered set, computed on first use.
   const DistanceField& Get(int id);
+  // As Get(), but null when `stop` fires while the field is computed (nothing is kept; a later call starts over).
+  const DistanceField* TryGet(int id, const Interrupt* stop);
   // Multi-source Dijkstra toward seeds with initial values: dist[v] = min over seeds i of d(v, nodes[i]) +
   // values[i] (+inf when none is reachable). `dist` has num_nodes entries. Not counted as a field.
-  // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks).
-  void SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist);
+  // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks). False
+  // (and `dist` unusable) when `stop` fired.
+  bool SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist,
+                       const Interrupt* stop = nullptr);
   void PrepareReverse() {
     if (rev_offsets_.empty()) BuildReverse();
   }
-  // Computes every registered field not computed yet, on up to `threads` threads (fields are independent).
-  void ComputeAll(int threads);
+  // Computes every registered field not computed yet, on up to `threads` threads (fields are independent). False
+  // when `stop` fired: the fields finished before it are kept, the others are not.
+  bool ComputeAll(int threads, const Interrupt* stop = nullptr);
   bool IsComputed(int id) const { return fields_[id] != nullptr; }
 
   size_t num_sources() const { return sources_.size(); }
@@ -56,7 +62,8 @@ class DistanceFields {
 
  private:
   void BuildReverse();
-  std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch) const;
+  // Null when `stop` fired.
+  std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const Interrupt* stop) const;
 
   const ProductGraph& graph_;
   std::vector<std::vector<uint32_t>> sources_;

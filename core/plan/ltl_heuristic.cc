@@ -21,12 +21,10 @@ constexpr double kRoundingShrink = 1.0 - 1e-10;
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductGraph& graph,
-                                                                  const AutomatonTable& automaton,
-                                                                  std::span<const uint64_t> label_masks,
-                                                                  std::span<const int> proposition_fields,
-                                                                  LabelDistance mode, DistanceFields& fields,
-                                                                  const LtlHeuristicOptions& options) {
+absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
+    const ProductGraph& graph, const AutomatonTable& automaton, std::span<const uint64_t> label_masks,
+    std::span<const int> proposition_fields, LabelDistance mode, DistanceFields& fields,
+    const LtlHeuristicOptions& options, const Interrupt* stop) {
   const auto t0 = std::chrono::steady_clock::now();
   if (label_masks.size() != automaton.num_labels || graph.num_labels != automaton.num_labels) {
     return absl::InvalidArgumentError(absl::StrCat("label counts disagree: ", label_masks.size(), " masks, ",
@@ -40,6 +38,11 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
   const uint32_t nq = automaton.num_states;
   const uint32_t nl = automaton.num_labels;
   const size_t n = graph.num_nodes();
+  auto stopped = [&](size_t rows_done, size_t rows_total) {
+    std::string done = absl::StrCat(fields.num_computed(), " of ", fields.num_sources(), " distance fields");
+    if (rows_total > 0) absl::StrAppend(&done, " and ", rows_done, " of ", rows_total, " h_LTL per-state fields");
+    return stop->ToStatus(done);
+  };
 
   // Active labels: those that move some live automaton state.
   h->active_index_.assign(nl, -1);
@@ -76,8 +79,9 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
     h->width_ = used_props.size();
     h->node_dist_.resize(n * h->width_);
     for (size_t i = 0; i < used_props.size(); ++i) {
-      const DistanceField& f = fields.Get(proposition_fields[used_props[i]]);
-      for (size_t v = 0; v < n; ++v) h->node_dist_[v * h->width_ + i] = f.dist[v];
+      const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
+      if (f == nullptr) return stopped(0, 0);
+      for (size_t v = 0; v < n; ++v) h->node_dist_[v * h->width_ + i] = f->dist[v];
     }
   } else {
     std::vector<std::vector<uint32_t>> label_nodes(na);
@@ -88,8 +92,9 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
     h->width_ = na;
     h->node_dist_.resize(n * na);
     for (size_t a = 0; a < na; ++a) {
-      const DistanceField& f = fields.Get(fields.AddSource(std::move(label_nodes[a])));
-      for (size_t v = 0; v < n; ++v) h->node_dist_[v * na + a] = f.dist[v];
+      const DistanceField* f = fields.TryGet(fields.AddSource(std::move(label_nodes[a])), stop);
+      if (f == nullptr) return stopped(0, 0);
+      for (size_t v = 0; v < n; ++v) h->node_dist_[v * na + a] = f->dist[v];
     }
   }
 
@@ -134,13 +139,19 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(const ProductG
     }
   }
   h->num_nodes_ = n;
-  if (options.product_fields) h->BuildProductFields(graph, automaton, fields, options);
+  if (stop != nullptr && stop->Stopped()) return stopped(0, 0);
+  size_t rows_done = 0, rows_total = 0;
+  if (options.product_fields &&
+      !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
+    return stopped(rows_done, rows_total);
+  }
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
 }
 
-void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
-                                      DistanceFields& fields, const LtlHeuristicOptions& options) {
+bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
+                                      DistanceFields& fields, const LtlHeuristicOptions& options, const Interrupt* stop,
+                                      size_t* rows_done, size_t* rows_total) {
   const uint32_t nq = automaton.num_states;
   const uint32_t nl = automaton.num_labels;
   const size_t n = graph.num_nodes();
@@ -156,9 +167,10 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   // with them (see the header).
   const size_t budget_rows = std::min(rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
   product_row_.assign(nq, -1);
+  *rows_total = budget_rows;
   if (rows.empty() || budget_rows == 0) {
     product_row_.clear();
-    return;
+    return true;
   }
   // Successors of each row state over the occurring labels (self-loops and dead targets left out); a post-order
   // DFS puts every state after the states it leads to, so one pass is exact when there is no cycle.
@@ -214,22 +226,30 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     std::mutex mu;
     std::condition_variable cv;
     size_t assigned = 0, in_flight = 0;
+    bool aborted = false;
     auto work = [&] {
       std::vector<uint32_t> seed_nodes;
       std::vector<double> seed_values;
       std::vector<double> next(n);
       std::unique_lock<std::mutex> lock(mu);
       while (true) {
-        cv.wait(lock, [&] { return (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
-        if (ready.empty() || assigned >= budget_rows) return;
+        cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
+        if (aborted || ready.empty() || assigned >= budget_rows) return;
         const uint32_t q = ready.back();
         ready.pop_back();
         product_row_[q] = static_cast<int32_t>(assigned++);
         ++in_flight;
         lock.unlock();
-        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+        bool row_stopped = false;
+        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, stop, &row_stopped);
         lock.lock();
         --in_flight;
+        if (row_stopped) {
+          aborted = true;
+          cv.notify_all();
+          return;
+        }
+        ++*rows_done;
         for (uint32_t p : preds[q]) {
           if (--pending[p] == 0) ready.push_back(p);
         }
@@ -240,7 +260,7 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     for (int i = 1; i < options.threads; ++i) pool.emplace_back(work);
     work();
     for (std::thread& t : pool) t.join();
-    return;
+    return !aborted;
   }
   for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
   std::vector<uint32_t> seed_nodes;
@@ -250,16 +270,21 @@ void LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
-      if (product_row_[q] >= 0)
-        changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next);
+      if (product_row_[q] < 0) continue;
+      bool row_stopped = false;
+      changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, stop, &row_stopped);
+      if (row_stopped) return false;
+      if (pass == 0) ++*rows_done;
     }
     if (!changed) break;
   }
+  return true;
 }
 
 bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
                                      DistanceFields& fields, std::vector<uint32_t>& seed_nodes,
-                                     std::vector<double>& seed_values, std::vector<double>& next) {
+                                     std::vector<double>& seed_values, std::vector<double>& next, const Interrupt* stop,
+                                     bool* stopped) {
   const size_t n = graph.num_nodes();
   seed_nodes.clear();
   seed_values.clear();
@@ -272,7 +297,10 @@ bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, cons
     seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }
   double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
-  fields.SeededDistances(seed_nodes, seed_values, next.data());
+  if (!fields.SeededDistances(seed_nodes, seed_values, next.data(), stop)) {
+    *stopped = true;
+    return false;
+  }
   if (std::equal(next.begin(), next.end(), row)) return false;
   std::copy(next.begin(), next.end(), row);
   return true;

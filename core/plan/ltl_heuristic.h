@@ -27,6 +27,7 @@
 #include "absl/status/statusor.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
+#include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
 #include "core/plan/search_domain.h"
 
@@ -49,7 +50,8 @@ class LtlHeuristic : public Heuristic {
                                                              std::span<const uint64_t> label_masks,
                                                              std::span<const int> proposition_fields,
                                                              LabelDistance mode, DistanceFields& fields,
-                                                             const LtlHeuristicOptions& options = {});
+                                                             const LtlHeuristicOptions& options = {},
+                                                             const Interrupt* stop = nullptr);
 
   // State id = node * num_states + q.
   double Value(StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
@@ -81,12 +83,15 @@ class LtlHeuristic : public Heuristic {
   size_t num_nodes_ = 0;
   double build_seconds_ = 0.0;
 
-  void BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                          const LtlHeuristicOptions& options);
-  // H_q from the current rows of q's successors; true when it changed.
+  // False when `stop` fired; `*rows_done` counts the fields finished.
+  bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                          const LtlHeuristicOptions& options, const Interrupt* stop, size_t* rows_done,
+                          size_t* rows_total);
+  // H_q from the current rows of q's successors; true when it changed. Sets *stopped (row unchanged) when `stop`
+  // fired.
   bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                         std::vector<uint32_t>& seed_nodes, std::vector<double>& seed_values,
-                         std::vector<double>& next);
+                         std::vector<uint32_t>& seed_nodes, std::vector<double>& seed_values, std::vector<double>& next,
+                         const Interrupt* stop, bool* stopped);
 };
 
 }  // namespace sgplan::plan

@@ -10,6 +10,7 @@
 #include "absl/strings/str_join.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/plan/amra_star.h"
+#include "core/plan/interrupt.h"
 #include "core/plan/product_domain.h"
 
 namespace sgplan::plan {
@@ -33,6 +34,11 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     const scene::SceneGraph& scene, const scene::Labeling& labeling, std::vector<std::string> propositions,
     const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const Interrupt stop(options.cancel, options.time_limit_s);
+  const Interrupt* stop_ptr = stop.enabled() ? &stop : nullptr;
+  if (options.time_limit_s < 0.0 || std::isnan(options.time_limit_s)) {
+    return absl::InvalidArgumentError(absl::StrCat("time_limit_s must be >= 0 (0 = none), got ", options.time_limit_s));
+  }
   if (dfa.propositions().size() != propositions.size()) {
     return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
                                                    " propositions but the mission lists ", propositions.size()));
@@ -100,9 +106,14 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     }
   }
 
-  if (options.precompute_fields) p->fields_->ComputeAll(options.field_threads);
+  // Everything built so far is freed with `p` on an early return.
+  if (stop.Stopped()) return stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
+  if (options.precompute_fields && !p->fields_->ComputeAll(options.field_threads, stop_ptr)) {
+    return stop.ToStatus(
+        absl::StrCat(p->fields_->num_computed(), " of ", p->fields_->num_sources(), " distance fields"));
+  }
   auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_, options.ltl);
+                                 options.label_distance, *p->fields_, options.ltl, stop_ptr);
   if (!ltl.ok()) return ltl.status();
   p->ltl_ = *std::move(ltl);
 
@@ -255,6 +266,8 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
   if (options_.floor_level && !floor_targets_.empty()) levels.push_back({"floor", {}, floor_targets_});
   ProductDomain domain(graph_, automaton_, *fields_, std::move(levels));
+  const Interrupt stop(options.cancel, options.time_limit_s);
+  if (stop.enabled()) domain.set_interrupt(&stop);
 
   SearchOptions so;
   so.w1 = options.w1;

@@ -46,6 +46,10 @@ struct MissionPlannerOptions {
   int field_threads = 2;
   // h_LTL's per-automaton-state fields (on by default; off = the paper's label abstraction alone).
   LtlHeuristicOptions ltl;
+  // Create() stops (on every field thread, within about a millisecond) when *cancel turns true or after
+  // time_limit_s (0 = none), with CancelledError / DeadlineExceededError naming how far it got.
+  const std::atomic<bool>* cancel = nullptr;
+  double time_limit_s = 0.0;
 };
 
 struct PlanOptions {
@@ -53,6 +57,7 @@ struct PlanOptions {
   // 10 -> 2 -> 1: one greedy solution, one refinement, then the proof; slower decays re-expand more.
   double w1 = 10.0, w2 = 10.0, w1_decay = 0.2, w2_decay = 0.2;
   double time_limit_s = 0.0;  // 0 = until optimal
+  // Also stops distance fields computed lazily inside the search (precompute_fields = false).
   const std::atomic<bool>* cancel = nullptr;
   uint64_t max_expansions = 0;
 };

@@ -77,7 +77,9 @@ void ProductDomain::Successors(int level, StateId state, std::vector<Successor>*
   const HierarchyLevel& l = levels_[level - 1];
   if (!l.member.empty() && !l.member[node]) return;
   for (int target : l.targets) {
-    const DistanceField& field = fields_.Get(target);
+    const DistanceField* f = fields_.TryGet(target, stop_);
+    if (f == nullptr) continue;  // interrupted: the search stops at its next poll
+    const DistanceField& field = *f;
     // Already inside the target, or it is unreachable: no jump.
     if (field.next_edge[node] == kNoEdge) continue;
     StateId end;

@@ -16,6 +16,7 @@
 
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
+#include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
 #include "core/plan/search_domain.h"
 
@@ -32,6 +33,10 @@ class ProductDomain : public SearchDomain {
   // All references must outlive the domain.
   ProductDomain(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                 std::vector<HierarchyLevel> levels);
+
+  // Lazily computed jump fields stop when `stop` fires (may be null); the jumps that needed them are left out,
+  // which only drops shortcuts: the occupancy level keeps every path.
+  void set_interrupt(const Interrupt* stop) { stop_ = stop; }
 
   uint64_t NumStates() const override { return static_cast<uint64_t>(graph_.num_nodes()) * nq_; }
   int NumLevels() const override { return 1 + static_cast<int>(levels_.size()); }
@@ -70,6 +75,7 @@ class ProductDomain : public SearchDomain {
   DistanceFields& fields_;
   std::vector<HierarchyLevel> levels_;
   uint32_t nq_;
+  const Interrupt* stop_ = nullptr;
   std::vector<uint64_t> blocked_;
   uint64_t jumps_ = 0;
 };

@@ -2,3 +2,4 @@ sgplan_add_test(plan_search_engine_test unit SOURCES intrusive_heap_test.cc amra
   ltl_product_fields_test.cc
   LIBS sgplan::plan)
 sgplan_add_test(plan_paper_scenes_test unit SOURCES paper_scenes_test.cc LIBS sgplan::plan)
+sgplan_add_test(plan_precompute_interrupt_test unit SOURCES precompute_interrupt_test.cc LIBS sgplan::plan)

@@ -1,0 +1,154 @@
+// MissionPlanner precomputation stops on a cancellation flag or a time limit: before Create() starts, while its
+// distance fields and h_LTL fields are being built (on every field thread), and inside Plan() when fields are
+// computed lazily. An interrupted Create() leaves nothing behind, and a later one on the same inputs succeeds.
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/ltl/mission.h"
+#include "core/plan/mission_planner.h"
+#include "core/scene/generator.h"
+#include "core/scene/labeling.h"
+
+namespace sgplan::plan {
+namespace {
+
+// A generated two-floor building (about 200k nodes) and "visit four objects in order": Create() takes long
+// enough (tens of fields' worth of Dijkstra) to be interrupted midway.
+struct Problem {
+  scene::SceneGraph scene;
+  ltl::FormulaStore store;
+  ltl::Dfa dfa;
+  std::vector<std::string> props;
+  scene::Labeling labeling;
+};
+
+const Problem& GetProblem() {
+  static const Problem* problem = [] {
+    auto p = std::make_unique<Problem>();
+    auto scene = scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(200000, 2, 7));
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    p->scene = *std::move(scene);
+    auto compiled = ltl::CompileMission(p->store, ltl::Syntax::kSpotPrefix, "F & p1 F & p2 F & p3 F p4");
+    EXPECT_TRUE(compiled.ok()) << compiled.status();
+    p->dfa = compiled->dfa;
+    const auto objects = p->scene.objects();
+    for (const std::string& alias : p->dfa.propositions()) {
+      const size_t i = std::stoul(alias.substr(1)) - 1;
+      p->props.push_back(
+          absl::StrCat("reach(object_", p->scene.entity(objects[(i * 7919 + 13) % objects.size()]).id, ")"));
+    }
+    auto labeling = scene::ComputeLabeling(p->scene, p->props);
+    EXPECT_TRUE(labeling.ok()) << labeling.status();
+    p->labeling = *std::move(labeling);
+    return p.release();
+  }();
+  return *problem;
+}
+
+absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerOptions& options) {
+  const Problem& p = GetProblem();
+  return MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options);
+}
+
+scene::NodeIndex Start() { return static_cast<scene::NodeIndex>(GetProblem().scene.num_nodes() / 3); }
+
+TEST(PrecomputeInterrupt, CancelledBeforeCreate) {
+  std::atomic<bool> cancel{true};
+  MissionPlannerOptions o;
+  o.cancel = &cancel;
+  auto planner = CreateWith(o);
+  ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
+  EXPECT_NE(planner.status().message().find("cancelled after 0 of"), std::string::npos) << planner.status();
+  EXPECT_NE(planner.status().message().find("distance fields"), std::string::npos) << planner.status();
+}
+
+TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) {
+  // Every thread count: the flag must reach each field thread.
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(absl::StrCat(threads, " field threads"));
+    std::atomic<bool> cancel{false};
+    MissionPlannerOptions o;
+    o.cancel = &cancel;
+    o.field_threads = threads;
+    o.ltl.threads = threads;
+    std::thread canceller([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      cancel.store(true);
+    });
+    auto planner = CreateWith(o);
+    canceller.join();
+    ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
+    EXPECT_NE(planner.status().message().find("mission precomputation cancelled after "), std::string::npos)
+        << planner.status();
+
+    cancel.store(false);
+    auto again = CreateWith(o);
+    ASSERT_TRUE(again.ok()) << again.status();
+    PlanOptions po;
+    auto outcome = (*again)->Plan(Start(), po, nullptr);
+    ASSERT_TRUE(outcome.ok()) << outcome.status();
+    const OracleResult oracle = (*again)->SolveWithOracle(Start());
+    ASSERT_TRUE(oracle.feasible);
+    EXPECT_EQ(outcome->status, SearchStatus::kOptimal);
+    EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
+  }
+}
+
+TEST(PrecomputeInterrupt, TinyTimeLimitIsDeadlineExceeded) {
+  MissionPlannerOptions o;
+  o.time_limit_s = 1e-6;
+  auto planner = CreateWith(o);
+  ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
+  EXPECT_NE(planner.status().message().find("time limit after"), std::string::npos) << planner.status();
+}
+
+TEST(PrecomputeInterrupt, TimeLimitDuringHltlFields) {
+  // Fields are lazy here, so the deadline falls in h_LTL's proposition fields or its per-state fields.
+  MissionPlannerOptions o;
+  o.precompute_fields = false;
+  o.time_limit_s = 0.003;
+  auto planner = CreateWith(o);
+  ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
+}
+
+TEST(PrecomputeInterrupt, NegativeTimeLimitIsRefused) {
+  MissionPlannerOptions o;
+  o.time_limit_s = -1.0;
+  auto planner = CreateWith(o);
+  ASSERT_EQ(planner.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(planner.status().message().find("time_limit_s"), std::string::npos) << planner.status();
+}
+
+TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
+  MissionPlannerOptions o;
+  o.precompute_fields = false;
+  auto planner = CreateWith(o);
+  ASSERT_TRUE(planner.ok()) << planner.status();
+  const size_t before = (*planner)->preprocess_stats().fields_computed;
+
+  std::atomic<bool> cancel{true};
+  PlanOptions po;
+  po.cancel = &cancel;
+  auto cancelled = (*planner)->Plan(Start(), po, nullptr);
+  ASSERT_TRUE(cancelled.ok()) << cancelled.status();
+  EXPECT_EQ(cancelled->status, SearchStatus::kCancelled);
+  // No jump field was finished (or kept half-done) under the raised flag.
+  EXPECT_EQ((*planner)->preprocess_stats().fields_computed, before);
+
+  auto outcome = (*planner)->Plan(Start(), PlanOptions{}, nullptr);
+  ASSERT_TRUE(outcome.ok()) << outcome.status();
+  EXPECT_GT((*planner)->preprocess_stats().fields_computed, before);
+  const OracleResult oracle = (*planner)->SolveWithOracle(Start());
+  ASSERT_TRUE(oracle.feasible);
+  EXPECT_EQ(outcome->status, SearchStatus::kOptimal);
+  EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
+}
+
+}  // namespace
+}  // namespace sgplan::plan
