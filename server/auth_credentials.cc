@@ -7,7 +7,6 @@
 #include <grpc/slice.h>
 
 #include "absl/strings/string_view.h"
-#include "server/client_quota.h"
 
 namespace sgplan::server {
 namespace {
@@ -17,7 +16,7 @@ absl::string_view View(const grpc_slice& slice) {
 }
 
 // Runs on the call's path before any handler; the check is cheap and never blocks, so it answers inline.
-void ProcessMetadata(void* state, grpc_auth_context* context, const grpc_metadata* md, size_t num_md,
+void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_metadata* md, size_t num_md,
                      grpc_process_auth_metadata_done_cb done, void* user_data) {
   const std::shared_ptr<const TokenAuthenticator> authenticator =
       (*static_cast<std::shared_ptr<const TokenAuthenticatorSource>*>(state))->Get();
@@ -39,12 +38,11 @@ void ProcessMetadata(void* state, grpc_auth_context* context, const grpc_metadat
     done(user_data, nullptr, 0, nullptr, 0, GRPC_STATUS_UNAUTHENTICATED, message.c_str());
     return;
   }
-  // Handlers learn who the client is from the digest, never the token.
-  if (const std::string id = ClientIdOfAuthorization(authorization); !id.empty() && context != nullptr) {
-    grpc_auth_context_add_property(context, kClientIdProperty, id.data(), id.size());
-  }
-  // The token is consumed here so handlers (and their logs) never see it.
-  done(user_data, authorization_md, authorization_md != nullptr ? 1 : 0, nullptr, 0, GRPC_STATUS_OK, nullptr);
+  // The header stays on the call: the per-client plan limit keys on its digest (ClientIdOfAuthorization), and
+  // no handler reads or logs it otherwise. (The auth context cannot carry the id instead: it belongs to the
+  // connection, which calls with different tokens may share.)
+  (void)authorization_md;
+  done(user_data, nullptr, 0, nullptr, 0, GRPC_STATUS_OK, nullptr);
 }
 
 void DestroyState(void* state) { delete static_cast<std::shared_ptr<const TokenAuthenticatorSource>*>(state); }

@@ -22,8 +22,7 @@ namespace sgplan::server {
 class AuthenticatingServerCredentials final : public grpc::ServerCredentials {
  public:
   // Takes ownership of `core_credentials`. A null `authenticator` leaves every call open; otherwise each call
-  // is checked against its current authenticator, and an accepted call's auth context gets the property
-  // kClientIdProperty (client_quota.h) naming its token by digest.
+  // is checked against its current authenticator.
   AuthenticatingServerCredentials(grpc_server_credentials* core_credentials,
                                   std::shared_ptr<const TokenAuthenticatorSource> authenticator);
   ~AuthenticatingServerCredentials() override;

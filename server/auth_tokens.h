@@ -53,8 +53,7 @@ std::string ClientIdOfAuthorization(absl::string_view authorization);
 // takes the current one, so a replaced token is refused from the next call on.
 class TokenAuthenticatorSource {
  public:
-  explicit TokenAuthenticatorSource(std::shared_ptr<const TokenAuthenticator> initial)
-      : current_(std::move(initial)) {}
+  explicit TokenAuthenticatorSource(std::shared_ptr<const TokenAuthenticator> initial) : current_(std::move(initial)) {}
   std::shared_ptr<const TokenAuthenticator> Get() const {
     absl::MutexLock lock(&mutex_);
     return current_;

@@ -15,9 +15,6 @@
 
 namespace sgplan::server {
 
-// The auth-context property the token check sets to "token:<digest prefix>" for an authenticated call.
-inline constexpr char kClientIdProperty[] = "sgplan.client_id";
-
 // "token:<hex>" when `authenticated_id` is set, else "ip:<address>" from a gRPC peer string such as
 // "ipv4:10.0.0.1:5000" or "ipv6:[::1]:5000" (the port is dropped: one client may open many connections).
 std::string ClientKeyOf(absl::string_view authenticated_id, absl::string_view peer);

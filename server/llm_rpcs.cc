@@ -12,6 +12,7 @@
 #include "server/call_cancellation.h"
 #include "server/guide_import.h"
 #include "server/llm_service_state.h"
+#include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
 namespace sgplan::server {
@@ -96,14 +97,17 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   absl::StatusOr<llm::TranslationResult> result = translator.Translate(request.text(), context, cancel);
   if (!result.ok()) return result.status();
 
-  // The checker's normalised formula (Spot infix) goes through CompileMission's own path.
+  // The checker's normalised formula (Spot infix) goes through CompileMission's own path and limits: an LLM
+  // answer may not make the server build what a client could not ask for directly.
   MissionSpec spec;
-  spec.field = "translated formula";
+  spec.field = "TranslateMissionRequest.text's translated formula";
   spec.formula = result->formula.formula;
   spec.syntax = ltl::Syntax::kInfix;
   spec.mission_id = request.mission_id();
+  if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
+  if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
   v1::Mission& reply = (*mission)->reply;
   reply.set_grounded_text(result->mission_unique);
   FillAttempts(*result, &reply);

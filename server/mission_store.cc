@@ -6,21 +6,27 @@
 
 namespace sgplan::server {
 
-absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission) {
+absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission,
+                                                        const std::atomic<bool>* cancel, double time_limit_s) {
   Lease lease;
   {
     absl::MutexLock lock(&mutex_);
     if (!idle_.empty()) {
       lease = std::move(idle_.back());
       idle_.pop_back();
+      lease.built = false;
       return lease;
     }
     lease.guide = guide_;
   }
-  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner =
-      plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get());
+  plan::MissionPlannerOptions options;
+  options.cancel = cancel;
+  options.time_limit_s = time_limit_s;
+  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
+      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get(), options);
   if (!planner.ok()) return planner.status();
   lease.planner = *std::move(planner);
+  lease.built = true;
   return lease;
 }
 

@@ -4,6 +4,7 @@
 #ifndef SGPLAN_SERVER_MISSION_STORE_H_
 #define SGPLAN_SERVER_MISSION_STORE_H_
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +30,13 @@ class PlannerPool {
   struct Lease {
     std::shared_ptr<const guide::GuideTable> guide;  // keeps the table the planner points to alive
     std::unique_ptr<plan::MissionPlanner> planner;
+    bool built = false;  // by this Acquire (precomputation just ran), not taken from the idle ones
   };
-  // An idle planner, or a new one built for (scene, mission) with the current guidance.
-  absl::StatusOr<Lease> Acquire(const scene::SceneGraph& scene, const struct MissionEntry& mission);
+  // An idle planner, or a new one built for (scene, mission) with the current guidance. Building stops with
+  // CancelledError when *cancel (may be null) turns true, DeadlineExceededError after time_limit_s (0 = none);
+  // nothing half-built is kept, so the next call builds again.
+  absl::StatusOr<Lease> Acquire(const scene::SceneGraph& scene, const struct MissionEntry& mission,
+                                const std::atomic<bool>* cancel = nullptr, double time_limit_s = 0);
   void Release(Lease lease);
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;

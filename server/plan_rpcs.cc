@@ -3,10 +3,12 @@
 // CANCELLED / INFEASIBLE.
 #include <malloc.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "core/plan/start_cell.h"
+#include "server/auth_tokens.h"
 #include "server/grpc_status.h"
 #include "server/log.h"
 #include "server/plan_stream.h"
@@ -77,12 +79,14 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
   }
 }
 
-// The authenticated client id the token check left in the call's auth context, "" without one.
-std::string AuthenticatedId(const grpc::CallbackServerContext& context) {
-  const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
-  if (auth == nullptr) return "";
-  const std::vector<grpc::string_ref> values = auth->FindPropertyValues(kClientIdProperty);
-  return values.empty() ? "" : std::string(values.front().data(), values.front().size());
+// "token:<digest>" of the call's bearer token (already checked by the credentials), "" without one: the
+// token itself goes no further than this.
+std::string AuthenticatedId(const grpc::CallbackServerContext& context, bool auth_on) {
+  if (!auth_on) return "";
+  const auto& metadata = context.client_metadata();
+  auto it = metadata.find("authorization");
+  if (it == metadata.end()) return "";
+  return ClientIdOfAuthorization(absl::string_view(it->second.data(), it->second.size()));
 }
 
 v1::PlanStatus StatusOf(plan::SearchStatus status) {
@@ -171,7 +175,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
                                                     " exceeds the server's cap of ", config_.max_plan_seconds,
                                                     " s (--max-plan-seconds)"));
   }
-  const std::string client = ClientKeyOf(AuthenticatedId(*context), context->peer());
+  const std::string client = ClientKeyOf(AuthenticatedId(*context, AuthEnabled(config_)), context->peer());
   absl::StatusOr<ClientQuota::Ticket> ticket =
       valid.ok() ? client_quota_.Acquire(client) : absl::StatusOr<ClientQuota::Ticket>(valid);
   if (!ticket.ok()) {
@@ -203,15 +207,40 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
     if (absl::IsResourceExhausted(status)) metrics_.plans_refused.fetch_add(1);
     if (status.ok()) {
       metrics_.plans_started.fetch_add(1);
-      absl::StatusOr<PlannerPool::Lease> lease = mission->planners.Acquire(*scene->graph, *mission);
+      // The time limit covers the whole admitted call: a cold planner's precomputation and then the search.
+      const double time_limit_s = copy.time_limit_s() > 0 ? copy.time_limit_s() : config_.max_plan_seconds;
+      const absl::Time admitted = absl::Now();
+      const std::string config_name =
+          v1::PlannerConfig_Name(copy.config() == v1::PLANNER_CONFIG_UNSPECIFIED ? v1::ALL : copy.config());
+      absl::StatusOr<PlannerPool::Lease> lease =
+          mission->planners.Acquire(*scene->graph, *mission, &sink.cancelled(), time_limit_s);
       status = lease.status();
-      if (status.ok()) {
+      if (absl::IsDeadlineExceeded(status)) {
+        // Out of budget before any search: the same answer as a search that found nothing in time (TIME_LIMIT,
+        // no path, a hint), not an error — the request was fine, its limit was too short for a cold planner.
+        outcome_status = plan::SearchStatus::kTimeLimit;
+        v1::PlanUpdate last;
+        last.set_status(v1::TIME_LIMIT);
+        last.set_message(absl::StrCat("no solution within the time limit of ", time_limit_s,
+                                      " s: the mission's precomputation did not finish (", status.message(),
+                                      "); raise PlanRequest.time_limit_s, or plan again once a call has built it"));
+        last.set_elapsed_s(absl::ToDoubleSeconds(absl::Now() - start));
+        last.set_preprocessing_s(absl::ToDoubleSeconds(absl::Now() - admitted));
+        last.set_config(config_name);
+        sink.Send(std::move(last));
+        status = absl::OkStatus();
+      } else if (absl::IsCancelled(status)) {
+        status = shutting_down_.load()
+                     ? absl::UnavailableError("the server is shutting down")
+                     : absl::CancelledError(absl::StrCat("the plan was cancelled during the mission's precomputation (",
+                                                         status.message(), ")"));
+      } else if (status.ok()) {
         const double preprocessing_s = lease->planner->preprocess_stats().seconds;
-        const std::string config_name =
-            v1::PlannerConfig_Name(copy.config() == v1::PLANNER_CONFIG_UNSPECIFIED ? v1::ALL : copy.config());
         plan::PlanOptions options;
         options.config = ConfigOf(copy.config());
-        options.time_limit_s = copy.time_limit_s() > 0 ? copy.time_limit_s() : config_.max_plan_seconds;
+        // What the precomputation left of the budget (all of it for a warm planner); never 0, which is unlimited.
+        options.time_limit_s =
+            lease->built ? std::max(1e-3, time_limit_s - absl::ToDoubleSeconds(absl::Now() - admitted)) : time_limit_s;
         options.cancel = &sink.cancelled();
         auto send = [&](const plan::PlanUpdate& update) {
           sink.Send(ToWire(update, *scene->graph, *mission, absl::ToDoubleSeconds(absl::Now() - start), preprocessing_s,
@@ -232,7 +261,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
           last.set_preprocessing_s(preprocessing_s);
           if (!outcome->has_solution && outcome->reason.empty() && outcome->status == plan::SearchStatus::kTimeLimit) {
             // Without this the client gets a bare TIME_LIMIT with no path and no hint of what to change.
-            last.set_message(absl::StrCat("no solution within the time limit of ", options.time_limit_s, " s (",
+            last.set_message(absl::StrCat("no solution within the time limit of ", time_limit_s, " s (",
                                           outcome->stats.expansions, " expansions); raise PlanRequest.time_limit_s"));
           }
           last.set_expansions(outcome->stats.expansions);
@@ -248,9 +277,11 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
         mission->planners.Release(*std::move(lease));
       }
       metrics_.AddPlan(expansions, outcome_status == plan::SearchStatus::kOptimal);
-      // The search's tables are gone (and a cancelled precomputation's); the slot goes back before the
-      // stream's last write, then freed pages go back to the system — glibc keeps them otherwise, and a
-      // server that ran one big plan would look as large as at its peak for ever.
+      // The search's tables are gone (and a cancelled precomputation's); the client's quota and then the slot
+      // go back before the stream's last write (so whoever the slot goes to next sees the quota already free),
+      // then freed pages go back to the system — glibc keeps them otherwise, and a server that ran one big plan
+      // would look as large as at its peak for ever.
+      held.reset();
       *slot = Admission::Slot();
       metrics_.last_plan_stopped_unix_s.store(absl::ToDoubleSeconds(absl::Now() - absl::UnixEpoch()));
       malloc_trim(0);

@@ -17,8 +17,8 @@ struct ServerConfig {
   std::string listen_address = "127.0.0.1:50051";
   std::vector<std::string> data_roots;  // canonical absolute paths, each an existing directory
   LogLevel log_level = LogLevel::kInfo;
-  uint32_t max_plans = 0;                           // concurrent Plan calls; 0 = number of cores
-  uint32_t max_queued_plans = 64;                   // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
+  uint32_t max_plans = 0;          // concurrent Plan calls; 0 = number of cores
+  uint32_t max_queued_plans = 64;  // Plan calls waiting for a slot before RESOURCE_EXHAUSTED
   // Plan calls one client (token, else IP address) may have running or queued; 0 = unlimited. Unset (-1):
   // max_plans + ceil(max_queued_plans / 2), so one client can fill every slot but only half the queue.
   int64_t max_plans_per_client = -1;
@@ -52,6 +52,11 @@ struct ServerConfig {
   uint64_t max_formula_bytes = 64 * 1024;  // the compiler's own hard cap is also 64 KiB
   uint32_t max_automaton_states = 1 << 20;
 };
+
+// True when bearer tokens are configured (every non-public call then carries an accepted one).
+inline bool AuthEnabled(const ServerConfig& config) {
+  return !config.auth_token_file.empty() || !config.auth_tokens.empty();
+}
 
 // True when an LLM endpoint is configured.
 inline bool LlmEnabled(const ServerConfig& config) { return !config.llm.base_url.empty(); }

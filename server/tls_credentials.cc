@@ -148,8 +148,8 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   grpc_tls_credentials_options_watch_identity_key_cert_pairs(options);
   if (mutual) grpc_tls_credentials_options_watch_root_certs(options);
   grpc_tls_credentials_options_set_cert_request_type(
-      options, mutual ? GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY
-                      : GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+      options,
+      mutual ? GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY : GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
   grpc_server_credentials* core = grpc_tls_server_credentials_create(options);  // owns `options`
   if (core == nullptr) return absl::InvalidArgumentError("--tls-cert/--tls-key: gRPC rejected the key pair");
   return std::make_shared<AuthenticatingServerCredentials>(core, std::move(authenticator));

@@ -20,5 +20,6 @@ add_dependencies(llm_rpcs_test sgplan-server sgplan)
 sgplan_add_test(auth_tokens_test unit SOURCES auth_tokens_test.cc LIBS sgplan::server)
 sgplan_add_test(security_test integration SOURCES security_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(security_test sgplan-server sgplan)
-sgplan_add_test(limits_test integration SOURCES limits_test.cc LIBS sgplan::proto gRPC::grpc++)
+sgplan_add_test(limits_test integration SOURCES limits_test.cc
+  LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_service_test_support)
 add_dependencies(limits_test sgplan-server sgplan)

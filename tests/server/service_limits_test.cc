@@ -90,7 +90,9 @@ class ServiceLimitsTest : public ::testing::Test {
     demo_optimum_ = OracleCost(*demo, kDemoFormula, 0);
 
     server_ =
-        new ServerProcess(kServer, {"--data-root", root_->path(), "--max-plans", "2", "--max-queued-plans", "14"});
+        new ServerProcess(kServer, {"--data-root", root_->path(), "--max-plans", "2", "--max-queued-plans", "14",
+                                    // every stream here comes from 127.0.0.1: one client as far as the server knows
+                                    "--max-plans-per-client", "0"});
     ASSERT_TRUE(server_->Start()) << server_->output();
     auto stub = NewPlannerStub(server_->address());
     v1::LoadSceneRequest load;
@@ -141,6 +143,19 @@ class ServiceLimitsTest : public ::testing::Test {
     request.set_mission_id("demo-1");
     request.set_start_node(0);
     return request;
+  }
+
+  // Compiles the long mission again under `mission_id` (a fresh planner pool: the next plan is cold).
+  std::string CompileLongMission(const std::string& mission_id) {
+    v1::CompileMissionRequest compile;
+    compile.set_scene_id("big");
+    compile.set_mission_id(mission_id);
+    compile.set_formula(*long_formula_);
+    auto context = ContextWithTimeout(std::chrono::seconds(60));
+    v1::Mission mission;
+    const grpc::Status status = stub_->CompileMission(context.get(), compile, &mission);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return mission_id;
   }
 
   v1::ServerStats Stats() {
@@ -288,6 +303,67 @@ TEST_F(ServiceLimitsTest, TimeLimitEndsWithTheBestPathSoFar) {
   }
 }
 
+TEST_F(ServiceLimitsTest, CancelDuringThePrecomputationEndsCancelledAndTheNextPlanBuildsAgain) {
+  // A mission compiled under a new id has no planner yet: its first plan spends seconds on the precomputation.
+  const std::string mission_id = CompileLongMission("long-cold-cancel");
+  v1::PlanRequest request = LongPlan();
+  request.set_mission_id(mission_id);
+  Clock::time_point cancelled_at;
+  std::atomic<bool> cancel_now{false};
+  std::thread canceller;
+  const PlanRun run = [&] {
+    auto context = ContextWithTimeout(std::chrono::seconds(300));
+    canceller = std::thread([&, raw = context.get()] {
+      ASSERT_TRUE(
+          WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 1; }, std::chrono::seconds(30)));
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));  // well inside the precomputation
+      cancelled_at = Clock::now();
+      cancel_now.store(true);
+      raw->TryCancel();
+    });
+    PlanRun out;
+    auto reader = stub_->Plan(context.get(), request);
+    v1::PlanUpdate update;
+    while (reader->Read(&update)) out.updates.push_back(update);
+    out.status = reader->Finish();
+    canceller.join();
+    return out;
+  }();
+  ASSERT_TRUE(cancel_now.load());
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::CANCELLED) << run.status.error_message();
+  EXPECT_TRUE(run.updates.empty()) << "a path came before the precomputation could have finished";
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)))
+      << "the cancelled precomputation still holds its slot";
+  std::printf("slot free %lld ms after the cancel during the precomputation\n",
+              static_cast<long long>(
+                  std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - cancelled_at).count()));
+  ExpectIdleWithin(3, "after the cancelled precomputation");
+
+  // Nothing half-built was kept: the next plan precomputes again and streams paths.
+  const PlanRun next = RunPlan(*stub_, request, std::chrono::seconds(300),
+                               [](const v1::PlanUpdate&, grpc::ClientContext& context) { context.TryCancel(); });
+  EXPECT_EQ(next.status.error_code(), grpc::StatusCode::CANCELLED) << next.status.error_message();
+  ASSERT_GE(next.updates.size(), 1u);
+  EXPECT_EQ(next.updates.front().status(), v1::IMPROVED);
+  EXPECT_GT(next.updates.front().preprocessing_s(), 0.2);
+}
+
+TEST_F(ServiceLimitsTest, TimeLimitDuringThePrecomputationEndsTimeLimitWithAHint) {
+  const std::string mission_id = CompileLongMission("long-cold-limit");
+  v1::PlanRequest request = LongPlan();
+  request.set_mission_id(mission_id);
+  request.set_time_limit_s(0.1);
+  const PlanRun run = RunPlan(*stub_, request, std::chrono::seconds(60));
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_EQ(run.updates.size(), 1u);
+  EXPECT_EQ(run.updates.back().status(), v1::TIME_LIMIT);
+  EXPECT_TRUE(run.updates.back().path().empty());
+  EXPECT_THAT(run.updates.back().message(), HasSubstr("precomputation did not finish"));
+  EXPECT_THAT(run.updates.back().message(), HasSubstr("PlanRequest.time_limit_s"));
+  EXPECT_LT(run.duration, std::chrono::seconds(2));
+  ASSERT_TRUE(WaitForStats([](const v1::ServerStats& s) { return s.plans_running() == 0; }, std::chrono::seconds(2)));
+}
+
 TEST_F(ServiceLimitsTest, SigtermDuringAPlanEndsTheStreamAndExitsPromptly) {
   ServerProcess server(kServer, {"--data-root", root_->path()});
   ASSERT_TRUE(server.Start()) << server.output();
@@ -362,8 +438,13 @@ TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
                    std::chrono::seconds(30));
   EXPECT_TRUE(full) << "running " << Stats().plans_running() << ", queued " << Stats().plans_queued();
 
-  // The seventeenth is refused at once, naming the limits.
+  // The seventeenth is refused at once, naming the limits; it is counted as refused, not as started.
+  const v1::ServerStats before = Stats();
   const PlanRun refused = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(10));
+  const v1::ServerStats after = Stats();
+  EXPECT_EQ(after.plans_refused(), before.plans_refused() + 1);
+  EXPECT_EQ(after.plans_started(), before.plans_started());
+  EXPECT_EQ(after.plans_finished(), before.plans_finished());
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.status.error_message();
   EXPECT_THAT(refused.status.error_message(), HasSubstr("--max-queued-plans 14"));
   EXPECT_TRUE(refused.updates.empty());
