@@ -230,6 +230,42 @@ TEST_F(LlmRpcsTest, GivesUpAfterTheConfiguredAttemptsNamingTheLastCandidate) {
   EXPECT_FALSE(absl::StrContains(status.error_message(), kApiKey));
 }
 
+TEST_F(LlmRpcsTest, TranslatedFormulaIsUnderTheSameLimitsAsCompileMission) {
+  // The demo mission translates to a 3-state automaton over a formula of more than 20 bytes.
+  for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{{"--max-formula-bytes", "20"},
+                                                                                    {"--max-automaton-states", "2"}}) {
+    SCOPED_TRACE(flag);
+    StartServer({flag, value});
+    LoadDemo();
+    ScriptDemoMission({MockReply::Answer(kDemoFormula)});
+    v1::Mission mission;
+    const grpc::Status status = Translate("demo", kDemoText, "translated", &mission);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
+    EXPECT_TRUE(absl::StrContains(status.error_message(), flag)) << status.error_message();
+    EXPECT_TRUE(absl::StrContains(status.error_message(), "TranslateMissionRequest")) << status.error_message();
+    // Nothing was kept under the requested id.
+    grpc::ClientContext context;
+    SetDeadline(&context);
+    v1::PlanRequest plan;
+    plan.set_scene_id("demo");
+    plan.set_mission_id("translated");
+    plan.set_start_node(0);
+    auto reader = stub_->Plan(&context, plan);
+    v1::PlanUpdate update;
+    EXPECT_FALSE(reader->Read(&update));
+    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
+    server_->Stop(SIGTERM, std::chrono::seconds(3));
+    server_.reset();
+  }
+  // At the defaults the same answer is accepted.
+  StartServer();
+  LoadDemo();
+  ScriptDemoMission({MockReply::Answer(kDemoFormula)});
+  v1::Mission mission;
+  const grpc::Status status = Translate("demo", kDemoText, "translated", &mission);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+}
+
 TEST_F(LlmRpcsTest, WithoutAnEndpointTheLlmRpcsAreFailedPrecondition) {
   StartServer({}, /*with_llm=*/false);
   LoadDemo();

@@ -1,6 +1,9 @@
 // Transport security and bearer-token auth of a real sgplan-server process: TLS and mutual TLS with
 // certificates made by openssl in a temp dir, the loopback-only plaintext rule, and UNAUTHENTICATED on
-// every ScenePlanner method (taken from the service descriptor, so a new RPC is covered automatically).
+// every ScenePlanner method (taken from the service descriptor, so a new RPC is covered automatically);
+// rotation without a restart: a replaced token file after SIGHUP, replaced certificate files after the
+// watcher's interval.
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -11,6 +14,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <grpcpp/generic/generic_stub.h>
@@ -107,6 +111,12 @@ class SecurityTest : public ::testing::Test {
            path("ca.key"), "-set_serial", who == "server" ? "2" : "3", "-days", "2", "-out",
            path((who + ".pem").c_str()), "-extfile", path((who + ".ext").c_str())});
     }
+    // The rotated-in server certificate, signed by the other CA.
+    run({"openssl", "req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout",
+         path("server2.key"), "-out", path("server2.csr"), "-subj", "/CN=server2"});
+    run({"openssl", "x509", "-req", "-in", path("server2.csr"), "-CA", path("other-ca.pem"), "-CAkey",
+         path("other-ca.key"), "-set_serial", "4", "-days", "2", "-out", path("server2.pem"), "-extfile",
+         path("server.ext")});
     WriteFile(*dir_ / "tokens", std::string("# accepted tokens\n\n") + kToken + "\nsecond-token\n");
     WriteFile(*dir_ / "client-token", std::string(kToken) + "\n");
     WriteFile(*dir_ / "wrong-token", std::string(kWrongToken) + "\n");
@@ -133,6 +143,26 @@ class SecurityTest : public ::testing::Test {
       ssl.pem_private_key = Pem("client.key");
     }
     return grpc::CreateChannel(address, grpc::SslCredentials(ssl));
+  }
+
+  // Like TlsChannel, on a connection of its own: a new handshake, never one shared with an earlier channel.
+  static std::shared_ptr<grpc::Channel> FreshTlsChannel(const std::string& address, const char* ca) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = Pem(ca);
+    grpc::ChannelArguments args;
+    args.SetInt("grpc.use_local_subchannel_pool", 1);
+    return grpc::CreateCustomChannel(address, grpc::SslCredentials(ssl), args);
+  }
+
+  // Polls `ok` every 50 ms for up to `timeout`; whether it held.
+  template <typename Predicate>
+  static bool Eventually(Predicate ok, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (ok()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return ok();
   }
 
   static std::shared_ptr<grpc::Channel> PlainChannel(const std::string& address) {
@@ -261,6 +291,55 @@ TEST_F(SecurityTest, TokensFromTheEnvironmentOverTls) {
   EXPECT_EQ(Stats(channel).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(Stats(channel, kToken).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_TRUE(Stats(channel, "env-token-2").ok());
+}
+
+TEST_F(SecurityTest, TokenFileIsReadAgainOnSighup) {
+  const fs::path tokens = *dir_ / "rotating-tokens";
+  WriteFile(tokens, "old-token-1\n");
+  ServerProcess server(ServerBinary(), {"--auth-token-file", tokens.string()});
+  ASSERT_TRUE(server.Start()) << server.output();
+  const auto channel = PlainChannel(server.address());
+  ASSERT_TRUE(Stats(channel, "old-token-1").ok());
+  EXPECT_EQ(Stats(channel, "new-token-2").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+
+  WriteFile(tokens, "# rotated\nnew-token-2\n");
+  ASSERT_EQ(kill(server.pid(), SIGHUP), 0);
+  EXPECT_TRUE(Eventually([&] { return Stats(channel, "new-token-2").ok(); }, std::chrono::seconds(5)))
+      << server.output();
+  EXPECT_EQ(Stats(channel, "old-token-1").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_NE(server.output().find("tokens reloaded"), std::string::npos) << server.output();
+
+  // A file left without a token keeps the tokens in force rather than locking everyone out (or opening up).
+  WriteFile(tokens, "# nothing yet\n");
+  ASSERT_EQ(kill(server.pid(), SIGHUP), 0);
+  EXPECT_TRUE(Eventually([&] { return server.output().find("tokens not reloaded") != std::string::npos; },
+                         std::chrono::seconds(5)))
+      << server.output();
+  EXPECT_TRUE(Stats(channel, "new-token-2").ok());
+  EXPECT_EQ(Stats(channel, "").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(server.output().find("new-token-2"), std::string::npos) << "a token was logged";
+  EXPECT_EQ(server.output().find("old-token-1"), std::string::npos) << "a token was logged";
+}
+
+TEST_F(SecurityTest, RotatedCertificateIsUsedByNewHandshakes) {
+  const fs::path cert = *dir_ / "rotating.pem";
+  const fs::path key = *dir_ / "rotating.key";
+  fs::copy_file(*dir_ / "server.pem", cert, fs::copy_options::overwrite_existing);
+  fs::copy_file(*dir_ / "server.key", key, fs::copy_options::overwrite_existing);
+  ServerProcess server(ServerBinary(),
+                       {"--tls-cert", cert.string(), "--tls-key", key.string(), "--tls-reload-interval-s", "1"});
+  ASSERT_TRUE(server.Start()) << server.output();
+  ASSERT_TRUE(Stats(FreshTlsChannel(server.address(), "ca.pem")).ok());
+  EXPECT_FALSE(Stats(FreshTlsChannel(server.address(), "other-ca.pem")).ok());
+
+  // Key first, then certificate: in between the pair does not match and the watcher keeps the old one.
+  fs::copy_file(*dir_ / "server2.key", key, fs::copy_options::overwrite_existing);
+  fs::copy_file(*dir_ / "server2.pem", cert, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(Eventually([&] { return Stats(FreshTlsChannel(server.address(), "other-ca.pem")).ok(); },
+                         std::chrono::seconds(10)))
+      << server.output();
+  // New handshakes present the new certificate only: a client trusting just the old CA is refused.
+  EXPECT_EQ(Stats(FreshTlsChannel(server.address(), "ca.pem")).error_code(), grpc::StatusCode::UNAVAILABLE);
 }
 
 TEST_F(SecurityTest, HealthIsPublicUnlessMadePrivate) {
