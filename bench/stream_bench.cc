@@ -251,7 +251,8 @@ bool StreamingOverhead(const Options& o, const std::string& server_bin) {
 
 // Part 2.
 bool ConcurrentStreams(const Options& o, const std::string& server_bin) {
-  std::vector<std::string> args = {"--max-queued-plans", std::to_string(o.streams)};
+  // All streams come from this process (one client address): the per-client limit would refuse most of them.
+  std::vector<std::string> args = {"--max-queued-plans", std::to_string(o.streams), "--max-plans-per-client", "0"};
   if (o.max_plans > 0) {
     args.push_back("--max-plans");
     args.push_back(std::to_string(o.max_plans));

@@ -1,0 +1,349 @@
+// sgplan-cancel-bench: how fast a real sgplan-server lets go of a plan that nobody wants any more. Starts the
+// server (loopback, one plan slot), loads a large generated building with a mission over many objects (the
+// search runs for seconds, the cold precomputation for a second or more), then repeatedly
+//   (a) cancels a running search (TryCancel) at a random point after its first path,
+//   (b) lets a short random client deadline pass mid-search,
+//   (c) cancels a cold precomputation at a random point (a new mission id each round: no planner cached),
+// and measures from the cancel / deadline moment to (1) the server giving the plan slot back (its own
+// GetStats.last_plan_stopped_unix_s, confirmed by plans_running == 0) and (2) its resident memory
+// (/proc/<pid>/status VmRSS) back within max(8 MiB, 2 %) of the value before that plan started.
+// Prints p50 / p99 / max per kind.
+//   sgplan-cancel-bench [--rounds 15] [--nodes 300000] [--objects 10] [--seed 7] [--server-bin PATH]
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "core/scene/generator.h"
+#include "core/scene/native_format.h"
+#include "sgplan/v1/scene_planner.grpc.pb.h"
+#include "tests/support/server_process.h"
+
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  int rounds = 15;
+  int nodes = 300000;
+  int objects = 10;
+  int seed = 7;
+  std::string server_bin;
+};
+
+double WallNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t index = std::min(values.size() - 1, static_cast<size_t>(p * static_cast<double>(values.size())));
+  return values[index];
+}
+
+// VmRSS of `pid` in bytes; -1 when unreadable.
+long long RssBytes(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024;
+  }
+  return -1;
+}
+
+bool Check(const grpc::Status& status, const char* what) {
+  if (status.ok()) return true;
+  std::fprintf(stderr, "sgplan-cancel-bench: %s: %d: %s\n", what, static_cast<int>(status.error_code()),
+               status.error_message().c_str());
+  return false;
+}
+
+class Bench {
+ public:
+  Bench(const Options& o, sgplan::testing::ServerProcess* server)
+      : o_(o), server_(server), rng_(static_cast<uint32_t>(o.seed)) {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(256 << 20);
+    stub_ = v1::ScenePlanner::NewStub(
+        grpc::CreateCustomChannel(server->address(), grpc::InsecureChannelCredentials(), args));
+  }
+
+  bool Setup(const std::string& scene_path, const std::string& formula) {
+    formula_ = formula;
+    grpc::ClientContext context;
+    v1::LoadSceneRequest load;
+    load.set_scene_id("big");
+    load.set_path(scene_path);
+    v1::SceneInfo info;
+    if (!Check(stub_->LoadScene(&context, load, &info), "LoadScene")) return false;
+    std::printf("scene: generated building, %llu nodes, %llu directed edges; mission over %d objects\n",
+                static_cast<unsigned long long>(info.num_nodes()), static_cast<unsigned long long>(info.num_edges()),
+                o_.objects);
+    return Compile("warm");
+  }
+
+  bool Compile(const std::string& mission_id) {
+    grpc::ClientContext context;
+    v1::CompileMissionRequest compile;
+    compile.set_scene_id("big");
+    compile.set_mission_id(mission_id);
+    compile.set_formula(formula_);
+    v1::Mission mission;
+    return Check(stub_->CompileMission(&context, compile, &mission), "CompileMission");
+  }
+
+  v1::ServerStats Stats() {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    v1::ServerStats stats;
+    Check(stub_->GetStats(&context, v1::GetStatsRequest(), &stats), "GetStats");
+    return stats;
+  }
+
+  // Waits for 0 running plans; the server's stop time, or -1 after 30 s.
+  double WaitSlotFree() {
+    const auto until = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < until) {
+      const v1::ServerStats stats = Stats();
+      if (stats.plans_running() == 0) return stats.last_plan_stopped_unix_s();
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    return -1;
+  }
+
+  // Wall time at which RSS came within tolerance of `baseline` (polled every ms), or -1 after 5 s.
+  double WaitRss(long long baseline) {
+    const long long tolerance = std::max<long long>(8ll << 20, baseline / 50);
+    const auto until = Clock::now() + std::chrono::seconds(5);
+    while (Clock::now() < until) {
+      const long long rss = RssBytes(server_->pid());
+      if (rss >= 0 && rss <= baseline + tolerance) return WallNow();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    last_rss_ = RssBytes(server_->pid());
+    return -1;
+  }
+
+  // Waits until the server is idle and its RSS steady (two equal readings 50 ms apart); returns it.
+  long long SteadyRss() {
+    WaitSlotFree();
+    long long previous = -1;
+    for (int i = 0; i < 100; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const long long rss = RssBytes(server_->pid());
+      if (std::llabs(rss - previous) < (1 << 20)) return rss;
+      previous = rss;
+    }
+    return previous;
+  }
+
+  v1::PlanRequest Request(const std::string& mission_id) const {
+    v1::PlanRequest request;
+    request.set_scene_id("big");
+    request.set_mission_id(mission_id);
+    request.set_start_node(0);
+    return request;
+  }
+
+  // One round. kind 'a': cancel `delay_s` after the first path; 'b': client deadline `delay_s` after the
+  // call's start; 'c': cancel `delay_s` after the plan took its slot, on a cold planner.
+  bool Round(char kind, const std::string& mission_id, double delay_s) {
+    const long long baseline = SteadyRss();
+    peak_rss_ = std::max(peak_rss_, baseline);
+    grpc::ClientContext context;
+    const auto start = std::chrono::system_clock::now();
+    double stop_moment = 0;  // wall time of the cancel / deadline
+    if (kind == 'b') {
+      const auto deadline = start + std::chrono::microseconds(static_cast<long long>(delay_s * 1e6));
+      context.set_deadline(deadline);
+      stop_moment = std::chrono::duration<double>(deadline.time_since_epoch()).count();
+    } else {
+      context.set_deadline(start + std::chrono::seconds(300));
+    }
+    std::thread canceller;
+    if (kind == 'c') {
+      canceller = std::thread([&] {
+        const auto until = Clock::now() + std::chrono::seconds(30);
+        while (Stats().plans_running() == 0 && Clock::now() < until) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long long>(delay_s * 1e6)));
+        stop_moment = WallNow();
+        context.TryCancel();
+      });
+    }
+    auto reader = stub_->Plan(&context, Request(mission_id));
+    v1::PlanUpdate update;
+    int updates = 0;
+    while (reader->Read(&update)) {
+      if (++updates == 1 && kind == 'a') {
+        std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long long>(delay_s * 1e6)));
+        stop_moment = WallNow();
+        context.TryCancel();
+      }
+      peak_rss_ = std::max(peak_rss_, RssBytes(server_->pid()));
+    }
+    const grpc::Status status = reader->Finish();
+    if (canceller.joinable()) canceller.join();
+    const grpc::StatusCode expected = kind == 'b' ? grpc::StatusCode::DEADLINE_EXCEEDED : grpc::StatusCode::CANCELLED;
+    if (status.error_code() != expected) {
+      std::fprintf(stderr, "sgplan-cancel-bench: round %c ended %d (%s), not %d: the plan ended before the stop?\n",
+                   kind, static_cast<int>(status.error_code()), status.error_message().c_str(),
+                   static_cast<int>(expected));
+      ++skipped_;
+      return true;
+    }
+    if (kind == 'c' && updates > 0) {
+      ++skipped_;  // the precomputation had already finished: not a precomputation cancel
+      return true;
+    }
+    const double stopped = WaitSlotFree();
+    const double rss_back = WaitRss(baseline);
+    if (stopped < 0) {
+      std::fprintf(stderr, "sgplan-cancel-bench: the slot was not freed within 30 s\n");
+      return false;
+    }
+    Kind& k = kinds_[kind - 'a'];
+    k.slot_ms.push_back(1e3 * std::max(0.0, stopped - stop_moment));
+    if (rss_back < 0) {
+      ++k.rss_missed;
+      k.rss_excess_mib = std::max(k.rss_excess_mib, static_cast<double>(last_rss_ - baseline) / (1 << 20));
+    } else {
+      k.rss_ms.push_back(1e3 * std::max(0.0, rss_back - stop_moment));
+    }
+    return true;
+  }
+
+  bool Run() {
+    std::uniform_real_distribution<double> after_first(0.0, 1.0);
+    std::uniform_real_distribution<double> deadline(0.3, 1.5);
+    // The first plan builds the warm mission's planner (kept in the pool for (a) and (b)); its precomputation
+    // time bounds the random points of (c).
+    double precompute_s = 0;
+    {
+      grpc::ClientContext context;
+      auto reader = stub_->Plan(&context, Request("warm"));
+      v1::PlanUpdate update;
+      if (reader->Read(&update)) precompute_s = update.preprocessing_s();
+      context.TryCancel();
+      while (reader->Read(&update)) {
+      }
+      reader->Finish();
+    }
+    std::printf("cold precomputation of the mission: %.3f s\n", precompute_s);
+    if (precompute_s <= 0) return false;
+    std::uniform_real_distribution<double> in_precompute(0.05 * precompute_s, 0.8 * precompute_s);
+    for (int r = 0; r < o_.rounds; ++r) {
+      if (!Round('a', "warm", after_first(rng_))) return false;
+      if (!Round('b', "warm", deadline(rng_))) return false;
+      const std::string cold = absl::StrCat("cold-", r);
+      if (!Compile(cold) || !Round('c', cold, in_precompute(rng_))) return false;
+    }
+    const char* names[] = {"(a) client cancel mid-search      ", "(b) client deadline mid-search    ",
+                           "(c) cancel during precomputation  "};
+    for (int i = 0; i < 3; ++i) {
+      const Kind& k = kinds_[i];
+      std::printf("%s n=%-3zu slot free  p50 %6.1f ms  p99 %6.1f ms  max %6.1f ms\n", names[i], k.slot_ms.size(),
+                  Percentile(k.slot_ms, 0.5), Percentile(k.slot_ms, 0.99), Percentile(k.slot_ms, 1.0));
+      std::printf("%s       RSS back   p50 %6.1f ms  p99 %6.1f ms  max %6.1f ms", "                                  ",
+                  Percentile(k.rss_ms, 0.5), Percentile(k.rss_ms, 0.99), Percentile(k.rss_ms, 1.0));
+      if (k.rss_missed > 0) std::printf("  (%d not within 5 s, up to %+.0f MiB)", k.rss_missed, k.rss_excess_mib);
+      std::printf("\n");
+    }
+    std::printf("server RSS: idle with the warm planner %.0f MiB, peak seen %.0f MiB; %d rounds skipped\n",
+                static_cast<double>(SteadyRss()) / (1 << 20), static_cast<double>(peak_rss_) / (1 << 20), skipped_);
+    return true;
+  }
+
+ private:
+  struct Kind {
+    std::vector<double> slot_ms, rss_ms;
+    int rss_missed = 0;
+    double rss_excess_mib = 0;
+  };
+  const Options& o_;
+  sgplan::testing::ServerProcess* server_;
+  std::unique_ptr<v1::ScenePlanner::Stub> stub_;
+  std::mt19937 rng_;
+  std::string formula_;
+  Kind kinds_[3];
+  long long peak_rss_ = 0;
+  long long last_rss_ = 0;
+  int skipped_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    const bool has_value = i + 1 < argc;
+    auto int_flag = [&](int* out) { return has_value && absl::SimpleAtoi(argv[++i], out) && *out > 0; };
+    bool ok = true;
+    if (flag == "--server-bin" && has_value) {
+      o.server_bin = argv[++i];
+    } else if (flag == "--rounds") {
+      ok = int_flag(&o.rounds);
+    } else if (flag == "--nodes") {
+      ok = int_flag(&o.nodes);
+    } else if (flag == "--objects") {
+      ok = int_flag(&o.objects) && o.objects <= 16;
+    } else if (flag == "--seed") {
+      ok = int_flag(&o.seed);
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      std::fprintf(stderr,
+                   "usage: sgplan-cancel-bench [--rounds N] [--nodes N] [--objects N<=16] [--seed N] "
+                   "[--server-bin PATH]\n");
+      return 2;
+    }
+  }
+  if (o.server_bin.empty()) {
+    o.server_bin = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();
+  }
+  // The scene goes to a temp dir the server may read (its only data root).
+  std::string dir_template = (std::filesystem::temp_directory_path() / "sgplan-cancel-bench-XXXXXX").string();
+  if (mkdtemp(dir_template.data()) == nullptr) return 1;
+  const std::filesystem::path dir = dir_template;
+  absl::StatusOr<sgplan::scene::SceneGraph> graph = sgplan::scene::GenerateBuilding(
+      sgplan::scene::GeneratorParams::ForNodeCount(static_cast<size_t>(o.nodes), 2, static_cast<uint64_t>(o.seed)));
+  if (!graph.ok() || !sgplan::scene::WriteSceneFile(*graph, (dir / "big.pb").string()).ok()) {
+    std::fprintf(stderr, "sgplan-cancel-bench: cannot generate the scene\n");
+    return 1;
+  }
+  std::string formula;
+  const auto& objects = graph->objects();
+  const size_t n = std::min(static_cast<size_t>(o.objects), objects.size());
+  for (size_t i = 0; i < n; ++i) {
+    absl::StrAppend(&formula, i > 0 ? " & " : "", "F reach(object_",
+                    graph->entity(objects[(2 * i + 1) * objects.size() / (2 * n)]).id, ")");
+  }
+  graph = absl::InternalError("released");  // the bench's own copy is not needed any more
+  std::printf("sgplan-cancel-bench (%u hardware threads)\n", std::thread::hardware_concurrency());
+  sgplan::testing::ServerProcess server(
+      o.server_bin, {"--data-root", dir.string(), "--max-plans", "1", "--max-plans-per-client", "0"});
+  bool ok = server.Start();
+  if (!ok) std::fprintf(stderr, "sgplan-cancel-bench: the server did not start:\n%s\n", server.output().c_str());
+  if (ok) {
+    Bench bench(o, &server);
+    ok = bench.Setup((dir / "big.pb").string(), formula) && bench.Run();
+  }
+  server.Stop(SIGTERM, std::chrono::seconds(5));
+  std::filesystem::remove_all(dir);
+  return ok ? 0 : 1;
+}
