@@ -29,6 +29,8 @@ RUN apt-get update -qq \
  && mkdir -p /data /var/lib/sgplan \
  && chown sgplan:sgplan /data /var/lib/sgplan
 COPY --from=build /opt/sgplan /opt/sgplan
+# Executable in git, so COPY keeps the mode (no --chmod: the classic docker builder lacks it).
+COPY docker/healthcheck.sh /opt/sgplan/bin/sgplan-healthcheck
 
 # Configuration is by environment (see `sgplan-server --help`); these are the in-container defaults.
 # Only here does the server listen on every interface: the container's network is its boundary, so plaintext
@@ -44,8 +46,9 @@ VOLUME ["/data", "/var/lib/sgplan"]
 USER sgplan:sgplan
 WORKDIR /var/lib/sgplan
 EXPOSE 50051
-# Asks grpc.health.v1.Health on the port the server was told to listen on.
+# Asks grpc.health.v1.Health on the port the server was told to listen on, over the transport it serves
+# (plaintext, TLS or mTLS, with a token when health is private: see docker/healthcheck.sh).
 HEALTHCHECK --interval=15s --timeout=7s --start-period=10s --retries=3 \
-  CMD sgplan --server "127.0.0.1:${SGPLAN_LISTEN##*:}" health >/dev/null || exit 1
+  CMD sgplan-healthcheck || exit 1
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["/opt/sgplan/bin/sgplan-server"]

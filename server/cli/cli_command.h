@@ -22,6 +22,7 @@ struct GlobalOptions {
   std::string tls_ca_pem;    // --tls-ca FILE; "" = system roots
   std::string tls_cert_pem;  // --tls-cert FILE (client certificate for mTLS)
   std::string tls_key_pem;   // --tls-key FILE
+  std::string tls_server_name;  // --tls-server-name NAME: the name to verify instead of --server's host
   std::string token;         // --token-file FILE or SGPLAN_TOKEN: sent as "authorization: Bearer <token>"
 };
 

@@ -28,6 +28,7 @@ void PrintUsage(const std::vector<sgplan::cli::CliCommand>& commands) {
   std::printf("  --tls-ca FILE         use TLS, verifying the server with this PEM CA\n");
   std::printf("  --tls-cert FILE       client certificate for mutual TLS (with --tls-key)\n");
   std::printf("  --tls-key FILE        private key of --tls-cert\n");
+  std::printf("  --tls-server-name N   verify the server's certificate for name N (e.g. when --server is an IP)\n");
   std::printf("  --token-file FILE     bearer token to send (first non-blank, non-# line; or SGPLAN_TOKEN)\n\n");
   std::printf("Commands:\n");
   for (const auto& command : commands) {
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
       name = name.substr(0, eq);
       has_value = true;
     }
-    if (name != "server" && name != "tls-ca" && name != "tls-cert" && name != "tls-key" && name != "token-file") {
+    if (name != "server" && name != "tls-ca" && name != "tls-cert" && name != "tls-key" && name != "token-file" &&
+        name != "tls-server-name") {
       args.push_back(arg);  // not a global option: the command reports it
       continue;
     }
@@ -80,6 +82,9 @@ int main(int argc, char** argv) {
     }
     if (name == "server") {
       options.server = value;
+    } else if (name == "tls-server-name") {
+      options.tls_server_name = value;
+      options.tls = true;
     } else {
       files[name] = value;
     }

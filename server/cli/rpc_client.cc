@@ -97,6 +97,7 @@ std::shared_ptr<grpc::Channel> ServerChannel(const GlobalOptions& options) {
     ssl.pem_cert_chain = options.tls_cert_pem;
     ssl.pem_private_key = options.tls_key_pem;
     credentials = grpc::SslCredentials(ssl);
+    if (!options.tls_server_name.empty()) arguments.SetSslTargetNameOverride(options.tls_server_name);
   }
   std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
   if (!options.token.empty()) interceptors.push_back(std::make_unique<BearerTokenFactory>(options.token));
