@@ -42,6 +42,27 @@ TEST_F(ServerConfigTest, FlagsOverrideEnvironment) {
   EXPECT_EQ(Parse({"--listen=127.0.0.1:7001"})->listen_address, "127.0.0.1:7001");
 }
 
+TEST_F(ServerConfigTest, PlansPerClientDefaultsToSlotsPlusHalfTheQueue) {
+  auto config = Parse({"--max-plans", "4", "--max-queued-plans", "7"});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->max_plans_per_client, 4 + 4);
+  EXPECT_EQ(Parse({"--max-plans", "4", "--max-plans-per-client", "0"})->max_plans_per_client, 0);
+  env_["SGPLAN_MAX_PLANS_PER_CLIENT"] = "3";
+  EXPECT_EQ(Parse({})->max_plans_per_client, 3);
+  EXPECT_EQ(Parse({"--max-plans-per-client=5"})->max_plans_per_client, 5);
+  auto bad = Parse({"--max-plans-per-client", "-1"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("--max-plans-per-client"), std::string::npos) << bad.status();
+}
+
+TEST_F(ServerConfigTest, TlsReloadIntervalIsWholeSeconds) {
+  EXPECT_EQ(Parse({})->tls_reload_interval_s, 60u);
+  EXPECT_EQ(Parse({"--tls-reload-interval-s", "1"})->tls_reload_interval_s, 1u);
+  auto zero = Parse({"--tls-reload-interval-s", "0"});
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.status().message().find("--tls-reload-interval-s"), std::string::npos) << zero.status();
+}
+
 TEST_F(ServerConfigTest, DataRootIsRepeatableAndCanonical) {
   const std::string tmp = std::filesystem::temp_directory_path().string();
   auto config = Parse({"--data-root", tmp.c_str(), "--data-root", "/"});
