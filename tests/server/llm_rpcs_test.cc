@@ -121,6 +121,27 @@ class LlmRpcsTest : public ::testing::Test {
     return stub_->TranslateMission(&context, request, mission);
   }
 
+  grpc::Status Compile(const std::string& scene, const std::string& formula, const std::string& id) {
+    v1::CompileMissionRequest request;
+    request.set_scene_id(scene);
+    request.set_formula(formula);
+    request.set_mission_id(id);
+    grpc::ClientContext context;
+    SetDeadline(&context);
+    v1::Mission mission;
+    return stub_->CompileMission(&context, request, &mission);
+  }
+
+  static v1::PlanRequest PlanFromNode(const std::string& scene, const std::string& mission, uint64_t start,
+                                      v1::PlannerConfig config) {
+    v1::PlanRequest request;
+    request.set_scene_id(scene);
+    request.set_mission_id(mission);
+    request.set_start_node(start);
+    request.set_config(config);
+    return request;
+  }
+
   // Streams a plan to its end; returns the updates.
   std::vector<v1::PlanUpdate> PlanAll(v1::PlanRequest request) {
     grpc::ClientContext context;
@@ -182,12 +203,7 @@ TEST_F(LlmRpcsTest, DemoSceneMissionIsTranslatedCompiledAndPlanned) {
   ASSERT_FALSE(mock_.requests().empty());
   EXPECT_EQ(mock_.requests()[0].authorization, absl::StrCat("Bearer ", kApiKey));
 
-  v1::PlanRequest plan;
-  plan.set_scene_id("demo");
-  plan.set_mission_id("kitchen-laptop");
-  plan.set_start_node(0);
-  plan.set_config(v1::NO_LLM);
-  const std::vector<v1::PlanUpdate> updates = PlanAll(plan);
+  const std::vector<v1::PlanUpdate> updates = PlanAll(PlanFromNode("demo", "kitchen-laptop", 0, v1::NO_LLM));
   ASSERT_FALSE(updates.empty());
   EXPECT_EQ(updates.back().status(), v1::OPTIMAL);
 }
@@ -246,11 +262,7 @@ TEST_F(LlmRpcsTest, TranslatedFormulaIsUnderTheSameLimitsAsCompileMission) {
     // Nothing was kept under the requested id.
     grpc::ClientContext context;
     SetDeadline(&context);
-    v1::PlanRequest plan;
-    plan.set_scene_id("demo");
-    plan.set_mission_id("translated");
-    plan.set_start_node(0);
-    auto reader = stub_->Plan(&context, plan);
+    auto reader = stub_->Plan(&context, PlanFromNode("demo", "translated", 0, v1::ALL));
     v1::PlanUpdate update;
     EXPECT_FALSE(reader->Read(&update));
     EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
@@ -274,13 +286,7 @@ TEST_F(LlmRpcsTest, WithoutAnEndpointTheLlmRpcsAreFailedPrecondition) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_TRUE(absl::StrContains(status.error_message(), "--llm-base-url")) << status.error_message();
 
-  v1::CompileMissionRequest compile;
-  compile.set_scene_id("demo");
-  compile.set_formula("F enter(room_20)");
-  compile.set_mission_id("m");
-  grpc::ClientContext compile_context;
-  v1::Mission compiled;
-  ASSERT_TRUE(stub_->CompileMission(&compile_context, compile, &compiled).ok());
+  ASSERT_TRUE(Compile("demo", "F enter(room_20)", "m").ok());
   v1::GenerateGuidanceRequest request;
   request.set_scene_id("demo");
   request.set_mission_id("m");
@@ -425,12 +431,7 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
   ASSERT_TRUE(stub_->GenerateGuidance(&again_context, request, &again).ok());
   EXPECT_EQ(again.cache_hits(), again.prompts_sent());
 
-  v1::PlanRequest plan;
-  plan.set_scene_id("demo");
-  plan.set_mission_id("m");
-  plan.set_start_node(0);
-  plan.set_config(v1::ALL);
-  const std::vector<v1::PlanUpdate> updates = PlanAll(plan);
+  const std::vector<v1::PlanUpdate> updates = PlanAll(PlanFromNode("demo", "m", 0, v1::ALL));
   ASSERT_FALSE(updates.empty());
   EXPECT_EQ(updates.back().status(), v1::OPTIMAL);
   EXPECT_EQ(updates.back().config(), "ALL");
@@ -439,13 +440,7 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
 TEST_F(LlmRpcsTest, ImportedGuideInTheMissionsOwnNumberingNeedsNoEndpoint) {
   StartServer({}, /*with_llm=*/false);
   LoadDemo();
-  v1::CompileMissionRequest compile;
-  compile.set_scene_id("demo");
-  compile.set_formula("F(enter(room_20) & F reach(object_32))");
-  compile.set_mission_id("m");
-  grpc::ClientContext compile_context;
-  v1::Mission compiled;
-  ASSERT_TRUE(stub_->CompileMission(&compile_context, compile, &compiled).ok());
+  ASSERT_TRUE(Compile("demo", "F(enter(room_20) & F reach(object_32))", "m").ok());
 
   v1::GenerateGuidanceRequest request;
   request.set_scene_id("demo");
@@ -473,12 +468,7 @@ TEST_F(LlmRpcsTest, ImportedGuideInTheMissionsOwnNumberingNeedsNoEndpoint) {
     EXPECT_TRUE(absl::StrContains(status.error_message(), "reference_guide_yaml")) << status.error_message();
   }
 
-  v1::PlanRequest plan;
-  plan.set_scene_id("demo");
-  plan.set_mission_id("m");
-  plan.set_start_node(0);
-  plan.set_config(v1::ROOM);
-  const std::vector<v1::PlanUpdate> updates = PlanAll(plan);
+  const std::vector<v1::PlanUpdate> updates = PlanAll(PlanFromNode("demo", "m", 0, v1::ROOM));
   ASSERT_FALSE(updates.empty());
   EXPECT_EQ(updates.back().status(), v1::OPTIMAL);
 }
