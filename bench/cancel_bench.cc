@@ -6,8 +6,9 @@
 //   (c) cancels a cold precomputation at a random point (a new mission id each round: no planner cached),
 // and measures from the cancel / deadline moment to (1) the server giving the plan slot back (its own
 // GetStats.last_plan_stopped_unix_s, confirmed by plans_running == 0) and (2) its resident memory
-// (/proc/<pid>/status VmRSS) back within max(8 MiB, 2 %) of the value before that plan started.
-// Prints p50 / p99 / max per kind.
+// (/proc/<pid>/status VmRSS) back within max(8 MiB, 2 %) of the value before that plan started. The server's
+// own share — from its planner being told (cancel flag raised) to the slot given back — is read from the
+// stop_ms field of its Plan log line. Prints p50 / p99 / max per kind.
 //   sgplan-cancel-bench [--rounds 15] [--nodes 300000] [--objects 10] [--seed 7] [--server-bin PATH]
 #include <signal.h>
 #include <unistd.h>
@@ -203,10 +204,14 @@ class Bench {
                    kind, static_cast<int>(status.error_code()), status.error_message().c_str(),
                    static_cast<int>(expected));
       ++skipped_;
+      WaitSlotFree();
+      NextStopMs();  // this plan's log line
       return true;
     }
     if (kind == 'c' && updates > 0) {
       ++skipped_;  // the precomputation had already finished: not a precomputation cancel
+      WaitSlotFree();
+      NextStopMs();
       return true;
     }
     const double stopped = WaitSlotFree();
@@ -217,6 +222,7 @@ class Bench {
     }
     Kind& k = kinds_[kind - 'a'];
     k.slot_ms.push_back(1e3 * std::max(0.0, stopped - stop_moment));
+    if (const double server_ms = NextStopMs(); server_ms >= 0) k.server_ms.push_back(server_ms);
     if (rss_back < 0) {
       ++k.rss_missed;
       k.rss_excess_mib = std::max(k.rss_excess_mib, static_cast<double>(last_rss_ - baseline) / (1 << 20));
@@ -224,6 +230,28 @@ class Bench {
       k.rss_ms.push_back(1e3 * std::max(0.0, rss_back - stop_moment));
     }
     return true;
+  }
+
+  // stop_ms of the next Plan log line not read yet (waits up to 2 s for it); -1 when absent.
+  double NextStopMs() {
+    const auto until = Clock::now() + std::chrono::seconds(2);
+    while (true) {
+      const std::string& out = server_->output();
+      const size_t line = out.find("method=Plan ", log_offset_);
+      const size_t end = line == std::string::npos ? std::string::npos : out.find('\n', line);
+      if (end != std::string::npos) {
+        log_offset_ = end;
+        const size_t field = out.find(" stop_ms=", line);
+        if (field == std::string::npos || field > end) return -1;
+        double ms = -1;
+        const size_t from = field + 9;
+        const size_t to = out.find(' ', from);
+        if (!absl::SimpleAtod(out.substr(from, std::min(to, end) - from), &ms)) return -1;
+        return ms;
+      }
+      if (Clock::now() > until) return -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
 
   bool Run() {
@@ -241,6 +269,8 @@ class Bench {
       while (reader->Read(&update)) {
       }
       reader->Finish();
+      WaitSlotFree();
+      NextStopMs();
     }
     std::printf("cold precomputation of the mission: %.3f s\n", precompute_s);
     if (precompute_s <= 0) return false;
@@ -257,6 +287,9 @@ class Bench {
       const Kind& k = kinds_[i];
       std::printf("%s n=%-3zu slot free  p50 %6.1f ms  p99 %6.1f ms  max %6.1f ms\n", names[i], k.slot_ms.size(),
                   Percentile(k.slot_ms, 0.5), Percentile(k.slot_ms, 0.99), Percentile(k.slot_ms, 1.0));
+      std::printf("%s       in server  p50 %6.1f ms  p99 %6.1f ms  max %6.1f ms  (told -> slot free, n=%zu)\n",
+                  "                                  ", Percentile(k.server_ms, 0.5), Percentile(k.server_ms, 0.99),
+                  Percentile(k.server_ms, 1.0), k.server_ms.size());
       std::printf("%s       RSS back   p50 %6.1f ms  p99 %6.1f ms  max %6.1f ms", "                                  ",
                   Percentile(k.rss_ms, 0.5), Percentile(k.rss_ms, 0.99), Percentile(k.rss_ms, 1.0));
       if (k.rss_missed > 0) std::printf("  (%d not within 5 s, up to %+.0f MiB)", k.rss_missed, k.rss_excess_mib);
@@ -269,7 +302,7 @@ class Bench {
 
  private:
   struct Kind {
-    std::vector<double> slot_ms, rss_ms;
+    std::vector<double> slot_ms, rss_ms, server_ms;
     int rss_missed = 0;
     double rss_excess_mib = 0;
   };
@@ -282,6 +315,7 @@ class Bench {
   long long peak_rss_ = 0;
   long long last_rss_ = 0;
   int skipped_ = 0;
+  size_t log_offset_ = 0;
 };
 
 }  // namespace

@@ -204,6 +204,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
     absl::Status status = slot.status();
     plan::SearchStatus outcome_status = plan::SearchStatus::kInfeasible;
     uint64_t expansions = 0;
+    std::string stop_ms;  // set when the plan was cancelled while it held its slot
     if (absl::IsResourceExhausted(status)) metrics_.plans_refused.fetch_add(1);
     if (status.ok()) {
       metrics_.plans_started.fetch_add(1);
@@ -283,7 +284,12 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
       // would look as large as at its peak for ever.
       held.reset();
       *slot = Admission::Slot();
-      metrics_.last_plan_stopped_unix_s.store(absl::ToDoubleSeconds(absl::Now() - absl::UnixEpoch()));
+      const absl::Time stopped = absl::Now();
+      metrics_.last_plan_stopped_unix_s.store(absl::ToDoubleSeconds(stopped - absl::UnixEpoch()));
+      // How long the planner took to let go once it was told to (the log's stop_ms).
+      if (const absl::Time cancelled_at = sink.cancelled_at(); cancelled_at != absl::InfinitePast()) {
+        stop_ms = absl::StrCat(absl::ToDoubleMilliseconds(stopped - cancelled_at));
+      }
       malloc_trim(0);
     }
     held.reset();
@@ -299,6 +305,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
          {"expansions", absl::StrCat(expansions)},
          {"code", absl::StatusCodeToString(status.code())},
          {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
+         {"stop_ms", stop_ms},
          {"error", std::string(status.message())}});
     return status;
   };

@@ -24,12 +24,18 @@ class PlanStreamReactor::Sink final : public PlanSink {
     reactor_->StartNextWriteLocked();
   }
   const std::atomic<bool>& cancelled() const override { return cancelled_view_; }
+  absl::Time cancelled_at() const override {
+    return cancelled_view_.load() ? absl::FromUnixNanos(cancelled_at_ns_.load()) : absl::InfinitePast();
+  }
   void Poll() {
+    if (cancelled_view_.load()) return;
     if (reactor_->cancelled_.load() || (reactor_->extra_cancel_ != nullptr && reactor_->extra_cancel_->load())) {
+      cancelled_at_ns_.store(absl::ToUnixNanos(absl::Now()));
       cancelled_view_.store(true);
     }
   }
   std::atomic<bool> cancelled_view_{false};
+  std::atomic<int64_t> cancelled_at_ns_{0};
 
  private:
   PlanStreamReactor* reactor_;

@@ -14,6 +14,8 @@
 
 #include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "sgplan/v1/scene_planner.pb.h"
 
 namespace sgplan::server {
@@ -24,6 +26,9 @@ class PlanSink {
   virtual ~PlanSink() = default;
   virtual void Send(sgplan::v1::PlanUpdate update) = 0;
   virtual const std::atomic<bool>& cancelled() const = 0;
+  // When cancelled() first turned true (client cancel, deadline, broken stream or shutdown); InfinitePast
+  // while it has not.
+  virtual absl::Time cancelled_at() const = 0;
 };
 
 // Runs on its own thread; returns the call's final status (OK after a final update, or an error).
