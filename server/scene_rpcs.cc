@@ -1,4 +1,6 @@
 // ScenePlanner: LoadScene, ListScenes, GetScene, DeleteScene, GetStats; and the call plumbing shared by all RPCs.
+#include <malloc.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -120,6 +122,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
          {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
          {"error", std::string(status.message())}});
     reactor->Finish(ToGrpcStatus(status));
+    // Offloaded calls (imports, compiles, translations, renders) leave large temporaries behind; give the freed
+    // pages back after answering, as Plan does, or the server keeps each call's peak as its size.
+    malloc_trim(0);
   });
   if (!queued) {
     metrics_.CountCall(method, false);
