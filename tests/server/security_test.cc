@@ -117,6 +117,12 @@ class SecurityTest : public ::testing::Test {
     run({"openssl", "x509", "-req", "-in", path("server2.csr"), "-CA", path("other-ca.pem"), "-CAkey",
          path("other-ca.key"), "-set_serial", "4", "-days", "2", "-out", path("server2.pem"), "-extfile",
          path("server.ext")});
+    // A client certificate from the other CA, for a rotated --tls-client-ca.
+    run({"openssl", "req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout",
+         path("client2.key"), "-out", path("client2.csr"), "-subj", "/CN=client2"});
+    run({"openssl", "x509", "-req", "-in", path("client2.csr"), "-CA", path("other-ca.pem"), "-CAkey",
+         path("other-ca.key"), "-set_serial", "5", "-days", "2", "-out", path("client2.pem"), "-extfile",
+         path("client.ext")});
     WriteFile(*dir_ / "tokens", std::string("# accepted tokens\n\n") + kToken + "\nsecond-token\n");
     WriteFile(*dir_ / "client-token", std::string(kToken) + "\n");
     WriteFile(*dir_ / "wrong-token", std::string(kWrongToken) + "\n");
@@ -149,6 +155,17 @@ class SecurityTest : public ::testing::Test {
   static std::shared_ptr<grpc::Channel> FreshTlsChannel(const std::string& address, const char* ca) {
     grpc::SslCredentialsOptions ssl;
     ssl.pem_root_certs = Pem(ca);
+    grpc::ChannelArguments args;
+    args.SetInt("grpc.use_local_subchannel_pool", 1);
+    return grpc::CreateCustomChannel(address, grpc::SslCredentials(ssl), args);
+  }
+
+  // A mutual-TLS channel on a connection of its own, presenting `who`.pem / `who`.key.
+  static std::shared_ptr<grpc::Channel> FreshMutualChannel(const std::string& address, const std::string& who) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = Pem("ca.pem");
+    ssl.pem_cert_chain = ReadFile(*dir_ / (who + ".pem"));
+    ssl.pem_private_key = ReadFile(*dir_ / (who + ".key"));
     grpc::ChannelArguments args;
     args.SetInt("grpc.use_local_subchannel_pool", 1);
     return grpc::CreateCustomChannel(address, grpc::SslCredentials(ssl), args);
@@ -340,6 +357,23 @@ TEST_F(SecurityTest, RotatedCertificateIsUsedByNewHandshakes) {
       << server.output();
   // New handshakes present the new certificate only: a client trusting just the old CA is refused.
   EXPECT_EQ(Stats(FreshTlsChannel(server.address(), "ca.pem")).error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(SecurityTest, RotatedClientCaDecidesNewHandshakes) {
+  const fs::path client_ca = *dir_ / "rotating-client-ca.pem";
+  fs::copy_file(*dir_ / "ca.pem", client_ca, fs::copy_options::overwrite_existing);
+  std::vector<std::string> args = TlsArgs();
+  args.insert(args.end(), {"--tls-client-ca", client_ca.string(), "--tls-reload-interval-s", "1"});
+  ServerProcess server(ServerBinary(), args);
+  ASSERT_TRUE(server.Start()) << server.output();
+  ASSERT_TRUE(Stats(FreshMutualChannel(server.address(), "client")).ok());
+  EXPECT_FALSE(Stats(FreshMutualChannel(server.address(), "client2")).ok());
+
+  fs::copy_file(*dir_ / "other-ca.pem", client_ca, fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(
+      Eventually([&] { return Stats(FreshMutualChannel(server.address(), "client2")).ok(); }, std::chrono::seconds(10)))
+      << server.output();
+  EXPECT_EQ(Stats(FreshMutualChannel(server.address(), "client")).error_code(), grpc::StatusCode::UNAVAILABLE);
 }
 
 TEST_F(SecurityTest, HealthIsPublicUnlessMadePrivate) {
