@@ -231,6 +231,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
         sink.Send(std::move(last));
         status = absl::OkStatus();
       } else if (absl::IsCancelled(status)) {
+        outcome_status = plan::SearchStatus::kCancelled;
         status = shutting_down_.load()
                      ? absl::UnavailableError("the server is shutting down")
                      : absl::CancelledError(absl::StrCat("the plan was cancelled during the mission's precomputation (",
