@@ -18,12 +18,12 @@ inline constexpr int kExitUnavailable = 3;  // the server could not be reached
 struct GlobalOptions {
   std::string server = "127.0.0.1:50051";
   // Transport security (rpc_client.h): contents, not paths — cli_main reads the files once.
-  bool tls = false;          // --tls, or implied by --tls-ca / --tls-cert
-  std::string tls_ca_pem;    // --tls-ca FILE; "" = system roots
-  std::string tls_cert_pem;  // --tls-cert FILE (client certificate for mTLS)
-  std::string tls_key_pem;   // --tls-key FILE
+  bool tls = false;             // --tls, or implied by --tls-ca / --tls-cert
+  std::string tls_ca_pem;       // --tls-ca FILE; "" = system roots
+  std::string tls_cert_pem;     // --tls-cert FILE (client certificate for mTLS)
+  std::string tls_key_pem;      // --tls-key FILE
   std::string tls_server_name;  // --tls-server-name NAME: the name to verify instead of --server's host
-  std::string token;         // --token-file FILE or SGPLAN_TOKEN: sent as "authorization: Bearer <token>"
+  std::string token;            // --token-file FILE or SGPLAN_TOKEN: sent as "authorization: Bearer <token>"
 };
 
 struct CliCommand {
