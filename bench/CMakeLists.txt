@@ -33,6 +33,7 @@ add_dependencies(sgplan-stream-bench sgplan-server)
 # Service: how fast a cancelled / expired plan gives back its slot and memory (starts sgplan-server itself).
 add_executable(sgplan-cancel-bench cancel_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
 target_include_directories(sgplan-cancel-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan-cancel-bench PRIVATE sgplan::proto sgplan::scene gRPC::grpc++ absl::strings)
+target_compile_definitions(sgplan-cancel-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(sgplan-cancel-bench PRIVATE sgplan::proto sgplan::plan sgplan::scene gRPC::grpc++ absl::strings)
 set_target_properties(sgplan-cancel-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(sgplan-cancel-bench sgplan-server)

@@ -27,6 +27,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/plan/paper_mission.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
@@ -43,6 +44,19 @@ struct Options {
   int objects = 10;
   int seed = 7;
   std::string server_bin;
+  std::string paper;  // a paper scene's name instead of the generated building
+  int mission = 1;
+  int start = 0;
+  std::string shared = SGPLAN_SHARED_DIR;
+};
+
+// What the bench loads, compiles (under a new id per cold round) and plans from.
+struct Workload {
+  std::string data_root;
+  std::string description;
+  v1::LoadSceneRequest load;
+  v1::CompileMissionRequest compile;  // mission_id set per call
+  v1::PlanRequest plan;               // mission_id set per call
 };
 
 double WallNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
@@ -81,26 +95,20 @@ class Bench {
         grpc::CreateCustomChannel(server->address(), grpc::InsecureChannelCredentials(), args));
   }
 
-  bool Setup(const std::string& scene_path, const std::string& formula) {
-    formula_ = formula;
+  bool Setup(const Workload& workload) {
+    workload_ = &workload;
     grpc::ClientContext context;
-    v1::LoadSceneRequest load;
-    load.set_scene_id("big");
-    load.set_path(scene_path);
     v1::SceneInfo info;
-    if (!Check(stub_->LoadScene(&context, load, &info), "LoadScene")) return false;
-    std::printf("scene: generated building, %llu nodes, %llu directed edges; mission over %d objects\n",
-                static_cast<unsigned long long>(info.num_nodes()), static_cast<unsigned long long>(info.num_edges()),
-                o_.objects);
+    if (!Check(stub_->LoadScene(&context, workload.load, &info), "LoadScene")) return false;
+    std::printf("scene: %s, %llu nodes, %llu directed edges\n", workload.description.c_str(),
+                static_cast<unsigned long long>(info.num_nodes()), static_cast<unsigned long long>(info.num_edges()));
     return Compile("warm");
   }
 
   bool Compile(const std::string& mission_id) {
     grpc::ClientContext context;
-    v1::CompileMissionRequest compile;
-    compile.set_scene_id("big");
+    v1::CompileMissionRequest compile = workload_->compile;
     compile.set_mission_id(mission_id);
-    compile.set_formula(formula_);
     v1::Mission mission;
     return Check(stub_->CompileMission(&context, compile, &mission), "CompileMission");
   }
@@ -151,10 +159,8 @@ class Bench {
   }
 
   v1::PlanRequest Request(const std::string& mission_id) const {
-    v1::PlanRequest request;
-    request.set_scene_id("big");
+    v1::PlanRequest request = workload_->plan;
     request.set_mission_id(mission_id);
-    request.set_start_node(0);
     return request;
   }
 
@@ -220,9 +226,16 @@ class Bench {
       std::fprintf(stderr, "sgplan-cancel-bench: the slot was not freed within 30 s\n");
       return false;
     }
+    // Valid only if the server was still planning when told: its log line has stop_ms and the slot came back
+    // after the stop moment (a plan that had just ended reads as CANCELLED on the client all the same).
+    const double server_ms = NextStopMs();
+    if (server_ms < 0 || stopped < stop_moment) {
+      ++skipped_;
+      return true;
+    }
     Kind& k = kinds_[kind - 'a'];
-    k.slot_ms.push_back(1e3 * std::max(0.0, stopped - stop_moment));
-    if (const double server_ms = NextStopMs(); server_ms >= 0) k.server_ms.push_back(server_ms);
+    k.slot_ms.push_back(1e3 * (stopped - stop_moment));
+    k.server_ms.push_back(server_ms);
     if (rss_back < 0) {
       ++k.rss_missed;
       k.rss_excess_mib = std::max(k.rss_excess_mib, static_cast<double>(last_rss_ - baseline) / (1 << 20));
@@ -310,13 +323,79 @@ class Bench {
   sgplan::testing::ServerProcess* server_;
   std::unique_ptr<v1::ScenePlanner::Stub> stub_;
   std::mt19937 rng_;
-  std::string formula_;
+  const Workload* workload_ = nullptr;
   Kind kinds_[3];
   long long peak_rss_ = 0;
   long long last_rss_ = 0;
   int skipped_ = 0;
   size_t log_offset_ = 0;
 };
+
+// A large generated building (written to a temp dir, the server's data root) and a mission over
+// `o.objects` objects spread through it: 2^objects automaton states, a search of seconds.
+bool GeneratedWorkload(const Options& o, Workload* out) {
+  std::string dir_template = (std::filesystem::temp_directory_path() / "sgplan-cancel-bench-XXXXXX").string();
+  if (mkdtemp(dir_template.data()) == nullptr) return false;
+  out->data_root = dir_template;
+  absl::StatusOr<sgplan::scene::SceneGraph> graph = sgplan::scene::GenerateBuilding(
+      sgplan::scene::GeneratorParams::ForNodeCount(static_cast<size_t>(o.nodes), 2, static_cast<uint64_t>(o.seed)));
+  const std::string path = out->data_root + "/big.pb";
+  if (!graph.ok() || !sgplan::scene::WriteSceneFile(*graph, path).ok()) {
+    std::fprintf(stderr, "sgplan-cancel-bench: cannot generate the scene\n");
+    return false;
+  }
+  std::string formula;
+  const auto& objects = graph->objects();
+  const size_t n = std::min(static_cast<size_t>(o.objects), objects.size());
+  for (size_t i = 0; i < n; ++i) {
+    absl::StrAppend(&formula, i > 0 ? " & " : "", "F reach(object_",
+                    graph->entity(objects[(2 * i + 1) * objects.size() / (2 * n)]).id, ")");
+  }
+  out->description = absl::StrCat("generated building (seed ", o.seed, "), mission over ", n, " objects");
+  out->load.set_scene_id("big");
+  out->load.set_path(path);
+  out->compile.set_scene_id("big");
+  out->compile.set_formula(formula);
+  out->plan.set_scene_id("big");
+  out->plan.set_start_node(0);
+  return true;
+}
+
+// A paper scene (reference grid under the shared data), one of its missions in Spot prefix form, a start cell.
+bool PaperWorkload(const Options& o, Workload* out) {
+  namespace plan = ::sgplan::plan;
+  const std::filesystem::path dir =
+      std::filesystem::path(o.shared + "/data/paper-scenes/" + o.paper).lexically_normal();
+  absl::StatusOr<plan::PaperMission> paper =
+      plan::LoadPaperMission(absl::StrCat(dir.string(), "/missions/", o.mission), o.mission);
+  absl::StatusOr<std::vector<std::array<int32_t, 3>>> starts =
+      plan::LoadPaperStarts((dir / "initial_positions.yaml").string());
+  if (!paper.ok() || !starts.ok() || o.start >= static_cast<int>(starts->size())) {
+    std::fprintf(stderr, "sgplan-cancel-bench: cannot read %s mission %d start %d under %s\n", o.paper.c_str(),
+                 o.mission, o.start, o.shared.c_str());
+    return false;
+  }
+  const plan::PaperRadii radii = plan::PaperRadiiFor(o.paper);
+  out->data_root = dir.parent_path().string();
+  out->description = absl::StrCat("paper scene ", o.paper, " mission ", o.mission, " start ", o.start);
+  out->load.set_scene_id("paper");
+  out->load.set_path(o.paper);
+  out->load.set_format(v1::REFERENCE_GRID);
+  out->load.set_robot_radius(radii.robot_radius);
+  out->load.set_object_reach_distance(radii.reach_distance);
+  out->compile.set_scene_id("paper");
+  out->compile.set_formula(paper->spot_formula);
+  out->compile.set_syntax(v1::SPOT_PREFIX);
+  for (size_t i = 0; i < paper->aliases.size(); ++i) {
+    (*out->compile.mutable_propositions())[paper->aliases[i]] = paper->propositions[i];
+  }
+  const auto& cell = (*starts)[static_cast<size_t>(o.start)];
+  out->plan.set_scene_id("paper");
+  out->plan.mutable_start_cell()->set_row(cell[0]);
+  out->plan.mutable_start_cell()->set_col(cell[1]);
+  out->plan.mutable_start_cell()->set_floor(cell[2]);
+  return true;
+}
 
 }  // namespace
 
@@ -337,47 +416,45 @@ int main(int argc, char** argv) {
       ok = int_flag(&o.objects) && o.objects <= 16;
     } else if (flag == "--seed") {
       ok = int_flag(&o.seed);
+    } else if (flag == "--paper" && has_value) {
+      o.paper = argv[++i];
+    } else if (flag == "--mission") {
+      ok = int_flag(&o.mission);
+    } else if (flag == "--start") {
+      ok = has_value && absl::SimpleAtoi(argv[++i], &o.start) && o.start >= 0;
+    } else if (flag == "--shared" && has_value) {
+      o.shared = argv[++i];
     } else {
       ok = false;
     }
     if (!ok) {
       std::fprintf(stderr,
                    "usage: sgplan-cancel-bench [--rounds N] [--nodes N] [--objects N<=16] [--seed N] "
-                   "[--server-bin PATH]\n");
+                   "[--server-bin PATH] [--paper SCENE [--mission N] [--start N] [--shared DIR]]\n");
       return 2;
     }
   }
   if (o.server_bin.empty()) {
     o.server_bin = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();
   }
-  // The scene goes to a temp dir the server may read (its only data root).
-  std::string dir_template = (std::filesystem::temp_directory_path() / "sgplan-cancel-bench-XXXXXX").string();
-  if (mkdtemp(dir_template.data()) == nullptr) return 1;
-  const std::filesystem::path dir = dir_template;
-  absl::StatusOr<sgplan::scene::SceneGraph> graph = sgplan::scene::GenerateBuilding(
-      sgplan::scene::GeneratorParams::ForNodeCount(static_cast<size_t>(o.nodes), 2, static_cast<uint64_t>(o.seed)));
-  if (!graph.ok() || !sgplan::scene::WriteSceneFile(*graph, (dir / "big.pb").string()).ok()) {
-    std::fprintf(stderr, "sgplan-cancel-bench: cannot generate the scene\n");
-    return 1;
+  Workload workload;
+  std::filesystem::path temp_dir;  // the generated scene's, removed at the end
+  if (!o.paper.empty()) {
+    if (!PaperWorkload(o, &workload)) return 1;
+  } else {
+    if (!GeneratedWorkload(o, &workload)) return 1;
+    temp_dir = workload.data_root;
   }
-  std::string formula;
-  const auto& objects = graph->objects();
-  const size_t n = std::min(static_cast<size_t>(o.objects), objects.size());
-  for (size_t i = 0; i < n; ++i) {
-    absl::StrAppend(&formula, i > 0 ? " & " : "", "F reach(object_",
-                    graph->entity(objects[(2 * i + 1) * objects.size() / (2 * n)]).id, ")");
-  }
-  graph = absl::InternalError("released");  // the bench's own copy is not needed any more
   std::printf("sgplan-cancel-bench (%u hardware threads)\n", std::thread::hardware_concurrency());
   sgplan::testing::ServerProcess server(
-      o.server_bin, {"--data-root", dir.string(), "--max-plans", "1", "--max-plans-per-client", "0"});
+      o.server_bin, {"--data-root", workload.data_root, "--max-plans", "1", "--max-plans-per-client", "0"});
   bool ok = server.Start();
   if (!ok) std::fprintf(stderr, "sgplan-cancel-bench: the server did not start:\n%s\n", server.output().c_str());
   if (ok) {
     Bench bench(o, &server);
-    ok = bench.Setup((dir / "big.pb").string(), formula) && bench.Run();
+    ok = bench.Setup(workload) && bench.Run();
   }
   server.Stop(SIGTERM, std::chrono::seconds(5));
-  std::filesystem::remove_all(dir);
+  if (!temp_dir.empty()) std::filesystem::remove_all(temp_dir);
   return ok ? 0 : 1;
 }
