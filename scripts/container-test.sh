@@ -34,7 +34,7 @@ check "image runs as a non-root user ($image_user)" test "${image_user%%:*}" = s
 check "image exposes 50051/tcp" grep -q '50051/tcp' <<<"$image_ports"
 check "image declares volumes /data and /var/lib/sgplan" \
   bash -c '[[ "$1" == *"/data "* && "$1" == *"/var/lib/sgplan "* ]]' _ "$image_volumes"
-check "image has a HEALTHCHECK through 'sgplan health'" grep -q 'sgplan --server' <<<"$image_health"
+check "image has a HEALTHCHECK through sgplan-healthcheck" grep -q 'sgplan-healthcheck' <<<"$image_health"
 
 port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
 name="sgplan-test-$$"
