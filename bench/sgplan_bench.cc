@@ -6,7 +6,8 @@
 //
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
-//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--json FILE] [--data DIR]
+//                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
+//                [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -72,6 +73,7 @@ struct Flags {
   double time_limit_s = 120.0;
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
   bool paper_hltl = false;  // h_LTL without its per-state fields, as in the paper
+  int field_threads = 2;    // threads for distance fields and h_LTL's per-state fields
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -139,6 +141,11 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
         std::fprintf(stderr, "sgplan-bench: --decay: '%s' is not in (0, 1)\n", v.c_str());
         return false;
       }
+    } else if (a == "--field-threads") {
+      if (!absl::SimpleAtoi(v, &f->field_threads) || f->field_threads < 1) {
+        std::fprintf(stderr, "sgplan-bench: --field-threads: '%s' is not an integer >= 1\n", v.c_str());
+        return false;
+      }
     } else if (a == "--json") {
       f->json_path = v;
     } else if (a == "--data") {
@@ -158,6 +165,8 @@ struct Row {
   size_t nodes = 0;
   uint32_t num_q = 0;
   double import_s = 0, mission_s = 0;  // scene import (shared by the scene's missions); per-mission preprocessing
+  // mission_s in parts: compile (mission files / formula to DFA), labels, and Create()'s fields and h_LTL.
+  double compile_s = 0, labels_s = 0, fields_s = 0, ltl_s = 0;
   bool feasible = false;
   double h_start = 0;
   double oracle_s = 0, oracle_cost = 0, oracle_cpu_s = 0, plan_cpu_s = 0;
@@ -176,7 +185,8 @@ std::string Json(const Row& r) {
   return absl::StrCat(
       "{\"scene\":\"", r.scene, "\",\"mission\":\"", r.mission, "\",\"start\":", r.start, ",\"config\":\"", r.config,
       "\",\"nodes\":", r.nodes, ",\"num_q\":", r.num_q, ",\"import_s\":", Num(r.import_s),
-      ",\"mission_s\":", Num(r.mission_s), ",\"feasible\":", r.feasible ? "true" : "false",
+      ",\"mission_s\":", Num(r.mission_s), ",\"compile_s\":", Num(r.compile_s), ",\"labels_s\":", Num(r.labels_s),
+      ",\"fields_s\":", Num(r.fields_s), ",\"ltl_s\":", Num(r.ltl_s), ",\"feasible\":", r.feasible ? "true" : "false",
       ",\"oracle_s\":", Num(r.oracle_s), ",\"oracle_cost\":", Num(r.oracle_cost), ",\"h_start\":", Num(r.h_start),
       ",\"oracle_cpu_s\":", Num(r.oracle_cpu_s), ",\"plan_cpu_s\":", Num(r.plan_cpu_s),
       ",\"oracle_settled\":", r.oracle_settled, ",\"status\":\"", r.status, "\",\"first_s\":", Num(r.first_s),
@@ -193,6 +203,12 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Preprocessing of one mission, by phase (wall seconds).
+struct Prep {
+  double import_s = 0, compile_s = 0, labels_s = 0, create_s = 0;
+  sgplan::plan::PreprocessStats stats;
+};
+
 class Bench {
  public:
   explicit Bench(const Flags& flags) : flags_(flags) {
@@ -204,7 +220,7 @@ class Bench {
 
   // Runs every start and config of one mission; false on a cost mismatch.
   void RunMission(const sgplan::scene::SceneGraph& scene, const std::string& scene_name, const std::string& mission,
-                  MissionPlanner& planner, double import_s, double mission_s,
+                  MissionPlanner& planner, const Prep& prep,
                   const std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>>& starts) {
     for (const auto& [si, start] : starts) {
       Row base;
@@ -213,8 +229,12 @@ class Bench {
       base.start = si;
       base.nodes = scene.num_nodes();
       base.num_q = planner.automaton().num_states;
-      base.import_s = import_s;
-      base.mission_s = mission_s;
+      base.import_s = prep.import_s;
+      base.mission_s = prep.compile_s + prep.labels_s + prep.create_s;
+      base.compile_s = prep.compile_s;
+      base.labels_s = prep.labels_s;
+      base.fields_s = prep.stats.create_fields_seconds;
+      base.ltl_s = prep.stats.ltl_seconds;
       if (!start) {
         std::printf("%-12s %-4s %-2d start not free (inside the inflated obstacles): skipped\n", scene_name.c_str(),
                     mission.c_str(), si);
@@ -292,16 +312,22 @@ class Bench {
 
   void Summary() {
     std::printf("\nMedians over solvable (mission, start), per scene and configuration:\n");
-    std::printf("%-22s %-7s %5s %9s %10s %9s %9s %9s %10s %9s %9s\n", "scene", "config", "runs", "prep_s", "first_ms",
-                "1st/opt", "opt_ms", "oracle_ms", "exp_first", "opt/orcl", "cpu_rat");
+    std::printf("%-22s %-7s %5s %9s %10s %9s %9s %9s %10s %9s %9s | %8s %8s %8s %8s %8s\n", "scene", "config", "runs",
+                "prep_s", "first_ms", "1st/opt", "opt_ms", "oracle_ms", "exp_first", "opt/orcl", "cpu_rat", "import_s",
+                "compile", "labels", "fields", "h_LTL");
     std::map<std::pair<std::string, std::string>, std::vector<const Row*>> groups;
     for (const Row& r : rows_) {
       if (r.feasible) groups[{r.scene, r.config}].push_back(&r);
     }
     for (const auto& [key, rows] : groups) {
-      std::vector<double> prep, first, ratio1, opt, orc, exp1, rel, cpu;
+      std::vector<double> prep, first, ratio1, opt, orc, exp1, rel, cpu, imp, comp, lab, fld, ltl;
       for (const Row* r : rows) {
         prep.push_back(r->import_s + r->mission_s);
+        imp.push_back(r->import_s);
+        comp.push_back(r->compile_s);
+        lab.push_back(r->labels_s);
+        fld.push_back(r->fields_s);
+        ltl.push_back(r->ltl_s);
         first.push_back(r->first_s * 1e3);
         ratio1.push_back(r->final_cost > 0 ? r->first_cost / r->final_cost : 1.0);
         opt.push_back(r->final_s * 1e3);
@@ -310,9 +336,10 @@ class Bench {
         rel.push_back(r->oracle_s > 0 ? r->final_s / r->oracle_s : 0.0);
         cpu.push_back(r->oracle_cpu_s > 0 ? r->plan_cpu_s / r->oracle_cpu_s : 0.0);
       }
-      std::printf("%-22s %-7s %5zu %9.3f %10.2f %9.4f %9.1f %9.1f %10.0f %9.3f %9.3f\n", key.first.c_str(),
-                  key.second.c_str(), rows.size(), Median(prep), Median(first), Median(ratio1), Median(opt),
-                  Median(orc), Median(exp1), Median(rel), Median(cpu));
+      std::printf("%-22s %-7s %5zu %9.3f %10.2f %9.4f %9.1f %9.1f %10.0f %9.3f %9.3f | %8.3f %8.3f %8.3f %8.3f %8.3f\n",
+                  key.first.c_str(), key.second.c_str(), rows.size(), Median(prep), Median(first), Median(ratio1),
+                  Median(opt), Median(orc), Median(exp1), Median(rel), Median(cpu), Median(imp), Median(comp),
+                  Median(lab), Median(fld), Median(ltl));
     }
     std::printf("peak RSS %.0f MiB; %d cost mismatches against the oracle\n", PeakRssMib(), mismatches_);
   }
@@ -329,7 +356,44 @@ class Bench {
 sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags) {
   sgplan::plan::MissionPlannerOptions o;
   o.ltl.product_fields = !flags.paper_hltl;
+  o.field_threads = flags.field_threads;
+  o.ltl.threads = flags.field_threads;
   return o;
+}
+
+[[noreturn]] void Fail(const absl::Status& status) {
+  std::fprintf(stderr, "sgplan-bench: %s\n", status.ToString().c_str());
+  std::exit(2);
+}
+
+// Labels the scene, builds the planner and prints the preprocessing breakdown (exits on an error). `labeling`
+// must outlive the planner; prep->import_s and prep->compile_s are the caller's.
+std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::scene::SceneGraph& scene,
+                                             const std::string& what,
+                                             const std::vector<sgplan::scene::Proposition>& scene_props,
+                                             const std::vector<std::string>& props, const sgplan::ltl::Dfa& dfa,
+                                             const sgplan::guide::GuideTable* guide, sgplan::scene::Labeling* labeling,
+                                             Prep* prep) {
+  const auto t0 = Clock::now();
+  const double cpu0 = ProcessCpuSeconds();
+  auto labels = sgplan::scene::ComputeLabeling(scene, scene_props);
+  if (!labels.ok()) Fail(labels.status());
+  *labeling = *std::move(labels);
+  prep->labels_s = Since(t0);
+  const auto t1 = Clock::now();
+  auto planner = MissionPlanner::Create(scene, *labeling, props, dfa, guide, PlannerOptions(flags));
+  if (!planner.ok()) Fail(planner.status());
+  prep->create_s = Since(t1);
+  prep->stats = (*planner)->preprocess_stats();
+  const auto& st = prep->stats;
+  std::printf(
+      "%s: import %.3f s, mission %.3f s = compile %.3f + labels %.3f + create %.3f (tables %.3f, fields %.3f, "
+      "h_LTL %.3f of which per-state %.3f, h_LLM %.3f); CPU %.3f s after compile; %zu distance fields, %zu active "
+      "labels, %.0f MiB\n",
+      what.c_str(), prep->import_s, prep->compile_s + prep->labels_s + prep->create_s, prep->compile_s, prep->labels_s,
+      prep->create_s, st.tables_seconds, st.create_fields_seconds, st.ltl_seconds, st.ltl_product_seconds,
+      st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.active_labels, st.memory_bytes / 1048576.0);
+  return *std::move(planner);
 }
 
 void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
@@ -343,18 +407,12 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
   const double cpu0 = ProcessCpuSeconds();
   const sgplan::plan::PaperRadii radii = sgplan::plan::PaperRadiiFor(name);
   auto scene = sgplan::scene::ImportReferenceGrid(dir, {radii.robot_radius, radii.reach_distance});
-  if (!scene.ok()) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), scene.status().ToString().c_str());
-    std::exit(2);
-  }
+  if (!scene.ok()) Fail(scene.status());
   const double import_s = Since(t0);
   std::printf("%s: import %.3f s (CPU %.3f s), %zu nodes\n", name.c_str(), import_s, ProcessCpuSeconds() - cpu0,
               scene->num_nodes());
   auto cells = sgplan::plan::LoadPaperStarts(dir + "/initial_positions.yaml");
-  if (!cells.ok()) {
-    std::fprintf(stderr, "%s\n", cells.status().ToString().c_str());
-    std::exit(2);
-  }
+  if (!cells.ok()) Fail(cells.status());
   std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;
   for (int si : flags.starts) {
     if (si < 0 || si >= static_cast<int>(cells->size())) continue;
@@ -365,32 +423,16 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
   for (int m : flags.missions) {
     const std::string mdir = absl::StrCat(dir, "/missions/", m);
     if (!std::filesystem::exists(mdir)) continue;
+    Prep prep;
+    prep.import_s = import_s;
     const auto t1 = Clock::now();
-    const double cpu1 = ProcessCpuSeconds();
     auto mission = sgplan::plan::LoadPaperMission(mdir, m);
-    if (!mission.ok()) {
-      std::fprintf(stderr, "%s\n", mission.status().ToString().c_str());
-      std::exit(2);
-    }
-    auto labeling = sgplan::scene::ComputeLabeling(*scene, mission->scene_propositions);
-    if (!labeling.ok()) {
-      std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
-      std::exit(2);
-    }
-    auto planner = MissionPlanner::Create(*scene, *labeling, mission->propositions, mission->hoa_dfa, &mission->guide,
-                                          PlannerOptions(flags));
-    if (!planner.ok()) {
-      std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
-      std::exit(2);
-    }
-    const double mission_s = Since(t1);
-    const auto pre = (*planner)->preprocess_stats();
-    std::printf(
-        "%s mission %d: import %.3f s, mission %.3f s (CPU %.3f s; %zu distance fields in %.3f s, %zu active "
-        "labels, %.0f MiB)\n",
-        name.c_str(), m, import_s, mission_s, ProcessCpuSeconds() - cpu1, pre.fields_computed, pre.fields_seconds,
-        pre.active_labels, pre.memory_bytes / 1048576.0);
-    bench.RunMission(*scene, name, std::to_string(m), **planner, import_s, mission_s, starts);
+    if (!mission.ok()) Fail(mission.status());
+    prep.compile_s = Since(t1);
+    sgplan::scene::Labeling labeling;
+    auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " mission ", m), mission->scene_propositions,
+                                mission->propositions, mission->hoa_dfa, &mission->guide, &labeling, &prep);
+    bench.RunMission(*scene, name, std::to_string(m), *planner, prep, starts);
   }
 }
 
@@ -399,11 +441,7 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
   const int floors = size >= 1000000 ? 3 : 2;
   const auto t0 = Clock::now();
   auto scene = sgplan::scene::GenerateBuilding(sgplan::scene::GeneratorParams::ForNodeCount(size, floors, 7));
-  if (!scene.ok()) {
-    std::fprintf(stderr, "generated %llu: %s\n", static_cast<unsigned long long>(size),
-                 scene.status().ToString().c_str());
-    std::exit(2);
-  }
+  if (!scene.ok()) Fail(scene.status());
   const double import_s = Since(t0);
   const std::string name = absl::StrCat("gen-", size);
   const auto objects = scene->objects();
@@ -413,6 +451,8 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
   }
   for (int k : flags.generated_goals) {
     if (k < 1 || static_cast<size_t>(k) > objects.size()) continue;
+    Prep prep;
+    prep.import_s = import_s;
     const auto t1 = Clock::now();
     // F (p1 & F (p2 & ... F pk)) over objects spread through the building.
     std::string formula = absl::StrCat("p", k);
@@ -420,34 +460,24 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
     formula = absl::StrCat("F ", formula);
     sgplan::ltl::FormulaStore store;
     auto compiled = sgplan::ltl::CompileMission(store, sgplan::ltl::Syntax::kSpotPrefix, formula);
-    if (!compiled.ok()) {
-      std::fprintf(stderr, "%s\n", compiled.status().ToString().c_str());
-      std::exit(2);
-    }
+    if (!compiled.ok()) Fail(compiled.status());
     std::vector<std::string> props;
     for (const std::string& alias : compiled->dfa.propositions()) {
       const size_t i = std::stoul(alias.substr(1)) - 1;
       const size_t obj = objects[(i * 7919 + 13) % objects.size()];
       props.push_back(absl::StrCat("reach(object_", scene->entity(obj).id, ")"));
     }
-    auto labeling = sgplan::scene::ComputeLabeling(*scene, props);
-    if (!labeling.ok()) {
-      std::fprintf(stderr, "%s\n", labeling.status().ToString().c_str());
-      std::exit(2);
+    std::vector<sgplan::scene::Proposition> scene_props;
+    for (const std::string& text : props) {
+      auto prop = sgplan::scene::ParseProposition(text);
+      if (!prop.ok()) Fail(prop.status());
+      scene_props.push_back(*prop);
     }
-    auto planner = MissionPlanner::Create(*scene, *labeling, props, compiled->dfa, nullptr, PlannerOptions(flags));
-    if (!planner.ok()) {
-      std::fprintf(stderr, "%s\n", planner.status().ToString().c_str());
-      std::exit(2);
-    }
-    const double mission_s = Since(t1);
-    const auto pre = (*planner)->preprocess_stats();
-    std::printf(
-        "%s seq%d: generate %.3f s, mission %.3f s (%zu distance fields in %.3f s, %zu active labels, "
-        "%.0f MiB)\n",
-        name.c_str(), k, import_s, mission_s, pre.fields_computed, pre.fields_seconds, pre.active_labels,
-        pre.memory_bytes / 1048576.0);
-    bench.RunMission(*scene, name, absl::StrCat("seq", k), **planner, import_s, mission_s, starts);
+    prep.compile_s = Since(t1);
+    sgplan::scene::Labeling labeling;
+    auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " seq", k), scene_props, props, compiled->dfa,
+                                nullptr, &labeling, &prep);
+    bench.RunMission(*scene, name, absl::StrCat("seq", k), *planner, prep, starts);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <thread>
 #include <utility>
 
+#include "core/plan/bucket_queue.h"
 #include "core/plan/radix_heap.h"
 
 namespace sgplan::plan {
@@ -14,8 +15,14 @@ namespace sgplan::plan {
 // Per-thread work arrays of one Dijkstra, reused across fields.
 struct DijkstraScratch {
   RadixHeap heap;
-  std::vector<uint32_t> order;  // nodes in settling order
+  BucketQueue buckets;
+  std::vector<uint8_t> settled;
+  std::vector<uint32_t> order;                     // nodes in settling order
+  std::vector<std::pair<double, uint32_t>> seeds;  // (value, node), ascending
 };
+
+DistanceFields::Workspace::Workspace() : scratch_(std::make_unique<DijkstraScratch>()) {}
+DistanceFields::Workspace::~Workspace() = default;
 
 DistanceFields::DistanceFields(const ProductGraph& graph) : graph_(graph) {}
 DistanceFields::~DistanceFields() = default;
@@ -31,23 +38,213 @@ int DistanceFields::AddSource(std::vector<uint32_t> nodes) {
   return static_cast<int>(sources_.size() - 1);
 }
 
+namespace {
+
+constexpr size_t kPrefetchAhead = 6;
+
+// Every edge u -> v of cost c has an edge v -> u of cost c (so the edge set equals its reverse). Rows longer than
+// 64 are not searched (false): the check stays linear.
+bool IsSymmetric(const ProductGraph& g) {
+  const size_t n = g.num_nodes();
+  const uint64_t* off = g.edge_offsets.data();
+  const uint32_t* to = g.edge_targets.data();
+  const double* cost = g.edge_costs.data();
+  for (uint32_t u = 0; u < n; ++u) {
+    for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
+      const uint32_t v = to[e];
+      if (off[v + 1] - off[v] > 64) return false;
+      bool twin = false;
+      for (uint64_t f = off[v]; f < off[v + 1] && !twin; ++f) twin = to[f] == u && cost[f] == cost[e];
+      if (!twin) return false;
+    }
+  }
+  return true;
+}
+
+// Exact Dijkstra on a bucket queue (see bucket_queue.h): a bucket's nodes are final when it is reached. Costs
+// come from `cost(r)` for reversed edge r; `cost_data` (the array cost() reads) is prefetched.
+struct BucketScan {
+  const uint64_t* roff;
+  const uint32_t* rfrom;
+  size_t num_nodes;
+  double min_cost, max_cost;
+  const Interrupt* stop;
+
+  template <typename CostFn, typename CostData>
+  bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
+           CostFn cost, const CostData* cost_data) const {
+    BucketQueue& q = scratch.buckets;
+    q.Reset(seeds.front().first, min_cost, max_cost);
+    scratch.settled.assign(num_nodes, 0);
+    uint8_t* settled = scratch.settled.data();
+    uint32_t polls = 0;
+    size_t k = 0;
+    while (true) {
+      if (q.empty()) {
+        if (k == seeds.size()) break;
+        q.JumpTo(q.BucketOf(seeds[k].first));
+      }
+      for (; k < seeds.size() && q.BucketOf(seeds[k].first) <= q.current(); ++k) {
+        const auto [value, node] = seeds[k];
+        if (value < d[node]) {
+          d[node] = value;
+          q.Push(value, node);
+        }
+      }
+      std::vector<uint32_t>& bucket = q.CurrentBucket();
+      for (size_t i = 0; i < bucket.size(); ++i) {
+        if (stop != nullptr && stop->Poll(polls)) return false;
+        // The walk is bound by memory latency: fetch the rows of the nodes a few entries ahead (the bucket is
+        // known in advance), their offsets first.
+        if (i + 2 * kPrefetchAhead < bucket.size()) __builtin_prefetch(roff + bucket[i + 2 * kPrefetchAhead]);
+        if (i + kPrefetchAhead < bucket.size()) {
+          const uint64_t r = roff[bucket[i + kPrefetchAhead]];
+          __builtin_prefetch(rfrom + r);
+          __builtin_prefetch(cost_data + r);
+          if constexpr (sizeof(CostData) > 4) __builtin_prefetch(cost_data + r + 7);
+        }
+        const uint32_t v = bucket[i];
+        if (settled[v]) continue;
+        settled[v] = 1;
+        if (record_order) scratch.order.push_back(v);
+        const double dv = d[v];
+        for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
+          const uint32_t u = rfrom[r];
+          const double du = dv + cost(r);
+          if (du < d[u]) {
+            d[u] = du;
+            q.Push(du, u);
+          }
+        }
+      }
+      q.Advance();
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+int DistanceFields::FindComputed(std::span<const uint32_t> nodes) const {
+  for (size_t i = 0; i < sources_.size(); ++i) {
+    if (fields_[i] != nullptr && std::equal(sources_[i].begin(), sources_[i].end(), nodes.begin(), nodes.end())) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
 void DistanceFields::BuildReverse() {
   const size_t n = graph_.num_nodes();
+  min_cost_ = std::numeric_limits<double>::infinity();
+  max_cost_ = 0.0;
+  for (double c : graph_.edge_costs) {
+    min_cost_ = std::min(min_cost_, c);
+    max_cost_ = std::max(max_cost_, c);
+  }
+  first_edges_after_ = min_cost_ > 0.0;
+  use_buckets_ = !graph_.edge_costs.empty() && BucketQueue::Suits(min_cost_, max_cost_);
+  reverse_ready_ = true;
+  if (first_edges_after_ && IsSymmetric(graph_)) {
+    roff_ = graph_.edge_offsets;
+    rfrom_ = graph_.edge_targets;
+    rcost_ = graph_.edge_costs;
+    BuildCostCodes();
+    return;
+  }
   rev_offsets_.assign(n + 1, 0);
   for (uint32_t t : graph_.edge_targets) ++rev_offsets_[t + 1];
   for (size_t v = 0; v < n; ++v) rev_offsets_[v + 1] += rev_offsets_[v];
   rev_from_.resize(graph_.edge_targets.size());
-  rev_edge_.resize(graph_.edge_targets.size());
+  if (!first_edges_after_) rev_edge_.resize(graph_.edge_targets.size());
   rev_cost_.resize(graph_.edge_targets.size());
   std::vector<uint64_t> fill(rev_offsets_.begin(), rev_offsets_.end() - 1);
   for (uint32_t u = 0; u < n; ++u) {
     for (uint64_t e = graph_.edge_offsets[u]; e < graph_.edge_offsets[u + 1]; ++e) {
       const uint64_t slot = fill[graph_.edge_targets[e]]++;
       rev_from_[slot] = u;
-      rev_edge_[slot] = static_cast<uint32_t>(e);
+      if (!first_edges_after_) rev_edge_[slot] = static_cast<uint32_t>(e);
       rev_cost_[slot] = graph_.edge_costs[e];
     }
   }
+  roff_ = rev_offsets_;
+  rfrom_ = rev_from_;
+  rcost_ = rev_cost_;
+  BuildCostCodes();
+}
+
+void DistanceFields::BuildCostCodes() {
+  // Grids have few distinct costs (a step, a diagonal, stairs): a byte per edge instead of a double cuts the
+  // memory each Dijkstra streams through. More than 256 distinct costs: none.
+  cost_table_.clear();
+  rcost_code_.resize(rcost_.size());
+  uint8_t last = 0;
+  for (size_t r = 0; r < rcost_.size(); ++r) {
+    const double c = rcost_[r];
+    if (cost_table_.empty() || cost_table_[last] != c) {
+      size_t i = 0;
+      while (i < cost_table_.size() && cost_table_[i] != c) ++i;
+      if (i == cost_table_.size()) {
+        if (i == 256) {
+          cost_table_.clear();
+          rcost_code_.clear();
+          rcost_code_.shrink_to_fit();
+          return;
+        }
+        cost_table_.push_back(c);
+      }
+      last = static_cast<uint8_t>(i);
+    }
+    rcost_code_[r] = last;
+  }
+}
+
+bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch,
+                         bool record_order, uint32_t* next, const Interrupt* stop) const {
+  const uint64_t* roff = roff_.data();
+  const uint32_t* rfrom = rfrom_.data();
+  const double* rcost = rcost_.data();
+  if (record_order) scratch.order.clear();
+  if (seeds.empty()) return true;
+  if (use_buckets_) {
+    BucketScan scan{roff, rfrom, graph_.num_nodes(), min_cost_, max_cost_, stop};
+    if (!cost_table_.empty()) {
+      const uint8_t* code = rcost_code_.data();
+      const double* table = cost_table_.data();
+      return scan.Run(
+          seeds, d, scratch, record_order, [code, table](uint64_t r) { return table[code[r]]; }, code);
+    }
+    return scan.Run(
+        seeds, d, scratch, record_order, [rcost](uint64_t r) { return rcost[r]; }, rcost);
+  }
+  RadixHeap& heap = scratch.heap;
+  heap.Clear();
+  for (const auto& [value, node] : seeds) {
+    if (value < d[node]) {
+      d[node] = value;
+      heap.Push(value, node);
+    }
+  }
+  const uint32_t* redge = next != nullptr && !rev_edge_.empty() ? rev_edge_.data() : nullptr;
+  uint32_t polls = 0;
+  while (!heap.empty()) {
+    if (stop != nullptr && stop->Poll(polls)) return false;
+    const RadixHeap::Item item = heap.Pop();
+    const uint32_t v = item.id;
+    const double dv = RadixHeap::DoubleOf(item.key);
+    if (dv > d[v]) continue;  // stale: v settled earlier at a smaller distance
+    if (record_order) scratch.order.push_back(v);
+    for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
+      const uint32_t u = rfrom[r];
+      const double du = dv + rcost[r];
+      if (du < d[u]) {
+        d[u] = du;
+        if (redge != nullptr) next[u] = redge[r];
+        heap.Push(du, u);
+      }
+    }
+  }
+  return true;
 }
 
 std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch, const Interrupt* stop) const {
@@ -58,33 +255,26 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   field->next_edge.assign(n, kNoEdge);
   double* d = field->dist.data();
   uint32_t* next = field->next_edge.data();
-  RadixHeap& heap = scratch.heap;
-  heap.Clear();
-  scratch.order.clear();
+  scratch.seeds.clear();
+  for (uint32_t s : sources_[id]) scratch.seeds.push_back({0.0, s});
   scratch.order.reserve(n);
-  for (uint32_t s : sources_[id]) {
-    d[s] = 0.0;
-    heap.Push(0.0, s);
+  if (!Run(scratch.seeds, d, scratch, /*record_order=*/true, first_edges_after_ ? nullptr : next, stop)) {
+    return nullptr;
   }
-  const uint64_t* roff = rev_offsets_.data();
-  const uint32_t* rfrom = rev_from_.data();
-  const uint32_t* redge = rev_edge_.data();
-  const double* rcost = rev_cost_.data();
-  uint32_t polls = 0;
-  while (!heap.empty()) {
-    if (stop != nullptr && stop->Poll(polls)) return nullptr;
-    const RadixHeap::Item item = heap.Pop();
-    const uint32_t v = item.id;
-    const double dv = RadixHeap::DoubleOf(item.key);
-    if (dv > d[v]) continue;  // stale: v settled earlier at a smaller distance
-    scratch.order.push_back(v);
-    for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
-      const uint32_t u = rfrom[r];
-      const double du = dv + rcost[r];
-      if (du < d[u]) {
-        d[u] = du;
-        next[u] = redge[r];
-        heap.Push(du, u);
+  if (first_edges_after_) {
+    // First edges: a forward edge whose target's distance plus its cost gives the node's distance exactly (the
+    // sum Dijkstra formed; costs > 0 make it lead strictly closer). A pass in node order reads the CSR in order.
+    const uint64_t* off = graph_.edge_offsets.data();
+    const uint32_t* to = graph_.edge_targets.data();
+    const double* cost = graph_.edge_costs.data();
+    for (uint32_t u = 0; u < n; ++u) {
+      const double du = d[u];
+      if (du == 0.0 || du == std::numeric_limits<double>::infinity()) continue;
+      for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
+        if (d[to[e]] + cost[e] == du) {
+          next[u] = static_cast<uint32_t>(e);
+          break;
+        }
       }
     }
   }
@@ -105,37 +295,18 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
 }
 
 bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
-                                     const Interrupt* stop) {
-  if (rev_offsets_.empty()) BuildReverse();
+                                     const Interrupt* stop, Workspace* workspace) {
+  if (!reverse_ready_) BuildReverse();
   const size_t n = graph_.num_nodes();
   std::fill(d, d + n, std::numeric_limits<double>::infinity());
-  RadixHeap heap;
+  Workspace local;
+  DijkstraScratch& scratch = workspace != nullptr ? *workspace->scratch_ : *local.scratch_;
+  scratch.seeds.clear();
   for (size_t i = 0; i < nodes.size(); ++i) {
-    if (values[i] < d[nodes[i]]) {
-      d[nodes[i]] = values[i];
-      heap.Push(values[i], nodes[i]);
-    }
+    if (values[i] < std::numeric_limits<double>::infinity()) scratch.seeds.push_back({values[i], nodes[i]});
   }
-  const uint64_t* roff = rev_offsets_.data();
-  const uint32_t* rfrom = rev_from_.data();
-  const double* rcost = rev_cost_.data();
-  uint32_t polls = 0;
-  while (!heap.empty()) {
-    if (stop != nullptr && stop->Poll(polls)) return false;
-    const RadixHeap::Item item = heap.Pop();
-    const uint32_t v = item.id;
-    const double dv = RadixHeap::DoubleOf(item.key);
-    if (dv > d[v]) continue;
-    for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
-      const uint32_t u = rfrom[r];
-      const double du = dv + rcost[r];
-      if (du < d[u]) {
-        d[u] = du;
-        heap.Push(du, u);
-      }
-    }
-  }
-  return true;
+  std::sort(scratch.seeds.begin(), scratch.seeds.end());
+  return Run(scratch.seeds, d, scratch, /*record_order=*/false, nullptr, stop);
 }
 
 const DistanceField& DistanceFields::Get(int id) { return *TryGet(id, nullptr); }
@@ -143,7 +314,7 @@ const DistanceField& DistanceFields::Get(int id) { return *TryGet(id, nullptr); 
 const DistanceField* DistanceFields::TryGet(int id, const Interrupt* stop) {
   if (fields_[id] != nullptr) return fields_[id].get();
   const auto t0 = std::chrono::steady_clock::now();
-  if (rev_offsets_.empty()) BuildReverse();
+  if (!reverse_ready_) BuildReverse();
   DijkstraScratch scratch;
   fields_[id] = Compute(id, scratch, stop);
   if (fields_[id] != nullptr) ++computed_;
@@ -158,7 +329,7 @@ bool DistanceFields::ComputeAll(int threads, const Interrupt* stop) {
   }
   if (todo.empty()) return true;
   const auto t0 = std::chrono::steady_clock::now();
-  if (rev_offsets_.empty()) BuildReverse();
+  if (!reverse_ready_) BuildReverse();
   std::atomic<size_t> next{0};
   std::atomic<size_t> done{0};
   auto work = [&] {
@@ -181,8 +352,8 @@ bool DistanceFields::ComputeAll(int threads, const Interrupt* stop) {
 }
 
 size_t DistanceFields::MemoryBytes() const {
-  size_t bytes =
-      (rev_offsets_.capacity() + rev_cost_.capacity()) * 8 + (rev_from_.capacity() + rev_edge_.capacity()) * 4;
+  size_t bytes = (rev_offsets_.capacity() + rev_cost_.capacity()) * 8 +
+                 (rev_from_.capacity() + rev_edge_.capacity()) * 4 + rcost_code_.capacity();
   for (const auto& s : sources_) bytes += s.capacity() * 4;
   for (const auto& f : fields_) {
     if (f != nullptr) bytes += f->dist.capacity() * 8 + (f->next_edge.capacity() + f->run_end.capacity()) * 4;

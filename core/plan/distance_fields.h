@@ -9,8 +9,10 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
+#include "core/plan/huge_page_allocator.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
 
@@ -20,14 +22,14 @@ inline constexpr uint32_t kNoEdge = std::numeric_limits<uint32_t>::max();
 
 struct DistanceField {
   // Distance to the set; +inf when the set is unreachable.
-  std::vector<double> dist;
+  HugeVector<double> dist;
   // Per node: the CSR index of the first edge on a shortest path to the set; kNoEdge inside the set or when
   // unreachable.
-  std::vector<uint32_t> next_edge;
+  HugeVector<uint32_t> next_edge;
   // Per node v outside the set: the last node u of the longest stretch of the shortest path after v whose nodes
   // all carry the label of v's successor (u = v's successor when the next label differs). A jump walks these
   // stretches, one automaton step each where the state is stable under the label, instead of every node.
-  std::vector<uint32_t> run_end;
+  HugeVector<uint32_t> run_end;
 };
 
 class DistanceFields {
@@ -43,17 +45,31 @@ class DistanceFields {
   const DistanceField* TryGet(int id, const Interrupt* stop);
   // Multi-source Dijkstra toward seeds with initial values: dist[v] = min over seeds i of d(v, nodes[i]) +
   // values[i] (+inf when none is reachable). `dist` has num_nodes entries. Not counted as a field.
-  // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks). False
-  // (and `dist` unusable) when `stop` fired.
+  // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks), with one
+  // `workspace` (reused work arrays; may be null) per thread. False (and `dist` unusable) when `stop` fired.
+  class Workspace {
+   public:
+    Workspace();
+    ~Workspace();
+
+   private:
+    friend class DistanceFields;
+    std::unique_ptr<struct DijkstraScratch> scratch_;
+  };
   bool SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist,
-                       const Interrupt* stop = nullptr);
+                       const Interrupt* stop = nullptr, Workspace* workspace = nullptr);
   void PrepareReverse() {
-    if (rev_offsets_.empty()) BuildReverse();
+    if (!reverse_ready_) BuildReverse();
   }
   // Computes every registered field not computed yet, on up to `threads` threads (fields are independent). False
   // when `stop` fired: the fields finished before it are kept, the others are not.
   bool ComputeAll(int threads, const Interrupt* stop = nullptr);
   bool IsComputed(int id) const { return fields_[id] != nullptr; }
+  // The id of a computed field over exactly `nodes` (sorted, distinct), or -1. Safe while other threads only
+  // read fields (no field is being added or computed).
+  int FindComputed(std::span<const uint32_t> nodes) const;
+  // The graph served as its own reverse (known once a field or PrepareReverse() ran).
+  bool symmetric() const { return reverse_ready_ && rev_offsets_.empty(); }
 
   size_t num_sources() const { return sources_.size(); }
   size_t num_computed() const { return computed_; }
@@ -62,17 +78,34 @@ class DistanceFields {
 
  private:
   void BuildReverse();
+  void BuildCostCodes();
   // Null when `stop` fired.
   std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const Interrupt* stop) const;
+  // Multi-source Dijkstra on the reversed graph from (value, node) seeds in ascending order into `d` (+inf
+  // filled); records the settling order in the scratch when asked, and first edges in `next` only for the
+  // comparison-queue fallback. False when `stop` fired.
+  bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
+           uint32_t* next, const Interrupt* stop) const;
 
   const ProductGraph& graph_;
   std::vector<std::vector<uint32_t>> sources_;
   std::vector<std::unique_ptr<DistanceField>> fields_;
-  // Reversed CSR: for node v, the forward edges u -> v as (u, forward edge index).
+  // Reversed CSR: for node v, the forward edges u -> v as (u, cost, forward edge index). A symmetric graph (every
+  // edge has a twin back at the same cost, as on grids) is its own reverse: the views then point at the graph
+  // and nothing is built.
+  bool reverse_ready_ = false;
+  std::span<const uint64_t> roff_;
+  std::span<const uint32_t> rfrom_;
+  std::span<const double> rcost_;
   std::vector<uint64_t> rev_offsets_;
   std::vector<uint32_t> rev_from_;
-  std::vector<uint32_t> rev_edge_;
-  std::vector<double> rev_cost_;  // the forward edge's cost, stored in reversed order: no indirection in Dijkstra
+  std::vector<uint32_t> rev_edge_;   // built only when costs can be 0 (first edges are then kept during Dijkstra)
+  std::vector<double> rev_cost_;     // the forward edge's cost, stored in reversed order: no indirection in Dijkstra
+  std::vector<uint8_t> rcost_code_;  // per reversed edge: index into cost_table_ (empty: > 256 distinct costs)
+  std::vector<double> cost_table_;
+  double min_cost_ = 0.0, max_cost_ = 0.0;
+  bool use_buckets_ = false;        // edge costs suit a bucket queue (see bucket_queue.h); else a radix heap
+  bool first_edges_after_ = false;  // costs > 0: first edges are found after Dijkstra from the distances
   size_t computed_ = 0;
   double seconds_ = 0.0;
 };

@@ -77,12 +77,13 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
       h->active_mask_.push_back(m);
     }
     h->width_ = used_props.size();
-    h->node_dist_.resize(n * h->width_);
+    std::vector<const double*> columns;
     for (size_t i = 0; i < used_props.size(); ++i) {
       const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
       if (f == nullptr) return stopped(0, 0);
-      for (size_t v = 0; v < n; ++v) h->node_dist_[v * h->width_ + i] = f->dist[v];
+      columns.push_back(f->dist.data());
     }
+    h->FillColumns(columns, n);
   } else {
     std::vector<std::vector<uint32_t>> label_nodes(na);
     for (uint32_t v = 0; v < n; ++v) {
@@ -90,12 +91,13 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
       if (a >= 0) label_nodes[a].push_back(v);
     }
     h->width_ = na;
-    h->node_dist_.resize(n * na);
+    std::vector<const double*> columns;
     for (size_t a = 0; a < na; ++a) {
       const DistanceField* f = fields.TryGet(fields.AddSource(std::move(label_nodes[a])), stop);
       if (f == nullptr) return stopped(0, 0);
-      for (size_t v = 0; v < n; ++v) h->node_dist_[v * na + a] = f->dist[v];
+      columns.push_back(f->dist.data());
     }
+    h->FillColumns(columns, n);
   }
 
   // c_l(a, b) = min over nodes labelled a of D_b.
@@ -141,10 +143,12 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   h->num_nodes_ = n;
   if (stop != nullptr && stop->Stopped()) return stopped(0, 0);
   size_t rows_done = 0, rows_total = 0;
+  const auto t1 = std::chrono::steady_clock::now();
   if (options.product_fields &&
       !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
     return stopped(rows_done, rows_total);
   }
+  h->product_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
 }
@@ -231,6 +235,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
       std::vector<uint32_t> seed_nodes;
       std::vector<double> seed_values;
       std::vector<double> next(n);
+      DistanceFields::Workspace workspace;
       std::unique_lock<std::mutex> lock(mu);
       while (true) {
         cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
@@ -241,7 +246,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
         ++in_flight;
         lock.unlock();
         bool row_stopped = false;
-        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, stop, &row_stopped);
+        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, workspace, stop, &row_stopped);
         lock.lock();
         --in_flight;
         if (row_stopped) {
@@ -266,13 +271,15 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   std::vector<uint32_t> seed_nodes;
   std::vector<double> seed_values;
   std::vector<double> next(n);
+  DistanceFields::Workspace workspace;
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
       if (product_row_[q] < 0) continue;
       bool row_stopped = false;
-      changed |= ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, stop, &row_stopped);
+      changed |=
+          ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, workspace, stop, &row_stopped);
       if (row_stopped) return false;
       if (pass == 0) ++*rows_done;
     }
@@ -283,8 +290,8 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
 
 bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
                                      DistanceFields& fields, std::vector<uint32_t>& seed_nodes,
-                                     std::vector<double>& seed_values, std::vector<double>& next, const Interrupt* stop,
-                                     bool* stopped) {
+                                     std::vector<double>& seed_values, std::vector<double>& next,
+                                     DistanceFields::Workspace& workspace, const Interrupt* stop, bool* stopped) {
   const size_t n = graph.num_nodes();
   seed_nodes.clear();
   seed_values.clear();
@@ -297,13 +304,31 @@ bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, cons
     seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }
   double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
-  if (!fields.SeededDistances(seed_nodes, seed_values, next.data(), stop)) {
+  // Every successor accepting (all seeds 0) over the node set of a field already computed, as for the last step
+  // of a sequence: H_q is that field.
+  const int same = std::all_of(seed_values.begin(), seed_values.end(), [](double x) { return x == 0.0; })
+                       ? fields.FindComputed(seed_nodes)
+                       : -1;
+  if (same >= 0) {
+    const auto& dist = fields.Get(same).dist;
+    std::copy(dist.begin(), dist.end(), next.begin());
+  } else if (!fields.SeededDistances(seed_nodes, seed_values, next.data(), stop, &workspace)) {
     *stopped = true;
     return false;
   }
   if (std::equal(next.begin(), next.end(), row)) return false;
   std::copy(next.begin(), next.end(), row);
   return true;
+}
+
+void LtlHeuristic::FillColumns(std::span<const double* const> columns, size_t n) {
+  // Node-major (one cache line per node for the search); written in node order, reading each column in order.
+  const size_t w = columns.size();
+  node_dist_.resize(n * w);
+  double* out = node_dist_.data();
+  for (size_t v = 0; v < n; ++v) {
+    for (size_t i = 0; i < w; ++i) *out++ = columns[i][v];
+  }
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {

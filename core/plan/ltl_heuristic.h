@@ -27,6 +27,7 @@
 #include "absl/status/statusor.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
+#include "core/plan/huge_page_allocator.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
 #include "core/plan/search_domain.h"
@@ -61,12 +62,14 @@ class LtlHeuristic : public Heuristic {
   // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state).
   double LabelCost(uint32_t label, uint32_t q) const;
   double build_seconds() const { return build_seconds_; }
+  double product_seconds() const { return product_seconds_; }  // of build_seconds(): the per-state fields
   bool has_product_fields() const { return !product_.empty(); }
   size_t MemoryBytes() const;
 
  private:
   LtlHeuristic() = default;
   double Dist(uint32_t node, size_t a) const;
+  void FillColumns(std::span<const double* const> columns, size_t n);
 
   uint32_t num_q_ = 1;
   const AutomatonTable* automaton_ = nullptr;
@@ -75,13 +78,14 @@ class LtlHeuristic : public Heuristic {
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
   size_t width_ = 0;                  // columns of node_dist_
-  std::vector<double> node_dist_;     // [node * width_ + column]: per proposition used, or per active label
+  HugeVector<double> node_dist_;      // [node * width_ + column]: per proposition used, or per active label
   std::vector<double> g_;             // [a * num_q + q]: g(l_a, q)
   std::vector<double> next_cost_;     // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
   std::vector<int32_t> product_row_;  // per q: row of product_ (-1: none)
-  std::vector<double> product_;       // [row * num_nodes + node]: H_q
+  HugeVector<double> product_;        // [row * num_nodes + node]: H_q
   size_t num_nodes_ = 0;
   double build_seconds_ = 0.0;
+  double product_seconds_ = 0.0;
 
   // False when `stop` fired; `*rows_done` counts the fields finished.
   bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
@@ -91,7 +95,7 @@ class LtlHeuristic : public Heuristic {
   // fired.
   bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                          std::vector<uint32_t>& seed_nodes, std::vector<double>& seed_values, std::vector<double>& next,
-                         const Interrupt* stop, bool* stopped);
+                         DistanceFields::Workspace& workspace, const Interrupt* stop, bool* stopped);
 };
 
 }  // namespace sgplan::plan

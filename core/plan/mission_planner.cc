@@ -68,6 +68,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     // Not an error of the request: Plan() reports it per start. Nothing else to precompute.
   }
 
+  p->tables_seconds_ = Seconds(t0);
   p->fields_ = std::make_unique<DistanceFields>(p->graph_);
   for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
 
@@ -108,14 +109,19 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 
   // Everything built so far is freed with `p` on an early return.
   if (stop.Stopped()) return stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
+  const auto t_fields = std::chrono::steady_clock::now();
   if (options.precompute_fields && !p->fields_->ComputeAll(options.field_threads, stop_ptr)) {
     return stop.ToStatus(
         absl::StrCat(p->fields_->num_computed(), " of ", p->fields_->num_sources(), " distance fields"));
   }
+  p->create_fields_seconds_ = Seconds(t_fields);
+  const auto t_ltl = std::chrono::steady_clock::now();
   auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
                                  options.label_distance, *p->fields_, options.ltl, stop_ptr);
   if (!ltl.ok()) return ltl.status();
   p->ltl_ = *std::move(ltl);
+  p->ltl_seconds_ = Seconds(t_ltl);
+  const auto t_llm = std::chrono::steady_clock::now();
 
   // h_LLM: guide cost per (room, automaton state).
   std::vector<int32_t> room_ordinal(scene.num_entities(), -1);
@@ -140,6 +146,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     }
     p->llm_ = std::make_unique<LlmHeuristic>(p->node_room_ordinal_, std::move(cost), p->automaton_, p->ltl_.get());
   }
+  p->llm_seconds_ = Seconds(t_llm);
   p->preprocess_seconds_ = Seconds(t0);
   return p;
 }
@@ -147,6 +154,11 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 PreprocessStats MissionPlanner::preprocess_stats() const {
   PreprocessStats s;
   s.seconds = preprocess_seconds_;
+  s.tables_seconds = tables_seconds_;
+  s.create_fields_seconds = create_fields_seconds_;
+  s.ltl_seconds = ltl_seconds_;
+  s.ltl_product_seconds = ltl_->product_seconds();
+  s.llm_seconds = llm_seconds_;
   s.fields_computed = fields_->num_computed();
   s.fields_seconds = fields_->compute_seconds();
   s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +

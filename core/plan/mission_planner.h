@@ -94,7 +94,14 @@ struct PreprocessStats {
   double seconds = 0.0;         // Create(): tables, proposition fields, h_LTL
   size_t fields_computed = 0;   // so far (lazy jump fields included)
   double fields_seconds = 0.0;  // so far
-  size_t memory_bytes = 0;      // fields + heuristic tables
+  // Create()'s phases (wall time): graph copy and automaton table; distance fields computed up front; h_LTL
+  // (its label-distance columns and label abstraction; its per-state fields); h_LLM's table.
+  double tables_seconds = 0.0;
+  double create_fields_seconds = 0.0;
+  double ltl_seconds = 0.0;
+  double ltl_product_seconds = 0.0;
+  double llm_seconds = 0.0;
+  size_t memory_bytes = 0;  // fields + heuristic tables
   size_t active_labels = 0;
 };
 
@@ -145,6 +152,7 @@ class MissionPlanner {
   std::vector<int> object_targets_, room_targets_, floor_targets_;
   std::vector<uint8_t> object_member_;
   double preprocess_seconds_ = 0.0;
+  double tables_seconds_ = 0.0, create_fields_seconds_ = 0.0, ltl_seconds_ = 0.0, llm_seconds_ = 0.0;
 };
 
 }  // namespace sgplan::plan

@@ -1,0 +1,70 @@
+// Allocator for the planner's large per-node arrays (distance fields, h_LTL tables): blocks of at least 2 MiB are
+// mapped directly and marked for transparent huge pages, so filling a fresh array of a few MiB takes a handful of
+// page faults instead of one per 4 KiB page (page faults dominate preprocessing on virtual machines). Smaller
+// blocks, and systems without madvise(MADV_HUGEPAGE), use operator new. Stateless; any two instances are equal.
+#ifndef SGPLAN_CORE_PLAN_HUGE_PAGE_ALLOCATOR_H_
+#define SGPLAN_CORE_PLAN_HUGE_PAGE_ALLOCATOR_H_
+
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <vector>
+
+namespace sgplan::plan {
+
+namespace huge_pages {
+inline constexpr size_t kHugePage = size_t{2} << 20;
+
+inline void* Allocate(size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  if (bytes >= kHugePage) {
+    // Over-map by one huge page and trim to a 2 MiB aligned range of whole huge pages.
+    const size_t len = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* raw = mmap(nullptr, len + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const uintptr_t start = reinterpret_cast<uintptr_t>(raw);
+    const uintptr_t aligned = (start + kHugePage - 1) / kHugePage * kHugePage;
+    if (aligned > start) munmap(raw, aligned - start);
+    const uintptr_t end = start + len + kHugePage;
+    if (end > aligned + len) munmap(reinterpret_cast<void*>(aligned + len), end - (aligned + len));
+    madvise(reinterpret_cast<void*>(aligned), len, MADV_HUGEPAGE);
+    return reinterpret_cast<void*>(aligned);
+  }
+#endif
+  return ::operator new(bytes);
+}
+
+inline void Free(void* p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  if (bytes >= kHugePage) {
+    munmap(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+    return;
+  }
+#endif
+  ::operator delete(p);
+}
+}  // namespace huge_pages
+
+template <typename T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: allocator rebinding
+  T* allocate(size_t n) { return static_cast<T*>(huge_pages::Allocate(n * sizeof(T))); }
+  void deallocate(T* p, size_t n) { huge_pages::Free(p, n * sizeof(T)); }
+  template <typename U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+};
+
+// A vector whose large buffers live on huge pages.
+template <typename T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_HUGE_PAGE_ALLOCATOR_H_
