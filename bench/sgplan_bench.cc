@@ -7,6 +7,7 @@
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
+//                [--no-scene-cache]
 //                [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
@@ -74,6 +75,7 @@ struct Flags {
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
   bool paper_hltl = false;  // h_LTL without its per-state fields, as in the paper
   int field_threads = 2;    // threads for distance fields and h_LTL's per-state fields
+  bool scene_cache = true;  // share scene-only distance fields between the missions of a scene
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -83,6 +85,10 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     const std::string a = argv[i];
     if (a == "--paper-hltl") {
       f->paper_hltl = true;
+      continue;
+    }
+    if (a == "--no-scene-cache") {
+      f->scene_cache = false;
       continue;
     }
     if (i + 1 >= argc) {
@@ -353,8 +359,9 @@ class Bench {
   int mismatches_ = 0;
 };
 
-sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags) {
+sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags, sgplan::plan::SceneFieldCache* cache) {
   sgplan::plan::MissionPlannerOptions o;
+  o.scene_cache = flags.scene_cache ? cache : nullptr;
   o.ltl.product_fields = !flags.paper_hltl;
   o.field_threads = flags.field_threads;
   o.ltl.threads = flags.field_threads;
@@ -372,7 +379,8 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
                                              const std::string& what,
                                              const std::vector<sgplan::scene::Proposition>& scene_props,
                                              const std::vector<std::string>& props, const sgplan::ltl::Dfa& dfa,
-                                             const sgplan::guide::GuideTable* guide, sgplan::scene::Labeling* labeling,
+                                             const sgplan::guide::GuideTable* guide,
+                                             sgplan::plan::SceneFieldCache* cache, sgplan::scene::Labeling* labeling,
                                              Prep* prep) {
   const auto t0 = Clock::now();
   const double cpu0 = ProcessCpuSeconds();
@@ -381,18 +389,19 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
   *labeling = *std::move(labels);
   prep->labels_s = Since(t0);
   const auto t1 = Clock::now();
-  auto planner = MissionPlanner::Create(scene, *labeling, props, dfa, guide, PlannerOptions(flags));
+  auto planner = MissionPlanner::Create(scene, *labeling, props, dfa, guide, PlannerOptions(flags, cache));
   if (!planner.ok()) Fail(planner.status());
   prep->create_s = Since(t1);
   prep->stats = (*planner)->preprocess_stats();
   const auto& st = prep->stats;
   std::printf(
       "%s: import %.3f s, mission %.3f s = compile %.3f + labels %.3f + create %.3f (tables %.3f, fields %.3f, "
-      "h_LTL %.3f of which per-state %.3f, h_LLM %.3f); CPU %.3f s after compile; %zu distance fields, %zu active "
-      "labels, %.0f MiB\n",
+      "h_LTL %.3f of which per-state %.3f, h_LLM %.3f); CPU %.3f s after compile; %zu distance fields (%zu from the "
+      "scene cache), %zu active labels, %.0f MiB\n",
       what.c_str(), prep->import_s, prep->compile_s + prep->labels_s + prep->create_s, prep->compile_s, prep->labels_s,
       prep->create_s, st.tables_seconds, st.create_fields_seconds, st.ltl_seconds, st.ltl_product_seconds,
-      st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.active_labels, st.memory_bytes / 1048576.0);
+      st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.fields_from_cache, st.active_labels,
+      st.memory_bytes / 1048576.0);
   return *std::move(planner);
 }
 
@@ -420,6 +429,7 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     auto node = sgplan::plan::ResolveStartCell(*scene, c[0], c[1], static_cast<uint64_t>(c[2]));
     starts.push_back({si, node.ok() ? std::optional(*node) : std::nullopt});
   }
+  sgplan::plan::SceneFieldCache cache;  // one per scene, as a server keeps it per loaded scene
   for (int m : flags.missions) {
     const std::string mdir = absl::StrCat(dir, "/missions/", m);
     if (!std::filesystem::exists(mdir)) continue;
@@ -431,7 +441,7 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     prep.compile_s = Since(t1);
     sgplan::scene::Labeling labeling;
     auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " mission ", m), mission->scene_propositions,
-                                mission->propositions, mission->hoa_dfa, &mission->guide, &labeling, &prep);
+                                mission->propositions, mission->hoa_dfa, &mission->guide, &cache, &labeling, &prep);
     bench.RunMission(*scene, name, std::to_string(m), *planner, prep, starts);
   }
 }
@@ -449,6 +459,7 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
   for (int si : flags.starts) {
     starts.push_back({si, static_cast<sgplan::scene::NodeIndex>((scene->num_nodes() - 1) * (2 * si + 1) / 10)});
   }
+  sgplan::plan::SceneFieldCache cache;
   for (int k : flags.generated_goals) {
     if (k < 1 || static_cast<size_t>(k) > objects.size()) continue;
     Prep prep;
@@ -476,7 +487,7 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
     prep.compile_s = Since(t1);
     sgplan::scene::Labeling labeling;
     auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " seq", k), scene_props, props, compiled->dfa,
-                                nullptr, &labeling, &prep);
+                                nullptr, &cache, &labeling, &prep);
     bench.RunMission(*scene, name, absl::StrCat("seq", k), *planner, prep, starts);
   }
 }

@@ -3,6 +3,7 @@ add_library(sgplan_plan STATIC
   amra_star.cc
   automaton_table.cc
   dijkstra_oracle.cc
+  euclidean_distance.cc
   distance_fields.cc
   llm_heuristic.cc
   ltl_heuristic.cc
@@ -13,6 +14,7 @@ add_library(sgplan_plan STATIC
   product_domain.cc
   planner_config.cc
   product_graph.cc
+  scene_field_cache.cc
   start_cell.cc)
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})

@@ -250,38 +250,56 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
 std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch, const Interrupt* stop) const {
   if (stop != nullptr && stop->Stopped()) return nullptr;  // before allocating anything
   const size_t n = graph_.num_nodes();
-  auto field = std::make_unique<DistanceField>();
-  field->dist.assign(n, std::numeric_limits<double>::infinity());
-  field->next_edge.assign(n, kNoEdge);
-  double* d = field->dist.data();
-  uint32_t* next = field->next_edge.data();
-  scratch.seeds.clear();
-  for (uint32_t s : sources_[id]) scratch.seeds.push_back({0.0, s});
-  scratch.order.reserve(n);
-  if (!Run(scratch.seeds, d, scratch, /*record_order=*/true, first_edges_after_ ? nullptr : next, stop)) {
-    return nullptr;
-  }
-  if (first_edges_after_) {
-    // First edges: a forward edge whose target's distance plus its cost gives the node's distance exactly (the
-    // sum Dijkstra formed; costs > 0 make it lead strictly closer). A pass in node order reads the CSR in order.
-    const uint64_t* off = graph_.edge_offsets.data();
-    const uint32_t* to = graph_.edge_targets.data();
-    const double* cost = graph_.edge_costs.data();
-    for (uint32_t u = 0; u < n; ++u) {
-      const double du = d[u];
-      if (du == 0.0 || du == std::numeric_limits<double>::infinity()) continue;
-      for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
-        if (d[to[e]] + cost[e] == du) {
-          next[u] = static_cast<uint32_t>(e);
-          break;
+  std::shared_ptr<const SceneField> shared = cache_ != nullptr ? cache_->Find(sources_[id]) : nullptr;
+  if (shared != nullptr) {
+    cache_hits_.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    auto built = std::make_shared<SceneField>();
+    built->dist.assign(n, std::numeric_limits<double>::infinity());
+    built->next_edge.assign(n, kNoEdge);
+    double* d = built->dist.data();
+    uint32_t* next = built->next_edge.data();
+    scratch.seeds.clear();
+    for (uint32_t s : sources_[id]) scratch.seeds.push_back({0.0, s});
+    scratch.order.reserve(n);
+    if (!Run(scratch.seeds, d, scratch, /*record_order=*/true, first_edges_after_ ? nullptr : next, stop)) {
+      return nullptr;
+    }
+    if (first_edges_after_) {
+      // First edges: a forward edge whose target's distance plus its cost gives the node's distance exactly (the
+      // sum Dijkstra formed; costs > 0 make it lead strictly closer). A pass in node order reads the CSR in order.
+      const uint64_t* off = graph_.edge_offsets.data();
+      const uint32_t* to = graph_.edge_targets.data();
+      const double* cost = graph_.edge_costs.data();
+      for (uint32_t u = 0; u < n; ++u) {
+        const double du = d[u];
+        if (du == 0.0 || du == std::numeric_limits<double>::infinity()) continue;
+        for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
+          if (d[to[e]] + cost[e] == du) {
+            next[u] = static_cast<uint32_t>(e);
+            break;
+          }
         }
       }
     }
+    built->order.assign(scratch.order.begin(), scratch.order.end());
+    if (cache_ != nullptr) cache_->Insert(sources_[id], built);
+    shared = std::move(built);
   }
+  auto field = std::make_unique<DistanceField>();
+  field->dist = shared->dist;
+  field->next_edge = shared->next_edge;
+  FillRunEnds(*field, shared->order);
+  field->scene = std::move(shared);
+  return field;
+}
+
+void DistanceFields::FillRunEnds(DistanceField& field, std::span<const uint32_t> order) const {
   // Stretches of equal labels, in settling order (a node's successor settles before it).
-  field->run_end.assign(n, kNoEdge);
-  uint32_t* run = field->run_end.data();
-  for (uint32_t v : scratch.order) {
+  field.run_end.assign(graph_.num_nodes(), kNoEdge);
+  uint32_t* run = field.run_end.data();
+  const uint32_t* next = field.next_edge.data();
+  for (uint32_t v : order) {
     if (next[v] == kNoEdge) continue;
     const uint32_t w = graph_.edge_targets[next[v]];
     if (next[w] == kNoEdge) {
@@ -291,7 +309,6 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
     const uint32_t x = graph_.edge_targets[next[w]];
     run[v] = graph_.node_label[x] == graph_.node_label[w] ? run[w] : w;
   }
-  return field;
 }
 
 bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
@@ -356,7 +373,7 @@ size_t DistanceFields::MemoryBytes() const {
                  (rev_from_.capacity() + rev_edge_.capacity()) * 4 + rcost_code_.capacity();
   for (const auto& s : sources_) bytes += s.capacity() * 4;
   for (const auto& f : fields_) {
-    if (f != nullptr) bytes += f->dist.capacity() * 8 + (f->next_edge.capacity() + f->run_end.capacity()) * 4;
+    if (f != nullptr) bytes += f->scene->MemoryBytes() + f->run_end.capacity() * 4;
   }
   return bytes;
 }

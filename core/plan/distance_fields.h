@@ -5,6 +5,7 @@
 #ifndef SGPLAN_CORE_PLAN_DISTANCE_FIELDS_H_
 #define SGPLAN_CORE_PLAN_DISTANCE_FIELDS_H_
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -15,21 +16,24 @@
 #include "core/plan/huge_page_allocator.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
+#include "core/plan/scene_field_cache.h"
 
 namespace sgplan::plan {
 
 inline constexpr uint32_t kNoEdge = std::numeric_limits<uint32_t>::max();
 
 struct DistanceField {
-  // Distance to the set; +inf when the set is unreachable.
-  HugeVector<double> dist;
+  // Distance to the set; +inf when the set is unreachable. A view into `scene`.
+  std::span<const double> dist;
   // Per node: the CSR index of the first edge on a shortest path to the set; kNoEdge inside the set or when
-  // unreachable.
-  HugeVector<uint32_t> next_edge;
+  // unreachable. A view into `scene`.
+  std::span<const uint32_t> next_edge;
   // Per node v outside the set: the last node u of the longest stretch of the shortest path after v whose nodes
   // all carry the label of v's successor (u = v's successor when the next label differs). A jump walks these
   // stretches, one automaton step each where the state is stable under the label, instead of every node.
   HugeVector<uint32_t> run_end;
+  // The arrays that depend on the scene alone (shared with a SceneFieldCache and other missions' planners).
+  std::shared_ptr<const SceneField> scene;
 };
 
 class DistanceFields {
@@ -64,6 +68,10 @@ class DistanceFields {
   // Computes every registered field not computed yet, on up to `threads` threads (fields are independent). False
   // when `stop` fired: the fields finished before it are kept, the others are not.
   bool ComputeAll(int threads, const Interrupt* stop = nullptr);
+  // Fields are looked up in (and added to) `cache` (may be null; must outlive this object), which must be bound
+  // to this graph (SceneFieldCache::Bind).
+  void set_cache(SceneFieldCache* cache) { cache_ = cache; }
+  size_t cache_hits() const { return cache_hits_.load(); }
   bool IsComputed(int id) const { return fields_[id] != nullptr; }
   // The id of a computed field over exactly `nodes` (sorted, distinct), or -1. Safe while other threads only
   // read fields (no field is being added or computed).
@@ -71,6 +79,8 @@ class DistanceFields {
   // The graph served as its own reverse (known once a field or PrepareReverse() ran).
   bool symmetric() const { return reverse_ready_ && rev_offsets_.empty(); }
 
+  // The node set of a registered field (sorted, distinct).
+  std::span<const uint32_t> source(int id) const { return sources_[id]; }
   size_t num_sources() const { return sources_.size(); }
   size_t num_computed() const { return computed_; }
   double compute_seconds() const { return seconds_; }
@@ -79,6 +89,7 @@ class DistanceFields {
  private:
   void BuildReverse();
   void BuildCostCodes();
+  void FillRunEnds(DistanceField& field, std::span<const uint32_t> order) const;
   // Null when `stop` fired.
   std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const Interrupt* stop) const;
   // Multi-source Dijkstra on the reversed graph from (value, node) seeds in ascending order into `d` (+inf
@@ -106,6 +117,8 @@ class DistanceFields {
   double min_cost_ = 0.0, max_cost_ = 0.0;
   bool use_buckets_ = false;        // edge costs suit a bucket queue (see bucket_queue.h); else a radix heap
   bool first_edges_after_ = false;  // costs > 0: first edges are found after Dijkstra from the distances
+  SceneFieldCache* cache_ = nullptr;
+  mutable std::atomic<size_t> cache_hits_{0};
   size_t computed_ = 0;
   double seconds_ = 0.0;
 };

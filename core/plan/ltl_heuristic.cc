@@ -57,7 +57,10 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   const size_t na = h->active_.size();
 
   // Distance columns.
-  if (mode == LabelDistance::kPerProposition) {
+  if (mode == LabelDistance::kEuclidean && !options.position) {
+    return absl::InvalidArgumentError("label_distance EUCLIDEAN needs node positions (LtlHeuristicOptions.position)");
+  }
+  if (mode == LabelDistance::kPerProposition || mode == LabelDistance::kEuclidean) {
     uint64_t used = 0;
     for (uint32_t l : h->active_) used |= label_masks[l];
     std::vector<int> used_props;
@@ -78,7 +81,17 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
     }
     h->width_ = used_props.size();
     std::vector<const double*> columns;
+    std::vector<std::vector<double>> euclidean(mode == LabelDistance::kEuclidean ? used_props.size() : 0);
+    const double scale = mode == LabelDistance::kEuclidean ? EuclideanScale(graph, options.position) : 1.0;
     for (size_t i = 0; i < used_props.size(); ++i) {
+      if (mode == LabelDistance::kEuclidean) {
+        if (stop != nullptr && stop->Stopped()) return stopped(0, 0);
+        euclidean[i].resize(n);
+        EuclideanDistances(fields.source(proposition_fields[used_props[i]]), n, options.position, euclidean[i].data());
+        for (double& x : euclidean[i]) x *= scale;
+        columns.push_back(euclidean[i].data());
+        continue;
+      }
       const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
       if (f == nullptr) return stopped(0, 0);
       columns.push_back(f->dist.data());

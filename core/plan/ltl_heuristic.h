@@ -27,6 +27,7 @@
 #include "absl/status/statusor.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
+#include "core/plan/euclidean_distance.h"
 #include "core/plan/huge_page_allocator.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
@@ -34,7 +35,9 @@
 
 namespace sgplan::plan {
 
-enum class LabelDistance { kPerProposition, kPerLabel };
+// kPerProposition / kPerLabel: geodesic (distance fields); kEuclidean: straight-line distance to the nearest node
+// of each proposition (kd-tree, as the paper's reference implementation), scaled to stay below geodesic ones.
+enum class LabelDistance { kPerProposition, kPerLabel, kEuclidean };
 
 struct LtlHeuristicOptions {
   bool product_fields = true;  // build the H_q fields (see above)
@@ -42,6 +45,7 @@ struct LtlHeuristicOptions {
   size_t product_fields_max_bytes = size_t{24} << 20;
   int max_cycle_passes = 4;  // passes over the automaton's cycles (1 suffices for a DAG)
   int threads = 2;           // an acyclic automaton's fields are built in parallel
+  PositionFn position;       // node positions, for LabelDistance::kEuclidean
 };
 
 class LtlHeuristic : public Heuristic {

@@ -70,6 +70,10 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 
   p->tables_seconds_ = Seconds(t0);
   p->fields_ = std::make_unique<DistanceFields>(p->graph_);
+  if (options.scene_cache != nullptr) {
+    if (absl::Status st = options.scene_cache->Bind(p->graph_); !st.ok()) return st;
+    p->fields_->set_cache(options.scene_cache);
+  }
   for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
 
   // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
@@ -116,8 +120,12 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   }
   p->create_fields_seconds_ = Seconds(t_fields);
   const auto t_ltl = std::chrono::steady_clock::now();
+  LtlHeuristicOptions ltl_options = options.ltl;
+  if (options.label_distance == LabelDistance::kEuclidean && !ltl_options.position) {
+    ltl_options.position = [&scene](uint32_t v) { return scene.position(v); };
+  }
   auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_, options.ltl, stop_ptr);
+                                 options.label_distance, *p->fields_, ltl_options, stop_ptr);
   if (!ltl.ok()) return ltl.status();
   p->ltl_ = *std::move(ltl);
   p->ltl_seconds_ = Seconds(t_ltl);
@@ -161,6 +169,7 @@ PreprocessStats MissionPlanner::preprocess_stats() const {
   s.llm_seconds = llm_seconds_;
   s.fields_computed = fields_->num_computed();
   s.fields_seconds = fields_->compute_seconds();
+  s.fields_from_cache = fields_->cache_hits();
   s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +
                    node_room_ordinal_.capacity() * 4 + object_member_.capacity();
   s.active_labels = ltl_->num_active_labels();

@@ -49,7 +49,10 @@ struct MissionPlannerOptions {
   // Create() stops (on every field thread, within about a millisecond) when *cancel turns true or after
   // time_limit_s (0 = none), with CancelledError / DeadlineExceededError naming how far it got.
   const std::atomic<bool>* cancel = nullptr;
-  double time_limit_s = 0.0;
+  double time_limit_s =
+      0.0;  // Distance fields shared with the other missions on the same scene (may be null; one cache per scene; it
+  // must outlive the planner). Fields found there are copied, new ones added.
+  SceneFieldCache* scene_cache = nullptr;
 };
 
 struct PlanOptions {
@@ -103,6 +106,7 @@ struct PreprocessStats {
   double llm_seconds = 0.0;
   size_t memory_bytes = 0;  // fields + heuristic tables
   size_t active_labels = 0;
+  size_t fields_from_cache = 0;  // of fields_computed: copied from the scene cache
 };
 
 class MissionPlanner {

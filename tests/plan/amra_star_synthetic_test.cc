@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
+
 #include "core/plan/amra_star.h"
 #include "core/plan/dijkstra_oracle.h"
 #include "core/plan/distance_fields.h"
@@ -45,14 +47,26 @@ struct Fixture {
   std::unique_ptr<LtlHeuristic> ltl;
   std::unique_ptr<LlmHeuristic> llm;
   std::unique_ptr<ProductDomain> domain;
+  std::vector<Eigen::Vector3d> positions;
 
-  explicit Fixture(SyntheticScene s, LabelDistance mode = LabelDistance::kPerProposition) : scene(std::move(s)) {
+  explicit Fixture(SyntheticScene s, LabelDistance mode = LabelDistance::kPerProposition, bool product_fields = true)
+      : scene(std::move(s)) {
     graph = scene.Graph();
     EXPECT_TRUE(graph.Validate().ok());
     automaton = testing::SequenceAvoidTable(scene);
     fields = std::make_unique<DistanceFields>(graph);
     for (const auto& nodes : scene.prop_nodes) prop_fields.push_back(fields->AddSource(nodes));
-    ltl = *LtlHeuristic::Build(graph, automaton, scene.label_mask, prop_fields, mode, *fields);
+    LtlHeuristicOptions options;
+    options.product_fields = product_fields;
+    // Cell centres 0.1 apart, as the edge costs assume: straight lines are exact lower bounds.
+    positions.resize(graph.num_nodes());
+    for (int r = 0; r < scene.rows; ++r) {
+      for (int c = 0; c < scene.cols; ++c) {
+        if (scene.cell_node[r * scene.cols + c] >= 0) positions[scene.Node(r, c)] = {0.1 * r, 0.1 * c, 0.0};
+      }
+    }
+    options.position = [this](uint32_t v) { return positions[v]; };
+    ltl = *LtlHeuristic::Build(graph, automaton, scene.label_mask, prop_fields, mode, *fields, options);
     // Guide costs per (quadrant, q): a made-up but informative guess.
     std::vector<double> guide(4 * automaton.num_states, std::nan(""));
     for (int room = 0; room < 4; ++room) {
@@ -126,8 +140,14 @@ TEST(AmraStarSyntheticTest, EveryConfigurationReachesTheOracleOptimumWithAValidM
 }
 
 TEST(AmraStarSyntheticTest, LtlHeuristicIsConsistentOnEveryEdgeAndAdmissibleAtTheStart) {
-  for (LabelDistance mode : {LabelDistance::kPerProposition, LabelDistance::kPerLabel}) {
-    Fixture f(MissionScene(), mode);
+  for (const auto& [mode, product_fields] :
+       std::vector<std::pair<LabelDistance, bool>>{{LabelDistance::kPerProposition, true},
+                                                   {LabelDistance::kPerLabel, true},
+                                                   {LabelDistance::kEuclidean, true},
+                                                   {LabelDistance::kPerProposition, false},
+                                                   {LabelDistance::kEuclidean, false}}) {
+    SCOPED_TRACE(absl::StrCat("label distance ", static_cast<int>(mode), ", per-state fields ", product_fields));
+    Fixture f(MissionScene(), mode, product_fields);
     size_t checked = 0;
     for (uint32_t v = 0; v < f.graph.num_nodes(); ++v) {
       for (uint32_t q = 0; q < f.automaton.num_states; ++q) {
@@ -152,6 +172,22 @@ TEST(AmraStarSyntheticTest, LtlHeuristicIsConsistentOnEveryEdgeAndAdmissibleAtTh
     EXPECT_LE(h0, oracle.cost);
     EXPECT_GT(h0, 0.5 * oracle.cost);  // informative, not trivially zero
   }
+}
+
+TEST(AmraStarSyntheticTest, EuclideanLabelDistancesBoundGeodesicOnesFromBelow) {
+  // The label abstraction alone: with the per-state fields both reach the same (tighter) values.
+  Fixture geodesic(MissionScene(), LabelDistance::kPerProposition, false);
+  Fixture euclidean(MissionScene(), LabelDistance::kEuclidean, false);
+  size_t weaker = 0;
+  for (uint32_t v = 0; v < geodesic.graph.num_nodes(); ++v) {
+    for (uint32_t q = 0; q < geodesic.automaton.num_states; ++q) {
+      if (geodesic.automaton.dead[q]) continue;
+      const double g = geodesic.ltl->NodeValue(v, q), e = euclidean.ltl->NodeValue(v, q);
+      ASSERT_LE(e, g * (1 + 1e-12)) << "node " << v << " q " << q;
+      weaker += e < g * (1 - 1e-9);
+    }
+  }
+  EXPECT_GT(weaker, 0u);  // the wall makes straight lines shorter somewhere
 }
 
 TEST(AmraStarSyntheticTest, PerLabelDistancesAreAtLeastAsStrongAsPerProposition) {

@@ -1,0 +1,95 @@
+#include "core/plan/euclidean_distance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace sgplan::plan {
+namespace {
+
+constexpr int kLeaf = 8;
+
+// Implicit kd-tree: points reordered so node [lo, hi) splits at mid = (lo + hi) / 2 on axis depth % 3.
+class KdTree {
+ public:
+  explicit KdTree(std::vector<Eigen::Vector3d> points) : p_(std::move(points)) { Build(0, p_.size(), 0); }
+
+  // Squared distance to the nearest point, given an upper bound `best2` (squared).
+  double Nearest2(const Eigen::Vector3d& q, double best2) const {
+    Search(q, 0, p_.size(), 0, best2);
+    return best2;
+  }
+
+ private:
+  void Build(size_t lo, size_t hi, int depth) {
+    if (hi - lo <= kLeaf) return;
+    const size_t mid = (lo + hi) / 2;
+    const int axis = depth % 3;
+    std::nth_element(p_.begin() + lo, p_.begin() + mid, p_.begin() + hi,
+                     [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[axis] < b[axis]; });
+    Build(lo, mid, depth + 1);
+    Build(mid + 1, hi, depth + 1);
+  }
+
+  void Search(const Eigen::Vector3d& q, size_t lo, size_t hi, int depth, double& best2) const {
+    if (hi - lo <= kLeaf) {
+      for (size_t i = lo; i < hi; ++i) best2 = std::min(best2, (p_[i] - q).squaredNorm());
+      return;
+    }
+    const size_t mid = (lo + hi) / 2;
+    const int axis = depth % 3;
+    best2 = std::min(best2, (p_[mid] - q).squaredNorm());
+    const double delta = q[axis] - p_[mid][axis];
+    if (delta < 0) {
+      Search(q, lo, mid, depth + 1, best2);
+      if (delta * delta < best2) Search(q, mid + 1, hi, depth + 1, best2);
+    } else {
+      Search(q, mid + 1, hi, depth + 1, best2);
+      if (delta * delta < best2) Search(q, lo, mid, depth + 1, best2);
+    }
+  }
+
+  std::vector<Eigen::Vector3d> p_;
+};
+
+}  // namespace
+
+void EuclideanDistances(std::span<const uint32_t> set, size_t num_nodes, const PositionFn& position, double* out) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (set.empty()) {
+    std::fill(out, out + num_nodes, kInf);
+    return;
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(set.size());
+  for (uint32_t s : set) points.push_back(position(s));
+  const KdTree tree(std::move(points));
+  // Consecutive nodes are usually close: the previous answer plus the step bounds the next one and prunes the
+  // search from the start.
+  Eigen::Vector3d prev = position(0);
+  double prev_d = std::sqrt(tree.Nearest2(prev, kInf));
+  for (size_t v = 0; v < num_nodes; ++v) {
+    const Eigen::Vector3d q = position(static_cast<uint32_t>(v));
+    const double bound = prev_d + (q - prev).norm();
+    const double d = std::sqrt(tree.Nearest2(q, bound * bound * (1.0 + 1e-12) + 1e-300));
+    out[v] = d;
+    prev = q;
+    prev_d = d;
+  }
+}
+
+double EuclideanScale(const ProductGraph& graph, const PositionFn& position) {
+  double scale = 1.0;
+  const size_t n = graph.num_nodes();
+  for (uint32_t u = 0; u < n; ++u) {
+    const Eigen::Vector3d pu = position(u);
+    for (uint64_t e = graph.edge_offsets[u]; e < graph.edge_offsets[u + 1]; ++e) {
+      const double len = (position(graph.edge_targets[e]) - pu).norm();
+      if (len > 0.0) scale = std::min(scale, graph.edge_costs[e] / len);
+    }
+  }
+  return scale;
+}
+
+}  // namespace sgplan::plan
