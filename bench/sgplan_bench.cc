@@ -7,7 +7,7 @@
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
-//                [--no-scene-cache]
+//                [--no-scene-cache] [--label-distances geodesic,euclidean]
 //                [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
@@ -76,6 +76,8 @@ struct Flags {
   bool paper_hltl = false;  // h_LTL without its per-state fields, as in the paper
   int field_threads = 2;    // threads for distance fields and h_LTL's per-state fields
   bool scene_cache = true;  // share scene-only distance fields between the missions of a scene
+  // h_LTL label distances to compare (one planner per mission and mode; configs get a "+euc" suffix).
+  std::vector<sgplan::plan::LabelDistance> label_distances = {sgplan::plan::LabelDistance::kPerProposition};
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -152,6 +154,18 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
         std::fprintf(stderr, "sgplan-bench: --field-threads: '%s' is not an integer >= 1\n", v.c_str());
         return false;
       }
+    } else if (a == "--label-distances") {
+      f->label_distances.clear();
+      for (const std::string& s : items) {
+        if (s == "geodesic") {
+          f->label_distances.push_back(sgplan::plan::LabelDistance::kPerProposition);
+        } else if (s == "euclidean") {
+          f->label_distances.push_back(sgplan::plan::LabelDistance::kEuclidean);
+        } else {
+          std::fprintf(stderr, "sgplan-bench: --label-distances: '%s' is not geodesic or euclidean\n", s.c_str());
+          return false;
+        }
+      }
     } else if (a == "--json") {
       f->json_path = v;
     } else if (a == "--data") {
@@ -227,7 +241,8 @@ class Bench {
   // Runs every start and config of one mission; false on a cost mismatch.
   void RunMission(const sgplan::scene::SceneGraph& scene, const std::string& scene_name, const std::string& mission,
                   MissionPlanner& planner, const Prep& prep,
-                  const std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>>& starts) {
+                  const std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>>& starts,
+                  const std::string& config_suffix = "") {
     for (const auto& [si, start] : starts) {
       Row base;
       base.scene = scene_name;
@@ -259,7 +274,7 @@ class Bench {
       base.oracle_settled = oracle.settled;
       for (PlannerConfig config : flags_.configs) {
         Row r = base;
-        r.config = std::string(sgplan::plan::PlannerConfigName(config));
+        r.config = absl::StrCat(sgplan::plan::PlannerConfigName(config), config_suffix);
         sgplan::plan::PlanOptions opt;
         opt.config = config;
         opt.time_limit_s = flags_.time_limit_s;
@@ -359,8 +374,10 @@ class Bench {
   int mismatches_ = 0;
 };
 
-sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags, sgplan::plan::SceneFieldCache* cache) {
+sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags, sgplan::plan::SceneFieldCache* cache,
+                                                   sgplan::plan::LabelDistance mode) {
   sgplan::plan::MissionPlannerOptions o;
+  o.label_distance = mode;
   o.scene_cache = flags.scene_cache ? cache : nullptr;
   o.ltl.product_fields = !flags.paper_hltl;
   o.field_threads = flags.field_threads;
@@ -380,8 +397,8 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
                                              const std::vector<sgplan::scene::Proposition>& scene_props,
                                              const std::vector<std::string>& props, const sgplan::ltl::Dfa& dfa,
                                              const sgplan::guide::GuideTable* guide,
-                                             sgplan::plan::SceneFieldCache* cache, sgplan::scene::Labeling* labeling,
-                                             Prep* prep) {
+                                             sgplan::plan::SceneFieldCache* cache, sgplan::plan::LabelDistance mode,
+                                             sgplan::scene::Labeling* labeling, Prep* prep) {
   const auto t0 = Clock::now();
   const double cpu0 = ProcessCpuSeconds();
   auto labels = sgplan::scene::ComputeLabeling(scene, scene_props);
@@ -389,7 +406,7 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
   *labeling = *std::move(labels);
   prep->labels_s = Since(t0);
   const auto t1 = Clock::now();
-  auto planner = MissionPlanner::Create(scene, *labeling, props, dfa, guide, PlannerOptions(flags, cache));
+  auto planner = MissionPlanner::Create(scene, *labeling, props, dfa, guide, PlannerOptions(flags, cache, mode));
   if (!planner.ok()) Fail(planner.status());
   prep->create_s = Since(t1);
   prep->stats = (*planner)->preprocess_stats();
@@ -439,10 +456,14 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     auto mission = sgplan::plan::LoadPaperMission(mdir, m);
     if (!mission.ok()) Fail(mission.status());
     prep.compile_s = Since(t1);
-    sgplan::scene::Labeling labeling;
-    auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " mission ", m), mission->scene_propositions,
-                                mission->propositions, mission->hoa_dfa, &mission->guide, &cache, &labeling, &prep);
-    bench.RunMission(*scene, name, std::to_string(m), *planner, prep, starts);
+    for (sgplan::plan::LabelDistance mode : flags.label_distances) {
+      const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
+      sgplan::scene::Labeling labeling;
+      auto planner =
+          BuildPlanner(flags, *scene, absl::StrCat(name, " mission ", m, suffix), mission->scene_propositions,
+                       mission->propositions, mission->hoa_dfa, &mission->guide, &cache, mode, &labeling, &prep);
+      bench.RunMission(*scene, name, std::to_string(m), *planner, prep, starts, suffix);
+    }
   }
 }
 
@@ -485,10 +506,13 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
       scene_props.push_back(*prop);
     }
     prep.compile_s = Since(t1);
-    sgplan::scene::Labeling labeling;
-    auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " seq", k), scene_props, props, compiled->dfa,
-                                nullptr, &cache, &labeling, &prep);
-    bench.RunMission(*scene, name, absl::StrCat("seq", k), *planner, prep, starts);
+    for (sgplan::plan::LabelDistance mode : flags.label_distances) {
+      const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
+      sgplan::scene::Labeling labeling;
+      auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " seq", k, suffix), scene_props, props,
+                                  compiled->dfa, nullptr, &cache, mode, &labeling, &prep);
+      bench.RunMission(*scene, name, absl::StrCat("seq", k), *planner, prep, starts, suffix);
+    }
   }
 }
 

@@ -256,7 +256,12 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   } else {
     auto built = std::make_shared<SceneField>();
     built->dist.assign(n, std::numeric_limits<double>::infinity());
-    built->next_edge.assign(n, kNoEdge);
+    // Filled by the first-edge pass below, or by Dijkstra itself (the fallback) from kNoEdge.
+    if (first_edges_after_) {
+      built->next_edge.resize(n);
+    } else {
+      built->next_edge.assign(n, kNoEdge);
+    }
     double* d = built->dist.data();
     uint32_t* next = built->next_edge.data();
     scratch.seeds.clear();
@@ -273,6 +278,7 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
       const double* cost = graph_.edge_costs.data();
       for (uint32_t u = 0; u < n; ++u) {
         const double du = d[u];
+        next[u] = kNoEdge;
         if (du == 0.0 || du == std::numeric_limits<double>::infinity()) continue;
         for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
           if (d[to[e]] + cost[e] == du) {

@@ -10,47 +10,58 @@ namespace {
 
 constexpr int kLeaf = 8;
 
-// Implicit kd-tree: points reordered so node [lo, hi) splits at mid = (lo + hi) / 2 on axis depth % 3.
+// Implicit kd-tree: points reordered so range [lo, hi) splits at mid = (lo + hi) / 2 on the axis of the range's
+// largest extent, kept in axis_[mid] (a fixed axis cycle would split flat floors on z and visit both halves).
 class KdTree {
  public:
-  explicit KdTree(std::vector<Eigen::Vector3d> points) : p_(std::move(points)) { Build(0, p_.size(), 0); }
+  explicit KdTree(std::vector<Eigen::Vector3d> points) : p_(std::move(points)), axis_(p_.size(), 0) {
+    Build(0, p_.size());
+  }
 
   // Squared distance to the nearest point, given an upper bound `best2` (squared).
   double Nearest2(const Eigen::Vector3d& q, double best2) const {
-    Search(q, 0, p_.size(), 0, best2);
+    Search(q, 0, p_.size(), best2);
     return best2;
   }
 
  private:
-  void Build(size_t lo, size_t hi, int depth) {
+  void Build(size_t lo, size_t hi) {
     if (hi - lo <= kLeaf) return;
+    Eigen::Vector3d min = p_[lo], max = p_[lo];
+    for (size_t i = lo + 1; i < hi; ++i) {
+      min = min.cwiseMin(p_[i]);
+      max = max.cwiseMax(p_[i]);
+    }
+    int axis = 0;
+    (max - min).maxCoeff(&axis);
     const size_t mid = (lo + hi) / 2;
-    const int axis = depth % 3;
     std::nth_element(p_.begin() + lo, p_.begin() + mid, p_.begin() + hi,
                      [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[axis] < b[axis]; });
-    Build(lo, mid, depth + 1);
-    Build(mid + 1, hi, depth + 1);
+    axis_[mid] = static_cast<uint8_t>(axis);
+    Build(lo, mid);
+    Build(mid + 1, hi);
   }
 
-  void Search(const Eigen::Vector3d& q, size_t lo, size_t hi, int depth, double& best2) const {
+  void Search(const Eigen::Vector3d& q, size_t lo, size_t hi, double& best2) const {
     if (hi - lo <= kLeaf) {
       for (size_t i = lo; i < hi; ++i) best2 = std::min(best2, (p_[i] - q).squaredNorm());
       return;
     }
     const size_t mid = (lo + hi) / 2;
-    const int axis = depth % 3;
+    const int axis = axis_[mid];
     best2 = std::min(best2, (p_[mid] - q).squaredNorm());
     const double delta = q[axis] - p_[mid][axis];
     if (delta < 0) {
-      Search(q, lo, mid, depth + 1, best2);
-      if (delta * delta < best2) Search(q, mid + 1, hi, depth + 1, best2);
+      Search(q, lo, mid, best2);
+      if (delta * delta < best2) Search(q, mid + 1, hi, best2);
     } else {
-      Search(q, mid + 1, hi, depth + 1, best2);
-      if (delta * delta < best2) Search(q, lo, mid, depth + 1, best2);
+      Search(q, mid + 1, hi, best2);
+      if (delta * delta < best2) Search(q, lo, mid, best2);
     }
   }
 
   std::vector<Eigen::Vector3d> p_;
+  std::vector<uint8_t> axis_;
 };
 
 }  // namespace

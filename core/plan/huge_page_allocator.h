@@ -1,7 +1,9 @@
 // Allocator for the planner's large per-node arrays (distance fields, h_LTL tables): blocks of at least 2 MiB are
 // mapped directly and marked for transparent huge pages, so filling a fresh array of a few MiB takes a handful of
 // page faults instead of one per 4 KiB page (page faults dominate preprocessing on virtual machines). Smaller
-// blocks, and systems without madvise(MADV_HUGEPAGE), use operator new. Stateless; any two instances are equal.
+// blocks, and systems without madvise(MADV_HUGEPAGE), use operator new. Blocks come zeroed (fresh mappings are)
+// and resize() default-initialises, so a zero-filled array costs no pass of its own. Stateless; any two instances
+// are equal.
 #ifndef SGPLAN_CORE_PLAN_HUGE_PAGE_ALLOCATOR_H_
 #define SGPLAN_CORE_PLAN_HUGE_PAGE_ALLOCATOR_H_
 
@@ -9,7 +11,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace sgplan::plan {
@@ -33,7 +38,9 @@ inline void* Allocate(size_t bytes) {
     return reinterpret_cast<void*>(aligned);
   }
 #endif
-  return ::operator new(bytes);
+  void* p = ::operator new(bytes);
+  std::memset(p, 0, bytes);
+  return p;
 }
 
 inline void Free(void* p, size_t bytes) {
@@ -49,12 +56,22 @@ inline void Free(void* p, size_t bytes) {
 
 template <typename T>
 struct HugePageAllocator {
+  static_assert(std::is_trivial_v<T>, "zeroed blocks stand for value-initialised trivial elements only");
   using value_type = T;
   HugePageAllocator() = default;
   template <typename U>
   HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: allocator rebinding
   T* allocate(size_t n) { return static_cast<T*>(huge_pages::Allocate(n * sizeof(T))); }
   void deallocate(T* p, size_t n) { huge_pages::Free(p, n * sizeof(T)); }
+  // Default-initialisation: the zeroed block already holds value-initialised trivial types.
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <typename U>
   bool operator==(const HugePageAllocator<U>&) const {
     return true;

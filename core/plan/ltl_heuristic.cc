@@ -223,7 +223,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
       stack.pop_back();
     }
   }
-  product_.assign(budget_rows * n, 0.0);  // 0: a lower bound every pass raises
+  product_.resize(budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
   if (!cyclic && options.threads > 1 && order.size() > 1) {
     // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
