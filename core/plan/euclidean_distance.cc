@@ -11,10 +11,12 @@ namespace {
 constexpr int kLeaf = 8;
 
 // Implicit kd-tree: points reordered so range [lo, hi) splits at mid = (lo + hi) / 2 on the axis of the range's
-// largest extent, kept in axis_[mid] (a fixed axis cycle would split flat floors on z and visit both halves).
+// largest extent, kept in axis_[mid] (a fixed axis cycle would split flat floors on z and visit both halves), with
+// the range's bounding box to prune whole ranges.
 class KdTree {
  public:
-  explicit KdTree(std::vector<Eigen::Vector3d> points) : p_(std::move(points)), axis_(p_.size(), 0) {
+  explicit KdTree(std::vector<Eigen::Vector3d> points)
+      : p_(std::move(points)), axis_(p_.size(), 0), box_min_(p_.size()), box_max_(p_.size()) {
     Build(0, p_.size());
   }
 
@@ -35,6 +37,8 @@ class KdTree {
     int axis = 0;
     (max - min).maxCoeff(&axis);
     const size_t mid = (lo + hi) / 2;
+    box_min_[mid] = min;
+    box_max_[mid] = max;
     std::nth_element(p_.begin() + lo, p_.begin() + mid, p_.begin() + hi,
                      [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[axis] < b[axis]; });
     axis_[mid] = static_cast<uint8_t>(axis);
@@ -48,6 +52,9 @@ class KdTree {
       return;
     }
     const size_t mid = (lo + hi) / 2;
+    // Whole range farther than the best so far (its bounding box): nothing to find.
+    const Eigen::Vector3d outside = (box_min_[mid] - q).cwiseMax(q - box_max_[mid]).cwiseMax(0.0);
+    if (outside.squaredNorm() >= best2) return;
     const int axis = axis_[mid];
     best2 = std::min(best2, (p_[mid] - q).squaredNorm());
     const double delta = q[axis] - p_[mid][axis];
@@ -62,6 +69,7 @@ class KdTree {
 
   std::vector<Eigen::Vector3d> p_;
   std::vector<uint8_t> axis_;
+  std::vector<Eigen::Vector3d> box_min_, box_max_;  // per range, at its mid index
 };
 
 }  // namespace
