@@ -288,14 +288,18 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
         }
       }
     }
-    built->order.assign(scratch.order.begin(), scratch.order.end());
-    if (cache_ != nullptr) cache_->Insert(sources_[id], built);
+    // The settling order is kept only for other missions (their label stretches); without a cache it is dropped.
+    if (cache_ != nullptr) {
+      built->order.assign(scratch.order.begin(), scratch.order.end());
+      cache_->Insert(sources_[id], built);
+    }
     shared = std::move(built);
   }
   auto field = std::make_unique<DistanceField>();
   field->dist = shared->dist;
   field->next_edge = shared->next_edge;
-  FillRunEnds(*field, shared->order);
+  FillRunEnds(*field,
+              cache_ != nullptr ? std::span<const uint32_t>(shared->order) : std::span<const uint32_t>(scratch.order));
   field->scene = std::move(shared);
   return field;
 }
