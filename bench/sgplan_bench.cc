@@ -7,7 +7,7 @@
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
-//                [--no-scene-cache] [--label-distances geodesic,euclidean]
+//                [--no-scene-cache] [--label-distances geodesic,euclidean] [--hltl-budget-mib N]
 //                [--json FILE] [--data DIR]
 #include <sys/resource.h>
 #include <time.h>
@@ -73,9 +73,10 @@ struct Flags {
   std::vector<int> generated_goals = {2, 4, 8};
   double time_limit_s = 120.0;
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
-  bool paper_hltl = false;  // h_LTL without its per-state fields, as in the paper
-  int field_threads = 2;    // threads for distance fields and h_LTL's per-state fields
-  bool scene_cache = true;  // share scene-only distance fields between the missions of a scene
+  bool paper_hltl = false;   // h_LTL without its per-state fields, as in the paper
+  int field_threads = 2;     // threads for distance fields and h_LTL's per-state fields
+  int hltl_budget_mib = -1;  // h_LTL per-state fields' memory budget; -1: the planner's default
+  bool scene_cache = true;   // share scene-only distance fields between the missions of a scene
   // h_LTL label distances to compare (one planner per mission and mode; configs get a "+euc" suffix).
   std::vector<sgplan::plan::LabelDistance> label_distances = {sgplan::plan::LabelDistance::kPerProposition};
   std::string json_path;
@@ -147,6 +148,11 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     } else if (a == "--decay") {
       if (!absl::SimpleAtod(v, &f->decay) || !(f->decay > 0.0 && f->decay < 1.0)) {
         std::fprintf(stderr, "sgplan-bench: --decay: '%s' is not in (0, 1)\n", v.c_str());
+        return false;
+      }
+    } else if (a == "--hltl-budget-mib") {
+      if (!absl::SimpleAtoi(v, &f->hltl_budget_mib) || f->hltl_budget_mib < 0) {
+        std::fprintf(stderr, "sgplan-bench: --hltl-budget-mib: '%s' is not an integer >= 0\n", v.c_str());
         return false;
       }
     } else if (a == "--field-threads") {
@@ -381,6 +387,7 @@ sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags, sgplan::p
   o.scene_cache = flags.scene_cache ? cache : nullptr;
   o.ltl.product_fields = !flags.paper_hltl;
   o.field_threads = flags.field_threads;
+  if (flags.hltl_budget_mib >= 0) o.ltl.product_fields_max_bytes = static_cast<size_t>(flags.hltl_budget_mib) << 20;
   o.ltl.threads = flags.field_threads;
   return o;
 }
