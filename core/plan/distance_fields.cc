@@ -280,10 +280,14 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
         const double du = d[u];
         next[u] = kNoEdge;
         if (du == 0.0 || du == std::numeric_limits<double>::infinity()) continue;
+        // Among equally short ways on, the one through the closest neighbour: the neighbour an exactly ordered
+        // Dijkstra settles first, so paths keep the shape a heap-based search gives them (diagonals first).
+        double best = std::numeric_limits<double>::infinity();
         for (uint64_t e = off[u]; e < off[u + 1]; ++e) {
-          if (d[to[e]] + cost[e] == du) {
+          const double dt = d[to[e]];
+          if (dt + cost[e] == du && dt < best) {
+            best = dt;
             next[u] = static_cast<uint32_t>(e);
-            break;
           }
         }
       }
