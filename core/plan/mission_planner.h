@@ -49,9 +49,9 @@ struct MissionPlannerOptions {
   // Create() stops (on every field thread, within about a millisecond) when *cancel turns true or after
   // time_limit_s (0 = none), with CancelledError / DeadlineExceededError naming how far it got.
   const std::atomic<bool>* cancel = nullptr;
-  double time_limit_s =
-      0.0;  // Distance fields shared with the other missions on the same scene (may be null; one cache per scene; it
-  // must outlive the planner). Fields found there are copied, new ones added.
+  double time_limit_s = 0.0;
+  // Distance fields shared with the other missions on the same scene (may be null; one cache per scene; it must
+  // outlive the planner and be destroyed with its scene). Fields found there are shared, new ones added.
   SceneFieldCache* scene_cache = nullptr;
 };
 

@@ -2,7 +2,8 @@
 // set's distances, first edges and settling order do not depend on the mission (its labels only shape the
 // per-mission run_end stretches, rebuilt from the cached order). A mission's rooms, floors and reach targets
 // recur across missions, so the second mission on a scene pays only for what is new. Bounded by a memory budget
-// (least recently used fields go first); thread-safe; bound to the first graph it serves (by its arrays' identity).
+// (least recently used fields go first); thread-safe; bound to the first graph it serves (by its arrays' identity),
+// so it must be destroyed with its scene (a new scene at the same address would be taken for the old one).
 #ifndef SGPLAN_CORE_PLAN_SCENE_FIELD_CACHE_H_
 #define SGPLAN_CORE_PLAN_SCENE_FIELD_CACHE_H_
 
