@@ -68,7 +68,12 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     // Not an error of the request: Plan() reports it per start. Nothing else to precompute.
   }
 
+  p->tables_seconds_ = Seconds(t0);
   p->fields_ = std::make_unique<DistanceFields>(p->graph_);
+  if (options.scene_cache != nullptr) {
+    if (absl::Status st = options.scene_cache->Bind(p->graph_); !st.ok()) return st;
+    p->fields_->set_cache(options.scene_cache);
+  }
   for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
 
   // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
@@ -108,14 +113,23 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 
   // Everything built so far is freed with `p` on an early return.
   if (stop.Stopped()) return stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
+  const auto t_fields = std::chrono::steady_clock::now();
   if (options.precompute_fields && !p->fields_->ComputeAll(options.field_threads, stop_ptr)) {
     return stop.ToStatus(
         absl::StrCat(p->fields_->num_computed(), " of ", p->fields_->num_sources(), " distance fields"));
   }
+  p->create_fields_seconds_ = Seconds(t_fields);
+  const auto t_ltl = std::chrono::steady_clock::now();
+  LtlHeuristicOptions ltl_options = options.ltl;
+  if (options.label_distance == LabelDistance::kEuclidean && !ltl_options.position) {
+    ltl_options.position = [&scene](uint32_t v) { return scene.position(v); };
+  }
   auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_, options.ltl, stop_ptr);
+                                 options.label_distance, *p->fields_, ltl_options, stop_ptr);
   if (!ltl.ok()) return ltl.status();
   p->ltl_ = *std::move(ltl);
+  p->ltl_seconds_ = Seconds(t_ltl);
+  const auto t_llm = std::chrono::steady_clock::now();
 
   // h_LLM: guide cost per (room, automaton state).
   std::vector<int32_t> room_ordinal(scene.num_entities(), -1);
@@ -140,6 +154,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     }
     p->llm_ = std::make_unique<LlmHeuristic>(p->node_room_ordinal_, std::move(cost), p->automaton_, p->ltl_.get());
   }
+  p->llm_seconds_ = Seconds(t_llm);
   p->preprocess_seconds_ = Seconds(t0);
   return p;
 }
@@ -147,8 +162,14 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
 PreprocessStats MissionPlanner::preprocess_stats() const {
   PreprocessStats s;
   s.seconds = preprocess_seconds_;
+  s.tables_seconds = tables_seconds_;
+  s.create_fields_seconds = create_fields_seconds_;
+  s.ltl_seconds = ltl_seconds_;
+  s.ltl_product_seconds = ltl_->product_seconds();
+  s.llm_seconds = llm_seconds_;
   s.fields_computed = fields_->num_computed();
   s.fields_seconds = fields_->compute_seconds();
+  s.fields_from_cache = fields_->cache_hits();
   s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +
                    node_room_ordinal_.capacity() * 4 + object_member_.capacity();
   s.active_labels = ltl_->num_active_labels();
