@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SGPLAN_WERROR "Treat warnings as errors" OFF)
 option(SGPLAN_SANITIZE "Build with ASan + UBSan" OFF)
+option(SGPLAN_TSAN "Build with ThreadSanitizer (clang; scripts/sanitize.sh builds the concurrency tests)" OFF)
 option(SGPLAN_BUILD_TESTS "Build the test suite" ON)
 option(SGPLAN_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz.sh)" OFF)
 
@@ -27,12 +28,26 @@ if(SGPLAN_SANITIZE)
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
+if(SGPLAN_TSAN)
+  if(SGPLAN_SANITIZE OR SGPLAN_FUZZ)
+    message(FATAL_ERROR "SGPLAN_TSAN cannot be combined with SGPLAN_SANITIZE or SGPLAN_FUZZ (ASan)")
+  endif()
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # GCC 12 turns std::atomic_thread_fence in gRPC/abseil headers into -Wtsan warnings (errors here).
+    message(FATAL_ERROR "SGPLAN_TSAN needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 if(SGPLAN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SGPLAN_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
   # Coverage instrumentation everywhere; the fuzz executables add the libFuzzer runtime.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # UB is fatal (not just printed), so the fuzzer and the suite run in this tree both stop on it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -58,4 +73,25 @@ add_subdirectory(bench)
 if(SGPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# TSan: every executable (servers, CLIs, tests) gets the absl::Mutex annotations (tests/support/tsan_absl_sync.cc
+# says why): without them each lock in the uninstrumented Debian abseil would be invisible to TSan.
+if(SGPLAN_TSAN)
+  add_library(sgplan_tsan_absl_sync OBJECT tests/support/tsan_absl_sync.cc)
+  target_link_libraries(sgplan_tsan_absl_sync PUBLIC absl::synchronization ${CMAKE_DL_LIBS})
+  function(sgplan_tsan_annotate_executables dir)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(target IN LISTS targets)
+      get_target_property(type ${target} TYPE)
+      if(type STREQUAL "EXECUTABLE")
+        target_link_libraries(${target} PRIVATE sgplan_tsan_absl_sync)
+      endif()
+    endforeach()
+    get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(sub IN LISTS subdirs)
+      sgplan_tsan_annotate_executables(${sub})
+    endforeach()
+  endfunction()
+  sgplan_tsan_annotate_executables(${PROJECT_SOURCE_DIR})
 endif()

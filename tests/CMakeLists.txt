@@ -52,6 +52,7 @@ add_subdirectory(ltl)
 add_subdirectory(scene)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)
+add_subdirectory(faults)
 
 # The tree is clang-formatted (.clang-format at the root).
 add_test(NAME source_format_check COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -1,0 +1,11 @@
+# tests/faults: fault injection against real sgplan-server processes (integration label): the LLM endpoint down,
+# slow, rate limiting, answering garbage or cut off; clients that disconnect or cancel at random points; the
+# response cache's SQLite file removed, locked or corrupted, Redis restarted, the server SIGKILLed.
+add_library(sgplan_fault_support STATIC fault_server.cc ${PROJECT_SOURCE_DIR}/tests/support/service_client.cc)
+target_include_directories(sgplan_fault_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan_fault_support PUBLIC SGPLAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_link_libraries(sgplan_fault_support PUBLIC sgplan_test_support sgplan::proto sgplan::scene gRPC::grpc++
+  absl::strings)
+
+sgplan_add_test(llm_fault_test integration SOURCES llm_fault_test.cc LIBS sgplan_fault_support sgplan_llm_test_support)
+add_dependencies(llm_fault_test sgplan-server)
