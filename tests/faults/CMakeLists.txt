@@ -9,3 +9,5 @@ target_link_libraries(sgplan_fault_support PUBLIC sgplan_test_support sgplan::pr
 
 sgplan_add_test(llm_fault_test integration SOURCES llm_fault_test.cc LIBS sgplan_fault_support sgplan_llm_test_support)
 add_dependencies(llm_fault_test sgplan-server)
+sgplan_add_test(stream_fault_test integration SOURCES stream_fault_test.cc LIBS sgplan_fault_support)
+add_dependencies(stream_fault_test sgplan-server sgplan)
