@@ -11,3 +11,6 @@ sgplan_add_test(llm_fault_test integration SOURCES llm_fault_test.cc LIBS sgplan
 add_dependencies(llm_fault_test sgplan-server)
 sgplan_add_test(stream_fault_test integration SOURCES stream_fault_test.cc LIBS sgplan_fault_support)
 add_dependencies(stream_fault_test sgplan-server sgplan)
+sgplan_add_test(cache_fault_test integration SOURCES cache_fault_test.cc
+  LIBS sgplan_fault_support sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3)
+add_dependencies(cache_fault_test sgplan-server)

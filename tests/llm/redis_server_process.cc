@@ -62,32 +62,48 @@ bool RedisServerProcess::Start(std::string* error) {
   }
   dir_ = dir_template;
   for (int tries = 0; tries < 5; ++tries) {
-    port_ = FreeLoopbackPort();
-    std::vector<std::string> args = {
-        kRedisServer,       "--port", std::to_string(port_), "--bind", "127.0.0.1",   "--dir", dir_,
-        "--save",           "",       "--appendonly",        "no",     "--daemonize", "no",    "--logfile",
-        dir_ + "/redis.log"};
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test, even when it crashes
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(kRedisServer, argv.data());
-      _exit(127);
-    }
-    for (int i = 0; i < 100; ++i) {
-      if (Pings(port_)) return true;
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        break;  // exited (port taken?): try another port
-      }
-      absl::SleepFor(absl::Milliseconds(20));
-    }
-    Stop();
+    if (Launch(FreeLoopbackPort())) return true;
   }
   *error = "redis-server did not answer PING; see " + dir_ + "/redis.log";
+  return false;
+}
+
+bool RedisServerProcess::Restart(std::string* error) {
+  Stop();
+  // The port was just released by our own server; retry a little in case the kernel still holds it.
+  for (int tries = 0; tries < 20; ++tries) {
+    if (Launch(port_)) return true;
+    absl::SleepFor(absl::Milliseconds(50));
+  }
+  *error = "redis-server did not come back on port " + std::to_string(port_) + "; see " + dir_ + "/redis.log";
+  return false;
+}
+
+bool RedisServerProcess::Launch(int port) {
+  port_ = port;
+  std::vector<std::string> args = {
+      kRedisServer,       "--port", std::to_string(port_), "--bind", "127.0.0.1",   "--dir", dir_,
+      "--save",           "",       "--appendonly",        "no",     "--daemonize", "no",    "--logfile",
+      dir_ + "/redis.log"};
+  pid_ = fork();
+  if (pid_ == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test, even when it crashes
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(kRedisServer, argv.data());
+    _exit(127);
+  }
+  for (int i = 0; i < 100; ++i) {
+    if (Pings(port_)) return true;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return false;  // exited (port taken?)
+    }
+    absl::SleepFor(absl::Milliseconds(20));
+  }
+  Stop();
   return false;
 }
 

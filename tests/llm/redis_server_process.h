@@ -18,10 +18,14 @@ class RedisServerProcess {
   // Starts /usr/bin/redis-server and waits until it answers PING; the error text on failure.
   bool Start(std::string* error);
   void Stop();
+  // Stops it and starts a fresh one (empty: no persistence) on the same port, as a restarted Redis would be.
+  bool Restart(std::string* error);
   int port() const { return port_; }
   std::string url(int db = 0) const { return "redis://127.0.0.1:" + std::to_string(port_) + "/" + std::to_string(db); }
 
  private:
+  bool Launch(int port);  // runs redis-server on `port` and waits for PING; false if it exits or stays silent
+
   pid_t pid_ = -1;
   int port_ = 0;
   std::string dir_;

@@ -1,0 +1,224 @@
+// Faults of the LLM response cache under a real sgplan-server: the SQLite file's directory removed, the file
+// locked by another process, garbage written over it, Redis restarted, and the server SIGKILLed after an entry
+// was cached. The server must keep answering — a cache miss goes to the LLM (the mock counts requests), or a
+// clear error — never crash, and never serve a wrong cached answer: every translation is checked against the
+// mission it was asked for (its propositions and automaton size).
+#include <sqlite3.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "tests/faults/fault_server.h"
+#include "tests/llm/mock_llm_server.h"
+#include "tests/llm/redis_server_process.h"
+#include "tests/support/service_client.h"
+
+namespace sgplan::faults {
+namespace {
+
+namespace fs = std::filesystem;
+namespace v1 = ::sgplan::v1;
+using ::sgplan::llm::testing::MockLlmServer;
+using ::sgplan::llm::testing::MockReply;
+using Clock = std::chrono::steady_clock;
+
+// Three missions with distinct answers, so that an answer served for the wrong request would show.
+struct MissionScript {
+  std::string text, grounded, formula;
+  std::vector<std::string> propositions;
+  uint32_t states;
+};
+const std::vector<MissionScript>& Missions() {
+  static const std::vector<MissionScript> missions = {
+      {kDemoText, kDemoGrounded, kDemoFormula, {"enter(room_20)", "reach(object_32)"}, 3},
+      {"Reach the laptop in the office upstairs.",
+       "Reach object_32 in the office upstairs.",
+       "['EVENTUALLY', 'reach(object_32)']",
+       {"reach(object_32)"},
+       2},
+      {"Walk into the kitchen.", "Walk into room_20.", "['EVENTUALLY', 'enter(room_20)']", {"enter(room_20)"}, 2},
+  };
+  return missions;
+}
+
+class CacheFaultTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const MissionScript& m : Missions()) {
+      mock_.AddRule(absl::StrCat("Mission: ", m.grounded), {MockReply::Answer(m.formula)});
+      mock_.AddRule(m.text, {MockReply::Answer(m.grounded)});
+    }
+  }
+
+  void StartServer(const std::string& cache) {
+    std::vector<std::string> args = {"--llm-base-url",     mock_.base_url(),
+                                     "--llm-model",        "mock-gpt",
+                                     "--llm-timeout-s",    "5",
+                                     "--llm-max-attempts", "2"};
+    if (cache.empty()) {
+      args.insert(args.end(), {"--state-dir", state_dir()});
+    } else {
+      args.insert(args.end(), {"--llm-cache", cache});
+    }
+    server_ = std::make_unique<FaultServer>(args);
+    ASSERT_TRUE(server_->Start()) << server_->output();
+    ASSERT_TRUE(server_->LoadDemo().ok());
+  }
+
+  std::string state_dir() const { return dir_.path() + "/state"; }
+  std::string db_path() const { return state_dir() + "/llm_cache.db"; }
+
+  // Translates mission `index` and checks that the answer is that mission's; returns the LLM requests it made.
+  int TranslateAndCheck(size_t index, const std::string& when) {
+    const MissionScript& m = Missions()[index];
+    const int before = mock_.request_count();
+    v1::Mission mission;
+    const grpc::Status status = server_->Translate(m.text, absl::StrCat("m", index), &mission);
+    EXPECT_TRUE(status.ok()) << when << ": " << status.error_code() << " " << status.error_message() << "\n"
+                             << server_->output();
+    if (status.ok()) {
+      EXPECT_EQ(std::vector<std::string>(mission.propositions().begin(), mission.propositions().end()), m.propositions)
+          << when << ": answer of another mission";
+      EXPECT_EQ(mission.automaton_states(), m.states) << when;
+      EXPECT_EQ(mission.grounded_text(), m.grounded) << when;
+    }
+    return mock_.request_count() - before;
+  }
+
+  void ExpectStillServing() {
+    EXPECT_EQ(server_->Health(), "SERVING");
+    EXPECT_EQ(server_->PlanDemo(), "OPTIMAL") << server_->output();
+  }
+
+  v1::ServerStats Stats() {
+    v1::ServerStats stats;
+    EXPECT_TRUE(server_->Stats(&stats).ok());
+    return stats;
+  }
+
+  MockLlmServer mock_;
+  sgplan::testing::TempDir dir_;
+  std::unique_ptr<FaultServer> server_;
+};
+
+TEST_F(CacheFaultTest, StateDirectoryRemovedMidRun) {
+  StartServer("");
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  EXPECT_EQ(TranslateAndCheck(0, "cached"), 0);
+  fs::remove_all(state_dir());
+  ASSERT_FALSE(fs::exists(db_path()));
+  // The open database lives on as an unlinked file (or errors, then the LLM answers): either way right answers.
+  TranslateAndCheck(0, "after removal, same mission");
+  EXPECT_EQ(TranslateAndCheck(1, "after removal, new mission"), 2);
+  ExpectStillServing();
+}
+
+TEST_F(CacheFaultTest, DatabaseLockedByAnotherProcess) {
+  StartServer("");
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  // This test process holds the write lock (BEGIN EXCLUSIVE), as another process writing the file would. The
+  // cache is in WAL mode, so readers go on: lookups work, stores wait out the busy timeout (5 s) and fail.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "BEGIN EXCLUSIVE", nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  const auto start = Clock::now();
+  EXPECT_EQ(TranslateAndCheck(1, "while locked"), 2);
+  const long locked_ms = MillisSince(start);
+  EXPECT_LT(locked_ms, 20000) << "a locked cache must not hold a call for long";
+  const v1::ServerStats locked = Stats();
+  EXPECT_GT(locked.llm_cache_errors(), 0u) << "the stores should have failed";
+  EXPECT_EQ(TranslateAndCheck(0, "stored before the lock, read while locked"), 0);
+  // Not stored while locked: asked again.
+  EXPECT_EQ(TranslateAndCheck(1, "while locked, again"), 2);
+  ExpectStillServing();
+
+  ASSERT_EQ(sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  // Unlocked: entries are stored and found again.
+  EXPECT_EQ(TranslateAndCheck(2, "unlocked"), 2);
+  EXPECT_EQ(TranslateAndCheck(2, "unlocked, cached"), 0);
+  std::cout << "translation while locked: " << locked_ms << " ms\n";
+}
+
+TEST_F(CacheFaultTest, DatabaseCorruptedMidRunAndAtRestart) {
+  StartServer("");
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  EXPECT_EQ(TranslateAndCheck(1, "first"), 2);
+  // Garbage over the whole file (and its write-ahead log), keeping the sizes.
+  std::mt19937 random(99);
+  for (const std::string& path : {db_path(), db_path() + "-wal"}) {
+    if (!fs::exists(path)) continue;
+    const auto size = fs::file_size(path);
+    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+    for (uintmax_t i = 0; i < size; ++i) file.put(static_cast<char>(random()));
+  }
+  TranslateAndCheck(0, "after corruption");
+  TranslateAndCheck(1, "after corruption");
+  TranslateAndCheck(2, "after corruption, new mission");
+  ExpectStillServing();
+
+  // A restart on the corrupted file: the server serves (the LLM answering) or refuses to start naming the
+  // cache; it must not crash.
+  server_->Kill();
+  sgplan::testing::ServerProcess restarted(
+      kServerBinary, {"--state-dir", state_dir(), "--llm-base-url", mock_.base_url(), "--llm-model", "mock-gpt"});
+  if (restarted.Start()) {
+    server_ = std::make_unique<FaultServer>(std::vector<std::string>{"--state-dir", state_dir(), "--llm-base-url",
+                                                                     mock_.base_url(), "--llm-model", "mock-gpt"});
+    restarted.Stop(SIGTERM, std::chrono::seconds(5));
+    ASSERT_TRUE(server_->Start()) << server_->output();
+    ASSERT_TRUE(server_->LoadDemo().ok());
+    TranslateAndCheck(0, "restarted on the corrupted file");
+    ExpectStillServing();
+  } else {
+    const std::string output = restarted.output();
+    EXPECT_TRUE(absl::StrContains(output, "--llm-cache")) << output;
+    EXPECT_FALSE(absl::StrContains(output, "Segmentation")) << output;
+    std::cout << "restart on the corrupted cache refused: " << output << "\n";
+  }
+}
+
+TEST_F(CacheFaultTest, RedisRestartedMidRun) {
+  sgplan::llm::testing::RedisServerProcess redis;
+  std::string error;
+  ASSERT_TRUE(redis.Start(&error)) << error;
+  StartServer(redis.url(3));
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  EXPECT_EQ(TranslateAndCheck(0, "cached"), 0);
+
+  redis.Stop();
+  // Redis down: misses, the LLM answers.
+  EXPECT_EQ(TranslateAndCheck(1, "redis down"), 2);
+  EXPECT_GT(Stats().llm_cache_errors(), 0u);
+  ExpectStillServing();
+
+  ASSERT_TRUE(redis.Restart(&error)) << error;
+  // A fresh, empty Redis on the same port: the server reconnects, stores and finds entries again.
+  EXPECT_EQ(TranslateAndCheck(0, "redis restarted (empty)"), 2);
+  EXPECT_EQ(TranslateAndCheck(0, "redis restarted, cached again"), 0);
+  EXPECT_EQ(TranslateAndCheck(2, "redis restarted, new mission"), 2);
+  ExpectStillServing();
+}
+
+TEST_F(CacheFaultTest, EntrySurvivesSigkillAndRestart) {
+  StartServer("");
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  server_->Kill();
+  ASSERT_TRUE(server_->Start()) << server_->output();
+  ASSERT_TRUE(server_->LoadDemo().ok());
+  // Answered from the file the killed server wrote: no LLM request.
+  EXPECT_EQ(TranslateAndCheck(0, "after SIGKILL"), 0);
+  EXPECT_EQ(Stats().llm_cache_hits(), 2u);
+  ExpectStillServing();
+}
+
+}  // namespace
+}  // namespace sgplan::faults
