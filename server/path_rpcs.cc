@@ -66,7 +66,8 @@ absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& 
                                                  v1::ValidatePathResponse* response) {
   auto found = FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest");
   if (!found.ok()) return found.status();
-  const auto& [scene, mission] = *found;
+  const auto& scene = found->first;  // plain references: clang 14 cannot capture structured bindings in lambdas
+  const auto& mission = found->second;
   absl::StatusOr<std::vector<uint32_t>> nodes =
       CheckedNodes(request.nodes(), *scene->graph, "ValidatePathRequest.nodes", /*allow_empty=*/false);
   if (!nodes.ok()) return nodes.status();
