@@ -29,3 +29,10 @@ target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server)
 add_dependencies(sgplan-stream-bench sgplan-server)
+
+# Load and soak generator: concurrent Plan streams + control calls + cancellations against sgplan-server, with
+# latency percentiles, errors by code and the server's RSS growth (docs/benchmarks.md, "Load and soak").
+add_executable(sgplan-load load_soak.cc ${PROJECT_SOURCE_DIR}/tests/support/service_client.cc)
+target_include_directories(sgplan-load PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan-load PRIVATE sgplan::proto sgplan::scene gRPC::grpc++)
+add_dependencies(sgplan-load sgplan-server)

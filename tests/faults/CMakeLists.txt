@@ -14,3 +14,9 @@ add_dependencies(stream_fault_test sgplan-server sgplan)
 sgplan_add_test(cache_fault_test integration SOURCES cache_fault_test.cc
   LIBS sgplan_fault_support sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3)
 add_dependencies(cache_fault_test sgplan-server)
+
+# The load generator (bench/load_soak.cc) for 5 s, so that it cannot rot: no unexpected error, RSS not checked
+# (too short for a warm-up).
+add_test(NAME sgplan_load_smoke COMMAND $<TARGET_FILE:sgplan-load> --duration 5 --streams 3 --cancel-fraction 0.2
+  --control-rate 4 --max-rss-growth-pct 1000)
+set_tests_properties(sgplan_load_smoke PROPERTIES LABELS integration TIMEOUT 120)

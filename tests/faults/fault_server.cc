@@ -70,6 +70,8 @@ grpc::Status FaultServer::Guidance(const std::string& mission_id, v1::Guidance* 
 }
 
 grpc::Status FaultServer::Stats(v1::ServerStats* stats) {
+  // Read the server's log pipe as we go: a full pipe would block the server's logging, and with it its calls.
+  process_->output();
   auto context = ContextWithTimeout(std::chrono::seconds(10));
   return stub_->GetStats(context.get(), {}, stats);
 }
