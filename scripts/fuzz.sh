@@ -12,9 +12,8 @@ cd "$(dirname "$0")/.."
 
 build_dir=build-fuzz
 shared_dir=${SGPLAN_SHARED_DIR:-/work/shared}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSGPLAN_WERROR=ON -DSGPLAN_FUZZ=ON \
-  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DSGPLAN_FUZZ_SECONDS="${SGPLAN_FUZZ_SECONDS:-20}" \
-  -DSGPLAN_FUZZ_RUNS="${SGPLAN_FUZZ_RUNS:-0}"
+source scripts/sanitizer-trees.sh  # the same tree the ASan + UBSan suite run uses (scripts/sanitize.sh)
+configure_asan_tree
 cmake --build "$build_dir" -j"${SGPLAN_JOBS:-2}" \
   --target ltl_fuzz_infix ltl_fuzz_spot_prefix ltl_fuzz_word_prefix ltl_fuzz_hoa \
   input_fuzz_scene_binary input_fuzz_scene_json input_fuzz_grid_yaml input_fuzz_grid_png input_fuzz_llm_answer

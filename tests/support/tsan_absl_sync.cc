@@ -38,6 +38,28 @@ Fn Real(const char* rest, bool const_member = false) {
   return reinterpret_cast<Fn>(symbol);
 }
 
+// A condition is evaluated with the mutex held, but not always by the waiting thread nor right after a lock
+// TSan saw: absl evaluates waiters' conditions inside its own lock and unlock code. So each condition is wrapped
+// to acquire (and release) the mutex around its evaluation.
+struct TracedCondition {
+  const absl::Condition* condition;
+  absl::Mutex* mutex;
+  static bool Eval(void* self) {
+    auto* traced = static_cast<TracedCondition*>(self);
+    __tsan_acquire(traced->mutex);
+    const bool result = traced->condition->Eval();
+    __tsan_release(traced->mutex);
+    return result;
+  }
+};
+
+// absl's own deadlock detector keeps its lock graph under an uninstrumented spinlock, so TSan reports its
+// updates as races; the detector is off in these builds (before main, so before any lock is taken).
+const bool deadlock_detection_off = [] {
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
+  return true;
+}();
+
 }  // namespace
 
 namespace absl {
@@ -83,20 +105,23 @@ void Mutex::ReaderUnlock() {
 
 void Mutex::LockWhen(const Condition& cond) {
   static auto real = Real<void (*)(Mutex*, const Condition&)>("5Mutex8LockWhenERKNS0_9ConditionE");
-  real(this, cond);
+  TracedCondition traced{&cond, this};
+  real(this, Condition(&TracedCondition::Eval, &traced));
   __tsan_acquire(this);
 }
 
 void Mutex::ReaderLockWhen(const Condition& cond) {
   static auto real = Real<void (*)(Mutex*, const Condition&)>("5Mutex14ReaderLockWhenERKNS0_9ConditionE");
-  real(this, cond);
+  TracedCondition traced{&cond, this};
+  real(this, Condition(&TracedCondition::Eval, &traced));
   __tsan_acquire(this);
 }
 
 bool Mutex::LockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
   static auto real = Real<bool (*)(Mutex*, const Condition&, absl::Duration)>(
       "5Mutex19LockWhenWithTimeoutERKNS0_9ConditionENS0_8DurationE");
-  const bool result = real(this, cond, timeout);
+  TracedCondition traced{&cond, this};
+  const bool result = real(this, Condition(&TracedCondition::Eval, &traced), timeout);
   __tsan_acquire(this);  // held on return either way
   return result;
 }
@@ -104,7 +129,8 @@ bool Mutex::LockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
 bool Mutex::LockWhenWithDeadline(const Condition& cond, absl::Time deadline) {
   static auto real =
       Real<bool (*)(Mutex*, const Condition&, absl::Time)>("5Mutex20LockWhenWithDeadlineERKNS0_9ConditionENS0_4TimeE");
-  const bool result = real(this, cond, deadline);
+  TracedCondition traced{&cond, this};
+  const bool result = real(this, Condition(&TracedCondition::Eval, &traced), deadline);
   __tsan_acquire(this);
   return result;
 }
@@ -112,7 +138,8 @@ bool Mutex::LockWhenWithDeadline(const Condition& cond, absl::Time deadline) {
 void Mutex::Await(const Condition& cond) {
   static auto real = Real<void (*)(Mutex*, const Condition&)>("5Mutex5AwaitERKNS0_9ConditionE");
   __tsan_release(this);  // may release the lock while waiting
-  real(this, cond);
+  TracedCondition traced{&cond, this};
+  real(this, Condition(&TracedCondition::Eval, &traced));
   __tsan_acquire(this);
 }
 
@@ -120,7 +147,8 @@ bool Mutex::AwaitWithTimeout(const Condition& cond, absl::Duration timeout) {
   static auto real = Real<bool (*)(Mutex*, const Condition&, absl::Duration)>(
       "5Mutex16AwaitWithTimeoutERKNS0_9ConditionENS0_8DurationE");
   __tsan_release(this);
-  const bool result = real(this, cond, timeout);
+  TracedCondition traced{&cond, this};
+  const bool result = real(this, Condition(&TracedCondition::Eval, &traced), timeout);
   __tsan_acquire(this);
   return result;
 }
@@ -129,7 +157,8 @@ bool Mutex::AwaitWithDeadline(const Condition& cond, absl::Time deadline) {
   static auto real =
       Real<bool (*)(Mutex*, const Condition&, absl::Time)>("5Mutex17AwaitWithDeadlineERKNS0_9ConditionENS0_4TimeE");
   __tsan_release(this);
-  const bool result = real(this, cond, deadline);
+  TracedCondition traced{&cond, this};
+  const bool result = real(this, Condition(&TracedCondition::Eval, &traced), deadline);
   __tsan_acquire(this);
   return result;
 }

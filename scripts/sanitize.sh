@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The sanitizer runs of the test command (scripts/test.sh), both with clang 14:
+#   1. ASan + UBSan: the whole tree in build-fuzz/ (the tree the fuzz targets need anyway), every unit and
+#      integration test run under it; leaks, memory errors and undefined behaviour fail the test.
+#   2. TSan: the concurrency tests — the server/deploy/fault integration tests, admission, the LLM client with its
+#      caches — in build-tsan/ (tests/support/tsan_absl_sync.cc and scripts/tsan.supp say what TSan is told).
+# SGPLAN_SANITIZERS=asan or =tsan runs only one of them. Each phase prints its build and run times.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/sanitizer-trees.sh
+jobs=${SGPLAN_JOBS:-2}
+which=${SGPLAN_SANITIZERS:-1}
+status=0
+
+tsan_tests=(server_process_test service_scene_test service_plan_test service_limits_test llm_rpcs_test
+  security_test limits_test cluster_test admission_test llm_response_cache_test llm_chat_client_retry_test
+  llm_fault_test stream_fault_test cache_fault_test sgplan-load)
+
+phase() {  # phase NAME SECONDS
+  printf 'sanitize: %-28s %4d s\n' "$1" "$2"
+}
+
+if [ "$which" = "1" ] || [ "$which" = "asan" ]; then
+  start=$SECONDS
+  configure_asan_tree
+  cmake --build build-fuzz -j"$jobs"
+  phase "ASan+UBSan build" $((SECONDS - start))
+  start=$SECONDS
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' \
+    -E '^source_format_check$' || status=1
+  phase "ASan+UBSan tests" $((SECONDS - start))
+fi
+
+if [ "$which" = "1" ] || [ "$which" = "tsan" ]; then
+  start=$SECONDS
+  configure_tsan_tree
+  cmake --build build-tsan -j"$jobs" --target sgplan-server sgplan "${tsan_tests[@]}"
+  phase "TSan build" $((SECONDS - start))
+  start=$SECONDS
+  # Only the executables built above have discovered tests; the others show up as *_NOT_BUILT.
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
+    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
+    -E '_NOT_BUILT$|^source_format_check$' || status=1
+  phase "TSan tests" $((SECONDS - start))
+fi
+exit "$status"

@@ -1,0 +1,19 @@
+# Sourced by scripts/fuzz.sh and scripts/sanitize.sh: the cmake configuration of the two clang sanitizer trees,
+# kept in one place so that both scripts configure them identically (no reconfigure, no rebuild between them).
+#   build-fuzz/  ASan + UBSan (+ libFuzzer coverage): the fuzz targets and the whole unit + integration suite
+#   build-tsan/  ThreadSanitizer: the concurrency tests only
+# -O1 and line tables only: most of the speed, a fraction of the compile and link time of -O2 -g.
+sanitizer_flags="-O1 -gline-tables-only"
+
+configure_asan_tree() {
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSGPLAN_WERROR=ON -DSGPLAN_FUZZ=ON \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$sanitizer_flags" \
+    -DSGPLAN_FUZZ_SECONDS="${SGPLAN_FUZZ_SECONDS:-20}" -DSGPLAN_FUZZ_RUNS="${SGPLAN_FUZZ_RUNS:-0}" >/dev/null
+}
+
+configure_tsan_tree() {
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSGPLAN_WERROR=ON -DSGPLAN_TSAN=ON \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$sanitizer_flags" >/dev/null
+}
