@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -178,6 +179,8 @@ TEST_P(LlmFaultTest, SpecificCodeInBoundedTimeThenStillServing) {
     }
   }
   const long elapsed = MillisSince(start);
+  std::cout << "outcome: " << status.error_code() << " in " << elapsed << " ms, " << mock.request_count()
+            << " LLM requests: " << status.error_message().substr(0, 160) << "\n";
 
   EXPECT_EQ(status.error_code(), fault.expected) << status.error_message() << "\n" << server.output();
   EXPECT_TRUE(absl::StrContains(status.error_message(), fault.message_contains)) << status.error_message();
