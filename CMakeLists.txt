@@ -15,6 +15,7 @@ option(SGPLAN_WERROR "Treat warnings as errors" OFF)
 option(SGPLAN_SANITIZE "Build with ASan + UBSan" OFF)
 option(SGPLAN_TSAN "Build with ThreadSanitizer (clang; scripts/sanitize.sh builds the concurrency tests)" OFF)
 option(SGPLAN_BUILD_TESTS "Build the test suite" ON)
+option(SGPLAN_BENCHMARKS "Build the benchmarks (off in the sanitizer trees; sgplan-load is always built)" ON)
 option(SGPLAN_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)

@@ -1,34 +1,36 @@
 # bench/: benchmark executables (Release figures; see docs/benchmarks.md). Each prints its figures and ratios.
 
-# Scene graph: reference-grid import (+ labels) and generator scaling.
-add_executable(scene_import_bench scene_import_bench.cc)
-target_include_directories(scene_import_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(scene_import_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-target_link_libraries(scene_import_bench PRIVATE sgplan::scene yaml-cpp absl::strings)
-add_executable(scene_generate_bench scene_generate_bench.cc)
-target_include_directories(scene_generate_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(scene_generate_bench PRIVATE sgplan::scene)
-add_executable(ltl_dfa_bench ltl_dfa_bench.cc)
-target_include_directories(ltl_dfa_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ltl_dfa_bench PRIVATE sgplan::ltl)
-target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-# Deployment: the latency a gRPC load-balancer hop adds (run against scripts/cluster-up.sh).
-add_executable(grpc_hop_bench grpc_hop_bench.cc)
-target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
-# Planner: paper scenes and generated buildings against the plain-Dijkstra oracle (docs/benchmarks.md, planner).
-add_executable(sgplan-bench sgplan_bench.cc)
-target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sgplan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-target_link_libraries(sgplan-bench PRIVATE sgplan::plan sgplan::scene sgplan::ltl absl::strings)
-set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(SGPLAN_BENCHMARKS)
+  # Scene graph: reference-grid import (+ labels) and generator scaling.
+  add_executable(scene_import_bench scene_import_bench.cc)
+  target_include_directories(scene_import_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(scene_import_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_link_libraries(scene_import_bench PRIVATE sgplan::scene yaml-cpp absl::strings)
+  add_executable(scene_generate_bench scene_generate_bench.cc)
+  target_include_directories(scene_generate_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(scene_generate_bench PRIVATE sgplan::scene)
+  add_executable(ltl_dfa_bench ltl_dfa_bench.cc)
+  target_include_directories(ltl_dfa_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ltl_dfa_bench PRIVATE sgplan::ltl)
+  target_compile_definitions(ltl_dfa_bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  # Deployment: the latency a gRPC load-balancer hop adds (run against scripts/cluster-up.sh).
+  add_executable(grpc_hop_bench grpc_hop_bench.cc)
+  target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
+  # Planner: paper scenes and generated buildings against the plain-Dijkstra oracle (docs/benchmarks.md, planner).
+  add_executable(sgplan-bench sgplan_bench.cc)
+  target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(sgplan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_link_libraries(sgplan-bench PRIVATE sgplan::plan sgplan::scene sgplan::ltl absl::strings)
+  set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
-add_executable(sgplan-stream-bench stream_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
-target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server)
-add_dependencies(sgplan-stream-bench sgplan-server)
+  # Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
+  add_executable(sgplan-stream-bench stream_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
+  target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server)
+  add_dependencies(sgplan-stream-bench sgplan-server)
+endif()
 
 # Load and soak generator: concurrent Plan streams + control calls + cancellations against sgplan-server, with
 # latency percentiles, errors by code and the server's RSS growth (docs/benchmarks.md, "Load and soak").
