@@ -22,11 +22,6 @@ add_compile_options(-Wall -Wextra)
 if(SGPLAN_WERROR)
   add_compile_options(-Werror)
 endif()
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  # The clang trees (sanitizers, fuzzing) build the sources gcc's warnings already gate; clang 14 also flags
-  # explicit `this` captures of lambdas that only use static members, which gcc accepts.
-  add_compile_options(-Wno-unused-lambda-capture)
-endif()
 if(SGPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
