@@ -328,7 +328,7 @@ TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
   std::vector<std::future<PlanRun>> gates;
   std::atomic<bool> release{false};
   for (int i = 0; i < 2; ++i) {
-    gates.push_back(std::async(std::launch::async, [this, &release] {
+    gates.push_back(std::async(std::launch::async, [&release] {
       auto stub = NewPlannerStub(server_->address());
       std::unique_ptr<grpc::ClientContext> context = ContextWithTimeout(std::chrono::seconds(300));
       PlanRun run;
@@ -352,7 +352,7 @@ TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
   // Fourteen demo plans queue behind them.
   std::vector<std::future<PlanRun>> queued;
   for (int i = 0; i < 14; ++i) {
-    queued.push_back(std::async(std::launch::async, [this] {
+    queued.push_back(std::async(std::launch::async, [] {
       auto stub = NewPlannerStub(server_->address());
       return RunPlan(*stub, DemoPlan(), std::chrono::seconds(300));
     }));
@@ -399,7 +399,7 @@ TEST_F(ServiceLimitsTest, SixteenStreamsAreServedAndASeventeenthIsRefused) {
 TEST_F(ServiceLimitsTest, SixteenConcurrentDemoStreamsAllEndOptimal) {
   std::vector<std::future<PlanRun>> runs;
   for (int i = 0; i < 16; ++i) {
-    runs.push_back(std::async(std::launch::async, [this] {
+    runs.push_back(std::async(std::launch::async, [] {
       auto stub = NewPlannerStub(server_->address());
       return RunPlan(*stub, DemoPlan(), std::chrono::seconds(300));
     }));

@@ -204,7 +204,7 @@ TEST_F(ServiceSceneTest, ConcurrentLoadsOfOnePathShareOneLoad) {
   // Under another name, so no earlier test has loaded this source already.
   std::filesystem::copy_file(demo_root_->path() + "/demo_scene.pb", demo_root_->path() + "/twice.pb");
   const size_t before = List().size();
-  auto load = [this] {
+  auto load = [] {
     auto stub = NewPlannerStub(server_->address());
     v1::LoadSceneRequest request;
     request.set_path("twice.pb");
