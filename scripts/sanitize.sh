@@ -12,9 +12,14 @@ jobs=${SGPLAN_JOBS:-2}
 which=${SGPLAN_SANITIZERS:-1}
 status=0
 
-tsan_tests=(server_process_test service_scene_test service_plan_test service_limits_test llm_rpcs_test
+tsan_tests=(server_process_test service_scene_test service_plan_test llm_rpcs_test
   security_test limits_test cluster_test admission_test llm_response_cache_test llm_chat_client_retry_test
   llm_fault_test stream_fault_test cache_fault_test sgplan-load)
+
+# ServiceLimitsTest compiles a 10-goal mission (a 1024-state automaton) in its suite setup, once per test process:
+# under either sanitizer that takes over its 60 s deadline, so every case would be skipped after minutes of setup.
+# It runs in the Release suite; here it is left out.
+excluded='^ServiceLimitsTest\.|^source_format_check$'
 
 phase() {  # phase NAME SECONDS
   printf 'sanitize: %-28s %4d s\n' "$1" "$2"
@@ -29,7 +34,7 @@ if [ "$which" = "1" ] || [ "$which" = "asan" ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' \
-    -E '^source_format_check$' || status=1
+    -E "$excluded" || status=1
   phase "ASan+UBSan tests" $((SECONDS - start))
 fi
 
@@ -42,7 +47,7 @@ if [ "$which" = "1" ] || [ "$which" = "tsan" ]; then
   # Only the executables built above have discovered tests; the others show up as *_NOT_BUILT.
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
     ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
-    -E '_NOT_BUILT$|^source_format_check$' || status=1
+    -E "_NOT_BUILT\$|$excluded" || status=1
   phase "TSan tests" $((SECONDS - start))
 fi
 exit "$status"
