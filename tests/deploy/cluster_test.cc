@@ -75,9 +75,11 @@ struct WatchStream {
   std::string replica;
 };
 
-std::unique_ptr<WatchStream> OpenWatch(Health::Stub& stub) {
+// `deadline` bounds the whole stream: the streams a test keeps open outlive several steps, each retry attempt
+// is short so that one attempt stuck before its first message is retried like a real client would.
+std::unique_ptr<WatchStream> OpenWatch(Health::Stub& stub, std::chrono::seconds deadline = std::chrono::seconds(300)) {
   auto stream = std::make_unique<WatchStream>();
-  stream->context.set_deadline(In(std::chrono::seconds(60)));
+  stream->context.set_deadline(In(deadline));
   stream->reader = stub.Watch(&stream->context, HealthCheckRequest());
   if (!stream->reader->Read(&stream->first)) return nullptr;
   stream->replica = AnsweringReplica(stream->context);
@@ -87,7 +89,7 @@ std::unique_ptr<WatchStream> OpenWatch(Health::Stub& stub) {
 // The client side of failover: reopen the watch until one delivers its first message (or attempts run out).
 std::unique_ptr<WatchStream> OpenWatchWithRetry(Health::Stub& stub, int attempts) {
   for (int i = 0; i < attempts; ++i) {
-    if (auto stream = OpenWatch(stub)) return stream;
+    if (auto stream = OpenWatch(stub, std::chrono::seconds(10))) return stream;
   }
   return nullptr;
 }
