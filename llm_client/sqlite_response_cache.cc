@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 
 namespace sgplan::llm {
 namespace {
@@ -31,10 +33,39 @@ absl::StatusOr<std::unique_ptr<ResponseCache>> SqliteResponseCache::Open(const s
   if (auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
     std::filesystem::create_directories(parent, ignored);
   }
+  int code = SQLITE_OK;
+  absl::StatusOr<std::unique_ptr<SqliteResponseCache>> cache = OpenOnce(path, limits, &code);
+  if (cache.ok()) return std::unique_ptr<ResponseCache>(*std::move(cache));
+  if (code != SQLITE_NOTADB && code != SQLITE_CORRUPT) return cache.status();
+
+  // Not a database: keep the bytes for whoever wants to look at them, start afresh. The write-ahead log and
+  // shared-memory files belong to the old file and go with it.
+  const int64_t now_ms = absl::ToUnixMillis(absl::Now());
+  const std::string moved = absl::StrCat(path, ".corrupt-", now_ms);
+  std::error_code error;
+  std::filesystem::rename(path, moved, error);
+  if (error) {
+    return absl::UnavailableError(absl::StrCat(cache.status().message(), "; moving the corrupt file aside to ", moved,
+                                               " failed: ", error.message()));
+  }
+  for (const char* suffix : {"-wal", "-shm"}) {
+    if (std::filesystem::exists(path + suffix, ignored))
+      std::filesystem::rename(path + suffix, moved + suffix, ignored);
+  }
+  cache = OpenOnce(path, std::move(limits), &code);
+  if (!cache.ok()) return cache.status();
+  (*cache)->quarantined_file_ = moved;
+  return std::unique_ptr<ResponseCache>(*std::move(cache));
+}
+
+absl::StatusOr<std::unique_ptr<SqliteResponseCache>> SqliteResponseCache::OpenOnce(const std::string& path,
+                                                                                   CacheLimits limits,
+                                                                                   int* sqlite_code) {
   sqlite3* db = nullptr;
   int rc =
       sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr);
   if (rc != SQLITE_OK) {
+    *sqlite_code = rc;
     absl::Status status = absl::UnavailableError(
         absl::StrCat("llm cache sqlite://", path, ": cannot open: ", db ? sqlite3_errmsg(db) : sqlite3_errstr(rc)));
     sqlite3_close(db);
@@ -47,9 +78,19 @@ absl::StatusOr<std::unique_ptr<ResponseCache>> SqliteResponseCache::Open(const s
                           "CREATE TABLE IF NOT EXISTS llm_responses (key TEXT PRIMARY KEY, value BLOB NOT NULL, "
                           "stored_at_ms INTEGER NOT NULL)",
                           "CREATE INDEX IF NOT EXISTS llm_responses_by_age ON llm_responses (stored_at_ms)"}) {
-    if (absl::Status s = cache->Exec(sql); !s.ok()) return s;
+    if (absl::Status s = cache->Exec(sql); !s.ok()) {
+      *sqlite_code = sqlite3_errcode(cache->db_);
+      return s;
+    }
   }
-  return std::unique_ptr<ResponseCache>(std::move(cache));
+  return cache;
+}
+
+std::string SqliteResponseCache::Describe() const {
+  std::string description = "sqlite://" + path_;
+  if (!quarantined_file_.empty())
+    absl::StrAppend(&description, " (a corrupt file found at start is now ", quarantined_file_, ")");
+  return description;
 }
 
 SqliteResponseCache::~SqliteResponseCache() {

@@ -1,5 +1,7 @@
 // llm_client: the embedded, persistent response cache — one SQLite database file (WAL mode, so several
-// processes on one host may share it). Default location: the server's state directory.
+// processes on one host may share it). Default location: the server's state directory. A file that is not a
+// database (or is corrupt) when opened is moved aside to `<path>.corrupt-<unix ms>` and a fresh cache started:
+// cached answers can always be fetched again, a server that cannot start cannot serve.
 #pragma once
 
 #include <memory>
@@ -19,11 +21,16 @@ class SqliteResponseCache : public ResponseCache {
 
   absl::StatusOr<std::optional<CachedAnswer>> Lookup(absl::string_view key) override;
   absl::Status Store(absl::string_view key, const CachedAnswer& answer) override;
-  std::string Describe() const override { return "sqlite://" + path_; }
+  std::string Describe() const override;
+  // The name the corrupt file found at Open() was moved to, empty when there was none.
+  const std::string& quarantined_file() const { return quarantined_file_; }
 
  private:
   SqliteResponseCache(sqlite3* db, std::string path, CacheLimits limits)
       : db_(db), path_(std::move(path)), limits_(std::move(limits)) {}
+  // One attempt: open and create the schema; `sqlite_code` gets SQLite's error code on failure.
+  static absl::StatusOr<std::unique_ptr<SqliteResponseCache>> OpenOnce(const std::string& path, CacheLimits limits,
+                                                                       int* sqlite_code);
   absl::Status Exec(const char* sql) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   absl::Status Delete(absl::string_view key) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
@@ -31,6 +38,7 @@ class SqliteResponseCache : public ResponseCache {
   sqlite3* db_ ABSL_GUARDED_BY(mutex_);
   const std::string path_;
   const CacheLimits limits_;
+  std::string quarantined_file_;
 };
 
 }  // namespace sgplan::llm

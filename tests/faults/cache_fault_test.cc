@@ -166,25 +166,21 @@ TEST_F(CacheFaultTest, DatabaseCorruptedMidRunAndAtRestart) {
   TranslateAndCheck(2, "after corruption, new mission");
   ExpectStillServing();
 
-  // A restart on the corrupted file: the server serves (the LLM answering) or refuses to start naming the
-  // cache; it must not crash.
+  // A restart on the corrupted file: the server moves the file aside (its bytes kept for inspection), starts
+  // with an empty cache and serves; the LLM answers what the cache no longer holds.
   server_->Kill();
-  sgplan::testing::ServerProcess restarted(
-      kServerBinary, {"--state-dir", state_dir(), "--llm-base-url", mock_.base_url(), "--llm-model", "mock-gpt"});
-  if (restarted.Start()) {
-    server_ = std::make_unique<FaultServer>(std::vector<std::string>{"--state-dir", state_dir(), "--llm-base-url",
-                                                                     mock_.base_url(), "--llm-model", "mock-gpt"});
-    restarted.Stop(SIGTERM, std::chrono::seconds(5));
-    ASSERT_TRUE(server_->Start()) << server_->output();
-    ASSERT_TRUE(server_->LoadDemo().ok());
-    TranslateAndCheck(0, "restarted on the corrupted file");
-    ExpectStillServing();
-  } else {
-    const std::string output = restarted.output();
-    EXPECT_TRUE(absl::StrContains(output, "--llm-cache")) << output;
-    EXPECT_FALSE(absl::StrContains(output, "Segmentation")) << output;
-    std::cout << "restart on the corrupted cache refused: " << output << "\n";
+  server_ = std::make_unique<FaultServer>(std::vector<std::string>{"--state-dir", state_dir(), "--llm-base-url",
+                                                                   mock_.base_url(), "--llm-model", "mock-gpt"});
+  ASSERT_TRUE(server_->Start()) << server_->output();
+  EXPECT_TRUE(absl::StrContains(server_->output(), ".corrupt-")) << server_->output();
+  bool moved_aside = false;
+  for (const auto& entry : fs::directory_iterator(fs::path(db_path()).parent_path())) {
+    moved_aside = moved_aside || absl::StrContains(entry.path().filename().string(), ".corrupt-");
   }
+  EXPECT_TRUE(moved_aside) << "the corrupt cache file was not kept beside the new one";
+  ASSERT_TRUE(server_->LoadDemo().ok());
+  TranslateAndCheck(0, "restarted on the corrupted file");
+  ExpectStillServing();
 }
 
 TEST_F(CacheFaultTest, RedisRestartedMidRun) {

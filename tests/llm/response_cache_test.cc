@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "absl/strings/str_replace.h"
+#include "absl/time/clock.h"
 #include "gtest/gtest.h"
 #include "llm_client/chat_client.h"
 #include "llm_client/curl_transport.h"
@@ -291,6 +294,43 @@ TEST(CacheKeyTest, EntryEncodingRejectsTamperingAndForeignKeys) {
   EXPECT_EQ(DecodeCacheEntry("key-a", absl::StrReplaceAll(encoded, {{"text", "tExt"}})).status().code(),
             absl::StatusCode::kDataLoss);
   EXPECT_EQ(DecodeCacheEntry("key-a", "no newline").status().code(), absl::StatusCode::kDataLoss);
+}
+
+// A garbage file where the database should be (a disk fault, a crash mid-copy): the cache moves it aside, keeps
+// its bytes, and starts empty instead of keeping the server from starting.
+TEST(SqliteCacheTest, AFileThatIsNotADatabaseIsMovedAsideAndTheCacheStartsEmpty) {
+  const std::filesystem::path dir = ::testing::TempDir() + "/llm_cache_not_a_database";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "llm_cache.db").string();
+  const std::string garbage(8192, '\x5a');
+  { std::ofstream(path, std::ios::binary) << garbage; }
+
+  absl::StatusOr<std::unique_ptr<ResponseCache>> cache = OpenResponseCache("sqlite://" + path, {});
+  ASSERT_TRUE(cache.ok()) << cache.status();
+  std::vector<std::filesystem::path> moved;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind("llm_cache.db.corrupt-", 0) == 0) moved.push_back(entry.path());
+  }
+  ASSERT_EQ(moved.size(), 1u);
+  std::ifstream kept(moved[0], std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), garbage) << "the corrupt bytes are kept";
+  EXPECT_NE((*cache)->Describe().find(moved[0].string()), std::string::npos) << (*cache)->Describe();
+
+  CachedAnswer answer;
+  answer.content = "stored after the restart";
+  answer.stored_at = absl::Now();
+  ASSERT_TRUE((*cache)->Store("key", answer).ok());
+  absl::StatusOr<std::optional<CachedAnswer>> found = (*cache)->Lookup("key");
+  ASSERT_TRUE(found.ok() && found->has_value()) << found.status();
+  EXPECT_EQ((*found)->content, "stored after the restart");
+
+  // A healthy file is opened as it is: nothing moved.
+  cache->reset();
+  cache = OpenResponseCache("sqlite://" + path, {});
+  ASSERT_TRUE(cache.ok()) << cache.status();
+  EXPECT_EQ((*cache)->Describe(), "sqlite://" + path);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CacheUrlTest, RejectsUnknownSchemesAndBadRedisUrls) {
