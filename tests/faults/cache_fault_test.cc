@@ -136,7 +136,7 @@ class CacheFaultTest : public ::testing::Test {
 };
 
 TEST_F(CacheFaultTest, StateDirectoryRemovedMidRun) {
-  StartServer("");
+  ASSERT_NO_FATAL_FAILURE(StartServer(""));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
   EXPECT_EQ(TranslateAndCheck(0, "cached"), 0);
   fs::remove_all(state_dir());
@@ -148,7 +148,7 @@ TEST_F(CacheFaultTest, StateDirectoryRemovedMidRun) {
 }
 
 TEST_F(CacheFaultTest, DatabaseLockedByAnotherProcess) {
-  StartServer("");
+  ASSERT_NO_FATAL_FAILURE(StartServer(""));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
   ASSERT_TRUE(WaitUntilCacheWritten()) << server_->output();
   EXPECT_EQ(CountRows(), 2);
@@ -189,7 +189,7 @@ TEST_F(CacheFaultTest, DatabaseLockedByAnotherProcess) {
 }
 
 TEST_F(CacheFaultTest, DatabaseCorruptedMidRunAndAtRestart) {
-  StartServer("");
+  ASSERT_NO_FATAL_FAILURE(StartServer(""));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
   EXPECT_EQ(TranslateAndCheck(1, "first"), 2);
   // Garbage over the whole file (and its write-ahead log), keeping the sizes.
@@ -226,7 +226,7 @@ TEST_F(CacheFaultTest, RedisRestartedMidRun) {
   sgplan::llm::testing::RedisServerProcess redis;
   std::string error;
   ASSERT_TRUE(redis.Start(&error)) << error;
-  StartServer(redis.url(3));
+  ASSERT_NO_FATAL_FAILURE(StartServer(redis.url(3)));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
   EXPECT_EQ(TranslateAndCheck(0, "cached"), 0);
 
@@ -245,7 +245,7 @@ TEST_F(CacheFaultTest, RedisRestartedMidRun) {
 }
 
 TEST_F(CacheFaultTest, EntrySurvivesSigkillAndRestart) {
-  StartServer("");
+  ASSERT_NO_FATAL_FAILURE(StartServer(""));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
   // A SIGKILL loses only what the background writer still has queued.
   ASSERT_TRUE(WaitUntilCacheWritten()) << server_->output();

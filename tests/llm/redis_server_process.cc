@@ -68,12 +68,13 @@ bool RedisServerProcess::Launch(int port) {
       kRedisServer,       "--port", std::to_string(port_), "--bind", "127.0.0.1",   "--dir", dir_,
       "--save",           "",       "--appendonly",        "no",     "--daemonize", "no",    "--logfile",
       dir_ + "/redis.log"};
+  // Built before fork: the child may make only async-signal-safe calls (no allocation; see server_process.cc).
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   pid_ = fork();
   if (pid_ == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test, even when it crashes
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     execv(kRedisServer, argv.data());
     _exit(127);
   }

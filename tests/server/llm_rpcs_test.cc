@@ -178,7 +178,7 @@ class LlmRpcsTest : public ::testing::Test {
 };
 
 TEST_F(LlmRpcsTest, DemoSceneMissionIsTranslatedCompiledAndPlanned) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(absl::StrCat("```\n", kDemoFormula, "\n```"))});
   v1::Mission mission;
@@ -209,7 +209,7 @@ TEST_F(LlmRpcsTest, DemoSceneMissionIsTranslatedCompiledAndPlanned) {
 }
 
 TEST_F(LlmRpcsTest, RejectedFormulaIsRepromptedWithTheCheckersMessage) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(kUnknownRoomFormula), MockReply::Answer(kDemoFormula)});
   v1::Mission mission;
@@ -233,7 +233,7 @@ TEST_F(LlmRpcsTest, RejectedFormulaIsRepromptedWithTheCheckersMessage) {
 }
 
 TEST_F(LlmRpcsTest, GivesUpAfterTheConfiguredAttemptsNamingTheLastCandidate) {
-  StartServer({"--llm-translation-attempts", "3"});
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--llm-translation-attempts", "3"}));
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(kUnknownRoomFormula)});
   v1::Mission mission;
@@ -251,7 +251,7 @@ TEST_F(LlmRpcsTest, TranslatedFormulaIsUnderTheSameLimitsAsCompileMission) {
   for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{{"--max-formula-bytes", "20"},
                                                                                     {"--max-automaton-states", "2"}}) {
     SCOPED_TRACE(flag);
-    StartServer({flag, value});
+    ASSERT_NO_FATAL_FAILURE(StartServer({flag, value}));
     LoadDemo();
     ScriptDemoMission({MockReply::Answer(kDemoFormula)});
     v1::Mission mission;
@@ -270,7 +270,7 @@ TEST_F(LlmRpcsTest, TranslatedFormulaIsUnderTheSameLimitsAsCompileMission) {
     server_.reset();
   }
   // At the defaults the same answer is accepted.
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(kDemoFormula)});
   v1::Mission mission;
@@ -279,7 +279,7 @@ TEST_F(LlmRpcsTest, TranslatedFormulaIsUnderTheSameLimitsAsCompileMission) {
 }
 
 TEST_F(LlmRpcsTest, WithoutAnEndpointTheLlmRpcsAreFailedPrecondition) {
-  StartServer({}, /*with_llm=*/false);
+  ASSERT_NO_FATAL_FAILURE(StartServer({}, /*with_llm=*/false));
   LoadDemo();
   v1::Mission mission;
   grpc::Status status = Translate("demo", kDemoText, "", &mission);
@@ -299,7 +299,7 @@ TEST_F(LlmRpcsTest, WithoutAnEndpointTheLlmRpcsAreFailedPrecondition) {
 }
 
 TEST_F(LlmRpcsTest, SecondIdenticalTranslationIsServedFromTheCache) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(kDemoFormula)});
   v1::Mission first, second;
@@ -331,7 +331,7 @@ TEST_F(LlmRpcsTest, SecondIdenticalTranslationIsServedFromTheCache) {
 }
 
 TEST_F(LlmRpcsTest, TheApiKeyAppearsInNoLogErrorOrCacheFile) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   ScriptDemoMission({MockReply::Answer(kDemoFormula)});
   // An endpoint that rejects the key, echoing it back in its error body as some proxies do.
@@ -358,7 +358,7 @@ TEST_F(LlmRpcsTest, TheApiKeyAppearsInNoLogErrorOrCacheFile) {
 
 TEST_F(LlmRpcsTest, UnreachableEndpointIsUnavailable) {
   // A port nothing listens on (the mock's own port once that server is gone would race; port 1 is privileged).
-  StartServer({"--llm-base-url", "http://127.0.0.1:1/v1", "--llm-max-attempts", "2"});
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--llm-base-url", "http://127.0.0.1:1/v1", "--llm-max-attempts", "2"}));
   LoadDemo();
   v1::Mission mission;
   const grpc::Status status = Translate("demo", kDemoText, "", &mission);
@@ -368,7 +368,7 @@ TEST_F(LlmRpcsTest, UnreachableEndpointIsUnavailable) {
 }
 
 TEST_F(LlmRpcsTest, ClientDeadlineStopsTheLlmCall) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   MockReply slow = MockReply::Answer(kDemoGrounded);
   slow.delay = absl::Seconds(4);
@@ -396,7 +396,7 @@ TEST_F(LlmRpcsTest, ClientDeadlineStopsTheLlmCall) {
 }
 
 TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
-  StartServer({"--llm-concurrency", "3"});
+  ASSERT_NO_FATAL_FAILURE(StartServer({"--llm-concurrency", "3"}));
   LoadDemo();
   // Guidance prompts first (they also carry the grounded mission text).
   MockReply guide = MockReply::Answer("<plan>\n<reach room=\"room_20\" object=\"object_999\"/>\n</plan>");
@@ -445,7 +445,7 @@ TEST_F(LlmRpcsTest, GeneratedGuidanceCoversRoomsTimesStatesAndPlanUsesIt) {
 }
 
 TEST_F(LlmRpcsTest, ImportedGuideInTheMissionsOwnNumberingNeedsNoEndpoint) {
-  StartServer({}, /*with_llm=*/false);
+  ASSERT_NO_FATAL_FAILURE(StartServer({}, /*with_llm=*/false));
   LoadDemo();
   ASSERT_TRUE(Compile("demo", "F(enter(room_20) & F reach(object_32))", "m").ok());
 
@@ -481,7 +481,7 @@ TEST_F(LlmRpcsTest, ImportedGuideInTheMissionsOwnNumberingNeedsNoEndpoint) {
 }
 
 TEST_F(LlmRpcsTest, CliTranslateAndGuidancePrintAttemptsAndCounts) {
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   LoadDemo();
   mock_.AddRule(kGuidancePrompt, {MockReply::Answer("<plan></plan>")});
   ScriptDemoMission({MockReply::Answer(kUnknownRoomFormula), MockReply::Answer(kDemoFormula)});
@@ -507,7 +507,7 @@ TEST_F(LlmRpcsTest, PaperMissionTranslatesToTheSpotFormulaAndPlansWithTheReferen
   if (llm::testing::PaperScenesDir().empty()) GTEST_SKIP() << "paper scenes not found under " << SGPLAN_SHARED_DIR;
   std::optional<llm::testing::PaperMission> paper = llm::testing::LoadPaperMission("Allensville", 2);
   ASSERT_TRUE(paper.has_value());
-  StartServer();
+  ASSERT_NO_FATAL_FAILURE(StartServer());
   v1::LoadSceneRequest load;
   load.set_scene_id("allensville");
   load.set_path(fs::canonical(llm::testing::PaperScenesDir() + "/Allensville").string());

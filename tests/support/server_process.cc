@@ -15,15 +15,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 pid_t SpawnWithPipe(const std::vector<std::string>& argv, int* read_fd) {
+  // Built before fork: the child of a multi-threaded test (mock servers, gRPC) may only make async-signal-safe
+  // calls. An allocation there can wait forever on an allocator lock another thread held at the fork (seen
+  // under ASan, whose allocator has no fork handler): the server would never start.
+  std::vector<char*> raw;
+  for (const auto& a : argv) raw.push_back(const_cast<char*>(a.c_str()));
+  raw.push_back(nullptr);
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return -1;
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(fds[1], STDOUT_FILENO);
     dup2(fds[1], STDERR_FILENO);
-    std::vector<char*> raw;
-    for (const auto& a : argv) raw.push_back(const_cast<char*>(a.c_str()));
-    raw.push_back(nullptr);
     execv(raw[0], raw.data());
     _exit(127);
   }
