@@ -96,12 +96,16 @@ void PlanStreamReactor::OnWriteDone(bool ok) {
 
 void PlanStreamReactor::OnCancel() {
   // A client cancel or the call's deadline: the planner sees it now, not at the watcher's next poll.
+  // Under mutex_ so that OnDone's lock orders this store before the delete for ThreadSanitizer too: gRPC runs
+  // OnDone only after OnCancel returned, but that ordering lives inside the uninstrumented libgrpc++.
+  absl::MutexLock lock(&mutex_);
   cancelled_.store(true);
   sink_->Poll();
 }
 
 void PlanStreamReactor::OnDone() {
-  // Finish() may have been called under mutex_ by another thread; wait for it to let go before deleting.
+  // Finish() may have been called under mutex_ by another thread, and OnCancel stores under it; wait for both
+  // to let go before deleting.
   { absl::MutexLock lock(&mutex_); }
   delete this;
 }
