@@ -55,12 +55,20 @@ if(SGPLAN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SGPLAN_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
-  # Coverage instrumentation everywhere; the fuzz executables add the libFuzzer runtime.
-  # UB is fatal (not just printed), so the fuzzer and the suite run in this tree both stop on it.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+  # ASan + UBSan everywhere (the whole suite runs in this tree too); UB is fatal (not just printed), so the
+  # fuzzer and the suite both stop on it. Coverage feedback only where the fuzz targets look (sgplan_fuzz_coverage
+  # below): the planner's hot loops with comparison tracing ran the suite several times slower for nothing.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# sgplan_fuzz_coverage(TARGET...): libFuzzer's coverage instrumentation for code a fuzz target explores. Clang
+# refuses a precompiled header built without it, so these targets compile without one.
+function(sgplan_fuzz_coverage)
+  foreach(target IN LISTS ARGN)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    set_target_properties(${target} PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
+  endforeach()
+endfunction()
 
 find_package(Threads REQUIRED)
 find_package(absl CONFIG REQUIRED)
@@ -87,6 +95,11 @@ add_subdirectory(bench)
 if(SGPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SGPLAN_FUZZ)
+  # The parsers and importers behind the fuzz targets (tests/ltl/fuzz, tests/fuzz), and the checks that drive them.
+  sgplan_fuzz_coverage(sgplan_ltl sgplan_scene sgplan_guide sgplan_llm sgplan_ltl_fuzz_checks sgplan_input_fuzz_checks)
 endif()
 
 if(SGPLAN_PCH)

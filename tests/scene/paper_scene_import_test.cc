@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -105,15 +106,16 @@ TEST_P(PaperSceneTest, FreeCellsMatchAnIndependentCountFromTheMaps) {
         }
       }
     }
-    for (size_t cell = 0; cell < cat.size(); ++cell) {
-      bool free = cat[cell] == 5 && !blocked[cell] && room[cell] > 5;
-      for (const char* key : {"up_stairs_portal", "down_stairs_portal"}) {
-        if (floor[key] && floor[key].IsSequence() &&
-            static_cast<size_t>(floor[key][0].as<int>()) * w + floor[key][1].as<int>() == cell) {
-          free = true;
-        }
+    // Stairs portals are free whatever the maps say (looked up once: YAML lookups per cell dominated the test).
+    std::vector<size_t> portals;
+    for (const char* key : {"up_stairs_portal", "down_stairs_portal"}) {
+      if (floor[key] && floor[key].IsSequence()) {
+        portals.push_back(static_cast<size_t>(floor[key][0].as<int>()) * w + floor[key][1].as<int>());
       }
-      expected += free;
+    }
+    for (size_t cell = 0; cell < cat.size(); ++cell) {
+      const bool portal = std::find(portals.begin(), portals.end(), cell) != portals.end();
+      expected += portal || (cat[cell] == 5 && !blocked[cell] && room[cell] > 5);
     }
   }
   EXPECT_EQ(graph_->num_nodes(), expected);
