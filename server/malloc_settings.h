@@ -9,7 +9,8 @@
 
 namespace sgplan::server {
 
-// InternalError naming the flag when glibc refuses a value.
+// InternalError naming the flag when glibc refuses a value. Nothing to apply in a sanitizer build (its runtime
+// owns malloc).
 absl::Status ApplyMallocSettings(const ServerConfig& config);
 
 }  // namespace sgplan::server
