@@ -19,12 +19,18 @@ tsan_tests=(server_process_test service_scene_test service_plan_test security_te
   admission_test llm_response_cache_test llm_write_behind_cache_test llm_chat_client_retry_test llm_fault_test
   cache_fault_test stream_fault_test cluster_test plan_precompute_interrupt_test sgplan-load)
 
-# ServiceLimitsTest compiles a 10-goal mission (a 1024-state automaton) in its suite setup, once per test process:
-# under either sanitizer that takes over its 60 s deadline, so every case would be skipped after minutes of setup.
-# It runs in the Release suite; here it is left out.
-# ClusterTest.StreamOnKilledReplica* times a replica's kill against a stream in flight; ASan's slowdown moves the
-# kill past the stream's end ("replica 2's stream ended early"), so it runs in the Release suite only.
+# Left to the Release suite, which ran them just before:
+# - ServiceLimitsTest compiles a 10-goal mission (a 1024-state automaton) in its suite setup, once per test
+#   process: under either sanitizer that takes over its 60 s deadline, so every case would be skipped after
+#   minutes of setup.
+# - ClusterTest.StreamOnKilledReplica* times a replica's kill against a stream in flight; ASan's slowdown moves the
+#   kill past the stream's end ("replica 2's stream ended early").
+# - source_format_check reads sources, not code paths.
 excluded='^ServiceLimitsTest\.|^ClusterTest\.StreamOnKilledReplica|^source_format_check$'
+# ASan + UBSan also leaves out the oracle comparison of every configuration on both paper scenes (5 missions x
+# 5 starts x 7 configurations, about half of the whole suite's time under ASan): the same planner runs at paper
+# scale under ASan in the other PaperSceneTest cases (both scenes, every mission, own and imported automata).
+asan_excluded="$excluded|^Scenes/PaperSceneTest\.EveryConfigurationMatchesTheOracleAndTheExactResults/"
 
 phase() {  # phase NAME SECONDS
   printf 'sanitize: %-28s %4d s\n' "$1" "$2"
@@ -38,8 +44,8 @@ if [ "$which" = "1" ] || [ "$which" = "asan" ]; then
   start=$SECONDS
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' \
-    -E "$excluded" || status=1
+    bash scripts/ctest-checked.sh --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' \
+    -E "$asan_excluded" || status=1
   phase "ASan+UBSan tests" $((SECONDS - start))
 fi
 
@@ -51,7 +57,7 @@ if [ "$which" = "1" ] || [ "$which" = "tsan" ]; then
   start=$SECONDS
   # Only the executables built above have discovered tests; the others show up as *_NOT_BUILT.
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
-    ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
+    bash scripts/ctest-checked.sh --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
     -E "_NOT_BUILT\$|$excluded" || status=1
   phase "TSan tests" $((SECONDS - start))
 fi

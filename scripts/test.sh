@@ -3,10 +3,9 @@
 #   SGPLAN_SANITIZE=1  build with ASan + UBSan into build-asan/ instead
 #   SGPLAN_TEST_LABEL  run only tests with this ctest label (unit, integration, container); without it every
 #                      label but `container` runs (that one builds the container image: scripts/container-test.sh)
-#   SGPLAN_SANITIZERS=1  after the Release suite, the sanitizer runs (scripts/sanitize.sh, clang 14): the whole unit +
+#   SGPLAN_SANITIZERS  after the Release suite, the sanitizer runs (scripts/sanitize.sh, clang 14): the unit +
 #                      integration suite under ASan + UBSan in build-fuzz/, the concurrency tests under TSan in
-#                      build-tsan/; =asan or =tsan runs one of them. Off by default until both pass every run
-#                      (docs/reliability.md "Sanitizers" lists what is still open)
+#                      build-tsan/ (default 1: both; =asan or =tsan runs one of them, =0 none)
 #   SGPLAN_FUZZ=0      skip the bounded fuzz runs that follow (scripts/fuzz.sh: the same build-fuzz/ tree, each
 #                      target SGPLAN_FUZZ_RUNS inputs (default 2000) from seed 1, so the outcome is reproducible)
 # Each phase prints its wall time at the end ("test.sh: phase ... s").
@@ -38,12 +37,12 @@ timed "configure + build" bash -c "cmake -S . -B '$build_dir' ${cmake_args[*]} &
 
 ctest_args=(--test-dir "$build_dir" --output-on-failure -j"${SGPLAN_JOBS:-2}" --timeout 600)
 if [ -n "${SGPLAN_TEST_LABEL:-}" ]; then ctest_args+=(-L "$SGPLAN_TEST_LABEL"); else ctest_args+=(-LE container); fi
-timed "ctest" ctest "${ctest_args[@]}"
+timed "ctest" bash scripts/ctest-checked.sh "${ctest_args[@]}"
 
 # Sanitizers and the bounded, deterministic fuzz runs (not for a single-label or an ASan-only run). Both use the
 # clang build-fuzz/ tree, configured alike (scripts/sanitizer-trees.sh).
 export SGPLAN_FUZZ_RUNS="${SGPLAN_FUZZ_RUNS:-2000}"
-if [ "${SGPLAN_SANITIZERS:-0}" != "0" ] && [ -z "${SGPLAN_TEST_LABEL:-}" ] && [ "$build_dir" = build ]; then
+if [ "${SGPLAN_SANITIZERS:-1}" != "0" ] && [ -z "${SGPLAN_TEST_LABEL:-}" ] && [ "$build_dir" = build ]; then
   timed "sanitizers" bash scripts/sanitize.sh
 fi
 if [ "${SGPLAN_FUZZ:-1}" = "1" ] && [ -z "${SGPLAN_TEST_LABEL:-}" ]; then
