@@ -106,6 +106,18 @@ struct Fixture {
   StateId Start(uint32_t node) const {
     return domain->Encode(node, automaton.Next(automaton.initial, graph.node_label[node]));
   }
+
+  // A search without the LLM queue that starts very inflated and decays slowly, so it streams a first solution
+  // long before it could prove it optimal: the point at which the stop tests cancel or run out of time.
+  SearchOptions CancellableSearch(std::atomic<bool>* cancel) const {
+    SearchOptions opt;
+    opt.anchor_heuristic = ltl.get();
+    opt.queues = QueuesFor(PlannerConfig::kNoLlm, *domain, ltl.get(), nullptr);
+    opt.w1 = 50;
+    opt.w1_decay = 0.9;
+    opt.cancel = cancel;
+    return opt;
+  }
 };
 
 TEST(AmraStarSyntheticTest, EveryConfigurationReachesTheOracleOptimumWithAValidMonotoneStream) {
@@ -218,12 +230,7 @@ TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
 TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution) {
   Fixture f(MissionScene());
   std::atomic<bool> cancel{false};
-  SearchOptions opt;
-  opt.anchor_heuristic = f.ltl.get();
-  opt.queues = QueuesFor(PlannerConfig::kNoLlm, *f.domain, f.ltl.get(), nullptr);
-  opt.w1 = 50;
-  opt.w1_decay = 0.9;
-  opt.cancel = &cancel;
+  SearchOptions opt = f.CancellableSearch(&cancel);
   AmraStar search(*f.domain, opt);
   int calls = 0;
   auto result = search.Run(f.Start(f.scene.Node(20, 3)), [&](const SearchSolution&) {
@@ -241,12 +248,7 @@ TEST(AmraStarSyntheticTest, ADeadlineStopsTheSearchByItselfEvenWhenTheCancelFlag
   // the best solution so far, although the cancellation the same deadline raises elsewhere arrived with it.
   Fixture f(MissionScene());
   std::atomic<bool> cancel{false};
-  SearchOptions opt;
-  opt.anchor_heuristic = f.ltl.get();
-  opt.queues = QueuesFor(PlannerConfig::kNoLlm, *f.domain, f.ltl.get(), nullptr);
-  opt.w1 = 50;
-  opt.w1_decay = 0.9;
-  opt.cancel = &cancel;
+  SearchOptions opt = f.CancellableSearch(&cancel);
   opt.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   AmraStar search(*f.domain, opt);
   std::vector<double> streamed;
