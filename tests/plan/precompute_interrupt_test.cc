@@ -58,6 +58,20 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerO
   return MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options);
 }
 
+// Create() with `cancel` raised 5 ms in, while the fields are being built. Leaves `o` polling `cancel`, so a
+// later Create() with the same options watches the same flag.
+absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateCancelledMidway(MissionPlannerOptions& o,
+                                                                      std::atomic<bool>& cancel) {
+  o.cancel = &cancel;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    cancel.store(true);
+  });
+  auto planner = CreateWith(o);
+  canceller.join();
+  return planner;
+}
+
 scene::NodeIndex Start() { return static_cast<scene::NodeIndex>(GetProblem().scene.num_nodes() / 3); }
 
 TEST(PrecomputeInterrupt, CancelledBeforeCreate) {
@@ -76,15 +90,9 @@ TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) 
     SCOPED_TRACE(absl::StrCat(threads, " field threads"));
     std::atomic<bool> cancel{false};
     MissionPlannerOptions o;
-    o.cancel = &cancel;
     o.field_threads = threads;
     o.ltl.threads = threads;
-    std::thread canceller([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      cancel.store(true);
-    });
-    auto planner = CreateWith(o);
-    canceller.join();
+    auto planner = CreateCancelledMidway(o, cancel);
     ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
     EXPECT_NE(planner.status().message().find("mission precomputation cancelled after "), std::string::npos)
         << planner.status();
@@ -108,15 +116,9 @@ TEST(PrecomputeInterrupt, CancelledCreateHandsItsHalfBuiltPlannerToTheCallerWhen
     std::atomic<bool> cancel{false};  // outlives `unfinished`: its field threads may still poll it
     std::unique_ptr<MissionPlanner> unfinished;
     MissionPlannerOptions o;
-    o.cancel = &cancel;
     o.field_threads = threads;
     o.keep_unfinished = &unfinished;
-    std::thread canceller([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      cancel.store(true);
-    });
-    auto planner = CreateWith(o);
-    canceller.join();
+    auto planner = CreateCancelledMidway(o, cancel);
     ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
     ASSERT_NE(unfinished, nullptr) << "the stopped precomputation was freed inside Create()";
     unfinished.reset();  // joins whatever field thread is still finishing, then frees
