@@ -167,6 +167,17 @@ class ServiceLimitsTest : public ::testing::Test {
     EXPECT_TRUE(status.ok()) << status.error_message();
     return stats;
   }
+  // Waits (up to 3 s) for GetStats to report a plan freed later than `freed_before`, then expects that free to
+  // come no earlier than the plan's stop: a stopped plan gives its slot back first and its memory after.
+  void ExpectFreedAfterStopped(double freed_before, const std::string& what) {
+    ASSERT_TRUE(WaitForStats(
+        *stub_, [&](const v1::ServerStats& s) { return s.last_plan_freed_unix_s() > freed_before; },
+        std::chrono::seconds(3)))
+        << what << "'s memory was never freed";
+    const v1::ServerStats after = Stats();
+    EXPECT_GT(after.last_plan_stopped_unix_s(), 0) << what;
+    EXPECT_GE(after.last_plan_freed_unix_s(), after.last_plan_stopped_unix_s()) << what;
+  }
   // The server's CPU time over a one-second pause, in clock ticks.
   long CpuTicksOverOneSecond() {
     const long before = ProcessCpuTicks(server_->pid());
@@ -245,13 +256,7 @@ TEST_F(ServiceLimitsTest, CancellingMidStreamStopsThePlannerAndTheNextCallIsServ
       << "the cancelled plan still holds its slot";
   EXPECT_LT(Clock::now() - cancelled_at, std::chrono::seconds(3));
   // Its search's tables were freed after the slot went back, not while the slot was held.
-  ASSERT_TRUE(WaitForStats(
-      *stub_, [&](const v1::ServerStats& s) { return s.last_plan_freed_unix_s() > freed_before; },
-      std::chrono::seconds(3)))
-      << "the cancelled plan's memory was never freed";
-  const v1::ServerStats after = Stats();
-  EXPECT_GT(after.last_plan_stopped_unix_s(), 0);
-  EXPECT_GE(after.last_plan_freed_unix_s(), after.last_plan_stopped_unix_s());
+  ASSERT_NO_FATAL_FAILURE(ExpectFreedAfterStopped(freed_before, "the cancelled plan"));
   ExpectIdleWithin(3, "after the cancellation");
 
   const PlanRun next = RunPlan(*stub_, DemoPlan(), std::chrono::seconds(30));
@@ -374,13 +379,7 @@ TEST_F(ServiceLimitsTest, CancelDuringThePrecomputationEndsCancelledAndTheNextPl
               static_cast<long long>(
                   std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - cancelled_at).count()));
   // Its half-built planner was freed after the slot went back, not while the slot was held.
-  ASSERT_TRUE(WaitForStats(
-      *stub_, [&](const v1::ServerStats& s) { return s.last_plan_freed_unix_s() > freed_before; },
-      std::chrono::seconds(3)))
-      << "the cancelled precomputation's memory was never freed";
-  const v1::ServerStats after = Stats();
-  EXPECT_GT(after.last_plan_stopped_unix_s(), 0);
-  EXPECT_GE(after.last_plan_freed_unix_s(), after.last_plan_stopped_unix_s());
+  ASSERT_NO_FATAL_FAILURE(ExpectFreedAfterStopped(freed_before, "the cancelled precomputation"));
   ExpectIdleWithin(3, "after the cancelled precomputation");
 
   // Nothing half-built was kept: the next plan precomputes again and streams paths.
