@@ -239,6 +239,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
       const PlanBudget budget(admitted, copy.time_limit_s() > 0 ? copy.time_limit_s() : config_.max_plan_seconds,
                               call_deadline);
       const double time_limit_s = budget.time_limit_s();
+      // Kept, not derived at the end: by then budget.DeadlinePassed() also holds for a plan cancelled just before it.
       bool stopped_at_deadline = false;
       const std::string config_name =
           v1::PlannerConfig_Name(copy.config() == v1::PLANNER_CONFIG_UNSPECIFIED ? v1::ALL : copy.config());
