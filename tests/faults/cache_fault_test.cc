@@ -188,6 +188,34 @@ TEST_F(CacheFaultTest, DatabaseLockedByAnotherProcess) {
   std::cout << "translation while locked: " << locked_ms << " ms\n";
 }
 
+// SIGTERM while stores wait for a locked file: the shutdown waits for them at most its flush bound (1 s), then
+// drops and names them; it never hangs on the lock. What was dropped is asked of the LLM again after a restart.
+TEST_F(CacheFaultTest, SigtermWithStoresQueuedBehindALockExitsWithinTheFlushBound) {
+  ASSERT_NO_FATAL_FAILURE(StartServer(""));
+  EXPECT_EQ(TranslateAndCheck(0, "first"), 2);
+  ASSERT_TRUE(WaitUntilCacheWritten()) << server_->output();
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "BEGIN EXCLUSIVE", nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  EXPECT_EQ(TranslateAndCheck(1, "while locked"), 2);
+  EXPECT_EQ(Stats().llm_cache_stores_pending(), 2u);
+
+  const auto exit = server_->Terminate(std::chrono::seconds(10));
+  const std::string output = server_->output();
+  EXPECT_TRUE(exit.exited && exit.exit_code == 0) << output;
+  // RPC grace (nothing in flight) + the cache's 1 s flush + the log's flush; a hang on the lock would take 10 s.
+  EXPECT_LT(exit.waited.count(), 4000) << output;
+  EXPECT_NE(output.find("2 stores not written at shutdown"), std::string::npos) << output;
+
+  ASSERT_EQ(sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_EQ(CountRows(), 2) << "only the entries stored before the lock are in the file";
+  ASSERT_TRUE(server_->Start()) << server_->output();
+  ASSERT_TRUE(server_->LoadDemo().ok());
+  EXPECT_EQ(TranslateAndCheck(0, "stored before the lock, after the restart"), 0);
+  EXPECT_EQ(TranslateAndCheck(1, "dropped at shutdown, after the restart"), 2);
+}
+
 TEST_F(CacheFaultTest, DatabaseCorruptedMidRunAndAtRestart) {
   ASSERT_NO_FATAL_FAILURE(StartServer(""));
   EXPECT_EQ(TranslateAndCheck(0, "first"), 2);

@@ -30,6 +30,10 @@ bool FaultServer::Start() {
 
 void FaultServer::Kill() { process_->Stop(SIGKILL, std::chrono::seconds(5)); }
 
+sgplan::testing::ProcessExit FaultServer::Terminate(std::chrono::milliseconds timeout) {
+  return process_->Stop(SIGTERM, timeout);
+}
+
 grpc::Status FaultServer::LoadDemo(const std::string& scene_id) {
   v1::LoadSceneRequest request;
   request.set_scene_id(scene_id);

@@ -37,6 +37,8 @@ class FaultServer {
   bool Start();
   // SIGKILL: no shutdown code runs.
   void Kill();
+  // SIGTERM, waiting up to `timeout` for the exit: the server's own shutdown runs.
+  sgplan::testing::ProcessExit Terminate(std::chrono::milliseconds timeout);
   const std::string& output() { return process_->output(); }
   pid_t pid() const { return process_->pid(); }
   const std::string& address() const { return address_; }

@@ -47,6 +47,18 @@ TEST(ServerProcessTest, ServesHealthAndExitsCleanlyOnSigterm) {
   EXPECT_NE(server.output().find("msg=stopped"), std::string::npos) << server.output();
 }
 
+// A server that hangs before its serving line must not leave a bare "false": the failure says whether the child
+// got as far as exec and where it waits (this once told a stalled ASan start from a slow one).
+TEST(ServerProcessTest, AStartThatNeverServesSaysWhatTheProcessIsDoing) {
+  ServerProcess silent("/bin/sh", {"-c", "sleep 30", "--listen=unused"});  // sh runs sleep; the last is its $0
+  ASSERT_FALSE(silent.Start(std::chrono::milliseconds(300)));
+  const std::string output = silent.output();
+  EXPECT_NE(output.find("no serving line within 300 ms"), std::string::npos) << output;
+  EXPECT_NE(output.find(" runs /"), std::string::npos) << output;
+  EXPECT_NE(output.find("waiting in "), std::string::npos) << output;
+  silent.Stop(SIGKILL, std::chrono::seconds(2));
+}
+
 TEST(ServerProcessTest, ExitsCleanlyOnSigint) {
   ServerProcess server(kServer, {});
   ASSERT_TRUE(server.Start()) << server.output();

@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <climits>
+#include <cstdlib>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -65,6 +68,24 @@ ProcessExit WaitForExit(pid_t pid, std::chrono::milliseconds timeout) {
   return result;
 }
 
+// What a process that never said it was serving is doing, for the test's failure message: whether it got as
+// far as exec'ing the binary (a child stuck between fork and exec still runs the test's executable) and where the
+// kernel has it waiting.
+std::string DescribeUnstartedProcess(pid_t pid, const std::string& binary, std::chrono::milliseconds timeout) {
+  const std::string proc = "/proc/" + std::to_string(pid);
+  char exe[4096];
+  const ssize_t n = readlink((proc + "/exe").c_str(), exe, sizeof exe - 1);
+  if (n < 0) return "\n[no serving line within " + std::to_string(timeout.count()) + " ms; the process has exited]\n";
+  exe[n] = '\0';
+  std::string wchan;
+  std::ifstream(proc + "/wchan") >> wchan;
+  char resolved[PATH_MAX];
+  const bool execd = realpath(binary.c_str(), resolved) != nullptr && std::string(exe) == resolved;
+  return "\n[no serving line within " + std::to_string(timeout.count()) + " ms; pid " + std::to_string(pid) +
+         (execd ? " runs " : " never reached exec, still runs ") + exe + ", waiting in " +
+         (wchan.empty() ? "?" : wchan) + "]\n";
+}
+
 }  // namespace
 
 ServerProcess::ServerProcess(std::string binary, std::vector<std::string> args)
@@ -100,6 +121,7 @@ bool ServerProcess::Start(std::chrono::milliseconds timeout) {
     }
     if (!open) break;
   }
+  output_ += DescribeUnstartedProcess(pid_, binary_, timeout);
   return false;
 }
 
