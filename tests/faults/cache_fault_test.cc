@@ -203,8 +203,9 @@ TEST_F(CacheFaultTest, SigtermWithStoresQueuedBehindALockExitsWithinTheFlushBoun
   const auto exit = server_->Terminate(std::chrono::seconds(10));
   const std::string output = server_->output();
   EXPECT_TRUE(exit.exited && exit.exit_code == 0) << output;
-  // RPC grace (nothing in flight) + the cache's 1 s flush + the log's flush; a hang on the lock would take 10 s.
-  EXPECT_LT(exit.waited.count(), 4000) << output;
+  // At most the RPC grace (1.5 s) + the cache's flush bound (1 s) + the store in progress finishing its busy
+  // wait (<= 1 s) + the log's flush; a shutdown that hung on the lock would take the whole 10 s.
+  EXPECT_LT(exit.waited.count(), 5000) << output;
   EXPECT_NE(output.find("2 stores not written at shutdown"), std::string::npos) << output;
 
   ASSERT_EQ(sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
@@ -214,6 +215,7 @@ TEST_F(CacheFaultTest, SigtermWithStoresQueuedBehindALockExitsWithinTheFlushBoun
   ASSERT_TRUE(server_->LoadDemo().ok());
   EXPECT_EQ(TranslateAndCheck(0, "stored before the lock, after the restart"), 0);
   EXPECT_EQ(TranslateAndCheck(1, "dropped at shutdown, after the restart"), 2);
+  std::cout << "shutdown with 2 stores queued behind the lock: " << exit.waited.count() << " ms\n";
 }
 
 TEST_F(CacheFaultTest, DatabaseCorruptedMidRunAndAtRestart) {
