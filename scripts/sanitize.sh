@@ -4,13 +4,13 @@
 #      integration test run under it; leaks, memory errors and undefined behaviour fail the test.
 #   2. TSan: the concurrency tests — the server/deploy/fault integration tests, admission, the LLM client with its
 #      caches — in build-tsan/ (tests/support/tsan_absl_sync.cc and scripts/tsan.supp say what TSan is told).
-# SGPLAN_SANITIZERS=asan or =tsan runs only one of them. Each phase prints its build and run times.
+# Usage: sanitize.sh STEP TREE, STEP build or test, TREE asan or tsan (test.sh runs each build beside the suite
+# before it); without arguments, all four in order (SGPLAN_SANITIZERS=asan or =tsan: only that tree's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer-trees.sh
 jobs=${SGPLAN_JOBS:-2}
 which=${SGPLAN_SANITIZERS:-1}
-status=0
 
 # The concurrency tests run under TSan: every integration test of the server, its faults and the loopback cluster,
 # admission, the LLM client's retries and caches, the precomputation's interruptible field threads, and the load
@@ -36,29 +36,44 @@ phase() {  # phase NAME SECONDS
   printf 'sanitize: %-28s %4d s\n' "$1" "$2"
 }
 
-if [ "$which" = "1" ] || [ "$which" = "asan" ]; then
-  start=$SECONDS
+build_asan() {
   configure_asan_tree
   cmake --build build-fuzz -j"$jobs"
-  phase "ASan+UBSan build" $((SECONDS - start))
-  start=$SECONDS
+}
+test_asan() {
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    bash scripts/ctest-checked.sh --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 -L 'unit|integration' \
-    -E "$asan_excluded" || status=1
-  phase "ASan+UBSan tests" $((SECONDS - start))
-fi
-
-if [ "$which" = "1" ] || [ "$which" = "tsan" ]; then
-  start=$SECONDS
+    bash scripts/ctest-checked.sh --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 \
+    -L 'unit|integration' -E "$asan_excluded"
+}
+build_tsan() {
   configure_tsan_tree
   cmake --build build-tsan -j"$jobs" --target sgplan-server sgplan "${tsan_tests[@]}"
-  phase "TSan build" $((SECONDS - start))
-  start=$SECONDS
+}
+test_tsan() {
   # Only the executables built above have discovered tests; the others show up as *_NOT_BUILT.
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
     bash scripts/ctest-checked.sh --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
-    -E "_NOT_BUILT\$|$excluded" || status=1
-  phase "TSan tests" $((SECONDS - start))
+    -E "_NOT_BUILT\$|$excluded"
+}
+
+run_step() {  # run_step build|test asan|tsan: runs it and prints its time; returns its status
+  local start=$SECONDS label status=0
+  case "$2" in asan) label="ASan+UBSan" ;; tsan) label="TSan" ;; *) echo "sanitize: no tree '$2'" >&2; return 2 ;; esac
+  case "$1" in build | test) "$1_$2" || status=$? ;; *) echo "sanitize: no step '$1'" >&2; return 2 ;; esac
+  phase "$label $1" $((SECONDS - start))
+  return "$status"
+}
+
+if [ $# -gt 0 ]; then
+  [ $# -eq 2 ] || { echo "usage: sanitize.sh [build|test asan|tsan]" >&2; exit 2; }
+  run_step "$1" "$2"
+  exit
 fi
+status=0
+for tree in asan tsan; do
+  if [ "$which" = "1" ] || [ "$which" = "$tree" ]; then
+    if run_step build "$tree"; then run_step test "$tree" || status=1; else status=1; fi
+  fi
+done
 exit "$status"
