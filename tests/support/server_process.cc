@@ -19,8 +19,8 @@ using Clock = std::chrono::steady_clock;
 
 pid_t SpawnWithPipe(const std::vector<std::string>& argv, int* read_fd) {
   // Built before fork: the child of a multi-threaded test (mock servers, gRPC) may only make async-signal-safe
-  // calls. An allocation there can wait forever on an allocator lock another thread held at the fork (seen
-  // under ASan, whose allocator has no fork handler): the server would never start.
+  // calls. An allocation there can wait forever on an allocator lock another thread held at the fork, and the
+  // server would never start (the suspected cause of one stalled start under ASan; docs/reliability.md).
   std::vector<char*> raw;
   for (const auto& a : argv) raw.push_back(const_cast<char*>(a.c_str()));
   raw.push_back(nullptr);
