@@ -3,6 +3,8 @@
 add_library(sgplan_core INTERFACE)
 add_library(sgplan::core ALIAS sgplan_core)
 
+add_subdirectory(common)
+target_link_libraries(sgplan_core INTERFACE sgplan::common)
 add_subdirectory(scene)
 target_link_libraries(sgplan_core INTERFACE sgplan::scene)
 add_subdirectory(ltl)

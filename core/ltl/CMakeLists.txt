@@ -20,5 +20,5 @@ add_library(sgplan_ltl STATIC
 add_library(sgplan::ltl ALIAS sgplan_ltl)
 target_include_directories(sgplan_ltl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_ltl PUBLIC
-  absl::status absl::statusor absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map
+  sgplan::common absl::status absl::statusor absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map
   absl::flat_hash_set absl::span)

@@ -18,5 +18,5 @@ add_library(sgplan_plan STATIC
   start_cell.cc)
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_plan PUBLIC sgplan::scene sgplan::ltl sgplan::guide
+target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::scene sgplan::ltl sgplan::guide
   absl::status absl::statusor absl::strings Eigen3::Eigen yaml-cpp protobuf::libprotobuf Threads::Threads)
