@@ -15,7 +15,7 @@ option(SGPLAN_WERROR "Treat warnings as errors" OFF)
 option(SGPLAN_SANITIZE "Build with ASan + UBSan" OFF)
 option(SGPLAN_TSAN "Build with ThreadSanitizer (clang; scripts/sanitize.sh builds the concurrency tests)" OFF)
 option(SGPLAN_BUILD_TESTS "Build the test suite" ON)
-option(SGPLAN_BENCHMARKS "Build the benchmarks (off in the sanitizer trees; sgplan-load is always built)" ON)
+option(SGPLAN_BENCHMARKS "Build the benchmarks (off in the sanitizer trees; sgplan-load is built with the tests)" ON)
 option(SGPLAN_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -90,11 +90,15 @@ sgplan_define_pch_holders()
 add_subdirectory(core)
 add_subdirectory(llm_client)
 add_subdirectory(server)
-add_subdirectory(bench)
 
+# bench/ drives real servers through tests/support, so it comes with the test tree (the container image builds
+# neither: its context has no tests/).
 if(SGPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(bench)
+elseif(SGPLAN_BENCHMARKS)
+  message(STATUS "bench/ not configured: the benchmarks need tests/support (SGPLAN_BUILD_TESTS is OFF)")
 endif()
 
 if(SGPLAN_FUZZ)

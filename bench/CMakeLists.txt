@@ -1,4 +1,6 @@
 # bench/: benchmark executables (Release figures; see docs/benchmarks.md). Each prints its figures and ratios.
+# The service benches start servers and drive them with tests/support's libraries, so bench/ is configured only
+# with the test tree (the top-level CMakeLists.txt adds it after tests/).
 
 if(SGPLAN_BENCHMARKS)
   # What the service benches share: the paper-scene requests and the p50 / p99 figures they print.
@@ -31,17 +33,17 @@ if(SGPLAN_BENCHMARKS)
   set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
   # Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
-  add_executable(sgplan-stream-bench stream_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
+  add_executable(sgplan-stream-bench stream_bench.cc)
   target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server sgplan_bench_support)
+  target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server sgplan_bench_support sgplan_process_support)
   add_dependencies(sgplan-stream-bench sgplan-server)
 
   # Service: how fast a cancelled / expired plan gives back its slot and memory (starts sgplan-server itself).
-  add_executable(sgplan-cancel-bench cancel_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/server_process.cc)
+  add_executable(sgplan-cancel-bench cancel_bench.cc)
   target_include_directories(sgplan-cancel-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-cancel-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-cancel-bench PRIVATE sgplan_bench_support sgplan::proto sgplan::plan sgplan::scene gRPC::grpc++
+  target_link_libraries(sgplan-cancel-bench PRIVATE sgplan_bench_support sgplan_process_support sgplan::proto sgplan::plan sgplan::scene gRPC::grpc++
     absl::strings)
   set_target_properties(sgplan-cancel-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   add_dependencies(sgplan-cancel-bench sgplan-server)
@@ -49,8 +51,7 @@ endif()
 
 # Load and soak generator: concurrent Plan streams + control calls + cancellations against sgplan-server, with
 # latency percentiles, errors by code and the server's RSS growth (docs/benchmarks.md, "Load and soak").
-add_executable(sgplan-load load_soak.cc ${PROJECT_SOURCE_DIR}/tests/support/service_client.cc
-  ${PROJECT_SOURCE_DIR}/tests/support/loopback_port.cc)
+add_executable(sgplan-load load_soak.cc)
 target_include_directories(sgplan-load PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan-load PRIVATE sgplan::proto sgplan::scene gRPC::grpc++)
+target_link_libraries(sgplan-load PRIVATE sgplan_service_client_support sgplan_process_support)
 add_dependencies(sgplan-load sgplan-server)

@@ -4,6 +4,8 @@
 #   install-deps.sh              build, test and runtime packages
 #   install-deps.sh --container  also what building and running the container image with rootful podman needs
 #                                (runc, its network stack, debootstrap for the base image: there is no registry)
+#   install-deps.sh --list [--container]  prints the package names, one a line, and installs nothing
+# scripts/check-packages.py proves that every Python import and CMake package lookup of the tree is covered here.
 set -euo pipefail
 
 PACKAGES=(
@@ -16,16 +18,24 @@ PACKAGES=(
   # LLM client: HTTP, cache stores, hashing
   libcurl4-openssl-dev libsqlite3-dev libhiredis-dev libssl-dev nlohmann-json3-dev
   # tests: GoogleTest, mock LLM HTTP server, reflection client, cache server, gRPC load balancer (loopback cluster)
-  libgtest-dev libgmock-dev libcpp-httplib-dev python3-grpcio python3-grpc-tools python3-protobuf
-  redis-server nginx-light openssl procps ca-certificates
+  # (grpc_tools imports pkg_resources, which python3-grpc-tools does not depend on)
+  libgtest-dev libgmock-dev libcpp-httplib-dev python3-grpcio python3-grpc-tools python3-pkg-resources
+  python3-protobuf redis-server nginx-light openssl procps ca-certificates
 )
 CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit)
 
-case "${1:-}" in
-  "") ;;
-  --container) PACKAGES+=("${CONTAINER_PACKAGES[@]}") ;;
-  *) echo "install-deps: unknown argument $1 (only --container)" >&2; exit 2 ;;
-esac
+list_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --container) PACKAGES+=("${CONTAINER_PACKAGES[@]}") ;;
+    --list) list_only=1 ;;
+    *) echo "install-deps: unknown argument $arg (only --container, --list)" >&2; exit 2 ;;
+  esac
+done
+if [ "$list_only" = 1 ]; then
+  printf '%s\n' "${PACKAGES[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

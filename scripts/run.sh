@@ -2,6 +2,8 @@
 # The main job: installs dependencies, builds Release, generates the bundled demo scene, starts
 # sgplan-server on 127.0.0.1:50051 (SGPLAN_LISTEN overrides) and runs the demo client against it; the
 # server then keeps serving until Ctrl-C. Extra arguments go to the server (e.g. --data-root DIR).
+#   SGPLAN_EXIT_AFTER_DEMO=1  stop the server and exit once the demo has run (0 when it passed), for checks such
+#                             as CI's run of this command on a fresh machine
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,6 +24,12 @@ trap 'kill -TERM "$server_pid" 2> /dev/null || true' INT TERM EXIT
 if ! bash scripts/demo.sh --server "$listen" --out build/demo/render; then
   echo "run.sh: the demo failed" >&2
   exit 1
+fi
+if [ "${SGPLAN_EXIT_AFTER_DEMO:-0}" = "1" ]; then
+  kill -TERM "$server_pid"
+  wait "$server_pid"
+  echo "run.sh: demo done, server stopped (SGPLAN_EXIT_AFTER_DEMO=1)"
+  exit 0
 fi
 echo
 echo "sgplan-server is serving on $listen (pid $server_pid); Ctrl-C stops it."

@@ -25,8 +25,8 @@ tsan_tests=(server_process_test service_scene_test service_plan_test security_te
 #   minutes of setup.
 # - ClusterTest.StreamOnKilledReplica* times a replica's kill against a stream in flight; ASan's slowdown moves the
 #   kill past the stream's end ("replica 2's stream ended early").
-# - source_format_check reads sources, not code paths.
-excluded='^ServiceLimitsTest\.|^ClusterTest\.StreamOnKilledReplica|^source_format_check$'
+# - source_format_check and package_list_check* read sources and the package database, not code paths.
+excluded='^ServiceLimitsTest\.|^ClusterTest\.StreamOnKilledReplica|^source_format_check$|^package_list_check'
 # ASan + UBSan also leaves out the oracle comparison of every configuration on both paper scenes (5 missions x
 # 5 starts x 7 configurations, about half of the whole suite's time under ASan): the same planner runs at paper
 # scale under ASan in the other PaperSceneTest cases (both scenes, every mission, own and imported automata).

@@ -4,9 +4,10 @@ include(GoogleTest)
 
 set(SGPLAN_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "read-only shared data (paper scenes)")
 
-add_library(sgplan_test_support STATIC support/server_process.cc support/corpus_replay.cc)
+add_subdirectory(support)
+add_library(sgplan_test_support STATIC support/corpus_replay.cc)
 target_include_directories(sgplan_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_test_support PUBLIC GTest::gtest)
+target_link_libraries(sgplan_test_support PUBLIC GTest::gtest sgplan_process_support)
 
 # sgplan_add_test(NAME LABEL SOURCES... [LIBS ...])
 function(sgplan_add_test name label)
@@ -57,3 +58,10 @@ add_subdirectory(faults)
 # The tree is clang-formatted (.clang-format at the root).
 add_test(NAME source_format_check COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(source_format_check PROPERTIES LABELS unit)
+
+# install-deps.sh names every package the tree's Python imports and CMake lookups need (and the check catches
+# a package it stops naming).
+add_test(NAME package_list_check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-packages.py)
+add_test(NAME package_list_check_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/check_packages_test.py -v)
+set_tests_properties(package_list_check package_list_check_test PROPERTIES LABELS unit
+  ENVIRONMENT SGPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR})

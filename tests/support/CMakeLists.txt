@@ -1,0 +1,9 @@
+# tests/support: what tests and benchmarks share to drive real processes. No GoogleTest here, so that the
+# benchmarks (bench/) can link these too.
+# Starting sgplan-server (and other servers) as child processes on free loopback ports.
+add_library(sgplan_process_support STATIC server_process.cc loopback_port.cc)
+target_include_directories(sgplan_process_support PUBLIC ${PROJECT_SOURCE_DIR})
+# A ScenePlanner client for tests and load generators: stubs, the demo scene inline, waiting on GetStats.
+add_library(sgplan_service_client_support STATIC service_client.cc)
+target_include_directories(sgplan_service_client_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_service_client_support PUBLIC sgplan::proto sgplan::scene gRPC::grpc++)
