@@ -53,14 +53,14 @@ else
 fi
 
 # Privileged: ThreadSanitizer re-executes itself with ASLR off (personality), which the default seccomp profile
-# refuses. No pid limit: the suites run several gRPC servers at once. The host network: the suites' servers use
+# refuses. No pid limit and the host's ulimits: the suites run several gRPC servers at once. The host network: the suites' servers use
 # free loopback ports, and apt reaches the mirror the host uses.
 env_args=()
 for var in CI SGPLAN_JOBS SGPLAN_SANITIZERS SGPLAN_FUZZ SGPLAN_FUZZ_RUNS SGPLAN_TEST_LABEL; do
   if [ -n "${!var:-}" ]; then env_args+=(--env "$var=${!var}"); fi
 done
 podman run --detach --name "$name" --network=host --privileged --pids-limit=-1 --shm-size=1g \
-  --ulimit nofile=65536:65536 --ulimit nproc=65536:65536 "${mounts[@]}" --workdir /work/sgplan \
+  --ulimit host "${mounts[@]}" --workdir /work/sgplan \
   "${env_args[@]}" --pull=never "$SGPLAN_BASE_IMAGE" sleep infinity >/dev/null
 in_fresh() { podman exec "$name" "$@"; }
 
