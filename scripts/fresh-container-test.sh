@@ -18,22 +18,22 @@ esac
 
 times=()
 timed() {  # timed NAME COMMAND...: runs it, records its wall time, returns its status
-  local name=$1 start=$SECONDS status=0
+  local phase=$1 start=$SECONDS status=0
   shift
   "$@" || status=$?
-  times+=("$(printf '%-28s %5d s' "$name" $((SECONDS - start)))")
+  times+=("$(printf '%-28s %5d s' "$phase" $((SECONDS - start)))")
   return "$status"
 }
 
 work="$(mktemp -d /var/tmp/sgplan-fresh.XXXXXX)"
-name="sgplan-fresh-$$"
+container="sgplan-fresh-$$"
 cleanup() {
   printf 'fresh-container-test: phase %s\n' "${times[@]}"
   if [ "$keep" = 1 ]; then
-    container_log "kept container $name and $work"
+    container_log "kept container $container and $work"
     return
   fi
-  podman rm --force --time 2 "$name" >/dev/null 2>&1 || true
+  podman rm --force --time 2 "$container" >/dev/null 2>&1 || true
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -59,10 +59,10 @@ env_args=()
 for var in CI SGPLAN_JOBS SGPLAN_SANITIZERS SGPLAN_FUZZ SGPLAN_FUZZ_RUNS SGPLAN_TEST_LABEL; do
   if [ -n "${!var:-}" ]; then env_args+=(--env "$var=${!var}"); fi
 done
-podman run --detach --name "$name" --network=host --privileged --pids-limit=-1 --shm-size=1g \
+podman run --detach --name "$container" --network=host --privileged --pids-limit=-1 --shm-size=1g \
   --ulimit host "${mounts[@]}" --workdir /work/sgplan \
   "${env_args[@]}" --pull=never "$SGPLAN_BASE_IMAGE" sleep infinity >/dev/null
-in_fresh() { podman exec "$name" "$@"; }
+in_fresh() { podman exec "$container" "$@"; }
 
 status=0
 timed "test command (container)" in_fresh bash scripts/test.sh || status=1
@@ -71,7 +71,7 @@ timed "test command (container)" in_fresh bash scripts/test.sh || status=1
 port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
 run_log="$work/run.log"
 if timed "main job (container)" podman exec --env SGPLAN_EXIT_AFTER_DEMO=1 --env "SGPLAN_LISTEN=127.0.0.1:$port" \
-  "$name" bash scripts/run.sh >"$run_log" 2>&1; then
+  "$container" bash scripts/run.sh >"$run_log" 2>&1; then
   optimal="$(grep -cE '[[:space:]]OPTIMAL$' "$run_log" || true)"
   renders="$(in_fresh sh -c 'ls build/demo/render/*.svg 2>/dev/null | wc -l')"
   echo "fresh-container-test: main job: $optimal plans ended OPTIMAL, $renders floor renders written"
