@@ -34,6 +34,7 @@ MODULE_EVIDENCE = {
     "SQLite3": "sqlite3.h",
     "OpenSSL": "openssl/ssl.h",
     "GTest": "gtest/gtest.h",
+    "ZLIB": "zlib.h",
 }
 INCLUDE_DIRS = ["/usr/include", "/usr/include/x86_64-linux-gnu", "/usr/local/include"]
 CONFIG_DIRS = ["/usr/lib/x86_64-linux-gnu/cmake", "/usr/lib/cmake", "/usr/share/cmake", "/usr/share"]
