@@ -3,3 +3,10 @@ add_library(sgplan_common INTERFACE)
 add_library(sgplan::common ALIAS sgplan_common)
 target_include_directories(sgplan_common INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_common INTERFACE absl::status)
+
+# Bounded reading of untrusted input: YAML whose aliases cannot amplify it, and files confined to data roots.
+add_library(sgplan_common_io STATIC bounded_yaml.cc confined_files.cc)
+add_library(sgplan::common_io ALIAS sgplan_common_io)
+target_include_directories(sgplan_common_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_common_io PUBLIC sgplan::common yaml-cpp absl::status absl::statusor absl::strings
+                                              absl::cord absl::flat_hash_map)

@@ -5,6 +5,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/confined_files.h"
 #include "yaml-cpp/yaml.h"
 
 namespace sgplan::guide {
@@ -21,8 +22,11 @@ bool ScalarAs(const YAML::Node& node, T* out) {
   return absl::SimpleAtoi(node.Scalar(), out);
 }
 
-absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view source) {
+absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view source,
+                                     const common::Interrupt* interrupt) {
   GuideTable table;
+  uint32_t poll_counter = 0;
+  size_t calls_read = 0;
   if (!root || root.IsNull()) return table;
   if (!root.IsMap()) {
     return absl::InvalidArgumentError(absl::StrCat(Where(source, root), ": expected a map of room id -> states"));
@@ -40,6 +44,9 @@ absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view s
           absl::StrCat(Where(source, states), ": room ", room, ": expected a map of automaton state -> calls"));
     }
     for (const auto& state_entry : states) {
+      if (interrupt != nullptr && interrupt->Poll(poll_counter)) {
+        return interrupt->ToStatus(absl::StrCat(calls_read, " guide calls"), "guide import");
+      }
       int32_t state = 0;
       if (!ScalarAs(state_entry.first, &state)) {
         return absl::InvalidArgumentError(absl::StrCat(Where(source, state_entry.first), ": room ", room,
@@ -55,6 +62,10 @@ absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view s
             absl::StrCat(Where(source, calls), ": room ", room, " state ", state, ": expected a list of calls"));
       } else {
         for (const auto& call_node : calls) {
+          if (interrupt != nullptr && interrupt->Poll(poll_counter)) {
+            return interrupt->ToStatus(absl::StrCat(calls_read, " guide calls"), "guide import");
+          }
+          ++calls_read;
           if (!call_node.IsScalar()) {
             return absl::InvalidArgumentError(absl::StrCat(Where(source, call_node), ": room ", room, " state ", state,
                                                            ": a call must be a string like move(2, 9)"));
@@ -79,20 +90,23 @@ absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view s
 
 }  // namespace
 
-absl::StatusOr<GuideTable> ParseGuideTableYaml(absl::string_view yaml_text, absl::string_view source) {
+absl::StatusOr<GuideTable> ParseGuideTableYaml(absl::string_view yaml_text, absl::string_view source,
+                                               const GuideYamlOptions& options) {
+  absl::StatusOr<YAML::Node> root = common::LoadBoundedYaml(yaml_text, source, options.limits, options.interrupt);
+  if (!root.ok()) return root.status();
   try {
-    return ParseTree(YAML::Load(std::string(yaml_text)), source);
+    return ParseTree(*root, source, options.interrupt);
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(source, ":", e.mark.line + 1, ": invalid YAML: ", e.msg));
   }
 }
 
 absl::StatusOr<GuideTable> ReadGuideTableFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("guide table file '", path, "' cannot be opened"));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseGuideTableYaml(buffer.str(), path);
+  common::FileAccess access;  // a local tool's file: any path, but a regular file of bounded size
+  access.max_file_bytes = GuideYamlOptions().limits.max_bytes;
+  absl::StatusOr<std::string> text = common::ReadRegularFile(path, access, "guide table file");
+  if (!text.ok()) return text.status();
+  return ParseGuideTableYaml(*text, path);
 }
 
 std::string GuideTableToYaml(const GuideTable& table) {

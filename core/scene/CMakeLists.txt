@@ -17,6 +17,6 @@ add_library(sgplan_scene STATIC
 add_library(sgplan::scene ALIAS sgplan_scene)
 target_include_directories(sgplan_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_scene
-  PUBLIC sgplan::common sgplan::proto_messages Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+  PUBLIC sgplan::common sgplan::common_io sgplan::proto_messages Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
          absl::flat_hash_map absl::span
   PRIVATE PNG::PNG yaml-cpp)

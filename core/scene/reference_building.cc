@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/bounded_yaml.h"
 
 namespace sgplan::scene {
 namespace {
@@ -18,10 +21,23 @@ struct FieldError {
   std::string message;
   int line;
 };
+struct WalkStopped {
+  absl::Status status;
+};
+
+// Shared by every Reader of one parse: the stop condition, polled once per entity.
+struct Walk {
+  const common::Interrupt* interrupt = nullptr;
+  uint32_t poll_counter = 0;
+  uint64_t entities = 0;
+};
+
+// Grid dimensions are whole cell counts; beyond 2^31 no index type holds them.
+constexpr double kMaxGridSide = 2147483647.0;
 
 class Reader {
  public:
-  explicit Reader(std::string context) : context_(std::move(context)) {}
+  Reader(std::string context, Walk* walk) : context_(std::move(context)), walk_(walk) {}
 
   YAML::Node Required(const YAML::Node& node, const char* key) const {
     YAML::Node value = node[key];
@@ -45,10 +61,50 @@ class Reader {
     return As<T>(Required(node, key), key);
   }
 
+  // Finite, as every coordinate and size is: .nan and .inf are refused.
+  double Finite(const YAML::Node& value, const char* key) const {
+    const double x = As<double>(value, key);
+    if (!std::isfinite(x)) {
+      throw FieldError{absl::StrCat(context_, ": field '", key, "' is ", value.Scalar(), ", not a finite number"),
+                       value.Mark().line};
+    }
+    return x;
+  }
+
+  double GetFinite(const YAML::Node& node, const char* key) const { return Finite(Required(node, key), key); }
+
+  // A stairs cost: positive, or .inf (as the reference scenes write it) or absent for no stairs.
   double GetCost(const YAML::Node& node, const char* key) const {
     YAML::Node value = node[key];
     if (!value.IsDefined() || value.IsNull()) return std::numeric_limits<double>::infinity();
-    return As<double>(value, key);
+    const double cost = As<double>(value, key);
+    if (!(cost > 0)) {
+      throw FieldError{absl::StrCat(context_, ": field '", key, "' is ", value.Scalar(),
+                                    "; a stairs cost must be positive, or .inf for no stairs"),
+                       value.Mark().line};
+    }
+    return cost;
+  }
+
+  // [rows, cols]: whole numbers in 1..2^31-1.
+  std::pair<int64_t, int64_t> GetGridSize(const YAML::Node& node, const char* key) const {
+    const Eigen::Vector2d size = GetVector<2>(node, key);
+    for (int i = 0; i < 2; ++i) {
+      if (!(size[i] >= 1 && size[i] <= kMaxGridSide && size[i] == std::floor(size[i]))) {
+        throw FieldError{absl::StrCat(context_, ": field '", key, "' must be two whole numbers in 1..", kMaxGridSide),
+                         node[key].Mark().line};
+      }
+    }
+    return {static_cast<int64_t>(size[0]), static_cast<int64_t>(size[1])};
+  }
+
+  // A size: finite and >= 0 in each axis.
+  Eigen::Vector3d GetExtent(const YAML::Node& node, const char* key) const {
+    const Eigen::Vector3d size = GetVector<3>(node, key);
+    if (!(size.minCoeff() >= 0)) {
+      throw FieldError{absl::StrCat(context_, ": field '", key, "' has a negative extent"), node[key].Mark().line};
+    }
+    return size;
   }
 
   template <int N>
@@ -59,7 +115,7 @@ class Reader {
                        value.Mark().line};
     }
     Eigen::Matrix<double, N, 1> out;
-    for (int i = 0; i < N; ++i) out[i] = As<double>(value[i], key);
+    for (int i = 0; i < N; ++i) out[i] = Finite(value[i], key);
     return out;
   }
 
@@ -93,14 +149,20 @@ class Reader {
       throw FieldError{absl::StrCat(context_, ": field '", key, "' must be a mapping"), children.Mark().line};
     }
     for (auto it = children.begin(); it != children.end(); ++it) {
+      if (walk_->interrupt != nullptr && walk_->interrupt->Poll(walk_->poll_counter)) {
+        throw WalkStopped{
+            walk_->interrupt->ToStatus(absl::StrCat(walk_->entities, " entities of building.yaml"), "scene import")};
+      }
+      ++walk_->entities;
       const YAML::Node child = children.IsMap() ? it->second : *it;
       const std::string label = children.IsMap() ? it->first.Scalar() : std::string("?");
-      f(Reader(absl::StrCat(context_, " / ", child_kind, " ", label)), child);
+      f(Reader(absl::StrCat(context_, " / ", child_kind, " ", label), walk_), child);
     }
   }
 
  private:
   std::string context_;
+  Walk* walk_;
 };
 
 ReferenceObject ParseObject(const Reader& r, const YAML::Node& node) {
@@ -109,7 +171,7 @@ ReferenceObject ParseObject(const Reader& r, const YAML::Node& node) {
   o.uuid = r.Get<uint64_t>(node, "uuid");
   o.name = r.Get<std::string>(node, "name");
   o.location = r.GetVector<3>(node, "location");
-  if (node["size"].IsDefined() && !node["size"].IsNull()) o.size = r.GetVector<3>(node, "size");
+  if (node["size"].IsDefined() && !node["size"].IsNull()) o.size = r.GetExtent(node, "size");
   o.affordances = r.GetStrings(node, "action_affordance");
   o.materials = r.GetStrings(node, "material");
   return o;
@@ -121,7 +183,7 @@ ReferenceRoom ParseRoom(const Reader& r, const YAML::Node& node) {
   room.uuid = r.Get<uint64_t>(node, "uuid");
   room.name = r.Get<std::string>(node, "name");
   room.location = r.GetVector<3>(node, "location");
-  if (node["size"].IsDefined() && !node["size"].IsNull()) room.size = r.GetVector<3>(node, "size");
+  if (node["size"].IsDefined() && !node["size"].IsNull()) room.size = r.GetExtent(node, "size");
   YAML::Node connected = node["connected_room_uuids"];
   if (connected.IsDefined() && connected.IsSequence()) {
     for (const YAML::Node& c : connected) room.connected_uuids.push_back(r.As<uint64_t>(c, "connected_room_uuids"));
@@ -138,10 +200,8 @@ ReferenceFloor ParseFloor(const Reader& r, const YAML::Node& node) {
   f.name = node["name"].IsDefined() ? r.Get<std::string>(node, "name") : std::string();
   f.origin = r.GetVector<2>(node, "grid_map_origin");
   f.resolution = r.GetVector<2>(node, "grid_map_resolution");
-  const Eigen::Vector2d size = r.GetVector<2>(node, "grid_map_size");
-  f.rows = static_cast<int64_t>(size[0]);
-  f.cols = static_cast<int64_t>(size[1]);
-  f.ground_z = r.Get<double>(node, "ground_z");
+  std::tie(f.rows, f.cols) = r.GetGridSize(node, "grid_map_size");
+  f.ground_z = r.GetFinite(node, "ground_z");
   f.room_map = r.Get<std::string>(node, "room_map");
   f.cat_map = r.Get<std::string>(node, "cat_map");
   f.up_portal = r.GetPortal(node, "up_stairs_portal");
@@ -157,11 +217,16 @@ ReferenceFloor ParseFloor(const Reader& r, const YAML::Node& node) {
 
 }  // namespace
 
-absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml_text, const std::string& file) {
+absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml_text, const std::string& file,
+                                                         const common::YamlLimits& limits,
+                                                         const common::Interrupt* interrupt) {
+  absl::StatusOr<YAML::Node> loaded = common::LoadBoundedYaml(yaml_text, file, limits, interrupt);
+  if (!loaded.ok()) return loaded.status();
+  Walk walk{interrupt};
   try {
-    const YAML::Node root = YAML::Load(yaml_text);
+    const YAML::Node& root = *loaded;
     if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(file, ": top level is not a mapping"));
-    Reader r(file);
+    Reader r(file, &walk);
     ReferenceBuilding b;
     b.name = root["name"].IsDefined() ? r.Get<std::string>(root, "name") : std::string();
     b.uuid = root["uuid"].IsDefined() ? r.Get<uint64_t>(root, "uuid") : 0;
@@ -170,6 +235,8 @@ absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml
                    [&b](const Reader& child, const YAML::Node& n) { b.floors.push_back(ParseFloor(child, n)); });
     if (b.floors.empty()) return absl::InvalidArgumentError(absl::StrCat(file, ": no floors"));
     return b;
+  } catch (const WalkStopped& e) {
+    return e.status;
   } catch (const FieldError& e) {
     return absl::InvalidArgumentError(absl::StrCat(e.message, " (line ", e.line + 1, ")"));
   } catch (const YAML::Exception& e) {

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 #include "absl/status/statusor.h"
+#include "core/common/bounded_yaml.h"
+#include "core/common/interrupt.h"
 
 namespace sgplan::scene {
 
@@ -62,8 +64,12 @@ struct ReferenceBuilding {
   std::vector<ReferenceFloor> floors;  // in the file's order
 };
 
-// `file` is only used in messages.
-absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml_text, const std::string& file);
+// `file` is only used in messages. The text is loaded within `limits` (aliases counted at every use);
+// `interrupt` (may be null) is polled through the parse and once per entity. Every number must be finite;
+// stairs costs positive or .inf (no stairs), sizes >= 0, grid_map_size whole numbers.
+absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml_text, const std::string& file,
+                                                         const common::YamlLimits& limits = {},
+                                                         const common::Interrupt* interrupt = nullptr);
 
 }  // namespace sgplan::scene
 
