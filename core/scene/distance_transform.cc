@@ -4,14 +4,24 @@
 #include <algorithm>
 
 namespace sgplan::scene {
+namespace {
 
-std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols) {
+// Every 64 rows: well under a millisecond of work on the widest floors.
+bool StoppedAt(int32_t row, const common::Interrupt* interrupt) {
+  return interrupt != nullptr && (row & 63) == 0 && interrupt->Stopped();
+}
+
+}  // namespace
+
+std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols,
+                                              const common::Interrupt* interrupt) {
   const int64_t far = static_cast<int64_t>(rows) + cols + 1;  // farther than any real distance
   const int64_t far_sq = far * far;
   std::vector<int64_t> out(static_cast<size_t>(rows) * cols);
   // Pass 1: per column, distance in rows to the nearest source cell (capped at `far`), squared.
   std::vector<int32_t> up(cols, -1);  // last source row seen per column
   for (int32_t r = 0; r < rows; ++r) {
+    if (StoppedAt(r, interrupt)) return {};
     const uint8_t* src = source.data() + static_cast<size_t>(r) * cols;
     int64_t* dst = out.data() + static_cast<size_t>(r) * cols;
     for (int32_t c = 0; c < cols; ++c) {
@@ -21,6 +31,7 @@ std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, i
   }
   std::fill(up.begin(), up.end(), -1);
   for (int32_t r = rows - 1; r >= 0; --r) {
+    if (StoppedAt(r, interrupt)) return {};
     const uint8_t* src = source.data() + static_cast<size_t>(r) * cols;
     int64_t* dst = out.data() + static_cast<size_t>(r) * cols;
     for (int32_t c = 0; c < cols; ++c) {
@@ -35,6 +46,7 @@ std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, i
   std::vector<int32_t> v(cols);
   std::vector<double> z(static_cast<size_t>(cols) + 1);
   for (int32_t r = 0; r < rows; ++r) {
+    if (StoppedAt(r, interrupt)) return {};
     int64_t* row = out.data() + static_cast<size_t>(r) * cols;
     std::copy(row, row + cols, f.begin());
     int32_t k = 0;

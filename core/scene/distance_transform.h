@@ -7,11 +7,15 @@
 #include <span>
 #include <vector>
 
+#include "core/common/interrupt.h"
+
 namespace sgplan::scene {
 
 // For each cell of a rows x cols row-major grid, the squared distance (dr^2 + dc^2, in cells) to the nearest
-// cell with source[cell] != 0; a large value (> rows^2 + cols^2) when there is none.
-std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols);
+// cell with source[cell] != 0; a large value (> rows^2 + cols^2) when there is none. Polls `interrupt` (may be
+// null) every few rows and returns an empty vector once it has fired.
+std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols,
+                                              const common::Interrupt* interrupt = nullptr);
 
 }  // namespace sgplan::scene
 

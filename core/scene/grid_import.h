@@ -10,21 +10,46 @@
 #ifndef SGPLAN_CORE_SCENE_GRID_IMPORT_H_
 #define SGPLAN_CORE_SCENE_GRID_IMPORT_H_
 
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "core/common/bounded_yaml.h"
+#include "core/common/confined_files.h"
+#include "core/common/interrupt.h"
 #include "core/scene/scene_graph.h"
 
 namespace sgplan::scene {
 
+// What an import may build, checked from building.yaml and cheap counts before the expensive steps: entities
+// and grid cells (from grid_map_size, which each map's PNG header must match) before any map is decoded, nodes
+// and edges (counted from the decoded cells) before the graph is assembled. Refusals are
+// common::LimitExceededError named "scene_entities", "grid_cells", "scene_nodes" or "scene_edges".
+struct SceneSizeLimits {
+  uint64_t max_nodes = std::numeric_limits<uint64_t>::max();
+  uint64_t max_edges = std::numeric_limits<uint64_t>::max();  // directed
+  uint64_t max_entities = std::numeric_limits<uint64_t>::max();
+  uint64_t max_grid_cells = uint64_t{1} << 32;  // all floors together
+};
+
 struct GridImportOptions {
   double robot_radius = 0.2;            // metres, for obstacle inflation
   double default_reach_distance = 0.7;  // metres, for reach(object_<id>)
+  common::FileAccess files;             // how building.yaml and every map it names are read
+  common::YamlLimits yaml;              // what building.yaml may expand to
+  SceneSizeLimits limits;
+  const common::Interrupt* interrupt = nullptr;  // polled through every step; null = never stops
 };
 
-// `building_dir` holds building.yaml, room_maps/ and cat_maps/ (or `path` is building.yaml itself). Errors name
-// the file and the entity: missing map, map size differing from grid_map_size, unknown room id in a map,
-// bad YAML (with line), grid too large (no allocation is attempted above 2^28 cells per floor).
+// InvalidArgument naming the option at fault.
+absl::Status ValidateGridImportOptions(const GridImportOptions& options);
+
+// `building_dir` holds building.yaml, room_maps/ and cat_maps/ (or `path` is building.yaml itself). Every file
+// is read through `options.files` (map paths are relative to building.yaml's directory, under the same
+// confinement). Errors name the file and the entity: missing map, map size differing from grid_map_size,
+// unknown room id in a map, bad YAML (with line), a limit of `options` (RESOURCE_EXHAUSTED), grid too large
+// (no allocation is attempted above 2^28 cells per floor), the interrupt (CANCELLED / DEADLINE_EXCEEDED).
 absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const GridImportOptions& options);
 
 }  // namespace sgplan::scene

@@ -14,19 +14,45 @@ namespace {
 constexpr int kNeighbourRow[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
 constexpr int kNeighbourCol[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
 
+// Every 64 rows: well under a millisecond of work on the widest floors.
+absl::Status PollRow(int32_t row, const common::Interrupt* interrupt, const char* step) {
+  if (interrupt == nullptr || (row & 63) != 0 || !interrupt->Stopped()) return absl::OkStatus();
+  return interrupt->ToStatus(absl::StrCat(step, ", row ", row), "scene import");
+}
+
 }  // namespace
 
-absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
-                                             std::span<const StairsLink> stairs) {
-  // Nodes: free cells, floor by floor, row-major.
-  size_t num_nodes = 0;
+absl::StatusOr<GridSceneSize> CountGridScene(std::span<const GridFloorLayout> floors, size_t num_stairs_links,
+                                             const common::Interrupt* interrupt) {
+  GridSceneSize size;
+  size.edges = 2 * uint64_t{num_stairs_links};
   for (const GridFloorLayout& f : floors) {
     const size_t cells = static_cast<size_t>(f.rows) * f.cols;
     if (f.status.size() != cells || f.room.size() != cells) {
       return absl::InternalError(absl::StrCat("grid layout of floor index ", f.floor, " has wrong array sizes"));
     }
-    num_nodes += static_cast<size_t>(std::count(f.status.begin(), f.status.end(), CellStatus::kFree));
+    auto free = [&f](int32_t r, int32_t c) {
+      return r >= 0 && c >= 0 && r < f.rows && c < f.cols &&
+             f.status[static_cast<size_t>(r) * f.cols + c] == CellStatus::kFree;
+    };
+    for (int32_t r = 0; r < f.rows; ++r) {
+      if (absl::Status s = PollRow(r, interrupt, "counting nodes and edges"); !s.ok()) return s;
+      for (int32_t c = 0; c < f.cols; ++c) {
+        if (!free(r, c)) continue;
+        ++size.nodes;
+        for (int k = 0; k < 8; ++k) size.edges += free(r + kNeighbourRow[k], c + kNeighbourCol[k]);
+      }
+    }
   }
+  return size;
+}
+
+absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
+                                             std::span<const StairsLink> stairs, const common::Interrupt* interrupt) {
+  // Nodes: free cells, floor by floor, row-major.
+  absl::StatusOr<GridSceneSize> size = CountGridScene(floors, stairs.size(), interrupt);
+  if (!size.ok()) return size.status();
+  const size_t num_nodes = size->nodes;
   if (num_nodes >= kNoNode) {
     return absl::ResourceExhaustedError(absl::StrCat("grid scene has ", num_nodes, " free cells; too many"));
   }
@@ -43,6 +69,7 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     grid.ground_z = f.ground_z;
     grid.cell_node.assign(static_cast<size_t>(f.rows) * f.cols, kNoNode);
     for (int32_t r = 0; r < f.rows; ++r) {
+      if (absl::Status s = PollRow(r, interrupt, "adding nodes"); !s.ok()) return s;
       const double x = f.origin.x() + (r + 0.5) * f.resolution.x();
       for (int32_t c = 0; c < f.cols; ++c) {
         const size_t cell = static_cast<size_t>(r) * f.cols + c;
@@ -69,19 +96,7 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
   }
   std::sort(stairs_edges.begin(), stairs_edges.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   // Edges straight into CSR: nodes are visited in index order. Counted first so each array is sized once.
-  size_t num_edges = stairs_edges.size();
-  for (const GridFloor& grid : grids) {
-    for (int32_t r = 0; r < grid.rows; ++r) {
-      for (int32_t c = 0; c < grid.cols; ++c) {
-        if (grid.cell_node[static_cast<size_t>(r) * grid.cols + c] == kNoNode) continue;
-        for (int k = 0; k < 8; ++k) {
-          const int32_t rr = r + kNeighbourRow[k], cc = c + kNeighbourCol[k];
-          num_edges += rr >= 0 && cc >= 0 && rr < grid.rows && cc < grid.cols &&
-                       grid.cell_node[static_cast<size_t>(rr) * grid.cols + cc] != kNoNode;
-        }
-      }
-    }
-  }
+  const size_t num_edges = size->edges;
   BigVector<uint64_t> offsets;
   BigVector<NodeIndex> targets;
   BigVector<double> costs;
@@ -98,6 +113,7 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
       step_cost[k] = std::hypot(kNeighbourRow[k] * f.resolution.x(), kNeighbourCol[k] * f.resolution.y());
     }
     for (int32_t r = 0; r < f.rows; ++r) {
+      if (absl::Status s = PollRow(r, interrupt, "adding edges"); !s.ok()) return s;
       for (int32_t c = 0; c < f.cols; ++c) {
         const NodeIndex n = grid.cell_node[static_cast<size_t>(r) * f.cols + c];
         if (n == kNoNode) continue;
@@ -126,6 +142,9 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     GridFloor& grid = grids[fi];
     const int32_t hr = ReachHalfWindow(reach, f.resolution.x()), hc = ReachHalfWindow(reach, f.resolution.y());
     for (size_t k = 0; k < f.footprint_entity.size(); ++k) {
+      if (interrupt != nullptr && interrupt->Stopped()) {
+        return interrupt->ToStatus(absl::StrCat("reach sets of ", k, " objects"), "scene import");
+      }
       std::span<const uint32_t> cells(f.footprint_cells.data() + f.footprint_offsets[k],
                                       f.footprint_offsets[k + 1] - f.footprint_offsets[k]);
       // An object may have footprints on several floors (a staircase's): its members are all of their reach.

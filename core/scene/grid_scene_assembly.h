@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/interrupt.h"
 #include "core/scene/scene_graph.h"
 #include "core/scene/scene_graph_builder.h"
 
@@ -38,9 +39,21 @@ struct StairsLink {
   double cost = 0.0;
 };
 
-// Entities (floors, rooms, objects) must already be in `builder`.
+struct GridSceneSize {
+  uint64_t nodes = 0;
+  uint64_t edges = 0;  // directed, stairs included
+};
+
+// What AssembleGridScene would build from these layouts, counted without allocating, so a caller can refuse
+// an oversized scene first. CANCELLED / DEADLINE_EXCEEDED when `interrupt` (may be null) fires.
+absl::StatusOr<GridSceneSize> CountGridScene(std::span<const GridFloorLayout> floors, size_t num_stairs_links,
+                                             const common::Interrupt* interrupt);
+
+// Entities (floors, rooms, objects) must already be in `builder`. `interrupt` (may be null) is polled every few
+// rows and once per object.
 absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
-                                             std::span<const StairsLink> stairs);
+                                             std::span<const StairsLink> stairs,
+                                             const common::Interrupt* interrupt = nullptr);
 
 }  // namespace sgplan::scene
 
