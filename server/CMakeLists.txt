@@ -6,6 +6,7 @@ add_library(sgplan_server_lib STATIC
   data_roots.cc
   grpc_status.cc
   guide_import.cc
+  import_interrupt.cc
   llm_rpcs.cc
   llm_service_state.cc
   log.cc

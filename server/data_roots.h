@@ -16,6 +16,8 @@ namespace sgplan::server {
 // existing file or directory, whose every symlink resolves inside the same root.
 // Errors: PERMISSION_DENIED (no roots configured, "..", outside every root), NOT_FOUND (no such
 // file under the roots), INVALID_ARGUMENT (empty path or NUL byte). `field` names the request field.
+// The resolution is core's (common::ResolveUnderRoots), which the scene importer also applies to every file a
+// building.yaml names; no error tells whether a path outside the roots exists.
 absl::StatusOr<std::string> ResolveUnderDataRoots(absl::string_view path, const std::vector<std::string>& roots,
                                                   absl::string_view field);
 

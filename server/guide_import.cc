@@ -16,7 +16,8 @@ constexpr char kHoaField[] = "GenerateGuidanceRequest.reference_automaton_hoa";
 // reference state -> mission state, for every pair reachable by the same word.
 absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> MapStates(const ltl::Dfa& reference,
                                                                   const ltl::AtomAliases& aliases,
-                                                                  const MissionEntry& mission) {
+                                                                  const MissionEntry& mission,
+                                                                  const common::Interrupt* interrupt) {
   const ltl::Dfa& ours = mission.dfa;
   // Bit of each reference atom in the mission's masks (-1: the mission lacks it, so it never holds).
   std::vector<int> bit_of;
@@ -38,6 +39,7 @@ absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> MapStates(const ltl::Dfa
   };
 
   absl::flat_hash_map<uint32_t, uint32_t> map;
+  uint32_t poll_counter = 0;
   std::deque<std::pair<uint32_t, uint32_t>> queue;
   map[reference.initial_state()] = ours.initial_state();
   queue.emplace_back(reference.initial_state(), ours.initial_state());
@@ -45,6 +47,9 @@ absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> MapStates(const ltl::Dfa
     const auto [r, q] = queue.front();
     queue.pop_front();
     for (uint32_t letter = 0; letter < ours.num_letters(); ++letter) {
+      if (interrupt != nullptr && interrupt->Poll(poll_counter)) {
+        return interrupt->ToStatus(absl::StrCat(map.size(), " reference states mapped"), "guide import");
+      }
       const uint64_t mask = ours.LetterMask(letter);
       const uint32_t r2 = reference.Next(r, reference_mask(mask));
       const uint32_t q2 = ours.NextByLetter(q, letter);
@@ -71,19 +76,25 @@ absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> MapStates(const ltl::Dfa
 
 absl::StatusOr<ImportedGuide> ImportReferenceGuide(const scene::SceneGraph& graph, const MissionEntry& mission,
                                                    absl::string_view yaml, absl::string_view hoa,
-                                                   const ltl::AtomAliases& aliases) {
-  absl::StatusOr<guide::GuideTable> reference = guide::ParseGuideTableYaml(yaml, kYamlField);
+                                                   const ltl::AtomAliases& aliases,
+                                                   const guide::GuideYamlOptions& yaml_options) {
+  const common::Interrupt* interrupt = yaml_options.interrupt;
+  absl::StatusOr<guide::GuideTable> reference = guide::ParseGuideTableYaml(yaml, kYamlField, yaml_options);
   if (!reference.ok()) return reference.status();
   absl::flat_hash_map<uint32_t, uint32_t> state_map;
   if (!hoa.empty()) {
     absl::StatusOr<ltl::Dfa> automaton = ltl::ParseHoa(hoa, kHoaField);
     if (!automaton.ok()) return automaton.status();
-    absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> mapped = MapStates(*automaton, aliases, mission);
+    absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> mapped = MapStates(*automaton, aliases, mission, interrupt);
     if (!mapped.ok()) return mapped.status();
     state_map = *std::move(mapped);
   }
   ImportedGuide out;
+  uint32_t poll_counter = 0;
   for (const auto& [key, guide] : reference->entries()) {
+    if (interrupt != nullptr && interrupt->Poll(poll_counter)) {
+      return interrupt->ToStatus(absl::StrCat(out.table.entries().size(), " guide entries checked"), "guide import");
+    }
     if (graph.FindRoom(static_cast<uint64_t>(key.room)) == nullptr) {
       return absl::InvalidArgumentError(absl::StrCat(kYamlField, ": room ", key.room, " is not a room of the scene"));
     }

@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/guide/guide_table.h"
+#include "core/guide/guide_yaml.h"
 #include "core/ltl/atom_binding.h"
 #include "core/scene/scene_graph.h"
 #include "server/mission_store.h"
@@ -20,11 +21,13 @@ struct ImportedGuide {
   uint32_t entries_dropped = 0;  // keyed by reference states the mission never reaches
 };
 
-// `hoa` empty: no mapping. `aliases` rename the HOA's atoms (p1 -> enter(room_2)). Errors name the
-// GenerateGuidanceRequest field at fault.
+// `hoa` empty: no mapping. `aliases` rename the HOA's atoms (p1 -> enter(room_2)). `yaml_options` bound the
+// YAML's expansion and carry the call's interrupt, also polled while the states are mapped and the entries
+// checked. Errors name the GenerateGuidanceRequest field at fault.
 absl::StatusOr<ImportedGuide> ImportReferenceGuide(const scene::SceneGraph& graph, const MissionEntry& mission,
                                                    absl::string_view yaml, absl::string_view hoa,
-                                                   const ltl::AtomAliases& aliases);
+                                                   const ltl::AtomAliases& aliases,
+                                                   const guide::GuideYamlOptions& yaml_options = {});
 
 }  // namespace sgplan::server
 

@@ -11,6 +11,7 @@
 #include "llm_client/scene_context_builder.h"
 #include "server/call_cancellation.h"
 #include "server/guide_import.h"
+#include "server/import_interrupt.h"
 #include "server/llm_service_state.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
@@ -21,7 +22,6 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxMissionTextBytes = 16 * 1024;
-constexpr size_t kMaxGuideYamlBytes = 16 << 20;
 
 absl::Status NoEndpoint(absl::string_view rpc) {
   return absl::FailedPreconditionError(
@@ -118,16 +118,13 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
 }
 
 absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceRequest& request, v1::Guidance* response,
-                                                     const llm::CancellationToken* cancel) {
+                                                     const llm::CancellationToken* cancel,
+                                                     const common::Interrupt* interrupt) {
   const bool import = !request.reference_guide_yaml().empty();
   if (!import && llm_ == nullptr) {
     return absl::FailedPreconditionError(
         absl::StrCat(NoEndpoint("GenerateGuidance").message(),
                      "; or give GenerateGuidanceRequest.reference_guide_yaml to import a table"));
-  }
-  if (request.reference_guide_yaml().size() > kMaxGuideYamlBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("GenerateGuidanceRequest.reference_guide_yaml is over ", kMaxGuideYamlBytes, " bytes"));
   }
   if (!request.reference_automaton_hoa().empty() && !import) {
     return absl::InvalidArgumentError(
@@ -142,9 +139,13 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
   guide::GuideTable table;
   if (import) {
     ltl::AtomAliases aliases(request.reference_propositions().begin(), request.reference_propositions().end());
-    absl::StatusOr<ImportedGuide> imported = ImportReferenceGuide(
-        *scene->graph, *mission, request.reference_guide_yaml(), request.reference_automaton_hoa(), aliases);
-    if (!imported.ok()) return imported.status();
+    guide::GuideYamlOptions yaml_options;
+    yaml_options.limits = YamlLimitsOf(config_);
+    yaml_options.interrupt = interrupt;
+    absl::StatusOr<ImportedGuide> imported =
+        ImportReferenceGuide(*scene->graph, *mission, request.reference_guide_yaml(), request.reference_automaton_hoa(),
+                             aliases, yaml_options);
+    if (!imported.ok()) return NameLimit(imported.status(), "GenerateGuidanceRequest.reference_guide_yaml");
     table = std::move(imported->table);
     response->set_imported(true);
     response->set_reference_entries_dropped(imported->entries_dropped);
@@ -201,7 +202,12 @@ grpc::ServerUnaryReactor* ScenePlannerService::GenerateGuidance(grpc::CallbackSe
                                                                 v1::Guidance* response) {
   return Offload(context, "GenerateGuidance", [this, context, request, response] {
     CallCancellation cancellation(context);
-    return cancellation.Explain(DoGenerateGuidance(*request, response, cancellation.token()));
+    const ImportInterrupt stop(context);
+    absl::Status status = DoGenerateGuidance(*request, response, cancellation.token(), stop.interrupt());
+    // An import's own stop says what it was doing; only LLM waits need explaining.
+    if (request->reference_guide_yaml().empty()) status = cancellation.Explain(status);
+    stop.LogIfStopped("GenerateGuidance", status);
+    return status;
   });
 }
 

@@ -9,12 +9,25 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "core/common/bounded_yaml.h"
+#include "core/common/confined_files.h"
+#include "core/scene/grid_import.h"
 #include "server/scene_registry.h"
 #include "server/server_config.h"
 
 namespace sgplan::server {
 
 absl::Status CheckSceneLimits(const ServerConfig& config, const scene::SceneGraph& graph, absl::string_view field);
+
+// The same limits as core options, for the importers to check before they build: scene sizes, YAML expansion,
+// and file access confined to the data roots with the per-file size cap.
+scene::SceneSizeLimits SceneSizeLimitsOf(const ServerConfig& config);
+common::YamlLimits YamlLimitsOf(const ServerConfig& config);
+common::FileAccess SceneFileAccessOf(const ServerConfig& config);
+
+// A core limit refusal (common::LimitExceededError) prefixed with `field` and suffixed with the server flag that
+// sets the limit; any other status is returned as is.
+absl::Status NameLimit(const absl::Status& status, absl::string_view field);
 
 // `loader` followed by CheckSceneLimits: an oversized scene is refused before the registry keeps it.
 SceneRegistry::Loader WithSceneLimits(const ServerConfig& config, SceneRegistry::Loader loader,

@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "core/common/interrupt.h"
 #include "llm_client/cancellation.h"
 #include "server/admission.h"
 #include "server/client_quota.h"
@@ -74,7 +75,9 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   grpc::ServerUnaryReactor* Answer(grpc::CallbackServerContext* context, const char* method, const absl::Status& status,
                                    absl::Time start);
 
-  absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response);
+  // `interrupt` (the call's deadline and cancellation) is polled through the import.
+  absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response,
+                           const common::Interrupt* interrupt);
   // Scene and mission of a request, NOT_FOUND naming whichever is missing.
   absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>> FindMission(
       const std::string& scene_id, const std::string& mission_id, absl::string_view request_name);
@@ -84,8 +87,9 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response);
   absl::Status DoTranslateMission(const sgplan::v1::TranslateMissionRequest& request, sgplan::v1::Mission* response,
                                   const llm::CancellationToken* cancel);
+  // `interrupt` (the call's deadline and cancellation) is polled through a reference guide's import.
   absl::Status DoGenerateGuidance(const sgplan::v1::GenerateGuidanceRequest& request, sgplan::v1::Guidance* response,
-                                  const llm::CancellationToken* cancel);
+                                  const llm::CancellationToken* cancel, const common::Interrupt* interrupt);
 
   const ServerConfig& config_;
   const absl::Time started_ = absl::Now();

@@ -2,17 +2,16 @@
 #include <malloc.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/confined_files.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
 #include "server/data_roots.h"
 #include "server/grpc_status.h"
+#include "server/import_interrupt.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/request_limits.h"
@@ -63,20 +62,6 @@ void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* 
   info->set_memory_bytes(entry.memory_bytes);
   info->set_load_seconds(entry.load_seconds);
   info->set_hierarchy_tokens(entry.hierarchy.approx_tokens);
-}
-
-absl::StatusOr<std::string> ReadWholeFile(const std::string& path, uint64_t max_bytes) {
-  std::error_code error;
-  const uint64_t size = std::filesystem::file_size(path, error);
-  if (error) return absl::NotFoundError(absl::StrCat("cannot read '", path, "': ", error.message()));
-  if (size > max_bytes) {
-    return absl::InvalidArgumentError(absl::StrCat("'", path, "' has ", size, " bytes, over the limit of ", max_bytes));
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (!in.good() && !in.eof()) return absl::DataLossError(absl::StrCat("error reading '", path, "'"));
-  return bytes.str();
 }
 
 }  // namespace
@@ -134,7 +119,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
   return reactor;
 }
 
-absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response) {
+absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response,
+                                              const common::Interrupt* interrupt) {
   if (absl::Status s = CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
@@ -144,6 +130,11 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
   scene::GridImportOptions grid_options;
   if (request.robot_radius() > 0) grid_options.robot_radius = request.robot_radius();
   if (request.object_reach_distance() > 0) grid_options.default_reach_distance = request.object_reach_distance();
+  // Every file the import reads is confined to the data roots as the request's own path is.
+  grid_options.files = SceneFileAccessOf(config_);
+  grid_options.yaml = YamlLimitsOf(config_);
+  grid_options.limits = SceneSizeLimitsOf(config_);
+  grid_options.interrupt = interrupt;
 
   absl::StatusOr<std::shared_ptr<const SceneEntry>> entry;
   switch (request.source_case()) {
@@ -175,7 +166,8 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
                                            "|reach=", request.object_reach_distance());
       const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
-        absl::StatusOr<std::string> bytes = ReadWholeFile(*path, config_.max_message_bytes * 4);
+        absl::StatusOr<std::string> bytes =
+            common::ReadRegularFile(*path, grid_options.files, "LoadSceneRequest.path", interrupt);
         if (!bytes.ok()) return bytes.status();
         absl::StatusOr<scene::SceneGraph> graph = scene::ParseScene(
             *bytes, format == v1::NATIVE_JSON ? scene::NativeEncoding::kJson : scene::NativeEncoding::kBinary,
@@ -199,7 +191,12 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
 
 grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,
                                                          const v1::LoadSceneRequest* request, v1::SceneInfo* response) {
-  return Offload(context, "LoadScene", [this, request, response] { return DoLoadScene(*request, response); });
+  return Offload(context, "LoadScene", [this, context, request, response] {
+    const ImportInterrupt stop(context);
+    const absl::Status status = DoLoadScene(*request, response, stop.interrupt());
+    stop.LogIfStopped("LoadScene", status);
+    return status;
+  });
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::ListScenes(grpc::CallbackServerContext* context,

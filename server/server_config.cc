@@ -309,6 +309,31 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 2, 1u << 30, &c.max_automaton_states);
        }},
+      {"--max-grid-cells", "SGPLAN_MAX_GRID_CELLS", "N",
+       "largest reference grid imported, in cells of all floors, refused before decoding a map "
+       "(default 4 x max-scene-nodes)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1, 1ull << 40, &c.max_grid_cells);
+       }},
+      {"--max-yaml-bytes", "SGPLAN_MAX_YAML_BYTES", "N",
+       "largest YAML text accepted (reference_guide_yaml, building.yaml) (default 16 MiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1024, 1ull << 31, &c.max_yaml_bytes);
+       }},
+      {"--max-yaml-nodes", "SGPLAN_MAX_YAML_NODES", "N",
+       "nodes a YAML document may expand to, every alias counted at each use (default 2000000)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 16, 1ull << 34, &c.max_yaml_nodes);
+       }},
+      {"--max-yaml-aliases", "SGPLAN_MAX_YAML_ALIASES", "N", "alias uses a YAML document may make (default 100000)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 0, 1ull << 32, &c.max_yaml_aliases);
+       }},
+      {"--max-scene-file-bytes", "SGPLAN_MAX_SCENE_FILE_BYTES", "N",
+       "largest file a scene import reads (building.yaml, each map) (default 256 MiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 1024, 1ull << 40, &c.max_scene_file_bytes);
+       }},
   };
   return options;
 }
@@ -403,6 +428,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
     if (absl::Status s = option->apply(config, value, /*from_env=*/false); !s.ok()) return Named(option->flag, s);
   }
   if (config.max_plans == 0) config.max_plans = std::max(1u, std::thread::hardware_concurrency());
+  if (config.max_grid_cells == 0) config.max_grid_cells = 4 * config.max_scene_nodes;
   if (config.max_plans_per_client < 0) {
     config.max_plans_per_client = int64_t{config.max_plans} + (int64_t{config.max_queued_plans} + 1) / 2;
   }

@@ -56,6 +56,15 @@ struct ServerConfig {
   uint64_t max_scene_entities = 1'000'000;
   uint64_t max_formula_bytes = 64 * 1024;  // the compiler's own hard cap is also 64 KiB
   uint32_t max_automaton_states = 1 << 20;
+  // Grid cells of a reference-grid import (all floors), checked from building.yaml before any map is decoded;
+  // 0 = 4 x max_scene_nodes.
+  uint64_t max_grid_cells = 0;
+  // Client-supplied YAML (reference_guide_yaml, building.yaml): its size, the nodes a walk of it visits with
+  // every alias expanded, and its alias uses.
+  uint64_t max_yaml_bytes = 16ull << 20;
+  uint64_t max_yaml_nodes = 2'000'000;
+  uint64_t max_yaml_aliases = 100'000;
+  uint64_t max_scene_file_bytes = 256ull << 20;  // each file a scene import reads (building.yaml, each map)
 };
 
 // True when bearer tokens are configured (every non-public call then carries an accepted one).
