@@ -4,7 +4,7 @@ include(GoogleTest)
 
 set(SGPLAN_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "read-only shared data (paper scenes)")
 
-add_library(sgplan_test_support STATIC support/server_process.cc support/corpus_replay.cc)
+add_library(sgplan_test_support STATIC support/server_process.cc support/corpus_replay.cc support/hostile_inputs.cc)
 target_include_directories(sgplan_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_test_support PUBLIC GTest::gtest)
 

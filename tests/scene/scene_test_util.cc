@@ -170,4 +170,17 @@ SyntheticBuilding WriteSyntheticBuilding(const std::string& tag) {
   return b;
 }
 
+void WriteOpenGridBuilding(const std::filesystem::path& dir, int rows, int cols) {
+  WriteText(dir / "building.yaml",
+            "name: Open\nuuid: 1\nfloors:\n  0:\n    id: 0\n    uuid: 10\n    grid_map_origin: [0.0, 0.0]\n"
+            "    grid_map_resolution: [0.1, 0.1]\n    grid_map_size: [" +
+                std::to_string(rows) + ", " + std::to_string(cols) +
+                "]\n    ground_z: 0.0\n    room_map: room_maps/0.png\n    cat_map: cat_maps/0.png\n    rooms:\n"
+                "      1:\n        id: 1\n        uuid: 11\n        name: hall\n        location: [1.0, 1.0, 0.5]\n");
+  const std::vector<uint8_t> ground(static_cast<size_t>(rows) * cols, 5);  // category 0
+  const std::vector<uint8_t> room(static_cast<size_t>(rows) * cols, 6);    // room id 1
+  WriteGrayPng(dir / "room_maps" / "0.png", cols, rows, room);
+  WriteGrayPng(dir / "cat_maps" / "0.png", cols, rows, ground);
+}
+
 }  // namespace sgplan::scene::testing

@@ -35,6 +35,10 @@ SyntheticBuilding WriteSyntheticBuilding(const std::string& tag);
 // Rewrites files of a synthetic building (e.g. to break them).
 void WriteSyntheticFiles(const SyntheticBuilding& b);
 
+// An open one-floor building in `dir`: rows x cols cells at 0.1 m, every cell ground in room id 1 (uuid 11), no
+// objects, so every cell is a node (a few kilobytes of files for millions of nodes).
+void WriteOpenGridBuilding(const std::filesystem::path& dir, int rows, int cols);
+
 }  // namespace sgplan::scene::testing
 
 #endif  // SGPLAN_TESTS_SCENE_SCENE_TEST_UTIL_H_
