@@ -9,6 +9,8 @@ namespace {
 
 // How soon a client's cancel reaches the import; the deadline is checked exactly by the interrupt itself.
 constexpr absl::Duration kCancelPoll = absl::Milliseconds(5);
+// A cancel seen this close to the deadline is the deadline's (the two clocks differ by a little).
+constexpr std::chrono::milliseconds kCancelGrace{20};
 
 // gRPC's deadline (system clock; far future = none) on the steady clock the interrupt uses.
 std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::time_point deadline) {
@@ -21,13 +23,16 @@ std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::
 }  // namespace
 
 ImportInterrupt::ImportInterrupt(grpc::CallbackServerContext* context)
-    : context_(context), start_(absl::Now()), interrupt_(&cancelled_, 0.0, SteadyDeadline(context->deadline())) {
+    : context_(context),
+      start_(absl::Now()),
+      deadline_(SteadyDeadline(context->deadline())),
+      interrupt_(&cancelled_, 0.0, deadline_) {
   watcher_ = std::thread([this] {
     while (!done_.WaitForNotificationWithTimeout(kCancelPoll)) {
-      if (context_->IsCancelled()) {
-        cancelled_.store(true);
-        return;
-      }
+      if (!context_->IsCancelled()) continue;
+      // gRPC also cancels a call at its deadline; that one the interrupt reports as the deadline itself.
+      if (std::chrono::steady_clock::now() + kCancelGrace < deadline_) cancelled_.store(true);
+      return;
     }
   });
 }

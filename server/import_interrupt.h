@@ -5,6 +5,7 @@
 #define SGPLAN_SERVER_IMPORT_INTERRUPT_H_
 
 #include <atomic>
+#include <chrono>
 #include <string>
 #include <thread>
 
@@ -32,6 +33,7 @@ class ImportInterrupt {
  private:
   grpc::CallbackServerContext* const context_;
   const absl::Time start_;
+  const std::chrono::steady_clock::time_point deadline_;
   std::atomic<bool> cancelled_{false};
   const common::Interrupt interrupt_;
   absl::Notification done_;

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/limit_status.h"
 
@@ -61,8 +62,9 @@ absl::Status NameLimit(const absl::Status& status, absl::string_view field) {
   const std::optional<std::string> limit = common::ExceededLimit(status);
   if (!limit) return status;
   const char* flag = FlagOfLimit(*limit);
-  return absl::ResourceExhaustedError(
-      absl::StrCat(field, ": ", status.message(), flag != nullptr ? absl::StrCat(" (", flag, ")") : ""));
+  const bool named = absl::StartsWith(status.message(), field);  // the field was the parser's source name
+  return absl::ResourceExhaustedError(absl::StrCat(named ? "" : absl::StrCat(field, ": "), status.message(),
+                                                   flag != nullptr ? absl::StrCat(" (", flag, ")") : ""));
 }
 
 absl::Status CheckSceneLimits(const ServerConfig& config, const scene::SceneGraph& graph, absl::string_view field) {

@@ -171,6 +171,7 @@ SyntheticBuilding WriteSyntheticBuilding(const std::string& tag) {
 }
 
 void WriteOpenGridBuilding(const std::filesystem::path& dir, int rows, int cols) {
+  std::filesystem::create_directories(dir);
   WriteText(dir / "building.yaml",
             "name: Open\nuuid: 1\nfloors:\n  0:\n    id: 0\n    uuid: 10\n    grid_map_origin: [0.0, 0.0]\n"
             "    grid_map_resolution: [0.1, 0.1]\n    grid_map_size: [" +

@@ -24,3 +24,6 @@ add_dependencies(security_test sgplan-server sgplan)
 sgplan_add_test(limits_test integration SOURCES limits_test.cc
   LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_service_test_support)
 add_dependencies(limits_test sgplan-server sgplan)
+sgplan_add_test(hostile_requests_test integration SOURCES hostile_requests_test.cc
+  LIBS sgplan_service_test_support sgplan_scene_test_util absl::strings)
+add_dependencies(hostile_requests_test sgplan-server)
