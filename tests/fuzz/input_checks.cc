@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
+#include "core/guide/guide_yaml.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/native_format.h"
 #include "llm_client/chat_json.h"
@@ -80,6 +81,18 @@ absl::Status ImportGridYaml(absl::string_view text) {
 absl::Status DecodeScene(absl::string_view bytes, bool json) {
   return scene::ParseScene(bytes, json ? NativeEncoding::kJson : NativeEncoding::kBinary, "seed").status();
 }
+
+std::string CheckGuideYaml(absl::string_view text) {
+  const absl::StatusOr<guide::GuideTable> table = guide::ParseGuideTableYaml(text, "fuzz");
+  if (!table.ok()) return table.status().message().empty() ? "error without a message" : "";
+  const std::string exported = guide::GuideTableToYaml(*table);
+  const absl::StatusOr<guide::GuideTable> again = guide::ParseGuideTableYaml(exported, "fuzz round trip");
+  if (!again.ok()) return absl::StrCat("exported table is rejected: ", again.status().message());
+  if (again->entries() != table->entries()) return "export and re-import changed the table";
+  return "";
+}
+
+absl::Status ImportGuideYaml(absl::string_view text) { return guide::ParseGuideTableYaml(text, "seed").status(); }
 
 std::string CheckLlmAnswer(absl::string_view answer) {
   llm::SceneContext scene;

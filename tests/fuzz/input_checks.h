@@ -20,6 +20,10 @@ std::string CheckSceneJson(absl::string_view text);
 std::string CheckGridYaml(absl::string_view text);
 std::string CheckGridPng(absl::string_view png);
 
+// Reference guide tables (llm_heuristic.yaml text, aliases included): a parse ends within the default limits,
+// an accepted table exports and re-imports to the same entries, a refusal says why.
+std::string CheckGuideYaml(absl::string_view text);
+
 // LLM answers: guidance parsing keeps only calls naming ids of the scene; formula extraction, entity mentions
 // and the chat JSON decoder never fail on any text.
 std::string CheckLlmAnswer(absl::string_view answer);
@@ -27,6 +31,7 @@ std::string CheckLlmAnswer(absl::string_view answer);
 // For the corpus replay: whether a seed reaches the accepting path.
 absl::Status ImportGridYaml(absl::string_view text);
 absl::Status DecodeScene(absl::string_view bytes, bool json);
+absl::Status ImportGuideYaml(absl::string_view text);
 
 }  // namespace sgplan::fuzz
 
