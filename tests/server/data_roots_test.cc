@@ -62,6 +62,33 @@ TEST_F(DataRootsTest, SymlinkLeadingOutIsRefused) {
   EXPECT_NE(resolved.status().message().find("symlink"), std::string::npos);
 }
 
+// The resolution reads a link's target as text and never looks outside the roots, so the answer cannot tell
+// whether the outside file exists.
+TEST_F(DataRootsTest, LinkLeadingOutIsRefusedAlikeWhetherOrNotItsTargetExists) {
+  fs::create_symlink(base_ / "outside" / "missing.txt", base_ / "root" / "dangling.txt");
+  const auto existing = ResolveUnderDataRoots("leak.txt", roots_, "path");
+  const auto missing = ResolveUnderDataRoots("dangling.txt", roots_, "path");
+  EXPECT_EQ(existing.status().code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kPermissionDenied);
+  // A link to a directory outside, followed by more path, is refused the same way.
+  fs::create_symlink(base_ / "outside", base_ / "root" / "out");
+  EXPECT_EQ(ResolveUnderDataRoots("out/secret.txt", roots_, "path").status().code(),
+            absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(ResolveUnderDataRoots("out/nothing.txt", roots_, "path").status().code(),
+            absl::StatusCode::kPermissionDenied);
+}
+
+TEST_F(DataRootsTest, RelativeLinksInsideTheRootAreFollowed) {
+  fs::create_symlink("scenes", base_ / "root" / "s");
+  fs::create_symlink("../scenes/a.json", base_ / "root" / "scenes" / "up.json");
+  auto resolved = ResolveUnderDataRoots("s/up.json", roots_, "path");
+  ASSERT_TRUE(resolved.ok()) << resolved.status();
+  EXPECT_EQ(*resolved, roots_[0] + "/scenes/a.json");
+  fs::create_symlink("../../outside/secret.txt", base_ / "root" / "scenes" / "escape.txt");
+  EXPECT_EQ(ResolveUnderDataRoots("scenes/escape.txt", roots_, "path").status().code(),
+            absl::StatusCode::kPermissionDenied);
+}
+
 TEST_F(DataRootsTest, MissingFileIsNotFoundAndNamesTheField) {
   auto resolved = ResolveUnderDataRoots("nope.json", roots_, "LoadSceneRequest.path");
   EXPECT_EQ(resolved.status().code(), absl::StatusCode::kNotFound);

@@ -174,6 +174,32 @@ TEST_F(ServerConfigTest, BadLlmValuesNameTheirFlagOrVariable) {
   EXPECT_NE(config.status().message().find("SGPLAN_LLM_TIMEOUT_S"), std::string::npos) << config.status();
 }
 
+TEST_F(ServerConfigTest, InputExpansionLimitsHaveDefaultsFlagsAndEnvironment) {
+  auto defaults = Parse({});
+  ASSERT_TRUE(defaults.ok()) << defaults.status();
+  EXPECT_EQ(defaults->max_yaml_bytes, 16u << 20);
+  EXPECT_EQ(defaults->max_yaml_nodes, 2'000'000u);
+  EXPECT_EQ(defaults->max_yaml_aliases, 100'000u);
+  EXPECT_EQ(defaults->max_scene_file_bytes, 256u << 20);
+  EXPECT_EQ(defaults->max_grid_cells, 4 * defaults->max_scene_nodes);  // follows --max-scene-nodes unless set
+  EXPECT_EQ(Parse({"--max-scene-nodes", "1000"})->max_grid_cells, 4000u);
+  env_["SGPLAN_MAX_YAML_NODES"] = "5000";
+  env_["SGPLAN_MAX_GRID_CELLS"] = "123";
+  auto set = Parse({"--max-yaml-aliases", "0", "--max-scene-file-bytes", "4096", "--max-yaml-bytes=2048"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_EQ(set->max_yaml_nodes, 5000u);
+  EXPECT_EQ(set->max_grid_cells, 123u);
+  EXPECT_EQ(set->max_yaml_aliases, 0u);
+  EXPECT_EQ(set->max_scene_file_bytes, 4096u);
+  EXPECT_EQ(set->max_yaml_bytes, 2048u);
+  for (const char* bad :
+       {"--max-yaml-nodes=0", "--max-grid-cells=0", "--max-scene-file-bytes=10", "--max-yaml-bytes=x"}) {
+    const absl::Status s = Parse({bad}).status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(s.message().find(std::string(bad).substr(0, std::string(bad).find('='))), std::string::npos) << s;
+  }
+}
+
 TEST_F(ServerConfigTest, HelpIsRecognised) { EXPECT_TRUE(Parse({"--help"})->show_help); }
 
 }  // namespace
