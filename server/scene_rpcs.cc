@@ -64,6 +64,11 @@ void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* 
   info->set_hierarchy_tokens(entry.hierarchy.approx_tokens);
 }
 
+bool StoppedByAnotherCall(const absl::Status& status, const common::Interrupt* interrupt) {
+  return (absl::IsCancelled(status) || absl::IsDeadlineExceeded(status)) && interrupt != nullptr &&
+         !interrupt->Stopped();
+}
+
 }  // namespace
 
 ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm)
@@ -178,7 +183,11 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         message.set_default_reach_distance(request.object_reach_distance());
         return scene::FromProto(message);
       };
-      entry = scenes_.Load(request.scene_id(), key, WithSceneLimits(config_, load_path, "LoadSceneRequest.path"));
+      const SceneRegistry::Loader limited = WithSceneLimits(config_, load_path, "LoadSceneRequest.path");
+      entry = scenes_.Load(request.scene_id(), key, limited);
+      // A concurrent load of the same source shares its result, even when that call's own deadline or cancel
+      // stopped it: this call, not stopped, imports for itself.
+      if (StoppedByAnotherCall(entry.status(), interrupt)) entry = scenes_.Load(request.scene_id(), key, limited);
       break;
     }
     default:
