@@ -80,7 +80,7 @@ class CountingHandler : public YAML::EventHandler {
   void OnMapEnd() override { Close(); }
 
  private:
-  struct Open_ {
+  struct OpenCollection {
     YAML::anchor_t anchor;
     uint64_t nodes_before;
   };
@@ -109,7 +109,7 @@ class CountingHandler : public YAML::EventHandler {
   }
   // An anchored collection is known once closed; an alias to it before then is a cycle.
   void Close() {
-    const Open_ done = open_.back();
+    const OpenCollection done = open_.back();
     open_.pop_back();
     if (done.anchor != YAML::NullAnchor) anchor_nodes_[done.anchor] = counts_.nodes - done.nodes_before;
   }
@@ -119,7 +119,7 @@ class CountingHandler : public YAML::EventHandler {
   const Interrupt* interrupt_;
   uint32_t poll_counter_ = 0;
   YamlCounts counts_;
-  std::vector<Open_> open_;
+  std::vector<OpenCollection> open_;
   absl::flat_hash_map<YAML::anchor_t, uint64_t> anchor_nodes_;
 };
 

@@ -1,7 +1,6 @@
 #include "core/guide/guide_yaml.h"
 
 #include <fstream>
-#include <sstream>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"

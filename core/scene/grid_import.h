@@ -34,6 +34,11 @@ struct SceneSizeLimits {
 };
 
 struct GridImportOptions {
+  GridImportOptions() = default;
+  // The geometry alone, every other option at its default.
+  GridImportOptions(double robot_radius_m, double reach_distance_m)
+      : robot_radius(robot_radius_m), default_reach_distance(reach_distance_m) {}
+
   double robot_radius = 0.2;            // metres, for obstacle inflation
   double default_reach_distance = 0.7;  // metres, for reach(object_<id>)
   common::FileAccess files;             // how building.yaml and every map it names are read
