@@ -13,6 +13,12 @@ bool IsUnary(Op op) {
 
 bool IsBinary(Op op) { return op >= Op::kAnd; }
 
+namespace {
+
+bool IsAssociative(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor || op == Op::kEquiv; }
+
+}  // namespace
+
 FormulaStore::FormulaStore() {
   true_ = Intern({Op::kTrue, 0, 0, 0});
   false_ = Intern({Op::kFalse, 0, 0, 0});
@@ -22,10 +28,18 @@ FormulaId FormulaStore::Intern(const FormulaNode& node) {
   auto [it, inserted] = index_.try_emplace(node, static_cast<FormulaId>(nodes_.size()));
   if (inserted) {
     nodes_.push_back(node);
-    uint32_t depth = 1;
-    if (IsUnary(node.op)) depth = depths_[node.lhs] + 1;
-    if (IsBinary(node.op)) depth = std::max(depths_[node.lhs], depths_[node.rhs]) + 1;
+    uint32_t depth = 1, nesting = 1;
+    if (IsUnary(node.op)) {
+      depth = depths_[node.lhs] + 1;
+      nesting = nestings_[node.lhs] + 1;
+    }
+    if (IsBinary(node.op)) {
+      depth = std::max(depths_[node.lhs], depths_[node.rhs]) + 1;
+      const bool continues_chain = IsAssociative(node.op) && nodes_[node.lhs].op == node.op;
+      nesting = std::max(nestings_[node.lhs] + (continues_chain ? 0 : 1), nestings_[node.rhs] + 1);
+    }
     depths_.push_back(depth);
+    nestings_.push_back(nesting);
   }
   return it->second;
 }

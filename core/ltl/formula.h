@@ -74,6 +74,9 @@ class FormulaStore {
   size_t num_nodes() const { return nodes_.size(); }
   // Height of f as a tree: 1 for constants and atoms.
   uint32_t depth(FormulaId f) const { return depths_[f]; }
+  // Like depth, but a chain of one associative operator (`a & b & c`, left-nested as the infix parser builds it)
+  // is one level: how deeply operators are nested inside one another.
+  uint32_t nesting(FormulaId f) const { return nestings_[f]; }
 
   // Distinct atom names occurring in f, sorted.
   std::vector<std::string> Atoms(FormulaId f) const;
@@ -85,6 +88,7 @@ class FormulaStore {
 
   std::vector<FormulaNode> nodes_;
   std::vector<uint32_t> depths_;
+  std::vector<uint32_t> nestings_;
   absl::flat_hash_map<FormulaNode, FormulaId> index_;
   std::vector<std::string> atom_names_;
   absl::flat_hash_map<std::string, uint32_t> atom_index_;

@@ -24,12 +24,57 @@ struct Token {
 };
 
 constexpr absl::string_view kOperandHint =
-    "an operand: an atom such as p1, enter(room_2) or \"quoted\", true, false, '(' or a unary operator ! X F G";
+    "an operand: an atom such as p1, enter(room_2) or \"quoted\", true, false, '(' or a unary operator ! X F G N";
 
 absl::Status LexError(size_t offset, absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat("infix formula, character ", offset + 1, ": ", what));
 }
 
+// Symbol operators, longest spellings first (Spot's spellings, with LBTT's /\ \/ and Wring's +).
+constexpr struct {
+  absl::string_view text;
+  Tok kind;
+  Op op;
+} kSymbols[] = {
+    {"<-->", Tok::kBinary, Op::kEquiv},  {"<->", Tok::kBinary, Op::kEquiv},  {"<=>", Tok::kBinary, Op::kEquiv},
+    {"-->", Tok::kBinary, Op::kImplies}, {"->", Tok::kBinary, Op::kImplies}, {"=>", Tok::kBinary, Op::kImplies},
+    {"&&", Tok::kBinary, Op::kAnd},      {"/\\", Tok::kBinary, Op::kAnd},    {"&", Tok::kBinary, Op::kAnd},
+    {"||", Tok::kBinary, Op::kOr},       {"\\/", Tok::kBinary, Op::kOr},     {"|", Tok::kBinary, Op::kOr},
+    {"+", Tok::kBinary, Op::kOr},        {"^", Tok::kBinary, Op::kXor},      {"!", Tok::kUnary, Op::kNot},
+    {"~", Tok::kUnary, Op::kNot},        {"(", Tok::kLParen, Op::kTrue},     {")", Tok::kRParen, Op::kTrue},
+};
+
+bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+struct QuotedAtom {
+  std::string name;
+  size_t length = 0;  // of the text read, quotes included
+};
+
+// A double-quoted atom at the start of text; as in Spot, a backslash takes the next character literally.
+absl::StatusOr<QuotedAtom> ReadQuoted(absl::string_view text) {
+  QuotedAtom atom;
+  for (size_t i = 1; i < text.size(); ++i) {
+    if (text[i] == '"') {
+      atom.length = i + 1;
+      return atom;
+    }
+    if (text[i] == '\\' && i + 1 < text.size()) ++i;
+    atom.name += text[i];
+  }
+  return absl::InvalidArgumentError("unterminated quoted atom (missing closing \")");
+}
+
+// Length of Spot's strong next `X[!]` (blanks allowed before the bracket) at the start of text, 0 if absent.
+size_t StrongNextLength(absl::string_view text) {
+  if (text.empty() || text[0] != 'X') return 0;
+  size_t i = 1;
+  while (i < text.size() && IsBlank(text[i])) ++i;
+  return absl::StartsWith(text.substr(i), "[!]") ? i + 3 : 0;
+}
+
+// Tokens as Spot's lexer cuts them (internal::ReadSpotWord): words are read differently where a binary operator
+// is expected, i.e. after an atom or ')'.
 absl::StatusOr<std::vector<Token>> Lex(absl::string_view text) {
   std::vector<Token> tokens;
   size_t i = 0;
@@ -37,74 +82,60 @@ absl::StatusOr<std::vector<Token>> Lex(absl::string_view text) {
     tokens.push_back({kind, op, std::string(text.substr(i, length)), i});
     i += length;
   };
+  auto after_operand = [&] {
+    return !tokens.empty() && (tokens.back().kind == Tok::kAtom || tokens.back().kind == Tok::kRParen);
+  };
   while (i < text.size()) {
-    const char c = text[i];
     const absl::string_view rest = text.substr(i);
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+    if (IsBlank(rest[0])) {
       ++i;
-    } else if (c == '(') {
-      add(Tok::kLParen, Op::kTrue, 1);
-    } else if (c == ')') {
-      add(Tok::kRParen, Op::kTrue, 1);
-    } else if (c == '!' || c == '~') {
-      add(Tok::kUnary, Op::kNot, 1);
-    } else if (absl::StartsWith(rest, "&&")) {
-      add(Tok::kBinary, Op::kAnd, 2);
-    } else if (c == '&') {
-      add(Tok::kBinary, Op::kAnd, 1);
-    } else if (absl::StartsWith(rest, "||")) {
-      add(Tok::kBinary, Op::kOr, 2);
-    } else if (c == '|') {
-      add(Tok::kBinary, Op::kOr, 1);
-    } else if (absl::StartsWith(rest, "->")) {
-      add(Tok::kBinary, Op::kImplies, 2);
-    } else if (absl::StartsWith(rest, "=>")) {
-      add(Tok::kBinary, Op::kImplies, 2);
-    } else if (absl::StartsWith(rest, "<->")) {
-      add(Tok::kBinary, Op::kEquiv, 3);
-    } else if (absl::StartsWith(rest, "<=>")) {
-      add(Tok::kBinary, Op::kEquiv, 3);
-    } else if (c == '^') {
-      add(Tok::kBinary, Op::kXor, 1);
-    } else if (c == '1' && (rest.size() == 1 || !std::isalnum(static_cast<unsigned char>(rest[1])))) {
-      add(Tok::kTrue, Op::kTrue, 1);
-    } else if (c == '0' && (rest.size() == 1 || !std::isalnum(static_cast<unsigned char>(rest[1])))) {
-      add(Tok::kFalse, Op::kFalse, 1);
-    } else if (c == '"') {
-      const size_t close = text.find('"', i + 1);
-      if (close == absl::string_view::npos) return LexError(i, "unterminated quoted atom (missing closing \")");
-      tokens.push_back({Tok::kAtom, Op::kAtom, std::string(text.substr(i + 1, close - i - 1)), i});
-      i = close + 1;
-    } else if (const size_t ident = internal::BareAtomLength(rest); ident > 0) {
-      // Keywords never swallow a following parenthesis: `F(a)` is F applied to a.
-      size_t word = 0;
-      while (word < rest.size() &&
-             (std::isalnum(static_cast<unsigned char>(rest[word])) || rest[word] == '_' || rest[word] == '.')) {
-        ++word;
+      continue;
+    }
+    if (rest[0] == '"') {
+      auto quoted = ReadQuoted(rest);
+      if (!quoted.ok()) return LexError(i, quoted.status().message());
+      tokens.push_back({Tok::kAtom, Op::kAtom, std::move(quoted->name), i});
+      i += quoted->length;
+      continue;
+    }
+    if (const size_t strong = StrongNextLength(rest); strong > 0) {
+      add(Tok::kUnary, Op::kNext, strong);
+      continue;
+    }
+    bool symbol = false;
+    for (const auto& s : kSymbols) {
+      if (absl::StartsWith(rest, s.text)) {
+        add(s.kind, s.op, s.text.size());
+        symbol = true;
+        break;
       }
-      const absl::string_view name = rest.substr(0, word);
-      static constexpr struct {
-        absl::string_view word;
-        Tok kind;
-        Op op;
-      } kKeywords[] = {{"true", Tok::kTrue, Op::kTrue},     {"false", Tok::kFalse, Op::kFalse},
-                       {"xor", Tok::kBinary, Op::kXor},     {"X", Tok::kUnary, Op::kNext},
-                       {"F", Tok::kUnary, Op::kFinally},    {"G", Tok::kUnary, Op::kGlobally},
-                       {"U", Tok::kBinary, Op::kUntil},     {"R", Tok::kBinary, Op::kRelease},
-                       {"W", Tok::kBinary, Op::kWeakUntil}, {"M", Tok::kBinary, Op::kStrongRelease}};
-      bool keyword = false;
-      for (const auto& k : kKeywords) {
-        if (name == k.word) {
-          add(k.kind, k.op, word);
-          keyword = true;
-          break;
+    }
+    if (symbol) continue;
+    const internal::SpotWord word = internal::ReadSpotWord(rest, after_operand());
+    switch (word.kind) {
+      case internal::SpotWord::kAtom:
+        add(Tok::kAtom, Op::kAtom, word.length);
+        break;
+      case internal::SpotWord::kTrue:
+        add(Tok::kTrue, Op::kTrue, word.length);
+        break;
+      case internal::SpotWord::kFalse:
+        add(Tok::kFalse, Op::kFalse, word.length);
+        break;
+      case internal::SpotWord::kOperator:
+        add(IsBinary(word.op) ? Tok::kBinary : Tok::kUnary, word.op, word.length);
+        break;
+      case internal::SpotWord::kSince:
+        return LexError(i,
+                        "'S' is Spot's since operator (past time), which finite-trace missions do not have; "
+                        "write \"S\" for an atom named S");
+      case internal::SpotWord::kNone:
+        if (rest[0] == '[') {
+          return LexError(i, "unexpected '['; the only bracket form read is X[!] (strong next, the same as X)");
         }
-      }
-      if (!keyword) add(Tok::kAtom, Op::kAtom, ident);
-    } else {
-      return LexError(i, absl::StrCat("unexpected character ", QuoteForMessage(text.substr(i, 1)),
-                                      "; expected an operator (! & | -> <-> xor X F G U R W M), a parenthesis or ",
-                                      kOperandHint.substr(3)));
+        return LexError(i, absl::StrCat("unexpected character ", QuoteForMessage(text.substr(i, 1)),
+                                        "; expected an operator (! & | -> <-> xor X F G N U R W M), a parenthesis or ",
+                                        kOperandHint.substr(3)));
     }
   }
   tokens.push_back({Tok::kEnd, Op::kTrue, "", text.size()});
@@ -129,6 +160,10 @@ int Precedence(Op op) {
   }
 }
 
+// A level of nesting costs the parser at most two calls (an operator and a parenthesis); the nesting itself is
+// checked on the finished formula.
+constexpr size_t kMaxParseRecursion = 2 * internal::kMaxFormulaDepth + 2;
+
 bool RightAssociative(Op op) { return Precedence(op) == 6 || op == Op::kImplies; }
 
 class Parser {
@@ -143,10 +178,7 @@ class Parser {
       return Error(absl::StrCat("leftover input after a complete formula; expected a binary operator ",
                                 "(& | -> <-> xor U R W M) or the end"));
     }
-    if (store_.depth(*f) > internal::kMaxFormulaDepth) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("infix formula nested deeper than ", internal::kMaxFormulaDepth, " levels"));
-    }
+    if (absl::Status depth = internal::CheckFormulaDepth(store_, *f, "infix formula"); !depth.ok()) return depth;
     return *f;
   }
 
@@ -176,7 +208,7 @@ class Parser {
   }
 
   absl::StatusOr<FormulaId> ParseUnary(size_t depth) {
-    if (depth > internal::kMaxFormulaDepth) {
+    if (depth > kMaxParseRecursion) {
       return Error(absl::StrCat("formula nested deeper than ", internal::kMaxFormulaDepth, " levels"));
     }
     const Token& t = Peek();

@@ -48,7 +48,8 @@ absl::StatusOr<Meaning> ClassifySpot(const PrefixToken& token) {
       {"i", {Meaning::kOperator, Op::kImplies}},       {"e", {Meaning::kOperator, Op::kEquiv}},
       {"^", {Meaning::kOperator, Op::kXor}},           {"U", {Meaning::kOperator, Op::kUntil}},
       {"R", {Meaning::kOperator, Op::kRelease}},       {"W", {Meaning::kOperator, Op::kWeakUntil}},
-      {"M", {Meaning::kOperator, Op::kStrongRelease}}, {"t", {Meaning::kConstant, Op::kTrue}},
+      {"M", {Meaning::kOperator, Op::kStrongRelease}}, {"V", {Meaning::kOperator, Op::kRelease}},
+      {"N", {Meaning::kOperator, Op::kWeakNext}},      {"t", {Meaning::kConstant, Op::kTrue}},
       {"f", {Meaning::kConstant, Op::kFalse}},         {"true", {Meaning::kConstant, Op::kTrue}},
       {"false", {Meaning::kConstant, Op::kFalse}},
   };
@@ -57,7 +58,7 @@ absl::StatusOr<Meaning> ClassifySpot(const PrefixToken& token) {
   }
   if (internal::IsBareAtom(token.text)) return Meaning{Meaning::kAtom, Op::kAtom};
   return absl::InvalidArgumentError(
-      "is neither an operator (! X F G & | i e ^ U R W M, constants t f) nor an atom such as p1, enter(room_2) or "
+      "is neither an operator (! X F G N & | i e ^ U R V W M, constants t f) nor an atom such as p1, enter(room_2) or "
       "\"quoted\"");
 }
 
@@ -85,6 +86,7 @@ constexpr WordOperator kWordOperators[] = {
     {"EVENTUALLY", {Meaning::kOperator, Op::kFinally}},
     {"FINALLY", {Meaning::kOperator, Op::kFinally}},
     {"NEXT", {Meaning::kOperator, Op::kNext}},
+    {"WEAK_NEXT", {Meaning::kOperator, Op::kWeakNext}},
     {"TRUE", {Meaning::kConstant, Op::kTrue}},
     {"FALSE", {Meaning::kConstant, Op::kFalse}},
 };
@@ -106,9 +108,10 @@ absl::StatusOr<Meaning> ClassifyWord(const PrefixToken& token) {
     }
     std::string message = capitals ? "is not a known operator" : "is neither an operator nor an atom";
     if (!best.empty()) absl::StrAppend(&message, " (did you mean ", best, "?)");
-    absl::StrAppend(&message,
-                    "; operators are NEGATION AND OR IMPLY EQUAL UNTIL ALWAYS EVENTUALLY NEXT (also RELEASE "
-                    "WEAK_UNTIL STRONG_RELEASE XOR TRUE FALSE), atoms look like enter(room_2) or reach(object_5)");
+    absl::StrAppend(
+        &message,
+        "; operators are NEGATION AND OR IMPLY EQUAL UNTIL ALWAYS EVENTUALLY NEXT (also RELEASE "
+        "WEAK_UNTIL STRONG_RELEASE WEAK_NEXT XOR TRUE FALSE), atoms look like enter(room_2) or reach(object_5)");
     return absl::InvalidArgumentError(message);
   }
   return Meaning{Meaning::kAtom, Op::kAtom};
@@ -168,10 +171,8 @@ absl::StatusOr<FormulaId> EvaluatePrefix(const std::vector<PrefixToken>& tokens,
           stack.pop_back();
           f = store.Binary(meaning->op, lhs.formula, rhs.formula);
         }
-        if (store.depth(f) > internal::kMaxFormulaDepth) {
-          return absl::InvalidArgumentError(absl::StrCat(dialect.name, ", ", Describe(tokens, k),
-                                                         ": formula nested deeper than ", internal::kMaxFormulaDepth,
-                                                         " levels"));
+        if (store.nesting(f) > internal::kMaxFormulaDepth || store.depth(f) > internal::kMaxFormulaTreeDepth) {
+          return internal::CheckFormulaDepth(store, f, absl::StrCat(dialect.name, ", ", Describe(tokens, k)));
         }
         stack.push_back({f, k});
         break;

@@ -1,5 +1,6 @@
 // Printers for the three syntaxes, and the syntax-name helpers. Output re-parses to the same formula id: binary
-// operands that are themselves binary are parenthesised, so grouping never depends on precedence rules.
+// operands that are themselves binary are parenthesised (except along a left-nested chain such as a & b & c), so
+// grouping never depends on precedence rules.
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -10,16 +11,26 @@
 namespace sgplan::ltl {
 namespace {
 
-bool NeedsQuotes(const std::string& atom) {
+// Prefix tokens are whole blank-separated words: quoted unless they read as an atom there.
+bool NeedsPrefixQuotes(const std::string& atom) {
   return !internal::IsBareAtom(atom) || internal::IsKeywordOfAnySyntax(atom);
 }
 
-std::string InfixAtom(const std::string& atom) { return NeedsQuotes(atom) ? absl::StrCat("\"", atom, "\"") : atom; }
+// Bare when Spot's lexing reads the name back as that atom; else double-quoted, a backslash before a backslash.
+std::string InfixAtom(const std::string& atom) {
+  if (internal::ReadsAsBareInfixAtom(atom)) return atom;
+  std::string out = "\"";
+  for (char c : atom) {
+    if (c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
 
 // Spot prefix tokens are separated by blanks, so an atom whose arguments hold one (`enter(r oom_2)`, bare in
 // infix) must be quoted there.
 std::string SpotAtom(const std::string& atom) {
-  return NeedsQuotes(atom) || atom.find(' ') != std::string::npos ? absl::StrCat("\"", atom, "\"") : atom;
+  return NeedsPrefixQuotes(atom) || atom.find(' ') != std::string::npos ? absl::StrCat("\"", atom, "\"") : atom;
 }
 
 absl::string_view InfixOp(Op op) {
@@ -29,7 +40,7 @@ absl::string_view InfixOp(Op op) {
     case Op::kNext:
       return "X";
     case Op::kWeakNext:
-      return "!X!";
+      return "N";
     case Op::kFinally:
       return "F";
     case Op::kGlobally:
@@ -57,6 +68,45 @@ absl::string_view InfixOp(Op op) {
   }
 }
 
+// The operators the infix parser groups to the left; they are associative, so a chain is one level of nesting.
+bool IsLeftAssociativeChain(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor || op == Op::kEquiv; }
+
+// Spot's layout: unary operators touch their operand (`GFa`, `F!a`, `X(a & b)`), binary operators stand between
+// blanks, and every binary operand that is itself binary is parenthesised, so grouping never depends on
+// precedence. A blank separates a letter operator from its operand only where the two would read as one word.
+void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out);
+
+// Whether `letter` written directly before `operand` could read as something other than the letter alone: N is
+// an operator only as a word of its own; F before `alse...` would read as the constant false.
+bool NeedsBlankAfter(Op op, absl::string_view operand) {
+  if (op == Op::kNot || operand.empty()) return false;
+  if (op == Op::kWeakNext) return operand[0] != '!' && operand[0] != '(';
+  const std::string glued = absl::StrCat(InfixOp(op), operand);
+  const internal::SpotWord word = internal::ReadSpotWord(glued, /*after_operand=*/false);
+  return word.kind != internal::SpotWord::kOperator || word.length != 1;
+}
+
+void AppendUnaryOperand(const FormulaStore& store, Op op, FormulaId operand, std::string& out) {
+  const FormulaNode& n = store.node(operand);
+  if (IsBinary(n.op) || ((n.op == Op::kTrue || n.op == Op::kFalse) && op != Op::kNot)) {
+    // X(true), not Xtrue: Spot's printer parenthesises constants after a letter operator.
+    out += "(";
+    AppendInfix(store, operand, out);
+    out += ")";
+    return;
+  }
+  if (n.op == Op::kAtom) {
+    const std::string atom = InfixAtom(store.atom_name(n.atom));
+    // name(args) atoms get a blank for legibility (F enter(room_2)); either form reads back the same.
+    const bool with_arguments = op != Op::kNot && atom.back() == ')';
+    if (with_arguments || NeedsBlankAfter(op, atom)) out += " ";
+    out += atom;
+    return;
+  }
+  if (op == Op::kWeakNext && NeedsBlankAfter(op, InfixOp(n.op))) out += " ";
+  AppendInfix(store, operand, out);
+}
+
 void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
   const FormulaNode& n = store.node(f);
   switch (n.op) {
@@ -72,23 +122,22 @@ void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
     default:
       break;
   }
-  auto operand = [&](FormulaId g) {
-    const bool wrap = IsBinary(store.op(g));
+  if (IsUnary(n.op)) {
+    absl::StrAppend(&out, InfixOp(n.op));
+    AppendUnaryOperand(store, n.op, n.lhs, out);
+    return;
+  }
+  auto operand = [&](FormulaId g, bool wrap) {
     if (wrap) out += "(";
     AppendInfix(store, g, out);
     if (wrap) out += ")";
   };
-  if (IsUnary(n.op)) {
-    absl::StrAppend(&out, InfixOp(n.op));
-    // Letters need a blank before an atom or another letter operator; symbols do not.
-    const char last = out.back();
-    if (last != '!' && !IsBinary(store.op(n.lhs))) out += " ";
-    operand(n.lhs);
-    return;
-  }
-  operand(n.lhs);
+  // `a & b & c` reads back left-nested, so a left operand continuing the chain needs no parentheses (and a
+  // long chain does not become deep nesting).
+  const bool continues_chain = IsLeftAssociativeChain(n.op) && store.op(n.lhs) == n.op;
+  operand(n.lhs, IsBinary(store.op(n.lhs)) && !continues_chain);
   absl::StrAppend(&out, " ", InfixOp(n.op), " ");
-  operand(n.rhs);
+  operand(n.rhs, IsBinary(store.op(n.rhs)));
 }
 
 absl::string_view SpotPrefixOp(Op op) {
@@ -99,8 +148,6 @@ absl::string_view SpotPrefixOp(Op op) {
       return "e";
     case Op::kXor:
       return "^";
-    case Op::kWeakNext:
-      return "! X !";
     default:
       return InfixOp(op);
   }
@@ -113,7 +160,7 @@ absl::string_view WordOp(Op op) {
     case Op::kNext:
       return "NEXT";
     case Op::kWeakNext:
-      return "NEGATION', 'NEXT', 'NEGATION";
+      return "WEAK_NEXT";
     case Op::kFinally:
       return "EVENTUALLY";
     case Op::kGlobally:

@@ -4,6 +4,7 @@ target_include_directories(sgplan_ltl_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_ltl_test_support PUBLIC sgplan::ltl)
 
 sgplan_add_test(ltl_syntax_test unit SOURCES syntax_test.cc LIBS sgplan::ltl GTest::gmock)
+sgplan_add_test(ltl_spot_lexing_test unit SOURCES spot_lexing_test.cc LIBS sgplan::ltl GTest::gmock)
 sgplan_add_test(ltl_semantics_test unit SOURCES ltlf_semantics_test.cc LIBS sgplan_ltl_test_support)
 sgplan_add_test(ltl_random_formula_property_test unit SOURCES random_formula_property_test.cc
   LIBS sgplan_ltl_test_support)

@@ -126,8 +126,9 @@ TEST(LtlSyntax, DeepNestingIsAnErrorNotACrash) {
   deep += "a";
   EXPECT_FALSE(ParseSpotPrefix(deep, s).ok());
   EXPECT_FALSE(ParseInfix(deep, s).ok());
+  // A flat chain is one level of nesting, but the tree it builds stays bounded (see spot_lexing_test.cc).
   std::string chain = "a";
-  for (int i = 0; i < 5000; ++i) chain += " & a";
+  for (int i = 0; i < 10001; ++i) chain += " & a";
   EXPECT_FALSE(ParseInfix(chain, s).ok());
 }
 
