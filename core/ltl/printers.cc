@@ -107,6 +107,14 @@ void AppendUnaryOperand(const FormulaStore& store, Op op, FormulaId operand, std
   AppendInfix(store, operand, out);
 }
 
+// An operand of a binary operator: parenthesised when it is binary itself.
+void AppendBinaryOperand(const FormulaStore& store, FormulaId g, std::string& out) {
+  const bool wrap = IsBinary(store.op(g));
+  if (wrap) out += "(";
+  AppendInfix(store, g, out);
+  if (wrap) out += ")";
+}
+
 void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
   const FormulaNode& n = store.node(f);
   switch (n.op) {
@@ -127,17 +135,19 @@ void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
     AppendUnaryOperand(store, n.op, n.lhs, out);
     return;
   }
-  auto operand = [&](FormulaId g, bool wrap) {
-    if (wrap) out += "(";
-    AppendInfix(store, g, out);
-    if (wrap) out += ")";
-  };
-  // `a & b & c` reads back left-nested, so a left operand continuing the chain needs no parentheses (and a
-  // long chain does not become deep nesting).
-  const bool continues_chain = IsLeftAssociativeChain(n.op) && store.op(n.lhs) == n.op;
-  operand(n.lhs, IsBinary(store.op(n.lhs)) && !continues_chain);
-  absl::StrAppend(&out, " ", InfixOp(n.op), " ");
-  operand(n.rhs, IsBinary(store.op(n.rhs)));
+  // `a & b & c` reads back left-nested, so the left operands along a chain need no parentheses (and a long
+  // chain neither becomes deep nesting nor recurses per term here).
+  std::vector<FormulaId> right_operands = {n.rhs};
+  FormulaId first = n.lhs;
+  while (IsLeftAssociativeChain(n.op) && store.op(first) == n.op) {
+    right_operands.push_back(store.node(first).rhs);
+    first = store.node(first).lhs;
+  }
+  AppendBinaryOperand(store, first, out);
+  for (size_t k = right_operands.size(); k-- > 0;) {
+    absl::StrAppend(&out, " ", InfixOp(n.op), " ");
+    AppendBinaryOperand(store, right_operands[k], out);
+  }
 }
 
 absl::string_view SpotPrefixOp(Op op) {
@@ -190,23 +200,28 @@ absl::string_view WordOp(Op op) {
 
 // Prefix order token emission; `spot` selects the dialect.
 void AppendPrefix(const FormulaStore& store, FormulaId f, bool spot, std::vector<std::string>& out) {
-  const FormulaNode& n = store.node(f);
-  switch (n.op) {
-    case Op::kTrue:
-      out.push_back(spot ? "t" : "TRUE");
-      return;
-    case Op::kFalse:
-      out.push_back(spot ? "f" : "FALSE");
-      return;
-    case Op::kAtom:
-      out.push_back(spot ? SpotAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
-      return;
-    default:
-      break;
+  // An explicit stack: prefix order is the tree's pre-order, and a long chain would otherwise recurse per term.
+  std::vector<FormulaId> pending = {f};
+  while (!pending.empty()) {
+    const FormulaNode& n = store.node(pending.back());
+    pending.pop_back();
+    switch (n.op) {
+      case Op::kTrue:
+        out.push_back(spot ? "t" : "TRUE");
+        continue;
+      case Op::kFalse:
+        out.push_back(spot ? "f" : "FALSE");
+        continue;
+      case Op::kAtom:
+        out.push_back(spot ? SpotAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
+        continue;
+      default:
+        break;
+    }
+    out.emplace_back(spot ? SpotPrefixOp(n.op) : WordOp(n.op));
+    if (IsBinary(n.op)) pending.push_back(n.rhs);
+    pending.push_back(n.lhs);
   }
-  out.emplace_back(spot ? SpotPrefixOp(n.op) : WordOp(n.op));
-  AppendPrefix(store, n.lhs, spot, out);
-  if (IsBinary(n.op)) AppendPrefix(store, n.rhs, spot, out);
 }
 
 }  // namespace

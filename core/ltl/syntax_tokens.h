@@ -16,7 +16,7 @@ namespace sgplan::ltl::internal {
 // parsers.
 inline constexpr size_t kMaxFormulaDepth = 1000;
 // Bound on the height of the tree (long chains included), which the recursive algorithms descend.
-inline constexpr size_t kMaxFormulaTreeDepth = 10000;
+inline constexpr size_t kMaxFormulaTreeDepth = 5000;
 
 // The parsers' depth checks on a finished formula: OK, or an error (prefixed with `what`) naming the bound.
 absl::Status CheckFormulaDepth(const FormulaStore& store, FormulaId f, absl::string_view what);

@@ -157,6 +157,14 @@ TEST(SpotLexing, FlatChainOfThreeThousandTermsParsesAndDeepNestingIsRefused) {
     EXPECT_EQ(*back, *f) << SyntaxName(syntax);
   }
 
+  // Beyond a tree of 5000 levels (long chains included) a formula is refused, so that the algorithms that descend
+  // it stay within their stack.
+  std::string too_long = chain;
+  for (int i = 3000; i < 5000; ++i) too_long += " | F a";
+  auto refused = ParseInfix(too_long, s);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(refused.status().message(), HasSubstr("chains of more than 5000 operators"));
+
   std::string nested = "a";
   for (int i = 0; i < 1001; ++i) nested = "X(" + nested + ")";
   auto deep = ParseInfix(nested, s);
