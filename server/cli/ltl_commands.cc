@@ -155,10 +155,18 @@ int RunDfa(const GlobalOptions&, const std::vector<std::string>& raw) {
   ltl::FormulaStore store;
   auto f = LoadFormula("ltl dfa", *args, store);
   if (!f) return kExitFailure;
-  auto dfa = ltl::BuildDfa(store, *f, store.Atoms(*f));
+  // An automaton tool prints the automaton of the empty language for an unsatisfiable formula; only the note on
+  // stderr says so (`ltl check` and CompileMission refuse such a mission).
+  ltl::DfaBuildOptions options;
+  options.allow_unsatisfiable = true;
+  auto dfa = ltl::BuildDfa(store, *f, store.Atoms(*f), ltl::DfaAlphabet::Full(), options);
   if (!dfa.ok()) {
     std::fprintf(stderr, "sgplan ltl dfa: %s\n", std::string(dfa.status().message()).c_str());
     return kExitFailure;
+  }
+  if (dfa->is_sink(dfa->initial_state())) {
+    std::fprintf(stderr, "sgplan ltl dfa: note: %s is unsatisfiable on finite traces; the automaton accepts no word\n",
+                 ltl::ToInfix(store, *f).c_str());
   }
   if (args->format == "dot") {
     std::fputs(ltl::ToDot(*dfa).c_str(), stdout);

@@ -52,6 +52,26 @@ TEST(LtlCli, DfaInEveryFormat) {
   EXPECT_THAT(RunSgplan("ltl dfa --format=json 'F a'").output, HasSubstr("\"propositions\": [\"a\"]"));
 }
 
+// An automaton tool prints the empty language's automaton for an unsatisfiable formula (with a note), while
+// `ltl check` keeps refusing the mission.
+TEST(LtlCli, DfaOfAnUnsatisfiableFormulaIsTheEmptyLanguage) {
+  const Result hoa = RunSgplan("ltl dfa 'Fa & G!a'");
+  EXPECT_EQ(hoa.exit_code, 0) << hoa.output;
+  EXPECT_THAT(hoa.output, HasSubstr("note: Fa & G!a is unsatisfiable on finite traces; the automaton accepts no word"));
+  EXPECT_THAT(hoa.output, HasSubstr("States: 1"));
+  EXPECT_THAT(hoa.output, ::testing::Not(HasSubstr("{0}\n")));
+  const Result check = RunSgplan("ltl check 'Fa & G!a'");
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_THAT(check.output, HasSubstr("satisfiable: no"));
+}
+
+// Spot's glued forms reach the command line: the atoms are Spot's.
+TEST(LtlCli, CheckReadsSpotGluedForms) {
+  const Result r = RunSgplan("ltl check 'F!(Fp2 -> !(p2 xor Xp1))'");
+  EXPECT_THAT(r.output, HasSubstr("atoms: 2 [p1, p2]"));
+  EXPECT_THAT(r.output, HasSubstr("formula: F!(Fp2 -> !(p2 xor Xp1))"));
+}
+
 TEST(LtlCli, AcceptsFollowsFiniteTraceSemantics) {
   EXPECT_EQ(RunSgplan("ltl accepts 'F p1 & G !p2' --word ';p1;'").exit_code, 0);
   EXPECT_EQ(RunSgplan("ltl accepts 'F p1 & G !p2' --word 'p1;p1,p2;'").exit_code, 1);
