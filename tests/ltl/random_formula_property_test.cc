@@ -1,12 +1,14 @@
 // Property tests over thousands of random formulas (size <= 12, 3-4 atoms): the DFA accepts exactly the words the
 // reference evaluator says satisfy the formula (all words up to length 4 over 3 atoms, plus random longer ones),
 // the DFA is minimal (all states reachable, no two equivalent — by an independent pairwise product search), the
-// listed-alphabet DFA agrees with the full one, and print -> parse round-trips in every syntax.
+// listed-alphabet DFA agrees with the full one, and print -> parse round-trips in every syntax, also written
+// without blanks the way Spot users glue formulas (GFa, (a)U(b)) and over atoms Spot's lexing reads specially.
 #include <deque>
 #include <random>
 
 #include <gtest/gtest.h>
 #include "absl/container/flat_hash_set.h"
+#include "absl/strings/str_cat.h"
 
 #include "core/ltl/classify.h"
 #include "core/ltl/ltlf_to_dfa.h"
@@ -154,6 +156,98 @@ TEST(LtlRandomFormulas, PrintParseRoundTripsInEverySyntax) {
   for (int trial = 0; trial < 3000; ++trial) {
     FormulaStore store;
     const FormulaId f = testing::RandomFormula(store, kFour, 12, rng);
+    for (Syntax syntax : {Syntax::kInfix, Syntax::kSpotPrefix, Syntax::kWordPrefix}) {
+      const std::string printed = Print(syntax, store, f);
+      auto back = ParseFormula(syntax, printed, store);
+      ASSERT_TRUE(back.ok()) << printed << ": " << back.status();
+      ASSERT_EQ(*back, f) << SyntaxName(syntax) << ": " << printed;
+    }
+  }
+}
+
+// Atoms whose bare spelling Spot reads as something else (Fp2 is F p2, N is weak next here, V release), or
+// reads as an atom although it starts like an operator (X1, Ua, aUb), and how a formula written without blanks
+// spells each.
+const std::vector<std::pair<std::string, std::string>> kTrickyAtoms = {
+    {"a", "a"},     {"p1", "p1"},       {"Fp2", "\"Fp2\""}, {"X1", "X1"},   {"Ua", "Ua"},
+    {"aUb", "aUb"}, {"GFa", "\"GFa\""}, {"N", "\"N\""},     {"V", "\"V\""}, {"enter(room_2)", "enter(room_2)"}};
+
+// Some strong nexts of f turned weak, so that printed NNF-like formulas are covered too.
+FormulaId WithSomeWeakNexts(FormulaStore& store, FormulaId f, std::mt19937& rng) {
+  const FormulaNode n = store.node(f);
+  if (IsUnary(n.op)) {
+    const FormulaId operand = WithSomeWeakNexts(store, n.lhs, rng);
+    const Op op = n.op == Op::kNext && rng() % 2 ? Op::kWeakNext : n.op;
+    return store.Unary(op, operand);
+  }
+  if (IsBinary(n.op)) {
+    const FormulaId lhs = WithSomeWeakNexts(store, n.lhs, rng);
+    return store.Binary(n.op, lhs, WithSomeWeakNexts(store, n.rhs, rng));
+  }
+  return f;
+}
+
+// f with no blank at all: unary operators glued to their operand, letter binary operators and xor between
+// parenthesised operands (`(a)U(b)`), symbol operators between bare ones (`a&Fb`). Written here, apart from the
+// printer under test.
+std::string WithoutBlanks(const FormulaStore& store, FormulaId f) {
+  const FormulaNode& n = store.node(f);
+  auto wrapped = [&](FormulaId g) { return absl::StrCat("(", WithoutBlanks(store, g), ")"); };
+  auto operand = [&](FormulaId g) { return IsBinary(store.op(g)) ? wrapped(g) : WithoutBlanks(store, g); };
+  switch (n.op) {
+    case Op::kTrue:
+      return "true";
+    case Op::kFalse:
+      return "false";
+    case Op::kAtom:
+      for (const auto& [name, spelled] : kTrickyAtoms) {
+        if (name == store.atom_name(n.atom)) return spelled;
+      }
+      return "?";
+    case Op::kNot:
+      return absl::StrCat("!", operand(n.lhs));
+    case Op::kNext:
+      return absl::StrCat("X", operand(n.lhs));
+    case Op::kWeakNext:
+      return absl::StrCat("N", wrapped(n.lhs));
+    case Op::kFinally:
+      return absl::StrCat("F", operand(n.lhs));
+    case Op::kGlobally:
+      return absl::StrCat("G", operand(n.lhs));
+    case Op::kAnd:
+      return absl::StrCat(operand(n.lhs), "&", operand(n.rhs));
+    case Op::kOr:
+      return absl::StrCat(operand(n.lhs), "|", operand(n.rhs));
+    case Op::kImplies:
+      return absl::StrCat(operand(n.lhs), "->", operand(n.rhs));
+    case Op::kEquiv:
+      return absl::StrCat(operand(n.lhs), "<->", operand(n.rhs));
+    case Op::kXor:
+      return absl::StrCat(wrapped(n.lhs), "xor", wrapped(n.rhs));
+    case Op::kUntil:
+      return absl::StrCat(wrapped(n.lhs), "U", wrapped(n.rhs));
+    case Op::kRelease:
+      return absl::StrCat(wrapped(n.lhs), "R", wrapped(n.rhs));
+    case Op::kWeakUntil:
+      return absl::StrCat(wrapped(n.lhs), "W", wrapped(n.rhs));
+    case Op::kStrongRelease:
+      return absl::StrCat(wrapped(n.lhs), "M", wrapped(n.rhs));
+  }
+  return "?";
+}
+
+TEST(LtlRandomFormulas, WrittenWithoutBlanksAndPrintedTheyReadBackOverTrickyAtoms) {
+  std::vector<std::string> atoms;
+  for (const auto& [name, spelled] : kTrickyAtoms) atoms.push_back(name);
+  std::mt19937 rng(19);
+  for (int trial = 0; trial < 3000; ++trial) {
+    FormulaStore store;
+    const FormulaId f = WithSomeWeakNexts(store, testing::RandomFormula(store, atoms, 12, rng), rng);
+    const std::string glued = WithoutBlanks(store, f);
+    ASSERT_EQ(glued.find(' '), std::string::npos) << glued;
+    auto read = ParseInfix(glued, store);
+    ASSERT_TRUE(read.ok()) << glued << ": " << read.status();
+    ASSERT_EQ(*read, f) << glued << " read as " << ToInfix(store, *read) << ", expected " << ToInfix(store, f);
     for (Syntax syntax : {Syntax::kInfix, Syntax::kSpotPrefix, Syntax::kWordPrefix}) {
       const std::string printed = Print(syntax, store, f);
       auto back = ParseFormula(syntax, printed, store);
