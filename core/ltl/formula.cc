@@ -15,7 +15,8 @@ bool IsBinary(Op op) { return op >= Op::kAnd; }
 
 namespace {
 
-bool IsAssociative(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor || op == Op::kEquiv; }
+// The operators the infix parser chains to the left (Spot's %left ones).
+bool IsLeftChained(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor; }
 
 }  // namespace
 
@@ -35,7 +36,7 @@ FormulaId FormulaStore::Intern(const FormulaNode& node) {
     }
     if (IsBinary(node.op)) {
       depth = std::max(depths_[node.lhs], depths_[node.rhs]) + 1;
-      const bool continues_chain = IsAssociative(node.op) && nodes_[node.lhs].op == node.op;
+      const bool continues_chain = IsLeftChained(node.op) && nodes_[node.lhs].op == node.op;
       nesting = std::max(nestings_[node.lhs] + (continues_chain ? 0 : 1), nestings_[node.rhs] + 1);
     }
     depths_.push_back(depth);

@@ -74,8 +74,8 @@ class FormulaStore {
   size_t num_nodes() const { return nodes_.size(); }
   // Height of f as a tree: 1 for constants and atoms.
   uint32_t depth(FormulaId f) const { return depths_[f]; }
-  // Like depth, but a chain of one associative operator (`a & b & c`, left-nested as the infix parser builds it)
-  // is one level: how deeply operators are nested inside one another.
+  // Like depth, but a left-nested chain of & | or xor (`a & b & c`, as the infix parser builds it) is one level:
+  // how deeply operators are nested inside one another.
   uint32_t nesting(FormulaId f) const { return nestings_[f]; }
 
   // Distinct atom names occurring in f, sorted.

@@ -142,21 +142,21 @@ absl::StatusOr<std::vector<Token>> Lex(absl::string_view text) {
   return tokens;
 }
 
-// Binding strength of binary operators; higher binds tighter.
+// Binding strength of binary operators, higher binds tighter: Spot's grammar (parsetl.yy) has -> and <-> on one
+// right-associative level, then |, xor, & (left-associative), then U R W M (right-associative).
 int Precedence(Op op) {
   switch (op) {
+    case Op::kImplies:
     case Op::kEquiv:
       return 1;
-    case Op::kImplies:
+    case Op::kOr:
       return 2;
     case Op::kXor:
       return 3;
-    case Op::kOr:
-      return 4;
     case Op::kAnd:
-      return 5;
+      return 4;
     default:
-      return 6;  // U R W M
+      return 5;  // U R W M
   }
 }
 
@@ -164,7 +164,7 @@ int Precedence(Op op) {
 // checked on the finished formula.
 constexpr size_t kMaxParseRecursion = 2 * internal::kMaxFormulaDepth + 2;
 
-bool RightAssociative(Op op) { return Precedence(op) == 6 || op == Op::kImplies; }
+bool RightAssociative(Op op) { return Precedence(op) == 5 || Precedence(op) == 1; }
 
 class Parser {
  public:

@@ -68,8 +68,8 @@ absl::string_view InfixOp(Op op) {
   }
 }
 
-// The operators the infix parser groups to the left; they are associative, so a chain is one level of nesting.
-bool IsLeftAssociativeChain(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor || op == Op::kEquiv; }
+// The operators the infix parser groups to the left, as Spot's does.
+bool IsLeftAssociativeChain(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor; }
 
 // Spot's layout: unary operators touch their operand (`GFa`, `F!a`, `X(a & b)`), binary operators stand between
 // blanks, and every binary operand that is itself binary is parenthesised, so grouping never depends on

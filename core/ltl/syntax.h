@@ -22,7 +22,8 @@ absl::string_view SyntaxName(Syntax syntax);
 // Infix, Spot's syntax and lexing: ! & | -> <-> xor X F G U R W M true false, parentheses, atoms `p1`,
 // `"quoted"`, `enter(room_2)`. Also && || => <=> ^ 1 0 (and Spot's other spellings), X[!] for X, V for R, and N
 // (weak next). Operator letters glue as in Spot: `GFa` is G F a, `Fp2` is F p2, `"Fp2"` the atom (the rules
-// are in internal::ReadSpotWord). Precedence (loosest first): <->, ->, xor, |, &, U R W M, unary.
+// are in internal::ReadSpotWord). Precedence as Spot's (loosest first): -> and <-> (right-associative), |, xor,
+// &, U R W M (right-associative), unary.
 absl::StatusOr<FormulaId> ParseInfix(absl::string_view text, FormulaStore& store);
 // Spot prefix tokens separated by blanks: & | ! F G X N U R V W M i e ^ t f true false, atoms bare or quoted.
 absl::StatusOr<FormulaId> ParseSpotPrefix(absl::string_view text, FormulaStore& store);

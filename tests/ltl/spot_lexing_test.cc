@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(
         Reading{"a xor b", "a xor b", {"a", "b"}}, Reading{"xorb", "\"xorb\"", {"xorb"}},
         // Spot's strong next, and its other spellings of the Boolean operators.
         Reading{"X[!]a", "X (a)", {"a"}}, Reading{"X [!] a", "X (a)", {"a"}},
-        Reading{"a --> b <--> c", "(a -> b) <-> c", {"a", "b", "c"}},
+        Reading{"a --> b <--> c", "a -> (b <-> c)", {"a", "b", "c"}},
         Reading{"a /\\ b \\/ c", "(a & b) | c", {"a", "b", "c"}}, Reading{"a + b", "a | b", {"a", "b"}},
         // name(args) atoms (not Spot's) keep working, glued or not.
         Reading{"F enter(room_2)", "F (enter(room_2))", {"enter(room_2)"}},

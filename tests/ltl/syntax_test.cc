@@ -32,16 +32,20 @@ TEST(LtlSyntax, ThreeSyntaxesGiveTheSameFormula) {
 
 TEST(LtlSyntax, InfixPrecedenceFollowsSpot) {
   FormulaStore s;
-  // Loosest first: <->, ->, xor, |, &, U R W M, unary.
-  EXPECT_EQ(MustParse(Syntax::kInfix, "a <-> b -> c xor d | e & f U g", s),
-            MustParse(Syntax::kInfix, "a <-> (b -> (c xor (d | (e & (f U g)))))", s));
+  // Spot's grammar (parsetl.yy), loosest first: -> and <-> (one right-associative level), |, xor, &, U R W M
+  // (right-associative), unary.
+  EXPECT_EQ(MustParse(Syntax::kInfix, "a <-> b -> c | d xor e & f U g", s),
+            MustParse(Syntax::kInfix, "a <-> (b -> (c | (d xor (e & (f U g)))))", s));
+  EXPECT_EQ(MustParse(Syntax::kInfix, "a -> b <-> c", s), MustParse(Syntax::kInfix, "a -> (b <-> c)", s));
+  EXPECT_EQ(MustParse(Syntax::kInfix, "a xor b | c", s), MustParse(Syntax::kInfix, "(a xor b) | c", s));
+  EXPECT_EQ(MustParse(Syntax::kInfix, "a <-> b <-> c", s), MustParse(Syntax::kInfix, "a <-> (b <-> c)", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "a -> b -> c", s), MustParse(Syntax::kInfix, "a -> (b -> c)", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "a U b U c", s), MustParse(Syntax::kInfix, "a U (b U c)", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "a & b & c", s), MustParse(Syntax::kInfix, "(a & b) & c", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "!a U X b", s), MustParse(Syntax::kInfix, "(!a) U (X b)", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "F(a)", s), MustParse(Syntax::kInfix, "F a", s));
   EXPECT_EQ(MustParse(Syntax::kInfix, "a && b || c => d <=> 1 ^ 0", s),
-            MustParse(Syntax::kInfix, "((a & b) | c -> d) <-> (true xor false)", s));
+            MustParse(Syntax::kInfix, "((a & b) | c) -> (d <-> (true xor false))", s));
   EXPECT_EQ(s.op(MustParse(Syntax::kInfix, "a R b W c M d", s)), Op::kRelease);
 }
 
@@ -75,7 +79,7 @@ TEST(LtlSyntax, PrintersRoundTrip) {
     }
   }
   EXPECT_EQ(ToInfix(s, MustParse(Syntax::kInfix, "F(a&b)|!c", s)), "F(a & b) | !c");
-  EXPECT_EQ(ToSpotPrefix(s, MustParse(Syntax::kInfix, "a -> b <-> c", s)), "e i a b c");
+  EXPECT_EQ(ToSpotPrefix(s, MustParse(Syntax::kInfix, "(a -> b) <-> c", s)), "e i a b c");
   EXPECT_EQ(ToWordPrefix(s, MustParse(Syntax::kInfix, "F enter(room_2)", s)), "['EVENTUALLY', 'enter(room_2)']");
 }
 
@@ -151,7 +155,9 @@ TEST(LtlSyntax, AtomsSpelledLikeWordOperatorsAreRefusedInEverySyntax) {
 // No syntax can print an atom with control characters back, so none reads one (found by the word-list fuzzer).
 TEST(LtlSyntax, AtomsWithControlCharactersAreRefused) {
   FormulaStore s;
-  const std::string words = std::string("['EVENTUALLY', 'a") + '\0' + "b']";
+  std::string words = "['EVENTUALLY', 'a";
+  words.push_back('\0');
+  words.append("b']");
   auto parsed = ParseFormula(Syntax::kWordPrefix, words, s);
   ASSERT_FALSE(parsed.ok());
   EXPECT_THAT(parsed.status().message(), HasSubstr("printable ASCII"));
