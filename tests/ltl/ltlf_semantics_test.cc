@@ -47,6 +47,9 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"X a", "a;", false}, Case{"X a", ";a;", true}, Case{"X true", ";", false}, Case{"X true", ";;", true},
         Case{"!X !a", "b;", true},  // weak next holds at the last position
         Case{"!X !a", "b;b;", false}, Case{"X X a", ";;a;", true}, Case{"X X a", ";a;", false},
+        // weak next written as its own operator, and Spot's X[!] (strong, as X); glued as Spot writes them
+        Case{"N a", "b;", true}, Case{"N a", "b;b;", false}, Case{"N a", "b;a;", true}, Case{"X[!]a", "a;", false},
+        Case{"XXa", ";;a;", true}, Case{"GFa", ";a;;", false}, Case{"GFa", ";a;;a;", true},
         // eventually / always
         Case{"F a", ";;a;", true}, Case{"F a", ";;;", false}, Case{"G a", "a;", true}, Case{"G a", "a,b;", true},
         Case{"G a", "a;a;b;", false}, Case{"G a", "b;", false}, Case{"G X true", "a;a;", false},  // X fails at end
