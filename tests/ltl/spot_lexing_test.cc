@@ -7,6 +7,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
 
 #include "core/ltl/classify.h"
 #include "core/ltl/ltlf_to_dfa.h"
@@ -80,7 +82,13 @@ INSTANTIATE_TEST_SUITE_P(
         // Weak next is N, a word of its own; Np is an atom as in Spot.
         Reading{"N p", "N (p)", {"p"}}, Reading{"N!p", "N (! p)", {"p"}}, Reading{"Np", "\"Np\"", {"Np"}},
         // Spot's quoted atoms take a backslash as an escape.
-        Reading{"\"a\\\\b\"", "\"a\\\\b\"", {"a\\b"}}));
+        Reading{"\"a\\\\b\"", "\"a\\\\b\"", {"a\\b"}}),
+    [](const ::testing::TestParamInfo<Reading>& info) {
+      // The case's index and its glued text, letters and digits only, name it in test listings.
+      std::string name = absl::StrCat(info.index, "_");
+      for (const char c : std::string(info.param.glued)) name += absl::ascii_isalnum(c) ? c : '_';
+      return name;
+    });
 
 TEST(SpotLexing, WeakNextIsItsOwnOperator) {
   FormulaStore s;
