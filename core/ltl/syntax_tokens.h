@@ -15,7 +15,8 @@ namespace sgplan::ltl::internal {
 // Formulas nested deeper than this (FormulaStore::nesting: a chain `a & b & c` is one level) are rejected by the
 // parsers.
 inline constexpr size_t kMaxFormulaDepth = 1000;
-// Bound on the height of the tree (long chains included), which the recursive algorithms descend.
+// Bound on the height of the tree (long chains included), which the recursive algorithms descend: a chain this
+// long parses, compiles and prints within 512 KiB of stack in a Release build, a sixteenth of a thread's 8 MiB.
 inline constexpr size_t kMaxFormulaTreeDepth = 5000;
 
 // The parsers' depth checks on a finished formula: OK, or an error (prefixed with `what`) naming the bound.
