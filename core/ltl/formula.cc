@@ -13,12 +13,7 @@ bool IsUnary(Op op) {
 
 bool IsBinary(Op op) { return op >= Op::kAnd; }
 
-namespace {
-
-// The operators the infix parser chains to the left (Spot's %left ones).
 bool IsLeftChained(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor; }
-
-}  // namespace
 
 FormulaStore::FormulaStore() {
   true_ = Intern({Op::kTrue, 0, 0, 0});

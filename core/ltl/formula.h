@@ -35,6 +35,9 @@ enum class Op : uint8_t {
 
 bool IsUnary(Op op);
 bool IsBinary(Op op);
+// & | xor: the infix syntax chains them to the left, as Spot's grammar does, so `a & b & c` is one level of
+// nesting; the other binary operators group to the right.
+bool IsLeftChained(Op op);
 
 using FormulaId = uint32_t;
 

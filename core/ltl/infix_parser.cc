@@ -164,7 +164,7 @@ int Precedence(Op op) {
 // checked on the finished formula.
 constexpr size_t kMaxParseRecursion = 2 * internal::kMaxFormulaDepth + 2;
 
-bool RightAssociative(Op op) { return Precedence(op) == 5 || Precedence(op) == 1; }
+bool RightAssociative(Op op) { return !IsLeftChained(op); }
 
 class Parser {
  public:

@@ -68,9 +68,6 @@ absl::string_view InfixOp(Op op) {
   }
 }
 
-// The operators the infix parser groups to the left, as Spot's does.
-bool IsLeftAssociativeChain(Op op) { return op == Op::kAnd || op == Op::kOr || op == Op::kXor; }
-
 // Spot's layout: unary operators touch their operand (`GFa`, `F!a`, `X(a & b)`), binary operators stand between
 // blanks, and every binary operand that is itself binary is parenthesised, so grouping never depends on
 // precedence. A blank separates a letter operator from its operand only where the two would read as one word.
@@ -139,7 +136,7 @@ void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
   // chain neither becomes deep nesting nor recurses per term here).
   std::vector<FormulaId> right_operands = {n.rhs};
   FormulaId first = n.lhs;
-  while (IsLeftAssociativeChain(n.op) && store.op(first) == n.op) {
+  while (IsLeftChained(n.op) && store.op(first) == n.op) {
     right_operands.push_back(store.node(first).rhs);
     first = store.node(first).lhs;
   }
