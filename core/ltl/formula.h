@@ -35,6 +35,9 @@ enum class Op : uint8_t {
 
 bool IsUnary(Op op);
 bool IsBinary(Op op);
+// & | xor: the infix syntax chains them to the left, as Spot's grammar does, so `a & b & c` is one level of
+// nesting; the other binary operators group to the right.
+bool IsLeftChained(Op op);
 
 using FormulaId = uint32_t;
 
@@ -74,6 +77,9 @@ class FormulaStore {
   size_t num_nodes() const { return nodes_.size(); }
   // Height of f as a tree: 1 for constants and atoms.
   uint32_t depth(FormulaId f) const { return depths_[f]; }
+  // Like depth, but a left-nested chain of & | or xor (`a & b & c`, as the infix parser builds it) is one level:
+  // how deeply operators are nested inside one another.
+  uint32_t nesting(FormulaId f) const { return nestings_[f]; }
 
   // Distinct atom names occurring in f, sorted.
   std::vector<std::string> Atoms(FormulaId f) const;
@@ -85,6 +91,7 @@ class FormulaStore {
 
   std::vector<FormulaNode> nodes_;
   std::vector<uint32_t> depths_;
+  std::vector<uint32_t> nestings_;
   absl::flat_hash_map<FormulaNode, FormulaId> index_;
   std::vector<std::string> atom_names_;
   absl::flat_hash_map<std::string, uint32_t> atom_index_;

@@ -1,5 +1,6 @@
 // Printers for the three syntaxes, and the syntax-name helpers. Output re-parses to the same formula id: binary
-// operands that are themselves binary are parenthesised, so grouping never depends on precedence rules.
+// operands that are themselves binary are parenthesised (except along a left-nested chain such as a & b & c), so
+// grouping never depends on precedence rules.
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -10,16 +11,26 @@
 namespace sgplan::ltl {
 namespace {
 
-bool NeedsQuotes(const std::string& atom) {
+// Prefix tokens are whole blank-separated words: quoted unless they read as an atom there.
+bool NeedsPrefixQuotes(const std::string& atom) {
   return !internal::IsBareAtom(atom) || internal::IsKeywordOfAnySyntax(atom);
 }
 
-std::string InfixAtom(const std::string& atom) { return NeedsQuotes(atom) ? absl::StrCat("\"", atom, "\"") : atom; }
+// Bare when Spot's lexing reads the name back as that atom; else double-quoted, a backslash before a backslash.
+std::string InfixAtom(const std::string& atom) {
+  if (internal::ReadsAsBareInfixAtom(atom)) return atom;
+  std::string out = "\"";
+  for (char c : atom) {
+    if (c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
 
 // Spot prefix tokens are separated by blanks, so an atom whose arguments hold one (`enter(r oom_2)`, bare in
 // infix) must be quoted there.
 std::string SpotAtom(const std::string& atom) {
-  return NeedsQuotes(atom) || atom.find(' ') != std::string::npos ? absl::StrCat("\"", atom, "\"") : atom;
+  return NeedsPrefixQuotes(atom) || atom.find(' ') != std::string::npos ? absl::StrCat("\"", atom, "\"") : atom;
 }
 
 absl::string_view InfixOp(Op op) {
@@ -29,7 +40,7 @@ absl::string_view InfixOp(Op op) {
     case Op::kNext:
       return "X";
     case Op::kWeakNext:
-      return "!X!";
+      return "N";
     case Op::kFinally:
       return "F";
     case Op::kGlobally:
@@ -57,6 +68,50 @@ absl::string_view InfixOp(Op op) {
   }
 }
 
+// Spot's layout: unary operators touch their operand (`GFa`, `F!a`, `X(a & b)`), binary operators stand between
+// blanks, and every binary operand that is itself binary is parenthesised, so grouping never depends on
+// precedence. A blank separates a letter operator from its operand only where the two would read as one word.
+void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out);
+
+// Whether `letter` written directly before `operand` could read as something other than the letter alone: N is
+// an operator only as a word of its own; F before `alse...` would read as the constant false.
+bool NeedsBlankAfter(Op op, absl::string_view operand) {
+  if (op == Op::kNot || operand.empty()) return false;
+  if (op == Op::kWeakNext) return operand[0] != '!' && operand[0] != '(';
+  const std::string glued = absl::StrCat(InfixOp(op), operand);
+  const internal::SpotWord word = internal::ReadSpotWord(glued, /*after_operand=*/false);
+  return word.kind != internal::SpotWord::kOperator || word.length != 1;
+}
+
+void AppendUnaryOperand(const FormulaStore& store, Op op, FormulaId operand, std::string& out) {
+  const FormulaNode& n = store.node(operand);
+  if (IsBinary(n.op) || ((n.op == Op::kTrue || n.op == Op::kFalse) && op != Op::kNot)) {
+    // X(true), not Xtrue: Spot's printer parenthesises constants after a letter operator.
+    out += "(";
+    AppendInfix(store, operand, out);
+    out += ")";
+    return;
+  }
+  if (n.op == Op::kAtom) {
+    const std::string atom = InfixAtom(store.atom_name(n.atom));
+    // name(args) atoms get a blank for legibility (F enter(room_2)); either form reads back the same.
+    const bool with_arguments = op != Op::kNot && atom.back() == ')';
+    if (with_arguments || NeedsBlankAfter(op, atom)) out += " ";
+    out += atom;
+    return;
+  }
+  if (op == Op::kWeakNext && NeedsBlankAfter(op, InfixOp(n.op))) out += " ";
+  AppendInfix(store, operand, out);
+}
+
+// An operand of a binary operator: parenthesised when it is binary itself.
+void AppendBinaryOperand(const FormulaStore& store, FormulaId g, std::string& out) {
+  const bool wrap = IsBinary(store.op(g));
+  if (wrap) out += "(";
+  AppendInfix(store, g, out);
+  if (wrap) out += ")";
+}
+
 void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
   const FormulaNode& n = store.node(f);
   switch (n.op) {
@@ -72,23 +127,24 @@ void AppendInfix(const FormulaStore& store, FormulaId f, std::string& out) {
     default:
       break;
   }
-  auto operand = [&](FormulaId g) {
-    const bool wrap = IsBinary(store.op(g));
-    if (wrap) out += "(";
-    AppendInfix(store, g, out);
-    if (wrap) out += ")";
-  };
   if (IsUnary(n.op)) {
     absl::StrAppend(&out, InfixOp(n.op));
-    // Letters need a blank before an atom or another letter operator; symbols do not.
-    const char last = out.back();
-    if (last != '!' && !IsBinary(store.op(n.lhs))) out += " ";
-    operand(n.lhs);
+    AppendUnaryOperand(store, n.op, n.lhs, out);
     return;
   }
-  operand(n.lhs);
-  absl::StrAppend(&out, " ", InfixOp(n.op), " ");
-  operand(n.rhs);
+  // `a & b & c` reads back left-nested, so the left operands along a chain need no parentheses (and a long
+  // chain neither becomes deep nesting nor recurses per term here).
+  std::vector<FormulaId> right_operands = {n.rhs};
+  FormulaId first = n.lhs;
+  while (IsLeftChained(n.op) && store.op(first) == n.op) {
+    right_operands.push_back(store.node(first).rhs);
+    first = store.node(first).lhs;
+  }
+  AppendBinaryOperand(store, first, out);
+  for (size_t k = right_operands.size(); k-- > 0;) {
+    absl::StrAppend(&out, " ", InfixOp(n.op), " ");
+    AppendBinaryOperand(store, right_operands[k], out);
+  }
 }
 
 absl::string_view SpotPrefixOp(Op op) {
@@ -99,8 +155,6 @@ absl::string_view SpotPrefixOp(Op op) {
       return "e";
     case Op::kXor:
       return "^";
-    case Op::kWeakNext:
-      return "! X !";
     default:
       return InfixOp(op);
   }
@@ -113,7 +167,7 @@ absl::string_view WordOp(Op op) {
     case Op::kNext:
       return "NEXT";
     case Op::kWeakNext:
-      return "NEGATION', 'NEXT', 'NEGATION";
+      return "WEAK_NEXT";
     case Op::kFinally:
       return "EVENTUALLY";
     case Op::kGlobally:
@@ -143,23 +197,28 @@ absl::string_view WordOp(Op op) {
 
 // Prefix order token emission; `spot` selects the dialect.
 void AppendPrefix(const FormulaStore& store, FormulaId f, bool spot, std::vector<std::string>& out) {
-  const FormulaNode& n = store.node(f);
-  switch (n.op) {
-    case Op::kTrue:
-      out.push_back(spot ? "t" : "TRUE");
-      return;
-    case Op::kFalse:
-      out.push_back(spot ? "f" : "FALSE");
-      return;
-    case Op::kAtom:
-      out.push_back(spot ? SpotAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
-      return;
-    default:
-      break;
+  // An explicit stack: prefix order is the tree's pre-order, and a long chain would otherwise recurse per term.
+  std::vector<FormulaId> pending = {f};
+  while (!pending.empty()) {
+    const FormulaNode& n = store.node(pending.back());
+    pending.pop_back();
+    switch (n.op) {
+      case Op::kTrue:
+        out.push_back(spot ? "t" : "TRUE");
+        continue;
+      case Op::kFalse:
+        out.push_back(spot ? "f" : "FALSE");
+        continue;
+      case Op::kAtom:
+        out.push_back(spot ? SpotAtom(store.atom_name(n.atom)) : store.atom_name(n.atom));
+        continue;
+      default:
+        break;
+    }
+    out.emplace_back(spot ? SpotPrefixOp(n.op) : WordOp(n.op));
+    if (IsBinary(n.op)) pending.push_back(n.rhs);
+    pending.push_back(n.lhs);
   }
-  out.emplace_back(spot ? SpotPrefixOp(n.op) : WordOp(n.op));
-  AppendPrefix(store, n.lhs, spot, out);
-  if (IsBinary(n.op)) AppendPrefix(store, n.rhs, spot, out);
 }
 
 }  // namespace
