@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
+#include "core/common/text_excerpt.h"
 #include "llm_client/chat_json.h"
 
 namespace sgplan::llm {
@@ -33,11 +34,6 @@ absl::Status HttpStatusError(int http_status, absl::string_view server_message) 
     default:
       return http_status >= 500 ? absl::UnavailableError(message) : absl::FailedPreconditionError(message);
   }
-}
-
-std::string Truncate(absl::string_view text, size_t limit) {
-  if (text.size() <= limit) return std::string(text);
-  return absl::StrCat(text.substr(0, limit), "…");
 }
 
 }  // namespace
@@ -120,7 +116,7 @@ absl::StatusOr<ChatResponse> ChatClient::CompleteOverHttp(const ChatRequest& req
   http.headers = {"Content-Type: application/json", "Accept: application/json"};
   if (!config_.api_key.empty())
     http.headers.push_back(absl::StrCat("Authorization: Bearer ", config_.api_key.Reveal()));
-  TransferOptions transfer{config_.connect_timeout, config_.request_timeout, cancel};
+  TransferOptions transfer{config_.connect_timeout, config_.request_timeout, cancel, config_.max_response_bytes};
 
   const RetryPolicy& policy = config_.retry;
   absl::Status last_error;
@@ -130,7 +126,11 @@ absl::StatusOr<ChatResponse> ChatClient::CompleteOverHttp(const ChatRequest& req
     std::optional<absl::Duration> retry_after;
     absl::StatusOr<HttpResponse> reply = transport_->Post(http, transfer);
     if (!reply.ok()) {
-      if (absl::IsCancelled(reply.status()) || absl::IsInvalidArgument(reply.status())) return reply.status();
+      // An oversized body would come back as large on the next attempt: not retried.
+      if (absl::IsCancelled(reply.status()) || absl::IsInvalidArgument(reply.status()) ||
+          absl::IsResourceExhausted(reply.status())) {
+        return reply.status();
+      }
       last_error = reply.status();  // timeouts, refused or dropped connections: retried
     } else if (reply->status >= 200 && reply->status < 300) {
       absl::StatusOr<ChatResponse> parsed = ParseChatResponseJson(reply->body);
@@ -141,10 +141,10 @@ absl::StatusOr<ChatResponse> ChatClient::CompleteOverHttp(const ChatRequest& req
       // Nonsense from a 2xx (truncated or malformed JSON) is treated like a transport glitch and retried;
       // an explicit error object is the server's final word.
       if (!absl::IsDataLoss(parsed.status())) return parsed.status();
-      last_error = absl::DataLossError(absl::StrCat(parsed.status().message(), ": ", Truncate(reply->body, 120)));
+      last_error = absl::DataLossError(absl::StrCat(parsed.status().message(), ": ", Excerpt(reply->body)));
     } else {
       std::string server_message = ExtractErrorMessage(reply->body);
-      if (server_message.empty()) server_message = Truncate(reply->body, 200);
+      server_message = Excerpt(server_message.empty() ? reply->body : server_message);
       last_error = HttpStatusError(reply->status, server_message);
       if (!IsRetryableHttpStatus(reply->status)) return last_error;
       if (auto it = reply->headers.find("retry-after"); it != reply->headers.end()) {

@@ -2,6 +2,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/text_excerpt.h"
 #include "nlohmann/json.hpp"
 
 namespace sgplan::llm {
@@ -69,7 +70,7 @@ absl::StatusOr<ChatResponse> ParseChatResponseJson(absl::string_view body) {
     return absl::DataLossError(absl::StrCat("chat response is not a JSON object (", body.size(), " bytes)"));
   }
   if (parsed.contains("error") && !parsed["error"].is_null()) {
-    return absl::InternalError(absl::StrCat("chat endpoint returned an error: ", ExtractErrorMessage(body)));
+    return absl::InternalError(absl::StrCat("chat endpoint returned an error: ", Excerpt(ExtractErrorMessage(body))));
   }
   auto choices = parsed.find("choices");
   if (choices == parsed.end() || !choices->is_array() || choices->empty() || !(*choices)[0].is_object()) {

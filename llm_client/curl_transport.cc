@@ -21,9 +21,32 @@ void GlobalInitOnce() {
   std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
 }
 
+// The body as libcurl hands it over (decoded when the reply has a Content-Encoding), up to a limit.
+struct BodySink {
+  std::string* body = nullptr;
+  int64_t limit = 0;
+  bool over_limit = false;
+};
+
 size_t WriteBody(char* data, size_t size, size_t count, void* user) {
-  static_cast<std::string*>(user)->append(data, size * count);
-  return size * count;
+  auto* sink = static_cast<BodySink*>(user);
+  const size_t bytes = size * count;
+  if (static_cast<int64_t>(sink->body->size() + bytes) > sink->limit) {
+    sink->over_limit = true;
+    return 0;  // anything but `bytes` makes libcurl abort the transfer (CURLE_WRITE_ERROR)
+  }
+  sink->body->append(data, bytes);
+  return bytes;
+}
+
+// Bytes as received, before decoding: bounds a compressed body that decodes to little (or nothing) for ever.
+int CountReceived(void* user, curl_off_t /*dltotal*/, curl_off_t dlnow, curl_off_t /*ultotal*/, curl_off_t /*ulnow*/) {
+  auto* sink = static_cast<BodySink*>(user);
+  if (dlnow > sink->limit) {
+    sink->over_limit = true;
+    return 1;  // non-zero aborts (CURLE_ABORTED_BY_CALLBACK)
+  }
+  return 0;
 }
 
 size_t WriteHeader(char* data, size_t size, size_t count, void* user) {
@@ -49,6 +72,11 @@ absl::Status TransferError(CURLcode code, const char* detail, const std::string&
     default:
       return absl::UnavailableError(absl::StrCat("POST ", url, " failed (", what, ")"));
   }
+}
+
+absl::Status BodyTooLarge(const std::string& url, int64_t limit) {
+  return absl::ResourceExhaustedError(absl::StrCat("POST ", url, ": the response body is over the limit of ", limit,
+                                                   " bytes (--llm-max-response-bytes); the transfer was stopped"));
 }
 
 }  // namespace
@@ -96,6 +124,7 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_easy_reset(easy);  // keeps the multi handle's connection cache: keep-alive survives
 
   HttpResponse response;
+  BodySink sink{&response.body, options.max_response_bytes};
   char error_buffer[CURL_ERROR_SIZE] = {0};
   curl_slist* headers = nullptr;
   for (const std::string& h : request.headers) headers = curl_slist_append(headers, h.c_str());
@@ -106,7 +135,12 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_easy_setopt(easy, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
   curl_easy_setopt(easy, CURLOPT_HTTPHEADER, headers);
   curl_easy_setopt(easy, CURLOPT_WRITEFUNCTION, WriteBody);
-  curl_easy_setopt(easy, CURLOPT_WRITEDATA, &response.body);
+  curl_easy_setopt(easy, CURLOPT_WRITEDATA, &sink);
+  // A Content-Length over the limit is refused before any of the body is read.
+  curl_easy_setopt(easy, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(options.max_response_bytes));
+  curl_easy_setopt(easy, CURLOPT_NOPROGRESS, 0L);
+  curl_easy_setopt(easy, CURLOPT_XFERINFOFUNCTION, CountReceived);
+  curl_easy_setopt(easy, CURLOPT_XFERINFODATA, &sink);
   curl_easy_setopt(easy, CURLOPT_HEADERFUNCTION, WriteHeader);
   curl_easy_setopt(easy, CURLOPT_HEADERDATA, &response.headers);
   curl_easy_setopt(easy, CURLOPT_ERRORBUFFER, error_buffer);
@@ -159,6 +193,8 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
     return absl::InternalError(
         absl::StrCat("POST ", request.url, ": libcurl multi error ", curl_multi_strerror(multi_code)));
   }
+  if (sink.over_limit || result == CURLE_FILESIZE_EXCEEDED)
+    return BodyTooLarge(request.url, options.max_response_bytes);
   if (result != CURLE_OK) return TransferError(result, error_buffer, request.url);
   response.status = static_cast<int>(status);
   return response;

@@ -40,8 +40,18 @@ absl::StatusOr<GuidanceResult> GuidanceGenerator::Generate(const GuidanceJob& jo
     }
   }
 
+  // Refused before anything is sent: each prompt costs the endpoint's tokens.
+  const uint64_t prompts = uint64_t{job.rooms.size()} * job.states.size();
+  const int64_t limit = client_->config().max_guidance_prompts;
+  if (prompts > static_cast<uint64_t>(limit)) {
+    return absl::ResourceExhaustedError(absl::StrCat("guidance generation needs ", prompts, " prompts (",
+                                                     job.rooms.size(), " rooms x ", job.states.size(),
+                                                     " automaton states to guide from), over the limit of ", limit,
+                                                     " per call (--llm-max-guidance-prompts); no prompt was sent"));
+  }
+
   std::vector<Task> tasks;
-  tasks.reserve(job.rooms.size() * job.states.size());
+  tasks.reserve(prompts);
   for (int64_t room : job.rooms) {
     for (const GuidanceState& state : job.states) {
       absl::StatusOr<std::vector<ChatMessage>> messages =

@@ -51,7 +51,8 @@ class GuidanceGenerator {
  public:
   GuidanceGenerator(ChatClient* client, const PromptLibrary* prompts, int concurrency);
 
-  // Fails when the job is malformed, when cancelled, or when every request failed; otherwise partial
+  // Fails when the job is malformed, when it needs more prompts than the client's max_guidance_prompts
+  // (RESOURCE_EXHAUSTED, before any is sent), when cancelled, or when every request failed; otherwise partial
   // failures are reported in the stats.
   absl::StatusOr<GuidanceResult> Generate(const GuidanceJob& job, const CancellationToken* cancel = nullptr) const;
 

@@ -2,6 +2,7 @@
 // is the real one; tests may substitute their own.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,13 +29,16 @@ struct TransferOptions {
   absl::Duration connect_timeout = absl::Seconds(10);
   absl::Duration total_timeout = absl::Seconds(120);
   const CancellationToken* cancel = nullptr;  // optional
+  // Largest body read, as received and as decoded (Content-Encoding); beyond it the transfer is aborted.
+  int64_t max_response_bytes = int64_t{4} << 20;
 };
 
 class HttpTransport {
  public:
   virtual ~HttpTransport() = default;
   // Any HTTP status is a response; only transport failures are errors: kDeadlineExceeded (timeout),
-  // kCancelled (the token), kUnavailable (connection refused/dropped, DNS, TLS).
+  // kCancelled (the token), kUnavailable (connection refused/dropped, DNS, TLS), kResourceExhausted (a body over
+  // `max_response_bytes`).
   virtual absl::StatusOr<HttpResponse> Post(const HttpRequest& request, const TransferOptions& options) = 0;
 };
 

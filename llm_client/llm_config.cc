@@ -23,6 +23,15 @@ absl::Status ReadSeconds(const EnvLookup& getenv, absl::string_view name, absl::
   return absl::OkStatus();
 }
 
+absl::Status ReadCount(const EnvLookup& getenv, absl::string_view name, int64_t* out) {
+  std::optional<std::string> value = getenv(name);
+  if (!value || value->empty()) return absl::OkStatus();
+  if (!absl::SimpleAtoi(*value, out)) {
+    return absl::InvalidArgumentError(absl::StrCat(name, "='", *value, "': expected a whole number"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 std::string ChatCompletionsUrl(const LlmConfig& config) {
@@ -75,6 +84,16 @@ absl::Status ValidateLlmConfig(const LlmConfig& config) {
     return absl::InvalidArgumentError(
         absl::StrCat("llm guidance_concurrency=", config.guidance_concurrency, " must be in [1, 64]"));
   }
+  if (config.max_response_bytes < kMinMaxResponseBytes || config.max_response_bytes > kMaxMaxResponseBytes) {
+    return absl::InvalidArgumentError(absl::StrCat("llm max_response_bytes=", config.max_response_bytes,
+                                                   " must be in [", kMinMaxResponseBytes, ", ", kMaxMaxResponseBytes,
+                                                   "] (SGPLAN_LLM_MAX_RESPONSE_BYTES)"));
+  }
+  if (config.max_guidance_prompts < 1 || config.max_guidance_prompts > kMaxMaxGuidancePrompts) {
+    return absl::InvalidArgumentError(absl::StrCat("llm max_guidance_prompts=", config.max_guidance_prompts,
+                                                   " must be in [1, ", kMaxMaxGuidancePrompts,
+                                                   "] (SGPLAN_LLM_MAX_GUIDANCE_PROMPTS)"));
+  }
   return absl::OkStatus();
 }
 
@@ -111,6 +130,12 @@ absl::StatusOr<LlmConfig> LlmConfigFromEnvironment(const EnvLookup& getenv, LlmC
     if (!absl::SimpleAtoi(*v, &config.retry.max_attempts)) {
       return absl::InvalidArgumentError(absl::StrCat("SGPLAN_LLM_MAX_ATTEMPTS='", *v, "': expected an integer"));
     }
+  }
+  if (absl::Status s = ReadCount(getenv, "SGPLAN_LLM_MAX_RESPONSE_BYTES", &config.max_response_bytes); !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = ReadCount(getenv, "SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", &config.max_guidance_prompts); !s.ok()) {
+    return s;
   }
   if (absl::Status s = ValidateLlmConfig(config); !s.ok()) return s;
   return config;

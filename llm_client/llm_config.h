@@ -3,9 +3,11 @@
 //   SGPLAN_LLM_BASE_URL (or OPENAI_BASE_URL)  e.g. https://api.openai.com/v1, http://127.0.0.1:8000/v1
 //   OPENAI_API_KEY or SGPLAN_LLM_API_KEY_FILE (a file whose first line is the key); none for local servers
 //   SGPLAN_LLM_MODEL, SGPLAN_LLM_CACHE_URL (sqlite:///path/cache.db | redis://host:port/db | none),
-//   SGPLAN_LLM_TIMEOUT_S, SGPLAN_LLM_CONNECT_TIMEOUT_S, SGPLAN_LLM_MAX_ATTEMPTS, SGPLAN_LLM_CA_BUNDLE.
+//   SGPLAN_LLM_TIMEOUT_S, SGPLAN_LLM_CONNECT_TIMEOUT_S, SGPLAN_LLM_MAX_ATTEMPTS, SGPLAN_LLM_CA_BUNDLE,
+//   SGPLAN_LLM_MAX_RESPONSE_BYTES, SGPLAN_LLM_MAX_GUIDANCE_PROMPTS.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -18,6 +20,12 @@
 #include "llm_client/secret_string.h"
 
 namespace sgplan::llm {
+
+inline constexpr int64_t kDefaultMaxResponseBytes = int64_t{4} << 20;
+inline constexpr int64_t kMinMaxResponseBytes = 1024;
+inline constexpr int64_t kMaxMaxResponseBytes = int64_t{1} << 30;
+inline constexpr int64_t kDefaultMaxGuidancePrompts = 1024;
+inline constexpr int64_t kMaxMaxGuidancePrompts = 1 << 20;
 
 struct LlmConfig {
   std::string base_url;  // without the trailing "/chat/completions"
@@ -33,6 +41,11 @@ struct LlmConfig {
   absl::Duration cache_ttl = absl::Hours(24 * 30);
   int translation_attempts = 3;  // checker-driven re-prompts, first included
   int guidance_concurrency = 4;  // requests in flight while generating guidance
+  // Largest response body read from the endpoint, counted both as received (compressed) and as decoded: beyond
+  // it the transfer is aborted (RESOURCE_EXHAUSTED), so a compressed or endless body cannot exhaust memory.
+  int64_t max_response_bytes = kDefaultMaxResponseBytes;
+  // Prompts one guidance generation may send (rooms x guided automaton states); beyond it none is sent.
+  int64_t max_guidance_prompts = kDefaultMaxGuidancePrompts;
   std::optional<int32_t> max_tokens;
   std::optional<int64_t> seed;
 };

@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
+#include "core/common/text_excerpt.h"
 #include "llm_client/entity_mentions.h"
 
 namespace sgplan::llm {
@@ -113,7 +114,7 @@ absl::Status MissionTranslator::Ground(absl::string_view mission, const SceneCon
   const TranslationAttempt& last = result->attempts.back();
   return absl::InvalidArgumentError(absl::StrCat("the mission could not be grounded to scene entities in ",
                                                  max_attempts_, " attempts; ", kRephraseAdvice, ". Last attempt: \"",
-                                                 last.candidate, "\" (", last.verdict, ")"));
+                                                 Excerpt(last.candidate), "\" (", Excerpt(last.verdict), ")"));
 }
 
 absl::Status MissionTranslator::TranslateGrounded(const SceneContext& scene, const CancellationToken* cancel,
@@ -165,8 +166,8 @@ absl::Status MissionTranslator::TranslateGrounded(const SceneContext& scene, con
   const TranslationAttempt& last = result->attempts.back();
   return absl::InvalidArgumentError(
       absl::StrCat("the mission could not be translated into a valid LTL formula in ", max_attempts_, " attempts; ",
-                   kRephraseAdvice, ". Grounded mission: \"", result->mission_unique,
-                   "\". Last candidate: ", last.candidate, " — rejected: ", last.verdict));
+                   kRephraseAdvice, ". Grounded mission: \"", Excerpt(result->mission_unique),
+                   "\". Last candidate: ", Excerpt(last.candidate), " — rejected: ", Excerpt(last.verdict)));
 }
 
 absl::StatusOr<TranslationResult> MissionTranslator::Translate(absl::string_view mission, const SceneContext& scene,

@@ -15,8 +15,8 @@ PACKAGES=(
   libabsl-dev libeigen3-dev libpng-dev libyaml-cpp-dev
   # LLM client: HTTP, cache stores, hashing
   libcurl4-openssl-dev libsqlite3-dev libhiredis-dev libssl-dev nlohmann-json3-dev
-  # tests: GoogleTest, mock LLM HTTP server, reflection client, cache server, gRPC load balancer (loopback cluster)
-  libgtest-dev libgmock-dev libcpp-httplib-dev python3-grpcio python3-grpc-tools python3-protobuf
+  # tests: GoogleTest, mock LLM HTTP server (and its gzip bodies), reflection client, cache server, gRPC load balancer (loopback cluster)
+  libgtest-dev libgmock-dev libcpp-httplib-dev zlib1g-dev python3-grpcio python3-grpc-tools python3-protobuf
   redis-server nginx-light openssl procps ca-certificates
 )
 CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit)

@@ -164,6 +164,7 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
                                                          ? mission->reply.remaining_mission(static_cast<int>(q))
                                                          : mission->reply.formula_infix()});
     }
+    response->set_max_prompts(static_cast<uint32_t>(llm_->config().max_guidance_prompts));
     const llm::GuidanceGenerator generator(&llm_->client(), &llm_->prompts(), llm_->config().guidance_concurrency);
     absl::StatusOr<llm::GuidanceResult> result = generator.Generate(job, cancel);
     if (!result.ok()) return result.status();

@@ -14,6 +14,7 @@
 #include "absl/strings/str_replace.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
+#include "core/common/text_excerpt.h"
 
 namespace sgplan::server {
 namespace {
@@ -42,7 +43,9 @@ std::string QuoteIfNeeded(absl::string_view value) {
 std::string FormatLine(LogLevel level, absl::string_view message, std::initializer_list<LogField> fields) {
   std::string line = absl::StrCat("ts=", absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()),
                                   " level=", LevelName(level), " msg=", QuoteIfNeeded(message));
-  for (const auto& [key, value] : fields) absl::StrAppend(&line, " ", key, "=", QuoteIfNeeded(value));
+  for (const auto& [key, value] : fields) {
+    absl::StrAppend(&line, " ", key, "=", QuoteIfNeeded(Excerpt(value, kMaxLogValueChars)));
+  }
   line.push_back('\n');
   return line;
 }

@@ -31,8 +31,9 @@ void SetLogQueueLines(size_t lines);
 
 using LogField = std::pair<absl::string_view, std::string>;
 
-// Queues one line if `level` passes the minimum. Values with spaces or quotes are quoted. Never blocks on
-// the output.
+// Queues one line if `level` passes the minimum. Values with spaces or quotes are quoted; a value longer than
+// kMaxLogValueChars is cut (Excerpt), so no field makes a line unbounded. Never blocks on the output.
+inline constexpr size_t kMaxLogValueChars = 4096;
 void Log(LogLevel level, absl::string_view message, std::initializer_list<LogField> fields = {});
 
 // Lines dropped so far because the queue was full.

@@ -1,11 +1,12 @@
 # tests/llm: the LLM client against a scripted mock server (mock_llm_server.*, a test double).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(sgplan_llm_test_support STATIC mock_llm_server.cc)
 target_include_directories(sgplan_llm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_llm_test_support PUBLIC PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-  absl::synchronization absl::time absl::strings)
+  absl::synchronization absl::time absl::strings PRIVATE ZLIB::ZLIB)
 
 sgplan_add_test(llm_chat_client_retry_test unit SOURCES chat_client_retry_test.cc
   LIBS sgplan::llm sgplan_llm_test_support)
@@ -31,3 +32,4 @@ sgplan_add_test(llm_guidance_generation_test unit SOURCES guidance_generation_te
 sgplan_add_test(llm_ltl_formula_checker_test unit SOURCES ltl_formula_checker_test.cc
   LIBS sgplan::llm sgplan_llm_paper_fixture)
 sgplan_add_test(llm_write_behind_cache_test unit SOURCES write_behind_cache_test.cc LIBS sgplan::llm)
+sgplan_add_test(llm_response_limit_test unit SOURCES response_limit_test.cc LIBS sgplan::llm sgplan_llm_test_support)

@@ -1,11 +1,57 @@
 #include "tests/llm/mock_llm_server.h"
 
 #include <httplib.h>
+#include <zlib.h>
 
 #include "absl/strings/match.h"
 #include "nlohmann/json.hpp"
 
 namespace sgplan::llm::testing {
+namespace {
+
+constexpr size_t kBombBlockBytes = size_t{1} << 20;
+
+// Raw deflate of one block of zeros after a full flush: the compressor starts each such block from an empty history,
+// so the same bytes encode every block and a stream of N blocks is this string N times.
+std::string DeflatedZeroBlock() {
+  z_stream z{};
+  deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, -MAX_WBITS, 9, Z_DEFAULT_STRATEGY);
+  std::string zeros(kBombBlockBytes, '\0');
+  std::string out(kBombBlockBytes, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(zeros.data());
+  z.avail_in = static_cast<uInt>(zeros.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FULL_FLUSH);
+  out.resize(out.size() - z.avail_out);
+  deflateEnd(&z);
+  return out;
+}
+
+void AppendLittleEndian32(std::string* out, uint32_t value) {
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+}
+
+// A valid gzip member inflating to `inflated` zero bytes (rounded up to whole blocks): ~1 KB per MiB inflated.
+std::string GzipBomb(int64_t inflated) {
+  static const std::string block = DeflatedZeroBlock();
+  const int64_t blocks = (inflated + static_cast<int64_t>(kBombBlockBytes) - 1) / static_cast<int64_t>(kBombBlockBytes);
+  std::string zeros(kBombBlockBytes, '\0');
+  const uLong block_crc = crc32(0, reinterpret_cast<const Bytef*>(zeros.data()), static_cast<uInt>(zeros.size()));
+  std::string body("\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\xff", 10);  // gzip header: deflate, no name, no time
+  body.reserve(body.size() + block.size() * static_cast<size_t>(blocks) + 16);
+  uLong crc = 0;
+  for (int64_t i = 0; i < blocks; ++i) {
+    body += block;
+    crc = crc32_combine(crc, block_crc, static_cast<z_off_t>(kBombBlockBytes));
+  }
+  body.append("\x03\x00", 2);  // the final, empty, fixed-Huffman block
+  AppendLittleEndian32(&body, static_cast<uint32_t>(crc));
+  AppendLittleEndian32(&body, static_cast<uint32_t>(static_cast<uint64_t>(blocks) * kBombBlockBytes));
+  return body;
+}
+
+}  // namespace
 
 MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
   server_->set_tcp_nodelay(true);  // no Nagle stalls between the header and body writes
@@ -45,6 +91,23 @@ MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
     for (const auto& [name, value] : reply.headers) res.set_header(name, value);
     if (reply.drop_connection) {
       res.set_content_provider(1000, "application/json", [](size_t, size_t, httplib::DataSink&) { return false; });
+      return;
+    }
+    if (reply.gzip_bomb_bytes > 0) {
+      std::string bomb = GzipBomb(reply.gzip_bomb_bytes);
+      body_bytes_sent_ += static_cast<int64_t>(bomb.size());
+      res.set_header("Content-Encoding", "gzip");
+      res.set_content(std::move(bomb), "application/json");
+      return;
+    }
+    if (reply.endless_chunks) {
+      res.set_chunked_content_provider("application/json", [this](size_t, httplib::DataSink& sink) {
+        static const std::string chunk(64 * 1024, ' ');  // JSON whitespace: never a complete document
+        if (stopping_.load()) return false;
+        if (!sink.write(chunk.data(), chunk.size())) return false;
+        body_bytes_sent_ += static_cast<int64_t>(chunk.size());
+        return true;
+      });
       return;
     }
     std::string text = reply.raw_body;

@@ -1,10 +1,12 @@
 // tests/llm: a scripted OpenAI-compatible chat server on 127.0.0.1 — a test double for the LLM client.
 // Each test adds rules: the first rule whose substring occurs in the request's messages answers with its next
 // scripted reply (the last one repeats). Replies can be answers, HTTP errors with headers (429 + Retry-After),
-// slow answers, malformed JSON or a dropped connection. Every request is recorded with its arrival time.
+// slow answers, malformed JSON, a dropped connection, a gzip body that inflates to gigabytes or a chunked body that
+// never ends. Every request is recorded with its arrival time.
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <thread>
@@ -28,10 +30,22 @@ struct MockReply {
   absl::Duration delay = absl::ZeroDuration();  // before answering
   bool drop_connection = false;                 // announce a body, then close the connection without it
   std::string finish_reason = "stop";
+  int64_t gzip_bomb_bytes = 0;  // > 0: a Content-Encoding: gzip body that inflates to this many zero bytes
+  bool endless_chunks = false;  // a chunked body that never ends (until the client goes away)
 
   static MockReply Answer(std::string content) {
     MockReply r;
     r.content = std::move(content);
+    return r;
+  }
+  static MockReply GzipBomb(int64_t inflated_bytes) {
+    MockReply r;
+    r.gzip_bomb_bytes = inflated_bytes;
+    return r;
+  }
+  static MockReply EndlessChunks() {
+    MockReply r;
+    r.endless_chunks = true;
     return r;
   }
   static MockReply Error(int status, std::string message) {
@@ -62,7 +76,8 @@ class MockLlmServer {
   int port() const { return port_; }
   std::vector<RecordedRequest> requests() const;
   int request_count() const;
-  int max_in_flight() const { return max_in_flight_.load(); }  // most requests being answered at once
+  int max_in_flight() const { return max_in_flight_.load(); }          // most requests being answered at once
+  int64_t body_bytes_sent() const { return body_bytes_sent_.load(); }  // of gzip bombs and endless bodies, as sent
 
  private:
   struct Rule {
@@ -78,6 +93,7 @@ class MockLlmServer {
   std::atomic<bool> stopping_{false};
   std::atomic<int> in_flight_{0};
   std::atomic<int> max_in_flight_{0};
+  std::atomic<int64_t> body_bytes_sent_{0};
   mutable absl::Mutex mutex_;
   std::vector<Rule> rules_ ABSL_GUARDED_BY(mutex_);
   std::vector<RecordedRequest> requests_ ABSL_GUARDED_BY(mutex_);
