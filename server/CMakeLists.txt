@@ -4,6 +4,7 @@ add_library(sgplan_server_lib STATIC
   call_cancellation.cc
   client_quota.cc
   data_roots.cc
+  enum_fields.cc
   grpc_status.cc
   guide_import.cc
   llm_rpcs.cc

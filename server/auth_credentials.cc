@@ -6,6 +6,7 @@
 #include <grpc/grpc.h>
 #include <grpc/slice.h>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 
 namespace sgplan::server {
@@ -23,6 +24,7 @@ void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_met
   absl::string_view method;
   absl::string_view authorization;
   const grpc_metadata* authorization_md = nullptr;
+  int authorization_count = 0;
   for (size_t i = 0; i < num_md; ++i) {
     const absl::string_view key = View(md[i].key);
     if (key == ":path") {
@@ -30,9 +32,15 @@ void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_met
     } else if (key == "authorization") {
       authorization = View(md[i].value);
       authorization_md = &md[i];
+      ++authorization_count;
     }
   }
-  const absl::Status status = authenticator->Check(method, authorization);
+  absl::Status status = authenticator->Check(method, authorization);
+  // Which of several headers a proxy, the check and the per-client limit would each read is not defined: refused.
+  if (status.ok() && authorization_count > 1 && !authenticator->IsPublic(method)) {
+    status = absl::UnauthenticatedError(
+        absl::StrCat(method, ": ", authorization_count, " 'authorization' metadata entries; send exactly one"));
+  }
   if (!status.ok()) {
     const std::string message(status.message());
     done(user_data, nullptr, 0, nullptr, 0, GRPC_STATUS_UNAUTHENTICATED, message.c_str());

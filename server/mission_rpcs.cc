@@ -9,6 +9,7 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
+#include "server/enum_fields.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
@@ -106,6 +107,7 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
 absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response) {
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
   if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
+  if (absl::Status s = CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
   if (!scene.ok()) return scene.status();
   MissionSpec spec;

@@ -8,7 +8,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/plan/start_cell.h"
+#include "core/plan/start_position.h"
 #include "server/auth_tokens.h"
+#include "server/enum_fields.h"
 #include "server/grpc_status.h"
 #include "server/log.h"
 #include "server/plan_budget.h"
@@ -53,7 +55,8 @@ absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
 }
 
-absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, const v1::PlanRequest& request) {
+absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, const v1::PlanRequest& request,
+                                              double max_start_distance_m) {
   switch (request.start_case()) {
     case v1::PlanRequest::kStartNode:
       if (request.start_node() >= graph.num_nodes()) {
@@ -71,12 +74,14 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
     }
     case v1::PlanRequest::kStartPosition: {
       const v1::Point& p = request.start_position();
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) {
-        return absl::InvalidArgumentError("PlanRequest.start_position has a non-finite coordinate");
+      absl::StatusOr<scene::NodeIndex> node =
+          plan::ResolveStartPosition(graph, Eigen::Vector3d(p.x(), p.y(), p.z()), max_start_distance_m);
+      if (absl::IsInvalidArgument(node.status()) && std::isfinite(p.x() + p.y() + p.z())) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("PlanRequest.start_position: ", node.status().message(), " (--max-start-distance-m)"));
       }
-      std::optional<scene::NodeIndex> node = graph.NearestNode(Eigen::Vector3d(p.x(), p.y(), p.z()));
-      if (!node) return absl::FailedPreconditionError("PlanRequest.start_position: the scene has no nodes");
-      return *node;
+      if (!node.ok()) return Prefixed("PlanRequest.start_position", node.status());
+      return node;
     }
     default:
       return absl::InvalidArgumentError("PlanRequest.start: set start_node, start_cell or start_position");
@@ -176,6 +181,9 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
                                  absl::string_view request_name) {
   if (scene_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".scene_id is required"));
   if (mission_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".mission_id is required"));
+  // No scene or mission has an id these checks refuse; they keep an over-long one out of the NotFound message.
+  if (absl::Status s = CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")); !s.ok()) return s;
+  if (absl::Status s = CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
   if (!scene.ok()) return scene.status();
   absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
@@ -189,12 +197,14 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
   const uint64_t request_id = next_request_id_.fetch_add(1);
   auto found = FindMission(request->scene_id(), request->mission_id(), "PlanRequest");
   absl::StatusOr<scene::NodeIndex> start_node =
-      found.ok() ? ResolveStart(*found->first->graph, *request) : absl::StatusOr<scene::NodeIndex>(found.status());
+      found.ok() ? ResolveStart(*found->first->graph, *request, config_.max_start_distance_m)
+                 : absl::StatusOr<scene::NodeIndex>(found.status());
   absl::Status valid = start_node.status();
   if (valid.ok() && (!std::isfinite(request->time_limit_s()) || request->time_limit_s() < 0)) {
     valid = absl::InvalidArgumentError(
         absl::StrCat("PlanRequest.time_limit_s = ", request->time_limit_s(), " must be >= 0 (0 = until optimal)"));
   }
+  if (valid.ok()) valid = CheckEnumField(request->config(), "PlanRequest.config");
   if (valid.ok() && request->time_limit_s() > config_.max_plan_seconds) {
     valid = absl::InvalidArgumentError(absl::StrCat("PlanRequest.time_limit_s = ", request->time_limit_s(),
                                                     " exceeds the server's cap of ", config_.max_plan_seconds,

@@ -12,6 +12,7 @@
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
 #include "server/data_roots.h"
+#include "server/enum_fields.h"
 #include "server/grpc_status.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
@@ -136,6 +137,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 
 absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response) {
   if (absl::Status s = CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
+  if (absl::Status s = CheckEnumField(request.format(), "LoadSceneRequest.format"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"); !s.ok()) return s;
   if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
       !s.ok()) {

@@ -56,7 +56,18 @@ struct Option {
   std::function<absl::Status(ServerConfig&, absl::string_view, bool from_env)> apply;
   const char* fallback_env = nullptr;  // read when `env` is unset (e.g. OPENAI_BASE_URL)
   bool boolean = false;                // `--flag` alone means true; `--flag=false` and env 0/1/true/false also work
+  // An empty or blank value is an error rather than "unset": for settings whose absence opens the server.
+  bool refuse_blank = false;
 };
+
+bool IsBlank(absl::string_view value) { return absl::StripAsciiWhitespace(value).empty(); }
+
+absl::Status BlankSettingError(absl::string_view name) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(name,
+                   " is set but empty: refusing to start without the bearer tokens it was meant to give "
+                   "(name a token file or tokens, or leave the setting out entirely to serve without tokens)"));
+}
 
 absl::Status ParseSeconds(absl::string_view text, double max, absl::Duration* out) {
   double seconds = 0;
@@ -242,6 +253,17 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<int>(v, 1, 64, &c.llm.guidance_concurrency);
        }},
+      {"--llm-max-response-bytes", "SGPLAN_LLM_MAX_RESPONSE_BYTES", "N",
+       "largest LLM response body, as received and as decoded; beyond it RESOURCE_EXHAUSTED (default 4194304)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<int64_t>(v, llm::kMinMaxResponseBytes, llm::kMaxMaxResponseBytes, &c.llm.max_response_bytes);
+       }},
+      {"--llm-max-guidance-prompts", "SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", "N",
+       "prompts one GenerateGuidance call may send (rooms x automaton states); beyond it RESOURCE_EXHAUSTED, "
+       "nothing sent (default 1024)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<int64_t>(v, 1, llm::kMaxMaxGuidancePrompts, &c.llm.max_guidance_prompts);
+       }},
       // Transport security and authentication.
       {"--tls-cert", "SGPLAN_TLS_CERT", "FILE", "PEM certificate chain: serve TLS (with --tls-key)",
        [](ServerConfig& c, absl::string_view v, bool) {
@@ -268,18 +290,21 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.allow_insecure_remote); }, nullptr,
        true},
       {"--auth-token-file", "SGPLAN_AUTH_TOKEN_FILE", "FILE",
-       "accepted bearer tokens, one a line (blank and # lines ignored); re-read on SIGHUP",
+       "accepted bearer tokens, one a line (blank and # lines ignored); re-read on SIGHUP; empty refused",
        [](ServerConfig& c, absl::string_view v, bool) {
          c.auth_token_file = std::string(v);
          return absl::OkStatus();
-       }},
-      {nullptr, "SGPLAN_AUTH_TOKENS", "TOKENS", "accepted bearer tokens, comma separated (environment only)",
+       },
+       nullptr, false, /*refuse_blank=*/true},
+      {nullptr, "SGPLAN_AUTH_TOKENS", "TOKENS",
+       "accepted bearer tokens, comma separated (environment only); empty refused",
        [](ServerConfig& c, absl::string_view v, bool) {
          absl::StatusOr<std::vector<std::string>> tokens = ParseTokens(v, "value", /*commas=*/true);
          if (!tokens.ok()) return tokens.status();
          c.auth_tokens = *std::move(tokens);
          return absl::OkStatus();
-       }},
+       },
+       nullptr, false, /*refuse_blank=*/true},
       {"--auth-public-health", "SGPLAN_AUTH_PUBLIC_HEALTH", "[=BOOL]", "health checks need no token (default true)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.auth_public_health); }, nullptr, true},
       {"--auth-public-reflection", "SGPLAN_AUTH_PUBLIC_REFLECTION", "[=BOOL]",
@@ -308,6 +333,16 @@ const std::vector<Option>& Options() {
        "largest mission automaton kept, in states (default 1048576)",
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 2, 1u << 30, &c.max_automaton_states);
+       }},
+      {"--max-start-distance-m", "SGPLAN_MAX_START_DISTANCE_M", "M",
+       "farthest a Plan start_position may be from the node it snaps to, in metres (default 2)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         double metres = 0;
+         if (!absl::SimpleAtod(v, &metres) || !(metres > 0) || metres > 1e6) {
+           return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not a distance in metres in (0, 1e6]"));
+         }
+         c.max_start_distance_m = metres;
+         return absl::OkStatus();
        }},
   };
   return options;
@@ -367,6 +402,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
       name = option.fallback_env;
       value = getenv(name);
     }
+    if (value != nullptr && option.refuse_blank && IsBlank(value)) return BlankSettingError(name);
     if (value == nullptr || *value == '\0') continue;
     if (absl::Status s = option.apply(config, value, /*from_env=*/true); !s.ok()) return Named(name, s);
   }
@@ -396,6 +432,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
       if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat("flag ", arg, " needs a value"));
       value = argv[++i];
     }
+    if (option->refuse_blank && IsBlank(value)) return BlankSettingError(option->flag);
     if (arg == "--data-root" && !data_roots_from_flags) {
       config.data_roots.clear();  // flags replace the environment's list
       data_roots_from_flags = true;

@@ -56,6 +56,9 @@ struct ServerConfig {
   uint64_t max_scene_entities = 1'000'000;
   uint64_t max_formula_bytes = 64 * 1024;  // the compiler's own hard cap is also 64 KiB
   uint32_t max_automaton_states = 1 << 20;
+  // PlanRequest.start_position farther than this (metres, 3D) from the node it snaps to is INVALID_ARGUMENT:
+  // a few robot footprints, well above any grid's cell size.
+  double max_start_distance_m = 2.0;
 };
 
 // True when bearer tokens are configured (every non-public call then carries an accepted one).
