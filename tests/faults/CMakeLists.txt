@@ -20,3 +20,6 @@ add_dependencies(cache_fault_test sgplan-server)
 add_test(NAME sgplan_load_smoke COMMAND $<TARGET_FILE:sgplan-load> --duration 5 --streams 3 --cancel-fraction 0.2
   --control-rate 4 --max-rss-growth-pct 1000)
 set_tests_properties(sgplan_load_smoke PROPERTIES LABELS integration TIMEOUT 120)
+
+sgplan_add_test(llm_limits_test integration SOURCES llm_limits_test.cc LIBS sgplan_fault_support sgplan_llm_test_support)
+add_dependencies(llm_limits_test sgplan-server)
