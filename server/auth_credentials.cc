@@ -35,12 +35,12 @@ void ProcessMetadata(void* state, grpc_auth_context* /*context*/, const grpc_met
       ++authorization_count;
     }
   }
-  absl::Status status = authenticator->Check(method, authorization);
   // Which of several headers a proxy, the check and the per-client limit would each read is not defined: refused.
-  if (status.ok() && authorization_count > 1 && !authenticator->IsPublic(method)) {
-    status = absl::UnauthenticatedError(
-        absl::StrCat(method, ": ", authorization_count, " 'authorization' metadata entries; send exactly one"));
-  }
+  const absl::Status status =
+      authorization_count > 1 && !authenticator->IsPublic(method)
+          ? absl::UnauthenticatedError(
+                absl::StrCat(method, ": ", authorization_count, " 'authorization' metadata entries; send exactly one"))
+          : authenticator->Check(method, authorization);
   if (!status.ok()) {
     const std::string message(status.message());
     done(user_data, nullptr, 0, nullptr, 0, GRPC_STATUS_UNAUTHENTICATED, message.c_str());

@@ -298,6 +298,61 @@ TEST_F(SecurityTest, EveryPlannerMethodNeedsTheToken) {
   EXPECT_EQ(server.output().find(kWrongToken), std::string::npos) << "the server logged the token";
 }
 
+// One call with two authorization headers: which one a proxy, the check and the per-client limit each read is not
+// defined, so the call is refused whatever the two hold — even the accepted token twice.
+TEST_F(SecurityTest, TwoAuthorizationHeadersAreUnauthenticated) {
+  ServerProcess server(ServerBinary(), {"--auth-token-file", File("tokens")});
+  ASSERT_TRUE(server.Start()) << server.output();
+  auto stub = sgplan::v1::ScenePlanner::NewStub(PlainChannel(server.address()));
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {kWrongToken, kToken}, {kToken, kWrongToken}, {kToken, kToken}};
+  for (const auto& [first, second] : pairs) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    context.AddMetadata("authorization", std::string("Bearer ") + first);
+    context.AddMetadata("authorization", std::string("Bearer ") + second);
+    sgplan::v1::ServerStats stats;
+    const grpc::Status status = stub->GetStats(&context, {}, &stats);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << first << ", " << second;
+    EXPECT_NE(status.error_message().find("2 'authorization' metadata entries"), std::string::npos)
+        << status.error_message();
+  }
+  EXPECT_TRUE(Stats(PlainChannel(server.address()), kToken).ok()) << "one header with the token still works";
+}
+
+// An empty or blank token setting is a mistake that would otherwise serve every call without a token.
+TEST_F(SecurityTest, EmptyTokenSettingsRefuseToStartNamingTheSetting) {
+  struct Case {
+    std::vector<std::string> flags;
+    const char* env_name;  // nullptr: none
+    const char* env_value;
+    const char* named;
+  };
+  const std::vector<Case> cases = {
+      {{"--auth-token-file", ""}, nullptr, nullptr, "--auth-token-file"},
+      {{"--auth-token-file="}, nullptr, nullptr, "--auth-token-file"},
+      {{"--auth-token-file", "  "}, nullptr, nullptr, "--auth-token-file"},
+      {{}, "SGPLAN_AUTH_TOKEN_FILE", "", "SGPLAN_AUTH_TOKEN_FILE"},
+      {{}, "SGPLAN_AUTH_TOKENS", "", "SGPLAN_AUTH_TOKENS"},
+      {{}, "SGPLAN_AUTH_TOKENS", " ", "SGPLAN_AUTH_TOKENS"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.named);
+    std::vector<std::string> argv = {ServerBinary(), "--listen", "127.0.0.1:0"};
+    argv.insert(argv.end(), c.flags.begin(), c.flags.end());
+    if (c.env_name != nullptr) setenv(c.env_name, c.env_value, 1);
+    std::string output;
+    const auto start = std::chrono::steady_clock::now();
+    const int code = RunCommand(argv, &output, std::chrono::seconds(10));
+    if (c.env_name != nullptr) unsetenv(c.env_name);
+    EXPECT_NE(code, 0) << output;
+    EXPECT_NE(code, -1) << "the server started and served: " << output;
+    EXPECT_NE(output.find(c.named), std::string::npos) << output;
+    EXPECT_EQ(output.find("serving"), std::string::npos) << output;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  }
+}
+
 TEST_F(SecurityTest, TokensFromTheEnvironmentOverTls) {
   setenv("SGPLAN_AUTH_TOKENS", "env-token-1,env-token-2", 1);
   ServerProcess server(ServerBinary(), TlsArgs());

@@ -174,6 +174,61 @@ TEST_F(ServerConfigTest, BadLlmValuesNameTheirFlagOrVariable) {
   EXPECT_NE(config.status().message().find("SGPLAN_LLM_TIMEOUT_S"), std::string::npos) << config.status();
 }
 
+TEST_F(ServerConfigTest, EmptyOrBlankTokenSettingsAreRefusedNamingTheSetting) {
+  for (const char* value : {"", " ", "\t"}) {
+    auto flag = Parse({"--auth-token-file", value});
+    EXPECT_TRUE(absl::IsInvalidArgument(flag.status())) << "'" << value << "'";
+    EXPECT_NE(flag.status().message().find("--auth-token-file"), std::string::npos) << flag.status();
+  }
+  auto inline_flag = Parse({"--auth-token-file="});
+  EXPECT_NE(inline_flag.status().message().find("--auth-token-file is set but empty"), std::string::npos)
+      << inline_flag.status();
+  for (const char* name : {"SGPLAN_AUTH_TOKEN_FILE", "SGPLAN_AUTH_TOKENS"}) {
+    for (const char* value : {"", "  "}) {
+      env_ = {{name, value}};
+      auto config = Parse({});
+      EXPECT_TRUE(absl::IsInvalidArgument(config.status())) << name << "='" << value << "'";
+      EXPECT_NE(config.status().message().find(name), std::string::npos) << config.status();
+    }
+  }
+  env_ = {{"SGPLAN_AUTH_TOKENS", "a,b"}};
+  auto tokens = Parse({});
+  ASSERT_TRUE(tokens.ok()) << tokens.status();
+  EXPECT_TRUE(AuthEnabled(*tokens));
+  env_.clear();
+  EXPECT_FALSE(AuthEnabled(*Parse({}))) << "left out entirely, the settings mean no tokens";
+}
+
+TEST_F(ServerConfigTest, ResponseGuidanceAndStartLimitsHaveDefaultsFlagsAndVariables) {
+  auto defaults = Parse({});
+  ASSERT_TRUE(defaults.ok()) << defaults.status();
+  EXPECT_EQ(defaults->llm.max_response_bytes, 4 << 20);
+  EXPECT_EQ(defaults->llm.max_guidance_prompts, 1024);
+  EXPECT_EQ(defaults->max_start_distance_m, 2.0);
+  env_ = {{"SGPLAN_LLM_MAX_RESPONSE_BYTES", "65536"},
+          {"SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", "50"},
+          {"SGPLAN_MAX_START_DISTANCE_M", "0.5"}};
+  auto from_env = Parse({});
+  ASSERT_TRUE(from_env.ok()) << from_env.status();
+  EXPECT_EQ(from_env->llm.max_response_bytes, 65536);
+  EXPECT_EQ(from_env->llm.max_guidance_prompts, 50);
+  EXPECT_EQ(from_env->max_start_distance_m, 0.5);
+  auto flags =
+      Parse({"--llm-max-response-bytes", "2048", "--llm-max-guidance-prompts", "7", "--max-start-distance-m", "10"});
+  ASSERT_TRUE(flags.ok()) << flags.status();
+  EXPECT_EQ(flags->llm.max_response_bytes, 2048);
+  EXPECT_EQ(flags->llm.max_guidance_prompts, 7);
+  EXPECT_EQ(flags->max_start_distance_m, 10.0);
+  for (std::vector<const char*> bad : {std::vector<const char*>{"--llm-max-response-bytes", "10"},
+                                       {"--llm-max-guidance-prompts", "0"},
+                                       {"--max-start-distance-m", "-1"},
+                                       {"--max-start-distance-m", "nan"}}) {
+    auto config = Parse(bad);
+    EXPECT_TRUE(absl::IsInvalidArgument(config.status())) << bad[0] << " " << bad[1];
+    EXPECT_NE(config.status().message().find(bad[0]), std::string::npos) << config.status();
+  }
+}
+
 TEST_F(ServerConfigTest, HelpIsRecognised) { EXPECT_TRUE(Parse({"--help"})->show_help); }
 
 }  // namespace
