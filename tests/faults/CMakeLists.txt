@@ -23,3 +23,5 @@ set_tests_properties(sgplan_load_smoke PROPERTIES LABELS integration TIMEOUT 120
 
 sgplan_add_test(llm_limits_test integration SOURCES llm_limits_test.cc LIBS sgplan_fault_support sgplan_llm_test_support)
 add_dependencies(llm_limits_test sgplan-server)
+sgplan_add_test(request_checks_test integration SOURCES request_checks_test.cc LIBS sgplan_fault_support)
+add_dependencies(request_checks_test sgplan-server)
