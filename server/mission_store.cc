@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/text_excerpt.h"
 
 namespace sgplan::server {
 
@@ -58,8 +59,8 @@ absl::StatusOr<std::shared_ptr<const MissionEntry>> MissionStore::Get(const std:
   absl::MutexLock lock(&mutex_);
   auto it = missions_.find(mission_id);
   if (it == missions_.end()) {
-    return absl::NotFoundError(absl::StrCat("mission_id '", mission_id, "' is not compiled for scene '", scene_id,
-                                            "'; CompileMission or TranslateMission it first"));
+    return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
+                                            Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
   }
   return it->second;
 }

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/text_excerpt.h"
 #include "core/plan/path_validator.h"
 #include "core/render/plan_render.h"
 #include "server/scene_planner_service.h"
@@ -97,7 +98,7 @@ absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& requ
     format = render::ImageFormat::kPng;
   } else if (!request.image_format().empty() && request.image_format() != "svg") {
     return absl::InvalidArgumentError(
-        absl::StrCat("RenderPlanRequest.image_format '", request.image_format(), "' is not svg or png"));
+        absl::StrCat("RenderPlanRequest.image_format '", Excerpt(request.image_format()), "' is not svg or png"));
   }
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
   if (!scene.ok()) return scene.status();

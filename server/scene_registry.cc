@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
+#include "core/common/text_excerpt.h"
 
 namespace sgplan::server {
 
@@ -195,7 +196,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Get(const std::
   auto it = scenes_.find(scene_id);
   if (it == scenes_.end()) {
     auto why = evicted_.find(scene_id);
-    return absl::NotFoundError(absl::StrCat("scene_id '", scene_id, "' is not loaded",
+    return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(scene_id), "' is not loaded",
                                             why == evicted_.end() ? "" : absl::StrCat(" (", why->second, ")")));
   }
   Touch(scene_id);

@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/text_excerpt.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
@@ -25,6 +26,7 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxSceneIdLength = 128;
+constexpr size_t kMaxPathBytes = 4096;  // PATH_MAX
 
 }  // namespace
 
@@ -164,6 +166,11 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
       break;
     }
     case v1::LoadSceneRequest::kPath: {
+      // No longer path can be opened; the bound also keeps the path's echo in later errors short.
+      if (request.path().size() > kMaxPathBytes) {
+        return absl::InvalidArgumentError(absl::StrCat("LoadSceneRequest.path has ", request.path().size(),
+                                                       " bytes, over the limit of ", kMaxPathBytes));
+      }
       absl::StatusOr<std::string> path =
           ResolveUnderDataRoots(request.path(), config_.data_roots, "LoadSceneRequest.path");
       if (!path.ok()) return path.status();
@@ -227,8 +234,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::DeleteScene(grpc::CallbackServerC
   const bool deleted = scenes_.Delete(request->scene_id());
   response->set_deleted(deleted);
   return Answer(context, "DeleteScene",
-                deleted ? absl::OkStatus()
-                        : absl::NotFoundError(absl::StrCat("scene_id '", request->scene_id(), "' is not loaded")),
+                deleted
+                    ? absl::OkStatus()
+                    : absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(request->scene_id()), "' is not loaded")),
                 start);
 }
 

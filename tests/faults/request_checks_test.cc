@@ -103,5 +103,43 @@ TEST_F(RequestChecksTest, StartPositionNearANodeIsSnappedAndPlanned) {
   EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL);
 }
 
+// A megabyte-long id, image format or path comes back as a short message, not as a megabyte status.
+TEST_F(RequestChecksTest, LongClientStringsAreEchoedAsExcerpts) {
+  const std::string huge(1'000'000, 'z');
+  v1::GetSceneRequest get;
+  get.set_scene_id(huge);
+  v1::SceneInfo info;
+  auto context = ContextWithTimeout(std::chrono::seconds(10));
+  const grpc::Status got = server_.stub().GetScene(context.get(), get, &info);
+  EXPECT_EQ(got.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_LT(got.error_message().size(), 400u);
+  EXPECT_TRUE(absl::StrContains(got.error_message(), "(1000000 bytes)")) << got.error_message().substr(0, 400);
+
+  v1::RenderPlanRequest render;
+  render.set_scene_id("demo");
+  render.set_image_format(huge);
+  v1::RenderPlanResponse rendered;
+  context = ContextWithTimeout(std::chrono::seconds(10));
+  const grpc::Status drawn = server_.stub().RenderPlan(context.get(), render, &rendered);
+  EXPECT_EQ(drawn.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_LT(drawn.error_message().size(), 400u);
+
+  v1::LoadSceneRequest load;
+  load.set_path(huge);
+  context = ContextWithTimeout(std::chrono::seconds(10));
+  const grpc::Status loaded = server_.stub().LoadScene(context.get(), load, &info);
+  EXPECT_EQ(loaded.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(loaded.error_message(), "over the limit of 4096")) << loaded.error_message();
+
+  v1::PlanRequest plan;
+  plan.set_scene_id("demo");
+  plan.set_mission_id(huge);
+  plan.set_start_node(0);
+  const PlanRun run = RunPlan(server_.stub(), plan, std::chrono::seconds(10));
+  EXPECT_EQ(run.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_LT(run.status.error_message().size(), 400u);
+  EXPECT_EQ(server_.PlanDemo(), "OPTIMAL");
+}
+
 }  // namespace
 }  // namespace sgplan::faults
