@@ -74,12 +74,8 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
     }
     case v1::PlanRequest::kStartPosition: {
       const v1::Point& p = request.start_position();
-      absl::StatusOr<scene::NodeIndex> node =
-          plan::ResolveStartPosition(graph, Eigen::Vector3d(p.x(), p.y(), p.z()), max_start_distance_m);
-      if (absl::IsInvalidArgument(node.status()) && std::isfinite(p.x() + p.y() + p.z())) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("PlanRequest.start_position: ", node.status().message(), " (--max-start-distance-m)"));
-      }
+      absl::StatusOr<scene::NodeIndex> node = plan::ResolveStartPosition(
+          graph, Eigen::Vector3d(p.x(), p.y(), p.z()), max_start_distance_m, "--max-start-distance-m");
       if (!node.ok()) return Prefixed("PlanRequest.start_position", node.status());
       return node;
     }

@@ -7,14 +7,16 @@
 #include <Eigen/Core>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/scene/scene_graph.h"
 
 namespace sgplan::plan {
 
 // InvalidArgument for a non-finite coordinate or a position more than `max_distance_m` (Euclidean, in 3D) from the
-// node it snaps to, naming both and the distance; FailedPrecondition for a scene without nodes.
+// node it snaps to, naming both, the distance and `limit_name` (what sets the limit); FailedPrecondition for a scene
+// without nodes.
 absl::StatusOr<scene::NodeIndex> ResolveStartPosition(const scene::SceneGraph& scene, const Eigen::Vector3d& position,
-                                                      double max_distance_m);
+                                                      double max_distance_m, absl::string_view limit_name);
 
 }  // namespace sgplan::plan
 
