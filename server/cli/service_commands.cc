@@ -242,11 +242,11 @@ int Guidance(const GlobalOptions& options, const std::vector<std::string>& raw) 
                 guidance.mission_id().c_str(), guidance.entries_size(), guidance.reference_entries_dropped());
   } else {
     std::printf(
-        "guidance for %s: %d entries; %u prompts (%u answered, %u failed, %u cache hits); calls %u kept, %u dropped "
-        "(%u invalid, %u unknown ids); %llu tokens\n",
-        guidance.mission_id().c_str(), guidance.entries_size(), guidance.prompts_sent(), guidance.prompts_answered(),
-        guidance.prompts_failed(), guidance.cache_hits(), guidance.calls_kept(), guidance.calls_dropped(),
-        guidance.calls_dropped_invalid(), guidance.calls_dropped_unknown(),
+        "guidance for %s: %d entries; %u prompts of at most %u (%u answered, %u failed, %u cache hits); calls %u kept, "
+        "%u dropped (%u invalid, %u unknown ids); %llu tokens\n",
+        guidance.mission_id().c_str(), guidance.entries_size(), guidance.prompts_sent(), guidance.max_prompts(),
+        guidance.prompts_answered(), guidance.prompts_failed(), guidance.cache_hits(), guidance.calls_kept(),
+        guidance.calls_dropped(), guidance.calls_dropped_invalid(), guidance.calls_dropped_unknown(),
         static_cast<unsigned long long>(guidance.llm_usage().total_tokens()));
     if (!guidance.first_error().empty()) std::printf("  first error: %s\n", guidance.first_error().c_str());
   }
