@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/text_excerpt.h"
 #include "core/guide/guide_yaml.h"
 #include "llm_client/guidance_generator.h"
 #include "llm_client/ltl_formula_checker.h"
@@ -22,6 +23,7 @@ namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxMissionTextBytes = 16 * 1024;
 constexpr size_t kMaxGuideYamlBytes = 16 << 20;
+constexpr size_t kRejectedCandidateChars = 4096;
 
 absl::Status NoEndpoint(absl::string_view rpc) {
   return absl::FailedPreconditionError(
@@ -44,11 +46,12 @@ void FillAttempts(const llm::TranslationResult& result, v1::Mission* reply) {
     const bool grounding = a.stage == llm::TranslationAttempt::Stage::kGrounding;
     out->set_attempt(static_cast<uint32_t>(a.number));
     out->set_stage(grounding ? "grounding" : "translation");
-    out->set_candidate(a.candidate);
+    // A rejected answer is a diagnostic: kept whole, three of them could make the reply larger than clients accept.
+    out->set_candidate(a.accepted ? a.candidate : Excerpt(a.candidate, kRejectedCandidateChars));
     out->set_accepted(a.accepted);
     out->set_from_cache(a.from_cache);
     if (!a.accepted) {
-      out->set_verdict(a.verdict);
+      out->set_verdict(Excerpt(a.verdict, kRejectedCandidateChars));
     } else if (grounding) {
       out->set_verdict(absl::StrCat("grounded; entities ", absl::StrJoin(result.mission_entities, ", ")));
     } else {

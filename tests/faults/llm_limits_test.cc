@@ -120,6 +120,23 @@ TEST_F(LlmLimitsTest, ThreeMegabyteReplyIsEchoedAsAnExcerptInTheStatusAndTheLog)
   ExpectStillPlanning();
 }
 
+// A rejected 3 MB answer, then a good one: the translation succeeds and the reply lists the rejected attempt as an
+// excerpt, so three such answers cannot make the reply larger than a client accepts.
+TEST_F(LlmLimitsTest, RejectedLargeAnswerIsListedAsAnExcerptInASuccessfulReply) {
+  mock_.AddRule(absl::StrCat("Mission: ", kDemoGrounded), {MockReply::Answer(kDemoFormula)});
+  mock_.AddRule(kDemoText, {MockReply::Answer(std::string(3'000'000, 'x')), MockReply::Answer(kDemoGrounded)});
+  StartServer();
+  v1::Mission mission;
+  const grpc::Status status = server_->Translate(kDemoText, "translated", &mission);
+  ASSERT_TRUE(status.ok()) << status.error_message().substr(0, 400);
+  ASSERT_GE(mission.attempts_size(), 2);
+  EXPECT_FALSE(mission.attempts(0).accepted());
+  EXPECT_LT(mission.attempts(0).candidate().size(), 5000u);
+  EXPECT_TRUE(absl::StrContains(mission.attempts(0).candidate(), "(3000000 bytes)"));
+  EXPECT_EQ(mission.attempts(1).candidate(), kDemoGrounded);
+  ExpectStillPlanning();
+}
+
 // Nine independent goals: 2^9 automaton states, 511 of them guided, times the demo's 12 rooms.
 std::string NineGoalFormula() {
   std::vector<std::string> goals;
