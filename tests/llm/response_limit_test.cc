@@ -6,12 +6,15 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <map>
+#include <optional>
 #include <string>
 
 #include "core/common/text_excerpt.h"
 #include "gtest/gtest.h"
 #include "llm_client/chat_client.h"
 #include "llm_client/curl_transport.h"
+#include "llm_client/llm_config.h"
 #include "tests/llm/llm_test_config.h"
 #include "tests/llm/mock_llm_server.h"
 
@@ -106,6 +109,29 @@ TEST_F(ResponseLimitTest, HugeEndpointErrorMessageIsEchoedAsAnExcerpt) {
   EXPECT_LT(response.status().message().size(), 400u);
   EXPECT_NE(response.status().message().find("(3000000 bytes)"), absl::string_view::npos)
       << response.status().message().substr(0, 400);
+}
+
+TEST(LlmLimitSettingsTest, EnvironmentSetsTheLimitsAndOutOfRangeValuesNameTheVariable) {
+  std::map<std::string, std::string> env = {{"SGPLAN_LLM_BASE_URL", "http://127.0.0.1:1/v1"},
+                                            {"SGPLAN_LLM_MAX_RESPONSE_BYTES", "65536"},
+                                            {"SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", "9"}};
+  const EnvLookup lookup = [&env](absl::string_view name) -> std::optional<std::string> {
+    auto it = env.find(std::string(name));
+    return it == env.end() ? std::nullopt : std::optional<std::string>(it->second);
+  };
+  absl::StatusOr<LlmConfig> config = LlmConfigFromEnvironment(lookup);
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->max_response_bytes, 65536);
+  EXPECT_EQ(config->max_guidance_prompts, 9);
+  EXPECT_EQ(LlmConfig{}.max_response_bytes, int64_t{4} << 20);
+  EXPECT_EQ(LlmConfig{}.max_guidance_prompts, 1024);
+  env["SGPLAN_LLM_MAX_RESPONSE_BYTES"] = "10";
+  EXPECT_NE(LlmConfigFromEnvironment(lookup).status().message().find("SGPLAN_LLM_MAX_RESPONSE_BYTES"),
+            absl::string_view::npos);
+  env["SGPLAN_LLM_MAX_RESPONSE_BYTES"] = "65536";
+  env["SGPLAN_LLM_MAX_GUIDANCE_PROMPTS"] = "zero";
+  EXPECT_NE(LlmConfigFromEnvironment(lookup).status().message().find("SGPLAN_LLM_MAX_GUIDANCE_PROMPTS"),
+            absl::string_view::npos);
 }
 
 TEST(TextExcerptTest, ShortTextIsKeptAndLongTextIsCutWithItsSize) {
