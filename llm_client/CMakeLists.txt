@@ -1,5 +1,6 @@
 # llm_client/: OpenAI-compatible chat over libcurl, mission translation, guidance, response cache.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # The prompt templates are compiled in as raw string literals; editing one re-runs CMake.
 file(GLOB SGPLAN_PROMPT_FILES ${CMAKE_CURRENT_SOURCE_DIR}/prompts/*.prompt)
@@ -13,6 +14,7 @@ endforeach()
 configure_file(prompt_files.cc.in ${CMAKE_CURRENT_BINARY_DIR}/prompt_files.cc @ONLY)
 
 add_library(sgplan_llm STATIC
+  body_decoder.cc
   chat_client.cc
   chat_json.cc
   curl_transport.cc
@@ -36,4 +38,4 @@ target_include_directories(sgplan_llm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_llm
   PUBLIC sgplan::core absl::status absl::statusor absl::strings absl::str_format absl::time absl::synchronization
          absl::flat_hash_map absl::flat_hash_set
-  PRIVATE CURL::libcurl SQLite::SQLite3 PkgConfig::HIREDIS OpenSSL::Crypto nlohmann_json::nlohmann_json)
+  PRIVATE CURL::libcurl ZLIB::ZLIB SQLite::SQLite3 PkgConfig::HIREDIS OpenSSL::Crypto nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "llm_client/body_decoder.h"
 
 namespace sgplan::llm {
 namespace {
@@ -21,32 +22,30 @@ void GlobalInitOnce() {
   std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
 }
 
-// The body as libcurl hands it over (decoded when the reply has a Content-Encoding), up to a limit.
+// The body as received (libcurl's own decoding is off), decoded and bounded by a BoundedBodyDecoder made once the
+// headers are in.
 struct BodySink {
   std::string* body = nullptr;
+  const absl::flat_hash_map<std::string, std::string>* headers = nullptr;
   int64_t limit = 0;
-  bool over_limit = false;
+  std::unique_ptr<BoundedBodyDecoder> decoder;
+  absl::Status status;  // the decoder's first error
 };
+
+BoundedBodyDecoder& DecoderOf(BodySink& sink) {
+  if (sink.decoder == nullptr) {
+    auto encoding = sink.headers->find("content-encoding");
+    sink.decoder = std::make_unique<BoundedBodyDecoder>(
+        encoding == sink.headers->end() ? "" : absl::string_view(encoding->second), sink.limit, sink.body);
+  }
+  return *sink.decoder;
+}
 
 size_t WriteBody(char* data, size_t size, size_t count, void* user) {
   auto* sink = static_cast<BodySink*>(user);
   const size_t bytes = size * count;
-  if (static_cast<int64_t>(sink->body->size() + bytes) > sink->limit) {
-    sink->over_limit = true;
-    return 0;  // anything but `bytes` makes libcurl abort the transfer (CURLE_WRITE_ERROR)
-  }
-  sink->body->append(data, bytes);
-  return bytes;
-}
-
-// Bytes as received, before decoding: bounds a compressed body that decodes to little (or nothing) for ever.
-int CountReceived(void* user, curl_off_t /*dltotal*/, curl_off_t dlnow, curl_off_t /*ultotal*/, curl_off_t /*ulnow*/) {
-  auto* sink = static_cast<BodySink*>(user);
-  if (dlnow > sink->limit) {
-    sink->over_limit = true;
-    return 1;  // non-zero aborts (CURLE_ABORTED_BY_CALLBACK)
-  }
-  return 0;
+  sink->status = DecoderOf(*sink).Append(absl::string_view(data, bytes));
+  return sink->status.ok() ? bytes : 0;  // anything but `bytes` makes libcurl abort the transfer
 }
 
 size_t WriteHeader(char* data, size_t size, size_t count, void* user) {
@@ -74,9 +73,8 @@ absl::Status TransferError(CURLcode code, const char* detail, const std::string&
   }
 }
 
-absl::Status BodyTooLarge(const std::string& url, int64_t limit) {
-  return absl::ResourceExhaustedError(absl::StrCat("POST ", url, ": the response body is over the limit of ", limit,
-                                                   " bytes (--llm-max-response-bytes); the transfer was stopped"));
+absl::Status BodyError(const std::string& url, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat("POST ", url, ": ", status.message(), "; the transfer was stopped"));
 }
 
 }  // namespace
@@ -124,7 +122,7 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_easy_reset(easy);  // keeps the multi handle's connection cache: keep-alive survives
 
   HttpResponse response;
-  BodySink sink{&response.body, options.max_response_bytes};
+  BodySink sink{&response.body, &response.headers, options.max_response_bytes, nullptr, absl::OkStatus()};
   char error_buffer[CURL_ERROR_SIZE] = {0};
   curl_slist* headers = nullptr;
   for (const std::string& h : request.headers) headers = curl_slist_append(headers, h.c_str());
@@ -138,9 +136,6 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_easy_setopt(easy, CURLOPT_WRITEDATA, &sink);
   // A Content-Length over the limit is refused before any of the body is read.
   curl_easy_setopt(easy, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(options.max_response_bytes));
-  curl_easy_setopt(easy, CURLOPT_NOPROGRESS, 0L);
-  curl_easy_setopt(easy, CURLOPT_XFERINFOFUNCTION, CountReceived);
-  curl_easy_setopt(easy, CURLOPT_XFERINFODATA, &sink);
   curl_easy_setopt(easy, CURLOPT_HEADERFUNCTION, WriteHeader);
   curl_easy_setopt(easy, CURLOPT_HEADERDATA, &response.headers);
   curl_easy_setopt(easy, CURLOPT_ERRORBUFFER, error_buffer);
@@ -149,7 +144,9 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_easy_setopt(easy, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(options.total_timeout)));
   curl_easy_setopt(easy, CURLOPT_NOSIGNAL, 1L);
   curl_easy_setopt(easy, CURLOPT_TCP_KEEPALIVE, 1L);
-  curl_easy_setopt(easy, CURLOPT_ACCEPT_ENCODING, "");
+  // Compressed replies are asked for but decoded here (BoundedBodyDecoder), so both sizes are bounded.
+  curl_easy_setopt(easy, CURLOPT_ACCEPT_ENCODING, "gzip, deflate");
+  curl_easy_setopt(easy, CURLOPT_HTTP_CONTENT_DECODING, 0L);
   curl_easy_setopt(easy, CURLOPT_USERAGENT, options_.user_agent.c_str());
   curl_easy_setopt(easy, CURLOPT_FOLLOWLOCATION, 0L);
   // TLS verification is not configurable off; only the trust store is.
@@ -193,9 +190,16 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
     return absl::InternalError(
         absl::StrCat("POST ", request.url, ": libcurl multi error ", curl_multi_strerror(multi_code)));
   }
-  if (sink.over_limit || result == CURLE_FILESIZE_EXCEEDED)
-    return BodyTooLarge(request.url, options.max_response_bytes);
+  if (!sink.status.ok()) return BodyError(request.url, sink.status);
+  if (result == CURLE_FILESIZE_EXCEEDED) {
+    return BodyError(request.url, absl::ResourceExhaustedError(
+                                      absl::StrCat("the response's Content-Length is over the limit of ",
+                                                   options.max_response_bytes, " bytes (--llm-max-response-bytes)")));
+  }
   if (result != CURLE_OK) return TransferError(result, error_buffer, request.url);
+  if (sink.decoder != nullptr) {
+    if (absl::Status s = sink.decoder->Finish(); !s.ok()) return BodyError(request.url, s);
+  }
   response.status = static_cast<int>(status);
   return response;
 }

@@ -1,6 +1,7 @@
 // llm_client: HttpTransport over libcurl. Keeps a pool of (multi, easy) handle pairs so connections are
 // kept alive and reused across requests and threads; polls in short slices so cancellation is prompt.
-// TLS peer and host verification are always on; proxies come from the environment as curl reads them.
+// TLS peer and host verification are always on; proxies come from the environment as curl reads them. The body is
+// decoded here, not by libcurl, and bounded as received and as decoded (body_decoder.h).
 #pragma once
 
 #include <atomic>

@@ -10,6 +10,14 @@ namespace sgplan::llm::testing {
 namespace {
 
 constexpr size_t kBombBlockBytes = size_t{1} << 20;
+constexpr char kGzipHeader[] = "\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\xff";  // deflate, no name, no time (10 bytes)
+
+// `count` empty, non-final stored deflate blocks (5 bytes each, byte-aligned): they decode to nothing.
+std::string EmptyStoredBlocks(size_t count) {
+  std::string out;
+  for (size_t i = 0; i < count; ++i) out.append("\x00\x00\x00\xff\xff", 5);
+  return out;
+}
 
 // Raw deflate of one block of zeros after a full flush: the compressor starts each such block from an empty history,
 // so the same bytes encode every block and a stream of N blocks is this string N times.
@@ -38,7 +46,7 @@ std::string GzipBomb(int64_t inflated) {
   const int64_t blocks = (inflated + static_cast<int64_t>(kBombBlockBytes) - 1) / static_cast<int64_t>(kBombBlockBytes);
   std::string zeros(kBombBlockBytes, '\0');
   const uLong block_crc = crc32(0, reinterpret_cast<const Bytef*>(zeros.data()), static_cast<uInt>(zeros.size()));
-  std::string body("\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\xff", 10);  // gzip header: deflate, no name, no time
+  std::string body(kGzipHeader, 10);
   body.reserve(body.size() + block.size() * static_cast<size_t>(blocks) + 16);
   uLong crc = 0;
   for (int64_t i = 0; i < blocks; ++i) {
@@ -97,13 +105,25 @@ MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
       std::string bomb = GzipBomb(reply.gzip_bomb_bytes);
       body_bytes_sent_ += static_cast<int64_t>(bomb.size());
       res.set_header("Content-Encoding", "gzip");
-      res.set_content(std::move(bomb), "application/json");
+      res.set_content(std::move(bomb), "application/octet-stream");  // sent as is: already compressed
       return;
     }
     if (reply.endless_chunks) {
       res.set_chunked_content_provider("application/json", [this](size_t, httplib::DataSink& sink) {
         static const std::string chunk(64 * 1024, ' ');  // JSON whitespace: never a complete document
         if (stopping_.load()) return false;
+        if (!sink.write(chunk.data(), chunk.size())) return false;
+        body_bytes_sent_ += static_cast<int64_t>(chunk.size());
+        return true;
+      });
+      return;
+    }
+    if (reply.endless_empty_gzip) {
+      res.set_header("Content-Encoding", "gzip");
+      res.set_chunked_content_provider("application/octet-stream", [this](size_t offset, httplib::DataSink& sink) {
+        static const std::string blocks = EmptyStoredBlocks(64 * 1024 / 5);
+        if (stopping_.load()) return false;
+        const std::string chunk = offset == 0 ? std::string(kGzipHeader, 10) + blocks : blocks;
         if (!sink.write(chunk.data(), chunk.size())) return false;
         body_bytes_sent_ += static_cast<int64_t>(chunk.size());
         return true;
@@ -126,7 +146,7 @@ MockLlmServer::MockLlmServer() : server_(std::make_unique<httplib::Server>()) {
             {"total_tokens", static_cast<int64_t>((messages_text.size() + reply.content.size()) / 4)}}}};
       text = answer.dump();
     }
-    res.set_content(text, "application/json");
+    res.set_content(text, reply.content_type);
   });
   port_ = server_->bind_to_any_port("127.0.0.1");
   thread_ = std::thread([this] { server_->listen_after_bind(); });

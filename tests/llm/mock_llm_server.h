@@ -1,8 +1,9 @@
 // tests/llm: a scripted OpenAI-compatible chat server on 127.0.0.1 — a test double for the LLM client.
 // Each test adds rules: the first rule whose substring occurs in the request's messages answers with its next
 // scripted reply (the last one repeats). Replies can be answers, HTTP errors with headers (429 + Retry-After),
-// slow answers, malformed JSON, a dropped connection, a gzip body that inflates to gigabytes or a chunked body that
-// never ends. Every request is recorded with its arrival time.
+// slow answers, malformed JSON, a dropped connection, a gzip body that inflates to gigabytes, a chunked body that
+// never ends or a compressed one that never ends and decodes to nothing. Every request is recorded with its arrival
+// time.
 #pragma once
 
 #include <atomic>
@@ -30,8 +31,11 @@ struct MockReply {
   absl::Duration delay = absl::ZeroDuration();  // before answering
   bool drop_connection = false;                 // announce a body, then close the connection without it
   std::string finish_reason = "stop";
-  int64_t gzip_bomb_bytes = 0;  // > 0: a Content-Encoding: gzip body that inflates to this many zero bytes
-  bool endless_chunks = false;  // a chunked body that never ends (until the client goes away)
+  // The mock's HTTP library compresses JSON bodies for clients that accept gzip; other types go as they are.
+  std::string content_type = "application/json";
+  int64_t gzip_bomb_bytes = 0;      // > 0: a Content-Encoding: gzip body that inflates to this many zero bytes
+  bool endless_chunks = false;      // a chunked body that never ends (until the client goes away)
+  bool endless_empty_gzip = false;  // a chunked gzip body of empty deflate blocks: endless, yet decodes to nothing
 
   static MockReply Answer(std::string content) {
     MockReply r;
@@ -46,6 +50,11 @@ struct MockReply {
   static MockReply EndlessChunks() {
     MockReply r;
     r.endless_chunks = true;
+    return r;
+  }
+  static MockReply EndlessEmptyGzip() {
+    MockReply r;
+    r.endless_empty_gzip = true;
     return r;
   }
   static MockReply Error(int status, std::string message) {

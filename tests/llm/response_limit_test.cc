@@ -1,5 +1,6 @@
 // The chat client's response body limit against the scripted mock: a gzip body that inflates to gigabytes, a
-// chunked body that never ends and a reply over the limit are each stopped at max_response_bytes
+// chunked body that never ends, a compressed one that never ends but decodes to nothing, and a reply over the limit
+// (compressed or with its Content-Length) are each stopped at max_response_bytes
 // (RESOURCE_EXHAUSTED, one attempt, no retry) within seconds and without the process growing; a reply under the
 // limit is read whole. And untrusted text echoed into errors (the endpoint's error message) is cut to an excerpt
 // that states its full size.
@@ -72,6 +73,7 @@ TEST_F(ResponseLimitTest, GzipBodyInflatingToThreeGigabytesStopsAtTheDecodedLimi
   const int64_t peak_before = PeakRssBytes();
   absl::StatusOr<ChatResponse> response = Complete();
   ExpectStoppedAtTheLimit(response);
+  EXPECT_NE(response.status().message().find("decoded"), absl::string_view::npos) << response.status();
   EXPECT_LT(PeakRssBytes() - peak_before, int64_t{256} << 20) << "the body was inflated beyond the limit";
 }
 
@@ -90,9 +92,29 @@ TEST_F(ResponseLimitTest, EndlessChunkedBodyStopsAtTheLimit) {
   EXPECT_LT(server_.body_bytes_sent(), int64_t{64} << 20);
 }
 
-TEST_F(ResponseLimitTest, TenMegabyteReplyIsRefusedFromItsContentLength) {
+// Decoded, this body never grows: only the count of bytes as received can stop it before the timeout.
+TEST_F(ResponseLimitTest, EndlessCompressedBodyThatDecodesToNothingStopsAtTheReceivedLimit) {
+  server_.AddRule("", {MockReply::EndlessEmptyGzip()});
+  absl::StatusOr<ChatResponse> response = Complete();
+  ExpectStoppedAtTheLimit(response);
+  EXPECT_NE(response.status().message().find("as received"), absl::string_view::npos) << response.status();
+  EXPECT_LT(server_.body_bytes_sent(), int64_t{64} << 20);
+}
+
+// Sent compressed (the mock compresses JSON for clients that accept gzip): stopped as it is decoded.
+TEST_F(ResponseLimitTest, TenMegabyteReplyStopsAtTheDecodedLimit) {
   server_.AddRule("", {MockReply::Answer(std::string(10'000'000, 'x'))});
   ExpectStoppedAtTheLimit(Complete());
+}
+
+// Sent uncompressed: refused from its Content-Length before any of the body is read.
+TEST_F(ResponseLimitTest, TenMegabyteUncompressedReplyIsRefusedFromItsContentLength) {
+  MockReply reply = MockReply::Answer(std::string(10'000'000, 'x'));
+  reply.content_type = "application/octet-stream";
+  server_.AddRule("", {reply});
+  absl::StatusOr<ChatResponse> response = Complete();
+  ExpectStoppedAtTheLimit(response);
+  EXPECT_NE(response.status().message().find("Content-Length"), absl::string_view::npos) << response.status();
 }
 
 TEST_F(ResponseLimitTest, ReplyUnderTheLimitIsReadWhole) {
