@@ -32,10 +32,18 @@ using Clock = std::chrono::steady_clock;
 
 constexpr uint64_t kAddressSpaceCap = uint64_t{4} << 30;
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SGPLAN_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define SGPLAN_SANITIZED 1
+#endif
+#endif
+
 // Caps the running server's address space (prlimit on its pid): beyond it allocations fail, and an unbounded one
 // ends in std::bad_alloc. Sanitizer builds reserve terabytes of shadow memory up front, so they run uncapped.
 void CapAddressSpace(pid_t pid) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef SGPLAN_SANITIZED
   (void)pid;
 #else
   const rlimit limit{kAddressSpaceCap, kAddressSpaceCap};
