@@ -33,3 +33,4 @@ sgplan_add_test(llm_ltl_formula_checker_test unit SOURCES ltl_formula_checker_te
   LIBS sgplan::llm sgplan_llm_paper_fixture)
 sgplan_add_test(llm_write_behind_cache_test unit SOURCES write_behind_cache_test.cc LIBS sgplan::llm)
 sgplan_add_test(llm_response_limit_test unit SOURCES response_limit_test.cc LIBS sgplan::llm sgplan_llm_test_support)
+sgplan_add_test(llm_body_decoder_test unit SOURCES body_decoder_test.cc LIBS sgplan::llm ZLIB::ZLIB)
