@@ -65,6 +65,9 @@ struct ServerConfig {
   uint64_t max_yaml_nodes = 2'000'000;
   uint64_t max_yaml_aliases = 100'000;
   uint64_t max_scene_file_bytes = 256ull << 20;  // each file a scene import reads (building.yaml, each map)
+  // PlanRequest.start_position farther than this (metres, 3D) from the node it snaps to is INVALID_ARGUMENT:
+  // a few robot footprints, well above any grid's cell size.
+  double max_start_distance_m = 2.0;
 };
 
 // True when bearer tokens are configured (every non-public call then carries an accepted one).
