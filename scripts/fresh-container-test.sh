@@ -16,19 +16,12 @@ case "${1:-}" in
   *) container_log "unknown argument '$1' (only --keep)"; exit 2 ;;
 esac
 
-times=()
-timed() {  # timed NAME COMMAND...: runs it, records its wall time, returns its status
-  local phase=$1 start=$SECONDS status=0
-  shift
-  "$@" || status=$?
-  times+=("$(printf '%-28s %5d s' "$phase" $((SECONDS - start)))")
-  return "$status"
-}
+source "$SGPLAN_REPO/scripts/phase-timer.sh"
 
 work="$(mktemp -d /var/tmp/sgplan-fresh.XXXXXX)"
 container="sgplan-fresh-$$"
 cleanup() {
-  printf 'fresh-container-test: phase %s\n' "${times[@]}"
+  print_phase_times fresh-container-test
   if [ "$keep" = 1 ]; then
     container_log "kept container $container and $work"
     return

@@ -23,14 +23,7 @@ if [ "${SGPLAN_SANITIZE:-0}" = "1" ]; then
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
 
-times=()
-timed() {  # timed NAME COMMAND...: runs it, records its wall time, returns its status
-  local name=$1 start=$SECONDS status=0
-  shift
-  "$@" || status=$?
-  times+=("$(printf '%-24s %5d s' "$name" $((SECONDS - start)))")
-  return "$status"
-}
+source scripts/phase-timer.sh
 
 # Sanitizer trees (scripts/sanitize.sh): not for a single-label or an ASan-only run. The fuzz runs' bound is part
 # of the ASan tree's configuration, so it is set before that tree is configured.
@@ -67,7 +60,7 @@ finish_background_build() {  # waits for the background build; shows its log whe
 }
 on_exit() {
   if [ -n "$bg_pid" ]; then kill -- "-$bg_pid" 2>/dev/null || true; fi
-  printf 'test.sh: phase %s\n' "${times[@]}"
+  print_phase_times test.sh
 }
 trap on_exit EXIT
 
