@@ -12,11 +12,15 @@ add_library(sgplan_scene STATIC
   labeling.cc
   attribute_hierarchy.cc
   native_format.cc
+  spark_dsg_format.cc
+  spark_dsg_labels.cc
+  spark_dsg_import.cc
   scene_loader.cc
   generator.cc)
+find_package(nlohmann_json 3 REQUIRED)
 add_library(sgplan::scene ALIAS sgplan_scene)
 target_include_directories(sgplan_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_scene
   PUBLIC sgplan::common sgplan::proto_messages Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
          absl::flat_hash_map absl::span
-  PRIVATE PNG::PNG yaml-cpp)
+  PRIVATE PNG::PNG yaml-cpp nlohmann_json::nlohmann_json)

@@ -61,6 +61,29 @@ std::vector<NodeIndex> NodesNear(const SceneGraph& graph, EntityIndex floor,
   return out;
 }
 
+bool IsBox(const Entity& object) { return (object.size.array() > 0).all(); }
+
+// An object with a 3-D box and no footprint (scene graphs from robots): its member nodes (the places it is
+// linked to) and every node of its floor within 3-D distance d of the box.
+std::vector<NodeIndex> BoxReachNodes(const SceneGraph& graph, EntityIndex object, double d) {
+  const Entity& e = graph.entity(object);
+  const Eigen::Vector3d lo = e.centre - e.size / 2, hi = e.centre + e.size / 2;
+  std::vector<NodeIndex> out(graph.members(object).begin(), graph.members(object).end());
+  auto test = [&](NodeIndex n) {
+    const Eigen::Vector3d& p = graph.position(n);
+    if ((p - p.cwiseMax(lo).cwiseMin(hi)).squaredNorm() <= d * d) out.push_back(n);
+  };
+  const EntityIndex floor = FloorOf(graph, object);
+  if (floor != kNoEntity) {
+    for (NodeIndex n : graph.members(floor)) test(n);
+  } else {
+    for (NodeIndex n = 0; n < graph.num_nodes(); ++n) test(n);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::vector<NodeIndex> ReachNodes(const SceneGraph& graph, EntityIndex object, double d) {
   // Grid footprints, on every floor the object has one (nodes of different floors never coincide).
   std::vector<NodeIndex> out;
@@ -81,6 +104,7 @@ std::vector<NodeIndex> ReachNodes(const SceneGraph& graph, EntityIndex object, d
     std::sort(out.begin(), out.end());
     return out;
   }
+  if (IsBox(graph.entity(object))) return BoxReachNodes(graph, object, d);
   std::vector<Eigen::Vector2d> anchors;
   for (NodeIndex n : graph.members(object)) anchors.push_back(graph.position(n).head<2>());
   if (anchors.empty()) anchors.push_back(graph.entity(object).centre.head<2>());

@@ -4,8 +4,10 @@
 //
 // reach(object) with distance d: on grid scenes, a node whose square window of half-size max(1, floor(d / res))
 // cells (per axis) contains a footprint cell of the object (on its floor; prefix sums, no per-cell window
-// loops); objects without a footprint, and non-grid scenes, use nodes within planar distance d of one of the
-// object's member nodes, or of its centre when it has none, on the object's floor.
+// loops); objects without a footprint but with a 3-D box (size > 0 on every axis, as scene graphs from robots
+// give them) hold at their member nodes and at the nodes within 3-D distance d of the box; other objects
+// use nodes within planar distance d of one of the object's member nodes, or of its centre when it has none,
+// on the object's floor.
 #ifndef SGPLAN_CORE_SCENE_LABELING_H_
 #define SGPLAN_CORE_SCENE_LABELING_H_
 

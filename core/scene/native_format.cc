@@ -67,6 +67,7 @@ void ToProto(const SceneGraph& graph, sgplan::v1::SceneGraph* out) {
     SetVector(graph.position(n), node->mutable_position());
     node->set_floor_id(graph.entity(graph.node_floor(n)).id);
     if (graph.node_room(n) != kNoEntity) node->set_room_id(graph.entity(graph.node_room(n)).id);
+    if (auto external = graph.FindNodeExternalId(n)) node->set_external_id(*external);
   }
   out->mutable_edges()->Reserve(static_cast<int>(graph.num_edges()));
   for (NodeIndex n = 0; n < graph.num_nodes(); ++n) {
@@ -158,6 +159,7 @@ absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
     return true;
   };
   builder.ReserveNodes(message.nodes_size());
+  BigVector<uint64_t> external_ids;
   for (int n = 0; n < message.nodes_size(); ++n) {
     const sgplan::v1::SceneNode& m = message.nodes(n);
     EntityIndex floor, room;
@@ -168,7 +170,13 @@ absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
       return absl::InvalidArgumentError(absl::StrCat("node ", n, ": room_id ", m.room_id(), " is not a room"));
     }
     builder.AddNode(GetVector(m.position()), floor, room);
+    if (m.has_external_id() != (n == 0 ? m.has_external_id() : !external_ids.empty())) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("node ", n, ": external_id must be given for every node or for none"));
+    }
+    if (m.has_external_id()) external_ids.push_back(m.external_id());
   }
+  builder.SetNodeExternalIds(std::move(external_ids));
   builder.ReserveEdges(message.edges_size());
   const uint32_t num_nodes = static_cast<uint32_t>(message.nodes_size());
   for (int k = 0; k < message.edges_size(); ++k) {

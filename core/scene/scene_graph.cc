@@ -206,11 +206,11 @@ std::optional<NodeIndex> SceneGraph::NearestNode(const Eigen::Vector3d& p) const
 
 size_t SceneGraph::MemoryBytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  size_t total = name_.capacity() + bytes(position_) + bytes(node_floor_) + bytes(node_room_) + bytes(edge_offset_) +
-                 bytes(edge_target_) + bytes(edge_cost_) + bytes(entities_) + bytes(floors_) + bytes(rooms_) +
-                 bytes(objects_) + bytes(customs_) + bytes(member_offset_) + bytes(member_nodes_) +
-                 bytes(connected_offset_) + bytes(connected_) + bytes(children_offset_) + bytes(children_) +
-                 bytes(grid_floor_of_entity_) + bytes(node_cell_) +
+  size_t total = name_.capacity() + bytes(position_) + bytes(node_floor_) + bytes(node_room_) +
+                 bytes(node_external_id_) + bytes(edge_offset_) + bytes(edge_target_) + bytes(edge_cost_) +
+                 bytes(entities_) + bytes(floors_) + bytes(rooms_) + bytes(objects_) + bytes(customs_) +
+                 bytes(member_offset_) + bytes(member_nodes_) + bytes(connected_offset_) + bytes(connected_) +
+                 bytes(children_offset_) + bytes(children_) + bytes(grid_floor_of_entity_) + bytes(node_cell_) +
                  index_of_id_.capacity() * (sizeof(uint64_t) + sizeof(EntityIndex) + 1);
   for (const Entity& e : entities_) {
     total += e.kind_name.capacity() + e.name.capacity();

@@ -76,6 +76,13 @@ struct GridFloor {
   std::vector<uint32_t> footprint_cells;
 };
 
+// What an importer left out of the source, so that a caller can report it (the counts are 0 for sources
+// that drop nothing).
+struct ImportReport {
+  uint64_t dropped_edges = 0;  // edges with an end the source does not have
+  uint64_t dropped_nodes = 0;  // nodes the import options excluded (e.g. clearance below the robot radius)
+};
+
 // A node's place in grid form.
 struct GridCell {
   int32_t row = 0;
@@ -101,6 +108,13 @@ class SceneGraph {
   const Eigen::Vector3d& position(NodeIndex n) const { return position_[n]; }
   EntityIndex node_floor(NodeIndex n) const { return node_floor_[n]; }
   EntityIndex node_room(NodeIndex n) const { return node_room_[n]; }  // kNoEntity: in no room
+  // The id the source graph gave each node (e.g. a Spark-DSG NodeSymbol); absent for sources without ids.
+  bool has_node_external_ids() const { return !node_external_id_.empty(); }
+  std::optional<uint64_t> FindNodeExternalId(NodeIndex n) const {
+    if (n >= node_external_id_.size()) return std::nullopt;
+    return node_external_id_[n];
+  }
+  const ImportReport& import_report() const { return import_report_; }
   // Out-edges of n: targets and costs, parallel contiguous spans.
   std::span<const NodeIndex> out_targets(NodeIndex n) const {
     return {edge_target_.data() + edge_offset_[n], edge_target_.data() + edge_offset_[n + 1]};
@@ -180,6 +194,8 @@ class SceneGraph {
   BigVector<Eigen::Vector3d> position_;
   BigVector<EntityIndex> node_floor_;
   BigVector<EntityIndex> node_room_;
+  BigVector<uint64_t> node_external_id_;  // empty, or one per node
+  ImportReport import_report_;
   BigVector<uint64_t> edge_offset_{0};
   BigVector<NodeIndex> edge_target_;
   BigVector<double> edge_cost_;

@@ -91,6 +91,10 @@ absl::StatusOr<SceneGraph> SceneGraphBuilder::Build() && {
   if (num_entities >= static_cast<size_t>(std::numeric_limits<EntityIndex>::max())) {
     return absl::ResourceExhaustedError(absl::StrCat("scene has ", num_entities, " entities"));
   }
+  if (!node_external_id_.empty() && node_external_id_.size() != num_nodes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("node external ids: ", node_external_id_.size(), " given for ", num_nodes, " nodes"));
+  }
 
   // Entities: ids, kinds, parents, connections.
   g.index_of_id_.reserve(num_entities);
@@ -381,6 +385,8 @@ absl::StatusOr<SceneGraph> SceneGraphBuilder::Build() && {
   g.position_ = std::move(position_);
   g.node_floor_ = std::move(node_floor_);
   g.node_room_ = std::move(node_room_);
+  g.node_external_id_ = std::move(node_external_id_);
+  g.import_report_ = import_report_;
   return g;
 }
 

@@ -43,6 +43,10 @@ class SceneGraphBuilder {
   NodeIndex AddNode(const Eigen::Vector3d& position, EntityIndex floor, EntityIndex room);
   size_t num_nodes() const { return position_.size(); }
 
+  // The source's id of each node (all nodes, in node order), e.g. Spark-DSG NodeSymbols; optional.
+  void SetNodeExternalIds(BigVector<uint64_t> ids) { node_external_id_ = std::move(ids); }
+  void set_import_report(const ImportReport& report) { import_report_ = report; }
+
   // A directed edge; out-edges of a node keep the order in which they were added.
   void AddEdge(NodeIndex source, NodeIndex target, double cost);
   // Both directions at the same cost.
@@ -69,6 +73,8 @@ class SceneGraphBuilder {
   BigVector<Eigen::Vector3d> position_;
   BigVector<EntityIndex> node_floor_;
   BigVector<EntityIndex> node_room_;
+  BigVector<uint64_t> node_external_id_;
+  ImportReport import_report_;
   std::vector<NodeIndex> edge_source_;
   BigVector<NodeIndex> edge_target_;
   BigVector<double> edge_cost_;

@@ -11,3 +11,4 @@ sgplan_add_test(scene_grid_import_synthetic_test unit SOURCES grid_import_synthe
   LIBS sgplan::scene sgplan_scene_test_util absl::strings)
 sgplan_add_test(scene_paper_scene_import_test unit SOURCES paper_scene_import_test.cc
   LIBS sgplan::scene sgplan_scene_test_util yaml-cpp absl::strings)
+sgplan_add_test(scene_spark_dsg_import_test unit SOURCES spark_dsg_import_test.cc LIBS sgplan::scene absl::strings)
