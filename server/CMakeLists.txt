@@ -19,6 +19,7 @@ add_library(sgplan_server_lib STATIC
   mission_store.cc
   scene_registry.cc
   scene_rpcs.cc
+  scene_sources.cc
   server_config.cc
   server_runner.cc
   auth_credentials.cc
@@ -39,6 +40,7 @@ add_executable(sgplan
   cli/cli_args.cc
   cli/cli_main.cc
   cli/health_commands.cc
+  cli/local_scene.cc
   cli/ltl_commands.cc
   cli/plan_commands.cc
   cli/rpc_client.cc

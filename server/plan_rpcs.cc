@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/plan/start_cell.h"
+#include "core/scene/spark_dsg_format.h"
 #include "server/auth_tokens.h"
 #include "server/grpc_status.h"
 #include "server/log.h"
@@ -132,6 +133,7 @@ v1::PlanUpdate ToWire(const plan::PlanUpdate& update, const scene::SceneGraph& g
     waypoint->set_floor_id(w.floor_id);
     waypoint->set_room_id(w.room_id);
     waypoint->set_automaton_state(w.automaton_state);
+    if (auto symbol = graph.FindNodeExternalId(w.node)) waypoint->set_node_symbol(scene::FormatNodeSymbol(*symbol));
     if (const scene::EntityIndex room = graph.node_room(w.node); room != scene::kNoEntity) {
       waypoint->set_room_name(graph.entity(room).name);
     }

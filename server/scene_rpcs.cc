@@ -17,6 +17,7 @@
 #include "server/log.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
+#include "server/scene_sources.h"
 
 namespace sgplan::server {
 namespace {
@@ -148,9 +149,11 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
   absl::StatusOr<std::shared_ptr<const SceneEntry>> entry;
   switch (request.source_case()) {
     case v1::LoadSceneRequest::kScene: {
-      if (request.format() == v1::REFERENCE_GRID) {
+      if (request.format() == v1::REFERENCE_GRID || request.format() == v1::SPARK_DSG_JSON) {
         return absl::InvalidArgumentError(
-            "LoadSceneRequest.format = REFERENCE_GRID needs LoadSceneRequest.path (an inline scene is native)");
+            absl::StrCat("LoadSceneRequest.format = ", v1::SceneFormat_Name(request.format()),
+                         " needs LoadSceneRequest.path or file_content (an inline scene "
+                         "message is native)"));
       }
       const SceneRegistry::Loader load_inline = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
@@ -166,15 +169,16 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
           ResolveUnderDataRoots(request.path(), config_.data_roots, "LoadSceneRequest.path");
       if (!path.ok()) return path.status();
       v1::SceneFormat format = request.format();
-      if (format == v1::SCENE_FORMAT_UNSPECIFIED) {
-        format = scene::IsReferenceGridPath(*path) ? v1::REFERENCE_GRID
-                 : absl::EndsWith(*path, ".json")  ? v1::NATIVE_JSON
-                                                   : v1::NATIVE_BINARY;
-      }
+      if (format == v1::SCENE_FORMAT_UNSPECIFIED) format = DetectFileFormat(*path);
       const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", grid_options.robot_radius,
-                                           "|reach=", request.object_reach_distance());
+                                           "|reach=", request.object_reach_distance(), LabelSpaceKey(request));
       const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
+        if (format == v1::SPARK_DSG_JSON) {
+          absl::StatusOr<scene::SparkDsgImportOptions> options = SparkDsgOptions(request, config_);
+          if (!options.ok()) return options.status();
+          return LoadSparkDsgPath(*path, *options);
+        }
         absl::StatusOr<std::string> bytes = ReadWholeFile(*path, config_.max_message_bytes * 4);
         if (!bytes.ok()) return bytes.status();
         absl::StatusOr<scene::SceneGraph> graph = scene::ParseScene(
@@ -189,11 +193,18 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
       entry = scenes_.Load(request.scene_id(), key, WithSceneLimits(config_, load_path, "LoadSceneRequest.path"));
       break;
     }
+    case v1::LoadSceneRequest::kFileContent:
+      entry =
+          scenes_.Load(request.scene_id(), "",
+                       WithSceneLimits(config_, FileContentLoader(request, config_), "LoadSceneRequest.file_content"));
+      break;
     default:
-      return absl::InvalidArgumentError("LoadSceneRequest.source: set either 'scene' (inline) or 'path'");
+      return absl::InvalidArgumentError(
+          "LoadSceneRequest.source: set 'scene' (inline native), 'file_content' (inline file) or 'path'");
   }
   if (!entry.ok()) return entry.status();
   FillSceneInfo(**entry, /*with_hierarchy=*/false, response);
+  FillImportInfo(*(*entry)->graph, /*with_symbols=*/false, response);
   return absl::OkStatus();
 }
 
@@ -214,7 +225,10 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetScene(grpc::CallbackServerCont
                                                         const v1::GetSceneRequest* request, v1::SceneInfo* response) {
   const absl::Time start = absl::Now();
   absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = scenes_.Get(request->scene_id());
-  if (entry.ok()) FillSceneInfo(**entry, /*with_hierarchy=*/true, response);
+  if (entry.ok()) {
+    FillSceneInfo(**entry, /*with_hierarchy=*/true, response);
+    FillImportInfo(*(*entry)->graph, /*with_symbols=*/true, response);
+  }
   return Answer(context, "GetScene", entry.status(), start);
 }
 

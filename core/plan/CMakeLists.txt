@@ -15,7 +15,8 @@ add_library(sgplan_plan STATIC
   planner_config.cc
   product_graph.cc
   scene_field_cache.cc
-  start_cell.cc)
+  start_cell.cc
+  unreachable_goals.cc)
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::scene sgplan::ltl sgplan::guide

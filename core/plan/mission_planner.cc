@@ -12,6 +12,7 @@
 #include "core/plan/amra_star.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_domain.h"
+#include "core/plan/unreachable_goals.h"
 
 namespace sgplan::plan {
 namespace {
@@ -260,6 +261,10 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
       absl::StrAppend(
           &text, "; the furthest it got is automaton state ", best,
           ", from which the mission still needs: ", ltl::DescribeWord(propositions_, (*remaining)[best].masks));
+      uint64_t needed = 0;
+      for (uint64_t mask : (*remaining)[best].masks) needed |= mask;
+      const std::string apart = DescribeUnreachableGoals(scene_, start, labeling_, propositions_, needed);
+      if (!apart.empty()) text = absl::StrCat(apart, "; ", text);
     }
   }
   // The labels whose moves the mission forbade most often.

@@ -13,6 +13,7 @@ add_library(sgplan_scene STATIC
   attribute_hierarchy.cc
   native_format.cc
   spark_dsg_format.cc
+  spark_dsg_sax.cc
   spark_dsg_labels.cc
   spark_dsg_import.cc
   scene_loader.cc

@@ -2,8 +2,8 @@
 // layers sgplan uses (places, objects, rooms, buildings; agent poses and other kinds are counted and skipped)
 // and all edges. Only the file's syntax is checked here — what the records mean is spark_dsg_import's job.
 //
-// Parsing streams the node and edge arrays through nlohmann-json's parser callback, so no DOM of the whole
-// file is ever held; the input size and the nesting depth are bounded.
+// Parsing is nlohmann-json's SAX interface (spark_dsg_sax.h): no DOM of the file is ever built; the input
+// size and the nesting depth are bounded.
 #ifndef SGPLAN_CORE_SCENE_SPARK_DSG_FORMAT_H_
 #define SGPLAN_CORE_SCENE_SPARK_DSG_FORMAT_H_
 

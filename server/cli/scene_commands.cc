@@ -10,7 +10,9 @@
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
+#include "core/scene/spark_dsg_format.h"
 #include "server/cli/cli_command.h"
+#include "server/cli/local_scene.h"
 
 namespace sgplan::cli {
 namespace {
@@ -45,19 +47,26 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<std
   return out;
 }
 
-bool ReadGridOptions(const ParsedArgs& parsed, const char* command, scene::GridImportOptions* grid,
-                     std::vector<std::string>* unknown) {
+bool ReadSceneOptions(const ParsedArgs& parsed, const char* command, LocalSceneOptions* scene_options,
+                      std::vector<std::string>* unknown) {
   for (const auto& [name, value] : parsed.options) {
-    double* target = name == "robot-radius" ? &grid->robot_radius
-                     : name == "reach"      ? &grid->default_reach_distance
-                                            : nullptr;
-    if (target == nullptr) {
+    if (name == "labels") {
+      scene_options->labels_path = value;
+      continue;
+    }
+    double number = 0;
+    if (name != "robot-radius" && name != "reach") {
       unknown->push_back(name);
       continue;
     }
-    if (!absl::SimpleAtod(value, target)) {
+    if (!absl::SimpleAtod(value, &number)) {
       std::fprintf(stderr, "sgplan %s: --%s needs a number, got '%s'\n", command, name.c_str(), value.c_str());
       return false;
+    }
+    if (name == "robot-radius") {
+      scene_options->robot_radius = number;
+    } else {
+      scene_options->grid.default_reach_distance = number;
     }
   }
   return true;
@@ -65,11 +74,12 @@ bool ReadGridOptions(const ParsedArgs& parsed, const char* command, scene::GridI
 
 int RunInspect(const GlobalOptions&, const std::vector<std::string>& args) {
   const ParsedArgs parsed = ParseArgs(args, {"hierarchy"});
-  scene::GridImportOptions grid;
+  LocalSceneOptions scene_options;
   std::vector<std::string> rest;
   if (!parsed.error.empty() || parsed.positional.size() != 1 ||
-      !ReadGridOptions(parsed, "scene inspect", &grid, &rest)) {
-    std::fprintf(stderr, "usage: sgplan scene inspect PATH [--robot-radius M] [--reach M] [--hierarchy]\n");
+      !ReadSceneOptions(parsed, "scene inspect", &scene_options, &rest)) {
+    std::fprintf(stderr,
+                 "usage: sgplan scene inspect PATH [--robot-radius M] [--reach M] [--labels YAML] [--hierarchy]\n");
     return kExitUsage;
   }
   bool print_hierarchy = false;
@@ -81,7 +91,7 @@ int RunInspect(const GlobalOptions&, const std::vector<std::string>& args) {
     print_hierarchy = true;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<scene::SceneGraph> graph = scene::LoadSceneFromPath(parsed.positional[0], grid);
+  absl::StatusOr<scene::SceneGraph> graph = LoadLocalScene(parsed.positional[0], scene_options);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!graph.ok()) {
     std::fprintf(stderr, "sgplan scene inspect: %s\n", std::string(graph.status().message()).c_str());
@@ -96,6 +106,14 @@ int RunInspect(const GlobalOptions&, const std::vector<std::string>& args) {
   std::printf("nodes:                %zu\n", graph->num_nodes());
   std::printf("edges (directed):     %zu\n", graph->num_edges());
   std::printf("connected components: %zu\n", graph->CountConnectedComponents());
+  if (graph->has_node_external_ids()) {
+    std::printf("source node ids:      %s .. %s\n", scene::FormatNodeSymbol(*graph->FindNodeExternalId(0)).c_str(),
+                scene::FormatNodeSymbol(*graph->FindNodeExternalId(graph->num_nodes() - 1)).c_str());
+  }
+  std::printf("dropped edges:        %llu (an end not in the source)\n",
+              static_cast<unsigned long long>(graph->import_report().dropped_edges));
+  std::printf("dropped nodes:        %llu (robot radius)\n",
+              static_cast<unsigned long long>(graph->import_report().dropped_nodes));
   std::printf("memory:               %.1f MB\n", graph->MemoryBytes() / 1e6);
   std::printf("import time:          %.1f ms\n", ms);
   std::printf("default reach:        %.3f m\n", graph->default_reach_distance());
@@ -113,14 +131,15 @@ int RunInspect(const GlobalOptions&, const std::vector<std::string>& args) {
 
 int RunConvert(const GlobalOptions&, const std::vector<std::string>& args) {
   const ParsedArgs parsed = ParseArgs(args, {});
-  scene::GridImportOptions grid;
+  LocalSceneOptions scene_options;
   std::vector<std::string> rest;
   if (!parsed.error.empty() || parsed.positional.size() != 2 ||
-      !ReadGridOptions(parsed, "scene convert", &grid, &rest) || !rest.empty()) {
-    std::fprintf(stderr, "usage: sgplan scene convert PATH OUT(.pb|.json) [--robot-radius M] [--reach M]\n");
+      !ReadSceneOptions(parsed, "scene convert", &scene_options, &rest) || !rest.empty()) {
+    std::fprintf(stderr,
+                 "usage: sgplan scene convert PATH OUT(.pb|.json) [--robot-radius M] [--reach M] [--labels YAML]\n");
     return kExitUsage;
   }
-  absl::StatusOr<scene::SceneGraph> graph = scene::LoadSceneFromPath(parsed.positional[0], grid);
+  absl::StatusOr<scene::SceneGraph> graph = LoadLocalScene(parsed.positional[0], scene_options);
   if (!graph.ok()) {
     std::fprintf(stderr, "sgplan scene convert: %s\n", std::string(graph.status().message()).c_str());
     return kExitFailure;
@@ -204,10 +223,13 @@ int RunGenerate(const GlobalOptions&, const std::vector<std::string>& args) {
 std::vector<CliCommand> SceneCommands() {
   return {
       {{"scene", "inspect"},
-       "PATH [--robot-radius M] [--reach M]",
-       "summarise a scene (grid dir or native file)",
+       "PATH [--robot-radius M] [--reach M] [--labels YAML]",
+       "summarise a scene (grid dir, native file or Spark-DSG JSON)",
        RunInspect},
-      {{"scene", "convert"}, "PATH OUT", "convert a scene to native (.pb binary, .json JSON)", RunConvert},
+      {{"scene", "convert"},
+       "PATH OUT [--labels YAML]",
+       "convert a scene (grid dir, native or Spark-DSG) to native (.pb binary, .json JSON)",
+       RunConvert},
       {{"scene", "generate"}, "[--demo] [--seed N] [--floors F] ... OUT", "generate a building scene", RunGenerate},
   };
 }

@@ -10,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
+#include "core/scene/spark_dsg_format.h"
 #include "server/cli/cli_args.h"
 #include "server/cli/rpc_client.h"
 
@@ -25,10 +26,15 @@ void PrintSceneInfo(const v1::SceneInfo& info) {
       info.scene_id().c_str(), info.digest().c_str(), static_cast<unsigned long long>(info.num_nodes()),
       static_cast<unsigned long long>(info.num_edges()), info.num_floors(), info.num_rooms(), info.num_objects(),
       info.memory_bytes() / 1048576.0, info.load_seconds());
+  if (info.dropped_edges() > 0 || info.dropped_nodes() > 0 || info.num_components() > 1) {
+    std::printf("  components %u  dropped edges %llu (an end not in the file)  dropped places %llu (robot radius)\n",
+                info.num_components(), static_cast<unsigned long long>(info.dropped_edges()),
+                static_cast<unsigned long long>(info.dropped_nodes()));
+  }
 }
 
 int SceneLoad(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  auto args = ParseArgs(raw, {"id", "format", "robot-radius", "reach", "inline"});
+  auto args = ParseArgs(raw, {"id", "format", "robot-radius", "reach", "inline", "labels"});
   if (!args.ok()) return ReportUsage("scene load", std::string(args.status().message()));
   v1::LoadSceneRequest request;
   request.set_scene_id(args->Get("id").value_or(""));
@@ -37,19 +43,31 @@ int SceneLoad(const GlobalOptions& options, const std::vector<std::string>& raw)
     if (!in) return ReportUsage("scene load", "cannot read " + *inline_file);
     std::stringstream bytes;
     bytes << in.rdbuf();
-    const bool ok = absl::EndsWith(*inline_file, ".json")
-                        ? google::protobuf::util::JsonStringToMessage(bytes.str(), request.mutable_scene()).ok()
-                        : request.mutable_scene()->ParseFromString(bytes.str());
-    if (!ok) return ReportUsage("scene load", *inline_file + " is not a native scene (sgplan.v1.SceneGraph)");
+    if (scene::LooksLikeSparkDsgJson(bytes.str()) || args->Get("format") == "SPARK_DSG_JSON") {
+      request.set_file_content(bytes.str());  // the server imports it
+    } else {
+      const bool ok = absl::EndsWith(*inline_file, ".json")
+                          ? google::protobuf::util::JsonStringToMessage(bytes.str(), request.mutable_scene()).ok()
+                          : request.mutable_scene()->ParseFromString(bytes.str());
+      if (!ok) return ReportUsage("scene load", *inline_file + " is not a native scene (sgplan.v1.SceneGraph)");
+    }
+    if (auto labels = args->Get("labels")) {
+      std::ifstream label_file(*labels, std::ios::binary);
+      if (!label_file) return ReportUsage("scene load", "cannot read " + *labels);
+      std::stringstream yaml;
+      yaml << label_file.rdbuf();
+      request.set_label_space_yaml(yaml.str());
+    }
   } else if (args->positionals.size() == 1) {
     request.set_path(args->positionals[0]);
+    if (auto labels = args->Get("labels")) request.set_label_space_path(*labels);  // server-side, as PATH
   } else {
     return ReportUsage("scene load", "give one server-side PATH, or --inline FILE");
   }
   if (auto format = args->Get("format")) {
     v1::SceneFormat value;
     if (!v1::SceneFormat_Parse(*format, &value)) {
-      return ReportUsage("scene load", "--format is one of NATIVE_BINARY, NATIVE_JSON, REFERENCE_GRID");
+      return ReportUsage("scene load", "--format is one of NATIVE_BINARY, NATIVE_JSON, REFERENCE_GRID, SPARK_DSG_JSON");
     }
     request.set_format(value);
   }
@@ -280,8 +298,8 @@ int Stats(const GlobalOptions& options, const std::vector<std::string>& raw) {
 std::vector<CliCommand> ServiceCommands() {
   return {
       {{"scene", "load"},
-       "PATH | --inline FILE [--id ID] [--format F] [--robot-radius M] [--reach M]",
-       "load a scene (server-side path under a data root, or a local native file)",
+       "PATH | --inline FILE [--id ID] [--format F] [--robot-radius M] [--reach M] [--labels YAML]",
+       "load a scene (server-side path under a data root, or a local native or Spark-DSG file)",
        SceneLoad},
       {{"scene", "list"}, "", "list loaded scenes", SceneList},
       {{"scene", "show"}, "SCENE_ID [--json]", "a scene's summary and attribute hierarchy", SceneShow},

@@ -1,0 +1,28 @@
+// Why a mission is infeasible when the scene graph falls apart: the propositions the mission still needs
+// that hold only at nodes no path from the start reaches (a scene graph from a robot often comes in several
+// components). Nodes are named by index and, when the scene keeps them, by the source's id (e.g. "p(12)").
+#ifndef SGPLAN_CORE_PLAN_UNREACHABLE_GOALS_H_
+#define SGPLAN_CORE_PLAN_UNREACHABLE_GOALS_H_
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "core/scene/labeling.h"
+#include "core/scene/scene_graph.h"
+
+namespace sgplan::plan {
+
+// "node 3 (p(3))", or "node 3" for scenes without source ids.
+std::string DescribeNode(const scene::SceneGraph& graph, scene::NodeIndex n);
+
+// For each proposition whose bit is in `needed` and that holds somewhere but at no node reachable from
+// `start`: a sentence naming the start and where the proposition holds, with the size of the start's
+// component. "" when every needed proposition is reachable.
+std::string DescribeUnreachableGoals(const scene::SceneGraph& graph, scene::NodeIndex start,
+                                     const scene::Labeling& labeling, std::span<const std::string> propositions,
+                                     uint64_t needed);
+
+}  // namespace sgplan::plan
+
+#endif  // SGPLAN_CORE_PLAN_UNREACHABLE_GOALS_H_
