@@ -1,6 +1,7 @@
 # sgplan::render — floor-by-floor pictures of a scene with a plan drawn over it (SVG, PNG).
 add_library(sgplan_render STATIC
   floor_canvas.cc
+  label_layout.cc
   plan_render.cc
   raster_image.cc)
 add_library(sgplan::render ALIAS sgplan_render)

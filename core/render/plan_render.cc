@@ -1,12 +1,17 @@
 #include "core/render/plan_render.h"
 
 #include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
 #include "core/render/floor_canvas.h"
+#include "core/render/label_layout.h"
 
 namespace sgplan::render {
 namespace {
@@ -66,12 +71,97 @@ absl::StatusOr<std::string> RenderPng(const scene::SceneGraph& scene, const Plan
   return image.EncodePng();
 }
 
+// Labels of one floor, placed in priority order: path markers, rooms (largest first), objects.
+struct FloorLabels {
+  std::vector<std::pair<size_t, std::optional<PlacedLabel>>> markers;  // index into the markers -> label
+  std::vector<std::pair<scene::EntityIndex, PlacedLabel>> rooms, objects;
+};
+
+struct Marker {
+  size_t index;
+  Rgb colour;
+  int radius;
+  std::string text;
+};
+
+// Drawn in this order: state changes, then start and goal on top.
+std::vector<Marker> MarkersOf(const PlanDrawing& drawing, int stroke) {
+  std::vector<Marker> markers;
+  for (size_t i = 1; i < drawing.automaton_states.size(); ++i) {
+    if (drawing.automaton_states[i] != drawing.automaton_states[i - 1]) {
+      markers.push_back({i, kStateChange, stroke * 2,
+                         absl::StrCat("q", drawing.automaton_states[i - 1], "\u2192q", drawing.automaton_states[i])});
+    }
+  }
+  if (!drawing.nodes.empty()) {
+    markers.push_back({0, kStart, stroke * 3, "start"});
+    markers.push_back({drawing.nodes.size() - 1, kGoal, stroke * 3, "goal"});
+  }
+  return markers;
+}
+
+FloorLabels LayOutLabels(const scene::SceneGraph& scene, const PlanDrawing& drawing, scene::EntityIndex floor,
+                         const FloorCanvas& canvas, const std::vector<Marker>& markers, int font) {
+  LabelLayout layout(canvas.width(), canvas.height());
+  FloorLabels labels;
+  for (const Marker& m : markers) {
+    if (scene.node_floor(drawing.nodes[m.index]) != floor) continue;
+    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[m.index]);
+    layout.Reserve({p - Eigen::Vector2d::Constant(m.radius), p + Eigen::Vector2d::Constant(m.radius)});
+  }
+  for (size_t k = markers.size(); k-- > 0;) {  // start and goal first
+    const Marker& m = markers[k];
+    if (scene.node_floor(drawing.nodes[m.index]) != floor) continue;
+    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[m.index]);
+    const double w = LabelLayout::TextWidth(m.text, font);
+    labels.markers.emplace_back(
+        k, layout.Place({m.text, p + Eigen::Vector2d(m.radius + 2 + w / 2, -m.radius), 1e9, font, 7}));
+  }
+  std::reverse(labels.markers.begin(), labels.markers.end());
+  std::vector<scene::EntityIndex> rooms;
+  for (scene::EntityIndex room : scene.rooms()) {
+    if (scene.entity(room).parent == floor && !scene.members(room).empty()) rooms.push_back(room);
+  }
+  std::stable_sort(rooms.begin(), rooms.end(), [&](scene::EntityIndex a, scene::EntityIndex b) {
+    return scene.members(a).size() > scene.members(b).size();
+  });
+  for (scene::EntityIndex room : rooms) {
+    const scene::Entity& e = scene.entity(room);
+    const double width = canvas.BoundsOfRoom(room)->width();
+    for (const std::string& text : {absl::StrCat(e.name, " (room_", e.id, ")"), absl::StrCat("room_", e.id)}) {
+      if (auto placed = layout.Place({text, canvas.PixelOfEntity(room), width, font, 7})) {
+        labels.rooms.emplace_back(room, *placed);
+        break;
+      }
+    }
+  }
+  const int object_font = std::max(7, font * 2 / 3);
+  for (scene::EntityIndex object : scene.objects()) {
+    if (canvas.FloorOfObject(object) != floor) continue;
+    const std::optional<PixelBox> box = canvas.BoxOfObject(object);
+    const Eigen::Vector2d anchor = box ? Eigen::Vector2d((box->min.x() + box->max.x()) / 2, box->max.y() + object_font)
+                                       : canvas.PixelOfEntity(object) + Eigen::Vector2d(0, object_font);
+    if (auto placed = layout.Place({scene.entity(object).name, anchor, 1e9, object_font, 7})) {
+      labels.objects.emplace_back(object, *placed);
+    }
+  }
+  return labels;
+}
+
+void AppendText(std::string& svg, const PlacedLabel& label, const std::string& fill) {
+  absl::StrAppendFormat(&svg, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%d\" text-anchor=\"middle\"%s>%s</text>\n",
+                        label.baseline_centre.x(), label.baseline_centre.y(), label.font_size,
+                        fill.empty() ? "" : absl::StrCat(" fill=\"", fill, "\""), Escape(label.text));
+}
+
 absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const PlanDrawing& drawing,
                                       scene::EntityIndex floor, const FloorCanvas& canvas) {
   absl::StatusOr<std::string> base = canvas.PaintBase().EncodePng();
   if (!base.ok()) return base.status();
   const int stroke = StrokeWidth(canvas);
-  const int font = std::max(10, std::max(canvas.width(), canvas.height()) / 70);
+  const int font = std::clamp(std::max(canvas.width(), canvas.height()) / 70, 9, 18);
+  const std::vector<Marker> markers = MarkersOf(drawing, stroke);
+  const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, font);
   const scene::Entity& floor_entity = scene.entity(floor);
   std::string svg = absl::StrFormat(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" "
@@ -83,19 +173,27 @@ absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const Plan
 
   absl::StrAppend(&svg, "<g id=\"objects\" fill=\"#6b4f2a\">\n");
   for (scene::EntityIndex object : scene.objects()) {
-    scene::EntityIndex room = scene.entity(object).parent;
-    const scene::EntityIndex object_floor = room == scene::kNoEntity ? scene::kNoEntity : scene.entity(room).parent;
-    if (object_floor != floor) continue;
-    const Eigen::Vector2d p = canvas.PixelOfEntity(object);
-    absl::StrAppendFormat(&svg, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\"><title>%s (object_%d)</title></circle>\n",
-                          p.x(), p.y(), stroke, Escape(scene.entity(object).name), scene.entity(object).id);
+    if (canvas.FloorOfObject(object) != floor) continue;
+    const scene::Entity& e = scene.entity(object);
+    const std::string title = absl::StrFormat("<title>%s (object_%d)</title>", Escape(e.name), e.id);
+    if (const std::optional<PixelBox> box = canvas.BoxOfObject(object)) {
+      absl::StrAppendFormat(&svg,
+                            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill-opacity=\"0.25\" "
+                            "stroke=\"#6b4f2a\">%s</rect>\n",
+                            box->min.x(), box->min.y(), box->width(), box->height(), title);
+    } else {
+      const Eigen::Vector2d p = canvas.PixelOfEntity(object);
+      absl::StrAppendFormat(&svg, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\">%s</circle>\n", p.x(), p.y(), stroke,
+                            title);
+    }
   }
+  for (const auto& [object, label] : labels.objects) AppendText(svg, label, "");
   absl::StrAppend(&svg, "</g>\n<g id=\"rooms\" text-anchor=\"middle\" fill=\"#202020\">\n");
-  for (scene::EntityIndex room : scene.rooms()) {
-    if (scene.entity(room).parent != floor || scene.members(room).empty()) continue;
-    const Eigen::Vector2d p = canvas.PixelOfEntity(room);
-    absl::StrAppendFormat(&svg, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%d\">%s (room_%d)</text>\n", p.x(), p.y(),
-                          font, Escape(scene.entity(room).name), scene.entity(room).id);
+  for (const auto& [room, label] : labels.rooms) {
+    const scene::Entity& e = scene.entity(room);
+    absl::StrAppendFormat(&svg, "<g><title>%s (room_%d)</title>", Escape(e.name), e.id);
+    AppendText(svg, label, "");
+    absl::StrAppend(&svg, "</g>\n");
   }
   absl::StrAppend(&svg, "</g>\n");
 
@@ -111,25 +209,13 @@ absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const Plan
     }
     absl::StrAppend(&svg, "\"/>\n");
   }
-  absl::StrAppend(&svg, "</g>\n<g id=\"markers\">\n");
-  auto marker = [&](size_t i, Rgb colour, int radius, const std::string& label) {
-    if (scene.node_floor(drawing.nodes[i]) != floor) return;
-    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[i]);
-    absl::StrAppendFormat(&svg,
-                          "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\" stroke=\"white\"/>"
-                          "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%d\" fill=\"%s\">%s</text>\n",
-                          p.x(), p.y(), radius, Hex(colour), p.x() + radius + 2, p.y() - radius, font, Hex(colour),
-                          Escape(label));
-  };
-  for (size_t i = 1; i < drawing.automaton_states.size(); ++i) {
-    if (drawing.automaton_states[i] != drawing.automaton_states[i - 1]) {
-      marker(i, kStateChange, stroke * 2,
-             absl::StrCat("q", drawing.automaton_states[i - 1], "\u2192q", drawing.automaton_states[i]));
-    }
-  }
-  if (!drawing.nodes.empty()) {
-    marker(0, kStart, stroke * 3, "start");
-    marker(drawing.nodes.size() - 1, kGoal, stroke * 3, "goal");
+  absl::StrAppend(&svg, "</g>\n<g id=\"markers\" text-anchor=\"middle\">\n");
+  for (const auto& [k, label] : labels.markers) {
+    const Marker& m = markers[k];
+    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[m.index]);
+    absl::StrAppendFormat(&svg, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\" stroke=\"white\"/>\n", p.x(),
+                          p.y(), m.radius, Hex(m.colour));
+    if (label) AppendText(svg, *label, Hex(m.colour));
   }
   absl::StrAppend(&svg, "</g>\n</svg>\n");
   return svg;

@@ -1,0 +1,1 @@
+sgplan_add_test(render_plan_render_test unit SOURCES plan_render_test.cc LIBS sgplan::render sgplan::scene)
