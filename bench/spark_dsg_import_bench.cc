@@ -31,6 +31,14 @@ double PeakRssMb() {
   return usage.ru_maxrss / 1024.0;
 }
 
+// CPU time of this process (user + system), ms: less sensitive than wall time to a busy machine.
+double CpuMs() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) * 1e3 +
+         (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e3;
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -38,6 +46,7 @@ double Median(std::vector<double> v) {
 
 // What one import of a file costs, by phase: read the bytes, parse them to records, map them to a SceneGraph.
 int ImportOnce(const std::string& path) {
+  const double cpu0 = CpuMs();
   const auto t0 = Clock::now();
   std::ifstream in(path, std::ios::binary);
   std::string bytes(std::filesystem::file_size(path), '\0');
@@ -55,23 +64,23 @@ int ImportOnce(const std::string& path) {
     std::fprintf(stderr, "import failed: %s\n", std::string(graph.status().message()).c_str());
     return 1;
   }
-  std::printf("%.3f %.1f %zu %.1f %.1f %.1f\n", Ms(t0, t3), PeakRssMb(), graph->num_nodes(), Ms(t0, t1), Ms(t1, t2),
-              Ms(t2, t3));
+  std::printf("%.3f %.1f %zu %.1f %.1f %.1f %.1f\n", Ms(t0, t3), PeakRssMb(), graph->num_nodes(), Ms(t0, t1),
+              Ms(t1, t2), Ms(t2, t3), CpuMs() - cpu0);
   return 0;
 }
 
 // Runs `self --import-file path` and reads its figures.
 struct ChildFigures {
-  double ms = 0, rss_mb = 0, read_ms = 0, parse_ms = 0, map_ms = 0;
+  double ms = 0, rss_mb = 0, read_ms = 0, parse_ms = 0, map_ms = 0, cpu_ms = 0;
   size_t nodes = 0;
 };
 bool ImportInChild(const std::string& self, const std::string& path, ChildFigures* f) {
   const std::string command = "'" + self + "' --import-file '" + path + "'";
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return false;
-  const int read = std::fscanf(pipe, "%lf %lf %zu %lf %lf %lf", &f->ms, &f->rss_mb, &f->nodes, &f->read_ms,
-                               &f->parse_ms, &f->map_ms);
-  return pclose(pipe) == 0 && read == 6;
+  const int read = std::fscanf(pipe, "%lf %lf %zu %lf %lf %lf %lf", &f->ms, &f->rss_mb, &f->nodes, &f->read_ms,
+                               &f->parse_ms, &f->map_ms, &f->cpu_ms);
+  return pclose(pipe) == 0 && read == 7;
 }
 
 void SharedFile(int runs) {
@@ -121,7 +130,7 @@ void Generated(const std::string& self, uint64_t places, int runs) {
       static_cast<unsigned long long>(counts.edges), json.size() / 1e6, generate_ms);
   json.clear();
   json.shrink_to_fit();
-  std::vector<double> times, rss, read, parse, map;
+  std::vector<double> times, rss, read, parse, map, cpu;
   ChildFigures f;
   for (int r = 0; r < runs; ++r) {
     if (!ImportInChild(self, path, &f)) {
@@ -133,14 +142,15 @@ void Generated(const std::string& self, uint64_t places, int runs) {
     read.push_back(f.read_ms);
     parse.push_back(f.parse_ms);
     map.push_back(f.map_ms);
+    cpu.push_back(f.cpu_ms);
   }
   std::filesystem::remove(path);
   if (times.empty()) return;
   std::printf(
-      "generated: import median %.1f ms (min %.1f) = read %.1f + parse %.1f + map %.1f ms; peak RSS median"
-      " %.1f MB (max %.1f) over %zu fresh processes, %zu nodes  [target <= 1000 ms, <= 200 MB]\n",
+      "generated: import median %.1f ms (min %.1f) = read %.1f + parse %.1f + map %.1f ms; CPU median %.1f ms;"
+      " peak RSS median %.1f MB (max %.1f) over %zu fresh processes, %zu nodes  [target <= 1000 ms, <= 200 MB]\n",
       Median(times), *std::min_element(times.begin(), times.end()), Median(read), Median(parse), Median(map),
-      Median(rss), *std::max_element(rss.begin(), rss.end()), times.size(), f.nodes);
+      Median(cpu), Median(rss), *std::max_element(rss.begin(), rss.end()), times.size(), f.nodes);
 }
 
 }  // namespace

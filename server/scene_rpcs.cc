@@ -170,7 +170,9 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
       if (!path.ok()) return path.status();
       v1::SceneFormat format = request.format();
       if (format == v1::SCENE_FORMAT_UNSPECIFIED) format = DetectFileFormat(*path);
-      const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", grid_options.robot_radius,
+      // Spark-DSG places are filtered by the radius as given (0 keeps all), not by the grid default.
+      const double radius = format == v1::SPARK_DSG_JSON ? request.robot_radius() : grid_options.robot_radius;
+      const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", radius,
                                            "|reach=", request.object_reach_distance(), LabelSpaceKey(request));
       const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
         if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/native_format.h"
+#include "core/scene/spark_dsg_import.h"
 #include "llm_client/chat_json.h"
 #include "llm_client/entity_mentions.h"
 #include "llm_client/guidance_parser.h"
@@ -69,6 +70,26 @@ std::string ImportWith(const std::filesystem::path& file, absl::string_view cont
 
 std::string CheckSceneBinary(absl::string_view bytes) { return RoundTrip(bytes, NativeEncoding::kBinary); }
 std::string CheckSceneJson(absl::string_view text) { return RoundTrip(text, NativeEncoding::kJson); }
+
+std::string CheckSparkDsgJson(absl::string_view text) {
+  absl::StatusOr<scene::SceneGraph> graph = scene::ImportSparkDsg(text, "fuzz.json", {});
+  if (!graph.ok()) {
+    return graph.status().message().find("fuzz.json") == std::string::npos ? "error not naming the input" : "";
+  }
+  if (graph->num_nodes() == 0 || !graph->has_node_external_ids()) return "accepted graph without places or symbols";
+  absl::StatusOr<std::string> native = scene::SerializeScene(*graph, NativeEncoding::kBinary);
+  if (!native.ok()) return absl::StrCat("accepted graph does not serialize: ", native.status().message());
+  absl::StatusOr<scene::SceneGraph> back = scene::ParseScene(*native, NativeEncoding::kBinary, "fuzz round trip");
+  if (!back.ok()) return absl::StrCat("converted graph is rejected: ", back.status().message());
+  if (back->num_nodes() != graph->num_nodes() || back->num_edges() != graph->num_edges() ||
+      back->num_entities() != graph->num_entities()) {
+    return "conversion changed the node, edge or entity count";
+  }
+  for (scene::NodeIndex n = 0; n < graph->num_nodes(); ++n) {
+    if (back->FindNodeExternalId(n) != graph->FindNodeExternalId(n)) return "conversion changed a node symbol";
+  }
+  return "";
+}
 
 std::string CheckGridYaml(absl::string_view text) { return ImportWith(Building().dir / "building.yaml", text); }
 std::string CheckGridPng(absl::string_view png) { return ImportWith(Building().dir / "room_maps" / "0.png", png); }

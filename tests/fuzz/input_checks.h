@@ -15,6 +15,10 @@ namespace sgplan::fuzz {
 std::string CheckSceneBinary(absl::string_view bytes);
 std::string CheckSceneJson(absl::string_view text);
 
+// Spark-DSG importer: an accepted graph has places, consistent symbols, and converts to native and back with
+// the same counts and symbols; a refusal has a message naming the input.
+std::string CheckSparkDsgJson(absl::string_view text);
+
 // Reference-grid importer: `text` as building.yaml beside the synthetic building's maps, or `png` as its
 // floor-0 room map. Errors are fine; an accepted grid must have nodes and consistent edges.
 std::string CheckGridYaml(absl::string_view text);

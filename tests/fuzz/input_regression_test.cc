@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/scene/spark_dsg_import.h"
 #include "tests/fuzz/input_checks.h"
 #include "tests/support/corpus_replay.h"
 
@@ -25,6 +26,7 @@ TEST(InputFuzzRegressions, SceneJson) { Replay("scene_json", CheckSceneJson); }
 TEST(InputFuzzRegressions, GridYaml) { Replay("grid_yaml", CheckGridYaml); }
 TEST(InputFuzzRegressions, GridPng) { Replay("grid_png", CheckGridPng); }
 TEST(InputFuzzRegressions, LlmAnswer) { Replay("llm_answer", CheckLlmAnswer); }
+TEST(InputFuzzRegressions, SparkDsg) { Replay("spark_dsg", CheckSparkDsgJson); }
 
 std::string ReadSeed(const std::string& kind, const std::string& name) {
   std::ifstream in(fs::path(SGPLAN_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / kind / name, std::ios::binary);
@@ -41,6 +43,15 @@ TEST(InputFuzzRegressions, SeedsIncludeAcceptedScenesAndGrids) {
   EXPECT_TRUE(DecodeScene(ReadSeed("scene_json", "generated_1room.json"), /*json=*/true).ok());
   const absl::Status tiny = DecodeScene(ReadSeed("scene_json", "tiny.json"), /*json=*/true);
   EXPECT_TRUE(tiny.ok()) << tiny;
+}
+
+TEST(InputFuzzRegressions, SparkDsgSeedsIncludeAnAcceptedGraphAndEachRefusal) {
+  EXPECT_TRUE(scene::ImportSparkDsg(ReadSeed("spark_dsg", "two_rooms.json"), "seed", {}).ok());
+  for (const char* bad : {"duplicate_id.json", "null_position.json", "truncated.json"}) {
+    EXPECT_EQ(scene::ImportSparkDsg(ReadSeed("spark_dsg", bad), "seed", {}).status().code(),
+              absl::StatusCode::kInvalidArgument)
+        << bad;
+  }
 }
 
 }  // namespace

@@ -196,6 +196,19 @@ TEST_F(ServiceSparkDsgTest, LoadFromADataRootDetectsTheFormatAndReportsCountsDro
   EXPECT_EQ(info.num_components(), 4u);
 }
 
+TEST_F(ServiceSparkDsgTest, RobotRadiusDropsNarrowPlacesAndCountsThem) {
+  LoadShared("apartment");  // radius 0 first: the second load must not reuse it
+  v1::LoadSceneRequest request;
+  request.set_scene_id("apartment-narrow");
+  request.set_path(kDsgFile);
+  request.set_robot_radius(0.5);
+  v1::SceneInfo info;
+  const grpc::Status status = Load(request, &info);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_GT(info.dropped_nodes(), 0u);
+  EXPECT_EQ(info.num_nodes() + info.dropped_nodes(), 437u);
+}
+
 TEST_F(ServiceSparkDsgTest, GetSceneNamesObjectsFromTheLabelSpaceAndListsNodeSymbols) {
   LoadShared("apartment");
   const v1::SceneInfo info = GetScene("apartment");
