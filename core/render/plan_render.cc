@@ -159,7 +159,7 @@ absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const Plan
   absl::StatusOr<std::string> base = canvas.PaintBase().EncodePng();
   if (!base.ok()) return base.status();
   const int stroke = StrokeWidth(canvas);
-  const int font = std::clamp(std::max(canvas.width(), canvas.height()) / 70, 9, 18);
+  const int font = std::clamp(std::max(canvas.width(), canvas.height()) / 45, 10, 22);
   const std::vector<Marker> markers = MarkersOf(drawing, stroke);
   const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, font);
   const scene::Entity& floor_entity = scene.entity(floor);
