@@ -287,6 +287,40 @@ TEST_F(ServiceSparkDsgTest, ChairThenCouchAvoidingR2IsOptimalAtTheOracleCostVali
   }
 }
 
+// h_LLM on a graph scene: a guide table between its rooms and objects (imported, as an LLM would answer it) is
+// kept and the guided search still ends at the optimum.
+TEST_F(ServiceSparkDsgTest, GuidanceBetweenRoomsAndObjectsIsKeptAndTheGuidedPlanIsOptimal) {
+  LoadShared("apartment");
+  const scene::SceneGraph local = LocalScene();
+  const std::string formula = ChairThenCouchAvoidingR2(local);
+  Compile("apartment", "guided", formula);
+  const uint64_t r0 = RoomIdNamed(local, "R(0)"), r1 = RoomIdNamed(local, "R(1)");
+  uint64_t couch = 0;
+  for (uint64_t id : ObjectIdsNamed(local, "couch")) {
+    if (local.entity(local.entity(*local.FindEntity(id)).parent).id == r1) couch = id;
+  }
+  ASSERT_NE(couch, 0u);
+  v1::GenerateGuidanceRequest guidance;
+  guidance.set_scene_id("apartment");
+  guidance.set_mission_id("guided");
+  guidance.set_reference_guide_yaml(
+      absl::StrCat(r0, ":\n  0:\n  - move(", r0, ", ", r1, ")\n", r1, ":\n  0:\n  - reach(", r1, ", ", couch, ")\n"));
+  v1::Guidance table;
+  auto context = ContextWithTimeout(std::chrono::seconds(30));
+  const grpc::Status status = stub_->GenerateGuidance(context.get(), guidance, &table);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_TRUE(table.imported());
+  EXPECT_EQ(table.calls_dropped(), 0u);
+  ASSERT_EQ(table.entries_size(), 2) << table.DebugString();
+  EXPECT_EQ(table.entries(0).calls_size() + table.entries(1).calls_size(), 2) << table.DebugString();
+  const auto [start, oracle] = FeasibleStart(local, formula);
+  const PlanRun run = Plan("apartment", "guided", start);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_FALSE(run.updates.empty());
+  EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL);
+  EXPECT_NEAR(run.updates.back().cost(), oracle, 1e-6 * std::max(1.0, oracle));
+}
+
 TEST_F(ServiceSparkDsgTest, StartAndGoalInDifferentComponentsIsInfeasibleNamingBoth) {
   LoadShared("apartment");
   const scene::SceneGraph local = LocalScene();
