@@ -139,7 +139,11 @@ SceneRegistry::Loader FileContentLoader(const v1::LoadSceneRequest& request, con
 void FillImportInfo(const scene::SceneGraph& graph, bool with_symbols, v1::SceneInfo* info) {
   info->set_dropped_edges(graph.import_report().dropped_edges);
   info->set_dropped_nodes(graph.import_report().dropped_nodes);
-  info->set_num_components(static_cast<uint32_t>(graph.CountConnectedComponents()));
+  // Graphs from robots often fall apart; grid scenes are connected by construction and can have 10^7 nodes,
+  // so their components are not counted on every call.
+  if (graph.has_node_external_ids()) {
+    info->set_num_components(static_cast<uint32_t>(graph.CountConnectedComponents()));
+  }
   if (!with_symbols) return;
   if (graph.has_node_external_ids()) {
     info->mutable_node_symbols()->Reserve(static_cast<int>(graph.num_nodes()));

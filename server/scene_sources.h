@@ -33,8 +33,8 @@ absl::StatusOr<scene::SceneGraph> LoadSparkDsgPath(const std::string& path,
 // Loads LoadSceneRequest.file_content in the request's (or the detected) format; REFERENCE_GRID is refused.
 SceneRegistry::Loader FileContentLoader(const sgplan::v1::LoadSceneRequest& request, const ServerConfig& config);
 
-// SceneInfo fields from the graph itself (LoadScene, GetScene): dropped counts, components; with_symbols adds
-// every node's and entity's source id as the source prints it (GetScene).
+// SceneInfo fields from the graph itself (LoadScene, GetScene): dropped counts, components (scenes with source
+// node ids); with_symbols adds every node's and entity's source id as the source prints it (GetScene).
 void FillImportInfo(const scene::SceneGraph& graph, bool with_symbols, sgplan::v1::SceneInfo* info);
 
 }  // namespace sgplan::server
