@@ -338,7 +338,7 @@ TEST(SparkDsgMalformedTest, RobotRadiusAbovePlacesClearanceIsRefusedWithTheCount
   EXPECT_NE(graph.status().message().find("drops all 3 places"), std::string::npos) << graph.status();
 }
 
-TEST(SparkDsgMalformedTest, JsonThatIsNotAScenGraphIsRefused) {
+TEST(SparkDsgMalformedTest, JsonThatIsNotASceneGraphIsRefused) {
   ExpectInvalid(R"({"name":"a native scene?","entities":[]})", "not a Spark-DSG scene graph");
   ExpectInvalid(R"([1,2,3])", "not an object");
   ExpectInvalid(R"({"nodes":{"a":1},"edges":[]})", "'nodes' is not an array");
