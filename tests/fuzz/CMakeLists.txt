@@ -8,7 +8,7 @@ sgplan_add_test(input_fuzz_regression_test unit SOURCES input_regression_test.cc
   LIBS sgplan_input_fuzz_checks sgplan::common_io)
 
 if(SGPLAN_FUZZ)
-  set(input_fuzz_kinds scene_binary scene_json grid_yaml grid_png llm_answer guide_yaml)  # index = SGPLAN_FUZZ_TARGET
+  set(input_fuzz_kinds scene_binary scene_json grid_yaml grid_png llm_answer guide_yaml spark_dsg)  # index = SGPLAN_FUZZ_TARGET
   foreach(target IN LISTS input_fuzz_kinds)
     list(FIND input_fuzz_kinds ${target} index)
     set(name input_fuzz_${target})

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/limit_status.h"
+#include "core/scene/spark_dsg_import.h"
 #include "tests/fuzz/input_checks.h"
 #include "tests/support/corpus_replay.h"
 
@@ -28,6 +29,7 @@ TEST(InputFuzzRegressions, GridYaml) { Replay("grid_yaml", CheckGridYaml); }
 TEST(InputFuzzRegressions, GridPng) { Replay("grid_png", CheckGridPng); }
 TEST(InputFuzzRegressions, LlmAnswer) { Replay("llm_answer", CheckLlmAnswer); }
 TEST(InputFuzzRegressions, GuideYaml) { Replay("guide_yaml", CheckGuideYaml); }
+TEST(InputFuzzRegressions, SparkDsg) { Replay("spark_dsg", CheckSparkDsgJson); }
 
 std::string ReadSeed(const std::string& kind, const std::string& name) {
   std::ifstream in(fs::path(SGPLAN_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / kind / name, std::ios::binary);
@@ -57,6 +59,15 @@ TEST(InputFuzzRegressions, AliasSeedsAreBoundedNotExpanded) {
   EXPECT_EQ(ImportGridYaml(ReadSeed("grid_yaml", "alias_cycle.yaml")).code(), absl::StatusCode::kInvalidArgument);
   EXPECT_TRUE(ImportGuideYaml(ReadSeed("guide_yaml", "shared_lists.yaml")).ok());
   EXPECT_TRUE(ImportGridYaml(ReadSeed("grid_yaml", "synthetic.yaml")).ok());  // its affordances are an anchor
+}
+
+TEST(InputFuzzRegressions, SparkDsgSeedsIncludeAnAcceptedGraphAndEachRefusal) {
+  EXPECT_TRUE(scene::ImportSparkDsg(ReadSeed("spark_dsg", "two_rooms.json"), "seed", {}).ok());
+  for (const char* bad : {"duplicate_id.json", "null_position.json", "truncated.json"}) {
+    EXPECT_EQ(scene::ImportSparkDsg(ReadSeed("spark_dsg", bad), "seed", {}).status().code(),
+              absl::StatusCode::kInvalidArgument)
+        << bad;
+  }
 }
 
 }  // namespace
