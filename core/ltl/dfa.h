@@ -14,6 +14,10 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 
+namespace sgplan::common {
+class Interrupt;
+}  // namespace sgplan::common
+
 namespace sgplan::ltl {
 
 inline constexpr size_t kMaxPropositions = 64;
@@ -98,6 +102,8 @@ DfaTable RestrictToMasks(const Dfa& dfa, absl::Span<const uint64_t> masks);
 // Moore partition refinement: the minimal complete DFA for the same language over the same alphabet, keeping
 // only states reachable from the initial one. Minimal DFAs of the same language are isomorphic.
 Dfa Minimize(const Dfa& dfa);
+// The same, polling `stop` (may be null) as it refines: its CancelledError / DeadlineExceededError once it fires.
+absl::StatusOr<Dfa> Minimize(const Dfa& dfa, const common::Interrupt* stop);
 
 // Re-indexes a Dfa over another proposition order (a permutation or superset of its propositions; new ones are
 // ignored by the automaton). Full alphabets only (tabulates 2^|new|); errors otherwise or on a missing proposition.

@@ -10,6 +10,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/interrupt.h"
 #include "core/ltl/dfa_export.h"
 
 namespace sgplan::ltl {
@@ -19,6 +20,11 @@ constexpr size_t kMaxLabelDepth = 200;
 constexpr int64_t kMaxHoaStates = 1 << 20;
 // Cap on states x 2^AP table entries (64 MiB), so hostile headers cannot exhaust memory.
 constexpr int64_t kMaxTableEntries = int64_t{1} << 24;
+// Caps on what the labels may cost to expand, checked as they are read: operators in one label, and word
+// operations over all edges (each edge costs its operators x 2^AP / 64 words, plus 2^AP letters to place): about
+// a second of work at most.
+constexpr size_t kMaxLabelOps = size_t{1} << 14;
+constexpr uint64_t kMaxExpansionWork = uint64_t{1} << 30;
 
 enum class T { kHeader, kString, kInt, kIdent, kPunct, kBody, kEnd, kAbort, kEof };
 
@@ -111,9 +117,80 @@ struct LabelOp {
   int64_t value = 0;
 };
 
+// A label's value over every letter at once: bit m of the set is whether the label holds for mask m, so an edge
+// costs its program length x 2^AP / 64 word operations rather than x 2^AP evaluations.
+class LetterSets {
+ public:
+  explicit LetterSets(int64_t num_ap)
+      : words_(num_ap >= 6 ? size_t{1} << (num_ap - 6) : 1),
+        valid_(num_ap >= 6 ? ~uint64_t{0} : (uint64_t{1} << (uint64_t{1} << num_ap)) - 1) {}
+
+  size_t words() const { return words_; }
+
+  // The letters `program` accepts, in words() words.
+  const std::vector<uint64_t>& Evaluate(const std::vector<LabelOp>& program) {
+    depth_ = 0;
+    for (const LabelOp& op : program) Apply(op);
+    result_.assign(stack_.begin(), stack_.begin() + static_cast<std::ptrdiff_t>(words_));
+    return result_;
+  }
+
+ private:
+  uint64_t* Push() {
+    if ((depth_ + 1) * words_ > stack_.size()) stack_.resize((depth_ + 1) * words_);
+    return &stack_[depth_++ * words_];
+  }
+  uint64_t* Top(size_t below = 0) { return &stack_[(depth_ - 1 - below) * words_]; }
+
+  // Bit m of word w is letter 64 w + m: proposition ap < 6 follows a fixed pattern within each word; a higher one
+  // is constant over a word.
+  uint64_t ApWord(size_t w) const {
+    static constexpr uint64_t kLow[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                         0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+    return current_ap_ < 6 ? kLow[current_ap_] & valid_ : (((w >> (current_ap_ - 6)) & 1) ? ~uint64_t{0} : 0);
+  }
+
+  void Apply(const LabelOp& op) {
+    switch (op.kind) {
+      case LabelOp::kConst: {
+        uint64_t* out = Push();
+        for (size_t w = 0; w < words_; ++w) out[w] = op.value != 0 ? valid_ : 0;
+        break;
+      }
+      case LabelOp::kAp: {
+        current_ap_ = op.value;
+        uint64_t* out = Push();
+        for (size_t w = 0; w < words_; ++w) out[w] = ApWord(w);
+        break;
+      }
+      case LabelOp::kNot: {
+        uint64_t* x = Top();
+        for (size_t w = 0; w < words_; ++w) x[w] = ~x[w] & valid_;
+        break;
+      }
+      case LabelOp::kAnd:
+      case LabelOp::kOr: {
+        const uint64_t* b = Top();
+        uint64_t* a = Top(1);
+        for (size_t w = 0; w < words_; ++w) a[w] = op.kind == LabelOp::kAnd ? (a[w] & b[w]) : (a[w] | b[w]);
+        --depth_;
+        break;
+      }
+    }
+  }
+
+  const size_t words_;
+  const uint64_t valid_;
+  int64_t current_ap_ = 0;
+  size_t depth_ = 0;
+  std::vector<uint64_t> stack_;
+  std::vector<uint64_t> result_;
+};
+
 class Parser {
  public:
-  Parser(std::vector<Token> tokens, const Reader& reader) : t_(std::move(tokens)), reader_(reader) {}
+  Parser(std::vector<Token> tokens, const Reader& reader, const common::Interrupt* stop)
+      : t_(std::move(tokens)), reader_(reader), stop_(stop) {}
 
   absl::StatusOr<Dfa> Parse() {
     if (Peek().kind != T::kHeader || Peek().text != "HOA") return Err("expected 'HOA: v1' at the start");
@@ -208,6 +285,7 @@ class Parser {
         std::vector<LabelOp> program;
         if (auto s = ParseOr(program, num_ap, 0); !s.ok()) return s;
         if (!Expect("]")) return Err("expected ']' after the label");
+        if (auto s = ChargeLabel(program.size(), num_ap, line); !s.ok()) return s;
         if (Peek().kind != T::kInt) return Err("expected a target state after the label");
         const int64_t target = t_[pos_++].value;
         if (Peek().kind == T::kPunct && Peek().text == "&") return Err("alternating transitions are not supported");
@@ -237,22 +315,18 @@ class Parser {
     const uint32_t sink = static_cast<uint32_t>(n);
     bool need_sink = false;
     std::vector<uint32_t> next(n * letters, sink);
+    LetterSets sets(num_ap);
     for (int64_t q = 0; q < n; ++q) {
       if (all_accept) accepting[q] = true;
       if (!marks_accept && !all_accept) accepting[q] = false;
-      for (uint64_t m = 0; m < letters; ++m) {
-        int64_t chosen = -1;
-        for (const Edge& e : edges[q]) {
-          if (!Evaluate(e.label, m)) continue;
-          if (chosen >= 0 && chosen != e.target) {
-            return reader_.Error(e.line, absl::StrCat("state ", q, " is not deterministic: letter ", m, " leads to ",
-                                                      chosen, " and ", e.target));
-          }
-          chosen = e.target;
+      uint32_t* row = &next[q * letters];
+      for (const Edge& e : edges[q]) {
+        if (Charge(e.label.size() * sets.words() + letters)) {
+          return stop_->ToStatus(absl::StrCat("expanding state ", q, " of ", n), "HOA import");
         }
-        if (chosen < 0) need_sink = true;
-        next[q * letters + m] = chosen < 0 ? sink : static_cast<uint32_t>(chosen);
+        if (auto s = PlaceEdge(sets.Evaluate(e.label), e, q, sink, row); !s.ok()) return s;
       }
+      for (size_t m = 0; m < letters && !need_sink; ++m) need_sink = row[m] == sink;
     }
     if (need_sink) {
       next.resize((n + 1) * letters, sink);
@@ -323,34 +397,53 @@ class Parser {
     return Err("expected an AP index, t, f, '!' or '(' in the label");
   }
 
-  static bool Evaluate(const std::vector<LabelOp>& program, uint64_t mask) {
-    std::vector<bool> stack;
-    for (const LabelOp& op : program) {
-      switch (op.kind) {
-        case LabelOp::kConst:
-          stack.push_back(op.value != 0);
-          break;
-        case LabelOp::kAp:
-          stack.push_back((mask >> op.value) & 1);
-          break;
-        case LabelOp::kNot:
-          stack.back() = !stack.back();
-          break;
-        case LabelOp::kAnd:
-        case LabelOp::kOr: {
-          const bool b = stack.back();
-          stack.pop_back();
-          stack.back() = op.kind == LabelOp::kAnd ? (stack.back() && b) : (stack.back() || b);
-          break;
+  // Before any expansion: the label's size, and the whole input's expansion work so far.
+  absl::Status ChargeLabel(size_t ops, int64_t num_ap, size_t line) {
+    if (ops > kMaxLabelOps) {
+      return reader_.Error(line, absl::StrCat("label has ", ops, " operators, over the limit of ", kMaxLabelOps));
+    }
+    const uint64_t letters = uint64_t{1} << num_ap;
+    expansion_work_ += ops * std::max<uint64_t>(1, letters / 64) + letters;
+    if (expansion_work_ > kMaxExpansionWork) {
+      return reader_.Error(
+          line, absl::StrCat("the labels so far take ", expansion_work_, " word operations to expand over 2^", num_ap,
+                             " letters, over the limit of ", kMaxExpansionWork));
+    }
+    return absl::OkStatus();
+  }
+
+  // Polls the stop once per Interrupt::kPollEvery units of `work`.
+  bool Charge(uint64_t work) {
+    if (stop_ == nullptr) return false;
+    pending_work_ += work;
+    if (pending_work_ < common::Interrupt::kPollEvery) return false;
+    pending_work_ = 0;
+    return stop_->Stopped();
+  }
+
+  // Points the edge's letters at its target; a letter already leading elsewhere is non-determinism.
+  absl::Status PlaceEdge(const std::vector<uint64_t>& letters, const auto& edge, int64_t q, uint32_t sink,
+                         uint32_t* row) const {
+    const uint32_t target = static_cast<uint32_t>(edge.target);
+    for (size_t w = 0; w < letters.size(); ++w) {
+      for (uint64_t bits = letters[w]; bits != 0; bits &= bits - 1) {
+        const size_t m = w * 64 + static_cast<size_t>(__builtin_ctzll(bits));
+        if (row[m] != sink && row[m] != target) {
+          return reader_.Error(edge.line, absl::StrCat("state ", q, " is not deterministic: letter ", m, " leads to ",
+                                                       row[m], " and ", edge.target));
         }
+        row[m] = target;
       }
     }
-    return stack.back();
+    return absl::OkStatus();
   }
 
   std::vector<Token> t_;
   const Reader& reader_;
+  const common::Interrupt* stop_;
   size_t pos_ = 0;
+  uint64_t expansion_work_ = 0;
+  uint64_t pending_work_ = 0;
 };
 
 std::string Quote(absl::string_view s) {
@@ -364,11 +457,11 @@ std::string Quote(absl::string_view s) {
 
 }  // namespace
 
-absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source) {
+absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source, const common::Interrupt* stop) {
   Reader reader(text, source);
   auto tokens = reader.Lex();
   if (!tokens.ok()) return tokens.status();
-  return Parser(*std::move(tokens), reader).Parse();
+  return Parser(*std::move(tokens), reader, stop).Parse();
 }
 
 absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name) {

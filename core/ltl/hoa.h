@@ -15,8 +15,11 @@ namespace sgplan::ltl {
 
 // `source` names the input (e.g. a file path) in errors, which also give the line. The propositions are the
 // `AP:` names in order; states accepting when they carry any acceptance mark. Non-deterministic input, more than
-// kMaxFullAlphabetPropositions APs, transition-based marks or implicit labels are errors.
-absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source);
+// kMaxFullAlphabetPropositions APs, transition-based marks or implicit labels are errors, and so are labels whose
+// expansion would cost more than about a second (too many operators in one label or over all edges), found before
+// they are expanded. `stop` (may be null) is polled while the labels are expanded: its CancelledError /
+// DeadlineExceededError once it fires.
+absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source, const common::Interrupt* stop = nullptr);
 
 // `properties: deterministic complete`, `Acceptance: 1 Inf(0)`, state-based `{0}` marks; labels are compact
 // cube covers over the AP indices. Errors for more than kMaxFullAlphabetPropositions propositions.

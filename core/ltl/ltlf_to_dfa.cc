@@ -27,8 +27,19 @@ Dnf TrueDnf() { return Dnf{Clause{}}; }
 
 class Progressor {
  public:
-  Progressor(FormulaStore& store, const std::vector<std::string>& propositions) : store_(store) {
+  Progressor(FormulaStore& store, const std::vector<std::string>& propositions, const common::Interrupt* stop)
+      : store_(store), stop_(stop) {
     for (size_t i = 0; i < propositions.size(); ++i) bit_of_atom_name_[propositions[i]] = i;
+  }
+
+  // Why the construction must stop: the interrupt fired, or a DNF outgrew kMaxStateClauses. Once halted,
+  // And/Canonical return partial results at once and the caller abandons the construction.
+  bool halted() const { return halted_; }
+  bool too_many_clauses() const { return too_many_clauses_; }
+  // One unit of work (a clause merged or compared): polls the interrupt every kPollEvery units.
+  bool Tick() {
+    if (stop_ != nullptr && stop_->Poll(poll_counter_)) halted_ = true;
+    return halted_;
   }
 
   // Obligation ids: 2 * k + strong for the k-th distinct formula.
@@ -49,19 +60,24 @@ class Progressor {
     return memo_.emplace(key, std::move(result)).first->second;
   }
 
-  static Dnf Or(const Dnf& a, const Dnf& b) {
+  Dnf Or(const Dnf& a, const Dnf& b) {
     Dnf out = a;
     out.insert(out.end(), b.begin(), b.end());
     return Canonical(std::move(out));
   }
 
-  Dnf And(const Dnf& a, const Dnf& b) const {
+  Dnf And(const Dnf& a, const Dnf& b) {
     if (a.size() == 1 && a[0].empty()) return b;  // true & b
     if (b.size() == 1 && b[0].empty()) return a;
+    if (a.size() * b.size() > kMaxStateClauses) {  // checked before the product is allocated
+      too_many_clauses_ = halted_ = true;
+    }
+    if (halted_) return Dnf{};
     Dnf out;
     out.reserve(a.size() * b.size());
     for (const Clause& x : a) {
       for (const Clause& y : b) {
+        if (Tick()) return out;
         Clause merged;
         merged.reserve(x.size() + y.size());
         std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(merged));
@@ -71,7 +87,9 @@ class Progressor {
     return Canonical(std::move(out));
   }
 
-  static Dnf Canonical(Dnf dnf) {
+  Dnf Canonical(Dnf dnf) {
+    if (dnf.size() > kMaxStateClauses) too_many_clauses_ = halted_ = true;
+    if (halted_) return Dnf{};
     for (Clause& c : dnf) {
       // S(g) implies W(g): drop W(g) when S(g) is present (ids 2k, 2k+1 are adjacent after sorting).
       Clause kept;
@@ -89,6 +107,7 @@ class Progressor {
     for (Clause& c : dnf) {
       bool subsumed = false;
       for (const Clause& m : minimal) {
+        if (Tick()) return minimal;
         if (std::includes(c.begin(), c.end(), m.begin(), m.end())) {
           subsumed = true;
           break;
@@ -156,11 +175,125 @@ class Progressor {
   }
 
   FormulaStore& store_;
+  const common::Interrupt* stop_;
+  uint32_t poll_counter_ = 0;
+  bool halted_ = false;
+  bool too_many_clauses_ = false;
   absl::flat_hash_map<std::string, size_t> bit_of_atom_name_;
   absl::flat_hash_map<FormulaId, uint32_t> formula_slot_;
   std::vector<FormulaId> formulas_;
   absl::flat_hash_map<FormulaId, uint64_t> relevant_;
   absl::node_hash_map<std::pair<FormulaId, uint64_t>, Dnf> memo_;  // node map: references stay valid
+};
+
+// Breadth-first exploration of the progression states from the initial obligation, within the build's limits.
+class Exploration {
+ public:
+  Exploration(Progressor& progressor, const DfaAlphabet& alphabet, size_t num_propositions,
+              const DfaBuildOptions& options)
+      : progressor_(progressor),
+        alphabet_(alphabet),
+        options_(options),
+        num_letters_(Dfa::NumLetters(alphabet, num_propositions)),
+        real_letters_(alphabet.full ? num_letters_ : alphabet.listed.size()) {}
+
+  std::vector<Dnf> state_dnfs;
+  std::vector<uint32_t> next;
+  uint32_t initial = 0;
+
+  absl::Status Run(FormulaId nnf) {
+    initial = Intern(Dnf{Clause{progressor_.Obligation(nnf, true)}});
+    const uint32_t reject = alphabet_.full ? 0 : Intern(Dnf{});
+    for (uint32_t q = 0; q < state_dnfs.size(); ++q) {
+      if (absl::Status s = CheckLimits(q + 1); !s.ok()) return s;
+      next.resize((q + 1) * num_letters_);
+      if (absl::Status s = ExpandState(q); !s.ok()) return s;
+      if (!alphabet_.full) next[q * num_letters_ + real_letters_] = reject;
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  uint32_t Intern(Dnf dnf) {
+    auto [it, inserted] = state_ids_.try_emplace(dnf, static_cast<uint32_t>(state_dnfs.size()));
+    if (inserted) state_dnfs.push_back(std::move(dnf));
+    return it->second;
+  }
+
+  // Before row `rows - 1` is allocated: the states created so far and the table they need.
+  absl::Status CheckLimits(size_t rows) const {
+    if (options_.max_states > 0 && state_dnfs.size() > options_.max_states) {
+      return absl::ResourceExhaustedError(absl::StrCat("the mission automaton needs more than ", options_.max_states,
+                                                       " states (", state_dnfs.size(), " found after expanding ",
+                                                       rows - 1, ")"));
+    }
+    if (options_.max_table_entries > 0 && rows * num_letters_ > options_.max_table_entries) {
+      return absl::ResourceExhaustedError(absl::StrCat("the mission automaton's transition table needs more than ",
+                                                       options_.max_table_entries, " entries (", rows, " states x ",
+                                                       num_letters_, " letters)"));
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status Halted(uint32_t q) const {
+    if (progressor_.too_many_clauses()) {
+      return absl::ResourceExhaustedError(absl::StrCat("automaton state ", q, " has more than ", kMaxStateClauses,
+                                                       " clauses of obligations: the formula is too large to build"));
+    }
+    return options_.stop->ToStatus(absl::StrCat(state_dnfs.size(), " automaton states"), "automaton construction");
+  }
+
+  // A state's successor depends only on the letter's propositions its obligations mention, so successors are
+  // computed once per distinct (mask & relevant) and shared by all letters that agree there.
+  absl::Status ExpandState(uint32_t q) {
+    const Dnf current = state_dnfs[q];  // copy: Intern() may grow state_dnfs
+    uint64_t relevant = 0;
+    for (const Clause& clause : current) {
+      for (uint32_t o : clause) relevant |= progressor_.RelevantBits(progressor_.FormulaOf(o));
+    }
+    successor_of_relevant_.clear();
+    for (size_t a = 0; a < real_letters_; ++a) {
+      if (progressor_.Tick()) return Halted(q);
+      const uint64_t mask = (alphabet_.full ? uint64_t{a} : alphabet_.listed[a]) & relevant;
+      if (auto it = successor_of_relevant_.find(mask); it != successor_of_relevant_.end()) {
+        next[q * num_letters_ + a] = it->second;
+        continue;
+      }
+      Dnf successor = Successor(current, mask);
+      if (progressor_.halted()) return Halted(q);
+      const uint32_t target = Intern(std::move(successor));
+      successor_of_relevant_.emplace(mask, target);
+      next[q * num_letters_ + a] = target;
+    }
+    return absl::OkStatus();
+  }
+
+  Dnf Successor(const Dnf& current, uint64_t mask) {
+    Dnf successor;
+    for (const Clause& clause : current) {
+      if (clause.size() == 1) {
+        const Dnf& only = progressor_.Progress(progressor_.FormulaOf(clause[0]), mask);
+        successor.insert(successor.end(), only.begin(), only.end());
+        continue;
+      }
+      Dnf conjunction = TrueDnf();
+      for (uint32_t o : clause) {
+        conjunction = progressor_.And(conjunction, progressor_.Progress(progressor_.FormulaOf(o), mask));
+        if (conjunction.empty() || progressor_.halted()) break;
+      }
+      successor.insert(successor.end(), conjunction.begin(), conjunction.end());
+      if (progressor_.halted()) return Dnf{};
+    }
+    return progressor_.Canonical(std::move(successor));
+  }
+
+  Progressor& progressor_;
+  const DfaAlphabet& alphabet_;
+  const DfaBuildOptions& options_;
+  const size_t num_letters_;
+  const size_t real_letters_;
+  absl::flat_hash_map<Dnf, uint32_t> state_ids_;
+  absl::flat_hash_map<uint64_t, uint32_t> successor_of_relevant_;
 };
 
 }  // namespace
@@ -184,60 +317,10 @@ absl::StatusOr<Dfa> BuildDfa(FormulaStore& store, FormulaId f, std::vector<std::
     }
   }
   const FormulaId nnf = ToNnf(store, f);
-  Progressor progressor(store, propositions);
-
-  const size_t num_letters = Dfa::NumLetters(alphabet, propositions.size());
-  const size_t real_letters = alphabet.full ? num_letters : alphabet.listed.size();
-  auto mask_of = [&](size_t letter) { return alphabet.full ? uint64_t{letter} : alphabet.listed[letter]; };
-
-  absl::flat_hash_map<Dnf, uint32_t> state_ids;
-  std::vector<Dnf> state_dnfs;
-  auto intern = [&](Dnf dnf) -> uint32_t {
-    auto [it, inserted] = state_ids.try_emplace(dnf, static_cast<uint32_t>(state_dnfs.size()));
-    if (inserted) state_dnfs.push_back(std::move(dnf));
-    return it->second;
-  };
-  const uint32_t initial = intern(Dnf{Clause{progressor.Obligation(nnf, true)}});
-  const uint32_t reject = alphabet.full ? 0 : intern(Dnf{});
-
-  // A state's successor depends only on the letter's propositions its obligations mention, so successors are
-  // computed once per distinct (mask & relevant) and shared by all letters that agree there.
-  std::vector<uint32_t> next;
-  absl::flat_hash_map<uint64_t, uint32_t> successor_of_relevant;
-  for (uint32_t q = 0; q < state_dnfs.size(); ++q) {
-    next.resize((q + 1) * num_letters);
-    const Dnf current = state_dnfs[q];  // copy: intern() may grow state_dnfs
-    uint64_t relevant = 0;
-    for (const Clause& clause : current) {
-      for (uint32_t o : clause) relevant |= progressor.RelevantBits(progressor.FormulaOf(o));
-    }
-    successor_of_relevant.clear();
-    for (size_t a = 0; a < real_letters; ++a) {
-      const uint64_t mask = mask_of(a) & relevant;
-      if (auto it = successor_of_relevant.find(mask); it != successor_of_relevant.end()) {
-        next[q * num_letters + a] = it->second;
-        continue;
-      }
-      Dnf successor;
-      for (const Clause& clause : current) {
-        if (clause.size() == 1) {
-          const Dnf& only = progressor.Progress(progressor.FormulaOf(clause[0]), mask);
-          successor.insert(successor.end(), only.begin(), only.end());
-          continue;
-        }
-        Dnf conjunction = TrueDnf();
-        for (uint32_t o : clause) {
-          conjunction = progressor.And(conjunction, progressor.Progress(progressor.FormulaOf(o), mask));
-          if (conjunction.empty()) break;
-        }
-        successor.insert(successor.end(), conjunction.begin(), conjunction.end());
-      }
-      const uint32_t target = intern(Progressor::Canonical(std::move(successor)));
-      successor_of_relevant.emplace(mask, target);
-      next[q * num_letters + a] = target;
-    }
-    if (!alphabet.full) next[q * num_letters + real_letters] = reject;
-  }
+  Progressor progressor(store, propositions, options.stop);
+  Exploration exploration(progressor, alphabet, propositions.size(), options);
+  if (absl::Status s = exploration.Run(nnf); !s.ok()) return s;
+  std::vector<Dnf>& state_dnfs = exploration.state_dnfs;
   std::vector<bool> accepting(state_dnfs.size());
   for (size_t q = 0; q < state_dnfs.size(); ++q) {
     for (const Clause& clause : state_dnfs[q]) {
@@ -249,9 +332,14 @@ absl::StatusOr<Dfa> BuildDfa(FormulaStore& store, FormulaId f, std::vector<std::
       }
     }
   }
-  auto dfa = Dfa::Create(std::move(propositions), std::move(alphabet), initial, std::move(next), std::move(accepting));
+  auto dfa = Dfa::Create(std::move(propositions), std::move(alphabet), exploration.initial, std::move(exploration.next),
+                         std::move(accepting));
   if (!dfa.ok()) return dfa.status();
-  Dfa result = options.minimize ? Minimize(*dfa) : *std::move(dfa);
+  if (options.minimize) {
+    dfa = Minimize(*dfa, options.stop);
+    if (!dfa.ok()) return dfa.status();
+  }
+  Dfa result = *std::move(dfa);
   if (!options.allow_unsatisfiable) {
     bool any_accepting = false;
     for (uint32_t q = 0; q < result.num_states(); ++q) any_accepting = any_accepting || result.is_accepting(q);

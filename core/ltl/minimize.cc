@@ -5,11 +5,41 @@
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/strings/str_cat.h"
+#include "core/common/interrupt.h"
 #include "core/ltl/dfa.h"
 
 namespace sgplan::ltl {
 
-Dfa Minimize(const Dfa& dfa) {
+namespace {
+
+// Polls `stop` once per common::Interrupt::kPollEvery table entries visited, whatever the alphabet's width.
+class WorkMeter {
+ public:
+  explicit WorkMeter(const common::Interrupt* stop) : stop_(stop) {}
+  bool Charge(uint32_t entries) {
+    if (stop_ == nullptr) return false;
+    work_ += entries;
+    if (work_ < common::Interrupt::kPollEvery) return false;
+    work_ = 0;
+    return stop_->Stopped();
+  }
+
+ private:
+  const common::Interrupt* stop_;
+  uint64_t work_ = 0;
+};
+
+}  // namespace
+
+Dfa Minimize(const Dfa& dfa) { return *Minimize(dfa, nullptr); }  // without a stop it cannot fail
+
+absl::StatusOr<Dfa> Minimize(const Dfa& dfa, const common::Interrupt* stop) {
+  WorkMeter meter(stop);
+  auto stopped = [&](size_t rounds) {
+    return stop->ToStatus(absl::StrCat(rounds, " refinement rounds over ", dfa.num_states(), " states"),
+                          "automaton minimisation");
+  };
   const uint32_t letters = dfa.num_letters();
   // Reachable states, in BFS order.
   std::vector<uint32_t> order;
@@ -17,6 +47,7 @@ Dfa Minimize(const Dfa& dfa) {
   order.push_back(dfa.initial_state());
   index[dfa.initial_state()] = 0;
   for (size_t i = 0; i < order.size(); ++i) {
+    if (meter.Charge(letters)) return stopped(0);
     for (uint32_t a = 0; a < letters; ++a) {
       const uint32_t t = dfa.NextByLetter(order[i], a);
       if (index[t] < 0) index[t] = static_cast<int64_t>(order.size()), order.push_back(t);
@@ -25,6 +56,7 @@ Dfa Minimize(const Dfa& dfa) {
   const size_t n = order.size();
   std::vector<uint32_t> next(n * letters);
   for (size_t i = 0; i < n; ++i) {
+    if (meter.Charge(letters)) return stopped(0);
     for (uint32_t a = 0; a < letters; ++a)
       next[i * letters + a] = static_cast<uint32_t>(index[dfa.NextByLetter(order[i], a)]);
   }
@@ -38,10 +70,11 @@ Dfa Minimize(const Dfa& dfa) {
     num_blocks = (any[0] && any[1]) ? 2 : 1;
   }
   std::vector<uint32_t> signature(letters + 1);
-  while (true) {
+  for (size_t round = 1;; ++round) {
     absl::flat_hash_map<std::vector<uint32_t>, uint32_t> ids;
     std::vector<uint32_t> refined(n);
     for (size_t i = 0; i < n; ++i) {
+      if (meter.Charge(letters)) return stopped(round);
       signature[0] = block[i];
       for (uint32_t a = 0; a < letters; ++a) signature[a + 1] = block[next[i * letters + a]];
       auto [it, inserted] = ids.try_emplace(signature, static_cast<uint32_t>(ids.size()));
@@ -73,8 +106,7 @@ Dfa Minimize(const Dfa& dfa) {
     for (uint32_t a = 0; a < letters; ++a)
       table[k * letters + a] = static_cast<uint32_t>(number[block[next[i * letters + a]]]);
   }
-  auto result = Dfa::Create(dfa.propositions(), dfa.alphabet(), 0, std::move(table), std::move(accepting));
-  return *std::move(result);  // same propositions and alphabet as a valid Dfa: cannot fail
+  return Dfa::Create(dfa.propositions(), dfa.alphabet(), 0, std::move(table), std::move(accepting));
 }
 
 }  // namespace sgplan::ltl

@@ -7,7 +7,8 @@
 namespace sgplan::ltl {
 
 absl::StatusOr<CompiledMission> CompileMission(FormulaStore& store, Syntax syntax, absl::string_view text,
-                                               const AtomAliases& aliases, std::vector<std::string> propositions) {
+                                               const AtomAliases& aliases, std::vector<std::string> propositions,
+                                               const DfaBuildOptions& options) {
   auto parsed = ParseFormula(syntax, text, store);
   if (!parsed.ok()) return parsed.status();
   auto renamed = RenameAtoms(store, *parsed, aliases, /*require_all=*/false);
@@ -16,7 +17,7 @@ absl::StatusOr<CompiledMission> CompileMission(FormulaStore& store, Syntax synta
   mission.formula = *renamed;
   mission.propositions = propositions.empty() ? store.Atoms(*renamed) : std::move(propositions);
   mission.co_safe = IsSyntacticallyCoSafe(store, *renamed);
-  auto dfa = BuildDfa(store, *renamed, mission.propositions);
+  auto dfa = BuildDfa(store, *renamed, mission.propositions, DfaAlphabet::Full(), options);
   if (!dfa.ok()) return dfa.status();
   mission.dfa = *std::move(dfa);
   return mission;

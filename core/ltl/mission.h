@@ -11,6 +11,7 @@
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/dfa.h"
 #include "core/ltl/formula.h"
+#include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/syntax.h"
 
 namespace sgplan::ltl {
@@ -23,10 +24,12 @@ struct CompiledMission {
 };
 
 // Parses `text`, renames through `aliases` (may be empty), and builds the minimal DFA over the full alphabet of the
-// formula's atoms — or over `propositions` when given (in that order). Unsatisfiable formulas are an error.
+// formula's atoms — or over `propositions` when given (in that order). Unsatisfiable formulas are an error;
+// `options` carries the construction's limits and stop condition.
 absl::StatusOr<CompiledMission> CompileMission(FormulaStore& store, Syntax syntax, absl::string_view text,
                                                const AtomAliases& aliases = {},
-                                               std::vector<std::string> propositions = {});
+                                               std::vector<std::string> propositions = {},
+                                               const DfaBuildOptions& options = {});
 
 }  // namespace sgplan::ltl
 

@@ -35,3 +35,5 @@ endif()
 
 sgplan_add_test(ltl_cli_test integration SOURCES ltl_cli_test.cc LIBS GTest::gmock)
 add_dependencies(ltl_cli_test sgplan)
+sgplan_add_test(ltl_construction_interrupt_test unit SOURCES construction_interrupt_test.cc
+  LIBS sgplan::ltl GTest::gmock)
