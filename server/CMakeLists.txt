@@ -14,6 +14,7 @@ add_library(sgplan_server_lib STATIC
   path_rpcs.cc
   plan_budget.cc
   plan_rpcs.cc
+  planner_memory.cc
   plan_stream.cc
   mission_rpcs.cc
   mission_store.cc

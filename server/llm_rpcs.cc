@@ -76,7 +76,8 @@ void FillEntries(const guide::GuideTable& table, v1::Guidance* reply) {
 }  // namespace
 
 absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionRequest& request, v1::Mission* response,
-                                                     const llm::CancellationToken* cancel) {
+                                                     const CallCancellation& call) {
+  const llm::CancellationToken* cancel = call.token();
   if (llm_ == nullptr) return NoEndpoint("TranslateMission");
   if (request.scene_id().empty()) return absl::InvalidArgumentError("TranslateMissionRequest.scene_id is required");
   if (absl::Status s = CheckRequestId(request.mission_id(), "TranslateMissionRequest.mission_id"); !s.ok()) return s;
@@ -104,6 +105,8 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   spec.formula = result->formula.formula;
   spec.syntax = ltl::Syntax::kInfix;
   spec.mission_id = request.mission_id();
+  spec.max_states = config_.max_automaton_states;
+  spec.stop = &call.interrupt();
   if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
@@ -190,18 +193,16 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
 grpc::ServerUnaryReactor* ScenePlannerService::TranslateMission(grpc::CallbackServerContext* context,
                                                                 const v1::TranslateMissionRequest* request,
                                                                 v1::Mission* response) {
-  return Offload(context, "TranslateMission", [this, context, request, response] {
-    CallCancellation cancellation(context);
-    return cancellation.Explain(DoTranslateMission(*request, response, cancellation.token()));
+  return Offload(context, "TranslateMission", [this, request, response](const CallCancellation& call) {
+    return DoTranslateMission(*request, response, call);
   });
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::GenerateGuidance(grpc::CallbackServerContext* context,
                                                                 const v1::GenerateGuidanceRequest* request,
                                                                 v1::Guidance* response) {
-  return Offload(context, "GenerateGuidance", [this, context, request, response] {
-    CallCancellation cancellation(context);
-    return cancellation.Explain(DoGenerateGuidance(*request, response, cancellation.token()));
+  return Offload(context, "GenerateGuidance", [this, request, response](const CallCancellation& call) {
+    return DoGenerateGuidance(*request, response, call.token());
   });
 }
 

@@ -9,6 +9,7 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
+#include "server/call_cancellation.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
@@ -73,11 +74,23 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   mission->labeling = *std::move(labeling);
 
   const bool full_alphabet = mission->propositions.size() <= ltl::kMaxFullAlphabetPropositions;
-  absl::StatusOr<ltl::Dfa> dfa =
-      ltl::BuildDfa(store, *formula, mission->propositions,
-                    full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask));
+  ltl::DfaBuildOptions options;
+  options.max_states = spec.max_states;
+  options.stop = spec.stop;
+  absl::StatusOr<ltl::Dfa> dfa = ltl::BuildDfa(
+      store, *formula, mission->propositions,
+      full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask), options);
+  if (absl::IsResourceExhausted(dfa.status()) && spec.max_states > 0) {
+    return Prefixed(spec.field, absl::ResourceExhaustedError(absl::StrCat(
+                                    dfa.status().message(), " (the server's limit: --max-automaton-states ",
+                                    spec.max_states, ")")));
+  }
   if (!dfa.ok()) return Prefixed(spec.field, dfa.status());
   mission->dfa = *std::move(dfa);
+  // The tables below are linear in the automaton; one more look at the stop before them.
+  if (spec.stop != nullptr && spec.stop->Stopped()) {
+    return spec.stop->ToStatus(absl::StrCat(mission->dfa.num_states(), " automaton states"), "mission compilation");
+  }
 
   v1::Mission& reply = mission->reply;
   const std::string infix = ltl::ToInfix(store, *formula);
@@ -103,7 +116,8 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   return mission;
 }
 
-absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response) {
+absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response,
+                                                   const common::Interrupt& stop) {
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
   if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
@@ -113,6 +127,8 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.formula = request.formula();
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
+  spec.max_states = config_.max_automaton_states;
+  spec.stop = &stop;
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
   if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
@@ -126,7 +142,9 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
 grpc::ServerUnaryReactor* ScenePlannerService::CompileMission(grpc::CallbackServerContext* context,
                                                               const v1::CompileMissionRequest* request,
                                                               v1::Mission* response) {
-  return Offload(context, "CompileMission", [this, request, response] { return DoCompileMission(*request, response); });
+  return Offload(context, "CompileMission", [this, request, response](const CallCancellation& call) {
+    return DoCompileMission(*request, response, call.interrupt());
+  });
 }
 
 }  // namespace sgplan::server

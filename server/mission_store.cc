@@ -1,24 +1,82 @@
 #include "server/mission_store.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 
 namespace sgplan::server {
 
+// The idle planners of one pool and the guidance they were built with.
+class PlannerPool::Idle final : public IdlePlannerHolder {
+ public:
+  struct Entry {
+    uint64_t id = 0;
+    Lease lease;
+  };
+
+  bool FreeIdle(uint64_t id) override {
+    // Freed under the lock: the pool's destructor (and so its mission's tables) waits for it.
+    absl::MutexLock lock(&mutex);
+    for (auto it = entries.begin(); it != entries.end(); ++it) {
+      if (it->id == id) {
+        entries.erase(it);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Every idle planner, no longer counted (the caller frees them outside the lock).
+  std::vector<Entry> TakeAll(PlannerMemory* memory) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex) {
+    std::vector<Entry> taken = std::move(entries);
+    entries.clear();
+    if (memory != nullptr) {
+      for (const Entry& e : taken) memory->Forget(e.id);
+    }
+    return taken;
+  }
+
+  absl::Mutex mutex;
+  std::shared_ptr<const guide::GuideTable> guide ABSL_GUARDED_BY(mutex);
+  std::vector<Entry> entries ABSL_GUARDED_BY(mutex);  // most recently released last
+};
+
+PlannerPool::PlannerPool() : idle_(std::make_shared<Idle>()) {}
+
+PlannerPool::~PlannerPool() {
+  std::vector<Idle::Entry> taken;
+  absl::MutexLock lock(&idle_->mutex);
+  taken = idle_->TakeAll(memory_);
+}
+
+void PlannerPool::Attach(PlannerMemory* memory, std::string owner) {
+  memory_ = memory;
+  owner_ = std::move(owner);
+}
+
 absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission,
                                                         const std::atomic<bool>* cancel, double time_limit_s,
                                                         std::unique_ptr<plan::MissionPlanner>* unfinished) {
   Lease lease;
+  std::optional<uint64_t> reused;
   {
-    absl::MutexLock lock(&mutex_);
-    if (!idle_.empty()) {
-      lease = std::move(idle_.back());
-      idle_.pop_back();
-      lease.built = false;
-      return lease;
+    absl::MutexLock lock(&idle_->mutex);
+    if (!idle_->entries.empty()) {
+      reused = idle_->entries.back().id;
+      lease = std::move(idle_->entries.back().lease);
+      idle_->entries.pop_back();
+    } else {
+      lease.guide = idle_->guide;
     }
-    lease.guide = guide_;
+  }
+  if (reused) {
+    lease.built = false;
+    if (memory_ != nullptr && !memory_->Reuse(*reused, &lease.memory)) {
+      // The planner memory was freeing it as this plan took it: count it again.
+      lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);
+    }
+    return lease;
   }
   plan::MissionPlannerOptions options;
   options.cancel = cancel;
@@ -29,26 +87,38 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
   if (!planner.ok()) return planner.status();
   lease.planner = *std::move(planner);
   lease.built = true;
+  if (memory_ != nullptr) {
+    lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);
+    memory_->Enforce();  // the new planner may push the idle ones over the budget
+  }
   return lease;
 }
 
 void PlannerPool::Release(Lease lease) {
-  absl::MutexLock lock(&mutex_);
-  if (lease.guide == guide_ && idle_.size() < kMaxIdle) idle_.push_back(std::move(lease));
+  {
+    absl::MutexLock lock(&idle_->mutex);
+    if (lease.guide != idle_->guide || idle_->entries.size() >= kMaxIdle) return;  // freed on return
+    const uint64_t id = memory_ != nullptr ? memory_->NextId() : 0;
+    if (memory_ != nullptr) memory_->AddIdle(std::move(lease.memory), idle_, id, owner_);
+    idle_->entries.push_back({id, std::move(lease)});
+  }
+  if (memory_ != nullptr) memory_->Enforce();
 }
 
 void PlannerPool::SetGuide(std::shared_ptr<const guide::GuideTable> guide) {
-  absl::MutexLock lock(&mutex_);
-  guide_ = std::move(guide);
-  idle_.clear();
+  std::vector<Idle::Entry> dropped;  // freed after the lock
+  absl::MutexLock lock(&idle_->mutex);
+  idle_->guide = std::move(guide);
+  dropped = idle_->TakeAll(memory_);
 }
 
 std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
-  absl::MutexLock lock(&mutex_);
-  return guide_;
+  absl::MutexLock lock(&idle_->mutex);
+  return idle_->guide;
 }
 
 void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
+  mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id));
   absl::MutexLock lock(&mutex_);
   missions_[mission->mission_id] = std::move(mission);
 }

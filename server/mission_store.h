@@ -18,20 +18,31 @@
 #include "core/ltl/syntax.h"
 #include "core/plan/mission_planner.h"
 #include "core/scene/labeling.h"
+#include "server/planner_memory.h"
 #include "sgplan/v1/scene_planner.pb.h"
 
 namespace sgplan::server {
 
 // Planners for one mission, reused between calls: a MissionPlanner's precomputation (distance fields) is
 // the expensive part, and one planner serves one plan at a time, so idle ones wait here. Setting new
-// guidance drops the idle planners built with the old one.
+// guidance drops the idle planners built with the old one. Attached to the service's PlannerMemory, its planners
+// count in the planner budget, and idle ones may be freed from here when the service is over it.
 class PlannerPool {
  public:
   struct Lease {
     std::shared_ptr<const guide::GuideTable> guide;  // keeps the table the planner points to alive
     std::unique_ptr<plan::MissionPlanner> planner;
-    bool built = false;  // by this Acquire (precomputation just ran), not taken from the idle ones
+    bool built = false;           // by this Acquire (precomputation just ran), not taken from the idle ones
+    PlannerMemory::InUse memory;  // counts the planner as in use while the lease holds it
   };
+  PlannerPool();
+  ~PlannerPool();
+  PlannerPool(const PlannerPool&) = delete;
+  PlannerPool& operator=(const PlannerPool&) = delete;
+
+  // Accounts the planners in `memory` (null: unaccounted, the default); `owner` ("scene/mission") names them
+  // in the log. Before the first Acquire.
+  void Attach(PlannerMemory* memory, std::string owner);
   // An idle planner, or a new one built for (scene, mission) with the current guidance. Building stops with
   // CancelledError when *cancel (may be null) turns true, DeadlineExceededError after time_limit_s (0 = none);
   // nothing half-built is kept, so the next call builds again. A stopped or failed build is left in *unfinished
@@ -44,10 +55,11 @@ class PlannerPool {
   std::shared_ptr<const guide::GuideTable> guide() const;
 
  private:
+  class Idle;
   static constexpr size_t kMaxIdle = 4;
-  mutable absl::Mutex mutex_;
-  std::shared_ptr<const guide::GuideTable> guide_ ABSL_GUARDED_BY(mutex_);
-  std::vector<Lease> idle_ ABSL_GUARDED_BY(mutex_);
+  std::shared_ptr<Idle> idle_;  // shared (weakly) with the PlannerMemory, which frees from it
+  PlannerMemory* memory_ = nullptr;
+  std::string owner_;
 };
 
 struct MissionEntry {
@@ -66,17 +78,23 @@ struct MissionSpec {
   ltl::Syntax syntax = ltl::Syntax::kInfix;
   ltl::AtomAliases aliases;
   std::string mission_id;  // "" = derived from the formula
+  // The automaton's construction stops at this many states (0 = no limit) and when `stop` (may be null) fires.
+  uint32_t max_states = 0;
+  const common::Interrupt* stop = nullptr;
 };
 
 struct SceneEntry;
 // Parses, binds the atoms to the scene (unknown ids are errors listing the closest ones), labels the scene
 // for the mission's propositions and builds the minimal DFA (full alphabet up to 16 propositions, else
-// over the scene's occurring labels).
+// over the scene's occurring labels). Over a limit: RESOURCE_EXHAUSTED; stopped: the Interrupt's status.
 // The entry is not yet stored: the caller may add to its reply before MissionStore::Put.
 absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const SceneEntry& scene, const MissionSpec& spec);
 
 class MissionStore {
  public:
+  // `memory` (may be null) accounts the missions' planners; `scene_id` names them in its log.
+  explicit MissionStore(PlannerMemory* memory = nullptr, std::string scene_id = "")
+      : memory_(memory), scene_id_(std::move(scene_id)) {}
   void Put(std::shared_ptr<const MissionEntry> mission);
   // NOT_FOUND naming the mission and the scene.
   absl::StatusOr<std::shared_ptr<const MissionEntry>> Get(const std::string& mission_id,
@@ -84,6 +102,8 @@ class MissionStore {
   std::vector<std::string> Ids() const;
 
  private:
+  PlannerMemory* const memory_;
+  const std::string scene_id_;
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<std::string, std::shared_ptr<const MissionEntry>> missions_ ABSL_GUARDED_BY(mutex_);
 };

@@ -11,10 +11,13 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "core/common/interrupt.h"
 #include "llm_client/cancellation.h"
 #include "server/admission.h"
+#include "server/call_cancellation.h"
 #include "server/client_quota.h"
 #include "server/metrics.h"
+#include "server/planner_memory.h"
 #include "server/scene_registry.h"
 #include "server/server_config.h"
 #include "server/worker_pool.h"
@@ -67,7 +70,10 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
                                      sgplan::v1::ServerStats* response) override;
 
  private:
-  // Runs `work` on the worker pool and finishes the call with its status; logs and counts the call.
+  // Runs `work` on the worker pool and finishes the call with its status; logs and counts the call, with what
+  // stopped it. `work` gets the call's stop (its deadline, the client's cancellation, the server's shutdown).
+  grpc::ServerUnaryReactor* Offload(grpc::CallbackServerContext* context, const char* method,
+                                    std::function<absl::Status(const CallCancellation& call)> work);
   grpc::ServerUnaryReactor* Offload(grpc::CallbackServerContext* context, const char* method,
                                     std::function<absl::Status()> work);
   // Finishes at once (cheap calls), logging and counting like Offload.
@@ -81,9 +87,10 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   absl::Status DoValidatePath(const sgplan::v1::ValidatePathRequest& request,
                               sgplan::v1::ValidatePathResponse* response);
   absl::Status DoRenderPlan(const sgplan::v1::RenderPlanRequest& request, sgplan::v1::RenderPlanResponse* response);
-  absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response);
+  absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response,
+                                const common::Interrupt& stop);
   absl::Status DoTranslateMission(const sgplan::v1::TranslateMissionRequest& request, sgplan::v1::Mission* response,
-                                  const llm::CancellationToken* cancel);
+                                  const CallCancellation& call);
   absl::Status DoGenerateGuidance(const sgplan::v1::GenerateGuidanceRequest& request, sgplan::v1::Guidance* response,
                                   const llm::CancellationToken* cancel);
 
@@ -91,6 +98,7 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   const absl::Time started_ = absl::Now();
   std::atomic<bool> shutting_down_{false};
   std::atomic<uint64_t> next_request_id_{1};
+  PlannerMemory planner_memory_;  // before the scenes: their missions' planners give their counts back to it
   SceneRegistry scenes_;
   Admission plan_admission_;
   ClientQuota client_quota_;

@@ -100,7 +100,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
         }
         auto alias = std::make_shared<SceneEntry>(*entry);
         alias->scene_id = scene_id;
-        alias->missions = std::make_shared<MissionStore>();
+        alias->missions = std::make_shared<MissionStore>(planners_, scene_id);
         return Insert(std::move(alias));
       }
       auto it = loading_.find(source_key);
@@ -133,6 +133,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
     entry->graph = std::make_shared<const scene::SceneGraph>(*std::move(graph));
     entry->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
     entry->scene_id = scene_id.empty() ? absl::StrCat("scene-", entry->digest.substr(0, 12)) : scene_id;
+    entry->missions = std::make_shared<MissionStore>(planners_, entry->scene_id);
     absl::MutexLock lock(&mutex_);
     auto existing = scenes_.find(entry->scene_id);
     if (existing != scenes_.end()) {

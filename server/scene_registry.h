@@ -35,7 +35,9 @@ class SceneRegistry {
  public:
   using Loader = std::function<absl::StatusOr<scene::SceneGraph>()>;
 
-  explicit SceneRegistry(size_t memory_budget_bytes) : memory_budget_bytes_(memory_budget_bytes) {}
+  // `planners` (may be null) accounts the planners of every scene's missions.
+  explicit SceneRegistry(size_t memory_budget_bytes, PlannerMemory* planners = nullptr)
+      : memory_budget_bytes_(memory_budget_bytes), planners_(planners) {}
 
   // Loads (or reuses) the scene for `source_key` under `scene_id` ("" = derive one from the source).
   // A scene id already bound to a different source is ALREADY_EXISTS. `source_key` empty means the
@@ -56,6 +58,7 @@ class SceneRegistry {
   void Touch(const std::string& scene_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
   const size_t memory_budget_bytes_;
+  PlannerMemory* const planners_;
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<std::string, std::shared_ptr<SceneEntry>> scenes_ ABSL_GUARDED_BY(mutex_);
   absl::flat_hash_map<std::string, uint64_t> last_use_ ABSL_GUARDED_BY(mutex_);

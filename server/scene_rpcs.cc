@@ -83,7 +83,8 @@ absl::StatusOr<std::string> ReadWholeFile(const std::string& path, uint64_t max_
 
 ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm)
     : config_(config),
-      scenes_(config.scene_memory_budget_bytes),
+      planner_memory_(config.planner_memory_budget_bytes),
+      scenes_(config.scene_memory_budget_bytes, &planner_memory_),
       plan_admission_(config.max_plans, config.max_queued_plans),
       client_quota_(static_cast<uint32_t>(config.max_plans_per_client)),
       llm_(std::move(llm)),
@@ -108,17 +109,34 @@ grpc::ServerUnaryReactor* ScenePlannerService::Answer(grpc::CallbackServerContex
 
 grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerContext* context, const char* method,
                                                        std::function<absl::Status()> work) {
+  return Offload(context, method, [work = std::move(work)](const CallCancellation&) { return work(); });
+}
+
+grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerContext* context, const char* method,
+                                                       std::function<absl::Status(const CallCancellation&)> work) {
   const absl::Time start = absl::Now();
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const uint64_t request_id = next_request_id_.fetch_add(1);
   const bool queued = workers_.TrySubmit([this, context, reactor, method, request_id, start, work = std::move(work)] {
-    const absl::Status status = context->IsCancelled() ? absl::CancelledError("the client cancelled the call") : work();
+    absl::Status status;
+    const char* stopped_by = "none";
+    {
+      // Watches the call only while its work runs; gone (its thread joined) before the call is finished.
+      CallCancellation call(context, &shutting_down_);
+      status = call.Explain(context->IsCancelled() || shutting_down_.load()
+                                ? absl::CancelledError("the call ended before its work started")
+                                : work(call));
+      if (absl::IsCancelled(status) || absl::IsDeadlineExceeded(status) || absl::IsUnavailable(status)) {
+        stopped_by = CallCancellation::CauseName(call.cause());
+      }
+    }
     metrics_.CountCall(method, status.ok());
     Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
         {{"method", method},
          {"request_id", absl::StrCat(request_id)},
          {"peer", context->peer()},
          {"code", absl::StatusCodeToString(status.code())},
+         {"stopped_by", stopped_by},
          {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
          {"error", std::string(status.message())}});
     reactor->Finish(ToGrpcStatus(status));
@@ -254,6 +272,13 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
   const auto scenes = scenes_.List();
   response->set_scenes_loaded(static_cast<uint32_t>(scenes.size()));
   response->set_scene_memory_bytes(scenes_.memory_bytes());
+  const PlannerMemory::Stats planners = planner_memory_.stats();
+  response->set_planner_memory_bytes(planners.idle_bytes + planners.in_use_bytes);
+  response->set_planner_memory_budget_bytes(planners.budget_bytes);
+  response->set_planners_idle(planners.idle);
+  response->set_planners_in_use(planners.in_use);
+  response->set_planners_evicted(planners.evicted);
+  response->set_planner_bytes_evicted(planners.evicted_bytes);
   response->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - started_));
   response->set_log_lines_dropped(LogLinesDropped());
   return Answer(context, "GetStats", absl::OkStatus(), start);

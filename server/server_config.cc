@@ -179,6 +179,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 1 << 20, 1ull << 50, &c.scene_memory_budget_bytes);
        }},
+      {"--planner-memory-budget-bytes", "SGPLAN_PLANNER_MEMORY_BUDGET_BYTES", "N",
+       "memory for mission planners (distance fields, h_LTL tables); idle ones beyond it are freed, least recently "
+       "used first (default 2 GiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.planner_memory_budget_bytes);
+       }},
       {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
        "threads for scene imports, compiles, renders and LLM calls (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},

@@ -3,7 +3,9 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cstdlib>
 #include <memory>
+#include <thread>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -11,6 +13,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "grpc/health/v1/health.pb.h"
@@ -55,6 +58,37 @@ void ReloadTokens(const ServerConfig& config, TokenAuthenticatorSource* source) 
 }
 
 constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
+// From the signal to the exit: the promised 2 s, less a margin for the log and the process's teardown.
+constexpr absl::Duration kShutdownLimit = absl::Milliseconds(1850);
+
+// Holds the 2 s promise against work that does not stop when told (every offloaded call's stop is raised at
+// shutdown, but a call blocked where nothing polls would keep Wait() or the worker pool's join from returning):
+// armed at the signal, it ends the process at kShutdownLimit, saying so, unless shutdown has finished by then.
+class ShutdownWatchdog {
+ public:
+  ShutdownWatchdog() = default;
+  ~ShutdownWatchdog() {
+    finished_.Notify();
+    if (thread_.joinable()) thread_.join();
+  }
+  ShutdownWatchdog(const ShutdownWatchdog&) = delete;
+  ShutdownWatchdog& operator=(const ShutdownWatchdog&) = delete;
+
+  void Arm() {
+    thread_ = std::thread([this] {
+      if (finished_.WaitForNotificationWithTimeout(kShutdownLimit)) return;
+      Log(LogLevel::kError, "stopped with work still running",
+          {{"limit_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownLimit))},
+           {"reason", "a call did not stop when told to; exiting without waiting for it"}});
+      FlushLog(absl::Milliseconds(100));
+      std::_Exit(0);
+    });
+  }
+
+ private:
+  absl::Notification finished_;
+  std::thread thread_;
+};
 
 }  // namespace
 
@@ -88,6 +122,7 @@ absl::Status RunServer(const ServerConfig& config) {
                                " key=", config.llm.api_key.empty() ? "none" : "set",
                                " cache=", llm->cache() != nullptr ? llm->cache()->Describe() : "none");
   }
+  ShutdownWatchdog watchdog;  // before the service: still armed while the service (and its workers) wind down
   ScenePlannerService service(config, std::move(llm));
   grpc::ServerBuilder builder;
   int selected_port = 0;
@@ -118,6 +153,7 @@ absl::Status RunServer(const ServerConfig& config) {
   Log(LogLevel::kInfo, "shutting down",
       {{"signal", received == SIGINT ? "SIGINT" : "SIGTERM"},
        {"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
+  watchdog.Arm();
   server->GetHealthCheckService()->SetServingStatus(false);
   service.CancelAll();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));

@@ -24,3 +24,6 @@ add_dependencies(security_test sgplan-server sgplan)
 sgplan_add_test(limits_test integration SOURCES limits_test.cc
   LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_service_test_support)
 add_dependencies(limits_test sgplan-server sgplan)
+sgplan_add_test(offload_stop_test integration SOURCES offload_stop_test.cc
+  LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+add_dependencies(offload_stop_test sgplan-server)

@@ -1,0 +1,131 @@
+#include "server/planner_memory.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "server/log.h"
+
+namespace sgplan::server {
+
+PlannerMemory::InUse& PlannerMemory::InUse::operator=(InUse&& other) noexcept {
+  if (this != &other) {
+    Reset();
+    memory_ = std::exchange(other.memory_, nullptr);
+    bytes_ = std::exchange(other.bytes_, 0);
+  }
+  return *this;
+}
+
+void PlannerMemory::InUse::Reset() {
+  if (memory_ == nullptr) return;
+  absl::MutexLock lock(&memory_->mutex_);
+  memory_->in_use_--;
+  memory_->in_use_bytes_ -= bytes_;
+  memory_ = nullptr;
+  bytes_ = 0;
+}
+
+PlannerMemory::InUse PlannerMemory::CountInUse(uint64_t bytes) {
+  absl::MutexLock lock(&mutex_);
+  in_use_++;
+  in_use_bytes_ += bytes;
+  return InUse(this, bytes);
+}
+
+void PlannerMemory::AddIdle(InUse in_use, std::weak_ptr<IdlePlannerHolder> holder, uint64_t id, std::string owner) {
+  absl::MutexLock lock(&mutex_);
+  const uint64_t bytes = in_use.bytes_;
+  if (in_use.memory_ == this) {  // its count moves from in use to idle
+    in_use_--;
+    in_use_bytes_ -= bytes;
+    in_use.memory_ = nullptr;
+  }
+  idle_[id] = IdleEntry{std::move(holder), bytes, ++clock_, std::move(owner)};
+  idle_bytes_ += bytes;
+}
+
+bool PlannerMemory::Reuse(uint64_t id, InUse* in_use) {
+  uint64_t bytes = 0;
+  {
+    absl::MutexLock lock(&mutex_);
+    auto it = idle_.find(id);
+    if (it == idle_.end()) return false;
+    bytes = it->second.bytes;
+    idle_bytes_ -= bytes;
+    idle_.erase(it);
+    in_use_++;
+    in_use_bytes_ += bytes;
+  }
+  *in_use = InUse(this, bytes);  // outside the lock: resetting what *in_use held takes it
+  return true;
+}
+
+void PlannerMemory::Forget(uint64_t id) {
+  absl::MutexLock lock(&mutex_);
+  auto it = idle_.find(id);
+  if (it == idle_.end()) return;
+  idle_bytes_ -= it->second.bytes;
+  idle_.erase(it);
+}
+
+uint64_t PlannerMemory::NextId() {
+  absl::MutexLock lock(&mutex_);
+  return next_id_++;
+}
+
+std::vector<PlannerMemory::Victim> PlannerMemory::TakeVictimsOverBudget() {
+  std::vector<Victim> victims;
+  while (idle_bytes_ + in_use_bytes_ > budget_bytes_ && !idle_.empty()) {
+    auto oldest = idle_.begin();
+    for (auto it = idle_.begin(); it != idle_.end(); ++it) {
+      if (it->second.last_use < oldest->second.last_use) oldest = it;
+    }
+    idle_bytes_ -= oldest->second.bytes;
+    evicted_++;
+    evicted_bytes_ += oldest->second.bytes;
+    victims.push_back({oldest->first, std::move(oldest->second)});
+    idle_.erase(oldest);
+  }
+  return victims;
+}
+
+void PlannerMemory::Enforce() {
+  std::vector<Victim> victims;
+  {
+    absl::MutexLock lock(&mutex_);
+    victims = TakeVictimsOverBudget();
+  }
+  for (Victim& victim : victims) {
+    std::shared_ptr<IdlePlannerHolder> holder = victim.entry.holder.lock();
+    const bool freed = holder != nullptr && holder->FreeIdle(victim.id);
+    const Stats now = stats();
+    if (!freed) {  // taken for a plan (now counted in use) or dropped meanwhile: not an eviction after all
+      absl::MutexLock lock(&mutex_);
+      evicted_--;
+      evicted_bytes_ -= victim.entry.bytes;
+      continue;
+    }
+    Log(LogLevel::kInfo, "planner evicted",
+        {{"mission", victim.entry.owner},
+         {"bytes", absl::StrCat(victim.entry.bytes)},
+         {"idle_bytes", absl::StrCat(now.idle_bytes)},
+         {"in_use_bytes", absl::StrCat(now.in_use_bytes)},
+         {"budget_bytes", absl::StrCat(budget_bytes_)},
+         {"evicted", absl::StrCat(now.evicted)}});
+  }
+}
+
+PlannerMemory::Stats PlannerMemory::stats() const {
+  absl::MutexLock lock(&mutex_);
+  Stats s;
+  s.budget_bytes = budget_bytes_;
+  s.idle = static_cast<uint32_t>(idle_.size());
+  s.in_use = in_use_;
+  s.idle_bytes = idle_bytes_;
+  s.in_use_bytes = in_use_bytes_;
+  s.evicted = evicted_;
+  s.evicted_bytes = evicted_bytes_;
+  return s;
+}
+
+}  // namespace sgplan::server
