@@ -27,3 +27,6 @@ add_dependencies(limits_test sgplan-server sgplan)
 sgplan_add_test(offload_stop_test integration SOURCES offload_stop_test.cc
   LIBS sgplan_service_test_support sgplan::core GTest::gmock)
 add_dependencies(offload_stop_test sgplan-server)
+sgplan_add_test(planner_eviction_test integration SOURCES planner_eviction_test.cc
+  LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+add_dependencies(planner_eviction_test sgplan-server)
