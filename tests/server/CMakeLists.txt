@@ -30,3 +30,4 @@ add_dependencies(offload_stop_test sgplan-server)
 sgplan_add_test(planner_eviction_test integration SOURCES planner_eviction_test.cc
   LIBS sgplan_service_test_support sgplan::core GTest::gmock)
 add_dependencies(planner_eviction_test sgplan-server)
+sgplan_add_test(planner_memory_test unit SOURCES planner_memory_test.cc LIBS sgplan::server)

@@ -42,8 +42,18 @@ using std::chrono::milliseconds;
 
 const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 constexpr char kDemoFormula[] = "F(enter(room_20) & F reach(object_32))";
-// Where a crash means std::bad_alloc, not swapping: as in the probes of hostile requests.
+// Where a crash means std::bad_alloc, not swapping: as in the probes of hostile requests. Not under the
+// sanitizers, whose shadow memory reserves far more address space; their slowdown stretches the time bounds.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
 constexpr char kAddressSpaceCap[] = "--as=8589934592";
+constexpr double kSlowdown = kSanitized ? 5.0 : 1.0;
+
+// A time bound in seconds, stretched under the sanitizers.
+double Bound(double seconds) { return seconds * kSlowdown; }
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -100,10 +110,12 @@ class OffloadStopTest : public ::testing::Test {
 
   // A server with two workers under the address-space cap, the demo loaded and its mission compiled.
   static ServerProcess* StartServer(std::vector<std::string> extra) {
-    // --listen given here: ServerProcess would put its own right after the binary, i.e. prlimit's options.
-    std::vector<std::string> args = {kAddressSpaceCap, kServer, "--listen", "127.0.0.1:0", "--worker-threads", "2"};
+    // --listen given here: ServerProcess would put its own right after the binary, i.e. among prlimit's options.
+    std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--worker-threads", "2"};
     args.insert(args.end(), extra.begin(), extra.end());
-    auto* server = new ServerProcess("/usr/bin/prlimit", args);
+    std::vector<std::string> capped = {kAddressSpaceCap, kServer};
+    capped.insert(capped.end(), args.begin(), args.end());
+    auto* server = kSanitized ? new ServerProcess(kServer, args) : new ServerProcess("/usr/bin/prlimit", capped);
     if (!server->Start()) {
       ADD_FAILURE() << server->output();
       delete server;
@@ -143,7 +155,7 @@ class OffloadStopTest : public ::testing::Test {
     }
     for (auto& c : calls) c.join();
     EXPECT_EQ(ok.load(), 2) << what;
-    EXPECT_LT(Seconds(Clock::now() - start), 0.5) << what << ": a worker was still busy";
+    EXPECT_LT(Seconds(Clock::now() - start), Bound(0.5)) << what << ": a worker was still busy";
   }
 
   void ExpectDemoPlansOptimally(const std::string& what) {
@@ -184,10 +196,10 @@ TEST_F(OffloadStopTest, HeavyCompileEndsAtItsDeadlineAndFreesItsWorker) {
   const auto start = Clock::now();
   const grpc::Status status = Compile(*stub_, "heavy", *heavy_formula_, milliseconds(1000));
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
-  EXPECT_LT(Seconds(Clock::now() - start), 1.5);
+  EXPECT_LT(Seconds(Clock::now() - start), 1.0 + Bound(0.5));
   // Nothing goes on computing for nobody: the server is idle right after.
   std::this_thread::sleep_for(milliseconds(200));
-  EXPECT_LT(CpuSecondsOver(milliseconds(1000)), 0.2);
+  EXPECT_LT(CpuSecondsOver(milliseconds(1000)), Bound(0.2));
   ExpectWorkersFree(*stub_, "after a deadline");
   EXPECT_THAT(server_->output(), HasSubstr("method=CompileMission"));
   EXPECT_THAT(server_->output(), HasSubstr("stopped_by=deadline"));
@@ -206,7 +218,7 @@ TEST_F(OffloadStopTest, HeavyCompileStopsWhenTheClientCancels) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
   // The server's side of the cancellation: its stop reaches the construction within tens of milliseconds.
   std::this_thread::sleep_for(milliseconds(200));
-  EXPECT_LT(CpuSecondsOver(milliseconds(1000)), 0.2);
+  EXPECT_LT(CpuSecondsOver(milliseconds(1000)), Bound(0.2));
   ExpectWorkersFree(*stub_, "after a cancellation");
   EXPECT_THAT(server_->output(), HasSubstr("stopped_by=cancelled"));
   ExpectDemoPlansOptimally("after a cancellation");
@@ -227,7 +239,7 @@ TEST_F(OffloadStopTest, EightHeavyCallsFreeEveryWorkerWithinASecondOfTheirDeadli
   for (auto& c : calls) c.join();
   for (int i = 0; i < kCalls; ++i) EXPECT_EQ(codes[i], grpc::StatusCode::DEADLINE_EXCEEDED) << "call " << i;
   ExpectWorkersFree(*stub_, "after eight deadlines");
-  EXPECT_LT(Seconds(Clock::now() - start), Seconds(deadline) + 1.0) << "the workers were not free within 1 s";
+  EXPECT_LT(Seconds(Clock::now() - start), Seconds(deadline) + Bound(1.0)) << "the workers were not free within 1 s";
   // LoadScene too (it shares the workers).
   v1::LoadSceneRequest load;
   load.set_scene_id("demo-again");
@@ -236,7 +248,7 @@ TEST_F(OffloadStopTest, EightHeavyCallsFreeEveryWorkerWithinASecondOfTheirDeadli
   const auto load_start = Clock::now();
   const grpc::Status loaded = stub_->LoadScene(ContextWithTimeout(std::chrono::seconds(5)).get(), load, &info);
   EXPECT_TRUE(loaded.ok()) << loaded.error_message();
-  EXPECT_LT(Seconds(Clock::now() - load_start), 1.0);
+  EXPECT_LT(Seconds(Clock::now() - load_start), Bound(1.0));
   ExpectDemoPlansOptimally("after eight deadlines");
 }
 
@@ -253,7 +265,7 @@ TEST_F(OffloadStopTest, HeavyReferenceHoaIsImportedWellWithinItsDeadline) {
       stub_->GenerateGuidance(ContextWithTimeout(std::chrono::seconds(10)).get(), request, &guidance);
   // Its propositions are not the mission's: refused once read, which takes well under a second now.
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
-  EXPECT_LT(Seconds(Clock::now() - start), 2.0);
+  EXPECT_LT(Seconds(Clock::now() - start), Bound(2.0));
   ExpectDemoPlansOptimally("after a heavy HOA");
 }
 
@@ -265,7 +277,7 @@ TEST_F(OffloadStopTest, StateLimitRefusesTheAutomatonWhileItIsBuilt) {
   const grpc::Status status = Compile(*stub, "heavy", *heavy_formula_, std::chrono::seconds(30));
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
   EXPECT_THAT(status.error_message(), HasSubstr("--max-automaton-states 1000"));
-  EXPECT_LT(Seconds(Clock::now() - start), 1.0);  // refused at 1001 states, not after 2^20
+  EXPECT_LT(Seconds(Clock::now() - start), Bound(1.0));  // refused at 1001 states, not after 2^20
 }
 
 TEST_F(OffloadStopTest, SigtermWithHeavyWorkInFlightExitsWithinTwoSeconds) {

@@ -33,6 +33,13 @@ using ::sgplan::testing::TempDir;
 using ::testing::HasSubstr;
 
 const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
+// The sanitizers' shadow memory and ASan's quarantine of freed blocks make the resident size say nothing of
+// what the server holds; the accounted figures still do.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
 constexpr uint64_t kBudget = uint64_t{64} << 20;
 constexpr int kMissions = 12;
 
@@ -56,10 +63,12 @@ class PlannerEvictionTest : public ::testing::Test {
     ASSERT_TRUE(scene::WriteSceneFile(*scene, root_.path() + "/scene.pb").ok());
     for (scene::EntityIndex object : scene->objects()) object_ids_.push_back(scene->entity(object).id);
     ASSERT_GE(object_ids_.size(), static_cast<size_t>(kMissions));
-    server_ = std::make_unique<ServerProcess>(
-        "/usr/bin/prlimit",
-        std::vector<std::string>{"--as=8589934592", kServer, "--listen", "127.0.0.1:0", "--data-root", root_.path(),
-                                 "--planner-memory-budget-bytes", absl::StrCat(budget)});
+    std::vector<std::string> args = {
+        "--listen", "127.0.0.1:0", "--data-root", root_.path(), "--planner-memory-budget-bytes", absl::StrCat(budget)};
+    std::vector<std::string> capped = {"--as=8589934592", kServer};  // 8 GiB: a runaway is bad_alloc, not swap
+    capped.insert(capped.end(), args.begin(), args.end());
+    server_ = kSanitized ? std::make_unique<ServerProcess>(kServer, args)
+                         : std::make_unique<ServerProcess>("/usr/bin/prlimit", capped);
     ASSERT_TRUE(server_->Start()) << server_->output();
     stub_ = NewPlannerStub(server_->address());
     v1::LoadSceneRequest load;
@@ -131,8 +140,10 @@ TEST_F(PlannerEvictionTest, ManyMissionsStayWithinTheBudgetAndEvictedOnesPlanThe
   EXPECT_GE(stats.planner_bytes_evicted(), stats.planners_evicted() * one_planner / 2);
   // Kept planners grow it by at most the budget; the rest is the missions' own tables and allocator slack —
   // far from the kMissions planners it kept before.
-  EXPECT_LT(growth, static_cast<int64_t>(kBudget + one_planner * kMissions / 3))
-      << "one planner " << one_planner << " bytes; resident growth " << growth;
+  if (!kSanitized) {
+    EXPECT_LT(growth, static_cast<int64_t>(kBudget + one_planner * kMissions / 3))
+        << "one planner " << one_planner << " bytes; resident growth " << growth;
+  }
   EXPECT_THAT(server_->output(), HasSubstr("msg=\"planner evicted\""));
   // Mission 0's planner went first; planning it again rebuilds it, to the same optimum.
   EXPECT_EQ(PlanToOptimum(0), optimum[0]);
