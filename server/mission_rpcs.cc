@@ -20,6 +20,9 @@ namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxFormulaBytes = 64 * 1024;
 
+// The call's stop fired (its deadline or cancellation), as opposed to an error of the mission.
+bool IsStop(const absl::Status& status) { return absl::IsCancelled(status) || absl::IsDeadlineExceeded(status); }
+
 absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
 }
@@ -104,13 +107,15 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   reply.set_co_safe(ltl::IsSyntacticallyCoSafe(store, *formula));
   if (!mission->labeling.label_mask.empty()) {
     absl::StatusOr<std::vector<ltl::RemainingMission>> remaining =
-        ltl::ComputeRemainingMissions(mission->dfa, mission->labeling.label_mask);
+        ltl::ComputeRemainingMissions(mission->dfa, mission->labeling.label_mask, nullptr, spec.stop);
+    if (IsStop(remaining.status())) return remaining.status();
     if (remaining.ok()) {
       for (const ltl::RemainingMission& r : *remaining) reply.add_remaining_mission(r.text);
     }
   }
   if (full_alphabet) {
-    absl::StatusOr<std::string> hoa = ltl::WriteHoa(mission->dfa, mission->mission_id);
+    absl::StatusOr<std::string> hoa = ltl::WriteHoa(mission->dfa, mission->mission_id, spec.stop);
+    if (IsStop(hoa.status())) return hoa.status();
     if (hoa.ok()) reply.set_automaton_hoa(*hoa);
   }
   return mission;

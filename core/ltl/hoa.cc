@@ -464,7 +464,7 @@ absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source, c
   return Parser(*std::move(tokens), reader, stop).Parse();
 }
 
-absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name) {
+absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name, const common::Interrupt* stop) {
   if (dfa.propositions().size() > kMaxFullAlphabetPropositions) {
     return absl::InvalidArgumentError(absl::StrCat("HOA export needs at most ", kMaxFullAlphabetPropositions,
                                                    " propositions; the automaton has ", dfa.propositions().size()));
@@ -479,6 +479,9 @@ absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name) {
                    "/* finite-word reading: a word is accepted when its run ends in a {0} state */\n"
                    "--BODY--\n");
   for (uint32_t q = 0; q < dfa.num_states(); ++q) {
+    if (stop != nullptr && stop->Stopped()) {
+      return stop->ToStatus(absl::StrCat(q, " of ", dfa.num_states(), " states"), "HOA export");
+    }
     absl::StrAppend(&out, "State: ", q, dfa.is_accepting(q) ? " {0}" : "", "\n");
     for (uint32_t t : Successors(dfa, q)) absl::StrAppend(&out, "[", TransitionLabel(dfa, q, t, true), "] ", t, "\n");
   }

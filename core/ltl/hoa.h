@@ -22,8 +22,9 @@ namespace sgplan::ltl {
 absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source, const common::Interrupt* stop = nullptr);
 
 // `properties: deterministic complete`, `Acceptance: 1 Inf(0)`, state-based `{0}` marks; labels are compact
-// cube covers over the AP indices. Errors for more than kMaxFullAlphabetPropositions propositions.
-absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name);
+// cube covers over the AP indices. Errors for more than kMaxFullAlphabetPropositions propositions; `stop` (may be
+// null) is checked before each state.
+absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name, const common::Interrupt* stop = nullptr);
 
 }  // namespace sgplan::ltl
 

@@ -6,6 +6,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/interrupt.h"
 
 namespace sgplan::ltl {
 
@@ -33,7 +34,13 @@ std::string DescribeWord(const std::vector<std::string>& propositions, absl::Spa
 
 absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa& dfa,
                                                                        absl::Span<const uint64_t> letters,
-                                                                       const LetterStepCost& cost) {
+                                                                       const LetterStepCost& cost,
+                                                                       const common::Interrupt* stop) {
+  uint32_t poll = 0;
+  auto stopped = [&] { return stop != nullptr && stop->Poll(poll); };
+  auto stop_status = [&] {
+    return stop->ToStatus(absl::StrCat(dfa.num_states(), " automaton states"), "the remaining missions' search");
+  };
   if (letters.empty()) return absl::InvalidArgumentError("remaining mission: the letter list is empty");
   const size_t n = dfa.num_states();
   const size_t L = letters.size();
@@ -80,6 +87,7 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
     for (size_t p = 0; p < P; ++p) dist[q * P + p] = 0, queue.push({0.0, q * P + p});
   }
   while (!queue.empty()) {
+    if (stopped()) return stop_status();
     const auto [d, node] = queue.top();
     queue.pop();
     if (d > dist[node]) continue;
@@ -99,6 +107,7 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
   }
   std::vector<RemainingMission> out(n);
   for (size_t q = 0; q < n; ++q) {
+    if (stopped()) return stop_status();
     RemainingMission& r = out[q];
     size_t node = q * P + L;
     r.cost = dist[node];

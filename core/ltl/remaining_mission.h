@@ -32,10 +32,12 @@ struct RemainingMission {
 };
 
 // One entry per state of `dfa`. `letters` are the masks that can occur (non-empty); cost nullptr = 1 per letter.
-// Errors on an empty letter list or a negative cost.
+// Errors on an empty letter list or a negative cost; `stop` (may be null) is polled through the search: its
+// CancelledError / DeadlineExceededError once it fires.
 absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa& dfa,
                                                                        absl::Span<const uint64_t> letters,
-                                                                       const LetterStepCost& cost = nullptr);
+                                                                       const LetterStepCost& cost = nullptr,
+                                                                       const common::Interrupt* stop = nullptr);
 
 // "enter room_13" / "reach object_43 and enter room_2" / "move on" (no proposition true) for one mask.
 std::string DescribeLetter(const std::vector<std::string>& propositions, uint64_t mask);

@@ -16,6 +16,7 @@
 #include "core/ltl/dfa.h"
 #include "core/ltl/hoa.h"
 #include "core/ltl/ltlf_to_dfa.h"
+#include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
 
 namespace sgplan::ltl {
@@ -88,9 +89,9 @@ TEST(DfaConstructionInterrupt, StateLimitRefusesDuringConstruction) {
 }
 
 TEST(DfaConstructionInterrupt, TableLimitRefusesAFullAlphabetTooWideForItsStates) {
-  // 16 propositions: 2^16 letters per state, so 2^20 entries are 16 states (the formula has 2^16).
+  // 16 propositions: 2^16 letters per state, so 2^18 entries are 4 states (the formula has 2^16).
   DfaBuildOptions options;
-  options.max_table_entries = size_t{1} << 20;
+  options.max_table_entries = size_t{1} << 18;
   const Built built = Build(EveryOneEventually(16), DfaAlphabet::Full(), options);
   ASSERT_TRUE(absl::IsResourceExhausted(built.dfa.status())) << built.dfa.status();
   EXPECT_THAT(built.dfa.status().message(), HasSubstr("transition table"));
@@ -133,6 +134,22 @@ TEST(DfaConstructionInterrupt, PollingLeavesTheAutomatonUnchanged) {
   ASSERT_TRUE(polled.dfa.ok() && plain.dfa.ok());
   EXPECT_EQ(polled.dfa->num_states(), 256u + 1);  // every subset of the 8 still to come, and the listed sink
   EXPECT_EQ(polled.dfa->num_states(), plain.dfa->num_states());
+}
+
+TEST(DfaConstructionInterrupt, RemainingMissionsAndHoaExportStopWhenCancelled) {
+  // 2^8 states x 2^8 letters: the search has 2^16 (state, previous letter) nodes to pop.
+  const Built built = Build(EveryOneEventually(8), DfaAlphabet::Full(), DfaBuildOptions{});
+  ASSERT_TRUE(built.dfa.ok()) << built.dfa.status();
+  std::vector<uint64_t> letters;
+  for (uint64_t m = 0; m < 256; ++m) letters.push_back(m);
+  std::atomic<bool> cancel{true};
+  const common::Interrupt stop(&cancel, 0);
+  EXPECT_TRUE(absl::IsCancelled(ComputeRemainingMissions(*built.dfa, letters, nullptr, &stop).status()));
+  EXPECT_TRUE(absl::IsCancelled(WriteHoa(*built.dfa, "eight", &stop).status()));
+  // Not stopped: both complete as without a stop.
+  const common::Interrupt idle(nullptr, 3600);
+  EXPECT_TRUE(ComputeRemainingMissions(*built.dfa, letters, nullptr, &idle).ok());
+  EXPECT_EQ(*WriteHoa(*built.dfa, "eight", &idle), *WriteHoa(*built.dfa, "eight"));
 }
 
 // 16 APs, `edges` edges from state 0 back to itself, each labelled by a conjunction of `terms` literals (all
