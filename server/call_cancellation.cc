@@ -61,7 +61,7 @@ const char* CallCancellation::CauseName(Cause cause) {
     case Cause::kNone:
       break;
   }
-  return "ok";
+  return "none";
 }
 
 absl::Status CallCancellation::Explain(const absl::Status& status) const {

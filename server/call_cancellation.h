@@ -33,7 +33,7 @@ class CallCancellation {
   enum class Cause { kNone, kDeadline, kClient, kShutdown };
   // What has stopped the call so far (kNone while it runs on).
   Cause cause() const;
-  // For the log: "ok" / "deadline" / "cancelled" / "shutdown".
+  // For the log: "none" / "deadline" / "cancelled" / "shutdown".
   static const char* CauseName(Cause cause);
   // A CANCELLED or DEADLINE_EXCEEDED result of stopped work says what stopped it: DEADLINE_EXCEEDED for the
   // deadline (what the client sees anyway), CANCELLED for the client, UNAVAILABLE for the server's shutdown.

@@ -50,9 +50,21 @@ PlannerPool::~PlannerPool() {
   taken = idle_->TakeAll(memory_);
 }
 
-void PlannerPool::Attach(PlannerMemory* memory, std::string owner) {
+void PlannerPool::Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes) {
   memory_ = memory;
   owner_ = std::move(owner);
+  if (memory_ != nullptr) {
+    mission_tables_ = memory_->CountMission(mission_bytes);
+    memory_->Enforce();  // idle planners make room for the new mission
+  }
+}
+
+uint64_t MissionEntry::TablesBytes() const {
+  uint64_t bytes = labeling.node_label.capacity() * 4 + labeling.label_mask.capacity() * 8 +
+                   labeling.label_node_offsets.capacity() * 4 + labeling.label_nodes.capacity() * 4;
+  for (const auto& nodes : labeling.proposition_nodes) bytes += nodes.capacity() * 4;
+  bytes += uint64_t{dfa.num_states()} * dfa.num_letters() * 4 + dfa.num_states() * 4;
+  return bytes + reply.SpaceUsedLong();
 }
 
 absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission,
@@ -118,7 +130,7 @@ std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
 }
 
 void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
-  mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id));
+  mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id), mission->TablesBytes());
   absl::MutexLock lock(&mutex_);
   missions_[mission->mission_id] = std::move(mission);
 }

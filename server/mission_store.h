@@ -40,9 +40,10 @@ class PlannerPool {
   PlannerPool(const PlannerPool&) = delete;
   PlannerPool& operator=(const PlannerPool&) = delete;
 
-  // Accounts the planners in `memory` (null: unaccounted, the default); `owner` ("scene/mission") names them
-  // in the log. Before the first Acquire.
-  void Attach(PlannerMemory* memory, std::string owner);
+  // Accounts the planners in `memory` (null: unaccounted, the default), and the mission's own tables of
+  // `mission_bytes` for as long as the pool lives; `owner` ("scene/mission") names them in the log. Before the
+  // first Acquire.
+  void Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes);
   // An idle planner, or a new one built for (scene, mission) with the current guidance. Building stops with
   // CancelledError when *cancel (may be null) turns true, DeadlineExceededError after time_limit_s (0 = none);
   // nothing half-built is kept, so the next call builds again. A stopped or failed build is left in *unfinished
@@ -60,6 +61,7 @@ class PlannerPool {
   std::shared_ptr<Idle> idle_;  // shared (weakly) with the PlannerMemory, which frees from it
   PlannerMemory* memory_ = nullptr;
   std::string owner_;
+  PlannerMemory::InUse mission_tables_;
 };
 
 struct MissionEntry {
@@ -69,6 +71,9 @@ struct MissionEntry {
   scene::Labeling labeling;
   sgplan::v1::Mission reply;  // what CompileMission / TranslateMission answered
   mutable PlannerPool planners;
+
+  // The labeling, automaton and reply (what the mission keeps besides its planners).
+  uint64_t TablesBytes() const;
 };
 
 // What to compile: a formula text in a syntax, with aliases; `field` names it in errors.

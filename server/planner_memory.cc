@@ -12,6 +12,7 @@ PlannerMemory::InUse& PlannerMemory::InUse::operator=(InUse&& other) noexcept {
     Reset();
     memory_ = std::exchange(other.memory_, nullptr);
     bytes_ = std::exchange(other.bytes_, 0);
+    mission_ = other.mission_;
   }
   return *this;
 }
@@ -19,8 +20,13 @@ PlannerMemory::InUse& PlannerMemory::InUse::operator=(InUse&& other) noexcept {
 void PlannerMemory::InUse::Reset() {
   if (memory_ == nullptr) return;
   absl::MutexLock lock(&memory_->mutex_);
-  memory_->in_use_--;
-  memory_->in_use_bytes_ -= bytes_;
+  if (mission_) {
+    memory_->missions_--;
+    memory_->mission_bytes_ -= bytes_;
+  } else {
+    memory_->in_use_--;
+    memory_->in_use_bytes_ -= bytes_;
+  }
   memory_ = nullptr;
   bytes_ = 0;
 }
@@ -32,10 +38,17 @@ PlannerMemory::InUse PlannerMemory::CountInUse(uint64_t bytes) {
   return InUse(this, bytes);
 }
 
+PlannerMemory::InUse PlannerMemory::CountMission(uint64_t bytes) {
+  absl::MutexLock lock(&mutex_);
+  missions_++;
+  mission_bytes_ += bytes;
+  return InUse(this, bytes, /*mission=*/true);
+}
+
 void PlannerMemory::AddIdle(InUse in_use, std::weak_ptr<IdlePlannerHolder> holder, uint64_t id, std::string owner) {
   absl::MutexLock lock(&mutex_);
   const uint64_t bytes = in_use.bytes_;
-  if (in_use.memory_ == this) {  // its count moves from in use to idle
+  if (in_use.memory_ == this && !in_use.mission_) {  // its count moves from in use to idle
     in_use_--;
     in_use_bytes_ -= bytes;
     in_use.memory_ = nullptr;
@@ -75,7 +88,7 @@ uint64_t PlannerMemory::NextId() {
 
 std::vector<PlannerMemory::Victim> PlannerMemory::TakeVictimsOverBudget() {
   std::vector<Victim> victims;
-  while (idle_bytes_ + in_use_bytes_ > budget_bytes_ && !idle_.empty()) {
+  while (idle_bytes_ + in_use_bytes_ + mission_bytes_ > budget_bytes_ && !idle_.empty()) {
     auto oldest = idle_.begin();
     for (auto it = idle_.begin(); it != idle_.end(); ++it) {
       if (it->second.last_use < oldest->second.last_use) oldest = it;
@@ -125,6 +138,8 @@ PlannerMemory::Stats PlannerMemory::stats() const {
   s.in_use_bytes = in_use_bytes_;
   s.evicted = evicted_;
   s.evicted_bytes = evicted_bytes_;
+  s.missions = missions_;
+  s.mission_bytes = mission_bytes_;
   return s;
 }
 

@@ -279,6 +279,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
   response->set_planners_in_use(planners.in_use);
   response->set_planners_evicted(planners.evicted);
   response->set_planner_bytes_evicted(planners.evicted_bytes);
+  response->set_missions_compiled(planners.missions);
+  response->set_mission_memory_bytes(planners.mission_bytes);
   response->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - started_));
   response->set_log_lines_dropped(LogLinesDropped());
   return Answer(context, "GetStats", absl::OkStatus(), start);

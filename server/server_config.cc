@@ -180,8 +180,8 @@ const std::vector<Option>& Options() {
          return ParseCount<uint64_t>(v, 1 << 20, 1ull << 50, &c.scene_memory_budget_bytes);
        }},
       {"--planner-memory-budget-bytes", "SGPLAN_PLANNER_MEMORY_BUDGET_BYTES", "N",
-       "memory for mission planners (distance fields, h_LTL tables); idle ones beyond it are freed, least recently "
-       "used first (default 2 GiB)",
+       "memory for compiled missions and their planners (distance fields, h_LTL tables); idle planners beyond it "
+       "are freed, least recently used first (default 2 GiB)",
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.planner_memory_budget_bytes);
        }},

@@ -27,8 +27,8 @@ struct ServerConfig {
   double max_plan_seconds = 600;                    // cap on PlanRequest.time_limit_s (0 there = this cap)
   std::string state_dir;                            // LLM cache and other persistent state; "" = none
   uint64_t scene_memory_budget_bytes = 8ull << 30;  // loaded scenes beyond it are evicted, least recently used first
-  // Mission planners (distance fields, h_LTL tables) of every mission: idle ones beyond it are freed, least
-  // recently used first; planners in use count but are never freed.
+  // Compiled missions' tables and their planners (distance fields, h_LTL tables): idle planners beyond it are
+  // freed, least recently used first; mission tables and planners in use count but are never freed.
   uint64_t planner_memory_budget_bytes = 2ull << 30;
   uint32_t worker_threads = 4;  // threads for scene imports, compiles, renders and LLM calls
   // glibc malloc arenas (M_ARENA_MAX), set before any thread starts; 0 = glibc's default (8 per core). One arena

@@ -1,8 +1,9 @@
-// Integration: mission planners are bounded by --planner-memory-budget-bytes. A real sgplan-server (under an
-// 8 GiB address-space cap) plans many distinct missions to their optimum on a generated scene: the planner memory
-// GetStats reports stays within the budget after every plan, the server's resident size grows by about the budget
-// (not by a planner per mission), GetStats and the log show the evictions, and an evicted mission plans again to
-// the same optimum. A budget below one planner still lets every plan run (a planner in use is never freed).
+// Integration: missions' planners and tables are bounded by --planner-memory-budget-bytes. A real sgplan-server (under
+// an 8 GiB address-space cap) plans many distinct missions to their optimum on a generated scene: the planner memory
+// and mission tables GetStats reports stay within the budget after every plan, the server's resident size grows by
+// about the budget (not by a planner per mission), GetStats and the log show the evictions, and an evicted mission
+// plans again to the same optimum. A budget below one planner still lets every plan run (a planner in use is never
+// freed).
 #include <unistd.h>
 
 #include <chrono>
@@ -130,7 +131,8 @@ TEST_F(PlannerEvictionTest, ManyMissionsStayWithinTheBudgetAndEvictedOnesPlanThe
     CompileMission(i);
     optimum[i] = PlanToOptimum(i);
     const v1::ServerStats stats = Stats();
-    EXPECT_LE(stats.planner_memory_bytes(), kBudget) << "after mission " << i;
+    EXPECT_LE(stats.planner_memory_bytes() + stats.mission_memory_bytes(), kBudget) << "after mission " << i;
+    EXPECT_EQ(stats.missions_compiled(), static_cast<uint32_t>(i + 1));
     EXPECT_EQ(stats.planners_in_use(), 0u);
   }
   const int64_t growth = ResidentBytes(server_->pid()) - resident_after_first;

@@ -1,5 +1,6 @@
-// PlannerMemory: idle planners over the budget are freed least recently used first, never one in use; a planner
-// taken again before it is freed is counted in use, not evicted; dropped ones stop counting.
+// PlannerMemory: idle planners over the budget are freed least recently used first, never one in use nor a
+// mission's tables (which count); a planner taken again before it is freed is counted in use, not evicted;
+// dropped ones stop counting.
 #include "server/planner_memory.h"
 
 #include <memory>
@@ -83,6 +84,24 @@ TEST(PlannerMemory, PlannerTakenWhileBeingFreedIsNotCountedAsEvicted) {
   EXPECT_EQ(f.memory.stats().evicted, 0u);
   EXPECT_EQ(f.memory.stats().idle_bytes, 0u);
   EXPECT_FALSE(f.memory.Reuse(id, &in_use));  // the plan that took it counts it anew
+}
+
+TEST(PlannerMemory, MissionTablesCountInTheBudgetAndAreNeverFreed) {
+  Fixture f(250);
+  f.BuildAndRelease(100);
+  const uint64_t second = f.BuildAndRelease(100);
+  PlannerMemory::InUse tables = f.memory.CountMission(100);
+  f.memory.Enforce();
+  EXPECT_EQ(f.holder->freed.size(), 1u);  // the older planner made room for the mission's tables
+  PlannerMemory::Stats stats = f.memory.stats();
+  EXPECT_EQ(stats.missions, 1u);
+  EXPECT_EQ(stats.mission_bytes, 100u);
+  EXPECT_EQ(stats.idle_bytes, 100u);
+  EXPECT_TRUE(f.holder->idle.count(second));
+  tables.Reset();
+  stats = f.memory.stats();
+  EXPECT_EQ(stats.missions, 0u);
+  EXPECT_EQ(stats.mission_bytes, 0u);
 }
 
 TEST(PlannerMemory, DroppedPlannersStopCounting) {
