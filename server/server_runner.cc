@@ -62,15 +62,13 @@ constexpr absl::Duration kShutdownGrace = absl::Milliseconds(1500);
 constexpr absl::Duration kShutdownLimit = absl::Milliseconds(1850);
 
 // Holds the 2 s promise against work that does not stop when told (every offloaded call's stop is raised at
-// shutdown, but a call blocked where nothing polls would keep Wait() or the worker pool's join from returning):
-// armed at the signal, it ends the process at kShutdownLimit, saying so, unless shutdown has finished by then.
+// shutdown, but a call blocked where nothing polls would keep Wait() from returning): armed at the signal, it ends
+// the process at kShutdownLimit, saying so, unless disarmed first — once every call has finished, what is left
+// (the LLM cache's flush) has bounds of its own.
 class ShutdownWatchdog {
  public:
   ShutdownWatchdog() = default;
-  ~ShutdownWatchdog() {
-    finished_.Notify();
-    if (thread_.joinable()) thread_.join();
-  }
+  ~ShutdownWatchdog() { Disarm(); }
   ShutdownWatchdog(const ShutdownWatchdog&) = delete;
   ShutdownWatchdog& operator=(const ShutdownWatchdog&) = delete;
 
@@ -83,6 +81,11 @@ class ShutdownWatchdog {
       FlushLog(absl::Milliseconds(100));
       std::_Exit(0);
     });
+  }
+  void Disarm() {
+    if (!thread_.joinable()) return;
+    finished_.Notify();
+    thread_.join();
   }
 
  private:
@@ -122,7 +125,7 @@ absl::Status RunServer(const ServerConfig& config) {
                                " key=", config.llm.api_key.empty() ? "none" : "set",
                                " cache=", llm->cache() != nullptr ? llm->cache()->Describe() : "none");
   }
-  ShutdownWatchdog watchdog;  // before the service: still armed while the service (and its workers) wind down
+  ShutdownWatchdog watchdog;
   ScenePlannerService service(config, std::move(llm));
   grpc::ServerBuilder builder;
   int selected_port = 0;
@@ -158,6 +161,7 @@ absl::Status RunServer(const ServerConfig& config) {
   service.CancelAll();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));
   server->Wait();
+  watchdog.Disarm();  // every call has finished: no work is left on the workers
   Log(LogLevel::kInfo, "stopped");
   return absl::OkStatus();
 }
