@@ -83,7 +83,7 @@ absl::StatusOr<ImportedGuide> ImportReferenceGuide(const scene::SceneGraph& grap
   if (!reference.ok()) return reference.status();
   absl::flat_hash_map<uint32_t, uint32_t> state_map;
   if (!hoa.empty()) {
-    absl::StatusOr<ltl::Dfa> automaton = ltl::ParseHoa(hoa, kHoaField);
+    absl::StatusOr<ltl::Dfa> automaton = ltl::ParseHoa(hoa, kHoaField, interrupt);
     if (!automaton.ok()) return automaton.status();
     absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> mapped = MapStates(*automaton, aliases, mission, interrupt);
     if (!mapped.ok()) return mapped.status();

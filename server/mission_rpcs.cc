@@ -10,6 +10,7 @@
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
 #include "server/enum_fields.h"
+#include "server/call_cancellation.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
@@ -19,6 +20,9 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 constexpr size_t kMaxFormulaBytes = 64 * 1024;
+
+// The call's stop fired (its deadline or cancellation), as opposed to an error of the mission.
+bool IsStop(const absl::Status& status) { return absl::IsCancelled(status) || absl::IsDeadlineExceeded(status); }
 
 absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
@@ -74,11 +78,23 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   mission->labeling = *std::move(labeling);
 
   const bool full_alphabet = mission->propositions.size() <= ltl::kMaxFullAlphabetPropositions;
-  absl::StatusOr<ltl::Dfa> dfa =
-      ltl::BuildDfa(store, *formula, mission->propositions,
-                    full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask));
+  ltl::DfaBuildOptions options;
+  options.max_states = spec.max_states;
+  options.stop = spec.stop;
+  absl::StatusOr<ltl::Dfa> dfa = ltl::BuildDfa(
+      store, *formula, mission->propositions,
+      full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask), options);
+  if (absl::IsResourceExhausted(dfa.status()) && spec.max_states > 0) {
+    return Prefixed(spec.field, absl::ResourceExhaustedError(absl::StrCat(
+                                    dfa.status().message(), " (the server's limit: --max-automaton-states ",
+                                    spec.max_states, ")")));
+  }
   if (!dfa.ok()) return Prefixed(spec.field, dfa.status());
   mission->dfa = *std::move(dfa);
+  // The tables below are linear in the automaton; one more look at the stop before them.
+  if (spec.stop != nullptr && spec.stop->Stopped()) {
+    return spec.stop->ToStatus(absl::StrCat(mission->dfa.num_states(), " automaton states"), "mission compilation");
+  }
 
   v1::Mission& reply = mission->reply;
   const std::string infix = ltl::ToInfix(store, *formula);
@@ -92,19 +108,22 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   reply.set_co_safe(ltl::IsSyntacticallyCoSafe(store, *formula));
   if (!mission->labeling.label_mask.empty()) {
     absl::StatusOr<std::vector<ltl::RemainingMission>> remaining =
-        ltl::ComputeRemainingMissions(mission->dfa, mission->labeling.label_mask);
+        ltl::ComputeRemainingMissions(mission->dfa, mission->labeling.label_mask, nullptr, spec.stop);
+    if (IsStop(remaining.status())) return remaining.status();
     if (remaining.ok()) {
       for (const ltl::RemainingMission& r : *remaining) reply.add_remaining_mission(r.text);
     }
   }
   if (full_alphabet) {
-    absl::StatusOr<std::string> hoa = ltl::WriteHoa(mission->dfa, mission->mission_id);
+    absl::StatusOr<std::string> hoa = ltl::WriteHoa(mission->dfa, mission->mission_id, spec.stop);
+    if (IsStop(hoa.status())) return hoa.status();
     if (hoa.ok()) reply.set_automaton_hoa(*hoa);
   }
   return mission;
 }
 
-absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response) {
+absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response,
+                                                   const common::Interrupt& stop) {
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
   if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
   if (absl::Status s = CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"); !s.ok()) return s;
@@ -115,6 +134,8 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.formula = request.formula();
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
+  spec.max_states = config_.max_automaton_states;
+  spec.stop = &stop;
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
   if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
@@ -128,7 +149,9 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
 grpc::ServerUnaryReactor* ScenePlannerService::CompileMission(grpc::CallbackServerContext* context,
                                                               const v1::CompileMissionRequest* request,
                                                               v1::Mission* response) {
-  return Offload(context, "CompileMission", [this, request, response] { return DoCompileMission(*request, response); });
+  return Offload(context, "CompileMission", [this, request, response](const CallCancellation& call) {
+    return DoCompileMission(*request, response, call.interrupt());
+  });
 }
 
 }  // namespace sgplan::server

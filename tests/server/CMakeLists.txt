@@ -28,3 +28,10 @@ add_dependencies(limits_test sgplan-server sgplan)
 sgplan_add_test(hostile_requests_test integration SOURCES hostile_requests_test.cc
   LIBS sgplan_service_test_support sgplan_scene_test_util absl::strings)
 add_dependencies(hostile_requests_test sgplan-server)
+sgplan_add_test(offload_stop_test integration SOURCES offload_stop_test.cc
+  LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+add_dependencies(offload_stop_test sgplan-server)
+sgplan_add_test(planner_eviction_test integration SOURCES planner_eviction_test.cc
+  LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+add_dependencies(planner_eviction_test sgplan-server)
+sgplan_add_test(planner_memory_test unit SOURCES planner_memory_test.cc LIBS sgplan::server)
