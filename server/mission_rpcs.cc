@@ -9,8 +9,8 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
-#include "server/enum_fields.h"
 #include "server/call_cancellation.h"
+#include "server/enum_fields.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 

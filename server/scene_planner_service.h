@@ -92,7 +92,7 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response,
                                 const common::Interrupt& stop);
   absl::Status DoTranslateMission(const sgplan::v1::TranslateMissionRequest& request, sgplan::v1::Mission* response,
-                                  const llm::CancellationToken* cancel);
+                                  const CallCancellation& call);
   // `interrupt` (the call's deadline and cancellation) is polled through a reference guide's import.
   absl::Status DoGenerateGuidance(const sgplan::v1::GenerateGuidanceRequest& request, sgplan::v1::Guidance* response,
                                   const llm::CancellationToken* cancel, const common::Interrupt* interrupt);

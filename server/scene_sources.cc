@@ -1,6 +1,5 @@
 #include "server/scene_sources.h"
 
-
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/confined_files.h"
@@ -18,7 +17,6 @@ namespace v1 = ::sgplan::v1;
 
 // A label space is a few kB; anything much larger is not one.
 constexpr uint64_t kMaxLabelSpaceBytes = 1 << 20;
-
 
 scene::DsgParseLimits LimitsFor(const ServerConfig& config) {
   scene::DsgParseLimits limits;
@@ -67,8 +65,7 @@ absl::StatusOr<scene::SparkDsgImportOptions> SparkDsgOptions(const v1::LoadScene
       if (!path.ok()) return path.status();
       common::FileAccess access = SceneFileAccessOf(config);  // confined, regular files only
       access.max_file_bytes = kMaxLabelSpaceBytes;
-      absl::StatusOr<std::string> bytes =
-          common::ReadRegularFile(*path, access, "LoadSceneRequest.label_space_path");
+      absl::StatusOr<std::string> bytes = common::ReadRegularFile(*path, access, "LoadSceneRequest.label_space_path");
       if (!bytes.ok()) return bytes.status();
       yaml = *std::move(bytes);
       source = request.label_space_path();

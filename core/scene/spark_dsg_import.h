@@ -23,7 +23,7 @@ struct SparkDsgImportOptions {
   double default_reach_distance = 0.7;  // metres, 3-D distance to an object's box for reach(object_<id>)
   LabelNames label_names;               // semantic label -> name; empty = the graph's own names
   DsgParseLimits limits;
-  common::FileAccess files;                     // where ImportSparkDsgFile may read (the server: its data roots)
+  common::FileAccess files;                      // where ImportSparkDsgFile may read (the server: its data roots)
   const common::Interrupt* interrupt = nullptr;  // the call's stop, polled while the file is read (may be null)
 };
 
