@@ -16,7 +16,8 @@ source scripts/sanitizer-trees.sh  # the same tree the ASan + UBSan suite run us
 configure_asan_tree
 cmake --build "$build_dir" -j"${SGPLAN_JOBS:-2}" \
   --target ltl_fuzz_infix ltl_fuzz_spot_prefix ltl_fuzz_word_prefix ltl_fuzz_hoa \
-  input_fuzz_scene_binary input_fuzz_scene_json input_fuzz_grid_yaml input_fuzz_grid_png input_fuzz_llm_answer
+  input_fuzz_scene_binary input_fuzz_scene_json input_fuzz_grid_yaml input_fuzz_grid_png input_fuzz_llm_answer \
+  input_fuzz_guide_yaml input_fuzz_spark_dsg
 
 # Extra seeds from the shared data (read-only there, so copied into the scratch corpus).
 if [ -d "$shared_dir/data/paper-scenes" ]; then

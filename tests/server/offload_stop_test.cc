@@ -231,7 +231,7 @@ TEST_F(OffloadStopTest, EightHeavyCallsFreeEveryWorkerWithinASecondOfTheirDeadli
   std::vector<std::thread> calls;
   std::vector<grpc::StatusCode> codes(kCalls, grpc::StatusCode::OK);
   for (int i = 0; i < kCalls; ++i) {
-    calls.emplace_back([this, i, deadline, &codes] {
+    calls.emplace_back([i, deadline, &codes] {
       auto stub = NewPlannerStub(server_->address());
       codes[i] = Compile(*stub, absl::StrCat("heavy-", i), *heavy_formula_, deadline).error_code();
     });
