@@ -30,8 +30,6 @@ using ::sgplan::llm::testing::MockLlmServer;
 using ::sgplan::llm::testing::MockReply;
 using Clock = std::chrono::steady_clock;
 
-constexpr uint64_t kAddressSpaceCap = uint64_t{4} << 30;
-
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SGPLAN_SANITIZED 1
 #elif defined(__has_feature)
@@ -46,6 +44,7 @@ void CapAddressSpace(pid_t pid) {
 #ifdef SGPLAN_SANITIZED
   (void)pid;
 #else
+  constexpr uint64_t kAddressSpaceCap = uint64_t{4} << 30;
   const rlimit limit{kAddressSpaceCap, kAddressSpaceCap};
   ASSERT_EQ(prlimit(pid, RLIMIT_AS, &limit, nullptr), 0) << "prlimit on the server failed";
 #endif
