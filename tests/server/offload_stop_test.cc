@@ -23,6 +23,7 @@
 #include "core/plan/mission_planner.h"
 #include "core/scene/generator.h"
 #include "core/scene/labeling.h"
+#include "tests/support/sanitized_build.h"
 #include "tests/support/server_process.h"
 #include "tests/support/service_client.h"
 
@@ -44,11 +45,7 @@ const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 constexpr char kDemoFormula[] = "F(enter(room_20) & F reach(object_32))";
 // Where a crash means std::bad_alloc, not swapping: as in the probes of hostile requests. Not under the
 // sanitizers, whose shadow memory reserves far more address space; their slowdown stretches the time bounds.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = ::sgplan::testing::kSanitizedBuild;
 constexpr char kAddressSpaceCap[] = "--as=8589934592";
 constexpr double kSlowdown = kSanitized ? 5.0 : 1.0;
 

@@ -18,6 +18,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
+#include "tests/support/sanitized_build.h"
 #include "tests/support/server_process.h"
 #include "tests/support/service_client.h"
 
@@ -36,11 +37,7 @@ using ::testing::HasSubstr;
 const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 // The sanitizers' shadow memory and ASan's quarantine of freed blocks make the resident size say nothing of
 // what the server holds; the accounted figures still do.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = ::sgplan::testing::kSanitizedBuild;
 constexpr uint64_t kBudget = uint64_t{64} << 20;
 constexpr int kMissions = 12;
 
