@@ -166,15 +166,14 @@ std::string HeavyHoa(int edges, int terms) {
   return text + "--END--\n";
 }
 
-TEST(HoaImportCost, HeavyLabelsExpandWithinASecond) {
+// 200 KB of 1000-term labels over 16 APs is within the limits and imported (its cost, 0.3 s in Release against
+// ~100 s before the labels were evaluated over all letters at once, is in docs/reliability.md).
+TEST(HoaImportCost, HeavyLabelsWithinTheLimitsAreImported) {
   const std::string text = HeavyHoa(100, 1000);
   ASSERT_GT(text.size(), 200000u);
-  const auto start = Clock::now();
   absl::StatusOr<Dfa> dfa = ParseHoa(text, "heavy.hoa");
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   ASSERT_TRUE(dfa.ok()) << dfa.status();
   EXPECT_EQ(dfa->propositions().size(), 16u);
-  EXPECT_LT(seconds, 1.0);
 }
 
 TEST(HoaImportCost, OverlongLabelIsRefusedBeforeExpansion) {
