@@ -16,11 +16,9 @@ which=${SGPLAN_SANITIZERS:-1}
 # admission, the LLM client's retries and caches, the precomputation's interruptible field threads, and the load
 # generator's smoke run.
 tsan_tests=(server_process_test service_scene_test service_plan_test security_test limits_test llm_rpcs_test
-  admission_test llm_response_cache_test llm_write_behind_cache_test llm_chat_client_retry_test llm_fault_test
+  offload_stop_test admission_test llm_response_cache_test llm_write_behind_cache_test llm_chat_client_retry_test llm_fault_test
   cache_fault_test stream_fault_test cluster_test plan_precompute_interrupt_test sgplan-load)
 
-# Not yet under TSan: offload_stop_test (under TSan its eight concurrent heavy compiles ended with the server gone
-# mid-test, a report not yet read; it runs under ASan + UBSan and in the Release suite).
 # Left to the Release suite, which ran them just before:
 # - ServiceLimitsTest compiles a 10-goal mission (a 1024-state automaton) in its suite setup, once per test
 #   process: under either sanitizer that takes over its 60 s deadline, so every case would be skipped after
