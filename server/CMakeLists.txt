@@ -7,7 +7,6 @@ add_library(sgplan_server_lib STATIC
   enum_fields.cc
   grpc_status.cc
   guide_import.cc
-  import_interrupt.cc
   llm_rpcs.cc
   llm_service_state.cc
   log.cc

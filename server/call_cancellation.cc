@@ -2,12 +2,15 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "server/log.h"
 
 namespace sgplan::server {
 namespace {
 
 // How soon a client's cancellation or the shutdown reaches the work (the deadline needs no watcher).
-constexpr absl::Duration kPollInterval = absl::Milliseconds(10);
+constexpr absl::Duration kPollInterval = absl::Milliseconds(5);
+// gRPC also cancels a call at its deadline; a cancel seen this close to it is the deadline's (clocks differ a little).
+constexpr absl::Duration kCancelGrace = absl::Milliseconds(20);
 
 // The call's deadline on the steady clock the Interrupt reads (max = none).
 std::chrono::steady_clock::time_point SteadyDeadline(absl::Time deadline) {
@@ -29,7 +32,7 @@ CallCancellation::CallCancellation(grpc::CallbackServerContext* context, const s
       const bool by_shutdown = shutdown_ != nullptr && shutdown_->load();
       if (by_shutdown || context_->IsCancelled() || absl::Now() >= deadline_) {
         by_shutdown_.store(by_shutdown);
-        cancelled_.store(absl::Now() < deadline_);
+        cancelled_.store(absl::Now() + kCancelGrace < deadline_);
         token_.Cancel();
         return;
       }
@@ -77,6 +80,19 @@ absl::Status CallCancellation::Explain(const absl::Status& status) const {
       break;
   }
   return status;
+}
+
+void CallCancellation::LogIfStopped(const char* method, const absl::Status& status) const {
+  if (!interrupt_.Stopped() || (!absl::IsCancelled(status) && !absl::IsDeadlineExceeded(status))) return;
+  const Cause why = cause();
+  const char* reason = why == Cause::kShutdown ? "the server is shutting down"
+                       : why == Cause::kClient ? "the client cancelled the call"
+                                               : "the call's deadline passed";
+  Log(LogLevel::kWarning, "import_stopped",
+      {{"method", method},
+       {"reason", reason},
+       {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - started_))},
+       {"status", std::string(status.message())}});
 }
 
 }  // namespace sgplan::server

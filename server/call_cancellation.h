@@ -38,10 +38,14 @@ class CallCancellation {
   // A CANCELLED or DEADLINE_EXCEEDED result of stopped work says what stopped it: DEADLINE_EXCEEDED for the
   // deadline (what the client sees anyway), CANCELLED for the client, UNAVAILABLE for the server's shutdown.
   absl::Status Explain(const absl::Status& status) const;
+  // When `status` is the stop's own (CANCELLED or DEADLINE_EXCEEDED after the interrupt fired), logs
+  // `import_stopped`: which `method`, what stopped it and how long it ran.
+  void LogIfStopped(const char* method, const absl::Status& status) const;
 
  private:
   grpc::CallbackServerContext* const context_;
   const std::atomic<bool>* const shutdown_;
+  const absl::Time started_ = absl::Now();
   const absl::Time deadline_;
   std::atomic<bool> cancelled_{false};  // by the client or the shutdown; the deadline is the Interrupt's own
   std::atomic<bool> by_shutdown_{false};

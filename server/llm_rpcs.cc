@@ -12,7 +12,6 @@
 #include "llm_client/scene_context_builder.h"
 #include "server/call_cancellation.h"
 #include "server/guide_import.h"
-#include "server/import_interrupt.h"
 #include "server/llm_service_state.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
@@ -206,11 +205,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::TranslateMission(grpc::CallbackSe
 grpc::ServerUnaryReactor* ScenePlannerService::GenerateGuidance(grpc::CallbackServerContext* context,
                                                                 const v1::GenerateGuidanceRequest* request,
                                                                 v1::Guidance* response) {
-  return Offload(context, "GenerateGuidance", [this, context, request, response](const CallCancellation& call) {
-    // The import's own stop says what it was doing (logged); the call's stop ends LLM waits and answers for them.
-    const ImportInterrupt stop(context);
-    absl::Status status = DoGenerateGuidance(*request, response, call.token(), stop.interrupt());
-    stop.LogIfStopped("GenerateGuidance", status);
+  return Offload(context, "GenerateGuidance", [this, request, response](const CallCancellation& call) {
+    absl::Status status = DoGenerateGuidance(*request, response, call.token(), &call.interrupt());
+    call.LogIfStopped("GenerateGuidance", status);
     return status;
   });
 }

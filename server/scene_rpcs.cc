@@ -13,7 +13,6 @@
 #include "server/data_roots.h"
 #include "server/enum_fields.h"
 #include "server/grpc_status.h"
-#include "server/import_interrupt.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/request_limits.h"
@@ -242,10 +241,9 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
 
 grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,
                                                          const v1::LoadSceneRequest* request, v1::SceneInfo* response) {
-  return Offload(context, "LoadScene", [this, context, request, response] {
-    const ImportInterrupt stop(context);
-    const absl::Status status = DoLoadScene(*request, response, stop.interrupt());
-    stop.LogIfStopped("LoadScene", status);
+  return Offload(context, "LoadScene", [this, request, response](const CallCancellation& call) {
+    const absl::Status status = DoLoadScene(*request, response, &call.interrupt());
+    call.LogIfStopped("LoadScene", status);
     return status;
   });
 }
