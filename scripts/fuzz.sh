@@ -30,6 +30,9 @@ fi
 
 log="$build_dir/fuzz-log.txt"
 status=0
+# A crash's report names its frames (the fuzz runs set their own ASAN_OPTIONS, so the path goes by ASan's variable).
+ASAN_SYMBOLIZER_PATH=$(sanitizer_symbolizer)
+export ASAN_SYMBOLIZER_PATH
 ctest --test-dir "$build_dir" -L fuzz --output-on-failure -V -j"${SGPLAN_JOBS:-2}" >"$log" 2>&1 || status=$?
 # One line per target: executions, speed, peak RSS and the coverage (edges and features) at the end.
 grep -E "Test command:.*fuzz|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb|DONE" \

@@ -9,8 +9,8 @@
 set -euo pipefail
 
 PACKAGES=(
-  # toolchain
-  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev lld
+  # toolchain; llvm-14's llvm-symbolizer names the sanitizers' frames, which scripts/tsan.supp matches by name
+  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev lld llvm-14
   # gRPC + protobuf (find_package(gRPC CONFIG) needs all of these)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   # core libraries

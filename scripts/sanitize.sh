@@ -41,8 +41,10 @@ build_asan() {
   cmake --build build-fuzz -j"$jobs"
 }
 test_asan() {
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
-    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  local symbolizer
+  symbolizer=$(sanitizer_symbolizer) || return 1
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0:external_symbolizer_path=$symbolizer \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:external_symbolizer_path=$symbolizer \
     bash scripts/ctest-checked.sh --test-dir build-fuzz --output-on-failure -j"$jobs" --timeout 900 \
     -L 'unit|integration' -E "$asan_excluded"
 }
@@ -52,7 +54,9 @@ build_tsan() {
 }
 test_tsan() {
   # Only the executables built above have discovered tests; the others show up as *_NOT_BUILT.
-  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
+  local symbolizer
+  symbolizer=$(sanitizer_symbolizer) || return 1
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp external_symbolizer_path=$symbolizer" \
     bash scripts/ctest-checked.sh --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 900 -LE container \
     -E "_NOT_BUILT\$|$excluded"
 }

@@ -17,3 +17,16 @@ configure_tsan_tree() {
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$sanitizer_flags" >/dev/null
 }
+
+# The sanitizers' symbolizer (llvm-14, scripts/install-deps.sh). Without it a report has no function names, and
+# scripts/tsan.supp, which matches frames by name, silently matches nothing: so its absence is an error, not a
+# degraded run. Prints the path for the *SAN_OPTIONS external_symbolizer_path.
+sanitizer_symbolizer() {
+  local path=/usr/lib/llvm-14/bin/llvm-symbolizer
+  if [ ! -x "$path" ]; then
+    echo "sanitizer-trees: $path is missing (Debian package llvm-14, named in scripts/install-deps.sh):" \
+      "sanitizer reports would have no function names and scripts/tsan.supp would match nothing" >&2
+    return 1
+  fi
+  echo "$path"
+}
