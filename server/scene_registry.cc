@@ -75,7 +75,8 @@ std::string SceneDigest(const scene::SceneGraph& graph) {
 
 absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std::string& scene_id,
                                                                       const std::string& source_key,
-                                                                      const Loader& loader) {
+                                                                      const Loader& loader,
+                                                                      const common::Interrupt* stop) {
   std::shared_ptr<InFlight> flight;
   bool leader = false;
   {
@@ -115,9 +116,9 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
     }
   }
   if (flight != nullptr && !leader) {
-    flight->done.WaitForNotification();
+    if (absl::Status waited = AwaitFlight(*flight, stop); !waited.ok()) return waited;
     if (!flight->result.ok() || scene_id.empty() || (*flight->result)->scene_id == scene_id) return flight->result;
-    return Load(scene_id, source_key, loader);  // bind our id to the now-loaded source
+    return Load(scene_id, source_key, loader, stop);  // bind our id to the now-loaded source
   }
 
   const absl::Time start = absl::Now();
@@ -153,6 +154,19 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
     flight->done.Notify();
   }
   return result;
+}
+
+absl::Status SceneRegistry::AwaitFlight(InFlight& flight, const common::Interrupt* stop) {
+  if (stop == nullptr || !stop->enabled()) {
+    flight.done.WaitForNotification();
+    return absl::OkStatus();
+  }
+  // The interrupt is polled, not waited on: a client's cancel reaches it as a flag.
+  constexpr absl::Duration kPoll = absl::Milliseconds(5);
+  while (!flight.done.WaitForNotificationWithTimeout(kPoll)) {
+    if (stop->Stopped()) return stop->ToStatus("waiting for another call's load of the same source", "scene load");
+  }
+  return absl::OkStatus();
 }
 
 std::shared_ptr<const SceneEntry> SceneRegistry::Insert(std::shared_ptr<SceneEntry> entry) {

@@ -13,6 +13,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/common/interrupt.h"
 #include "core/scene/attribute_hierarchy.h"
 #include "core/scene/scene_graph.h"
 #include "server/mission_store.h"
@@ -42,8 +43,10 @@ class SceneRegistry {
   // Loads (or reuses) the scene for `source_key` under `scene_id` ("" = derive one from the source).
   // A scene id already bound to a different source is ALREADY_EXISTS. `source_key` empty means the
   // source cannot be deduplicated before loading (inline scenes: deduplicated by digest afterwards).
+  // `stop` (may be null) is the caller's own interrupt: a call waiting for another's load of the same source
+  // gives up when it fires (CANCELLED / DEADLINE_EXCEEDED), the other's load runs on.
   absl::StatusOr<std::shared_ptr<const SceneEntry>> Load(const std::string& scene_id, const std::string& source_key,
-                                                         const Loader& loader);
+                                                         const Loader& loader, const common::Interrupt* stop = nullptr);
   // NOT_FOUND naming the id (and saying when it was evicted).
   absl::StatusOr<std::shared_ptr<const SceneEntry>> Get(const std::string& scene_id);
   std::vector<std::shared_ptr<const SceneEntry>> List() const;
@@ -52,6 +55,8 @@ class SceneRegistry {
 
  private:
   struct InFlight;
+  // Waits for `flight` unless `stop` fires first; its status then.
+  static absl::Status AwaitFlight(InFlight& flight, const common::Interrupt* stop);
 
   std::shared_ptr<const SceneEntry> Insert(std::shared_ptr<SceneEntry> entry) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void EvictOverBudget(const std::string& keep) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);

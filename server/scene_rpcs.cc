@@ -218,10 +218,12 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
         return scene::FromProto(message);
       };
       const SceneRegistry::Loader limited = WithSceneLimits(config_, load_path, "LoadSceneRequest.path");
-      entry = scenes_.Load(request.scene_id(), key, limited);
+      entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
       // A concurrent load of the same source shares its result, even when that call's own deadline or cancel
       // stopped it: this call, not stopped, imports for itself.
-      if (StoppedByAnotherCall(entry.status(), interrupt)) entry = scenes_.Load(request.scene_id(), key, limited);
+      if (StoppedByAnotherCall(entry.status(), interrupt)) {
+        entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
+      }
       break;
     }
     case v1::LoadSceneRequest::kFileContent:
@@ -313,6 +315,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
   response->set_planner_bytes_evicted(planners.evicted_bytes);
   response->set_missions_compiled(planners.missions);
   response->set_mission_memory_bytes(planners.mission_bytes);
+  response->set_missions_evicted(planners.missions_evicted);
+  response->set_mission_bytes_evicted(planners.mission_bytes_evicted);
   response->set_uptime_s(absl::ToDoubleSeconds(absl::Now() - started_));
   response->set_log_lines_dropped(LogLinesDropped());
   return Answer(context, "GetStats", absl::OkStatus(), start);
