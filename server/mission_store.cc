@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "core/common/text_excerpt.h"
@@ -51,13 +52,18 @@ PlannerPool::~PlannerPool() {
   taken = idle_->TakeAll(memory_);
 }
 
-void PlannerPool::Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes) {
+void PlannerPool::Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes,
+                         std::weak_ptr<MissionHolder> store, std::string mission_id) {
   memory_ = memory;
   owner_ = std::move(owner);
   if (memory_ != nullptr) {
-    mission_tables_ = memory_->CountMission(mission_bytes);
-    memory_->Enforce();  // idle planners make room for the new mission
+    mission_tables_ = memory_->CountMission(mission_bytes, std::move(store), std::move(mission_id), owner_);
+    memory_->Enforce();  // idle planners (and missions) make room for the new mission
   }
+}
+
+void PlannerPool::Touch() const {
+  if (memory_ != nullptr) memory_->TouchMission(mission_tables_.record_id());
 }
 
 uint64_t MissionEntry::TablesBytes() const {
@@ -131,20 +137,44 @@ std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
 }
 
 void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
-  mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id), mission->TablesBytes());
+  mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id), mission->TablesBytes(),
+                           weak_from_this(), mission->mission_id);
+  std::shared_ptr<const MissionEntry> replaced;  // freed after the lock
   absl::MutexLock lock(&mutex_);
-  missions_[mission->mission_id] = std::move(mission);
+  dropped_.erase(std::remove(dropped_.begin(), dropped_.end(), mission->mission_id), dropped_.end());
+  std::shared_ptr<const MissionEntry>& slot = missions_[mission->mission_id];
+  replaced = std::exchange(slot, std::move(mission));
 }
 
 absl::StatusOr<std::shared_ptr<const MissionEntry>> MissionStore::Get(const std::string& mission_id,
                                                                       const std::string& scene_id) const {
   absl::MutexLock lock(&mutex_);
   auto it = missions_.find(mission_id);
-  if (it == missions_.end()) {
-    return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
-                                            Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
+  if (it != missions_.end()) {
+    it->second->planners.Touch();
+    return it->second;
   }
-  return it->second;
+  if (std::find(dropped_.begin(), dropped_.end(), mission_id) != dropped_.end()) {
+    return absl::NotFoundError(
+        absl::StrCat("mission_id '", Excerpt(mission_id), "' of scene '", Excerpt(scene_id),
+                     "' was dropped, least recently used, to keep compiled missions and their planners within "
+                     "--planner-memory-budget-bytes; CompileMission or TranslateMission it again"));
+  }
+  return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
+                                          Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
+}
+
+bool MissionStore::DropIdleMission(const std::string& mission_id) {
+  std::shared_ptr<const MissionEntry> dropped;  // freed after the lock: its planners and tables stop counting
+  absl::MutexLock lock(&mutex_);
+  auto it = missions_.find(mission_id);
+  // Only the store holds it: no call is using it, and none can take it while the lock is held.
+  if (it == missions_.end() || it->second.use_count() > 1) return false;
+  dropped = std::move(it->second);
+  missions_.erase(it);
+  if (dropped_.size() >= kMaxDroppedIds) dropped_.erase(dropped_.begin());
+  dropped_.push_back(mission_id);
+  return true;
 }
 
 std::vector<std::string> MissionStore::Ids() const {

@@ -1,6 +1,7 @@
 // The compiled missions of one scene (and their LLM guides), kept so that Plan, GenerateGuidance,
 // ValidatePath and RenderPlan can refer to them by id. Entries are immutable once stored; the store is
-// internally synchronised.
+// internally synchronised. Under the service's planner memory budget a mission no call is using may be dropped,
+// least recently used first; its id then answers NOT_FOUND saying so, until it is compiled again.
 #ifndef SGPLAN_SERVER_MISSION_STORE_H_
 #define SGPLAN_SERVER_MISSION_STORE_H_
 
@@ -41,9 +42,12 @@ class PlannerPool {
   PlannerPool& operator=(const PlannerPool&) = delete;
 
   // Accounts the planners in `memory` (null: unaccounted, the default), and the mission's own tables of
-  // `mission_bytes` for as long as the pool lives; `owner` ("scene/mission") names them in the log. Before the
-  // first Acquire.
-  void Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes);
+  // `mission_bytes` for as long as the pool lives; `owner` ("scene/mission") names them in the log, and `store`
+  // (may be empty) may drop the mission `mission_id` to make room. Before the first Acquire.
+  void Attach(PlannerMemory* memory, std::string owner, uint64_t mission_bytes, std::weak_ptr<MissionHolder> store = {},
+              std::string mission_id = "");
+  // The mission was used (looked up for a call): the last to be dropped.
+  void Touch() const;
   // An idle planner, or a new one built for (scene, mission) with the current guidance. Building stops with
   // CancelledError when *cancel (may be null) turns true, DeadlineExceededError after time_limit_s (0 = none);
   // nothing half-built is kept, so the next call builds again. A stopped or failed build is left in *unfinished
@@ -95,22 +99,28 @@ struct SceneEntry;
 // The entry is not yet stored: the caller may add to its reply before MissionStore::Put.
 absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const SceneEntry& scene, const MissionSpec& spec);
 
-class MissionStore {
+// Create with std::make_shared: the planner memory holds it weakly, to drop missions from it.
+class MissionStore final : public MissionHolder, public std::enable_shared_from_this<MissionStore> {
  public:
-  // `memory` (may be null) accounts the missions' planners; `scene_id` names them in its log.
+  // `memory` (may be null) accounts the missions and their planners; `scene_id` names them in its log.
   explicit MissionStore(PlannerMemory* memory = nullptr, std::string scene_id = "")
       : memory_(memory), scene_id_(std::move(scene_id)) {}
   void Put(std::shared_ptr<const MissionEntry> mission);
-  // NOT_FOUND naming the mission and the scene.
+  // NOT_FOUND naming the mission and the scene (and saying when it was dropped to stay within the budget).
   absl::StatusOr<std::shared_ptr<const MissionEntry>> Get(const std::string& mission_id,
                                                           const std::string& scene_id) const;
   std::vector<std::string> Ids() const;
+  bool DropIdleMission(const std::string& mission_id) override;
 
  private:
+  // Ids of dropped missions remembered for their NOT_FOUND message; beyond this many the oldest are forgotten.
+  static constexpr size_t kMaxDroppedIds = 1024;
+
   PlannerMemory* const memory_;
   const std::string scene_id_;
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<std::string, std::shared_ptr<const MissionEntry>> missions_ ABSL_GUARDED_BY(mutex_);
+  std::vector<std::string> dropped_ ABSL_GUARDED_BY(mutex_);  // oldest first
 };
 
 }  // namespace sgplan::server

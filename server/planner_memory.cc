@@ -1,5 +1,6 @@
 #include "server/planner_memory.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -13,6 +14,7 @@ PlannerMemory::InUse& PlannerMemory::InUse::operator=(InUse&& other) noexcept {
     memory_ = std::exchange(other.memory_, nullptr);
     bytes_ = std::exchange(other.bytes_, 0);
     mission_ = other.mission_;
+    record_id_ = std::exchange(other.record_id_, 0);
   }
   return *this;
 }
@@ -23,12 +25,14 @@ void PlannerMemory::InUse::Reset() {
   if (mission_) {
     memory_->missions_--;
     memory_->mission_bytes_ -= bytes_;
+    memory_->mission_records_.erase(record_id_);
   } else {
     memory_->in_use_--;
     memory_->in_use_bytes_ -= bytes_;
   }
   memory_ = nullptr;
   bytes_ = 0;
+  record_id_ = 0;
 }
 
 PlannerMemory::InUse PlannerMemory::CountInUse(uint64_t bytes) {
@@ -38,11 +42,20 @@ PlannerMemory::InUse PlannerMemory::CountInUse(uint64_t bytes) {
   return InUse(this, bytes);
 }
 
-PlannerMemory::InUse PlannerMemory::CountMission(uint64_t bytes) {
+PlannerMemory::InUse PlannerMemory::CountMission(uint64_t bytes, std::weak_ptr<MissionHolder> holder,
+                                                 std::string mission_id, std::string owner) {
   absl::MutexLock lock(&mutex_);
   missions_++;
   mission_bytes_ += bytes;
-  return InUse(this, bytes, /*mission=*/true);
+  const uint64_t record = next_id_++;
+  mission_records_[record] = MissionRecord{std::move(holder), std::move(mission_id), bytes, ++clock_, std::move(owner)};
+  return InUse(this, bytes, /*mission=*/true, record);
+}
+
+void PlannerMemory::TouchMission(uint64_t id) {
+  absl::MutexLock lock(&mutex_);
+  auto it = mission_records_.find(id);
+  if (it != mission_records_.end()) it->second.last_use = ++clock_;
 }
 
 void PlannerMemory::AddIdle(InUse in_use, std::weak_ptr<IdlePlannerHolder> holder, uint64_t id, std::string owner) {
@@ -88,7 +101,7 @@ uint64_t PlannerMemory::NextId() {
 
 std::vector<PlannerMemory::Victim> PlannerMemory::TakeVictimsOverBudget() {
   std::vector<Victim> victims;
-  while (idle_bytes_ + in_use_bytes_ + mission_bytes_ > budget_bytes_ && !idle_.empty()) {
+  while (OverBudget() && !idle_.empty()) {
     auto oldest = idle_.begin();
     for (auto it = idle_.begin(); it != idle_.end(); ++it) {
       if (it->second.last_use < oldest->second.last_use) oldest = it;
@@ -108,6 +121,11 @@ void PlannerMemory::Enforce() {
     absl::MutexLock lock(&mutex_);
     victims = TakeVictimsOverBudget();
   }
+  FreeIdlePlanners(std::move(victims));
+  DropIdleMissions();
+}
+
+void PlannerMemory::FreeIdlePlanners(std::vector<Victim> victims) {
   for (Victim& victim : victims) {
     std::shared_ptr<IdlePlannerHolder> holder = victim.entry.holder.lock();
     const bool freed = holder != nullptr && holder->FreeIdle(victim.id);
@@ -128,6 +146,47 @@ void PlannerMemory::Enforce() {
   }
 }
 
+std::vector<PlannerMemory::MissionRecord> PlannerMemory::MissionsByAgeIfOverBudget() const {
+  std::vector<MissionRecord> records;
+  if (!OverBudget()) return records;
+  for (const auto& [id, record] : mission_records_) {
+    if (!record.holder.expired()) records.push_back(record);
+  }
+  std::sort(records.begin(), records.end(),
+            [](const MissionRecord& a, const MissionRecord& b) { return a.last_use < b.last_use; });
+  return records;
+}
+
+void PlannerMemory::DropIdleMissions() {
+  std::vector<MissionRecord> candidates;
+  {
+    absl::MutexLock lock(&mutex_);
+    candidates = MissionsByAgeIfOverBudget();
+  }
+  for (const MissionRecord& candidate : candidates) {
+    {
+      absl::MutexLock lock(&mutex_);
+      if (!OverBudget()) return;
+    }
+    std::shared_ptr<MissionHolder> holder = candidate.holder.lock();
+    // Dropping it frees its tables and idle planners (their counts go down as they are freed).
+    if (holder == nullptr || !holder->DropIdleMission(candidate.mission_id)) continue;
+    {
+      absl::MutexLock lock(&mutex_);
+      missions_evicted_++;
+      mission_bytes_evicted_ += candidate.bytes;
+    }
+    const Stats now = stats();
+    Log(LogLevel::kInfo, "mission evicted",
+        {{"mission", candidate.owner},
+         {"bytes", absl::StrCat(candidate.bytes)},
+         {"mission_bytes", absl::StrCat(now.mission_bytes)},
+         {"planner_bytes", absl::StrCat(now.idle_bytes + now.in_use_bytes)},
+         {"budget_bytes", absl::StrCat(budget_bytes_)},
+         {"missions_evicted", absl::StrCat(now.missions_evicted)}});
+  }
+}
+
 PlannerMemory::Stats PlannerMemory::stats() const {
   absl::MutexLock lock(&mutex_);
   Stats s;
@@ -140,6 +199,8 @@ PlannerMemory::Stats PlannerMemory::stats() const {
   s.evicted_bytes = evicted_bytes_;
   s.missions = missions_;
   s.mission_bytes = mission_bytes_;
+  s.missions_evicted = missions_evicted_;
+  s.mission_bytes_evicted = mission_bytes_evicted_;
   return s;
 }
 

@@ -3,7 +3,8 @@
 // and mission tables GetStats reports stay within the budget after every plan, the server's resident size grows by
 // about the budget (not by a planner per mission), GetStats and the log show the evictions, and an evicted mission
 // plans again to the same optimum. A budget below one planner still lets every plan run (a planner in use is never
-// freed).
+// freed). Once no idle planner is left, idle missions are dropped: Plan on one is NOT_FOUND saying so, and
+// compiling it again plans to the same optimum.
 #include <unistd.h>
 
 #include <chrono>
@@ -161,6 +162,28 @@ TEST_F(PlannerEvictionTest, BudgetBelowOnePlannerStillPlansEveryMission) {
   EXPECT_EQ(stats.planner_memory_bytes(), 0u);
   EXPECT_EQ(stats.planners_idle(), 0u);
   EXPECT_EQ(stats.planners_evicted(), 6u);
+}
+
+TEST_F(PlannerEvictionTest, DroppedMissionIsNotFoundSayingSoUntilCompiledAgain) {
+  StartServer(0);  // no room at all: each new mission drops every idle one
+  CompileMission(0);
+  const double optimum = PlanToOptimum(0);
+  CompileMission(1);
+  v1::PlanRequest request;
+  request.set_scene_id("big");
+  request.set_mission_id("m0");
+  request.set_start_node(0);
+  const PlanRun dropped = RunPlan(*stub_, request, std::chrono::seconds(30));
+  EXPECT_EQ(dropped.status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(dropped.status.error_message(), HasSubstr("was dropped"));
+  EXPECT_THAT(dropped.status.error_message(), HasSubstr("--planner-memory-budget-bytes"));
+  v1::ServerStats stats = Stats();
+  EXPECT_EQ(stats.missions_compiled(), 1u);
+  EXPECT_GE(stats.missions_evicted(), 1u);
+  EXPECT_GT(stats.mission_bytes_evicted(), 0u);
+  EXPECT_THAT(server_->output(), HasSubstr("msg=\"mission evicted\""));
+  CompileMission(0);
+  EXPECT_EQ(PlanToOptimum(0), optimum);
 }
 
 }  // namespace

@@ -1,12 +1,18 @@
-// PlannerMemory: idle planners over the budget are freed least recently used first, never one in use nor a
-// mission's tables (which count); a planner taken again before it is freed is counted in use, not evicted;
-// dropped ones stop counting.
+// PlannerMemory: idle planners over the budget are freed least recently used first, never one in use; a planner
+// taken again before it is freed is counted in use, not evicted; dropped ones stop counting. Missions' tables
+// count; once no idle planner is left, missions no call uses are dropped from their store, least recently used
+// first, and MissionStore then answers NOT_FOUND saying so.
 #include "server/planner_memory.h"
 
+#include <map>
 #include <memory>
 #include <set>
+#include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "server/mission_store.h"
 
 namespace sgplan::server {
 namespace {
@@ -23,6 +29,21 @@ class FakeHolder final : public IdlePlannerHolder {
   std::vector<uint64_t> freed;
 };
 
+// Missions by id, each with its counted tables; `busy` ones are in use by a call. Records which were dropped.
+class FakeMissionHolder final : public MissionHolder {
+ public:
+  bool DropIdleMission(const std::string& mission_id) override {
+    auto it = tables.find(mission_id);
+    if (it == tables.end() || busy.count(mission_id)) return false;
+    tables.erase(it);  // its tables stop counting
+    dropped.push_back(mission_id);
+    return true;
+  }
+  std::map<std::string, PlannerMemory::InUse> tables;
+  std::set<std::string> busy;
+  std::vector<std::string> dropped;
+};
+
 struct Fixture {
   explicit Fixture(uint64_t budget) : memory(budget), holder(std::make_shared<FakeHolder>()) {}
   // A planner of `bytes` built, used and released idle; returns its id.
@@ -34,8 +55,17 @@ struct Fixture {
     memory.Enforce();
     return id;
   }
+  // A mission of `bytes` compiled into `missions`; returns its record id.
+  uint64_t Compile(const std::string& id, uint64_t bytes) {
+    PlannerMemory::InUse counted = memory.CountMission(bytes, missions, id, "scene/" + id);
+    const uint64_t record = counted.record_id();
+    memory.Enforce();  // before it is stored, as MissionStore::Put does: the new mission is never the one dropped
+    missions->tables.emplace(id, std::move(counted));
+    return record;
+  }
   PlannerMemory memory;
   std::shared_ptr<FakeHolder> holder;
+  std::shared_ptr<FakeMissionHolder> missions = std::make_shared<FakeMissionHolder>();
 };
 
 TEST(PlannerMemory, IdlePlannersOverTheBudgetAreFreedLeastRecentlyUsedFirst) {
@@ -86,7 +116,7 @@ TEST(PlannerMemory, PlannerTakenWhileBeingFreedIsNotCountedAsEvicted) {
   EXPECT_FALSE(f.memory.Reuse(id, &in_use));  // the plan that took it counts it anew
 }
 
-TEST(PlannerMemory, MissionTablesCountInTheBudgetAndAreNeverFreed) {
+TEST(PlannerMemory, MissionTablesWithoutAHolderCountButAreNeverDropped) {
   Fixture f(250);
   f.BuildAndRelease(100);
   const uint64_t second = f.BuildAndRelease(100);
@@ -119,6 +149,82 @@ TEST(PlannerMemory, DroppedPlannersStopCounting) {
   orphan.memory.Enforce();
   EXPECT_EQ(orphan.memory.stats().idle_bytes, 0u);
   EXPECT_EQ(orphan.memory.stats().evicted, 0u);
+}
+
+TEST(PlannerMemory, IdleMissionsAreDroppedLeastRecentlyUsedOnceNoIdlePlannerIsLeft) {
+  Fixture f(250);
+  const uint64_t a = f.Compile("a", 100);
+  f.Compile("b", 100);
+  f.memory.TouchMission(a);  // a plan looked a up: b is now the least recently used
+  f.Compile("c", 100);
+  EXPECT_EQ(f.missions->dropped, std::vector<std::string>{"b"});
+  const PlannerMemory::Stats stats = f.memory.stats();
+  EXPECT_EQ(stats.missions, 2u);
+  EXPECT_EQ(stats.mission_bytes, 200u);
+  EXPECT_EQ(stats.missions_evicted, 1u);
+  EXPECT_EQ(stats.mission_bytes_evicted, 100u);
+}
+
+TEST(PlannerMemory, IdlePlannersGoBeforeAnyMission) {
+  Fixture f(250);
+  f.Compile("a", 100);
+  f.BuildAndRelease(100);
+  f.Compile("b", 100);
+  EXPECT_EQ(f.holder->freed.size(), 1u);
+  EXPECT_TRUE(f.missions->dropped.empty());
+  EXPECT_EQ(f.memory.stats().missions_evicted, 0u);
+}
+
+TEST(PlannerMemory, MissionInUseIsKeptAndTheNextOldestIsDropped) {
+  Fixture f(250);
+  f.Compile("a", 100);
+  f.Compile("b", 100);
+  f.missions->busy.insert("a");  // a plan of a is running
+  f.Compile("c", 100);
+  EXPECT_EQ(f.missions->dropped, std::vector<std::string>{"b"});
+  // a and c busy, and d counted before it is stored (as MissionStore::Put does): nothing can go, and the total
+  // is reported over the budget as it is.
+  f.missions->busy = {"a", "c"};
+  f.Compile("d", 100);
+  EXPECT_EQ(f.missions->dropped, std::vector<std::string>{"b"});
+  EXPECT_EQ(f.memory.stats().mission_bytes, 300u);
+  f.missions->busy.erase("a");  // a's plan ended: the next enforcement drops it, the oldest
+  f.memory.Enforce();
+  EXPECT_EQ(f.missions->dropped, (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(f.memory.stats().mission_bytes, 200u);
+}
+
+// A real store: the mission dropped is the one no call holds; its id then says it was dropped, and compiling it
+// again brings it back.
+TEST(MissionStoreEviction, DroppedMissionAnswersNotFoundSayingSoUntilCompiledAgain) {
+  auto entry = [](const std::string& id) {
+    auto mission = std::make_shared<MissionEntry>();
+    mission->mission_id = id;
+    mission->reply.set_mission_id(id);
+    mission->reply.set_formula_infix(std::string(4000, 'x'));  // its tables' bytes are mostly this reply
+    return mission;
+  };
+  const uint64_t bytes = entry("m0")->TablesBytes();
+  PlannerMemory memory(bytes * 5 / 2);  // room for two missions
+  auto store = std::make_shared<MissionStore>(&memory, "scene");
+  store->Put(entry("m0"));
+  store->Put(entry("m1"));
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> held = store->Get("m0", "scene");  // a call holds m0
+  ASSERT_TRUE(held.ok());
+  store->Put(entry("m2"));
+  EXPECT_TRUE(store->Get("m0", "scene").ok());
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> dropped = store->Get("m1", "scene");
+  EXPECT_TRUE(absl::IsNotFound(dropped.status()));
+  EXPECT_THAT(dropped.status().message(), ::testing::HasSubstr("was dropped"));
+  EXPECT_THAT(dropped.status().message(), ::testing::HasSubstr("--planner-memory-budget-bytes"));
+  EXPECT_THAT(store->Get("never", "scene").status().message(), ::testing::HasSubstr("is not compiled"));
+  EXPECT_EQ(memory.stats().missions_evicted, 1u);
+  EXPECT_EQ(memory.stats().missions, 2u);
+  held = absl::NotFoundError("released");  // the call ended
+  store->Put(entry("m1"));                 // compiled again: now m2, the least recently used, goes
+  EXPECT_TRUE(store->Get("m1", "scene").ok());
+  EXPECT_TRUE(absl::IsNotFound(store->Get("m2", "scene").status()));
+  EXPECT_EQ(memory.stats().missions, 2u);
 }
 
 }  // namespace
