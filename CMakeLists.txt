@@ -88,6 +88,7 @@ include(cmake/precompiled_headers.cmake)
 add_subdirectory(proto)
 sgplan_define_pch_holders()
 add_subdirectory(core)
+add_subdirectory(redis)
 add_subdirectory(llm_client)
 add_subdirectory(server)
 

@@ -30,6 +30,14 @@ if(SGPLAN_BENCHMARKS)
   add_executable(grpc_hop_bench grpc_hop_bench.cc)
   target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
+  # Deployment: the whole workflow through nginx with the shared registry — cold vs warm replicas, a killed
+  # replica, a restarted Redis (starts the loopback cluster itself).
+  add_executable(sgplan-cluster-bench cluster_workflow_bench.cc)
+  target_include_directories(sgplan-cluster-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(sgplan-cluster-bench PRIVATE sgplan_deploy_test_support sgplan_bench_support sgplan::scene
+    sgplan::proto gRPC::grpc++ absl::strings)
+  set_target_properties(sgplan-cluster-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_dependencies(sgplan-cluster-bench sgplan-server sgplan)
   # Planner: paper scenes and generated buildings against the plain-Dijkstra oracle (docs/benchmarks.md, planner).
   add_executable(sgplan-bench sgplan_bench.cc)
   target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 # sgplan scaled out: N sgplan-server replicas behind nginx (gRPC round-robin, long stream timeouts), Redis as
-# their shared LLM response cache, and optionally the replay LLM for trying it without an API key.
+# their shared workflow registry (so any replica answers any call of a workflow) and LLM response cache, and
+# optionally the replay LLM for trying it without an API key.
 #
 #   docker compose -f docker/compose.yaml up --build                         # real LLM: set OPENAI_API_KEY
 #   docker compose -f docker/compose.yaml --profile mock-llm up --build      # replay LLM, no key
@@ -22,6 +23,7 @@ services:
       SGPLAN_LLM_MODEL: ${SGPLAN_LLM_MODEL:-gpt-4o}
       OPENAI_API_KEY: ${OPENAI_API_KEY:-}
       SGPLAN_LLM_CACHE_URL: redis://redis:6379/0
+      SGPLAN_REGISTRY_URL: redis://redis:6379/0
       SGPLAN_LOG_LEVEL: ${SGPLAN_LOG_LEVEL:-info}
     volumes:
       # Scene files LoadScene may read, the same for every replica; each replica keeps its own /var/lib/sgplan.
@@ -49,9 +51,12 @@ services:
 
   redis:
     image: redis:7
-    # A cache, not a database: memory only, least recently used answers go first when it is full.
-    command: ["redis-server", "--save", "", "--appendonly", "no", "--maxmemory", "256mb",
-              "--maxmemory-policy", "allkeys-lru"]
+    # The workflow registry (keys without a TTL, kept in the append-only file across restarts) and the LLM
+    # response cache (keys with a TTL): volatile-lru evicts only cache entries when memory is full.
+    command: ["redis-server", "--save", "", "--appendonly", "yes", "--appendfsync", "everysec",
+              "--maxmemory", "256mb", "--maxmemory-policy", "volatile-lru"]
+    volumes:
+      - redis-data:/data
     healthcheck:
       test: ["CMD", "redis-cli", "ping"]
       interval: 5s
@@ -70,3 +75,6 @@ services:
     expose:
       - "8000"
     restart: unless-stopped
+
+volumes:
+  redis-data:

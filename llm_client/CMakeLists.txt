@@ -36,6 +36,6 @@ add_library(sgplan_llm STATIC
 add_library(sgplan::llm ALIAS sgplan_llm)
 target_include_directories(sgplan_llm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_llm
-  PUBLIC sgplan::core absl::status absl::statusor absl::strings absl::str_format absl::time absl::synchronization
+  PUBLIC sgplan::core sgplan::redis absl::status absl::statusor absl::strings absl::str_format absl::time absl::synchronization
          absl::flat_hash_map absl::flat_hash_set
-  PRIVATE CURL::libcurl ZLIB::ZLIB SQLite::SQLite3 PkgConfig::HIREDIS OpenSSL::Crypto nlohmann_json::nlohmann_json)
+  PRIVATE CURL::libcurl ZLIB::ZLIB SQLite::SQLite3 OpenSSL::Crypto nlohmann_json::nlohmann_json)

@@ -1,15 +1,13 @@
 // llm_client: the shared response cache on Redis, so several server replicas reuse each other's answers.
 // Entries are `sgplan:llm:<key>` strings with a TTL; a sorted set `sgplan:llm:index` (by store time) enforces
-// the size limit. One connection, serialised by a mutex, reconnected once when it breaks.
+// the size limit. One connection (redis/redis_connection.h), reopened when it breaks.
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "absl/synchronization/mutex.h"
 #include "llm_client/response_cache.h"
-
-struct redisContext;
+#include "redis/redis_connection.h"
 
 namespace sgplan::llm {
 
@@ -24,20 +22,12 @@ class RedisResponseCache : public ResponseCache {
   std::string Describe() const override;
 
  private:
-  struct Endpoint {
-    std::string host;
-    int port = 6379;
-    int db = 0;
-    std::string password;
-  };
-  RedisResponseCache(Endpoint endpoint, CacheLimits limits)
-      : endpoint_(std::move(endpoint)), limits_(std::move(limits)) {}
-  absl::Status ConnectLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
-  absl::Status EnsureConnectedLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  RedisResponseCache(std::unique_ptr<redis::Connection> connection, CacheLimits limits)
+      : connection_(std::move(connection)), limits_(std::move(limits)) {}
+  // Drops the oldest entries beyond the size limit.
+  void TrimIndex();
 
-  absl::Mutex mutex_;
-  redisContext* context_ ABSL_GUARDED_BY(mutex_) = nullptr;
-  const Endpoint endpoint_;
+  const std::unique_ptr<redis::Connection> connection_;
   const CacheLimits limits_;
 };
 

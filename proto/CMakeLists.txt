@@ -34,8 +34,9 @@ target_link_libraries(sgplan_proto_messages PUBLIC protobuf::libprotobuf)
 target_compile_options(sgplan_proto_messages PRIVATE -w)
 
 sgplan_compile_proto(SERVICE_SRCS ${CMAKE_CURRENT_SOURCE_DIR} sgplan/v1/scene_planner.proto ON)
+sgplan_compile_proto(REGISTRY_SRCS ${CMAKE_CURRENT_SOURCE_DIR} sgplan/v1/registry.proto OFF)
 sgplan_compile_proto(HEALTH_SRCS ${SGPLAN_HEALTH_PROTO_ROOT} grpc/health/v1/health.proto ON)
-add_library(sgplan_proto STATIC ${SERVICE_SRCS} ${HEALTH_SRCS})
+add_library(sgplan_proto STATIC ${SERVICE_SRCS} ${REGISTRY_SRCS} ${HEALTH_SRCS})
 add_library(sgplan::proto ALIAS sgplan_proto)
 target_include_directories(sgplan_proto PUBLIC ${SGPLAN_PROTO_OUT})
 target_link_libraries(sgplan_proto PUBLIC sgplan::proto_messages gRPC::grpc++ protobuf::libprotobuf)
@@ -43,6 +44,6 @@ target_compile_options(sgplan_proto PRIVATE -w)
 
 # Generation on its own, so that targets needing only the headers (the precompiled-header holders) need not wait for
 # the generated code to compile. The libraries depend on it rather than run the rules themselves.
-add_custom_target(sgplan_proto_headers DEPENDS ${SCENE_SRCS} ${SERVICE_SRCS} ${HEALTH_SRCS})
+add_custom_target(sgplan_proto_headers DEPENDS ${SCENE_SRCS} ${SERVICE_SRCS} ${REGISTRY_SRCS} ${HEALTH_SRCS})
 add_dependencies(sgplan_proto_messages sgplan_proto_headers)
 add_dependencies(sgplan_proto sgplan_proto_headers)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Starts sgplan's scale-out topology on loopback, without containers: N sgplan-server replicas behind nginx
-# (gRPC round-robin, docker/nginx/grpc-proxy.conf), Redis as their shared LLM response cache and the replay
-# LLM (docker/mock-llm). Every process gets a free 127.0.0.1 port and lives in DIR; returns once the load
+# (gRPC round-robin, docker/nginx/grpc-proxy.conf), Redis as their shared workflow registry and LLM response
+# cache, and the replay LLM (docker/mock-llm). Every process gets a free 127.0.0.1 port and lives in DIR; returns once the load
 # balancer answers health checks. Stop it with scripts/cluster-down.sh DIR.
 #
 #   cluster-up.sh [--dir DIR] [--replicas N] [--bin-dir DIR] [--llm-replies FILE] [--owner-pid PID] [-- SERVER_ARGS]
@@ -77,10 +77,12 @@ start() {
   echo $!
 }
 
-# Redis: the shared LLM response cache; memory only, nothing written to disk.
+# Redis: the replicas' shared workflow registry and LLM response cache. The registry's keys have no TTL and the
+# cache's all have one, so volatile-lru evicts only cache entries; the append-only file keeps the registry across
+# a Redis restart (README, "Deployment").
 redis_port="$(free_port)"
-redis_pid="$(start "$dir/redis.log" redis-server --bind 127.0.0.1 --port "$redis_port" --save '' \
-  --appendonly no --dir "$dir" --protected-mode yes)"
+redis_pid="$(start "$dir/redis.log" redis-server --bind 127.0.0.1 --port "$redis_port" --save '' --appendonly yes \
+  --appendfsync everysec --maxmemory 256mb --maxmemory-policy volatile-lru --dir "$dir" --protected-mode yes)"
 record SGPLAN_CLUSTER_REDIS_PID "$redis_pid"
 record SGPLAN_CLUSTER_REDIS_URL "redis://127.0.0.1:$redis_port/0"
 wait_for_line "$dir/redis.log" 10 "(Ready to accept connections)" >/dev/null || fail "redis did not start: $(tail -n3 "$dir/redis.log")"
@@ -93,12 +95,12 @@ record SGPLAN_CLUSTER_LLM_PID "$llm_pid"
 llm_port="$(wait_for_line "$dir/llm.log" 10 "serving on 127\.0\.0\.1:([0-9]+)")" || fail "mock LLM did not start: $(tail -n3 "$dir/llm.log")"
 record SGPLAN_CLUSTER_LLM_URL "http://127.0.0.1:$llm_port/v1"
 
-# The replicas: same configuration, their own state directories, one shared cache. All start at once.
+# The replicas: same configuration, their own state directories, one shared registry and cache. All start at once.
 record SGPLAN_CLUSTER_REPLICAS "$replicas"
 for i in $(seq 1 "$replicas"); do
   mkdir -p "$dir/replica-$i/state"
   pid="$(SGPLAN_LLM_BASE_URL="http://127.0.0.1:$llm_port/v1" SGPLAN_LLM_MODEL=mock \
-    SGPLAN_LLM_CACHE_URL="redis://127.0.0.1:$redis_port/0" \
+    SGPLAN_LLM_CACHE_URL="redis://127.0.0.1:$redis_port/0" SGPLAN_REGISTRY_URL="redis://127.0.0.1:$redis_port/0" \
     start "$dir/replica-$i.log" "$bin_dir/sgplan-server" --listen 127.0.0.1:0 --state-dir "$dir/replica-$i/state" \
     ${server_args[@]+"${server_args[@]}"})"
   record "SGPLAN_CLUSTER_REPLICA_${i}_PID" "$pid"

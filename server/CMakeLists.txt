@@ -16,6 +16,9 @@ add_library(sgplan_server_lib STATIC
   plan_budget.cc
   plan_rpcs.cc
   planner_memory.cc
+  redis_registry.cc
+  registry_rpcs.cc
+  replica_generations.cc
   plan_stream.cc
   mission_rpcs.cc
   mission_store.cc
@@ -32,7 +35,7 @@ add_library(sgplan_server_lib STATIC
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
-  sgplan::core sgplan::llm sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
+  sgplan::core sgplan::llm sgplan::redis sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)

@@ -90,7 +90,7 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
     return absl::InvalidArgumentError(absl::StrCat("TranslateMissionRequest.text has ", request.text().size(),
                                                    " bytes, over the limit of ", kMaxMissionTextBytes));
   }
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &call.interrupt());
   if (!scene.ok()) return scene.status();
 
   const llm::SceneContext context = llm::SceneContextFromGraph(*(*scene)->graph, (*scene)->hierarchy);
@@ -117,9 +117,8 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   reply.set_grounded_text(result->mission_unique);
   FillAttempts(*result, &reply);
   FillUsage(result->llm_calls, result->cache_hits, result->usage, reply.mutable_llm_usage());
-  (*scene)->missions->Put(*mission);
   *response = reply;
-  return absl::OkStatus();
+  return StoreMission(**scene, *std::move(mission));
 }
 
 absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceRequest& request, v1::Guidance* response,
@@ -135,7 +134,7 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
     return absl::InvalidArgumentError(
         "GenerateGuidanceRequest.reference_automaton_hoa is given without reference_guide_yaml");
   }
-  auto found = FindMission(request.scene_id(), request.mission_id(), "GenerateGuidanceRequest");
+  auto found = FindMission(request.scene_id(), request.mission_id(), "GenerateGuidanceRequest", interrupt);
   if (!found.ok()) return found.status();
   const auto& [scene, mission] = *found;
   response->set_scene_id(scene->scene_id);
@@ -189,7 +188,9 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
   }
   FillEntries(table, response);
   if (request.include_yaml()) response->set_guide_yaml(guide::GuideTableToYaml(table));
-  // Plans started from now on use h_LLM with this table (idle planners built without it are dropped).
+  // Plans started from now on use h_LLM with this table (idle planners built without it are dropped), on every
+  // replica once it is recorded.
+  if (absl::Status s = RecordGuide(*scene, *mission, table); !s.ok()) return s;
   mission->planners.SetGuide(std::make_shared<const guide::GuideTable>(std::move(table)));
   return absl::OkStatus();
 }

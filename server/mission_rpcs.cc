@@ -127,7 +127,7 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
   if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
   if (absl::Status s = CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"); !s.ok()) return s;
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &stop);
   if (!scene.ok()) return scene.status();
   MissionSpec spec;
   spec.field = "CompileMissionRequest.formula";
@@ -141,9 +141,8 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
   if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
-  (*scene)->missions->Put(*mission);
   *response = (*mission)->reply;
-  return absl::OkStatus();
+  return StoreMission(**scene, *std::move(mission));
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::CompileMission(grpc::CallbackServerContext* context,

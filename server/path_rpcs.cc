@@ -64,8 +64,8 @@ double WalkCost(const scene::SceneGraph& graph, const std::vector<uint32_t>& nod
 }  // namespace
 
 absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& request,
-                                                 v1::ValidatePathResponse* response) {
-  auto found = FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest");
+                                                 v1::ValidatePathResponse* response, const common::Interrupt& stop) {
+  auto found = FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest", &stop);
   if (!found.ok()) return found.status();
   const auto& scene = found->first;  // plain references: clang 14 cannot capture structured bindings in lambdas
   const auto& mission = found->second;
@@ -92,7 +92,8 @@ absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& 
   return absl::OkStatus();
 }
 
-absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& request, v1::RenderPlanResponse* response) {
+absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& request, v1::RenderPlanResponse* response,
+                                               const common::Interrupt& stop) {
   render::ImageFormat format = render::ImageFormat::kSvg;
   if (request.image_format() == "png") {
     format = render::ImageFormat::kPng;
@@ -100,7 +101,7 @@ absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& requ
     return absl::InvalidArgumentError(
         absl::StrCat("RenderPlanRequest.image_format '", Excerpt(request.image_format()), "' is not svg or png"));
   }
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(request.scene_id());
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &stop);
   if (!scene.ok()) return scene.status();
   render::PlanDrawing drawing;
   absl::StatusOr<std::vector<uint32_t>> nodes =
@@ -108,11 +109,11 @@ absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& requ
   if (!nodes.ok()) return nodes.status();
   drawing.nodes = *std::move(nodes);
   if (!request.mission_id().empty()) {
-    absl::StatusOr<std::shared_ptr<const MissionEntry>> mission =
-        (*scene)->missions->Get(request.mission_id(), request.scene_id());
-    if (!mission.ok()) return mission.status();
-    drawing.automaton_states = RunAutomaton(**mission, drawing.nodes);
-    drawing.title = absl::StrCat((*mission)->reply.formula_infix(), " on ", request.scene_id());
+    auto found = FindMission(request.scene_id(), request.mission_id(), "RenderPlanRequest", &stop);
+    if (!found.ok()) return found.status();
+    const MissionEntry& mission = *found->second;
+    drawing.automaton_states = RunAutomaton(mission, drawing.nodes);
+    drawing.title = absl::StrCat(mission.reply.formula_infix(), " on ", request.scene_id());
   } else {
     drawing.title = request.scene_id();
   }
@@ -130,13 +131,17 @@ absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& requ
 grpc::ServerUnaryReactor* ScenePlannerService::ValidatePath(grpc::CallbackServerContext* context,
                                                             const v1::ValidatePathRequest* request,
                                                             v1::ValidatePathResponse* response) {
-  return Offload(context, "ValidatePath", [this, request, response] { return DoValidatePath(*request, response); });
+  return Offload(context, "ValidatePath", [this, request, response](const CallCancellation& call) {
+    return DoValidatePath(*request, response, call.interrupt());
+  });
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::RenderPlan(grpc::CallbackServerContext* context,
                                                           const v1::RenderPlanRequest* request,
                                                           v1::RenderPlanResponse* response) {
-  return Offload(context, "RenderPlan", [this, request, response] { return DoRenderPlan(*request, response); });
+  return Offload(context, "RenderPlan", [this, request, response](const CallCancellation& call) {
+    return DoRenderPlan(*request, response, call.interrupt());
+  });
 }
 
 }  // namespace sgplan::server

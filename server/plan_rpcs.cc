@@ -33,6 +33,25 @@ class RejectedStream final : public grpc::ServerWriteReactor<v1::PlanUpdate> {
   void OnDone() override { delete this; }
 };
 
+// A Plan call that ended before planning (refused, or its scene or mission not found), for the log.
+void LogPlanRefused(uint64_t request_id, const std::string& peer, const std::string& client,
+                    const absl::Status& status) {
+  Log(LogLevel::kInfo, "rpc",
+      {{"method", "Plan"},
+       {"request_id", absl::StrCat(request_id)},
+       {"peer", peer},
+       {"client", client},
+       {"code", absl::StatusCodeToString(status.code())},
+       {"error", std::string(status.message())}});
+}
+
+// The call's deadline on the steady clock (none when it has none).
+std::chrono::steady_clock::time_point SteadyDeadline(absl::Time deadline) {
+  if (deadline == absl::InfiniteFuture()) return std::chrono::steady_clock::time_point::max();
+  return std::chrono::steady_clock::now() +
+         absl::ToChronoNanoseconds(std::max(deadline - absl::Now(), absl::ZeroDuration()));
+}
+
 plan::PlannerConfig ConfigOf(v1::PlannerConfig config) {
   switch (config) {
     case v1::NO_LLM:
@@ -174,30 +193,26 @@ v1::PlanUpdate FinalUpdate(const plan::PlanOutcome& outcome, const scene::SceneG
   return last;
 }
 
-absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>>
-ScenePlannerService::FindMission(const std::string& scene_id, const std::string& mission_id,
-                                 absl::string_view request_name) {
-  if (scene_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".scene_id is required"));
-  if (mission_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".mission_id is required"));
-  // No scene or mission has an id these checks refuse; they keep an over-long one out of the NotFound message.
-  if (absl::Status s = CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")); !s.ok()) return s;
-  if (absl::Status s = CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")); !s.ok()) return s;
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
-  if (!scene.ok()) return scene.status();
-  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
-  if (!mission.ok()) return mission.status();
-  return std::make_pair(*std::move(scene), *std::move(mission));
+absl::StatusOr<ScenePlannerService::PlanTarget> ScenePlannerService::ResolvePlanTarget(const v1::PlanRequest& request,
+                                                                                       const common::Interrupt* stop) {
+  auto found = FindMission(request.scene_id(), request.mission_id(), "PlanRequest", stop);
+  if (!found.ok()) return found.status();
+  absl::StatusOr<scene::NodeIndex> start_node =
+      ResolveStart(*found->first->graph, request, config_.max_start_distance_m);
+  if (!start_node.ok()) return start_node.status();
+  return PlanTarget{std::move(found->first), std::move(found->second), *start_node};
 }
 
 grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::CallbackServerContext* context,
                                                                     const v1::PlanRequest* request) {
   const absl::Time start = absl::Now();
   const uint64_t request_id = next_request_id_.fetch_add(1);
-  auto found = FindMission(request->scene_id(), request->mission_id(), "PlanRequest");
-  absl::StatusOr<scene::NodeIndex> start_node =
-      found.ok() ? ResolveStart(*found->first->graph, *request, config_.max_start_distance_m)
-                 : absl::StatusOr<scene::NodeIndex>(found.status());
-  absl::Status valid = start_node.status();
+  // With a registry, finding the scene and mission may mean rebuilding them here (seconds): the plan's own thread
+  // does that, before it asks for a slot. Without one they are looked up now, and a bad request starts no thread.
+  const bool resolve_on_plan_thread = registry_ != nullptr;
+  absl::StatusOr<PlanTarget> target =
+      resolve_on_plan_thread ? absl::StatusOr<PlanTarget>(PlanTarget{}) : ResolvePlanTarget(*request, nullptr);
+  absl::Status valid = target.status();
   if (valid.ok() && (!std::isfinite(request->time_limit_s()) || request->time_limit_s() < 0)) {
     valid = absl::InvalidArgumentError(
         absl::StrCat("PlanRequest.time_limit_s = ", request->time_limit_s(), " must be >= 0 (0 = until optimal)"));
@@ -214,26 +229,32 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
   if (!ticket.ok()) {
     if (absl::IsResourceExhausted(ticket.status())) metrics_.plans_refused.fetch_add(1);
     metrics_.CountCall("Plan", false);
-    Log(LogLevel::kInfo, "rpc",
-        {{"method", "Plan"},
-         {"request_id", absl::StrCat(request_id)},
-         {"peer", context->peer()},
-         {"client", client},
-         {"code", absl::StatusCodeToString(ticket.status().code())},
-         {"error", std::string(ticket.status().message())}});
+    LogPlanRefused(request_id, context->peer(), client, ticket.status());
     return new RejectedStream(ticket.status());
   }
   // Shared so the body stays copyable; reset when the plan ends, before the stream finishes.
   auto held = std::make_shared<ClientQuota::Ticket>(*std::move(ticket));
 
-  auto scene = found->first;
-  auto mission = found->second;
+  PlanTarget resolved = *std::move(target);
   const v1::PlanRequest copy = *request;
-  const scene::NodeIndex from = *start_node;
   const std::string peer = context->peer();
   const absl::Time call_deadline = absl::FromChrono(context->deadline());
-  PlanBody body = [this, scene, mission, copy, from, start, request_id, peer, client, held,
+  PlanBody body = [this, resolved, copy, start, request_id, peer, client, held,
                    call_deadline](PlanSink& sink) mutable -> absl::Status {
+    if (resolved.mission == nullptr) {
+      const common::Interrupt stop(&sink.cancelled(), 0, SteadyDeadline(call_deadline));
+      absl::StatusOr<PlanTarget> found = ResolvePlanTarget(copy, &stop);
+      if (!found.ok()) {
+        held.reset();
+        metrics_.CountCall("Plan", false);
+        LogPlanRefused(request_id, peer, client, found.status());
+        return found.status();
+      }
+      resolved = *std::move(found);
+    }
+    const std::shared_ptr<const SceneEntry>& scene = resolved.scene;
+    const std::shared_ptr<const MissionEntry>& mission = resolved.mission;
+    const scene::NodeIndex from = resolved.from;
     absl::StatusOr<Admission::Slot> slot = plan_admission_.Acquire([&sink] { return sink.cancelled().load(); });
     absl::Status status = slot.status();
     plan::SearchStatus outcome_status = plan::SearchStatus::kInfeasible;

@@ -1,13 +1,16 @@
 // The sgplan.v1.ScenePlanner gRPC service: a thin layer that maps requests onto the core planner and the LLM
-// client. Per-call state lives in each call's reactor (see plan_reactor.h); state shared between calls — the
+// client. Per-call state lives in each call's reactor (see plan_stream.h); state shared between calls — the
 // scene registry with its missions, the plan admission pool, the worker pool and the counters — lives here.
-// Implementations are split by concern: scene_rpcs.cc, mission_rpcs.cc, plan_reactor.cc, path_rpcs.cc.
+// Implementations are split by concern: scene_rpcs.cc, mission_rpcs.cc, plan_rpcs.cc, path_rpcs.cc, llm_rpcs.cc,
+// and registry_rpcs.cc (the shared workflow registry that lets every replica answer every call).
 #ifndef SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 #define SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
@@ -18,9 +21,11 @@
 #include "server/client_quota.h"
 #include "server/metrics.h"
 #include "server/planner_memory.h"
+#include "server/replica_generations.h"
 #include "server/scene_registry.h"
 #include "server/server_config.h"
 #include "server/worker_pool.h"
+#include "server/workflow_registry.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 
 namespace sgplan::server {
@@ -32,8 +37,10 @@ absl::Status CheckRequestId(absl::string_view id, absl::string_view field);
 
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:
-  // `llm` null: no endpoint configured, TranslateMission/GenerateGuidance answer FAILED_PRECONDITION.
-  explicit ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm = nullptr);
+  // `llm` null: no endpoint configured, TranslateMission/GenerateGuidance answer FAILED_PRECONDITION. `registry`
+  // null: scenes and missions live in this process only.
+  explicit ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm = nullptr,
+                               std::unique_ptr<WorkflowRegistry> registry = nullptr);
   ~ScenePlannerService() override;
 
   // Raised at shutdown: running plans stop at once (CANCELLED) so the server can drain.
@@ -83,12 +90,42 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   // `interrupt` (the call's deadline and cancellation) is polled through the import.
   absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response,
                            const common::Interrupt* interrupt);
-  // Scene and mission of a request, NOT_FOUND naming whichever is missing.
+  // registry_rpcs.cc. The scene (and mission) of a request, as the registry has them when there is one: this
+  // replica's copy when current, else rebuilt from the record (`stop`, may be null, bounds the rebuild).
+  // NOT_FOUND naming whichever is missing; UNAVAILABLE when the registry cannot be reached.
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> FindScene(const std::string& scene_id,
+                                                              const common::Interrupt* stop);
   absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>> FindMission(
-      const std::string& scene_id, const std::string& mission_id, absl::string_view request_name);
+      const std::string& scene_id, const std::string& mission_id, absl::string_view request_name,
+      const common::Interrupt* stop);
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneFromRecord(
+      const std::string& scene_id, const std::optional<sgplan::v1::SceneRecord>& record, const common::Interrupt* stop);
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> RebuildScene(const sgplan::v1::SceneRecord& record, bool stale_copy,
+                                                                 const common::Interrupt* stop);
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> RebuildMission(const SceneEntry& scene,
+                                                                     const sgplan::v1::MissionRecord& record,
+                                                                     const common::Interrupt* stop);
+  absl::Status RefreshGuide(const SceneEntry& scene, const MissionEntry& mission, const common::Interrupt* stop);
+  // A plan's scene, mission and start node (plan_rpcs.cc).
+  struct PlanTarget {
+    std::shared_ptr<const SceneEntry> scene;
+    std::shared_ptr<const MissionEntry> mission;
+    scene::NodeIndex from = 0;
+  };
+  absl::StatusOr<PlanTarget> ResolvePlanTarget(const sgplan::v1::PlanRequest& request, const common::Interrupt* stop);
+  // Recording what a call created (no-ops without a registry). A scene id the registry holds with another digest
+  // is ALREADY_EXISTS.
+  absl::Status RecordScene(const sgplan::v1::LoadSceneRequest& request, const sgplan::v1::SceneInfo& info);
+  absl::Status StoreMission(const SceneEntry& scene, std::shared_ptr<MissionEntry> mission);
+  absl::Status RecordGuide(const SceneEntry& scene, const MissionEntry& mission, const guide::GuideTable& table);
+  // DeleteScene: here and in the registry; whether either held it.
+  absl::StatusOr<bool> ForgetScene(const std::string& scene_id);
+  absl::StatusOr<std::vector<sgplan::v1::SceneInfo>> ListRecordedScenes();
+
   absl::Status DoValidatePath(const sgplan::v1::ValidatePathRequest& request,
-                              sgplan::v1::ValidatePathResponse* response);
-  absl::Status DoRenderPlan(const sgplan::v1::RenderPlanRequest& request, sgplan::v1::RenderPlanResponse* response);
+                              sgplan::v1::ValidatePathResponse* response, const common::Interrupt& stop);
+  absl::Status DoRenderPlan(const sgplan::v1::RenderPlanRequest& request, sgplan::v1::RenderPlanResponse* response,
+                            const common::Interrupt& stop);
   absl::Status DoCompileMission(const sgplan::v1::CompileMissionRequest& request, sgplan::v1::Mission* response,
                                 const common::Interrupt& stop);
   absl::Status DoTranslateMission(const sgplan::v1::TranslateMissionRequest& request, sgplan::v1::Mission* response,
@@ -107,6 +144,8 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   ClientQuota client_quota_;
   Metrics metrics_;
   std::unique_ptr<LlmServiceState> llm_;
+  const std::unique_ptr<WorkflowRegistry> registry_;
+  ReplicaGenerations generations_;
   WorkerPool workers_;  // last: joined first on destruction, while the rest still exists
 };
 

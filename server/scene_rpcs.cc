@@ -74,13 +74,15 @@ bool StoppedByAnotherCall(const absl::Status& status, const common::Interrupt* i
 
 }  // namespace
 
-ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm)
+ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm,
+                                         std::unique_ptr<WorkflowRegistry> registry)
     : config_(config),
       planner_memory_(config.planner_memory_budget_bytes),
       scenes_(config.scene_memory_budget_bytes, &planner_memory_),
       plan_admission_(config.max_plans, config.max_queued_plans),
       client_quota_(static_cast<uint32_t>(config.max_plans_per_client)),
       llm_(std::move(llm)),
+      registry_(std::move(registry)),
       workers_(static_cast<int>(config.worker_threads), /*max_queued=*/256) {}
 
 ScenePlannerService::~ScenePlannerService() = default;
@@ -244,8 +246,9 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
 grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,
                                                          const v1::LoadSceneRequest* request, v1::SceneInfo* response) {
   return Offload(context, "LoadScene", [this, request, response](const CallCancellation& call) {
-    const absl::Status status = DoLoadScene(*request, response, &call.interrupt());
+    absl::Status status = DoLoadScene(*request, response, &call.interrupt());
     call.LogIfStopped("LoadScene", status);
+    if (status.ok()) status = RecordScene(*request, *response);
     return status;
   });
 }
@@ -254,29 +257,45 @@ grpc::ServerUnaryReactor* ScenePlannerService::ListScenes(grpc::CallbackServerCo
                                                           const v1::ListScenesRequest*,
                                                           v1::ListScenesResponse* response) {
   const absl::Time start = absl::Now();
-  for (const auto& entry : scenes_.List()) FillSceneInfo(*entry, /*with_hierarchy=*/false, response->add_scenes());
-  return Answer(context, "ListScenes", absl::OkStatus(), start);
+  if (registry_ == nullptr) {
+    for (const auto& entry : scenes_.List()) FillSceneInfo(*entry, /*with_hierarchy=*/false, response->add_scenes());
+    return Answer(context, "ListScenes", absl::OkStatus(), start);
+  }
+  // Every replica lists what the registry holds, as the replica that loaded each scene answered.
+  absl::StatusOr<std::vector<v1::SceneInfo>> recorded = ListRecordedScenes();
+  if (recorded.ok()) {
+    for (v1::SceneInfo& info : *recorded) *response->add_scenes() = std::move(info);
+  }
+  return Answer(context, "ListScenes", recorded.status(), start);
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::GetScene(grpc::CallbackServerContext* context,
                                                         const v1::GetSceneRequest* request, v1::SceneInfo* response) {
   const absl::Time start = absl::Now();
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = scenes_.Get(request->scene_id());
-  if (entry.ok()) {
+  auto describe = [this, request, response](const common::Interrupt* stop) {
+    absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = FindScene(request->scene_id(), stop);
+    if (!entry.ok()) return entry.status();
     FillSceneInfo(**entry, /*with_hierarchy=*/true, response);
     FillImportInfo(*(*entry)->graph, /*with_symbols=*/true, response);
+    return absl::OkStatus();
+  };
+  // With a registry this replica may have to load the scene first: that is worker's work.
+  if (registry_ != nullptr) {
+    return Offload(context, "GetScene",
+                   [describe](const CallCancellation& call) { return describe(&call.interrupt()); });
   }
-  return Answer(context, "GetScene", entry.status(), start);
+  return Answer(context, "GetScene", describe(nullptr), start);
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::DeleteScene(grpc::CallbackServerContext* context,
                                                            const v1::DeleteSceneRequest* request,
                                                            v1::DeleteSceneResponse* response) {
   const absl::Time start = absl::Now();
-  const bool deleted = scenes_.Delete(request->scene_id());
-  response->set_deleted(deleted);
+  absl::StatusOr<bool> deleted = ForgetScene(request->scene_id());
+  if (!deleted.ok()) return Answer(context, "DeleteScene", deleted.status(), start);
+  response->set_deleted(*deleted);
   return Answer(context, "DeleteScene",
-                deleted
+                *deleted
                     ? absl::OkStatus()
                     : absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(request->scene_id()), "' is not loaded")),
                 start);

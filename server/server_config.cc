@@ -225,6 +225,20 @@ const std::vector<Option>& Options() {
          c.llm_api_key_file = std::string(v);
          return absl::OkStatus();
        }},
+      {"--registry-url", "SGPLAN_REGISTRY_URL", "URL",
+       "shared workflow registry of replicas behind one load balancer: none, or redis://HOST:PORT[/DB] "
+       "(default: none, scenes and missions live in this process only)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         if (v == "none") {
+           c.registry_url.clear();
+           return absl::OkStatus();
+         }
+         if (!absl::StartsWith(v, "redis://")) {
+           return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not none or redis://HOST:PORT[/DB]"));
+         }
+         c.registry_url = std::string(v);
+         return absl::OkStatus();
+       }},
       {"--llm-cache", "SGPLAN_LLM_CACHE", "CACHE",
        "response cache: none, a sqlite path, or redis://HOST:PORT[/DB] (default: STATE_DIR/llm_cache.db)",
        [](ServerConfig& c, absl::string_view v, bool) {

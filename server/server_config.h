@@ -31,6 +31,9 @@ struct ServerConfig {
   // freed, least recently used first; mission tables and planners in use count but are never freed.
   uint64_t planner_memory_budget_bytes = 2ull << 30;
   uint32_t worker_threads = 4;  // threads for scene imports, compiles, renders and LLM calls
+  // The shared workflow registry (workflow_registry.h) replicas behind one load balancer read: "" = none, every
+  // scene and mission lives in this process only; else redis://[:password@]host:port[/db].
+  std::string registry_url;
   // glibc malloc arenas (M_ARENA_MAX), set before any thread starts; 0 = glibc's default (8 per core). One arena
   // lets malloc_trim give every freed page back after a plan: memory freed on other threads' arenas (a cold
   // precomputation's field threads) otherwise stays resident.

@@ -125,8 +125,12 @@ absl::Status RunServer(const ServerConfig& config) {
                                " key=", config.llm.api_key.empty() ? "none" : "set",
                                " cache=", llm->cache() != nullptr ? llm->cache()->Describe() : "none");
   }
+  // Likewise the registry: replicas that cannot reach it would each answer only half of a workflow.
+  absl::StatusOr<std::unique_ptr<WorkflowRegistry>> registry = OpenWorkflowRegistry(config.registry_url);
+  if (!registry.ok()) return registry.status();
+  const std::string registry_summary = *registry != nullptr ? (*registry)->Describe() : "none";
   ShutdownWatchdog watchdog;
-  ScenePlannerService service(config, std::move(llm));
+  ScenePlannerService service(config, std::move(llm), *std::move(registry));
   grpc::ServerBuilder builder;
   int selected_port = 0;
   builder.AddListeningPort(config.listen_address, *credentials, &selected_port);
@@ -146,6 +150,7 @@ absl::Status RunServer(const ServerConfig& config) {
        {"port", absl::StrCat(selected_port)},
        {"data_roots", absl::StrJoin(config.data_roots, ":")},
        {"llm", llm_summary},
+       {"registry", registry_summary},
        {"transport", config.tls_cert_file.empty()        ? "plaintext"
                      : config.tls_client_ca_file.empty() ? "tls"
                                                          : "mtls"},

@@ -10,6 +10,7 @@ data:
   SGPLAN_LLM_MODEL: gpt-4o
   # Every replica shares one response cache, so a translation made by one is a cache hit on the others.
   SGPLAN_LLM_CACHE_URL: redis://sgplan-redis:6379/0
+  SGPLAN_REGISTRY_URL: redis://sgplan-redis:6379/0
   # Plan calls running at once per pod; match the CPU limit in deployment.yaml.
   SGPLAN_MAX_PLANS: "2"
   SGPLAN_MAX_PLAN_SECONDS: "600"

@@ -2,7 +2,8 @@
 // load balancer. Proves that nginx spreads health and reflection calls over both replicas, that a stream on
 // a replica killed mid-stream fails while the other replica's stream lives on, that the client's retry
 // and every later call land on the survivor, and that Plan streams through nginx are answered by both replicas
-// with the same optimum; and that a translation made on one replica is a cache hit on the other.
+// with the same optimum; that a translation made on one replica is a cache hit on the other; and that a whole
+// workflow through nginx is answered right by whichever replica each call reaches (the shared registry).
 #include <signal.h>
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
@@ -364,6 +366,128 @@ TEST(ClusterCacheTest, TranslationMadeOnOneReplicaIsACacheHitOnTheOther) {
             0)
       << stats;
   EXPECT_EQ(std::string(absl::StripAsciiWhitespace(stats)), std::to_string(missions[0].llm_usage().requests()));
+}
+
+// The whole workflow through nginx, each call landing on whichever replica nginx picks: the replicas share one
+// workflow registry, so every call is answered right — also after the replica that served LoadScene is killed —
+// and a deleted scene is gone everywhere.
+TEST(ClusterWorkflowTest, EveryCallOfAWorkflowThroughTheLoadBalancerIsAnsweredRight) {
+  const std::string replies = std::string(SGPLAN_SOURCE_DIR) + "/docker/mock-llm/demo-replies.json";
+  LoopbackCluster cluster;
+  ASSERT_TRUE(cluster.Start(2, replies)) << cluster.error();
+  auto logs = [&cluster] {
+    return "--- replica 1\n" + ReadFileText(cluster.replica_log(1)) + "--- replica 2\n" +
+           ReadFileText(cluster.replica_log(2));
+  };
+  auto lb = v1::ScenePlanner::NewStub(ChannelTo(cluster.load_balancer()));
+  auto call = [](auto method) {
+    grpc::ClientContext context;
+    context.set_deadline(In(std::chrono::seconds(60)));
+    const grpc::Status status = method(&context);
+    return std::make_pair(status, AnsweringReplica(context));
+  };
+  absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
+  ASSERT_TRUE(demo.ok()) << demo.status();
+  v1::LoadSceneRequest load;
+  load.set_scene_id("d3");
+  scene::ToProto(*demo, load.mutable_scene());
+  v1::SceneInfo info;
+  const auto [loaded, loader] = call([&](grpc::ClientContext* c) { return lb->LoadScene(c, load, &info); });
+  ASSERT_TRUE(loaded.ok()) << loaded.error_message();
+
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("d3");
+  compile.set_mission_id("m3");
+  compile.set_formula("F(enter(room_20) & F reach(object_32))");
+  v1::Mission mission;
+  ASSERT_TRUE(call([&](grpc::ClientContext* c) { return lb->CompileMission(c, compile, &mission); }).first.ok())
+      << logs();
+  v1::TranslateMissionRequest translate;
+  translate.set_scene_id("d3");
+  translate.set_mission_id("t3");
+  translate.set_text("Go to the kitchen on the ground floor, then reach the laptop in the office upstairs.");
+  v1::Mission translated;
+  const grpc::Status translated_status =
+      call([&](grpc::ClientContext* c) { return lb->TranslateMission(c, translate, &translated); }).first;
+  ASSERT_TRUE(translated_status.ok()) << translated_status.error_message() << "\n" << logs();
+  v1::GenerateGuidanceRequest guidance;
+  guidance.set_scene_id("d3");
+  guidance.set_mission_id("t3");
+  v1::Guidance guide;
+  const grpc::Status guided =
+      call([&](grpc::ClientContext* c) { return lb->GenerateGuidance(c, guidance, &guide); }).first;
+  ASSERT_TRUE(guided.ok()) << guided.error_message() << "\n" << logs();
+
+  auto plan = [&](const std::string& mission_id) {
+    v1::PlanRequest request;
+    request.set_scene_id("d3");
+    request.set_mission_id(mission_id);
+    request.set_start_node(0);
+    grpc::ClientContext context;
+    context.set_deadline(In(std::chrono::seconds(60)));
+    auto reader = lb->Plan(&context, request);
+    v1::PlanUpdate update, last;
+    while (reader->Read(&update)) last = update;
+    const grpc::Status status = reader->Finish();
+    EXPECT_TRUE(status.ok()) << mission_id << ": " << status.error_message() << "\n" << logs();
+    EXPECT_EQ(last.status(), v1::OPTIMAL) << mission_id;
+    return std::make_tuple(last, AnsweringReplica(context), status);
+  };
+  std::set<std::string> planned_by;
+  std::vector<double> optima;
+  for (int i = 0; i < 4; ++i) {
+    for (const char* id : {"m3", "t3"}) {
+      const auto [last, replica, status] = plan(id);
+      if (std::string(id) == "m3") optima.push_back(last.cost());
+      planned_by.insert(replica);
+    }
+  }
+  EXPECT_EQ(planned_by.size(), 2u) << "nginx sends calls to both replicas";
+  for (double cost : optima) EXPECT_DOUBLE_EQ(cost, optima.front());
+
+  const auto [last, replica, status] = plan("m3");
+  v1::ValidatePathRequest validate;
+  validate.set_scene_id("d3");
+  validate.set_mission_id("m3");
+  for (const v1::Waypoint& waypoint : last.path()) validate.add_nodes(waypoint.node());
+  v1::ValidatePathResponse verdict;
+  ASSERT_TRUE(call([&](grpc::ClientContext* c) { return lb->ValidatePath(c, validate, &verdict); }).first.ok());
+  EXPECT_TRUE(verdict.valid()) << verdict.reason();
+  v1::RenderPlanRequest render;
+  render.set_scene_id("d3");
+  render.set_mission_id("m3");
+  *render.mutable_nodes() = validate.nodes();
+  v1::RenderPlanResponse rendered;
+  ASSERT_TRUE(call([&](grpc::ClientContext* c) { return lb->RenderPlan(c, render, &rendered); }).first.ok());
+  EXPECT_GT(rendered.floors_size(), 0);
+  for (int i = 0; i < 4; ++i) {
+    v1::ListScenesResponse listed;
+    ASSERT_TRUE(
+        call([&](grpc::ClientContext* c) { return lb->ListScenes(c, v1::ListScenesRequest(), &listed); }).first.ok());
+    ASSERT_EQ(listed.scenes_size(), 1) << "call " << i;
+    EXPECT_EQ(listed.scenes(0).scene_id(), "d3");
+  }
+
+  // The replica that served LoadScene dies: the other, and nginx, go on answering every call.
+  const int loader_number = loader == cluster.replica_address(1) ? 1 : 2;
+  ASSERT_EQ(kill(cluster.replica_pid(loader_number), SIGKILL), 0);
+  for (const char* id : {"m3", "t3"}) {
+    const auto [after, by, ok] = plan(id);
+    EXPECT_EQ(by, cluster.replica_address(3 - loader_number));
+  }
+
+  v1::DeleteSceneRequest del;
+  del.set_scene_id("d3");
+  v1::DeleteSceneResponse deleted;
+  ASSERT_TRUE(call([&](grpc::ClientContext* c) { return lb->DeleteScene(c, del, &deleted); }).first.ok());
+  v1::ListScenesResponse listed;
+  ASSERT_TRUE(
+      call([&](grpc::ClientContext* c) { return lb->ListScenes(c, v1::ListScenesRequest(), &listed); }).first.ok());
+  EXPECT_EQ(listed.scenes_size(), 0);
+  v1::GetSceneRequest get;
+  get.set_scene_id("d3");
+  EXPECT_EQ(call([&](grpc::ClientContext* c) { return lb->GetScene(c, get, &info); }).first.error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 }  // namespace

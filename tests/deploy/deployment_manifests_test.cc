@@ -109,12 +109,19 @@ TEST(DeploymentManifestsTest, NginxAcceptsTheComposeConfig) {
   EXPECT_EQ(rc, 0) << output;
 }
 
-TEST(DeploymentManifestsTest, ComposeWiresReplicasToTheBalancerAndTheSharedCache) {
+TEST(DeploymentManifestsTest, ComposeWiresReplicasToTheBalancerAndTheSharedRegistryAndCache) {
   const YAML::Node services = Load(kDocker + "/compose.yaml")["services"];
   ASSERT_TRUE(services["sgplan"] && services["nginx"] && services["redis"] && services["mock-llm"]);
   EXPECT_EQ(services["sgplan"]["build"]["dockerfile"].as<std::string>(), "docker/Dockerfile");
   EXPECT_TRUE(std::filesystem::exists(kDocker + "/../" + services["sgplan"]["build"]["dockerfile"].as<std::string>()));
   EXPECT_EQ(services["sgplan"]["environment"]["SGPLAN_LLM_CACHE_URL"].as<std::string>(), "redis://redis:6379/0");
+  EXPECT_EQ(services["sgplan"]["environment"]["SGPLAN_REGISTRY_URL"].as<std::string>(), "redis://redis:6379/0");
+  // The registry's keys have no TTL: only a volatile-* policy keeps them while the cache's entries are evicted,
+  // and only the append-only file keeps them across a Redis restart.
+  std::string redis_command;
+  for (const auto& arg : services["redis"]["command"]) redis_command += arg.as<std::string>() + " ";
+  EXPECT_NE(redis_command.find("--maxmemory-policy volatile-lru"), std::string::npos) << redis_command;
+  EXPECT_NE(redis_command.find("--appendonly yes"), std::string::npos) << redis_command;
   EXPECT_EQ(services["mock-llm"]["profiles"][0].as<std::string>(), "mock-llm") << "the mock LLM is optional";
   // Every file compose mounts from the repository exists (paths are relative to docker/).
   for (const char* service : {"nginx", "mock-llm"}) {

@@ -64,10 +64,23 @@ bool RedisServerProcess::Restart(std::string* error) {
 
 bool RedisServerProcess::Launch(int port) {
   port_ = port;
-  std::vector<std::string> args = {
-      kRedisServer,       "--port", std::to_string(port_), "--bind", "127.0.0.1",   "--dir", dir_,
-      "--save",           "",       "--appendonly",        "no",     "--daemonize", "no",    "--logfile",
-      dir_ + "/redis.log"};
+  std::vector<std::string> args = {kRedisServer,
+                                   "--port",
+                                   std::to_string(port_),
+                                   "--bind",
+                                   "127.0.0.1",
+                                   "--dir",
+                                   dir_,
+                                   "--save",
+                                   "",
+                                   "--appendonly",
+                                   append_only_ ? "yes" : "no",
+                                   "--appendfsync",
+                                   "always",
+                                   "--daemonize",
+                                   "no",
+                                   "--logfile",
+                                   dir_ + "/redis.log"};
   // Built before fork: the child may make only async-signal-safe calls (no allocation; see server_process.cc).
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

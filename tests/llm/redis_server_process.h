@@ -1,5 +1,6 @@
-// tests/llm: a private redis-server on a free loopback port, in a temporary directory, without persistence;
-// started by the test that needs it and stopped with it. Never a system service.
+// tests/llm: a private redis-server on a free loopback port, in a temporary directory, without persistence
+// (or, when asked, with its append-only file, as a deployment keeps the workflow registry); started by the test
+// that needs it and stopped with it. Never a system service.
 #pragma once
 
 #include <sys/types.h>
@@ -10,7 +11,8 @@ namespace sgplan::llm::testing {
 
 class RedisServerProcess {
  public:
-  RedisServerProcess() = default;
+  // `append_only`: every write goes to the append-only file, which a Restart reads back.
+  explicit RedisServerProcess(bool append_only = false) : append_only_(append_only) {}
   ~RedisServerProcess();
   RedisServerProcess(const RedisServerProcess&) = delete;
   RedisServerProcess& operator=(const RedisServerProcess&) = delete;
@@ -18,7 +20,7 @@ class RedisServerProcess {
   // Starts /usr/bin/redis-server and waits until it answers PING; the error text on failure.
   bool Start(std::string* error);
   void Stop();
-  // Stops it and starts a fresh one (empty: no persistence) on the same port, as a restarted Redis would be.
+  // Stops it and starts it again on the same port, as a restarted Redis would be: empty, unless append-only.
   bool Restart(std::string* error);
   int port() const { return port_; }
   std::string url(int db = 0) const { return "redis://127.0.0.1:" + std::to_string(port_) + "/" + std::to_string(db); }
@@ -26,6 +28,7 @@ class RedisServerProcess {
  private:
   bool Launch(int port);  // runs redis-server on `port` and waits for PING; false if it exits or stays silent
 
+  const bool append_only_ = false;
   pid_t pid_ = -1;
   int port_ = 0;
   std::string dir_;

@@ -36,3 +36,8 @@ sgplan_add_test(planner_eviction_test integration SOURCES planner_eviction_test.
 add_dependencies(planner_eviction_test sgplan-server)
 sgplan_add_test(planner_memory_test unit SOURCES planner_memory_test.cc LIBS sgplan::server)
 sgplan_add_test(scene_registry_test unit SOURCES scene_registry_test.cc LIBS sgplan::server sgplan::scene)
+sgplan_add_test(redis_registry_test unit SOURCES redis_registry_test.cc
+  LIBS sgplan::server sgplan_redis_test_support PkgConfig::HIREDIS)
+sgplan_add_test(shared_registry_test integration SOURCES shared_registry_test.cc
+  LIBS sgplan_service_test_support sgplan::core sgplan_redis_test_support GTest::gmock)
+add_dependencies(shared_registry_test sgplan-server)

@@ -1,0 +1,158 @@
+#include "server/redis_registry.h"
+
+#include <openssl/rand.h>
+
+#include <utility>
+
+#include "absl/strings/escaping.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using Command = std::vector<std::string>;
+
+constexpr absl::string_view kPrefix = "sgplan:registry:v1:";
+
+std::string Key(absl::string_view kind, absl::string_view id = "") {
+  return id.empty() ? absl::StrCat(kPrefix, kind) : absl::StrCat(kPrefix, kind, ":", id);
+}
+
+// A stored record: absent for nil, DATA_LOSS naming the key when it does not parse.
+template <typename Message>
+absl::StatusOr<std::optional<Message>> Decode(const redis::Value& value, absl::string_view key) {
+  if (value.is_nil()) return std::optional<Message>();
+  Message message;
+  if (value.kind != redis::Value::Kind::kString || !message.ParseFromString(value.str)) {
+    return absl::DataLossError(absl::StrCat("registry record ", key, " is corrupt"));
+  }
+  return std::optional<Message>(std::move(message));
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<WorkflowRegistry>> OpenWorkflowRegistry(absl::string_view url) {
+  if (url.empty() || url == "none") return std::unique_ptr<WorkflowRegistry>();
+  if (!absl::StartsWith(url, "redis://")) {
+    return absl::InvalidArgumentError("--registry-url must be none or redis://[:password@]host:port[/db]");
+  }
+  absl::StatusOr<redis::Endpoint> endpoint = redis::ParseRedisUrl(url, "--registry-url");
+  if (!endpoint.ok()) return endpoint.status();
+  absl::StatusOr<std::unique_ptr<redis::Connection>> connection =
+      redis::Connection::Open(*std::move(endpoint), "registry");
+  if (!connection.ok()) return connection.status();
+  return std::unique_ptr<WorkflowRegistry>(std::make_unique<RedisRegistry>(*std::move(connection)));
+}
+
+std::string NewRecordGeneration() {
+  unsigned char bytes[16];
+  RAND_bytes(bytes, sizeof(bytes));
+  return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(bytes), sizeof(bytes)));
+}
+
+absl::Status RedisRegistry::PutScene(const v1::SceneRecord& record, const v1::LoadSceneRequest& request) {
+  const std::string& id = record.scene_id();
+  absl::StatusOr<std::vector<redis::Value>> done = connection_->RunAll({
+      {"MULTI"},
+      {"SET", Key("scene-request", id), request.SerializeAsString()},
+      {"SET", Key("scene", id), record.SerializeAsString()},
+      {"SADD", Key("scenes"), id},
+      {"EXEC"},
+  });
+  return done.status();
+}
+
+absl::StatusOr<std::optional<v1::LoadSceneRequest>> RedisRegistry::FindSceneRequest(const std::string& scene_id) {
+  const std::string key = Key("scene-request", scene_id);
+  absl::StatusOr<redis::Value> value = connection_->Run({"GET", key});
+  if (!value.ok()) return value.status();
+  return Decode<v1::LoadSceneRequest>(*value, key);
+}
+
+absl::StatusOr<std::vector<v1::SceneRecord>> RedisRegistry::ListScenes() {
+  absl::StatusOr<redis::Value> ids = connection_->Run({"SMEMBERS", Key("scenes")});
+  if (!ids.ok()) return ids.status();
+  std::vector<Command> gets;
+  for (const redis::Value& id : ids->elements) gets.push_back({"GET", Key("scene", id.str)});
+  std::vector<v1::SceneRecord> records;
+  if (gets.empty()) return records;
+  absl::StatusOr<std::vector<redis::Value>> values = connection_->RunAll(gets);
+  if (!values.ok()) return values.status();
+  for (size_t i = 0; i < values->size(); ++i) {
+    absl::StatusOr<std::optional<v1::SceneRecord>> record = Decode<v1::SceneRecord>((*values)[i], gets[i][1]);
+    if (!record.ok()) return record.status();
+    if (record->has_value()) records.push_back(**std::move(record));  // deleted between the two reads: skipped
+  }
+  return records;
+}
+
+absl::Status RedisRegistry::DeleteScene(const std::string& scene_id) {
+  return connection_
+      ->RunAll({
+          {"MULTI"},
+          {"DEL", Key("scene", scene_id), Key("scene-request", scene_id), Key("missions", scene_id),
+           Key("guides", scene_id), Key("guide-generations", scene_id)},
+          {"SREM", Key("scenes"), scene_id},
+          {"EXEC"},
+      })
+      .status();
+}
+
+absl::Status RedisRegistry::PutMission(const std::string& scene_id, const v1::MissionRecord& record) {
+  const std::string& id = record.mission_id();
+  return connection_
+      ->RunAll({
+          {"MULTI"},
+          {"HSET", Key("missions", scene_id), id, record.SerializeAsString()},
+          {"HDEL", Key("guides", scene_id), id},
+          {"HDEL", Key("guide-generations", scene_id), id},
+          {"EXEC"},
+      })
+      .status();
+}
+
+absl::Status RedisRegistry::PutGuide(const std::string& scene_id, const std::string& mission_id,
+                                     const v1::GuideRecord& guide) {
+  return connection_
+      ->RunAll({
+          {"MULTI"},
+          {"HSET", Key("guides", scene_id), mission_id, guide.SerializeAsString()},
+          {"HSET", Key("guide-generations", scene_id), mission_id, guide.generation()},
+          {"EXEC"},
+      })
+      .status();
+}
+
+absl::StatusOr<std::optional<v1::GuideRecord>> RedisRegistry::FindGuide(const std::string& scene_id,
+                                                                        const std::string& mission_id) {
+  const std::string key = Key("guides", scene_id);
+  absl::StatusOr<redis::Value> value = connection_->Run({"HGET", key, mission_id});
+  if (!value.ok()) return value.status();
+  return Decode<v1::GuideRecord>(*value, absl::StrCat(key, " ", mission_id));
+}
+
+absl::StatusOr<WorkflowRegistry::Found> RedisRegistry::Find(const std::string& scene_id,
+                                                            const std::string& mission_id) {
+  std::vector<Command> reads = {{"GET", Key("scene", scene_id)}};
+  if (!mission_id.empty()) {
+    reads.push_back({"HGET", Key("missions", scene_id), mission_id});
+    reads.push_back({"HGET", Key("guide-generations", scene_id), mission_id});
+  }
+  absl::StatusOr<std::vector<redis::Value>> values = connection_->RunAll(reads);
+  if (!values.ok()) return values.status();
+  Found found;
+  absl::StatusOr<std::optional<v1::SceneRecord>> scene = Decode<v1::SceneRecord>((*values)[0], reads[0][1]);
+  if (!scene.ok()) return scene.status();
+  found.scene = *std::move(scene);
+  if (mission_id.empty()) return found;
+  absl::StatusOr<std::optional<v1::MissionRecord>> mission =
+      Decode<v1::MissionRecord>((*values)[1], absl::StrCat(reads[1][1], " ", mission_id));
+  if (!mission.ok()) return mission.status();
+  found.mission = *std::move(mission);
+  if ((*values)[2].kind == redis::Value::Kind::kString) found.guide_generation = (*values)[2].str;
+  return found;
+}
+
+}  // namespace sgplan::server

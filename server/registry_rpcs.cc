@@ -1,0 +1,238 @@
+// ScenePlanner and the shared workflow registry (workflow_registry.h): recording what clients create, and finding
+// a call's scene and mission as the registry has them — this replica's own copy when it is current, else rebuilt
+// from the record (the same digest, the same automaton) and kept in this replica's caches. Without a registry the
+// lookups are this replica's own, as for a single process.
+#include "absl/strings/str_cat.h"
+#include "core/common/text_excerpt.h"
+#include "core/guide/guide_yaml.h"
+#include "server/guide_import.h"
+#include "server/log.h"
+#include "server/request_limits.h"
+#include "server/scene_planner_service.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+absl::Status RegistryError(const WorkflowRegistry& registry, const absl::Status& status) {
+  if (absl::IsDataLoss(status)) return status;
+  return absl::UnavailableError(
+      absl::StrCat("the workflow registry ", registry.Describe(), " cannot be reached: ", status.message()));
+}
+
+absl::Status Prefixed(absl::string_view what, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(what, ": ", status.message()));
+}
+
+void LogRebuilt(absl::string_view kind, const std::string& scene_id, const std::string& mission_id, absl::Time start) {
+  Log(LogLevel::kInfo, "rebuilt from the registry",
+      {{"kind", std::string(kind)},
+       {"scene", scene_id},
+       {"mission", mission_id},
+       {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))}});
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::FindScene(const std::string& scene_id,
+                                                                                 const common::Interrupt* stop) {
+  if (registry_ == nullptr) return scenes_.Get(scene_id);
+  absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(scene_id, "");
+  if (!found.ok()) return RegistryError(*registry_, found.status());
+  return SceneFromRecord(scene_id, found->scene, stop);
+}
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFromRecord(
+    const std::string& scene_id, const std::optional<v1::SceneRecord>& record, const common::Interrupt* stop) {
+  if (!record.has_value()) {
+    // Deleted through another replica: this one's copy goes too.
+    if (scenes_.Delete(scene_id)) Log(LogLevel::kInfo, "scene dropped: not in the registry", {{"scene", scene_id}});
+    generations_.ForgetScene(scene_id);
+    return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(scene_id), "' is not loaded"));
+  }
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> local = scenes_.Get(scene_id);
+  if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
+  return RebuildScene(*record, /*stale_copy=*/local.ok(), stop);
+}
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::RebuildScene(const v1::SceneRecord& record,
+                                                                                    bool stale_copy,
+                                                                                    const common::Interrupt* stop) {
+  const absl::Time start = absl::Now();
+  const std::string& id = record.scene_id();
+  if (stale_copy) scenes_.Delete(id);
+  absl::StatusOr<std::optional<v1::LoadSceneRequest>> request = registry_->FindSceneRequest(id);
+  if (!request.ok()) return RegistryError(*registry_, request.status());
+  if (!request->has_value()) return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(id), "' is not loaded"));
+  v1::SceneInfo info;
+  const std::string what = absl::StrCat("loading scene '", id, "' again from the registry's record");
+  if (absl::Status s = DoLoadScene(**request, &info, stop); !s.ok()) return Prefixed(what, s);
+  if (info.digest() != record.info().digest()) {
+    scenes_.Delete(id);
+    return absl::FailedPreconditionError(
+        absl::StrCat(what, ": its source now gives digest ", info.digest(), ", not the ", record.info().digest(),
+                     " it had when it was loaded (the file changed); DeleteScene and LoadScene it again"));
+  }
+  generations_.SetScene(id, record.generation());
+  LogRebuilt("scene", id, "", start);
+  return scenes_.Get(id);
+}
+
+absl::StatusOr<std::pair<std::shared_ptr<const SceneEntry>, std::shared_ptr<const MissionEntry>>>
+ScenePlannerService::FindMission(const std::string& scene_id, const std::string& mission_id,
+                                 absl::string_view request_name, const common::Interrupt* stop) {
+  if (scene_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".scene_id is required"));
+  if (mission_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".mission_id is required"));
+  // No scene or mission has an id these checks refuse; they keep an over-long one out of the NotFound message.
+  if (absl::Status s = CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")); !s.ok()) return s;
+  if (absl::Status s = CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")); !s.ok()) return s;
+  if (registry_ == nullptr) {
+    absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
+    if (!scene.ok()) return scene.status();
+    absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
+    if (!mission.ok()) return mission.status();
+    return std::make_pair(*std::move(scene), *std::move(mission));
+  }
+  absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(scene_id, mission_id);
+  if (!found.ok()) return RegistryError(*registry_, found.status());
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = SceneFromRecord(scene_id, found->scene, stop);
+  if (!scene.ok()) return scene.status();
+  if (!found->mission.has_value()) {
+    return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
+                                            Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
+  }
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
+  if (!mission.ok() || generations_.Mission(scene_id, mission_id) != found->mission->generation()) {
+    mission = RebuildMission(**scene, *found->mission, stop);
+    if (!mission.ok()) return mission.status();
+  }
+  if (!found->guide_generation.empty() && generations_.Guide(scene_id, mission_id) != found->guide_generation) {
+    if (absl::Status s = RefreshGuide(**scene, **mission, stop); !s.ok()) return s;
+  }
+  return std::make_pair(*std::move(scene), *std::move(mission));
+}
+
+absl::StatusOr<std::shared_ptr<const MissionEntry>> ScenePlannerService::RebuildMission(const SceneEntry& scene,
+                                                                                        const v1::MissionRecord& record,
+                                                                                        const common::Interrupt* stop) {
+  const absl::Time start = absl::Now();
+  MissionSpec spec;
+  spec.field = absl::StrCat("the registry's record of mission '", record.mission_id(), "'");
+  spec.formula = record.formula_infix();
+  spec.syntax = ltl::Syntax::kInfix;
+  spec.mission_id = record.mission_id();
+  spec.max_states = config_.max_automaton_states;
+  spec.stop = stop;
+  absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(scene, spec);
+  if (!mission.ok()) return mission.status();
+  if ((*mission)->dfa.num_states() != record.reply().automaton_states()) {
+    return absl::InternalError(absl::StrCat(spec.field, " compiled to ", (*mission)->dfa.num_states(),
+                                            " automaton states, not the recorded ", record.reply().automaton_states()));
+  }
+  (*mission)->reply = record.reply();  // what the compiling call answered, translation details included
+  scene.missions->Put(*mission);
+  generations_.SetMission(scene.scene_id, record.mission_id(), record.generation());
+  LogRebuilt("mission", scene.scene_id, record.mission_id(), start);
+  return std::shared_ptr<const MissionEntry>(*std::move(mission));
+}
+
+absl::Status ScenePlannerService::RefreshGuide(const SceneEntry& scene, const MissionEntry& mission,
+                                               const common::Interrupt* stop) {
+  const absl::Time start = absl::Now();
+  absl::StatusOr<std::optional<v1::GuideRecord>> guide = registry_->FindGuide(scene.scene_id, mission.mission_id);
+  if (!guide.ok()) return RegistryError(*registry_, guide.status());
+  if (!guide->has_value()) return absl::OkStatus();  // the mission was compiled again meanwhile: no guide
+  guide::GuideYamlOptions options;
+  options.limits = YamlLimitsOf(config_);
+  options.interrupt = stop;
+  absl::StatusOr<ImportedGuide> imported =
+      ImportReferenceGuide(*scene.graph, mission, (*guide)->guide_yaml(), "", {}, options);
+  if (!imported.ok()) {
+    return Prefixed(absl::StrCat("the registry's guide of mission '", mission.mission_id, "'"), imported.status());
+  }
+  mission.planners.SetGuide(std::make_shared<const guide::GuideTable>(std::move(imported->table)));
+  generations_.SetGuide(scene.scene_id, mission.mission_id, (*guide)->generation());
+  LogRebuilt("guide", scene.scene_id, mission.mission_id, start);
+  return absl::OkStatus();
+}
+
+absl::Status ScenePlannerService::RecordScene(const v1::LoadSceneRequest& request, const v1::SceneInfo& info) {
+  if (registry_ == nullptr) return absl::OkStatus();
+  const std::string& id = info.scene_id();
+  absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(id, "");
+  if (!found.ok()) return RegistryError(*registry_, found.status());
+  if (found->scene.has_value()) {
+    if (found->scene->info().digest() != info.digest()) {
+      return absl::AlreadyExistsError(
+          absl::StrCat("scene_id '", id, "' is loaded (through another replica) with digest ",
+                       found->scene->info().digest(), ", not ", info.digest(), "; DeleteScene it first"));
+    }
+    if (generations_.Scene(id).empty()) generations_.SetScene(id, found->scene->generation());
+    return absl::OkStatus();  // the same scene again: its record, missions and guides stay
+  }
+  v1::SceneRecord record;
+  record.set_scene_id(id);
+  *record.mutable_info() = info;
+  record.set_generation(NewRecordGeneration());
+  record.set_loaded_unix_s(absl::ToDoubleSeconds(absl::Now() - absl::UnixEpoch()));
+  v1::LoadSceneRequest again = request;
+  again.set_scene_id(id);
+  if (absl::Status s = registry_->PutScene(record, again); !s.ok()) return RegistryError(*registry_, s);
+  generations_.SetScene(id, record.generation());
+  return absl::OkStatus();
+}
+
+absl::Status ScenePlannerService::StoreMission(const SceneEntry& scene, std::shared_ptr<MissionEntry> mission) {
+  if (registry_ != nullptr) {
+    v1::MissionRecord record;
+    record.set_mission_id(mission->mission_id);
+    record.set_generation(NewRecordGeneration());
+    record.set_formula_infix(mission->reply.formula_infix());
+    *record.mutable_reply() = mission->reply;
+    if (absl::Status s = registry_->PutMission(scene.scene_id, record); !s.ok()) {
+      return RegistryError(*registry_, s);
+    }
+    generations_.SetMission(scene.scene_id, mission->mission_id, record.generation());
+  }
+  scene.missions->Put(std::move(mission));
+  return absl::OkStatus();
+}
+
+absl::Status ScenePlannerService::RecordGuide(const SceneEntry& scene, const MissionEntry& mission,
+                                              const guide::GuideTable& table) {
+  if (registry_ == nullptr) return absl::OkStatus();
+  v1::GuideRecord record;
+  record.set_generation(NewRecordGeneration());
+  record.set_guide_yaml(guide::GuideTableToYaml(table));
+  if (absl::Status s = registry_->PutGuide(scene.scene_id, mission.mission_id, record); !s.ok()) {
+    return RegistryError(*registry_, s);
+  }
+  generations_.SetGuide(scene.scene_id, mission.mission_id, record.generation());
+  return absl::OkStatus();
+}
+
+absl::StatusOr<bool> ScenePlannerService::ForgetScene(const std::string& scene_id) {
+  bool recorded = false;
+  if (registry_ != nullptr) {
+    absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(scene_id, "");
+    if (!found.ok()) return RegistryError(*registry_, found.status());
+    recorded = found->scene.has_value();
+    if (absl::Status s = registry_->DeleteScene(scene_id); !s.ok()) return RegistryError(*registry_, s);
+    generations_.ForgetScene(scene_id);
+  }
+  const bool local = scenes_.Delete(scene_id);
+  return recorded || local;
+}
+
+absl::StatusOr<std::vector<v1::SceneInfo>> ScenePlannerService::ListRecordedScenes() {
+  std::vector<v1::SceneInfo> scenes;
+  absl::StatusOr<std::vector<v1::SceneRecord>> records = registry_->ListScenes();
+  if (!records.ok()) return RegistryError(*registry_, records.status());
+  for (v1::SceneRecord& record : *records) scenes.push_back(std::move(*record.mutable_info()));
+  std::sort(scenes.begin(), scenes.end(),
+            [](const v1::SceneInfo& a, const v1::SceneInfo& b) { return a.scene_id() < b.scene_id(); });
+  return scenes;
+}
+
+}  // namespace sgplan::server

@@ -1,0 +1,212 @@
+// Integration: two real sgplan-server replicas sharing one workflow registry on a private (append-only) Redis,
+// as replicas behind a load balancer do. Every call of a workflow is answered right by either replica: a
+// replica that lacks the scene or mission rebuilds it from its record (and logs it), to the same digest and the
+// same optimum; a scene deleted through one is gone on the other; a replica started afresh and a restarted
+// Redis still answer; a scene file changed since it was loaded is refused rather than planned on a different
+// building.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/scene/generator.h"
+#include "core/scene/native_format.h"
+#include "tests/llm/redis_server_process.h"
+#include "tests/support/server_process.h"
+#include "tests/support/service_client.h"
+
+namespace sgplan {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using ::sgplan::llm::testing::RedisServerProcess;
+using ::sgplan::testing::ContextWithTimeout;
+using ::sgplan::testing::NewPlannerStub;
+using ::sgplan::testing::PlanRun;
+using ::sgplan::testing::RunPlan;
+using ::sgplan::testing::ServerProcess;
+using ::sgplan::testing::TempDir;
+using ::testing::HasSubstr;
+
+const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
+constexpr auto kCallTimeout = std::chrono::seconds(60);
+
+struct Replica {
+  std::unique_ptr<ServerProcess> process;
+  std::unique_ptr<v1::ScenePlanner::Stub> stub;
+};
+
+class SharedRegistryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(redis_.Start(&error)) << error;
+    WriteScene(/*seed=*/5);
+    for (int i = 0; i < 2; ++i) ASSERT_NO_FATAL_FAILURE(StartReplica(i));
+  }
+
+  void WriteScene(uint32_t seed) {
+    absl::StatusOr<scene::SceneGraph> scene =
+        scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(4000, 2, seed));
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    ASSERT_TRUE(scene::WriteSceneFile(*scene, root_.path() + "/building.pb").ok());
+    room_ids_.clear();
+    for (scene::EntityIndex room : scene->rooms()) room_ids_.push_back(scene->entity(room).id);
+  }
+
+  void StartReplica(int i) {
+    replicas_[i].process = std::make_unique<ServerProcess>(
+        kServer, std::vector<std::string>{"--listen", "127.0.0.1:0", "--data-root", root_.path(), "--registry-url",
+                                          redis_.url(0)});
+    ASSERT_TRUE(replicas_[i].process->Start()) << replicas_[i].process->output();
+    replicas_[i].stub = NewPlannerStub(replicas_[i].process->address());
+  }
+
+  v1::ScenePlanner::Stub& On(int i) { return *replicas_[i].stub; }
+
+  grpc::Status Load(int i, const std::string& id) {
+    v1::LoadSceneRequest request;
+    request.set_scene_id(id);
+    request.set_path("building.pb");
+    v1::SceneInfo info;
+    return On(i).LoadScene(ContextWithTimeout(kCallTimeout).get(), request, &info);
+  }
+
+  grpc::Status Compile(int i, const std::string& scene_id, const std::string& mission_id) {
+    v1::CompileMissionRequest request;
+    request.set_scene_id(scene_id);
+    request.set_mission_id(mission_id);
+    request.set_formula(absl::StrCat("F(enter(room_", room_ids_[1], ") & F enter(room_", room_ids_.back(), "))"));
+    v1::Mission mission;
+    return On(i).CompileMission(ContextWithTimeout(kCallTimeout).get(), request, &mission);
+  }
+
+  PlanRun Plan(int i, const std::string& scene_id, const std::string& mission_id) {
+    v1::PlanRequest request;
+    request.set_scene_id(scene_id);
+    request.set_mission_id(mission_id);
+    request.set_start_node(0);
+    return RunPlan(On(i), request, kCallTimeout);
+  }
+
+  double OptimumOn(int i, const std::string& scene_id, const std::string& mission_id) {
+    const PlanRun run = Plan(i, scene_id, mission_id);
+    EXPECT_TRUE(run.status.ok()) << "replica " << i << ": " << run.status.error_message();
+    if (run.updates.empty()) return -1;
+    EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL);
+    return run.updates.back().cost();
+  }
+
+  std::vector<std::string> ListedOn(int i) {
+    v1::ListScenesResponse listed;
+    EXPECT_TRUE(On(i).ListScenes(ContextWithTimeout(kCallTimeout).get(), v1::ListScenesRequest(), &listed).ok());
+    std::vector<std::string> ids;
+    for (const v1::SceneInfo& info : listed.scenes()) ids.push_back(info.scene_id());
+    return ids;
+  }
+
+  RedisServerProcess redis_{/*append_only=*/true};
+  TempDir root_;
+  std::vector<uint64_t> room_ids_;
+  Replica replicas_[2];
+};
+
+TEST_F(SharedRegistryTest, EveryCallOfAWorkflowIsAnsweredByEitherReplica) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(1, "b", "m").ok());  // replica 1 never loaded b: it loads it from the record
+  EXPECT_THAT(replicas_[1].process->output(), HasSubstr("msg=\"rebuilt from the registry\" kind=scene scene=b"));
+  const double optimum = OptimumOn(0, "b", "m");  // replica 0 never compiled m
+  EXPECT_THAT(replicas_[0].process->output(), HasSubstr("kind=mission scene=b mission=m"));
+  EXPECT_GT(optimum, 0);
+  EXPECT_EQ(OptimumOn(1, "b", "m"), optimum);
+
+  const PlanRun run = Plan(1, "b", "m");
+  ASSERT_TRUE(run.status.ok());
+  v1::ValidatePathRequest validate;
+  validate.set_scene_id("b");
+  validate.set_mission_id("m");
+  for (const v1::Waypoint& waypoint : run.updates.back().path()) validate.add_nodes(waypoint.node());
+  v1::ValidatePathResponse verdict;
+  ASSERT_TRUE(On(0).ValidatePath(ContextWithTimeout(kCallTimeout).get(), validate, &verdict).ok());
+  EXPECT_TRUE(verdict.valid()) << verdict.reason();
+  EXPECT_DOUBLE_EQ(verdict.cost(), optimum);
+
+  v1::SceneInfo info0, info1;
+  v1::GetSceneRequest get;
+  get.set_scene_id("b");
+  ASSERT_TRUE(On(0).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &info0).ok());
+  ASSERT_TRUE(On(1).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &info1).ok());
+  EXPECT_EQ(info0.digest(), info1.digest());
+  EXPECT_EQ(ListedOn(0), std::vector<std::string>{"b"});
+  EXPECT_EQ(ListedOn(1), std::vector<std::string>{"b"});
+}
+
+TEST_F(SharedRegistryTest, SceneDeletedThroughOneReplicaIsGoneOnTheOther) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  ASSERT_GT(OptimumOn(1, "b", "m"), 0);  // replica 1 holds its own copy now
+  v1::DeleteSceneRequest del;
+  del.set_scene_id("b");
+  v1::DeleteSceneResponse deleted;
+  ASSERT_TRUE(On(0).DeleteScene(ContextWithTimeout(kCallTimeout).get(), del, &deleted).ok());
+  EXPECT_TRUE(deleted.deleted());
+  const PlanRun gone = Plan(1, "b", "m");
+  EXPECT_EQ(gone.status.error_code(), grpc::StatusCode::NOT_FOUND) << gone.status.error_message();
+  v1::SceneInfo info;
+  v1::GetSceneRequest get;
+  get.set_scene_id("b");
+  EXPECT_EQ(On(1).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &info).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(ListedOn(0).empty());
+  EXPECT_TRUE(ListedOn(1).empty());
+  // Deleting it again, through the other replica: nothing is left to delete.
+  EXPECT_EQ(On(1).DeleteScene(ContextWithTimeout(kCallTimeout).get(), del, &deleted).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(SharedRegistryTest, AFreshReplicaAndARestartedRedisStillAnswer) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  const double optimum = OptimumOn(0, "b", "m");
+  replicas_[1].process->Stop(SIGKILL, std::chrono::seconds(5));
+  ASSERT_NO_FATAL_FAILURE(StartReplica(1));  // as after a rollout or an OOM kill: it remembers nothing itself
+  EXPECT_EQ(OptimumOn(1, "b", "m"), optimum);
+  std::string error;
+  ASSERT_TRUE(redis_.Restart(&error)) << error;
+  EXPECT_EQ(OptimumOn(0, "b", "m"), optimum);
+  EXPECT_EQ(OptimumOn(1, "b", "m"), optimum);
+  ASSERT_TRUE(Compile(1, "b", "m2").ok());
+  EXPECT_GT(OptimumOn(0, "b", "m2"), 0);
+}
+
+TEST_F(SharedRegistryTest, InlineSceneIsRecordedForEveryReplica) {
+  v1::LoadSceneRequest request;
+  request.set_scene_id("inline");
+  *request.mutable_scene() = testing::DemoSceneMessage();
+  v1::SceneInfo info;
+  ASSERT_TRUE(On(0).LoadScene(ContextWithTimeout(kCallTimeout).get(), request, &info).ok());
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("inline");
+  compile.set_mission_id("m");
+  compile.set_formula("F enter(room_20)");
+  v1::Mission mission;
+  const grpc::Status compiled = On(1).CompileMission(ContextWithTimeout(kCallTimeout).get(), compile, &mission);
+  ASSERT_TRUE(compiled.ok()) << compiled.error_message();
+  EXPECT_GT(OptimumOn(0, "inline", "m"), 0);
+}
+
+TEST_F(SharedRegistryTest, SceneFileChangedSinceItWasLoadedIsRefusedNotPlanned) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_NO_FATAL_FAILURE(WriteScene(/*seed=*/6));  // another building under the same name
+  ASSERT_TRUE(Compile(0, "b", "m").ok());           // replica 0 plans on the copy it loaded
+  const grpc::Status refused = Compile(1, "b", "m");
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << refused.error_message();
+  EXPECT_THAT(refused.error_message(), HasSubstr("digest"));
+  EXPECT_THAT(refused.error_message(), HasSubstr("LoadScene it again"));
+}
+
+}  // namespace
+}  // namespace sgplan
