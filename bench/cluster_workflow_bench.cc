@@ -34,6 +34,7 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 using Clock = std::chrono::steady_clock;
+constexpr int kWarmPlans = 5;
 
 double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -46,6 +47,13 @@ std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address) {
   args.SetMaxReceiveMessageSize(256 << 20);
   args.SetMaxSendMessageSize(256 << 20);
   return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+}
+
+// The replica nginx says answered a call (its x-sgplan-upstream header), "" when none.
+std::string AnsweredBy(const grpc::ClientContext& context) {
+  const auto& metadata = context.GetServerInitialMetadata();
+  const auto it = metadata.find("x-sgplan-upstream");
+  return it == metadata.end() ? "" : std::string(it->second.data(), it->second.size());
 }
 
 struct PlanResult {
@@ -66,9 +74,7 @@ PlanResult PlanOnce(v1::ScenePlanner::Stub& stub, const v1::PlanRequest& request
   result.status = reader->Finish();
   result.ms = MsSince(start);
   result.cost = last.status() == v1::OPTIMAL ? last.cost() : -1;
-  const auto& metadata = context.GetServerInitialMetadata();
-  if (auto it = metadata.find("x-sgplan-upstream"); it != metadata.end())
-    result.replica.assign(it->second.data(), it->second.size());
+  result.replica = AnsweredBy(context);
   return result;
 }
 
@@ -152,9 +158,7 @@ int Run(int replicas, int nodes, int plans, int clients) {
   v1::SceneInfo info;
   grpc::Status status = stub->LoadScene(&load_context, load, &info);
   if (!status.ok()) return std::fprintf(stderr, "LoadScene: %s\n", status.error_message().c_str()), 1;
-  const auto& metadata = load_context.GetServerInitialMetadata();
-  const auto it = metadata.find("x-sgplan-upstream");
-  const std::string loader = it == metadata.end() ? "" : std::string(it->second.data(), it->second.size());
+  const std::string loader = AnsweredBy(load_context);
   std::printf("LoadScene through nginx                 %8.1f ms (answered by %s)\n", MsSince(start), loader.c_str());
   v1::CompileMissionRequest compile;
   compile.set_scene_id("bench");
@@ -166,27 +170,41 @@ int Run(int replicas, int nodes, int plans, int clients) {
   v1::Mission mission;
   status = stub->CompileMission(&compile_context, compile, &mission);
   if (!status.ok()) return std::fprintf(stderr, "CompileMission: %s\n", status.error_message().c_str()), 1;
-  std::printf("CompileMission through nginx            %8.1f ms\n", MsSince(start));
+  const std::string compiler = AnsweredBy(compile_context);
+  std::printf("CompileMission through nginx            %8.1f ms (answered by %s)\n", MsSince(start), compiler.c_str());
 
   v1::PlanRequest request;
   request.set_scene_id("bench");
   request.set_mission_id("m");
   request.set_start_node(0);
   double optimum = -1;
-  std::printf("first plan on each replica (cold: it rebuilds what it lacks) and a second (warm), called directly:\n");
+  std::printf(
+      "first plan on each replica (it rebuilds what it lacks from the registry, then precomputes) and the\n"
+      "median of %d more (warm), called directly:\n",
+      kWarmPlans);
   for (int i = 1; i <= replicas; ++i) {
     auto direct = v1::ScenePlanner::NewStub(ChannelTo(cluster.replica_address(i)));
     const PlanResult cold = PlanOnce(*direct, request);
-    const PlanResult warm = PlanOnce(*direct, request);
-    if (!cold.status.ok() || !warm.status.ok()) {
-      std::fprintf(stderr, "replica %d: %s %s\n", i, cold.status.error_message().c_str(),
-                   warm.status.error_message().c_str());
+    std::vector<double> warm_ms;
+    bool same = cold.status.ok() && (optimum < 0 || cold.cost == optimum);
+    if (optimum < 0) optimum = cold.cost;
+    for (int k = 0; k < kWarmPlans; ++k) {
+      const PlanResult warm = PlanOnce(*direct, request);
+      same = same && warm.status.ok() && warm.cost == optimum;
+      warm_ms.push_back(warm.ms);
+    }
+    if (!same) {
+      std::fprintf(stderr, "replica %d: %s\n", i, cold.status.error_message().c_str());
       return 1;
     }
-    if (optimum < 0) optimum = cold.cost;
-    std::printf("  replica %d%s  first %8.1f ms  second %7.1f ms  ratio %5.1f  optimum %s\n", i,
-                cluster.replica_address(i) == loader ? " (loaded)" : "         ", cold.ms, warm.ms, cold.ms / warm.ms,
-                cold.cost == optimum && warm.cost == optimum ? "same" : "DIFFERENT");
+    const std::string address = cluster.replica_address(i);
+    const std::string role = address == loader && address == compiler ? "loaded+compiled"
+                             : address == loader                      ? "loaded"
+                             : address == compiler                    ? "compiled"
+                                                                      : "neither";
+    const double warm = bench::Median(warm_ms);
+    std::printf("  replica %d (%-15s)  first %8.1f ms  warm %7.1f ms  ratio %5.1f  optimum same\n", i, role.c_str(),
+                cold.ms, warm, cold.ms / warm);
   }
   PlanThroughBalancer("through nginx", lb, request, plans, clients, optimum);
 
