@@ -1,5 +1,6 @@
 # core/ltl: missions as LTLf formulas — parsers, printers, classification, LTLf -> minimal DFA, HOA, remaining
-# mission. Depends only on Abseil.
+# mission. Depends on Abseil, and nlohmann-json for the automaton's JSON export.
+find_package(nlohmann_json 3 REQUIRED)
 add_library(sgplan_ltl STATIC
   atom_binding.cc
   classify.cc
@@ -21,4 +22,5 @@ add_library(sgplan::ltl ALIAS sgplan_ltl)
 target_include_directories(sgplan_ltl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_ltl PUBLIC
   sgplan::common absl::status absl::statusor absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map
-  absl::flat_hash_set absl::span)
+  absl::flat_hash_set absl::span
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 // propositions in order).
 #include "core/ltl/dfa_export.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
@@ -67,7 +69,8 @@ class CubeCover {
   std::vector<std::vector<Literal>> cubes_;
 };
 
-std::string JsonString(absl::string_view s) {
+// A DOT quoted string (DOT escapes only the quote; backslashes and newlines are kept as escapes).
+std::string DotString(absl::string_view s) {
   return absl::StrCat("\"", absl::StrReplaceAll(s, {{"\\", "\\\\"}, {"\"", "\\\""}, {"\n", "\\n"}}), "\"");
 }
 
@@ -143,28 +146,26 @@ std::string ToDot(const Dfa& dfa) {
   absl::StrAppend(&out, "  start -> ", dfa.initial_state(), ";\n");
   for (uint32_t q = 0; q < dfa.num_states(); ++q) {
     for (uint32_t t : Successors(dfa, q)) {
-      absl::StrAppend(&out, "  ", q, " -> ", t, " [label=", JsonString(TransitionLabel(dfa, q, t, false)), "];\n");
+      absl::StrAppend(&out, "  ", q, " -> ", t, " [label=", DotString(TransitionLabel(dfa, q, t, false)), "];\n");
     }
   }
   return out + "}\n";
 }
 
 std::string ToJson(const Dfa& dfa) {
-  std::vector<std::string> props;
-  for (const auto& p : dfa.propositions()) props.push_back(JsonString(p));
-  std::string out = absl::StrCat("{\n  \"propositions\": [", absl::StrJoin(props, ", "),
-                                 "],\n  \"initial\": ", dfa.initial_state(), ",\n  \"states\": [\n");
+  // nlohmann-json escapes every character JSON needs escaped (tabs and control characters included).
+  nlohmann::ordered_json states = nlohmann::ordered_json::array();
   for (uint32_t q = 0; q < dfa.num_states(); ++q) {
-    std::vector<std::string> edges;
+    nlohmann::ordered_json transitions = nlohmann::ordered_json::array();
     for (uint32_t t : Successors(dfa, q)) {
-      edges.push_back(
-          absl::StrCat("{\"to\": ", t, ", \"label\": ", JsonString(TransitionLabel(dfa, q, t, false)), "}"));
+      transitions.push_back({{"to", t}, {"label", TransitionLabel(dfa, q, t, false)}});
     }
-    absl::StrAppend(&out, "    {\"id\": ", q, ", \"accepting\": ", dfa.is_accepting(q) ? "true" : "false",
-                    ", \"sink\": ", dfa.is_sink(q) ? "true" : "false", ", \"transitions\": [",
-                    absl::StrJoin(edges, ", "), "]}", q + 1 < dfa.num_states() ? ",\n" : "\n");
+    states.push_back(
+        {{"id", q}, {"accepting", dfa.is_accepting(q)}, {"sink", dfa.is_sink(q)}, {"transitions", transitions}});
   }
-  return out + "  ]\n}\n";
+  nlohmann::ordered_json out = {
+      {"propositions", dfa.propositions()}, {"initial", dfa.initial_state()}, {"states", states}};
+  return out.dump(2) + "\n";
 }
 
 }  // namespace sgplan::ltl

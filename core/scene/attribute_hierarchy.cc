@@ -1,27 +1,45 @@
 // Compact YAML of floors -> rooms (with connected rooms) -> objects: one flow-style line per room.
 #include "core/scene/attribute_hierarchy.h"
 
-#include <algorithm>
+#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
+
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
 namespace sgplan::scene {
 namespace {
 
-// Plain scalar when YAML allows it in flow context, else single-quoted.
+// YAML 1.1 words a loader reads as a boolean or null when plain (compared ignoring case).
+constexpr std::array<absl::string_view, 9> kYamlWords = {"y", "yes", "n", "no", "true", "false", "on", "off", "null"};
+
+// A name that reads back as the same string when written plain: a letter first (no number, '.inf', '~', '-' or
+// indicator), then letters, digits, blanks and _ . / ( ) -, no trailing blank, and not one of kYamlWords.
+bool PlainIsSafe(absl::string_view text) {
+  if (text.empty() || !std::isalpha(static_cast<unsigned char>(text.front())) || text.back() == ' ') return false;
+  for (char c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) &&
+        absl::string_view(" _./()-").find(c) == absl::string_view::npos) {
+      return false;
+    }
+  }
+  for (absl::string_view word : kYamlWords) {
+    if (absl::EqualsIgnoreCase(text, word)) return false;
+  }
+  return true;
+}
+
+// The name as a YAML scalar that means the same string to any loader: plain when that is safe (the compact
+// form, for the prompt's token count), else double-quoted by yaml-cpp's emitter, which escapes what must be.
 std::string Scalar(const std::string& text) {
-  bool plain = !text.empty() && text.front() != ' ' && text.back() != ' ';
-  for (char c : text) {
-    if (std::string_view(",:[]{}#&*!|>'\"%@`?-").find(c) != std::string_view::npos) plain = false;
-  }
-  if (plain) return text;
-  std::string quoted = "'";
-  for (char c : text) {
-    quoted += c;
-    if (c == '\'') quoted += '\'';
-  }
-  return quoted + "'";
+  if (PlainIsSafe(text)) return text;
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << text;
+  return out.c_str();
 }
 
 // Children of `parent` of one kind, by id.

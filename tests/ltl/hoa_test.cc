@@ -1,6 +1,7 @@
 // HOA import (Spot's shape, missing transitions -> explicit sink, errors with line numbers) and export round trips.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/ltl/dfa_equivalence.h"
 #include "core/ltl/dfa_export.h"
@@ -123,6 +124,18 @@ TEST(LtlHoa, ErrorLineNumbersPointAtTheProblem) {
   EXPECT_THAT(dfa.status().message(), HasSubstr("x.hoa:8:"));
 }
 
+// Propositions reach the export as they are (an imported automaton's AP names need not be formula atoms): the
+// JSON stays valid whatever characters they hold.
+TEST(LtlExport, JsonIsValidForPropositionsWithTabsQuotesAndControlCharacters) {
+  FormulaStore store;
+  const std::string odd = "a\tb\"c\\d\x01e";
+  const FormulaId formula = store.Unary(Op::kFinally, store.Atom(odd));
+  auto dfa = BuildDfa(store, formula, {odd});
+  ASSERT_TRUE(dfa.ok()) << dfa.status();
+  const nlohmann::json parsed = nlohmann::json::parse(ToJson(*dfa));  // throws on invalid JSON
+  EXPECT_EQ(parsed["propositions"][0].get<std::string>(), odd);
+}
+
 TEST(LtlExport, DotAndJsonDescribeEveryState) {
   FormulaStore store;
   auto dfa = BuildDfa(store, *ParseInfix("F a & G !b", store), {"a", "b"});
@@ -131,8 +144,13 @@ TEST(LtlExport, DotAndJsonDescribeEveryState) {
   const std::string json = ToJson(*dfa);
   EXPECT_THAT(dot, HasSubstr("doublecircle"));
   EXPECT_THAT(dot, HasSubstr("style=dashed"));  // the sink
-  EXPECT_THAT(json, HasSubstr("\"propositions\": [\"a\", \"b\"]"));
-  EXPECT_THAT(json, HasSubstr("\"sink\": true"));
+  const nlohmann::json parsed = nlohmann::json::parse(json);
+  EXPECT_EQ(parsed["propositions"], nlohmann::json::array({"a", "b"}));
+  EXPECT_EQ(parsed["initial"], dfa->initial_state());
+  ASSERT_EQ(parsed["states"].size(), dfa->num_states());
+  bool sink_listed = false;
+  for (const auto& state : parsed["states"]) sink_listed = sink_listed || state["sink"].get<bool>();
+  EXPECT_TRUE(sink_listed);
   // The sink is entered exactly by the letters with b.
   for (uint32_t q = 0; q < dfa->num_states(); ++q) {
     if (dfa->is_sink(q)) continue;

@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -49,7 +50,9 @@ TEST(LtlCli, DfaInEveryFormat) {
   EXPECT_THAT(hoa.output, HasSubstr("properties: trans-labels explicit-labels state-acc deterministic complete"));
   EXPECT_THAT(hoa.output, HasSubstr("States: 3"));
   EXPECT_THAT(RunSgplan("ltl dfa --format dot 'F a'").output, HasSubstr("digraph"));
-  EXPECT_THAT(RunSgplan("ltl dfa --format=json 'F a'").output, HasSubstr("\"propositions\": [\"a\"]"));
+  const Result json = RunSgplan("ltl dfa --format=json 'F a'");
+  EXPECT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_EQ(nlohmann::json::parse(json.output)["propositions"], nlohmann::json::array({"a"})) << json.output;
 }
 
 // An automaton tool prints the empty language's automaton for an unsatisfiable formula (with a note), while
