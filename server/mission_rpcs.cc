@@ -3,6 +3,7 @@
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_context.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/hoa.h"
@@ -23,10 +24,6 @@ constexpr size_t kMaxFormulaBytes = 64 * 1024;
 
 // The call's stop fired (its deadline or cancellation), as opposed to an error of the mission.
 bool IsStop(const absl::Status& status) { return absl::IsCancelled(status) || absl::IsDeadlineExceeded(status); }
-
-absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
-}
 
 ltl::Syntax SyntaxOf(v1::FormulaSyntax syntax) {
   switch (syntax) {
@@ -64,17 +61,17 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   const scene::SceneGraph& graph = *scene.graph;
   ltl::FormulaStore store;
   absl::StatusOr<ltl::FormulaId> parsed = ltl::ParseFormula(spec.syntax, spec.formula, store);
-  if (!parsed.ok()) return Prefixed(spec.field, parsed.status());
+  if (!parsed.ok()) return common::WithContext(spec.field, parsed.status());
   absl::StatusOr<ltl::FormulaId> formula = ltl::RenameAtoms(store, *parsed, spec.aliases, /*require_all=*/false);
-  if (!formula.ok()) return Prefixed(spec.field, formula.status());
+  if (!formula.ok()) return common::WithContext(spec.field, formula.status());
   if (absl::Status s = ltl::CheckAtomsAgainstScene(store, *formula, IdsOf(graph)); !s.ok()) {
-    return Prefixed(spec.field, s);
+    return common::WithContext(spec.field, s);
   }
 
   auto mission = std::make_shared<MissionEntry>();
   mission->propositions = store.Atoms(*formula);
   absl::StatusOr<scene::Labeling> labeling = scene::ComputeLabeling(graph, mission->propositions);
-  if (!labeling.ok()) return Prefixed(spec.field, labeling.status());
+  if (!labeling.ok()) return common::WithContext(spec.field, labeling.status());
   mission->labeling = *std::move(labeling);
 
   const bool full_alphabet = mission->propositions.size() <= ltl::kMaxFullAlphabetPropositions;
@@ -85,11 +82,11 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
       store, *formula, mission->propositions,
       full_alphabet ? ltl::DfaAlphabet::Full() : ltl::DfaAlphabet::Listed(mission->labeling.label_mask), options);
   if (absl::IsResourceExhausted(dfa.status()) && spec.max_states > 0) {
-    return Prefixed(spec.field, absl::ResourceExhaustedError(absl::StrCat(
-                                    dfa.status().message(), " (the server's limit: --max-automaton-states ",
-                                    spec.max_states, ")")));
+    return common::WithContext(spec.field, absl::ResourceExhaustedError(absl::StrCat(
+                                               dfa.status().message(), " (the server's limit: --max-automaton-states ",
+                                               spec.max_states, ")")));
   }
-  if (!dfa.ok()) return Prefixed(spec.field, dfa.status());
+  if (!dfa.ok()) return common::WithContext(spec.field, dfa.status());
   mission->dfa = *std::move(dfa);
   // The tables below are linear in the automaton; one more look at the stop before them.
   if (spec.stop != nullptr && spec.stop->Stopped()) {

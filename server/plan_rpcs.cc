@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_context.h"
 #include "core/plan/start_cell.h"
 #include "core/plan/start_position.h"
 #include "core/scene/spark_dsg_format.h"
@@ -71,10 +72,6 @@ plan::PlannerConfig ConfigOf(v1::PlannerConfig config) {
   }
 }
 
-absl::Status Prefixed(absl::string_view field, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(field, ": ", status.message()));
-}
-
 absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, const v1::PlanRequest& request,
                                               double max_start_distance_m) {
   switch (request.start_case()) {
@@ -89,14 +86,14 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
       if (cell.floor() < 0) return absl::InvalidArgumentError("PlanRequest.start_cell.floor is negative");
       absl::StatusOr<scene::NodeIndex> node =
           plan::ResolveStartCell(graph, cell.row(), cell.col(), static_cast<uint64_t>(cell.floor()));
-      if (!node.ok()) return Prefixed("PlanRequest.start_cell", node.status());
+      if (!node.ok()) return common::WithContext("PlanRequest.start_cell", node.status());
       return node;
     }
     case v1::PlanRequest::kStartPosition: {
       const v1::Point& p = request.start_position();
       absl::StatusOr<scene::NodeIndex> node = plan::ResolveStartPosition(
           graph, Eigen::Vector3d(p.x(), p.y(), p.z()), max_start_distance_m, "--max-start-distance-m");
-      if (!node.ok()) return Prefixed("PlanRequest.start_position", node.status());
+      if (!node.ok()) return common::WithContext("PlanRequest.start_position", node.status());
       return node;
     }
     default:

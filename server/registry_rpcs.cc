@@ -3,6 +3,7 @@
 // from the record (the same digest, the same automaton) and kept in this replica's caches. Without a registry the
 // lookups are this replica's own, as for a single process.
 #include "absl/strings/str_cat.h"
+#include "core/common/status_context.h"
 #include "core/common/text_excerpt.h"
 #include "core/guide/guide_yaml.h"
 #include "server/guide_import.h"
@@ -19,10 +20,6 @@ absl::Status RegistryError(const WorkflowRegistry& registry, const absl::Status&
   if (absl::IsDataLoss(status)) return status;
   return absl::UnavailableError(
       absl::StrCat("the workflow registry ", registry.Describe(), " cannot be reached: ", status.message()));
-}
-
-absl::Status Prefixed(absl::string_view what, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(what, ": ", status.message()));
 }
 
 void LogRebuilt(absl::string_view kind, const std::string& scene_id, const std::string& mission_id, absl::Time start) {
@@ -67,7 +64,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::RebuildSc
   if (!request->has_value()) return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(id), "' is not loaded"));
   v1::SceneInfo info;
   const std::string what = absl::StrCat("loading scene '", id, "' again from the registry's record");
-  if (absl::Status s = DoLoadScene(**request, &info, stop); !s.ok()) return Prefixed(what, s);
+  if (absl::Status s = DoLoadScene(**request, &info, stop); !s.ok()) return common::WithContext(what, s);
   if (info.digest() != record.info().digest()) {
     scenes_.Delete(id);
     return absl::FailedPreconditionError(
@@ -149,7 +146,8 @@ absl::Status ScenePlannerService::RefreshGuide(const SceneEntry& scene, const Mi
   absl::StatusOr<ImportedGuide> imported =
       ImportReferenceGuide(*scene.graph, mission, (*guide)->guide_yaml(), "", {}, options);
   if (!imported.ok()) {
-    return Prefixed(absl::StrCat("the registry's guide of mission '", mission.mission_id, "'"), imported.status());
+    return common::WithContext(absl::StrCat("the registry's guide of mission '", mission.mission_id, "'"),
+                               imported.status());
   }
   mission.planners.SetGuide(std::make_shared<const guide::GuideTable>(std::move(imported->table)));
   generations_.SetGuide(scene.scene_id, mission.mission_id, (*guide)->generation());
