@@ -3,6 +3,8 @@
 // from the record (the same digest, the same automaton) and kept in this replica's caches. Without a registry the
 // lookups are this replica's own, as for a single process.
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
 #include "core/common/status_context.h"
 #include "core/common/text_excerpt.h"
 #include "core/guide/guide_yaml.h"
@@ -30,6 +32,33 @@ void LogRebuilt(absl::string_view kind, const std::string& scene_id, const std::
        {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))}});
 }
 
+// Rebuilds run one at a time on a replica, so that two calls needing the same stale scene or mission neither build
+// it twice nor delete each other's fresh copy. A waiting call gives up when its own stop fires.
+class RebuildTurn {
+ public:
+  RebuildTurn(absl::Mutex& mutex, const common::Interrupt* stop) : mutex_(mutex) {
+    while (!mutex_.TryLock()) {
+      if (stop != nullptr && stop->Stopped()) {
+        status_ = stop->ToStatus("waiting for another call's rebuild", "rebuild from the registry");
+        return;
+      }
+      absl::SleepFor(absl::Milliseconds(5));
+    }
+    held_ = true;
+  }
+  ~RebuildTurn() {
+    if (held_) mutex_.Unlock();
+  }
+  RebuildTurn(const RebuildTurn&) = delete;
+  RebuildTurn& operator=(const RebuildTurn&) = delete;
+  const absl::Status& status() const { return status_; }
+
+ private:
+  absl::Mutex& mutex_;
+  bool held_ = false;
+  absl::Status status_;
+};
+
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::FindScene(const std::string& scene_id,
@@ -49,6 +78,10 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFrom
     return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(scene_id), "' is not loaded"));
   }
   absl::StatusOr<std::shared_ptr<const SceneEntry>> local = scenes_.Get(scene_id);
+  if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
+  const RebuildTurn turn(rebuild_mutex_, stop);
+  if (!turn.status().ok()) return turn.status();
+  local = scenes_.Get(scene_id);  // another call may have rebuilt it while this one waited
   if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
   return RebuildScene(*record, /*stale_copy=*/local.ok(), stop);
 }
@@ -99,13 +132,22 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
     return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
                                             Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
   }
+  auto current = [&](const absl::StatusOr<std::shared_ptr<const MissionEntry>>& copy) {
+    return copy.ok() && generations_.Mission(scene_id, mission_id) == found->mission->generation() &&
+           (found->guide_generation.empty() || generations_.Guide(scene_id, mission_id) == found->guide_generation);
+  };
   absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
-  if (!mission.ok() || generations_.Mission(scene_id, mission_id) != found->mission->generation()) {
-    mission = RebuildMission(**scene, *found->mission, stop);
-    if (!mission.ok()) return mission.status();
-  }
-  if (!found->guide_generation.empty() && generations_.Guide(scene_id, mission_id) != found->guide_generation) {
-    if (absl::Status s = RefreshGuide(**scene, **mission, stop); !s.ok()) return s;
+  if (!current(mission)) {
+    const RebuildTurn turn(rebuild_mutex_, stop);
+    if (!turn.status().ok()) return turn.status();
+    mission = (*scene)->missions->Get(mission_id, scene_id);  // rebuilt by another call meanwhile?
+    if (!mission.ok() || generations_.Mission(scene_id, mission_id) != found->mission->generation()) {
+      mission = RebuildMission(**scene, *found->mission, stop);
+      if (!mission.ok()) return mission.status();
+    }
+    if (!found->guide_generation.empty() && generations_.Guide(scene_id, mission_id) != found->guide_generation) {
+      if (absl::Status s = RefreshGuide(**scene, **mission, stop); !s.ok()) return s;
+    }
   }
   return std::make_pair(*std::move(scene), *std::move(mission));
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/common/interrupt.h"
 #include "llm_client/cancellation.h"
@@ -146,7 +147,8 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   std::unique_ptr<LlmServiceState> llm_;
   const std::unique_ptr<WorkflowRegistry> registry_;
   ReplicaGenerations generations_;
-  WorkerPool workers_;  // last: joined first on destruction, while the rest still exists
+  absl::Mutex rebuild_mutex_;  // one rebuild from the registry at a time (registry_rpcs.cc)
+  WorkerPool workers_;         // last: joined first on destruction, while the rest still exists
 };
 
 }  // namespace sgplan::server

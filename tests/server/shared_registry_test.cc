@@ -2,11 +2,12 @@
 // as replicas behind a load balancer do. Every call of a workflow is answered right by either replica: a
 // replica that lacks the scene or mission rebuilds it from its record (and logs it), to the same digest and the
 // same optimum; a scene deleted through one is gone on the other; a replica started afresh and a restarted
-// Redis still answer; a scene file changed since it was loaded is refused rather than planned on a different
-// building.
+// Redis still answer; concurrent calls on a cold replica rebuild once; a scene file changed since it was loaded is
+// refused rather than planned on a different building.
 #include <chrono>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -180,6 +181,32 @@ TEST_F(SharedRegistryTest, AFreshReplicaAndARestartedRedisStillAnswer) {
   EXPECT_EQ(OptimumOn(1, "b", "m"), optimum);
   ASSERT_TRUE(Compile(1, "b", "m2").ok());
   EXPECT_GT(OptimumOn(0, "b", "m2"), 0);
+}
+
+// Occurrences of `needle` in `text`.
+int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+TEST_F(SharedRegistryTest, ConcurrentCallsOnAColdReplicaRebuildOnce) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  const double optimum = OptimumOn(0, "b", "m");
+  std::vector<std::thread> calls;
+  std::vector<double> optima(4, -1);
+  for (int i = 0; i < 4; ++i) {
+    calls.emplace_back([this, i, &optima] {
+      const PlanRun run = Plan(1, "b", "m");
+      if (run.status.ok() && !run.updates.empty()) optima[i] = run.updates.back().cost();
+    });
+  }
+  for (std::thread& call : calls) call.join();
+  for (double cost : optima) EXPECT_EQ(cost, optimum);
+  const std::string& log = replicas_[1].process->output();
+  EXPECT_EQ(Count(log, "kind=scene scene=b"), 1) << log;
+  EXPECT_EQ(Count(log, "kind=mission scene=b mission=m"), 1) << log;
 }
 
 TEST_F(SharedRegistryTest, InlineSceneIsRecordedForEveryReplica) {
