@@ -29,13 +29,12 @@ add_library(sgplan_llm STATIC
   response_cache.cc
   retry_policy.cc
   scene_context_builder.cc
-  sha256.cc
   sqlite_response_cache.cc
   write_behind_cache.cc
   ${CMAKE_CURRENT_BINARY_DIR}/prompt_files.cc)
 add_library(sgplan::llm ALIAS sgplan_llm)
 target_include_directories(sgplan_llm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_llm
-  PUBLIC sgplan::core sgplan::redis absl::status absl::statusor absl::strings absl::str_format absl::time absl::synchronization
+  PUBLIC sgplan::core sgplan::common_hash sgplan::redis absl::status absl::statusor absl::strings absl::str_format absl::time absl::synchronization
          absl::flat_hash_map absl::flat_hash_set
   PRIVATE CURL::libcurl ZLIB::ZLIB SQLite::SQLite3 OpenSSL::Crypto nlohmann_json::nlohmann_json)

@@ -2,9 +2,9 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/sha256.h"
 #include "llm_client/chat_json.h"
 #include "llm_client/redis_response_cache.h"
-#include "llm_client/sha256.h"
 #include "llm_client/sqlite_response_cache.h"
 #include "nlohmann/json.hpp"
 
@@ -22,7 +22,7 @@ CacheStats ResponseCache::stats() const {
   return stats;
 }
 
-std::string CacheKeyFor(const ChatRequest& request) { return Sha256Hex(CanonicalRequestJson(request)); }
+std::string CacheKeyFor(const ChatRequest& request) { return common::Sha256Hex(CanonicalRequestJson(request)); }
 
 std::string EncodeCacheEntry(absl::string_view key, const CachedAnswer& answer) {
   nlohmann::json payload = {{"key", std::string(key)},
@@ -34,7 +34,7 @@ std::string EncodeCacheEntry(absl::string_view key, const CachedAnswer& answer) 
                               {"completion_tokens", answer.usage.completion_tokens},
                               {"total_tokens", answer.usage.total_tokens}}}};
   std::string text = payload.dump();
-  return absl::StrCat(Sha256Hex(text), "\n", text);
+  return absl::StrCat(common::Sha256Hex(text), "\n", text);
 }
 
 absl::StatusOr<CachedAnswer> DecodeCacheEntry(absl::string_view key, absl::string_view encoded) {
@@ -42,7 +42,7 @@ absl::StatusOr<CachedAnswer> DecodeCacheEntry(absl::string_view key, absl::strin
   if (newline == absl::string_view::npos) return absl::DataLossError("cache entry has no checksum line");
   absl::string_view checksum = encoded.substr(0, newline);
   absl::string_view text = encoded.substr(newline + 1);
-  if (Sha256Hex(text) != checksum) return absl::DataLossError("cache entry checksum mismatch");
+  if (common::Sha256Hex(text) != checksum) return absl::DataLossError("cache entry checksum mismatch");
   nlohmann::json payload = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
   try {
     if (payload.is_discarded() || payload.at("key").get<std::string>() != key) {

@@ -35,7 +35,7 @@ add_library(sgplan_server_lib STATIC
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
-  sgplan::core sgplan::llm sgplan::redis sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
+  sgplan::core sgplan::common_hash sgplan::llm sgplan::redis sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)

@@ -1,23 +1,15 @@
 #include "server/auth_tokens.h"
 
 #include <openssl/crypto.h>
-#include <openssl/sha.h>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "core/common/sha256.h"
 
 namespace sgplan::server {
-namespace {
-
-std::array<unsigned char, 32> Sha256(absl::string_view text) {
-  std::array<unsigned char, 32> digest{};
-  SHA256(reinterpret_cast<const unsigned char*>(text.data()), text.size(), digest.data());
-  return digest;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 absl::StatusOr<std::vector<std::string>> ParseTokens(absl::string_view text, absl::string_view source, bool commas) {
   std::vector<std::string> tokens;
@@ -41,7 +33,7 @@ absl::StatusOr<std::vector<std::string>> ParseTokens(absl::string_view text, abs
 
 TokenAuthenticator::TokenAuthenticator(const std::vector<std::string>& tokens, Options options) : options_(options) {
   digests_.reserve(tokens.size());
-  for (const std::string& token : tokens) digests_.push_back(Sha256(token));
+  for (const std::string& token : tokens) digests_.push_back(common::Sha256Of(token));
 }
 
 bool TokenAuthenticator::IsPublic(absl::string_view method) const {
@@ -55,7 +47,7 @@ std::string ClientIdOfAuthorization(absl::string_view authorization) {
   if (!absl::StartsWithIgnoreCase(authorization, kScheme)) return "";
   const absl::string_view token = absl::StripAsciiWhitespace(authorization.substr(kScheme.size()));
   if (token.empty()) return "";
-  const std::array<unsigned char, 32> digest = Sha256(token);
+  const std::array<unsigned char, 32> digest = common::Sha256Of(token);
   constexpr char kHex[] = "0123456789abcdef";
   std::string id = "token:";
   for (size_t i = 0; i < 8; ++i) {
@@ -74,7 +66,7 @@ absl::Status TokenAuthenticator::Check(absl::string_view method, absl::string_vi
   if (!absl::StartsWithIgnoreCase(authorization, kScheme)) {
     return absl::UnauthenticatedError(absl::StrCat(method, ": 'authorization' metadata is not 'Bearer <token>'"));
   }
-  const Digest presented = Sha256(absl::StripAsciiWhitespace(authorization.substr(kScheme.size())));
+  const Digest presented = common::Sha256Of(absl::StripAsciiWhitespace(authorization.substr(kScheme.size())));
   // Every accepted token is compared, so the time does not tell which (or whether one) matched early.
   int matches = 0;
   for (const Digest& digest : digests_) matches |= CRYPTO_memcmp(digest.data(), presented.data(), digest.size()) == 0;

@@ -1,8 +1,7 @@
 // ScenePlanner: CompileMission (formula -> automaton over the scene's labels, no LLM).
-#include <openssl/sha.h>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/sha256.h"
 #include "core/common/status_context.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/classify.h"
@@ -45,9 +44,7 @@ ltl::SceneIds IdsOf(const scene::SceneGraph& graph) {
 }
 
 std::string DefaultMissionId(absl::string_view formula_infix) {
-  unsigned char digest[SHA256_DIGEST_LENGTH];
-  SHA256(reinterpret_cast<const unsigned char*>(formula_infix.data()), formula_infix.size(), digest);
-  return absl::StrCat("m-", absl::BytesToHexString(absl::string_view(reinterpret_cast<char*>(digest), 6)));
+  return absl::StrCat("m-", common::Sha256Hex(formula_infix).substr(0, 12));
 }
 
 }  // namespace

@@ -1,13 +1,11 @@
 #include "server/scene_registry.h"
 
-#include <openssl/evp.h>
-
 #include <limits>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
+#include "core/common/sha256.h"
 #include "core/common/text_excerpt.h"
 
 namespace sgplan::server {
@@ -20,36 +18,29 @@ struct SceneRegistry::InFlight {
 
 namespace {
 
-class Sha256 {
+// The scene's content fed to a SHA-256: arrays as their bytes, texts after their length (so that no two
+// sequences of texts feed the same bytes).
+class SceneHasher {
  public:
-  Sha256() : context_(EVP_MD_CTX_new()) { EVP_DigestInit_ex(context_, EVP_sha256(), nullptr); }
-  ~Sha256() { EVP_MD_CTX_free(context_); }
-  Sha256(const Sha256&) = delete;
-  Sha256& operator=(const Sha256&) = delete;
   template <typename T>
   void Add(std::span<const T> values) {
-    EVP_DigestUpdate(context_, values.data(), values.size_bytes());
+    sha_.Update(values);
   }
   void Add(absl::string_view text) {
     const uint64_t size = text.size();
-    EVP_DigestUpdate(context_, &size, sizeof size);
-    EVP_DigestUpdate(context_, text.data(), text.size());
+    sha_.Update(std::span<const uint64_t>(&size, 1));
+    sha_.Update(text);
   }
-  std::string HexDigest() {
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int length = 0;
-    EVP_DigestFinal_ex(context_, digest, &length);
-    return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(digest), length));
-  }
+  std::string HexDigest() { return common::ToHex(sha_.Finish()); }
 
  private:
-  EVP_MD_CTX* context_;
+  common::Sha256 sha_;
 };
 
 }  // namespace
 
 std::string SceneDigest(const scene::SceneGraph& graph) {
-  Sha256 sha;
+  SceneHasher sha;
   std::vector<double> xyz;
   xyz.reserve(graph.num_nodes() * 3);
   std::vector<int32_t> places;

@@ -10,3 +10,9 @@ add_library(sgplan::common_io ALIAS sgplan_common_io)
 target_include_directories(sgplan_common_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_common_io PUBLIC sgplan::common yaml-cpp absl::status absl::statusor absl::strings
                                               absl::cord absl::flat_hash_map)
+
+# SHA-256 over OpenSSL, for every digest the project takes.
+add_library(sgplan_common_hash STATIC sha256.cc)
+add_library(sgplan::common_hash ALIAS sgplan_common_hash)
+target_include_directories(sgplan_common_hash PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_common_hash PUBLIC absl::strings PRIVATE OpenSSL::Crypto)
