@@ -6,7 +6,6 @@
 //   - the same plans after the replica that served LoadScene is killed, and again after Redis is restarted.
 // Usage: sgplan-cluster-bench [--replicas N] [--nodes N] [--plans P] [--clients C]
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -115,27 +114,6 @@ void PlanThroughBalancer(const std::string& label, const std::string& lb, const 
   std::printf("\n");
 }
 
-// Stops the cluster's Redis and starts it again on its port and directory (its append-only file), as a restart
-// of the deployment's Redis; returns the new process (the caller stops it) or -1.
-pid_t RestartRedis(const testing::LoopbackCluster& cluster) {
-  const pid_t old = static_cast<pid_t>(std::stol(cluster.Get("SGPLAN_CLUSTER_REDIS_PID")));
-  const std::string url = cluster.Get("SGPLAN_CLUSTER_REDIS_URL");  // redis://127.0.0.1:PORT/0
-  const std::string port = url.substr(url.rfind(':') + 1, url.rfind('/') - url.rfind(':') - 1);
-  kill(old, SIGTERM);
-  for (int i = 0; i < 200 && kill(old, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const std::string dir = cluster.dir();
-  const std::string log = dir + "/redis-restarted.log";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/usr/bin/redis-server", "redis-server", "--bind", "127.0.0.1", "--port", port.c_str(), "--save", "",
-          "--appendonly", "yes", "--maxmemory-policy", "volatile-lru", "--dir", dir.c_str(), "--logfile", log.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  return pid;
-}
-
 int Run(int replicas, int nodes, int plans, int clients) {
   testing::LoopbackCluster cluster;
   if (!cluster.Start(replicas)) {
@@ -217,12 +195,8 @@ int Run(int replicas, int nodes, int plans, int clients) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     PlanThroughBalancer(absl::StrCat("after killing replica ", loader_number), lb, request, plans, clients, optimum);
   }
-  const pid_t redis = RestartRedis(cluster);
+  if (!cluster.RestartRedis()) return std::fprintf(stderr, "%s\n", cluster.error().c_str()), 1;
   PlanThroughBalancer("after restarting Redis", lb, request, plans, clients, optimum);
-  if (redis > 0) {
-    kill(redis, SIGTERM);
-    waitpid(redis, nullptr, 0);
-  }
   cluster.Stop();
   return 0;
 }

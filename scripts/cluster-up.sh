@@ -81,8 +81,10 @@ start() {
 # cache's all have one, so volatile-lru evicts only cache entries; the append-only file keeps the registry across
 # a Redis restart (README, "Deployment").
 redis_port="$(free_port)"
-redis_pid="$(start "$dir/redis.log" redis-server --bind 127.0.0.1 --port "$redis_port" --save '' --appendonly yes \
-  --appendfsync everysec --maxmemory 256mb --maxmemory-policy volatile-lru --dir "$dir" --protected-mode yes)"
+redis_args=(--bind 127.0.0.1 --port "$redis_port" --save '' --appendonly yes --appendfsync everysec --maxmemory 256mb
+  --maxmemory-policy volatile-lru --dir "$dir" --protected-mode yes)
+printf '%s\n' "${redis_args[@]}" >"$dir/redis.args"  # for scripts/cluster-redis-restart.sh
+redis_pid="$(start "$dir/redis.log" redis-server "${redis_args[@]}")"
 record SGPLAN_CLUSTER_REDIS_PID "$redis_pid"
 record SGPLAN_CLUSTER_REDIS_URL "redis://127.0.0.1:$redis_port/0"
 wait_for_line "$dir/redis.log" 10 "(Ready to accept connections)" >/dev/null || fail "redis did not start: $(tail -n3 "$dir/redis.log")"

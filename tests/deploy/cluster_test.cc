@@ -316,6 +316,20 @@ TEST(ClusterScriptsTest, DownStopsEveryProcessUpStarted) {
   for (const auto& [name, pid] : pids) EXPECT_FALSE(Running(pid)) << name << " " << pid << " still running";
 }
 
+TEST(ClusterScriptsTest, RedisRestartedByTheScriptAnswersAndIsStoppedByDown) {
+  LoopbackCluster cluster;
+  ASSERT_TRUE(cluster.Start(1)) << cluster.error();
+  const pid_t first = static_cast<pid_t>(std::stol(cluster.Get("SGPLAN_CLUSTER_REDIS_PID")));
+  ASSERT_TRUE(cluster.RestartRedis()) << cluster.error();
+  EXPECT_FALSE(Running(first));
+  const std::string restarted = cluster.Get("SGPLAN_CLUSTER_REDIS_RESTARTED_1_PID");
+  ASSERT_FALSE(restarted.empty());
+  const pid_t second = static_cast<pid_t>(std::stol(restarted));
+  EXPECT_TRUE(Running(second));
+  ASSERT_TRUE(cluster.Stop()) << cluster.error();
+  EXPECT_FALSE(Running(second));
+}
+
 // The replicas share one Redis response cache: a translation first made on replica 1 is answered from the cache
 // on replica 2, without a request to the LLM.
 TEST(ClusterCacheTest, TranslationMadeOnOneReplicaIsACacheHitOnTheOther) {
@@ -369,8 +383,8 @@ TEST(ClusterCacheTest, TranslationMadeOnOneReplicaIsACacheHitOnTheOther) {
 }
 
 // The whole workflow through nginx, each call landing on whichever replica nginx picks: the replicas share one
-// workflow registry, so every call is answered right — also after the replica that served LoadScene is killed —
-// and a deleted scene is gone everywhere.
+// workflow registry, so every call is answered right — also after the replica that served LoadScene is killed and
+// after Redis restarts — and a deleted scene is gone everywhere.
 TEST(ClusterWorkflowTest, EveryCallOfAWorkflowThroughTheLoadBalancerIsAnsweredRight) {
   const std::string replies = std::string(SGPLAN_SOURCE_DIR) + "/docker/mock-llm/demo-replies.json";
   LoopbackCluster cluster;
@@ -475,6 +489,14 @@ TEST(ClusterWorkflowTest, EveryCallOfAWorkflowThroughTheLoadBalancerIsAnsweredRi
     const auto [after, by, ok] = plan(id);
     EXPECT_EQ(by, cluster.replica_address(3 - loader_number));
   }
+
+  // Redis restarts (its append-only file keeps the registry): every call is still answered right.
+  ASSERT_TRUE(cluster.RestartRedis()) << cluster.error();
+  for (const char* id : {"m3", "t3"}) plan(id);
+  v1::ListScenesResponse relisted;
+  ASSERT_TRUE(
+      call([&](grpc::ClientContext* c) { return lb->ListScenes(c, v1::ListScenesRequest(), &relisted); }).first.ok());
+  EXPECT_EQ(relisted.scenes_size(), 1);
 
   v1::DeleteSceneRequest del;
   del.set_scene_id("d3");

@@ -53,16 +53,29 @@ bool LoopbackCluster::Start(int replicas, const std::string& llm_replies) {
     error_ = "cluster-up.sh exited " + std::to_string(rc) + ":\n" + output;
     return false;
   }
-  std::istringstream lines(ReadFileText(dir_ + "/cluster.env"));
-  for (std::string line; std::getline(lines, line);) {
-    const size_t eq = line.find('=');
-    if (eq != std::string::npos) env_[line.substr(0, eq)] = line.substr(eq + 1);
-  }
+  ReadEnv();
   if (load_balancer().empty()) {
     error_ = "cluster.env has no SGPLAN_CLUSTER_LB:\n" + output;
     return false;
   }
   return true;
+}
+
+void LoopbackCluster::ReadEnv() {
+  std::istringstream lines(ReadFileText(dir_ + "/cluster.env"));
+  for (std::string line; std::getline(lines, line);) {
+    const size_t eq = line.find('=');
+    if (eq != std::string::npos) env_[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+}
+
+bool LoopbackCluster::RestartRedis() {
+  std::string output;
+  const int rc =
+      RunCommand({"/bin/bash", kScripts + "/cluster-redis-restart.sh", dir_}, &output, std::chrono::seconds(30));
+  ReadEnv();
+  if (rc != 0) error_ = "cluster-redis-restart.sh exited " + std::to_string(rc) + ":\n" + output;
+  return rc == 0;
 }
 
 bool LoopbackCluster::Stop() {

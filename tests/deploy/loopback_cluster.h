@@ -23,6 +23,8 @@ class LoopbackCluster {
   bool Start(int replicas = 2, const std::string& llm_replies = "");
   // Runs cluster-down.sh; false if it failed.
   bool Stop();
+  // Restarts the cluster's Redis on its port and append-only file (cluster-redis-restart.sh); false if it failed.
+  bool RestartRedis();
 
   const std::string& error() const { return error_; }
   const std::string& dir() const { return dir_; }
@@ -38,6 +40,8 @@ class LoopbackCluster {
   std::map<std::string, pid_t> pids() const;
 
  private:
+  void ReadEnv();  // cluster.env into env_
+
   std::string dir_;
   std::map<std::string, std::string> env_;
   std::string error_;
