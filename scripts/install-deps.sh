@@ -22,7 +22,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libcpp-httplib-dev zlib1g-dev python3-grpcio python3-grpc-tools python3-pkg-resources
   python3-protobuf redis-server nginx-light openssl procps ca-certificates
 )
-CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit)
+# podman-compose and iptables (netavark's firewall driver) bring docker/compose.yaml up on a bridge network
+CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit iptables podman-compose)
 
 list_only=0
 for arg in "$@"; do
