@@ -1,5 +1,6 @@
 // Convenience entry point: a mission formula text in any syntax, with optional aliases, to its parsed formula,
-// classification and automaton over its atoms — what the CLI and the service need in one call.
+// classification and automaton over its atoms in one call — for the benchmarks and the planner's tests. The
+// service compiles against a scene instead (server/mission_rpcs.cc, CompileMissionForScene).
 #ifndef SGPLAN_CORE_LTL_MISSION_H_
 #define SGPLAN_CORE_LTL_MISSION_H_
 

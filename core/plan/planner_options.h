@@ -31,7 +31,7 @@ struct SearchOptions {
   // Consistent heuristic of the anchor queue (level 0 actions); required.
   Heuristic* anchor_heuristic = nullptr;
   std::vector<QueueSpec> queues;
-  // 0 = no limit. Measured from the start of Search().
+  // 0 = no limit. Measured from the start of Run().
   double time_limit_s = 0.0;
   // The caller's own deadline (e.g. its client's): the search stops there as at its time limit (TIME_LIMIT), on
   // its own clock, and a limit reached at the same poll as a raised cancel flag wins.
