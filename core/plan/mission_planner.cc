@@ -267,6 +267,8 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
       if (!apart.empty()) text = absl::StrCat(apart, "; ", text);
     }
   }
+  const std::string nowhere = DescribePropositionsHoldingNowhere(scene_, labeling_, propositions_);
+  if (!nowhere.empty()) text = absl::StrCat(nowhere, " — so it never turns true; ", text);
   // The labels whose moves the mission forbade most often.
   const auto& blocked = domain.blocked_by_label();
   std::vector<uint32_t> order(blocked.size());
@@ -296,6 +298,11 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
     outcome.reason = absl::StrCat("the start's own label already violates the mission: at node ", start, " '",
                                   ltl::DescribeLetter(propositions_, labeling_.MaskOf(start)),
                                   "' holds, and no continuation can satisfy the mission after it");
+    // Usually because the mission needs something this scene never offers: say that first.
+    const std::string nowhere = DescribePropositionsHoldingNowhere(scene_, labeling_, propositions_);
+    if (!nowhere.empty()) {
+      outcome.reason = absl::StrCat(nowhere, " — so it never turns true, and ", outcome.reason);
+    }
     return outcome;
   }
   std::vector<HierarchyLevel> levels;

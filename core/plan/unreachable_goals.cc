@@ -59,4 +59,57 @@ std::string DescribeUnreachableGoals(const scene::SceneGraph& graph, scene::Node
                       component_size, " of ", graph.num_nodes(), " nodes): ", absl::StrJoin(parts, "; "));
 }
 
+namespace {
+
+// "room 20 ('bathroom')", or the proposition's own text when the scene has no such entity.
+std::string DescribeEntity(const scene::SceneGraph& graph, const scene::Proposition& proposition,
+                           absl::string_view kind) {
+  const scene::Entity* entity = nullptr;
+  switch (proposition.kind) {
+    case scene::PropositionKind::kEnterRoom:
+      entity = graph.FindRoom(proposition.entity_id);
+      break;
+    case scene::PropositionKind::kReachObject:
+      entity = graph.FindObject(proposition.entity_id);
+      break;
+    case scene::PropositionKind::kEnterFloor:
+      entity = graph.FindFloor(proposition.entity_id);
+      break;
+  }
+  std::string text = absl::StrCat(kind, " ", proposition.entity_id);
+  if (entity != nullptr && !entity->name.empty()) absl::StrAppend(&text, " ('", entity->name, "')");
+  return text;
+}
+
+}  // namespace
+
+std::string DescribePropositionsHoldingNowhere(const scene::SceneGraph& graph, const scene::Labeling& labeling,
+                                               std::span<const std::string> propositions) {
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < propositions.size() && i < labeling.proposition_nodes.size(); ++i) {
+    if (!labeling.proposition_nodes[i].empty()) continue;
+    absl::StatusOr<scene::Proposition> proposition = scene::ParseProposition(propositions[i]);
+    if (!proposition.ok()) {
+      parts.push_back(absl::StrCat(propositions[i], " holds at no node of the scene"));
+      continue;
+    }
+    switch (proposition->kind) {
+      case scene::PropositionKind::kEnterRoom:
+        parts.push_back(absl::StrCat(propositions[i],
+                                     " holds at no node: ", DescribeEntity(graph, *proposition, "room"),
+                                     " has no node (a grid import keeps only the cells free at its robot radius)"));
+        break;
+      case scene::PropositionKind::kEnterFloor:
+        parts.push_back(absl::StrCat(
+            propositions[i], " holds at no node: ", DescribeEntity(graph, *proposition, "floor"), " has no node"));
+        break;
+      case scene::PropositionKind::kReachObject:
+        parts.push_back(absl::StrCat(propositions[i], " holds at no node: no node lies within the reach distance of ",
+                                     DescribeEntity(graph, *proposition, "object")));
+        break;
+    }
+  }
+  return absl::StrJoin(parts, "; ");
+}
+
 }  // namespace sgplan::plan

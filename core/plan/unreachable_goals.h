@@ -23,6 +23,13 @@ std::string DescribeUnreachableGoals(const scene::SceneGraph& graph, scene::Node
                                      const scene::Labeling& labeling, std::span<const std::string> propositions,
                                      uint64_t needed);
 
+// For each proposition that holds at no node of the scene: a sentence naming it, its entity and why that can
+// be (a room or floor without nodes; an object with no node within its reach distance). "" when every
+// proposition holds somewhere. Such a proposition never turns true, so a mission that needs it is infeasible
+// from every start.
+std::string DescribePropositionsHoldingNowhere(const scene::SceneGraph& graph, const scene::Labeling& labeling,
+                                               std::span<const std::string> propositions);
+
 }  // namespace sgplan::plan
 
 #endif  // SGPLAN_CORE_PLAN_UNREACHABLE_GOALS_H_
