@@ -301,8 +301,12 @@ TEST_F(HostileRequestsTest, CancelledGuideImportFreesTheWorkerAndSaysWhy) {
   request.set_reference_guide_yaml(table);
   grpc::ClientContext context;
   v1::Guidance guidance;
-  std::thread cancel([&context] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The cancel must land while the import runs (seconds of parsing): under the sanitizers the 11 MB request alone
+  // takes longer than 200 ms to arrive, and a cancel before the work starts is another case (the call ends at
+  // once, with no import to stop).
+  const std::chrono::milliseconds cancel_after(kSanitized ? 1500 : 200);
+  std::thread cancel([&context, cancel_after] {
+    std::this_thread::sleep_for(cancel_after);
     context.TryCancel();
   });
   const Clock::time_point start = Clock::now();
@@ -310,7 +314,7 @@ TEST_F(HostileRequestsTest, CancelledGuideImportFreesTheWorkerAndSaysWhy) {
   cancel.join();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
   ExpectWorkerFree();
-  EXPECT_LT(SecondsSince(start), 1.5);
+  EXPECT_LT(SecondsSince(start), std::chrono::duration<double>(cancel_after).count() + 1.3);
   const std::string line = WaitForLog("msg=import_stopped method=GenerateGuidance", "the client cancelled the call");
   EXPECT_TRUE(absl::StrContains(line, "cancelled after")) << line;
 }
