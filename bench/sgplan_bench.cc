@@ -1,14 +1,18 @@
 // sgplan-bench: the planner against its own plain-Dijkstra oracle, side by side, in the columns of the paper's
 // Table IV (time to the first path, first cost / optimal cost, time to the proven optimum) plus expansions,
 // preprocessing and peak RSS. Scenes: the paper's (../shared/data/paper-scenes; imported automaton and LLM guides)
-// and generated buildings of growing size and growing |Q| (sequential reach missions). Every final cost is
-// checked against the oracle: exit status 1 on any mismatch.
+// and generated buildings of growing size and growing |Q| (ordered, any-order and object-in-room missions). Every final
+// cost is checked against the oracle: exit status 1 on any mismatch.
 //
 //   sgplan-bench [--scenes Allensville,Benevolence|none] [--configs ALL,NO_LLM,ASTAR] [--missions 1,2,3,4,5]
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
+//                [--generated-shapes seq,any,pairs]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
-//                [--no-scene-cache] [--label-distances geodesic,euclidean] [--hltl-budget-mib N]
-//                [--json FILE] [--data DIR]
+//                [--no-scene-cache] [--no-walk] [--label-distances geodesic,euclidean] [--hltl-budget-mib N]
+//                [--hard-missions all|none|Allensville:1,Benevolence:4] [--json FILE] [--data DIR]
+//
+// --hard-missions runs ../shared/data/paper-scenes/hard-missions.json (our own LTLf automaton of each formula) and
+// also checks each cost against the file's independent optimum (0.5 %) and status.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -71,14 +75,18 @@ struct Flags {
   std::vector<int> starts = {0, 1, 2, 3, 4};
   std::vector<uint64_t> generated_sizes = {10000, 100000, 1000000};
   std::vector<int> generated_goals = {2, 4, 8};
+  std::vector<std::string> generated_shapes = {"seq", "any", "pairs"};  // see GeneratedFormula
   double time_limit_s = 120.0;
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
   bool paper_hltl = false;   // h_LTL without its per-state fields, as in the paper
   int field_threads = 2;     // threads for distance fields and h_LTL's per-state fields
   int hltl_budget_mib = -1;  // h_LTL per-state fields' memory budget; -1: the planner's default
   bool scene_cache = true;   // share scene-only distance fields between the missions of a scene
+  bool walk = true;          // PlanOptions::walk_cost_to_go (off: every plan searches)
   // h_LTL label distances to compare (one planner per mission and mode; configs get a "+euc" suffix).
   std::vector<sgplan::plan::LabelDistance> label_distances = {sgplan::plan::LabelDistance::kPerProposition};
+  // hard-missions.json entries to run: {"all"}, {} (none) or "<scene>:<mission>" keys.
+  std::vector<std::string> hard_missions = {"all"};
   std::string json_path;
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
@@ -92,6 +100,10 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     }
     if (a == "--no-scene-cache") {
       f->scene_cache = false;
+      continue;
+    }
+    if (a == "--no-walk") {
+      f->walk = false;
       continue;
     }
     if (i + 1 >= argc) {
@@ -133,6 +145,14 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
       if (!ints(&f->generated_sizes)) return false;
     } else if (a == "--generated-goals") {
       if (!ints(&f->generated_goals)) return false;
+    } else if (a == "--generated-shapes") {
+      for (const std::string& shape : items) {
+        if (shape != "seq" && shape != "any" && shape != "pairs") {
+          std::fprintf(stderr, "sgplan-bench: --generated-shapes: '%s' is not seq, any or pairs\n", shape.c_str());
+          return false;
+        }
+      }
+      f->generated_shapes = items;
     } else if (a == "--time-limit") {
       if (!absl::SimpleAtod(v, &f->time_limit_s) || f->time_limit_s < 0) {
         std::fprintf(stderr, "sgplan-bench: --time-limit: '%s' is not a non-negative number\n", v.c_str());
@@ -172,6 +192,8 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
           return false;
         }
       }
+    } else if (a == "--hard-missions") {
+      f->hard_missions = items;
     } else if (a == "--json") {
       f->json_path = v;
     } else if (a == "--data") {
@@ -202,7 +224,21 @@ struct Row {
   uint64_t first_expansions = 0, expansions = 0;
   double search_mib = 0, rss_mib = 0;
   bool match = true;
+  std::optional<double> file_cost;  // an independent program's optimum (hard-missions.json), when known
 };
+
+// What an independent program found for one start (hard-missions.json): checked beside our own oracle.
+using ExpectedRuns = std::map<int, sgplan::plan::HardMissionRun>;
+
+// Whether our outcome agrees with the independent one: same status, and the optimum within 0.5 % (the exact
+// inflation shape moves a few boundary cells, README).
+bool AgreesWithFile(const Row& r, const sgplan::plan::HardMissionRun& expected) {
+  if (expected.status == "ok") {
+    return r.status == "OPTIMAL" && expected.optimal_cost &&
+           std::abs(r.final_cost - *expected.optimal_cost) <= 0.005 * *expected.optimal_cost;
+  }
+  return r.status == "INFEASIBLE";
+}
 
 // A JSON number; null for inf / NaN, which JSON cannot spell.
 std::string Num(double x) { return std::isfinite(x) ? absl::StrCat(x) : std::string("null"); }
@@ -219,8 +255,14 @@ std::string Json(const Row& r) {
       ",\"first_cost\":", Num(r.first_cost), ",\"final_s\":", Num(r.final_s), ",\"final_cost\":", Num(r.final_cost),
       ",\"first_expansions\":", r.first_expansions, ",\"expansions\":", r.expansions,
       ",\"search_mib\":", Num(r.search_mib), ",\"peak_rss_mib\":", Num(r.rss_mib),
+      ",\"file_cost\":", r.file_cost ? Num(*r.file_cost) : std::string("null"),
       ",\"match\":", r.match ? "true" : "false", "}");
 }
+
+double Max(const std::vector<double>& v) { return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()); }
+
+// Summary group of a row: the scene, with the hard missions apart from the paper's (mission "h<n>").
+std::string GroupName(const Row& r) { return r.mission.starts_with("h") ? r.scene + " (hard)" : r.scene; }
 
 double Median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -248,7 +290,7 @@ class Bench {
   void RunMission(const sgplan::scene::SceneGraph& scene, const std::string& scene_name, const std::string& mission,
                   MissionPlanner& planner, const Prep& prep,
                   const std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>>& starts,
-                  const std::string& config_suffix = "") {
+                  const std::string& config_suffix = "", const ExpectedRuns& expected = {}) {
     for (const auto& [si, start] : starts) {
       Row base;
       base.scene = scene_name;
@@ -262,11 +304,18 @@ class Bench {
       base.labels_s = prep.labels_s;
       base.fields_s = prep.stats.create_fields_seconds;
       base.ltl_s = prep.stats.ltl_seconds;
+      const auto file = expected.find(si);
       if (!start) {
         std::printf("%-12s %-4s %-2d start not free (inside the inflated obstacles): skipped\n", scene_name.c_str(),
                     mission.c_str(), si);
+        if (file != expected.end() && file->second.status != "start not free") {
+          std::printf("  MISMATCH: the independent program planned from this start (%s)\n",
+                      file->second.status.c_str());
+          ++mismatches_;
+        }
         continue;
       }
+      if (file != expected.end()) base.file_cost = file->second.optimal_cost;
       const double c0 = ThreadCpuSeconds();
       const sgplan::plan::OracleResult oracle = planner.SolveWithOracle(*start);
       base.oracle_cpu_s = ThreadCpuSeconds() - c0;
@@ -287,6 +336,7 @@ class Bench {
         opt.w1 = flags_.w1;
         opt.w2 = flags_.w2;
         opt.w1_decay = opt.w2_decay = flags_.decay;
+        opt.walk_cost_to_go = flags_.walk;
         bool have_first = false;
         const double c1 = ThreadCpuSeconds();
         auto outcome = planner.Plan(*start, opt, [&](const sgplan::plan::PlanUpdate& u) {
@@ -313,6 +363,12 @@ class Bench {
           } else {
             r.match = outcome->status == sgplan::plan::SearchStatus::kInfeasible;
           }
+          if (file != expected.end() && !AgreesWithFile(r, file->second)) {
+            std::printf("  MISMATCH against %s: the independent program found %s %s\n", "hard-missions.json",
+                        file->second.status.c_str(),
+                        file->second.optimal_cost ? absl::StrCat(*file->second.optimal_cost).c_str() : "");
+            r.match = false;
+          }
         }
         r.rss_mib = PeakRssMib();
         if (!r.match) ++mismatches_;
@@ -338,16 +394,19 @@ class Bench {
   }
 
   void Summary() {
-    std::printf("\nMedians over solvable (mission, start), per scene and configuration:\n");
-    std::printf("%-22s %-7s %5s %9s %10s %9s %9s %9s %10s %9s %9s | %8s %8s %8s %8s %8s\n", "scene", "config", "runs",
-                "prep_s", "first_ms", "1st/opt", "opt_ms", "oracle_ms", "exp_first", "opt/orcl", "cpu_rat", "import_s",
-                "compile", "labels", "fields", "h_LTL");
+    std::printf(
+        "\nMedians over solvable (mission, start), per scene and configuration; 'worst' columns: the largest\n"
+        "first-path time, optimum/oracle time ratio and expansions/oracle-settled ratio of the group:\n");
+    std::printf("%-22s %-7s %5s %9s %10s %9s %9s %9s %10s %9s %9s | %8s %8s %8s %8s %8s | %6s %9s %9s %9s %9s\n",
+                "scene", "config", "runs", "prep_s", "first_ms", "1st/opt", "opt_ms", "oracle_ms", "exp_first",
+                "opt/orcl", "cpu_rat", "import_s", "compile", "labels", "fields", "h_LTL", "h0/opt", "exp/setl",
+                "wst_1stms", "wst_ratio", "wst_exp/s");
     std::map<std::pair<std::string, std::string>, std::vector<const Row*>> groups;
     for (const Row& r : rows_) {
-      if (r.feasible) groups[{r.scene, r.config}].push_back(&r);
+      if (r.feasible) groups[{GroupName(r), r.config}].push_back(&r);
     }
     for (const auto& [key, rows] : groups) {
-      std::vector<double> prep, first, ratio1, opt, orc, exp1, rel, cpu, imp, comp, lab, fld, ltl;
+      std::vector<double> prep, first, ratio1, opt, orc, exp1, rel, cpu, imp, comp, lab, fld, ltl, tight, exp_rel;
       for (const Row* r : rows) {
         prep.push_back(r->import_s + r->mission_s);
         imp.push_back(r->import_s);
@@ -362,11 +421,15 @@ class Bench {
         exp1.push_back(static_cast<double>(r->first_expansions));
         rel.push_back(r->oracle_s > 0 ? r->final_s / r->oracle_s : 0.0);
         cpu.push_back(r->oracle_cpu_s > 0 ? r->plan_cpu_s / r->oracle_cpu_s : 0.0);
+        tight.push_back(r->oracle_cost > 0 ? r->h_start / r->oracle_cost : 1.0);
+        exp_rel.push_back(r->oracle_settled > 0 ? static_cast<double>(r->expansions) / r->oracle_settled : 0.0);
       }
-      std::printf("%-22s %-7s %5zu %9.3f %10.2f %9.4f %9.1f %9.1f %10.0f %9.3f %9.3f | %8.3f %8.3f %8.3f %8.3f %8.3f\n",
-                  key.first.c_str(), key.second.c_str(), rows.size(), Median(prep), Median(first), Median(ratio1),
-                  Median(opt), Median(orc), Median(exp1), Median(rel), Median(cpu), Median(imp), Median(comp),
-                  Median(lab), Median(fld), Median(ltl));
+      std::printf(
+          "%-22s %-7s %5zu %9.3f %10.2f %9.4f %9.1f %9.1f %10.0f %9.3f %9.3f | %8.3f %8.3f %8.3f %8.3f %8.3f | %6.3f "
+          "%9.3f %9.2f %9.3f %9.3f\n",
+          key.first.c_str(), key.second.c_str(), rows.size(), Median(prep), Median(first), Median(ratio1), Median(opt),
+          Median(orc), Median(exp1), Median(rel), Median(cpu), Median(imp), Median(comp), Median(lab), Median(fld),
+          Median(ltl), Median(tight), Median(exp_rel), Max(first), Max(rel), Max(exp_rel));
     }
     std::printf("peak RSS %.0f MiB; %d cost mismatches against the oracle\n", PeakRssMib(), mismatches_);
   }
@@ -429,36 +492,53 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
   return *std::move(planner);
 }
 
-void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
+// One imported paper scene: its start nodes and its scene-field cache (one per scene, as a server keeps it).
+struct ImportedScene {
+  sgplan::scene::SceneGraph scene;
+  double import_s = 0;
+  std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;  // flags.starts; nullopt: not free
+  sgplan::plan::SceneFieldCache cache;
+};
+
+// Imports <data>/<name> with `radii`; nullptr (after a message) when the shared paper-scene data is absent.
+std::unique_ptr<ImportedScene> ImportPaperScene(const Flags& flags, const std::string& name,
+                                                sgplan::plan::PaperRadii radii) {
   const std::string dir = flags.data_dir + "/" + name;
   if (!std::filesystem::exists(dir + "/building.yaml")) {
     std::printf("%s: skipped: %s/building.yaml not found (the shared paper-scene data is absent)\n", name.c_str(),
                 dir.c_str());
-    return;
+    return nullptr;
   }
   const auto t0 = Clock::now();
   const double cpu0 = ProcessCpuSeconds();
-  const sgplan::plan::PaperRadii radii = sgplan::plan::PaperRadiiFor(name);
   auto scene = sgplan::scene::ImportReferenceGrid(dir, {radii.robot_radius, radii.reach_distance});
   if (!scene.ok()) Fail(scene.status());
-  const double import_s = Since(t0);
-  std::printf("%s: import %.3f s (CPU %.3f s), %zu nodes\n", name.c_str(), import_s, ProcessCpuSeconds() - cpu0,
-              scene->num_nodes());
+  auto out = std::make_unique<ImportedScene>();
+  out->scene = *std::move(scene);
+  out->import_s = Since(t0);
+  std::printf("%s: import %.3f s (CPU %.3f s), %zu nodes (robot radius %.2f m, reach %.2f m)\n", name.c_str(),
+              out->import_s, ProcessCpuSeconds() - cpu0, out->scene.num_nodes(), radii.robot_radius,
+              radii.reach_distance);
   auto cells = sgplan::plan::LoadPaperStarts(dir + "/initial_positions.yaml");
   if (!cells.ok()) Fail(cells.status());
-  std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;
   for (int si : flags.starts) {
     if (si < 0 || si >= static_cast<int>(cells->size())) continue;
     const auto& c = (*cells)[si];
-    auto node = sgplan::plan::ResolveStartCell(*scene, c[0], c[1], static_cast<uint64_t>(c[2]));
-    starts.push_back({si, node.ok() ? std::optional(*node) : std::nullopt});
+    auto node = sgplan::plan::ResolveStartCell(out->scene, c[0], c[1], static_cast<uint64_t>(c[2]));
+    out->starts.push_back({si, node.ok() ? std::optional(*node) : std::nullopt});
   }
-  sgplan::plan::SceneFieldCache cache;  // one per scene, as a server keeps it per loaded scene
+  return out;
+}
+
+void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
+  const std::unique_ptr<ImportedScene> imported = ImportPaperScene(flags, name, sgplan::plan::PaperRadiiFor(name));
+  if (!imported) return;
+  const std::string dir = flags.data_dir + "/" + name;
   for (int m : flags.missions) {
     const std::string mdir = absl::StrCat(dir, "/missions/", m);
     if (!std::filesystem::exists(mdir)) continue;
     Prep prep;
-    prep.import_s = import_s;
+    prep.import_s = imported->import_s;
     const auto t1 = Clock::now();
     auto mission = sgplan::plan::LoadPaperMission(mdir, m);
     if (!mission.ok()) Fail(mission.status());
@@ -466,15 +546,107 @@ void RunPaperScene(Bench& bench, const Flags& flags, const std::string& name) {
     for (sgplan::plan::LabelDistance mode : flags.label_distances) {
       const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
       sgplan::scene::Labeling labeling;
-      auto planner =
-          BuildPlanner(flags, *scene, absl::StrCat(name, " mission ", m, suffix), mission->scene_propositions,
-                       mission->propositions, mission->hoa_dfa, &mission->guide, &cache, mode, &labeling, &prep);
-      bench.RunMission(*scene, name, std::to_string(m), *planner, prep, starts, suffix);
+      auto planner = BuildPlanner(flags, imported->scene, absl::StrCat(name, " mission ", m, suffix),
+                                  mission->scene_propositions, mission->propositions, mission->hoa_dfa, &mission->guide,
+                                  &imported->cache, mode, &labeling, &prep);
+      bench.RunMission(imported->scene, name, std::to_string(m), *planner, prep, imported->starts, suffix);
     }
   }
 }
 
-// Generated building of about `size` nodes; missions "visit k objects in order" (|Q| = k + 1).
+bool HardMissionSelected(const Flags& flags, const sgplan::plan::HardMission& m) {
+  const std::string key = absl::StrCat(m.scene, ":", m.mission);
+  for (const std::string& s : flags.hard_missions) {
+    if (s == "all" || s == key) return true;
+  }
+  return false;
+}
+
+// The formula's atoms as scene propositions (each object's reach at `reach_distance`; <= 0: the scene's default).
+std::vector<sgplan::scene::Proposition> HardMissionPropositions(const std::vector<std::string>& atoms,
+                                                                double reach_distance) {
+  std::vector<sgplan::scene::Proposition> out;
+  for (const std::string& text : atoms) {
+    auto prop = sgplan::scene::ParseProposition(text);
+    if (!prop.ok()) Fail(prop.status());
+    if (prop->kind == sgplan::scene::PropositionKind::kReachObject && reach_distance > 0) {
+      prop->reach_distance = reach_distance;
+    }
+    out.push_back(*prop);
+  }
+  return out;
+}
+
+// hard-missions.json: each formula through our own LTLf -> DFA, no LLM guide; every cost checked against our
+// oracle and the file's independent optimum.
+void RunHardMissions(Bench& bench, const Flags& flags) {
+  if (flags.hard_missions.empty()) return;
+  const std::string path = flags.data_dir + "/hard-missions.json";
+  if (!std::filesystem::exists(path)) {
+    std::printf("hard missions: skipped: %s not found (the shared paper-scene data is absent)\n", path.c_str());
+    return;
+  }
+  auto missions = sgplan::plan::LoadHardMissions(path);
+  if (!missions.ok()) Fail(missions.status());
+  std::map<std::string, std::unique_ptr<ImportedScene>> scenes;  // by scene and radii
+  for (const sgplan::plan::HardMission& m : *missions) {
+    if (!HardMissionSelected(flags, m)) continue;
+    std::unique_ptr<ImportedScene>& imported =
+        scenes[absl::StrCat(m.scene, "/", m.radii.robot_radius, "/", m.radii.reach_distance)];
+    if (!imported) imported = ImportPaperScene(flags, m.scene, m.radii);
+    if (!imported) return;
+    Prep prep;
+    prep.import_s = imported->import_s;
+    const auto t1 = Clock::now();
+    sgplan::ltl::FormulaStore store;
+    auto compiled = sgplan::ltl::CompileMission(store, sgplan::ltl::Syntax::kInfix, m.formula_infix);
+    if (!compiled.ok()) Fail(compiled.status());
+    prep.compile_s = Since(t1);
+    const std::vector<std::string>& atoms = compiled->dfa.propositions();
+    const std::string name = absl::StrCat("h", m.mission);
+    std::printf("%s hard mission %d (%s): |Q| = %u\n", m.scene.c_str(), m.mission, m.shape.c_str(),
+                compiled->dfa.num_states());
+    ExpectedRuns expected;
+    for (const sgplan::plan::HardMissionRun& run : m.runs) expected[run.start] = run;
+    for (sgplan::plan::LabelDistance mode : flags.label_distances) {
+      const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
+      sgplan::scene::Labeling labeling;
+      auto planner = BuildPlanner(flags, imported->scene, absl::StrCat(m.scene, " hard mission ", m.mission, suffix),
+                                  HardMissionPropositions(atoms, m.radii.reach_distance), atoms, compiled->dfa, nullptr,
+                                  &imported->cache, mode, &labeling, &prep);
+      bench.RunMission(imported->scene, m.scene, name, *planner, prep, imported->starts, suffix, expected);
+    }
+  }
+}
+
+// A generated mission over k objects spread through the building, in INFIX over their atoms: "seq" visits them
+// in order (|Q| = k + 1), "any" in any order (2^k states), "pairs" reaches k/2 of them any order, each while
+// inside its own room (an object-in-room pair that must hold on one cell).
+std::string GeneratedFormula(const sgplan::scene::SceneGraph& scene, const std::string& shape, int k) {
+  const auto objects = scene.objects();
+  auto object = [&](int i) { return objects[(static_cast<size_t>(i) * 7919 + 13) % objects.size()]; };
+  auto reach = [&](int i) { return absl::StrCat("reach(object_", scene.entity(object(i)).id, ")"); };
+  if (shape == "seq") {
+    std::string formula = absl::StrCat("F ", reach(k - 1));
+    for (int i = k - 2; i >= 0; --i) formula = absl::StrCat("F(", reach(i), " & ", formula, ")");
+    return formula;
+  }
+  std::vector<std::string> goals;
+  if (shape == "any") {
+    for (int i = 0; i < k; ++i) goals.push_back(absl::StrCat("F ", reach(i)));
+  } else {
+    for (int i = 0; i < std::max(1, k / 2); ++i) {
+      const auto room = scene.entity(object(i)).parent;
+      goals.push_back(room == sgplan::scene::kNoEntity
+                          ? absl::StrCat("F ", reach(i))
+                          : absl::StrCat("F(", reach(i), " & enter(room_", scene.entity(room).id, "))"));
+    }
+  }
+  return absl::StrJoin(goals, " & ");
+}
+
+// Generated building of about `size` nodes; missions of every shape in flags.generated_shapes and size in
+// flags.generated_goals.
 void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
   const int floors = size >= 1000000 ? 3 : 2;
   const auto t0 = Clock::now();
@@ -482,43 +654,32 @@ void RunGenerated(Bench& bench, const Flags& flags, uint64_t size) {
   if (!scene.ok()) Fail(scene.status());
   const double import_s = Since(t0);
   const std::string name = absl::StrCat("gen-", size);
-  const auto objects = scene->objects();
   std::vector<std::pair<int, std::optional<sgplan::scene::NodeIndex>>> starts;
   for (int si : flags.starts) {
     starts.push_back({si, static_cast<sgplan::scene::NodeIndex>((scene->num_nodes() - 1) * (2 * si + 1) / 10)});
   }
   sgplan::plan::SceneFieldCache cache;
-  for (int k : flags.generated_goals) {
-    if (k < 1 || static_cast<size_t>(k) > objects.size()) continue;
-    Prep prep;
-    prep.import_s = import_s;
-    const auto t1 = Clock::now();
-    // F (p1 & F (p2 & ... F pk)) over objects spread through the building.
-    std::string formula = absl::StrCat("p", k);
-    for (int i = k - 1; i >= 1; --i) formula = absl::StrCat("& p", i, " F ", formula);
-    formula = absl::StrCat("F ", formula);
-    sgplan::ltl::FormulaStore store;
-    auto compiled = sgplan::ltl::CompileMission(store, sgplan::ltl::Syntax::kSpotPrefix, formula);
-    if (!compiled.ok()) Fail(compiled.status());
-    std::vector<std::string> props;
-    for (const std::string& alias : compiled->dfa.propositions()) {
-      const size_t i = std::stoul(alias.substr(1)) - 1;
-      const size_t obj = objects[(i * 7919 + 13) % objects.size()];
-      props.push_back(absl::StrCat("reach(object_", scene->entity(obj).id, ")"));
-    }
-    std::vector<sgplan::scene::Proposition> scene_props;
-    for (const std::string& text : props) {
-      auto prop = sgplan::scene::ParseProposition(text);
-      if (!prop.ok()) Fail(prop.status());
-      scene_props.push_back(*prop);
-    }
-    prep.compile_s = Since(t1);
-    for (sgplan::plan::LabelDistance mode : flags.label_distances) {
-      const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
-      sgplan::scene::Labeling labeling;
-      auto planner = BuildPlanner(flags, *scene, absl::StrCat(name, " seq", k, suffix), scene_props, props,
-                                  compiled->dfa, nullptr, &cache, mode, &labeling, &prep);
-      bench.RunMission(*scene, name, absl::StrCat("seq", k), *planner, prep, starts, suffix);
+  for (const std::string& shape : flags.generated_shapes) {
+    for (int k : flags.generated_goals) {
+      if (k < 1 || static_cast<size_t>(k) > scene->objects().size()) continue;
+      Prep prep;
+      prep.import_s = import_s;
+      const auto t1 = Clock::now();
+      sgplan::ltl::FormulaStore store;
+      auto compiled =
+          sgplan::ltl::CompileMission(store, sgplan::ltl::Syntax::kInfix, GeneratedFormula(*scene, shape, k));
+      if (!compiled.ok()) Fail(compiled.status());
+      const std::vector<std::string>& atoms = compiled->dfa.propositions();
+      prep.compile_s = Since(t1);
+      const std::string mission = absl::StrCat(shape, k);
+      for (sgplan::plan::LabelDistance mode : flags.label_distances) {
+        const std::string suffix = mode == sgplan::plan::LabelDistance::kEuclidean ? "+euc" : "";
+        sgplan::scene::Labeling labeling;
+        auto planner =
+            BuildPlanner(flags, *scene, absl::StrCat(name, " ", mission, suffix), HardMissionPropositions(atoms, -1.0),
+                         atoms, compiled->dfa, nullptr, &cache, mode, &labeling, &prep);
+        bench.RunMission(*scene, name, mission, *planner, prep, starts, suffix);
+      }
     }
   }
 }
@@ -530,6 +691,7 @@ int main(int argc, char** argv) {
   if (!ParseFlags(argc, argv, &flags)) return 2;
   Bench bench(flags);
   for (const std::string& s : flags.scenes) RunPaperScene(bench, flags, s);
+  RunHardMissions(bench, flags);
   for (uint64_t n : flags.generated_sizes) RunGenerated(bench, flags, n);
   bench.Summary();
   return bench.mismatches() == 0 ? 0 : 1;

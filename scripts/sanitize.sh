@@ -31,7 +31,10 @@ excluded='^ServiceLimitsTest\.|^ClusterTest\.StreamOnKilledReplica|^source_forma
 # ASan + UBSan also leaves out the oracle comparison of every configuration on both paper scenes (5 missions x
 # 5 starts x 7 configurations, about half of the whole suite's time under ASan): the same planner runs at paper
 # scale under ASan in the other PaperSceneTest cases (both scenes, every mission, own and imported automata).
+# Likewise the hard missions' every-configuration comparison (11 missions, walked and searched): their consistency
+# and warm / cold / over-budget cases run under ASan.
 asan_excluded="$excluded|^Scenes/PaperSceneTest\.EveryConfigurationMatchesTheOracleAndTheExactResults/"
+asan_excluded="$asan_excluded|^Scenes/HardMissionTest\.EveryConfigurationWalkedOrSearchedEndsAtTheOracleAndTheFile/"
 
 phase() {  # phase NAME SECONDS
   printf 'sanitize: %-28s %4d s\n' "$1" "$2"

@@ -101,6 +101,7 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
   options.cancel = cancel;
   options.time_limit_s = time_limit_s;
   options.keep_unfinished = unfinished;
+  if (memory_ != nullptr) options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
   absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
       scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get(), options);
   if (!planner.ok()) return planner.status();

@@ -68,7 +68,12 @@ class PlannerMemory {
     uint64_t record_id_ = 0;
   };
 
-  explicit PlannerMemory(uint64_t budget_bytes) : budget_bytes_(budget_bytes) {}
+  // `heuristic_table_bytes`: what one planner may spend on h_LTL's per-state cost-to-go tables (the rest of its
+  // automaton states fall back to the label abstraction).
+  explicit PlannerMemory(uint64_t budget_bytes, uint64_t heuristic_table_bytes = kDefaultHeuristicTableBytes)
+      : budget_bytes_(budget_bytes), heuristic_table_bytes_(heuristic_table_bytes) {}
+  static constexpr uint64_t kDefaultHeuristicTableBytes = 256ull << 20;
+  uint64_t heuristic_table_bytes() const { return heuristic_table_bytes_; }
 
   // Counts a planner of `bytes` as in use (one just built, or taken while it was being freed).
   InUse CountInUse(uint64_t bytes);
@@ -119,6 +124,7 @@ class PlannerMemory {
   }
 
   const uint64_t budget_bytes_;
+  const uint64_t heuristic_table_bytes_;
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<uint64_t, IdleEntry> idle_ ABSL_GUARDED_BY(mutex_);
   uint64_t idle_bytes_ ABSL_GUARDED_BY(mutex_) = 0;

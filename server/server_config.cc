@@ -196,6 +196,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.planner_memory_budget_bytes);
        }},
+      {"--heuristic-table-budget-bytes", "SGPLAN_HEURISTIC_TABLE_BUDGET_BYTES", "N",
+       "memory one mission's planner may spend on exact per-automaton-state cost-to-go tables (|V| doubles each); "
+       "states beyond it use a weaker heuristic (default 256 MiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.heuristic_table_budget_bytes);
+       }},
       {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
        "threads for scene imports, compiles, renders and LLM calls (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},

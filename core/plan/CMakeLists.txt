@@ -1,8 +1,10 @@
 # core/plan: hierarchical product domain, h_LTL, h_LLM, AMRA*, Dijkstra oracle and path validator.
 add_library(sgplan_plan STATIC
   amra_star.cc
+  cost_to_go_walk.cc
   automaton_table.cc
   dijkstra_oracle.cc
+  forbidden_exits.cc
   euclidean_distance.cc
   distance_fields.cc
   llm_heuristic.cc

@@ -14,7 +14,7 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 // Clock reads are amortised over this many expansions; one expansion costs microseconds, so the flags are
 // polled well within a millisecond.
 constexpr uint32_t kPollEvery = 16;
-constexpr double kKeyQuantum = 1e-9;
+constexpr double kKeyQuantum = kProofQuantum;
 
 double Decay(double w, double factor) {
   const double next = w * factor;
@@ -159,7 +159,7 @@ AmraStar::Step AmraStar::ImprovePath() {
         continue;
       }
     }
-    if (best_cost_ <= anchor_min) return Step::kFound;
+    if (ProvenOptimal(best_cost_, anchor_min)) return Step::kFound;
     Expand(t_.open[0].Top(), 0);
   }
 }
@@ -329,7 +329,7 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     // kFound: cost <= w1 * w2 * optimum, and cost / min(g + h over OPEN_0 and INCONS) proves a bound too.
     const double lb = LowerBound();
     double bound = w1_ * w2_;
-    if (lb == kInf || best_cost_ <= lb * (1.0 + 1e-12)) {
+    if (lb == kInf || ProvenOptimal(best_cost_, lb)) {
       bound = 1.0;
     } else if (lb > 0.0) {
       bound = std::min(bound, best_cost_ / lb);

@@ -77,9 +77,9 @@ struct BucketScan {
   double min_cost, max_cost;
   const Interrupt* stop;
 
-  template <typename CostFn, typename CostData>
+  template <typename CostFn, typename CostData, typename Gate>
   bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
-           CostFn cost, const CostData* cost_data) const {
+           CostFn cost, const CostData* cost_data, Gate gate) const {
     BucketQueue& q = scratch.buckets;
     q.Reset(seeds.front().first, min_cost, max_cost);
     scratch.settled.assign(num_nodes, 0);
@@ -118,7 +118,7 @@ struct BucketScan {
         for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
           const uint32_t u = rfrom[r];
           const double du = dv + cost(r);
-          if (du < d[u]) {
+          if (du < d[u] && gate(u)) {
             d[u] = du;
             q.Push(du, u);
           }
@@ -206,8 +206,9 @@ void DistanceFields::BuildCostCodes() {
   }
 }
 
+template <typename Gate>
 bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch,
-                         bool record_order, uint32_t* next, const Interrupt* stop) const {
+                         bool record_order, uint32_t* next, const Interrupt* stop, Gate gate) const {
   const uint64_t* roff = roff_.data();
   const uint32_t* rfrom = rfrom_.data();
   const double* rcost = rcost_.data();
@@ -219,10 +220,10 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
       const uint8_t* code = rcost_code_.data();
       const double* table = cost_table_.data();
       return scan.Run(
-          seeds, d, scratch, record_order, [code, table](uint64_t r) { return table[code[r]]; }, code);
+          seeds, d, scratch, record_order, [code, table](uint64_t r) { return table[code[r]]; }, code, gate);
     }
     return scan.Run(
-        seeds, d, scratch, record_order, [rcost](uint64_t r) { return rcost[r]; }, rcost);
+        seeds, d, scratch, record_order, [rcost](uint64_t r) { return rcost[r]; }, rcost, gate);
   }
   RadixHeap& heap = scratch.heap;
   heap.Clear();
@@ -244,7 +245,7 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
     for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
       const uint32_t u = rfrom[r];
       const double du = dv + rcost[r];
-      if (du < d[u]) {
+      if (du < d[u] && gate(u)) {
         d[u] = du;
         if (redge != nullptr) next[u] = redge[r];
         heap.Push(du, u);
@@ -274,7 +275,7 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
     scratch.seeds.clear();
     for (uint32_t s : sources_[id]) scratch.seeds.push_back({0.0, s});
     scratch.order.reserve(n);
-    if (!Run(scratch.seeds, d, scratch, /*record_order=*/true, first_edges_after_ ? nullptr : next, stop)) {
+    if (!Run(scratch.seeds, d, scratch, /*record_order=*/true, first_edges_after_ ? nullptr : next, stop, PassAll{})) {
       return nullptr;
     }
     if (first_edges_after_) {
@@ -334,6 +335,19 @@ void DistanceFields::FillRunEnds(DistanceField& field, std::span<const uint32_t>
 
 bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
                                      const Interrupt* stop, Workspace* workspace) {
+  return SeededRun(nodes, values, d, stop, workspace, PassAll{});
+}
+
+bool DistanceFields::GatedSeededDistances(std::span<const uint32_t> nodes, std::span<const double> values,
+                                          std::span<const uint8_t> passable, double* d, const Interrupt* stop,
+                                          Workspace* workspace) {
+  const uint8_t* open = passable.data();
+  return SeededRun(nodes, values, d, stop, workspace, [open](uint32_t v) { return open[v] != 0; });
+}
+
+template <typename Gate>
+bool DistanceFields::SeededRun(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
+                               const Interrupt* stop, Workspace* workspace, Gate gate) {
   if (!reverse_ready_) BuildReverse();
   const size_t n = graph_.num_nodes();
   std::fill(d, d + n, std::numeric_limits<double>::infinity());
@@ -344,7 +358,7 @@ bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<
     if (values[i] < std::numeric_limits<double>::infinity()) scratch.seeds.push_back({values[i], nodes[i]});
   }
   std::sort(scratch.seeds.begin(), scratch.seeds.end());
-  return Run(scratch.seeds, d, scratch, /*record_order=*/false, nullptr, stop);
+  return Run(scratch.seeds, d, scratch, /*record_order=*/false, nullptr, stop, gate);
 }
 
 const DistanceField& DistanceFields::Get(int id) { return *TryGet(id, nullptr); }

@@ -63,6 +63,12 @@ class DistanceFields {
   };
   bool SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist,
                        const Interrupt* stop = nullptr, Workspace* workspace = nullptr);
+  // As SeededDistances(), but a path may enter only nodes with passable[v] != 0 (beyond its seed): nothing relaxes
+  // into a node that is not passable, so a seed keeps its value and any other such node stays +inf. For cost-to-go
+  // fields of the product, where entering some nodes changes or kills the automaton state.
+  bool GatedSeededDistances(std::span<const uint32_t> nodes, std::span<const double> values,
+                            std::span<const uint8_t> passable, double* dist, const Interrupt* stop = nullptr,
+                            Workspace* workspace = nullptr);
   void PrepareReverse() {
     if (!reverse_ready_) BuildReverse();
   }
@@ -98,8 +104,16 @@ class DistanceFields {
   // Multi-source Dijkstra on the reversed graph from (value, node) seeds in ascending order into `d` (+inf
   // filled); records the settling order in the scratch when asked, and first edges in `next` only for the
   // comparison-queue fallback. False when `stop` fired.
+  // `gate(v)`: whether v may take a value from a neighbour (PassAll: every node).
+  struct PassAll {
+    bool operator()(uint32_t) const { return true; }
+  };
+  template <typename Gate>
   bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
-           uint32_t* next, const Interrupt* stop) const;
+           uint32_t* next, const Interrupt* stop, Gate gate) const;
+  template <typename Gate>
+  bool SeededRun(std::span<const uint32_t> nodes, std::span<const double> values, double* d, const Interrupt* stop,
+                 Workspace* workspace, Gate gate);
 
   // Waits for the threads a stopped ComputeAll() left finishing their last field.
   void JoinStopped();

@@ -245,10 +245,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     size_t assigned = 0, in_flight = 0;
     bool aborted = false;
     auto work = [&] {
-      std::vector<uint32_t> seed_nodes;
-      std::vector<double> seed_values;
-      std::vector<double> next(n);
-      DistanceFields::Workspace workspace;
+      RowScratch scratch(n);
       std::unique_lock<std::mutex> lock(mu);
       while (true) {
         cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
@@ -259,7 +256,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
         ++in_flight;
         lock.unlock();
         bool row_stopped = false;
-        ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, workspace, stop, &row_stopped);
+        ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
         lock.lock();
         --in_flight;
         if (row_stopped) {
@@ -281,18 +278,14 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     return !aborted;
   }
   for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
-  std::vector<uint32_t> seed_nodes;
-  std::vector<double> seed_values;
-  std::vector<double> next(n);
-  DistanceFields::Workspace workspace;
+  RowScratch scratch(n);
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
       if (product_row_[q] < 0) continue;
       bool row_stopped = false;
-      changed |=
-          ComputeProductRow(q, graph, automaton, fields, seed_nodes, seed_values, next, workspace, stop, &row_stopped);
+      changed |= ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
       if (row_stopped) return false;
       if (pass == 0) ++*rows_done;
     }
@@ -302,36 +295,58 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
 }
 
 bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
-                                     DistanceFields& fields, std::vector<uint32_t>& seed_nodes,
-                                     std::vector<double>& seed_values, std::vector<double>& next,
-                                     DistanceFields::Workspace& workspace, const Interrupt* stop, bool* stopped) {
+                                     DistanceFields& fields, RowScratch& scratch, const Interrupt* stop,
+                                     bool* stopped) {
   const size_t n = graph.num_nodes();
-  seed_nodes.clear();
-  seed_values.clear();
+  scratch.seed_nodes.clear();
+  scratch.seed_values.clear();
+  bool kills = false;
   for (uint32_t v = 0; v < n; ++v) {
     const uint32_t t = automaton.Next(q, graph.node_label[v]);
-    if (t == q || automaton.dead[t]) continue;
-    seed_nodes.push_back(v);
-    // A successor without a field (outside the budget, or later on a cycle) counts as 0: still a lower bound.
+    scratch.passable[v] = t == q;
+    if (t == q) continue;
+    if (automaton.dead[t]) {
+      kills = true;
+      continue;
+    }
+    scratch.seed_nodes.push_back(v);
+    // A successor without a field (later on a cycle) counts as 0: still a lower bound.
     const int32_t r = product_row_[t];
-    seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
+    scratch.seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }
-  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
-  // Every successor accepting (all seeds 0) over the node set of a field already computed, as for the last step
-  // of a sequence: H_q is that field.
-  const int same = std::all_of(seed_values.begin(), seed_values.end(), [](double x) { return x == 0.0; })
-                       ? fields.FindComputed(seed_nodes)
-                       : -1;
+  // scratch.next[v]: the cost-to-go on arriving at v from state q. Every successor accepting (all seeds 0), no node
+  // that kills the run, over the node set of a field already computed (the last step of a sequence): that field.
+  double* arrive = scratch.next.data();
+  const int same =
+      !kills && std::all_of(scratch.seed_values.begin(), scratch.seed_values.end(), [](double x) { return x == 0.0; })
+          ? fields.FindComputed(scratch.seed_nodes)
+          : -1;
   if (same >= 0) {
     const auto& dist = fields.Get(same).dist;
-    std::copy(dist.begin(), dist.end(), next.begin());
-  } else if (!fields.SeededDistances(seed_nodes, seed_values, next.data(), stop, &workspace)) {
+    std::copy(dist.begin(), dist.end(), arrive);
+  } else if (!fields.GatedSeededDistances(scratch.seed_nodes, scratch.seed_values, scratch.passable, arrive, stop,
+                                          &scratch.workspace)) {
     *stopped = true;
     return false;
   }
-  if (std::equal(next.begin(), next.end(), row)) return false;
-  std::copy(next.begin(), next.end(), row);
-  return true;
+  // (v, q) itself, for a v where q does not stay (reached in q from another state): one move on, then arrive.
+  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+  const uint64_t* off = graph.edge_offsets.data();
+  const uint32_t* to = graph.edge_targets.data();
+  const double* cost = graph.edge_costs.data();
+  bool changed = false;
+  for (uint32_t v = 0; v < n; ++v) {
+    double value = arrive[v];
+    if (!scratch.passable[v]) {
+      value = kInf;
+      for (uint64_t e = off[v]; e < off[v + 1]; ++e) value = std::min(value, cost[e] + arrive[to[e]]);
+    }
+    if (row[v] != value) {
+      row[v] = value;
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 void LtlHeuristic::FillColumns(std::span<const double* const> columns, size_t n) {

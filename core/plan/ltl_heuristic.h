@@ -7,15 +7,18 @@
 // consistent while making it stronger). D_l comes either from one distance field per proposition
 // (D_l = max over the label's propositions; few Dijkstras) or from one field per active label (exact, more).
 //
-// Strengthening (optional, on by default): per automaton state q, a field H_q over the nodes — the cost-to-go of
-// the product relaxed so that the automaton moves only where the search could move it, never is blocked:
-//   H_acc = 0;  H_q(s) = min over nodes v with q' = T(q, l(v)) != q, q' live, of d(s, v) + H_q'(v),
-// one multi-source Dijkstra per state, seeded at those nodes with H_q'(v). It is consistent on every product
-// edge (s, q) -> (s', T(q, l(s'))): the same field's triangle inequality when q is kept, the seed at s' when it
-// changes. Unlike the label abstraction it cannot jump across a label's region, so it is much tighter on
-// missions over large regions. Automaton cycles are handled by passes from H = 0 upwards (every pass keeps H a
-// lower bound and consistent). h = max(label-abstraction h, H_q), which stays consistent. Under a memory budget
-// only a down-closed set of states (all successors included) gets fields; the rest use the label abstraction.
+// Strengthening (optional, on by default): per automaton state q, a table H_q over the nodes — the exact cost-to-go
+// of the product from (s, q), computed backwards from acceptance, one state at a time:
+//   H_acc = 0;  H_q(s) = min over edges s -> t of c(s, t) + A_q(t),  where arriving at t from q gives
+//   A_q(t) = H_q(t) when T(q, l(t)) = q, H_q'(t) when it moves on to a live q' = T(q, l(t)), +inf when it dies.
+// One multi-source Dijkstra per state on the reversed graph, seeded at the nodes that move q on (with the
+// successor's table) and passing only through nodes where q stays: unlike a distance over the whole graph it
+// cannot cross the region that kills the run or changes the state, so on an acyclic automaton (self-loops aside)
+// the tables are exact and the optimum is a walk down them (cost_to_go_walk.h). Automaton cycles are handled by
+// passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
+// which stays consistent. Under a memory budget only a down-closed set of states (all successors included),
+// nearest acceptance first, gets tables; the rest use the label abstraction, which is consistent with them
+// (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
@@ -42,7 +45,7 @@ enum class LabelDistance { kPerProposition, kPerLabel, kEuclidean };
 struct LtlHeuristicOptions {
   bool product_fields = true;  // build the H_q fields (see above)
   // Memory for the fields (|V| doubles each); states beyond it, farthest from acceptance first, go without.
-  size_t product_fields_max_bytes = size_t{24} << 20;
+  size_t product_fields_max_bytes = size_t{256} << 20;
   int max_cycle_passes = 4;  // passes over the automaton's cycles (1 suffices for a DAG)
   int threads = 2;           // an acyclic automaton's fields are built in parallel
   PositionFn position;       // node positions, for LabelDistance::kEuclidean
@@ -95,11 +98,19 @@ class LtlHeuristic : public Heuristic {
   bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                           const LtlHeuristicOptions& options, const Interrupt* stop, size_t* rows_done,
                           size_t* rows_total);
+  // One thread's work arrays for ComputeProductRow.
+  struct RowScratch {
+    explicit RowScratch(size_t num_nodes) : next(num_nodes), passable(num_nodes) {}
+    std::vector<uint32_t> seed_nodes;
+    std::vector<double> seed_values;
+    std::vector<double> next;
+    std::vector<uint8_t> passable;
+    DistanceFields::Workspace workspace;
+  };
   // H_q from the current rows of q's successors; true when it changed. Sets *stopped (row unchanged) when `stop`
   // fired.
   bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                         std::vector<uint32_t>& seed_nodes, std::vector<double>& seed_values, std::vector<double>& next,
-                         DistanceFields::Workspace& workspace, const Interrupt* stop, bool* stopped);
+                         RowScratch& scratch, const Interrupt* stop, bool* stopped);
 };
 
 }  // namespace sgplan::plan

@@ -10,6 +10,8 @@
 #include "absl/strings/str_join.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/plan/amra_star.h"
+#include "core/plan/cost_to_go_walk.h"
+#include "core/plan/forbidden_exits.h"
 #include "core/plan/interrupt.h"
 #include "core/plan/product_domain.h"
 #include "core/plan/unreachable_goals.h"
@@ -200,6 +202,17 @@ ValidatorInputs MissionPlanner::Validator() const {
   return in;
 }
 
+bool MissionPlanner::WalkPlan(ProductDomain& domain, StateId start, uint64_t max_steps, const Interrupt* stop,
+                              PlanOutcome* outcome) const {
+  std::optional<SearchSolution> walked = WalkCostToGo(domain, *ltl_, start, max_steps, stop);
+  if (!walked) return false;
+  outcome->status = SearchStatus::kOptimal;
+  outcome->stats = walked->stats;
+  outcome->has_solution = true;
+  outcome->best = MakeUpdate(domain, *walked, {});
+  return true;
+}
+
 PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const SearchSolution& solution,
                                       const std::vector<QueueSpec>& queues) const {
   PlanUpdate u;
@@ -248,8 +261,13 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
     reached[domain.QOf(s)] = 1;
     ++stored;
   });
-  std::string text = absl::StrCat("no path from node ", start, " satisfies the mission: all ", stored,
-                                  " reachable (node, automaton state) pairs were explored");
+  // One stored state: the heuristic's cost-to-go already proved, at the start, that no accepting state is reachable.
+  std::string text =
+      stored <= 1 ? absl::StrCat("no path from node ", start,
+                                 " satisfies the mission: from its (node, automaton state) no accepting state is "
+                                 "reachable (proven by the cost-to-go tables before any search)")
+                  : absl::StrCat("no path from node ", start, " satisfies the mission: all ", stored,
+                                 " reachable (node, automaton state) pairs were explored");
   auto remaining = ltl::ComputeRemainingMissions(dfa_, labeling_.label_mask);
   if (remaining.ok()) {
     int best = -1;
@@ -270,7 +288,11 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
   const std::string nowhere = DescribePropositionsHoldingNowhere(scene_, labeling_, propositions_);
   if (!nowhere.empty()) text = absl::StrCat(nowhere, " — so it never turns true; ", text);
   // The labels whose moves the mission forbade most often.
-  const auto& blocked = domain.blocked_by_label();
+  std::vector<uint64_t> blocked = domain.blocked_by_label();
+  if (std::all_of(blocked.begin(), blocked.end(), [](uint64_t n) { return n == 0; })) {
+    blocked =
+        CountForbiddenExits(graph_, automaton_, start, automaton_.Next(automaton_.initial, graph_.node_label[start]));
+  }
   std::vector<uint32_t> order(blocked.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return blocked[a] > blocked[b]; });
@@ -313,6 +335,13 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   const Interrupt stop(options.cancel, options.time_limit_s, options.deadline);
   if (stop.enabled()) domain.set_interrupt(&stop);
 
+  const StateId start_state = domain.Encode(start, q0);
+  if (options.walk_cost_to_go &&
+      WalkPlan(domain, start_state, options.max_expansions, stop.enabled() ? &stop : nullptr, &outcome)) {
+    if (on_update) on_update(outcome.best);
+    outcome.fields_seconds = fields_->compute_seconds() - fields_before;
+    return outcome;
+  }
   SearchOptions so;
   so.w1 = options.w1;
   so.w2 = options.w2;
@@ -326,7 +355,7 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
   const std::vector<QueueSpec> queues = so.queues;
   AmraStar search(domain, std::move(so));
-  auto result = search.Run(domain.Encode(start, q0), [&](const SearchSolution& s) {
+  auto result = search.Run(start_state, [&](const SearchSolution& s) {
     if (on_update) on_update(MakeUpdate(domain, s, queues));
   });
   if (!result.ok()) return result.status();

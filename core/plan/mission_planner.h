@@ -76,6 +76,9 @@ struct PlanOptions {
   // Also stops distance fields computed lazily inside the search (precompute_fields = false).
   const std::atomic<bool>* cancel = nullptr;
   uint64_t max_expansions = 0;
+  // Where h_LTL is exact from the start (its per-state tables cover every state on the way), the optimum is a walk
+  // down its gradient, proven by h(start), with no search (cost_to_go_walk.h); off: always search (to measure it).
+  bool walk_cost_to_go = true;
   // When set, Plan() leaves the search's tables here instead of freeing them before it returns: a caller that
   // holds something for the search (a server's plan slot) gives that back first and frees them after.
   SearchTables* keep_tables = nullptr;
@@ -154,6 +157,10 @@ class MissionPlanner {
       : scene_(scene), labeling_(labeling), dfa_(dfa) {}
   PlanUpdate MakeUpdate(class ProductDomain& domain, const SearchSolution& solution,
                         const std::vector<QueueSpec>& queues) const;
+  // The optimum as a walk down h_LTL's exact tables (cost_to_go_walk.h) into *outcome; false where they are not
+  // exact along the way (the caller then searches).
+  bool WalkPlan(class ProductDomain& domain, StateId start, uint64_t max_steps, const Interrupt* stop,
+                PlanOutcome* outcome) const;
   std::string InfeasibleReason(const class AmraStar& search, const class ProductDomain& domain,
                                scene::NodeIndex start) const;
 

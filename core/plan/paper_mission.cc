@@ -23,6 +23,43 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
   return ss.str();
 }
 
+using JsonFields = google::protobuf::Map<std::string, google::protobuf::Value>;
+
+absl::StatusOr<google::protobuf::Struct> LoadJsonStruct(const std::string& path) {
+  auto text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  google::protobuf::Struct root;
+  const auto st = google::protobuf::util::JsonStringToMessage(*text, &root);
+  if (!st.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ": ", st.ToString()));
+  return root;
+}
+
+absl::StatusOr<const google::protobuf::RepeatedPtrField<google::protobuf::Value>*> ArrayField(const JsonFields& fields,
+                                                                                              const std::string& key,
+                                                                                              const std::string& path) {
+  const auto it = fields.find(key);
+  if (it == fields.end() || !it->second.has_list_value()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": no '", key, "' array"));
+  }
+  return &it->second.list_value().values();
+}
+
+double NumberField(const JsonFields& fields, const std::string& key) {
+  const auto it = fields.find(key);
+  return it == fields.end() ? 0.0 : it->second.number_value();
+}
+
+std::optional<double> OptionalNumberField(const JsonFields& fields, const std::string& key) {
+  const auto it = fields.find(key);
+  if (it == fields.end() || !it->second.has_number_value()) return std::nullopt;
+  return it->second.number_value();
+}
+
+std::string StringField(const JsonFields& fields, const std::string& key) {
+  const auto it = fields.find(key);
+  return it == fields.end() ? std::string() : it->second.string_value();
+}
+
 absl::StatusOr<YAML::Node> LoadYaml(const std::string& path) {
   auto text = ReadFile(path);
   if (!text.ok()) return text.status();
@@ -108,31 +145,52 @@ PaperRadii PaperRadiiFor(const std::string& scene_name) {
 }
 
 absl::StatusOr<std::vector<ExactResult>> LoadExactResults(const std::string& path) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
-  google::protobuf::Struct root;
-  const auto st = google::protobuf::util::JsonStringToMessage(*text, &root);
-  if (!st.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ": ", st.ToString()));
+  auto root = LoadJsonStruct(path);
+  if (!root.ok()) return root.status();
   std::vector<ExactResult> out;
-  const auto it = root.fields().find("runs");
-  if (it == root.fields().end()) return absl::InvalidArgumentError(absl::StrCat(path, ": no 'runs' array"));
-  for (const auto& v : it->second.list_value().values()) {
-    const auto& f = v.struct_value().fields();
+  auto runs = ArrayField(root->fields(), "runs", path);
+  if (!runs.ok()) return runs.status();
+  for (const auto& v : **runs) {
+    const JsonFields& f = v.struct_value().fields();
     ExactResult r;
-    auto num = [&](const char* key) {
-      const auto i = f.find(key);
-      return i == f.end() ? 0.0 : i->second.number_value();
-    };
-    r.scene = f.count("scene") ? f.at("scene").string_value() : "";
-    r.mission = static_cast<int>(num("mission"));
-    r.start = static_cast<int>(num("start"));
-    r.status = f.count("status") ? f.at("status").string_value() : "";
-    if (f.count("optimal_cost") && f.at("optimal_cost").has_number_value()) {
-      r.optimal_cost = f.at("optimal_cost").number_value();
-    }
-    r.dijkstra_ms = num("dijkstra_ms");
-    r.settled_states = static_cast<uint64_t>(num("settled_states"));
+    r.scene = StringField(f, "scene");
+    r.mission = static_cast<int>(NumberField(f, "mission"));
+    r.start = static_cast<int>(NumberField(f, "start"));
+    r.status = StringField(f, "status");
+    r.optimal_cost = OptionalNumberField(f, "optimal_cost");
+    r.dijkstra_ms = NumberField(f, "dijkstra_ms");
+    r.settled_states = static_cast<uint64_t>(NumberField(f, "settled_states"));
     out.push_back(r);
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<HardMission>> LoadHardMissions(const std::string& path) {
+  auto root = LoadJsonStruct(path);
+  if (!root.ok()) return root.status();
+  auto missions = ArrayField(root->fields(), "missions", path);
+  if (!missions.ok()) return missions.status();
+  std::vector<HardMission> out;
+  for (const auto& v : **missions) {
+    const JsonFields& f = v.struct_value().fields();
+    HardMission m;
+    m.scene = StringField(f, "scene");
+    m.mission = static_cast<int>(NumberField(f, "mission"));
+    m.shape = StringField(f, "shape");
+    m.formula_infix = StringField(f, "formula_infix");
+    m.radii = {NumberField(f, "robot_radius"), NumberField(f, "reach")};
+    if (m.scene.empty() || m.formula_infix.empty() || !(m.radii.robot_radius >= 0) || !(m.radii.reach_distance > 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": mission ", out.size() + 1, " lacks its scene, formula_infix, robot_radius or reach"));
+    }
+    auto runs = ArrayField(f, "runs", path);
+    if (!runs.ok()) return runs.status();
+    for (const auto& rv : **runs) {
+      const JsonFields& rf = rv.struct_value().fields();
+      m.runs.push_back({static_cast<int>(NumberField(rf, "start")), StringField(rf, "status"),
+                        OptionalNumberField(rf, "optimal_cost"), static_cast<uint64_t>(NumberField(rf, "settled"))});
+    }
+    out.push_back(std::move(m));
   }
   return out;
 }

@@ -54,6 +54,24 @@ struct ExactResult {
 };
 absl::StatusOr<std::vector<ExactResult>> LoadExactResults(const std::string& path);
 
+// hard-missions.json: missions given as INFIX formulas with their radii and, per start, the exact optimum of an
+// independent plain Dijkstra (same finite-trace semantics as exact-results.json).
+struct HardMissionRun {
+  int start = 0;
+  std::string status;  // "ok", "infeasible", "start not free"
+  std::optional<double> optimal_cost;
+  uint64_t settled_states = 0;
+};
+struct HardMission {
+  std::string scene;
+  int mission = 0;
+  std::string shape;          // e.g. "any-order 6 objects"
+  std::string formula_infix;  // over enter(room_<uuid>) / reach(object_<uuid>)
+  PaperRadii radii;
+  std::vector<HardMissionRun> runs;
+};
+absl::StatusOr<std::vector<HardMission>> LoadHardMissions(const std::string& path);
+
 }  // namespace sgplan::plan
 
 #endif  // SGPLAN_CORE_PLAN_PAPER_MISSION_H_

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "absl/strings/string_view.h"
@@ -14,7 +15,7 @@
 namespace sgplan::plan {
 
 enum class SearchStatus {
-  kOptimal,     // the last solution is proven optimal (bound 1)
+  kOptimal,     // the last solution is proven optimal (bound 1; within 1e-9 + 2e-10 of its cost, see amra_star.cc)
   kTimeLimit,   // stopped at the time (or expansion) limit; the last solution, if any, holds its bound
   kCancelled,   // the cancellation flag was raised
   kInfeasible,  // no goal state is reachable
@@ -30,6 +31,16 @@ struct SearchStats {
   double elapsed_s = 0.0;
   size_t memory_bytes = 0;  // search arrays (state table, slots, heaps, heuristic cache)
 };
+
+// "Optimal" is proven up to the heuristics' rounding shrink and the search's key quantum: a cost within this
+// relative margin plus one quantum of a lower bound on the optimum is the optimum (far below one grid step).
+// Without the margin a search with an exact heuristic would expand every state on every equally short path
+// before it could stop, their keys sitting a rounding below the optimum.
+inline constexpr double kProofQuantum = 1e-9;
+inline constexpr double kProofMargin = 2e-10;
+inline bool ProvenOptimal(double cost, double lower_bound) {
+  return cost < std::numeric_limits<double>::infinity() && cost <= lower_bound + kProofQuantum + kProofMargin * cost;
+}
 
 struct SearchSolution {
   double cost = 0.0;

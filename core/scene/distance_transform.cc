@@ -1,29 +1,30 @@
-// Two separable passes: exact 1-D distances along columns, then the lower envelope of parabolas along rows.
+// Two separable passes: exact 1-D distances along columns, then the lower envelope of parabolas along rows, each
+// pass in its own axis' spacing (the squared distance is a sum over the axes, so the separation still holds).
 #include "core/scene/distance_transform.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace sgplan::scene {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Every 64 rows: well under a millisecond of work on the widest floors.
 bool StoppedAt(int32_t row, const common::Interrupt* interrupt) {
   return interrupt != nullptr && (row & 63) == 0 && interrupt->Stopped();
 }
 
-}  // namespace
-
-std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols,
-                                              const common::Interrupt* interrupt) {
-  const int64_t far = static_cast<int64_t>(rows) + cols + 1;  // farther than any real distance
-  const int64_t far_sq = far * far;
-  std::vector<int64_t> out(static_cast<size_t>(rows) * cols);
-  // Pass 1: per column, distance in rows to the nearest source cell (capped at `far`), squared.
+// Pass 1: per column, the squared distance along the column to the nearest source cell (+inf: none).
+bool ColumnPass(std::span<const uint8_t> source, int32_t rows, int32_t cols, double spacing,
+                const common::Interrupt* interrupt, std::vector<double>& out) {
   std::vector<int32_t> up(cols, -1);  // last source row seen per column
+  std::vector<int64_t> rows_away(static_cast<size_t>(rows) * cols);
+  const int64_t far = static_cast<int64_t>(rows) + 1;
   for (int32_t r = 0; r < rows; ++r) {
-    if (StoppedAt(r, interrupt)) return {};
+    if (StoppedAt(r, interrupt)) return false;
     const uint8_t* src = source.data() + static_cast<size_t>(r) * cols;
-    int64_t* dst = out.data() + static_cast<size_t>(r) * cols;
+    int64_t* dst = rows_away.data() + static_cast<size_t>(r) * cols;
     for (int32_t c = 0; c < cols; ++c) {
       if (src[c]) up[c] = r;
       dst[c] = up[c] < 0 ? far : r - up[c];
@@ -31,50 +32,71 @@ std::vector<int64_t> SquaredDistanceTransform(std::span<const uint8_t> source, i
   }
   std::fill(up.begin(), up.end(), -1);
   for (int32_t r = rows - 1; r >= 0; --r) {
-    if (StoppedAt(r, interrupt)) return {};
+    if (StoppedAt(r, interrupt)) return false;
     const uint8_t* src = source.data() + static_cast<size_t>(r) * cols;
-    int64_t* dst = out.data() + static_cast<size_t>(r) * cols;
+    const size_t base = static_cast<size_t>(r) * cols;
     for (int32_t c = 0; c < cols; ++c) {
       if (src[c]) up[c] = r;
       const int64_t below = up[c] < 0 ? far : up[c] - r;
-      const int64_t d = std::min(dst[c], below);
-      dst[c] = d >= far ? far_sq : d * d;
+      const int64_t d = std::min(rows_away[base + c], below);
+      const double metres = static_cast<double>(d) * spacing;
+      out[base + c] = d >= far ? kInf : metres * metres;
     }
   }
-  // Pass 2: per row, d(q) = min_c (q - c)^2 + f(c) via the lower envelope of parabolas.
-  std::vector<int64_t> f(cols);
+  return true;
+}
+
+// Pass 2 on one row: d(q) = min_c (spacing (q - c))^2 + f(c), from the lower envelope of those parabolas (sources
+// at +inf take no part).
+void RowPass(double* row, int32_t cols, double spacing, std::vector<double>& f, std::vector<int32_t>& v,
+             std::vector<double>& z) {
+  const double s2 = spacing * spacing;
+  std::copy(row, row + cols, f.begin());
+  auto intersection = [&](int32_t p, int32_t q) {
+    return ((f[q] + s2 * q * q) - (f[p] + s2 * p * p)) / (2.0 * s2 * (q - p));
+  };
+  int32_t k = -1;
+  for (int32_t q = 0; q < cols; ++q) {
+    if (f[q] == kInf) continue;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -kInf;
+      z[1] = kInf;
+      continue;
+    }
+    double s = intersection(v[k], q);
+    while (s <= z[k]) {  // z[0] is -inf, so k never drops below 0
+      --k;
+      s = intersection(v[k], q);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  if (k < 0) return;  // no source in reach of this row: it stays +inf
+  k = 0;
+  for (int32_t q = 0; q < cols; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double d = spacing * (q - v[k]);
+    row[q] = d * d + f[v[k]];
+  }
+}
+
+}  // namespace
+
+std::vector<double> SquaredDistanceTransform(std::span<const uint8_t> source, int32_t rows, int32_t cols,
+                                             double row_spacing, double col_spacing,
+                                             const common::Interrupt* interrupt) {
+  std::vector<double> out(static_cast<size_t>(rows) * cols);
+  if (!ColumnPass(source, rows, cols, row_spacing, interrupt, out)) return {};
+  std::vector<double> f(cols);
   std::vector<int32_t> v(cols);
   std::vector<double> z(static_cast<size_t>(cols) + 1);
   for (int32_t r = 0; r < rows; ++r) {
     if (StoppedAt(r, interrupt)) return {};
-    int64_t* row = out.data() + static_cast<size_t>(r) * cols;
-    std::copy(row, row + cols, f.begin());
-    int32_t k = 0;
-    v[0] = 0;
-    z[0] = -1e300;
-    z[1] = 1e300;
-    for (int32_t q = 1; q < cols; ++q) {
-      auto intersection = [&](int32_t p) {
-        return (static_cast<double>(f[q] + static_cast<int64_t>(q) * q) -
-                static_cast<double>(f[p] + static_cast<int64_t>(p) * p)) /
-               (2.0 * (q - p));
-      };
-      double s = intersection(v[k]);
-      while (s <= z[k]) {  // z[0] is -inf, so k never drops below 0
-        --k;
-        s = intersection(v[k]);
-      }
-      ++k;
-      v[k] = q;
-      z[k] = s;
-      z[k + 1] = 1e300;
-    }
-    k = 0;
-    for (int32_t q = 0; q < cols; ++q) {
-      while (z[k + 1] < q) ++k;
-      const int64_t d = q - v[k];
-      row[q] = std::min(d * d + f[v[k]], far_sq);
-    }
+    RowPass(out.data() + static_cast<size_t>(r) * cols, cols, col_spacing, f, v, z);
   }
   return out;
 }

@@ -220,9 +220,10 @@ absl::Status FillStatuses(const std::string& file, const ReferenceFloor& f, cons
   const size_t cells = static_cast<size_t>(rows) * cols;
   const uint8_t* cat_px = categories.pixels.data();
   const common::Interrupt* interrupt = options.interrupt;
-  const double radius_cells = std::floor(options.robot_radius / f.resolution.maxCoeff() + 1e-9);
-  const int64_t radius_sq = static_cast<int64_t>(radius_cells * radius_cells);
-  std::vector<int64_t> dist_sq;
+  // README: inflated when an obstacle cell lies within (dr res_row)^2 + (dc res_col)^2 <= r^2, in metres; the
+  // relative slack keeps a disk edge that lands exactly on a cell centre (0.1 m at 0.01 m cells) inside.
+  const double radius_sq = options.robot_radius * options.robot_radius * (1.0 + 1e-9);
+  std::vector<double> dist_sq;
   if (radius_sq > 0) {
     // Obstacles for inflation: not ground and not stairs.
     std::vector<uint8_t> obstacle(cells);
@@ -237,7 +238,7 @@ absl::Status FillStatuses(const std::string& file, const ReferenceFloor& f, cons
         !s.ok()) {
       return s;
     }
-    dist_sq = SquaredDistanceTransform(obstacle, rows, cols, interrupt);
+    dist_sq = SquaredDistanceTransform(obstacle, rows, cols, f.resolution.x(), f.resolution.y(), interrupt);
     if (interrupt != nullptr && interrupt->Stopped()) {
       return interrupt->ToStatus(absl::StrCat("inflating obstacles on floor ", f.id), "scene import");
     }

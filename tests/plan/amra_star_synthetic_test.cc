@@ -227,8 +227,10 @@ TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
   EXPECT_FALSE(result->has_solution);
 }
 
+// The interruption tests need a first solution that is not yet proven optimal: with h_LTL's exact per-state tables
+// the first one is, so they search with the straight-line label abstraction alone.
 TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution) {
-  Fixture f(MissionScene());
+  Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
   SearchOptions opt = f.CancellableSearch(&cancel);
   AmraStar search(*f.domain, opt);
@@ -246,7 +248,7 @@ TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution)
 TEST(AmraStarSyntheticTest, ADeadlineStopsTheSearchByItselfEvenWhenTheCancelFlagArrivesWithIt) {
   // A caller's deadline is the search's own: once it passed, the next poll stops the search as TIME_LIMIT with
   // the best solution so far, although the cancellation the same deadline raises elsewhere arrived with it.
-  Fixture f(MissionScene());
+  Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
   SearchOptions opt = f.CancellableSearch(&cancel);
   opt.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);

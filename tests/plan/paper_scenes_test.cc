@@ -3,10 +3,8 @@
 // independent validator, costs never increase along the stream and every proven bound holds. Also: h_LTL is
 // consistent on every anchor edge of a real scene, our own DFA and the imported Spot automaton give the same
 // optima, and infeasible requests say why.
-#include <atomic>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -18,12 +16,17 @@
 #include "core/plan/path_validator.h"
 #include "core/plan/start_cell.h"
 #include "tests/plan/paper_scene_fixture.h"
+#include "tests/plan/plan_stream_checks.h"
 
 namespace sgplan::plan {
 namespace {
 
+using testing::ConfigRun;
+using testing::ExpectInfeasible;
+using testing::ExpectOptimalStream;
 using testing::GetPaperScene;
 using testing::LoadedPaperScene;
+using testing::RunAllConfigs;
 
 class PaperSceneTest : public ::testing::TestWithParam<std::string> {
  protected:
@@ -35,46 +38,6 @@ class PaperSceneTest : public ::testing::TestWithParam<std::string> {
   }
   const LoadedPaperScene* scene_ = nullptr;
 };
-
-std::vector<uint32_t> Nodes(const PlanUpdate& u) {
-  std::vector<uint32_t> nodes;
-  for (const Waypoint& w : u.path) nodes.push_back(w.node);
-  return nodes;
-}
-std::vector<uint32_t> States(const PlanUpdate& u) {
-  std::vector<uint32_t> states;
-  for (const Waypoint& w : u.path) states.push_back(w.automaton_state);
-  return states;
-}
-
-// One configuration's run: its outcome and every streamed update.
-struct ConfigRun {
-  PlannerConfig config = PlannerConfig::kAll;
-  absl::StatusOr<PlanOutcome> outcome = absl::UnknownError("not run");
-  std::vector<PlanUpdate> stream;
-};
-
-// Plans every configuration from one start on two threads: with its fields precomputed, a MissionPlanner is
-// read-only during Plan(), so concurrent requests are safe (and this is the test that shows it).
-std::vector<ConfigRun> RunAllConfigs(MissionPlanner& planner, scene::NodeIndex start) {
-  std::vector<ConfigRun> runs;
-  for (PlannerConfig config : kAllPlannerConfigs) {
-    runs.emplace_back();
-    runs.back().config = config;
-  }
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < runs.size();) {
-      PlanOptions opt;
-      opt.config = runs[i].config;
-      runs[i].outcome = planner.Plan(start, opt, [&runs, i](const PlanUpdate& u) { runs[i].stream.push_back(u); });
-    }
-  };
-  std::thread helper(work);
-  work();
-  helper.join();
-  return runs;
-}
 
 TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
   size_t solved = 0, infeasible = 0;
@@ -103,32 +66,14 @@ TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
         ASSERT_TRUE(exact->optimal_cost.has_value());
         EXPECT_NEAR(oracle.cost, *exact->optimal_cost, 0.005 * *exact->optimal_cost);
       }
-      for (ConfigRun& run : RunAllConfigs(**planner, *start)) {
-        SCOPED_TRACE(std::string(PlannerConfigName(run.config)));
-        const std::vector<PlanUpdate>& stream = run.stream;
-        ASSERT_TRUE(run.outcome.ok()) << run.outcome.status();
-        const PlanOutcome& outcome = *run.outcome;
+      for (const ConfigRun& run : RunAllConfigs(**planner, *start)) {
         if (!oracle.feasible) {
-          EXPECT_EQ(outcome.status, SearchStatus::kInfeasible);
-          EXPECT_FALSE(outcome.reason.empty());
-          EXPECT_TRUE(stream.empty());
+          ExpectInfeasible(run);
           ++infeasible;
-          continue;
+        } else {
+          ExpectOptimalStream(**planner, run, oracle.cost);
+          ++solved;
         }
-        ASSERT_EQ(outcome.status, SearchStatus::kOptimal);
-        ASSERT_FALSE(stream.empty());
-        EXPECT_NEAR(stream.back().cost, oracle.cost, 1e-9 * oracle.cost);
-        EXPECT_EQ(stream.back().bound, 1.0);
-        for (size_t i = 0; i < stream.size(); ++i) {
-          const absl::Status valid =
-              ValidatePath((*planner)->Validator(), Nodes(stream[i]), stream[i].cost, States(stream[i]));
-          EXPECT_TRUE(valid.ok()) << "update " << i << ": " << valid;
-          EXPECT_LE(stream[i].cost, stream[i].bound * oracle.cost * (1 + 1e-9));
-          if (i > 0) {
-            EXPECT_LE(stream[i].cost, stream[i - 1].cost);
-          }
-        }
-        ++solved;
       }
     }
   }
@@ -142,29 +87,15 @@ TEST_P(PaperSceneTest, LtlHeuristicIsConsistentOnEveryAnchorEdge) {
   auto planner =
       MissionPlanner::Create(scene_->graph, lm.labeling, lm.mission.propositions, lm.mission.hoa_dfa, nullptr);
   ASSERT_TRUE(planner.ok()) << planner.status();
-  const ProductGraph& g = (*planner)->graph();
   const AutomatonTable& a = (*planner)->automaton();
-  const LtlHeuristic& h = (*planner)->ltl_heuristic();
   // A sample of live automaton states: the initial one and every fourth other.
   std::vector<uint32_t> qs;
   for (uint32_t q = 0; q < a.num_states; ++q) {
     if (!a.dead[q] && (q == a.initial || q % 4 == 0)) qs.push_back(q);
   }
-  uint64_t checked = 0, violations = 0;
-  for (uint32_t v = 0; v < g.num_nodes(); ++v) {
-    for (uint32_t q : qs) {
-      const double hv = h.NodeValue(v, q);
-      for (uint64_t e = g.edge_offsets[v]; e < g.edge_offsets[v + 1]; ++e) {
-        const uint32_t t = g.edge_targets[e];
-        const uint32_t tq = a.Next(q, g.node_label[t]);
-        if (a.dead[tq]) continue;
-        ++checked;
-        if (hv > g.edge_costs[e] + h.NodeValue(t, tq)) ++violations;
-      }
-    }
-  }
-  EXPECT_GT(checked, g.num_nodes());
-  EXPECT_EQ(violations, 0u);
+  const testing::EdgeCheck check = testing::CheckHeuristicConsistency(**planner, 1, qs);
+  EXPECT_GT(check.checked, (*planner)->graph().num_nodes());
+  EXPECT_EQ(check.violations, 0u);
 }
 
 TEST_P(PaperSceneTest, OwnDfaAndImportedSpotAutomatonGiveTheSameOptima) {

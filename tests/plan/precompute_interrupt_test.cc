@@ -174,7 +174,9 @@ TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
   // No jump field was finished (or kept half-done) under the raised flag.
   EXPECT_EQ((*planner)->preprocess_stats().fields_computed, before);
 
-  auto outcome = (*planner)->Plan(Start(), PlanOptions{}, nullptr);
+  PlanOptions search;
+  search.walk_cost_to_go = false;  // a search, which computes the jump fields it needs
+  auto outcome = (*planner)->Plan(Start(), search, nullptr);
   ASSERT_TRUE(outcome.ok()) << outcome.status();
   EXPECT_GT((*planner)->preprocess_stats().fields_computed, before);
   const OracleResult oracle = (*planner)->SolveWithOracle(Start());
@@ -189,6 +191,7 @@ TEST(PlanTables, PlanLeavesTheSearchTablesToTheCallerWhenAsked) {
   SearchTables tables;
   PlanOptions po;
   po.keep_tables = &tables;
+  po.walk_cost_to_go = false;  // a search (a walk keeps no tables)
   auto outcome = (*planner)->Plan(Start(), po, nullptr);
   ASSERT_TRUE(outcome.ok()) << outcome.status();
   ASSERT_EQ(outcome->status, SearchStatus::kOptimal);

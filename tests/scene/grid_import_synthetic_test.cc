@@ -70,6 +70,30 @@ TEST(GridImportSynthetic, FreeCellCountMatchesBruteForceDiskCheck) {
   EXPECT_EQ(g->num_nodes(), expected);
 }
 
+// Rows 0.1 m apart, columns 0.05 m, robot radius 0.1 m: an obstacle inflates one row up and down but two columns
+// left and right ((dr 0.1)^2 + (dc 0.05)^2 <= 0.1^2). Floor 1 is the 20 x 30 office inside a one-cell border wall,
+// with a stairs portal at (17, 25): free are rows 2..17 and columns 3..26, 16 x 24 = 384 cells (one rule per axis
+// in cells, the larger resolution's, would give columns 2..27: 416).
+TEST(GridImportSynthetic, InflationFollowsEachAxisResolutionInMetres) {
+  SyntheticBuilding b = WriteSyntheticBuilding("anisotropic");
+  const std::string floor1 = "ground_z: 3.0";
+  const size_t at = b.yaml.rfind("grid_map_resolution: [0.1, 0.1]", b.yaml.find(floor1));
+  ASSERT_NE(at, std::string::npos);
+  b.yaml.replace(at, std::string("grid_map_resolution: [0.1, 0.1]").size(), "grid_map_resolution: [0.1, 0.05]");
+  WriteSyntheticFiles(b);
+  absl::StatusOr<SceneGraph> g = ImportReferenceGrid(b.dir.string(), Options());
+  ASSERT_TRUE(g.ok()) << g.status();
+  size_t free = 0;
+  for (int r = 0; r < SyntheticBuilding::kRows; ++r) {
+    for (int c = 0; c < SyntheticBuilding::kCols; ++c) free += g->CellStatusAt(r, c, 1) == CellStatus::kFree;
+  }
+  EXPECT_EQ(free, 384u);
+  EXPECT_EQ(g->CellStatusAt(2, 2, 1), CellStatus::kInflated);   // two columns (0.1 m) from the wall
+  EXPECT_EQ(g->CellStatusAt(2, 3, 1), CellStatus::kFree);       // three columns (0.15 m)
+  EXPECT_EQ(g->CellStatusAt(1, 10, 1), CellStatus::kInflated);  // one row (0.1 m)
+  EXPECT_EQ(g->CellStatusAt(2, 10, 1), CellStatus::kFree);      // two rows (0.2 m)
+}
+
 TEST(GridImportSynthetic, EntitiesPositionsAndStairs) {
   const SyntheticBuilding b = WriteSyntheticBuilding("entities");
   absl::StatusOr<SceneGraph> g = ImportReferenceGrid(b.dir.string(), Options());

@@ -75,9 +75,15 @@ TEST_P(PaperSceneTest, FreeCellsMatchAnIndependentCountFromTheMaps) {
     ASSERT_FALSE(cat.empty());
     ASSERT_EQ(w, w2);
     ASSERT_EQ(h, h2);
-    const double res =
-        std::max(floor["grid_map_resolution"][0].as<double>(), floor["grid_map_resolution"][1].as<double>());
-    const int radius = static_cast<int>(std::floor(GetParam().robot_radius / res + 1e-9));
+    // README: within the robot radius in metres, rows at resolution[0] and columns at resolution[1].
+    const double res_row = floor["grid_map_resolution"][0].as<double>();
+    const double res_col = floor["grid_map_resolution"][1].as<double>();
+    const double r_m = GetParam().robot_radius;
+    const int radius = static_cast<int>(std::ceil(r_m / std::min(res_row, res_col)));
+    auto within = [&](int dr, int dc) {
+      const double y = dr * res_row, x = dc * res_col;
+      return y * y + x * x <= r_m * r_m * (1 + 1e-9);
+    };
     // Stamp the disk around every obstacle cell that touches a non-obstacle cell (interior obstacle cells'
     // disks are covered by those of the boundary).
     std::vector<uint8_t> blocked(cat.size(), 0);
@@ -99,7 +105,7 @@ TEST_P(PaperSceneTest, FreeCellsMatchAnIndependentCountFromTheMaps) {
         for (int dr = -radius; dr <= radius; ++dr) {
           for (int dc = -radius; dc <= radius; ++dc) {
             const int rr = r + dr, cc = c + dc;
-            if (dr * dr + dc * dc <= radius * radius && rr >= 0 && cc >= 0 && rr < h && cc < w) {
+            if (within(dr, dc) && rr >= 0 && cc >= 0 && rr < h && cc < w) {
               blocked[static_cast<size_t>(rr) * w + cc] = 1;
             }
           }
