@@ -34,7 +34,7 @@ owner_of() {
   return 1
 }
 
-packages=(ca-certificates)  # TLS to the LLM endpoint
+packages=(ca-certificates fonts-dejavu-core)  # TLS to the LLM endpoint; the PNG labels' face (a file, not a library)
 while read -r lib; do
   packages+=("$(owner_of "$lib")")
 done < <(ldd "$prefix/bin/sgplan-server" "$prefix/bin/sgplan" | awk '$2 == "=>" && $3 ~ /^\// { print $3 }' | sort -u)

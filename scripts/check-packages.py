@@ -35,6 +35,7 @@ MODULE_EVIDENCE = {
     "OpenSSL": "openssl/ssl.h",
     "GTest": "gtest/gtest.h",
     "ZLIB": "zlib.h",
+    "Freetype": "freetype2/ft2build.h",
 }
 INCLUDE_DIRS = ["/usr/include", "/usr/include/x86_64-linux-gnu", "/usr/local/include"]
 CONFIG_DIRS = ["/usr/lib/x86_64-linux-gnu/cmake", "/usr/lib/cmake", "/usr/share/cmake", "/usr/share"]

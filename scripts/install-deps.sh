@@ -13,8 +13,8 @@ PACKAGES=(
   build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev lld llvm-14
   # gRPC + protobuf (find_package(gRPC CONFIG) needs all of these)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
-  # core libraries
-  libabsl-dev libeigen3-dev libpng-dev libyaml-cpp-dev
+  # core libraries; FreeType and DejaVu Sans draw the PNG renderer's labels
+  libabsl-dev libeigen3-dev libpng-dev libyaml-cpp-dev libfreetype-dev fonts-dejavu-core
   # LLM client: HTTP, cache stores, hashing
   libcurl4-openssl-dev libsqlite3-dev libhiredis-dev libssl-dev nlohmann-json3-dev
   # tests: GoogleTest, mock LLM HTTP server (and its gzip bodies), reflection client, cache server, gRPC load

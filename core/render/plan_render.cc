@@ -1,6 +1,7 @@
 #include "core/render/plan_render.h"
 
 #include <algorithm>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +13,7 @@
 #include "absl/strings/str_replace.h"
 #include "core/render/floor_canvas.h"
 #include "core/render/label_layout.h"
+#include "core/render/text_raster.h"
 
 namespace sgplan::render {
 namespace {
@@ -20,6 +22,9 @@ constexpr Rgb kPath{20, 60, 200};
 constexpr Rgb kStart{0, 160, 60};
 constexpr Rgb kGoal{210, 30, 30};
 constexpr Rgb kStateChange{240, 140, 0};
+constexpr Rgb kRoomText{32, 32, 32};     // #202020, as in the SVG
+constexpr Rgb kObjectText{107, 79, 42};  // #6b4f2a
+constexpr Rgb kHalo{255, 255, 255};
 
 std::string Escape(absl::string_view text) {
   return absl::StrReplaceAll(text, {{"&", "&amp;"}, {"<", "&lt;"}, {">", "&gt;"}, {"\"", "&quot;"}});
@@ -43,33 +48,8 @@ std::vector<std::pair<size_t, size_t>> SegmentsOnFloor(const scene::SceneGraph& 
 }
 
 int StrokeWidth(const FloorCanvas& canvas) { return std::max(2, std::max(canvas.width(), canvas.height()) / 250); }
-
-absl::StatusOr<std::string> RenderPng(const scene::SceneGraph& scene, const PlanDrawing& drawing,
-                                      scene::EntityIndex floor, const FloorCanvas& canvas) {
-  RasterImage image = canvas.PaintBase();
-  const int stroke = StrokeWidth(canvas);
-  for (const auto& [first, last] : SegmentsOnFloor(scene, drawing, floor)) {
-    for (size_t i = first; i < last; ++i) {
-      const Eigen::Vector2d a = canvas.PixelOfNode(drawing.nodes[i]);
-      const Eigen::Vector2d b = canvas.PixelOfNode(drawing.nodes[i + 1]);
-      image.DrawLine(static_cast<int>(a.x()), static_cast<int>(a.y()), static_cast<int>(b.x()), static_cast<int>(b.y()),
-                     stroke, kPath);
-    }
-  }
-  auto disc = [&](size_t i, Rgb colour, int radius) {
-    if (scene.node_floor(drawing.nodes[i]) != floor) return;
-    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[i]);
-    image.FillDisc(static_cast<int>(p.x()), static_cast<int>(p.y()), radius, colour);
-  };
-  for (size_t i = 1; i < drawing.automaton_states.size(); ++i) {
-    if (drawing.automaton_states[i] != drawing.automaton_states[i - 1]) disc(i, kStateChange, stroke * 2);
-  }
-  if (!drawing.nodes.empty()) {
-    disc(0, kStart, stroke * 3);
-    disc(drawing.nodes.size() - 1, kGoal, stroke * 3);
-  }
-  return image.EncodePng();
-}
+// The labels' largest font size, in pixels: a picture's labels scale with it.
+int LabelFont(const FloorCanvas& canvas) { return std::clamp(std::max(canvas.width(), canvas.height()) / 45, 10, 22); }
 
 // Labels of one floor, placed in priority order: path markers, rooms (largest first), objects.
 struct FloorLabels {
@@ -154,14 +134,48 @@ void AppendText(std::string& svg, const PlacedLabel& label, const std::string& f
                         fill.empty() ? "" : absl::StrCat(" fill=\"", fill, "\""), Escape(label.text));
 }
 
+absl::StatusOr<std::string> RenderPng(const scene::SceneGraph& scene, const PlanDrawing& drawing,
+                                      scene::EntityIndex floor, const FloorCanvas& canvas, const TextRaster& text) {
+  RasterImage image = canvas.PaintBase();
+  const int stroke = StrokeWidth(canvas);
+  for (const auto& [first, last] : SegmentsOnFloor(scene, drawing, floor)) {
+    for (size_t i = first; i < last; ++i) {
+      const Eigen::Vector2d a = canvas.PixelOfNode(drawing.nodes[i]);
+      const Eigen::Vector2d b = canvas.PixelOfNode(drawing.nodes[i + 1]);
+      image.DrawLine(static_cast<int>(a.x()), static_cast<int>(a.y()), static_cast<int>(b.x()), static_cast<int>(b.y()),
+                     stroke, kPath);
+    }
+  }
+  auto disc = [&](size_t i, Rgb colour, int radius) {
+    if (scene.node_floor(drawing.nodes[i]) != floor) return;
+    const Eigen::Vector2d p = canvas.PixelOfNode(drawing.nodes[i]);
+    image.FillDisc(static_cast<int>(p.x()), static_cast<int>(p.y()), radius, colour);
+  };
+  for (size_t i = 1; i < drawing.automaton_states.size(); ++i) {
+    if (drawing.automaton_states[i] != drawing.automaton_states[i - 1]) disc(i, kStateChange, stroke * 2);
+  }
+  if (!drawing.nodes.empty()) {
+    disc(0, kStart, stroke * 3);
+    disc(drawing.nodes.size() - 1, kGoal, stroke * 3);
+  }
+  // The labels the SVG has, at the same places and sizes.
+  const std::vector<Marker> markers = MarkersOf(drawing, stroke);
+  const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, LabelFont(canvas));
+  for (const auto& [object, label] : labels.objects) text.Draw(image, label, kObjectText, kHalo);
+  for (const auto& [room, label] : labels.rooms) text.Draw(image, label, kRoomText, kHalo);
+  for (const auto& [k, label] : labels.markers) {
+    if (label) text.Draw(image, *label, markers[k].colour, kHalo);
+  }
+  return image.EncodePng();
+}
+
 absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const PlanDrawing& drawing,
                                       scene::EntityIndex floor, const FloorCanvas& canvas) {
   absl::StatusOr<std::string> base = canvas.PaintBase().EncodePng();
   if (!base.ok()) return base.status();
   const int stroke = StrokeWidth(canvas);
-  const int font = std::clamp(std::max(canvas.width(), canvas.height()) / 45, 10, 22);
   const std::vector<Marker> markers = MarkersOf(drawing, stroke);
-  const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, font);
+  const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, LabelFont(canvas));
   const scene::Entity& floor_entity = scene.entity(floor);
   std::string svg = absl::StrFormat(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" "
@@ -235,12 +249,18 @@ absl::StatusOr<std::vector<FloorImage>> RenderPlan(const scene::SceneGraph& scen
     return absl::InvalidArgumentError(absl::StrCat("automaton_states has ", drawing.automaton_states.size(),
                                                    " entries for a path of ", drawing.nodes.size(), " nodes"));
   }
+  std::unique_ptr<TextRaster> text;
+  if (format == ImageFormat::kPng) {
+    absl::StatusOr<std::unique_ptr<TextRaster>> opened = TextRaster::Open();
+    if (!opened.ok()) return opened.status();
+    text = *std::move(opened);
+  }
   std::vector<FloorImage> images;
   for (scene::EntityIndex floor : scene.floors()) {
     const FloorCanvas canvas(scene, floor);
     FloorImage image;
     image.floor = floor;
-    absl::StatusOr<std::string> bytes = format == ImageFormat::kPng ? RenderPng(scene, drawing, floor, canvas)
+    absl::StatusOr<std::string> bytes = format == ImageFormat::kPng ? RenderPng(scene, drawing, floor, canvas, *text)
                                                                     : RenderSvg(scene, drawing, floor, canvas);
     if (!bytes.ok()) return bytes.status();
     image.mime_type = format == ImageFormat::kPng ? "image/png" : "image/svg+xml";

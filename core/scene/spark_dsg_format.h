@@ -22,7 +22,8 @@ namespace sgplan::scene {
 // Spark-DSG does when the top byte is a letter, else as the plain number.
 std::string FormatNodeSymbol(uint64_t symbol);
 
-enum class DsgNodeKind : uint8_t { kPlace, kObject, kRoom, kBuilding };
+// In layer order: an edge's two kinds, sorted, say what it relates (place-room, room-floor, ...).
+enum class DsgNodeKind : uint8_t { kPlace, kObject, kRoom, kFloor, kBuilding };
 
 struct DsgNode {
   uint64_t id = 0;

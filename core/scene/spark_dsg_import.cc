@@ -43,6 +43,7 @@ struct EdgeRelations {
   std::vector<std::pair<uint32_t, uint32_t>> room_links;
   std::vector<uint32_t> room_of_place;                  // per record (places only): record of its room, or kNone
   std::vector<uint32_t> building_of_room;               // per record (rooms only)
+  std::vector<uint32_t> floor_of_room;                  // per record (rooms only): a floors layer's room-floor edge
   std::vector<std::vector<uint32_t>> places_of_object;  // per record (objects only)
   uint64_t dangling = 0;
   std::string first_dangling;  // for the log
@@ -76,6 +77,7 @@ EdgeRelations RelateEdges(const DsgFile& file, const absl::flat_hash_map<uint64_
   const size_t n = file.nodes.size();
   rel.room_of_place.assign(n, kNone);
   rel.building_of_room.assign(n, kNone);
+  rel.floor_of_room.assign(n, kNone);
   rel.places_of_object.resize(n);
   const absl::flat_hash_set<uint64_t> skipped(file.skipped_ids.begin(), file.skipped_ids.end());
   for (const DsgEdge& edge : file.edges) {
@@ -107,6 +109,8 @@ EdgeRelations RelateEdges(const DsgFile& file, const absl::flat_hash_map<uint64_
       if (u != v) rel.room_links.emplace_back(u, v);
     } else if (ku == DsgNodeKind::kRoom && kv == DsgNodeKind::kBuilding) {
       if (rel.building_of_room[u] == kNone) rel.building_of_room[u] = v;
+    } else if (ku == DsgNodeKind::kRoom && kv == DsgNodeKind::kFloor) {
+      if (rel.floor_of_room[u] == kNone) rel.floor_of_room[u] = v;
     }
   }
   return rel;
@@ -136,6 +140,10 @@ class Assembler {
     return spec;
   }
   void AddFloors();
+  // A room's floor: its room-floor edge, else the floor at its height (a floors layer), else its building's.
+  EntityIndex FloorOfRoom(uint32_t room_record) const;
+  // With a floors layer: the highest floor at or below `z` (the lowest when none is); else the first floor.
+  EntityIndex FloorAtHeight(double z) const;
   void AddRooms();
   absl::Status AddPlaces(absl::string_view source);
   void AddPlaceEdges();
@@ -151,10 +159,26 @@ class Assembler {
   std::vector<NodeIndex> node_of_record_;
   std::vector<EntityIndex> floor_of_record_;  // rooms: their floor
   EntityIndex first_floor_ = kNoEntity;
+  std::vector<std::pair<double, EntityIndex>> floor_levels_;  // a floors layer's floors by height, lowest first
   uint64_t dropped_places_ = 0;
 };
 
 void Assembler::AddFloors() {
+  // A floors layer (FloorNodeAttributes) gives the floors, lowest first; else each building is one floor.
+  std::vector<uint32_t> floors;
+  for (uint32_t r = 0; r < file_.nodes.size(); ++r) {
+    if (file_.nodes[r].kind == DsgNodeKind::kFloor) floors.push_back(r);
+  }
+  std::stable_sort(floors.begin(), floors.end(),
+                   [&](uint32_t a, uint32_t b) { return file_.nodes[a].position.z() < file_.nodes[b].position.z(); });
+  for (uint32_t r : floors) {
+    entity_of_record_[r] = builder_.AddEntity(SpecFor(file_.nodes[r], EntityKind::kFloor, 0));
+    floor_levels_.emplace_back(file_.nodes[r].position.z(), entity_of_record_[r]);
+  }
+  if (!floors.empty()) {
+    first_floor_ = floor_levels_.front().second;
+    return;
+  }
   for (uint32_t r = 0; r < file_.nodes.size(); ++r) {
     if (file_.nodes[r].kind != DsgNodeKind::kBuilding) continue;
     entity_of_record_[r] = builder_.AddEntity(SpecFor(file_.nodes[r], EntityKind::kFloor, 0));
@@ -168,11 +192,25 @@ void Assembler::AddFloors() {
   first_floor_ = builder_.AddEntity(std::move(floor));
 }
 
+EntityIndex Assembler::FloorAtHeight(double z) const {
+  EntityIndex floor = first_floor_;
+  for (const auto& [level, entity] : floor_levels_) {
+    if (level <= z) floor = entity;
+  }
+  return floor;
+}
+
+EntityIndex Assembler::FloorOfRoom(uint32_t room_record) const {
+  if (const uint32_t f = rel_.floor_of_room[room_record]; f != kNone) return entity_of_record_[f];
+  if (!floor_levels_.empty()) return FloorAtHeight(file_.nodes[room_record].position.z());
+  const uint32_t building = rel_.building_of_room[room_record];
+  return building == kNone ? first_floor_ : entity_of_record_[building];
+}
+
 void Assembler::AddRooms() {
   for (uint32_t r = 0; r < file_.nodes.size(); ++r) {
     if (file_.nodes[r].kind != DsgNodeKind::kRoom) continue;
-    const uint32_t building = rel_.building_of_room[r];
-    const EntityIndex floor = building == kNone ? first_floor_ : entity_of_record_[building];
+    const EntityIndex floor = FloorOfRoom(r);
     entity_of_record_[r] =
         builder_.AddEntity(SpecFor(file_.nodes[r], EntityKind::kRoom, builder_.entity_spec(floor).entity.id));
     floor_of_record_[r] = floor;
@@ -196,7 +234,7 @@ absl::Status Assembler::AddPlaces(absl::string_view source) {
     }
     const uint32_t room_record = rel_.room_of_place[r];
     const EntityIndex room = room_record == kNone ? kNoEntity : entity_of_record_[room_record];
-    const EntityIndex floor = room == kNoEntity ? first_floor_ : floor_of_record_[room_record];
+    const EntityIndex floor = room == kNoEntity ? FloorAtHeight(place.position.z()) : floor_of_record_[room_record];
     node_of_record_[r] = builder_.AddNode(place.position, floor, room);
     symbols.push_back(place.id);
   }

@@ -206,8 +206,10 @@ bool DsgSaxReader::FinishNode() {
     node.kind = DsgNodeKind::kObject;
   } else if (node_.type == "RoomNodeAttributes") {
     node.kind = DsgNodeKind::kRoom;
-  } else if (node_.type == "SemanticNodeAttributes" && node_.layer == 5) {
-    node.kind = DsgNodeKind::kBuilding;
+  } else if (node_.type == "FloorNodeAttributes") {
+    node.kind = DsgNodeKind::kFloor;  // newer Spark-DSG: a floors layer between rooms and buildings
+  } else if (node_.type == "SemanticNodeAttributes" && node_.layer >= 5) {
+    node.kind = DsgNodeKind::kBuilding;  // layer 5, or above the floors layer where the graph has one
   } else {
     ++(node_.type == "AgentNodeAttributes" ? file_->agent_nodes : file_->other_nodes);
     file_->skipped_ids.push_back(node_.id);

@@ -40,10 +40,17 @@ class DsgText {
                                   clearance, R"(,"name":"","semantic_label":0}})"));
     return *this;
   }
-  DsgText& Room(uint64_t index, double x, double y) {
+  DsgText& Room(uint64_t index, double x, double y, double z = 1) {
     nodes_.push_back(absl::StrCat(R"({"id":)", Symbol('R', index), R"(,"layer":4,"attributes":{"type":)",
-                                  R"("RoomNodeAttributes","position":[)", x, ",", y, R"(,1],"name":"R()", index,
+                                  R"("RoomNodeAttributes","position":[)", x, ",", y, ",", z, R"(],"name":"R()", index,
                                   ")\",\"semantic_label\":21}}"));
+    return *this;
+  }
+  // Newer Spark-DSG: a floors layer (5) under the buildings (then layer 6).
+  DsgText& Floor(uint64_t index, double z) {
+    nodes_.push_back(absl::StrCat(R"({"id":)", Symbol('F', index), R"(,"layer":5,"attributes":{"type":)",
+                                  R"("FloorNodeAttributes","position":[0,0,)", z, R"(],"floor_z":)", z,
+                                  R"(,"name":"","semantic_label":0}})"));
     return *this;
   }
   DsgText& Object(uint64_t index, int label, const std::string& lo, const std::string& hi) {
@@ -201,6 +208,40 @@ TEST(SparkDsgMappingTest, RoomsTakeThePlacesOfRoomPlaceEdgesAndConnectAcrossPlac
   EXPECT_EQ(graph->members(r1).size(), 1u);
   ASSERT_EQ(graph->connected(r0).size(), 1u);
   EXPECT_EQ(graph->connected(r0)[0], r1);
+}
+
+// Floors from the graph's floors layer, lowest first: rooms by their room-floor edge, else by height; places in no
+// room (the stairs) by height; the building above the floors is not a floor of its own.
+TEST(SparkDsgMappingTest, AFloorsLayerGivesTheFloorsAndRoomsAndPlacesLandOnThem) {
+  DsgText text;
+  text.Floor(1, 3.3).Floor(0, 0.0);
+  text.Raw(absl::StrCat(R"({"id":)", Symbol('B', 0), R"(,"layer":6,"attributes":{"type":"SemanticNodeAttributes",)",
+                        R"("position":[0,0,0],"name":"","semantic_label":0}})"));
+  text.Room(0, 0, 0, 1.0).Room(1, 0, 0, 4.3).Room(2, 5, 0, 4.5);
+  text.Place(0, 0, 0, 1.0).Place(1, 0, 0, 4.3).Place(2, 1, 0, 2.0).Place(3, 5, 0, 4.5);
+  text.Edge(Symbol('R', 0), Symbol('F', 0)).Edge(Symbol('R', 1), Symbol('F', 1));
+  text.Edge(Symbol('F', 0), Symbol('B', 0)).Edge(Symbol('F', 1), Symbol('B', 0));
+  text.Edge(Symbol('R', 0), Symbol('p', 0)).Edge(Symbol('R', 1), Symbol('p', 1)).Edge(Symbol('R', 2), Symbol('p', 3));
+  text.Edge(Symbol('p', 0), Symbol('p', 2)).Edge(Symbol('p', 2), Symbol('p', 1)).Edge(Symbol('p', 1), Symbol('p', 3));
+  absl::StatusOr<SceneGraph> graph = Import(text);
+  ASSERT_TRUE(graph.ok()) << graph.status();
+  ASSERT_EQ(graph->floors().size(), 2u);
+  const EntityIndex ground = graph->floors()[0], upper = graph->floors()[1];
+  EXPECT_EQ(graph->entity(ground).name, "F(0)");
+  EXPECT_EQ(graph->entity(upper).name, "F(1)");
+  auto floor_of_place = [&](uint64_t index) {
+    for (NodeIndex n = 0; n < graph->num_nodes(); ++n) {
+      if (graph->FindNodeExternalId(n) == Symbol('p', index)) return graph->node_floor(n);
+    }
+    return kNoEntity;
+  };
+  EXPECT_EQ(floor_of_place(0), ground);
+  EXPECT_EQ(floor_of_place(1), upper);
+  EXPECT_EQ(floor_of_place(2), ground);  // the stairs' place, in no room, at 2.0 m
+  EXPECT_EQ(floor_of_place(3), upper);   // R(2) has no room-floor edge: its height puts it upstairs
+  const Entity* r2 = EntityNamed(*graph, graph->rooms(), "R(2)");
+  ASSERT_NE(r2, nullptr);
+  EXPECT_EQ(r2->parent, upper);
 }
 
 TEST(SparkDsgMappingTest, RoomRoomEdgesConnectRoomsWithoutACrossingPlaceEdge) {

@@ -55,8 +55,9 @@ class PackageListCheckTest(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
 
     def test_a_removed_package_behind_a_cmake_find_module_is_caught(self):
-        result = run_check("--install-deps", self.install_deps_without("libpng-dev"))
-        self.assert_caught(result, "CMakeLists.txt:", "find_package(PNG)", "libpng-dev")
+        # (not libpng-dev: libfreetype-dev depends on it, so apt installs it anyway)
+        result = run_check("--install-deps", self.install_deps_without("libfreetype-dev"))
+        self.assert_caught(result, "CMakeLists.txt:", "find_package(Freetype)", "libfreetype-dev")
 
     def test_a_removed_package_behind_a_cmake_config_file_is_caught(self):
         result = run_check("--install-deps", self.install_deps_without("nlohmann-json3-dev"))
