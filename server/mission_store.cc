@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/common/text_excerpt.h"
+#include "server/not_found.h"
 
 namespace sgplan::server {
 
@@ -161,8 +162,7 @@ absl::StatusOr<std::shared_ptr<const MissionEntry>> MissionStore::Get(const std:
                      "' was dropped, least recently used, to keep compiled missions and their planners within "
                      "--planner-memory-budget-bytes; CompileMission or TranslateMission it again"));
   }
-  return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
-                                          Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
+  return MissionNotCompiled(mission_id, scene_id);
 }
 
 bool MissionStore::DropIdleMission(const std::string& mission_id) {

@@ -7,9 +7,11 @@
 #include "absl/time/clock.h"
 #include "core/common/status_context.h"
 #include "core/common/text_excerpt.h"
+#include "core/common/wait_polling.h"
 #include "core/guide/guide_yaml.h"
 #include "server/guide_import.h"
 #include "server/log.h"
+#include "server/not_found.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 
@@ -37,14 +39,13 @@ void LogRebuilt(absl::string_view kind, const std::string& scene_id, const std::
 class RebuildTurn {
  public:
   RebuildTurn(absl::Mutex& mutex, const common::Interrupt* stop) : mutex_(mutex) {
-    while (!mutex_.TryLock()) {
-      if (stop != nullptr && stop->Stopped()) {
-        status_ = stop->ToStatus("waiting for another call's rebuild", "rebuild from the registry");
-        return;
-      }
-      absl::SleepFor(absl::Milliseconds(5));
-    }
-    held_ = true;
+    auto try_lock = [this](absl::Duration period) {
+      if (mutex_.TryLock()) return true;
+      absl::SleepFor(period);
+      return false;
+    };
+    status_ = common::WaitPolling(stop, try_lock, "waiting for another call's rebuild", "rebuild from the registry");
+    held_ = status_.ok();
   }
   ~RebuildTurn() {
     if (held_) mutex_.Unlock();
@@ -75,7 +76,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFrom
     // Deleted through another replica: this one's copy goes too.
     if (scenes_.Delete(scene_id)) Log(LogLevel::kInfo, "scene dropped: not in the registry", {{"scene", scene_id}});
     generations_.ForgetScene(scene_id);
-    return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(scene_id), "' is not loaded"));
+    return SceneNotLoaded(scene_id);
   }
   absl::StatusOr<std::shared_ptr<const SceneEntry>> local = scenes_.Get(scene_id);
   if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
@@ -94,7 +95,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::RebuildSc
   if (stale_copy) scenes_.Delete(id);
   absl::StatusOr<std::optional<v1::LoadSceneRequest>> request = registry_->FindSceneRequest(id);
   if (!request.ok()) return RegistryError(*registry_, request.status());
-  if (!request->has_value()) return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(id), "' is not loaded"));
+  if (!request->has_value()) return SceneNotLoaded(id);
   v1::SceneInfo info;
   const std::string what = absl::StrCat("loading scene '", id, "' again from the registry's record");
   if (absl::Status s = DoLoadScene(**request, &info, stop); !s.ok()) return common::WithContext(what, s);
@@ -129,8 +130,7 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = SceneFromRecord(scene_id, found->scene, stop);
   if (!scene.ok()) return scene.status();
   if (!found->mission.has_value()) {
-    return absl::NotFoundError(absl::StrCat("mission_id '", Excerpt(mission_id), "' is not compiled for scene '",
-                                            Excerpt(scene_id), "'; CompileMission or TranslateMission it first"));
+    return MissionNotCompiled(mission_id, scene_id);
   }
   auto current = [&](const absl::StatusOr<std::shared_ptr<const MissionEntry>>& copy) {
     return copy.ok() && generations_.Mission(scene_id, mission_id) == found->mission->generation() &&

@@ -7,6 +7,8 @@
 #include "absl/time/clock.h"
 #include "core/common/sha256.h"
 #include "core/common/text_excerpt.h"
+#include "core/common/wait_polling.h"
+#include "server/not_found.h"
 
 namespace sgplan::server {
 
@@ -153,11 +155,9 @@ absl::Status SceneRegistry::AwaitFlight(InFlight& flight, const common::Interrup
     return absl::OkStatus();
   }
   // The interrupt is polled, not waited on: a client's cancel reaches it as a flag.
-  constexpr absl::Duration kPoll = absl::Milliseconds(5);
-  while (!flight.done.WaitForNotificationWithTimeout(kPoll)) {
-    if (stop->Stopped()) return stop->ToStatus("waiting for another call's load of the same source", "scene load");
-  }
-  return absl::OkStatus();
+  return common::WaitPolling(
+      stop, [&flight](absl::Duration period) { return flight.done.WaitForNotificationWithTimeout(period); },
+      "waiting for another call's load of the same source", "scene load");
 }
 
 std::shared_ptr<const SceneEntry> SceneRegistry::Insert(std::shared_ptr<SceneEntry> entry) {
@@ -202,8 +202,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Get(const std::
   auto it = scenes_.find(scene_id);
   if (it == scenes_.end()) {
     auto why = evicted_.find(scene_id);
-    return absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(scene_id), "' is not loaded",
-                                            why == evicted_.end() ? "" : absl::StrCat(" (", why->second, ")")));
+    return SceneNotLoaded(scene_id, why == evicted_.end() ? "" : why->second);
   }
   Touch(scene_id);
   return std::shared_ptr<const SceneEntry>(it->second);

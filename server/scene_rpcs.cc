@@ -15,6 +15,7 @@
 #include "server/grpc_status.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
+#include "server/not_found.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
 #include "server/scene_sources.h"
@@ -294,11 +295,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::DeleteScene(grpc::CallbackServerC
   absl::StatusOr<bool> deleted = ForgetScene(request->scene_id());
   if (!deleted.ok()) return Answer(context, "DeleteScene", deleted.status(), start);
   response->set_deleted(*deleted);
-  return Answer(context, "DeleteScene",
-                *deleted
-                    ? absl::OkStatus()
-                    : absl::NotFoundError(absl::StrCat("scene_id '", Excerpt(request->scene_id()), "' is not loaded")),
-                start);
+  return Answer(context, "DeleteScene", *deleted ? absl::OkStatus() : SceneNotLoaded(request->scene_id()), start);
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerContext* context,
