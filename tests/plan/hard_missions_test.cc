@@ -34,13 +34,11 @@ struct CompiledHardMission {
   scene::Labeling labeling;
 };
 
-class HardMissionTest : public ::testing::TestWithParam<std::string> {
+class HardMissionTest : public testing::PaperSceneSuite {
  protected:
   void SetUp() override {
-    std::string why;
-    scene_ = GetPaperScene(GetParam(), &why);
-    if (scene_ == nullptr && !why.empty()) GTEST_SKIP() << why;
-    ASSERT_NE(scene_, nullptr);
+    PaperSceneSuite::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     auto all = LoadHardMissions(testing::PaperScenesDir() + "/hard-missions.json");
     ASSERT_TRUE(all.ok()) << all.status();
     for (const HardMission& m : *all) {
@@ -114,7 +112,6 @@ class HardMissionTest : public ::testing::TestWithParam<std::string> {
     return oracle;
   }
 
-  const LoadedPaperScene* scene_ = nullptr;
   std::vector<CompiledHardMission> missions_;
 };
 
@@ -195,17 +192,7 @@ TEST_P(HardMissionTest, SameOptimaWarmColdAndOverTheTableBudget) {
       const std::optional<scene::NodeIndex> start = Start(run);
       if (!start) continue;
       if (variant.cold) planner = Planner(m, options);
-      const OracleResult& oracle = Oracle(m, run, *planner, *start);
-      PlanOptions plan;
-      plan.config = PlannerConfig::kNoLlm;
-      auto outcome = planner->Plan(*start, plan, nullptr);
-      ASSERT_TRUE(outcome.ok()) << outcome.status();
-      if (!oracle.feasible) {
-        EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
-        continue;
-      }
-      ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
-      EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
+      testing::ExpectPlanEndsAtTheOracle(*planner, *start, Oracle(m, run, *planner, *start));
     }
   }
 }

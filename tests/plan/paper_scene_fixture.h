@@ -100,6 +100,18 @@ inline const LoadedPaperScene* GetPaperScene(const std::string& name, std::strin
   return (cache[name] = std::move(s)).get();
 }
 
+// A suite over the paper scenes by name: SetUp loads the scene (skipping, with the reason, when ../shared is absent).
+class PaperSceneSuite : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    std::string why;
+    scene_ = GetPaperScene(GetParam(), &why);
+    if (scene_ == nullptr && !why.empty()) GTEST_SKIP() << why;
+    ASSERT_NE(scene_, nullptr);
+  }
+  const LoadedPaperScene* scene_ = nullptr;
+};
+
 }  // namespace sgplan::plan::testing
 
 #endif  // SGPLAN_TESTS_PLAN_PAPER_SCENE_FIXTURE_H_

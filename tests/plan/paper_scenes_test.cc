@@ -28,16 +28,7 @@ using testing::GetPaperScene;
 using testing::LoadedPaperScene;
 using testing::RunAllConfigs;
 
-class PaperSceneTest : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    std::string why;
-    scene_ = GetPaperScene(GetParam(), &why);
-    if (scene_ == nullptr && !why.empty()) GTEST_SKIP() << why;
-    ASSERT_NE(scene_, nullptr);
-  }
-  const LoadedPaperScene* scene_ = nullptr;
-};
+class PaperSceneTest : public testing::PaperSceneSuite {};
 
 TEST_P(PaperSceneTest, EveryConfigurationMatchesTheOracleAndTheExactResults) {
   size_t solved = 0, infeasible = 0;
@@ -131,16 +122,7 @@ TEST_P(PaperSceneTest, OwnDfaAndImportedSpotAutomatonGiveTheSameOptima) {
       }
       const OracleResult& ref =
           cached != nullptr ? *cached : scene_->Oracle(lm.mission.number, static_cast<int>(si), *hoa_planner, *start);
-      PlanOptions opt;
-      opt.config = PlannerConfig::kNoLlm;
-      auto outcome = (*own_planner)->Plan(*start, opt, nullptr);
-      ASSERT_TRUE(outcome.ok());
-      if (!ref.feasible) {
-        EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
-        continue;
-      }
-      ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
-      EXPECT_NEAR(outcome->best.cost, ref.cost, 1e-9 * ref.cost);
+      testing::ExpectPlanEndsAtTheOracle(**own_planner, *start, ref);
     }
   }
 }

@@ -85,6 +85,20 @@ inline void ExpectInfeasible(const ConfigRun& run) {
   EXPECT_TRUE(run.stream.empty());
 }
 
+// One NO_LLM plan from `start` ends as `oracle` did: INFEASIBLE, or OPTIMAL at its cost (relative 1e-9).
+inline void ExpectPlanEndsAtTheOracle(MissionPlanner& planner, scene::NodeIndex start, const OracleResult& oracle) {
+  PlanOptions options;
+  options.config = PlannerConfig::kNoLlm;
+  auto outcome = planner.Plan(start, options, nullptr);
+  ASSERT_TRUE(outcome.ok()) << outcome.status();
+  if (!oracle.feasible) {
+    EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
+    return;
+  }
+  ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
+  EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
+}
+
 // h_LTL's consistency, h(v, q) <= c(v, t) + h(t, T(q, l(t))), on every anchor edge out of every `node_stride`-th
 // node, for the automaton states `states` (empty: every live one).
 struct EdgeCheck {
