@@ -8,6 +8,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::llm {
 namespace {
@@ -122,7 +123,7 @@ absl::StatusOr<LlmConfig> LlmConfigFromEnvironment(const EnvLookup& getenv, LlmC
   } else if (config.cache_url.empty() && !default_cache_dir.empty()) {
     config.cache_url = absl::StrCat("sqlite://", default_cache_dir, "/llm_cache.db");
   }
-  if (absl::Status s = ReadSeconds(getenv, "SGPLAN_LLM_TIMEOUT_S", &config.request_timeout); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(ReadSeconds(getenv, "SGPLAN_LLM_TIMEOUT_S", &config.request_timeout));
   if (absl::Status s = ReadSeconds(getenv, "SGPLAN_LLM_CONNECT_TIMEOUT_S", &config.connect_timeout); !s.ok()) {
     return s;
   }
@@ -137,7 +138,7 @@ absl::StatusOr<LlmConfig> LlmConfigFromEnvironment(const EnvLookup& getenv, LlmC
   if (absl::Status s = ReadCount(getenv, "SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", &config.max_guidance_prompts); !s.ok()) {
     return s;
   }
-  if (absl::Status s = ValidateLlmConfig(config); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(ValidateLlmConfig(config));
   return config;
 }
 

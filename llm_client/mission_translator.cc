@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "llm_client/entity_mentions.h"
 
@@ -176,8 +177,8 @@ absl::StatusOr<TranslationResult> MissionTranslator::Translate(absl::string_view
     return absl::InvalidArgumentError("mission text is empty");
   }
   TranslationResult result;
-  if (absl::Status s = Ground(mission, scene, cancel, &result); !s.ok()) return s;
-  if (absl::Status s = TranslateGrounded(scene, cancel, &result); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(Ground(mission, scene, cancel, &result));
+  SGPLAN_RETURN_IF_ERROR(TranslateGrounded(scene, cancel, &result));
   return result;
 }
 

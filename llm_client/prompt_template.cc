@@ -12,6 +12,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/common/status_macros.h"
 #include "llm_client/prompt_files.h"
 
 namespace sgplan::llm {
@@ -113,7 +114,7 @@ absl::StatusOr<PromptLibrary> PromptLibrary::Builtin() {
   for (const auto& [file, text] : CompiledPromptFiles()) {
     absl::StatusOr<PromptTemplate> prompt = ParsePromptTemplate(text, file);
     if (!prompt.ok()) return prompt.status();
-    if (absl::Status s = library.Add(*std::move(prompt)); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(library.Add(*std::move(prompt)));
   }
   return library;
 }
@@ -128,7 +129,7 @@ absl::StatusOr<PromptLibrary> PromptLibrary::FromDirectory(const std::string& di
     text << in.rdbuf();
     absl::StatusOr<PromptTemplate> prompt = ParsePromptTemplate(text.str(), entry.path().string());
     if (!prompt.ok()) return prompt.status();
-    if (absl::Status s = library.Add(*std::move(prompt)); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(library.Add(*std::move(prompt)));
   }
   if (error) {
     return absl::NotFoundError(absl::StrCat("prompt directory '", directory, "': ", error.message()));

@@ -6,6 +6,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::redis {
 namespace {
@@ -89,7 +90,7 @@ absl::StatusOr<Endpoint> ParseRedisUrl(absl::string_view url, absl::string_view 
 absl::StatusOr<std::unique_ptr<Connection>> Connection::Open(Endpoint endpoint, std::string what) {
   std::unique_ptr<Connection> connection(new Connection(std::move(endpoint), std::move(what)));
   absl::MutexLock lock(&connection->mutex_);
-  if (absl::Status s = connection->ConnectLocked(); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(connection->ConnectLocked());
   return connection;
 }
 
@@ -158,7 +159,7 @@ absl::StatusOr<std::vector<Value>> Connection::RunAll(const std::vector<std::vec
   absl::MutexLock lock(&mutex_);
   for (int attempt = 0;; ++attempt) {
     if (context_ == nullptr || context_->err != 0) {
-      if (absl::Status s = ConnectLocked(); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ConnectLocked());
     }
     absl::StatusOr<std::vector<Value>> values = SendLocked(commands);
     // Sent again once on a new connection when the old one dropped under it (a restarted server).

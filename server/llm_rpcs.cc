@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "core/guide/guide_yaml.h"
 #include "llm_client/guidance_generator.h"
@@ -82,7 +83,7 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   const llm::CancellationToken* cancel = call.token();
   if (llm_ == nullptr) return NoEndpoint("TranslateMission");
   if (request.scene_id().empty()) return absl::InvalidArgumentError("TranslateMissionRequest.scene_id is required");
-  if (absl::Status s = CheckRequestId(request.mission_id(), "TranslateMissionRequest.mission_id"); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.mission_id(), "TranslateMissionRequest.mission_id"));
   if (request.text().find_first_not_of(" \t\r\n") == std::string::npos) {
     return absl::InvalidArgumentError("TranslateMissionRequest.text is empty");
   }
@@ -109,10 +110,10 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   spec.mission_id = request.mission_id();
   spec.max_states = config_.max_automaton_states;
   spec.stop = &call.interrupt();
-  if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckFormulaLimit(config_, spec.formula.size(), spec.field));
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
-  if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field));
   v1::Mission& reply = (*mission)->reply;
   reply.set_grounded_text(result->mission_unique);
   FillAttempts(*result, &reply);
@@ -190,7 +191,7 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
   if (request.include_yaml()) response->set_guide_yaml(guide::GuideTableToYaml(table));
   // Plans started from now on use h_LLM with this table (idle planners built without it are dropped), on every
   // replica once it is recorded.
-  if (absl::Status s = RecordGuide(*scene, *mission, table); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(RecordGuide(*scene, *mission, table));
   mission->planners.SetGuide(std::make_shared<const guide::GuideTable>(std::move(table)));
   return absl::OkStatus();
 }

@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/sha256.h"
 #include "core/common/status_context.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/hoa.h"
@@ -119,8 +120,8 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
 absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionRequest& request, v1::Mission* response,
                                                    const common::Interrupt& stop) {
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
-  if (absl::Status s = CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"); !s.ok()) return s;
-  if (absl::Status s = CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"));
+  SGPLAN_RETURN_IF_ERROR(CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"));
   absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &stop);
   if (!scene.ok()) return scene.status();
   MissionSpec spec;
@@ -131,10 +132,10 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.max_states = config_.max_automaton_states;
   spec.stop = &stop;
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
-  if (absl::Status s = CheckFormulaLimit(config_, spec.formula.size(), spec.field); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckFormulaLimit(config_, spec.formula.size(), spec.field));
   absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
   if (!mission.ok()) return mission.status();
-  if (absl::Status s = CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field));
   *response = (*mission)->reply;
   return StoreMission(**scene, *std::move(mission));
 }

@@ -6,6 +6,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "core/common/status_context.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "core/common/wait_polling.h"
 #include "core/guide/guide_yaml.h"
@@ -116,8 +117,8 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
   if (scene_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".scene_id is required"));
   if (mission_id.empty()) return absl::InvalidArgumentError(absl::StrCat(request_name, ".mission_id is required"));
   // No scene or mission has an id these checks refuse; they keep an over-long one out of the NotFound message.
-  if (absl::Status s = CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")); !s.ok()) return s;
-  if (absl::Status s = CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")));
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")));
   if (registry_ == nullptr) {
     absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
     if (!scene.ok()) return scene.status();
@@ -146,7 +147,7 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
       if (!mission.ok()) return mission.status();
     }
     if (!found->guide_generation.empty() && generations_.Guide(scene_id, mission_id) != found->guide_generation) {
-      if (absl::Status s = RefreshGuide(**scene, **mission, stop); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(RefreshGuide(**scene, **mission, stop));
     }
   }
   return std::make_pair(*std::move(scene), *std::move(mission));

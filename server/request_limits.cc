@@ -7,6 +7,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/limit_status.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::server {
 namespace {
@@ -85,7 +86,7 @@ SceneRegistry::Loader WithSceneLimits(const ServerConfig& config, SceneRegistry:
   return [&config, loader = std::move(loader), field = std::string(field)]() -> absl::StatusOr<scene::SceneGraph> {
     absl::StatusOr<scene::SceneGraph> graph = loader();
     if (!graph.ok()) return NameLimit(graph.status(), field);
-    if (absl::Status s = CheckSceneLimits(config, *graph, field); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(CheckSceneLimits(config, *graph, field));
     return graph;
   };
 }

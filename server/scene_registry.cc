@@ -6,6 +6,7 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "core/common/sha256.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "core/common/wait_polling.h"
 #include "server/not_found.h"
@@ -109,7 +110,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
     }
   }
   if (flight != nullptr && !leader) {
-    if (absl::Status waited = AwaitFlight(*flight, stop); !waited.ok()) return waited;
+    SGPLAN_RETURN_IF_ERROR(AwaitFlight(*flight, stop));
     if (!flight->result.ok() || scene_id.empty() || (*flight->result)->scene_id == scene_id) return flight->result;
     return Load(scene_id, source_key, loader, stop);  // bind our id to the now-loaded source
   }

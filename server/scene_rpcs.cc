@@ -6,6 +6,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/confined_files.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/native_format.h"
@@ -150,9 +151,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 
 absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response,
                                               const common::Interrupt* interrupt) {
-  if (absl::Status s = CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"); !s.ok()) return s;
-  if (absl::Status s = CheckEnumField(request.format(), "LoadSceneRequest.format"); !s.ok()) return s;
-  if (absl::Status s = CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"));
+  SGPLAN_RETURN_IF_ERROR(CheckEnumField(request.format(), "LoadSceneRequest.format"));
+  SGPLAN_RETURN_IF_ERROR(CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"));
   if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
       !s.ok()) {
     return s;

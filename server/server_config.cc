@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "core/common/status_macros.h"
 #include "server/auth_tokens.h"
 
 namespace sgplan::server {
@@ -124,7 +125,7 @@ const std::vector<Option>& Options() {
   static const std::vector<Option> options = {
       {"--listen", "SGPLAN_LISTEN", "HOST:PORT", "address to serve on (default 127.0.0.1:50051)",
        [](ServerConfig& c, absl::string_view v, bool) {
-         if (absl::Status s = CheckListenAddress(v); !s.ok()) return s;
+         SGPLAN_RETURN_IF_ERROR(CheckListenAddress(v));
          c.listen_address = std::string(v);
          return absl::OkStatus();
        }},
@@ -163,7 +164,7 @@ const std::vector<Option>& Options() {
        "(default: max-plans + half of max-queued-plans)",
        [](ServerConfig& c, absl::string_view v, bool) {
          uint32_t value = 0;
-         if (absl::Status s = ParseCount<uint32_t>(v, 0, 1 << 21, &value); !s.ok()) return s;
+         SGPLAN_RETURN_IF_ERROR(ParseCount<uint32_t>(v, 0, 1 << 21, &value));
          c.max_plans_per_client = value;
          return absl::OkStatus();
        }},
@@ -495,7 +496,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
   if (config.max_plans_per_client < 0) {
     config.max_plans_per_client = int64_t{config.max_plans} + (int64_t{config.max_queued_plans} + 1) / 2;
   }
-  if (absl::Status s = FinishLlmSettings(getenv, config); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(FinishLlmSettings(getenv, config));
   return config;
 }
 

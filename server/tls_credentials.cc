@@ -12,6 +12,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "server/auth_credentials.h"
 
 namespace sgplan::server {
@@ -120,7 +121,7 @@ absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> MakeAuthenticator(cons
 
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     const ServerConfig& config, std::shared_ptr<const TokenAuthenticatorSource> authenticator) {
-  if (absl::Status s = CheckTransportPolicy(config); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckTransportPolicy(config));
   if (config.tls_cert_file.empty()) {
     return std::make_shared<AuthenticatingServerCredentials>(grpc_insecure_server_credentials_create(),
                                                              std::move(authenticator));
@@ -129,12 +130,12 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   if (!cert.ok()) return cert.status();
   absl::StatusOr<std::string> key = ReadSmallFile(config.tls_key_file, "--tls-key");
   if (!key.ok()) return key.status();
-  if (absl::Status s = CheckPem(*cert, *key, config); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckPem(*cert, *key, config));
   const bool mutual = !config.tls_client_ca_file.empty();
   if (mutual) {
     absl::StatusOr<std::string> ca = ReadSmallFile(config.tls_client_ca_file, "--tls-client-ca");
     if (!ca.ok()) return ca.status();
-    if (absl::Status s = CheckCaPem(*ca, config); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(CheckCaPem(*ca, config));
   }
   // The watcher reads the files once now and again every interval; a rotation that leaves a mismatched or
   // unreadable pair is ignored by it (the previous pair stays in use) until the files are consistent again.

@@ -45,6 +45,7 @@ exec '$<TARGET_FILE:${target}>' ${bound} -max_len=${max_len} -timeout=10 -rss_li
   set_tests_properties(${target} PROPERTIES LABELS fuzz TIMEOUT 600)
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(server)
 add_subdirectory(guide)
 add_subdirectory(llm)

@@ -1,8 +1,9 @@
-# core/common: what every core component shares — the stop condition (cancellation + deadline) of long work.
+# core/common: what every core component shares — the stop condition (cancellation + deadline) of long work, the
+# status-propagation macros, a polling wait that honours the stop condition.
 add_library(sgplan_common INTERFACE)
 add_library(sgplan::common ALIAS sgplan_common)
 target_include_directories(sgplan_common INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_common INTERFACE absl::status)
+target_link_libraries(sgplan_common INTERFACE absl::status absl::statusor absl::time)
 
 # Bounded reading of untrusted input: YAML whose aliases cannot amplify it, and files confined to data roots.
 add_library(sgplan_common_io STATIC bounded_yaml.cc confined_files.cc)

@@ -9,6 +9,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/limit_status.h"
+#include "core/common/status_macros.h"
 #include "yaml-cpp/eventhandler.h"
 #include "yaml-cpp/parser.h"
 
@@ -138,7 +139,7 @@ absl::Status ValidateYamlLimits(const YamlLimits& limits) {
 
 absl::StatusOr<YAML::Node> LoadBoundedYaml(absl::string_view text, absl::string_view source, const YamlLimits& limits,
                                            const Interrupt* interrupt, YamlCounts* counts) {
-  if (absl::Status s = ValidateYamlLimits(limits); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(ValidateYamlLimits(limits));
   if (text.size() > limits.max_bytes) {
     return LimitExceededError(
         absl::StrCat(source, " has ", text.size(), " bytes of YAML, over the limit of ", limits.max_bytes),
@@ -155,22 +156,22 @@ absl::StatusOr<YAML::Node> LoadBoundedYaml(absl::string_view text, absl::string_
     YAML::Parser parser(in);
     CountingHandler handler(source, limits, interrupt);
     parser.HandleNextDocument(handler);
-    if (absl::Status s = interrupted("counting"); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(interrupted("counting"));
     if (counts != nullptr) *counts = handler.counts();
   } catch (const CountingStopped& stopped) {
     return stopped.status;
   } catch (const YAML::Exception& e) {
-    if (absl::Status s = interrupted("counting"); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(interrupted("counting"));
     return BadYaml(source, e);
   }
   try {
     InterruptibleBuffer buffer(text, interrupt);
     std::istream in(&buffer);
     YAML::Node root = YAML::Load(in);
-    if (absl::Status s = interrupted("loading"); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(interrupted("loading"));
     return root;
   } catch (const YAML::Exception& e) {
-    if (absl::Status s = interrupted("loading"); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(interrupted("loading"));
     return BadYaml(source, e);
   }
 }

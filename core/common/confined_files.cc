@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "core/common/limit_status.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::common {
 namespace {
@@ -141,7 +142,7 @@ absl::StatusOr<std::string> ResolveUnderRoots(absl::string_view path, const std:
 
 absl::StatusOr<std::string> ReadRegularFile(const std::string& path, const FileAccess& access, absl::string_view field,
                                             const Interrupt* interrupt) {
-  if (absl::Status s = ValidateFileAccess(access); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(ValidateFileAccess(access));
   std::string resolved = path;
   if (access.confined) {
     absl::StatusOr<std::string> inside = ResolveUnderRoots(path, access.roots, field);

@@ -6,6 +6,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/syntax.h"
 #include "core/ltl/syntax_tokens.h"
 
@@ -178,7 +179,7 @@ class Parser {
       return Error(absl::StrCat("leftover input after a complete formula; expected a binary operator ",
                                 "(& | -> <-> xor U R W M) or the end"));
     }
-    if (absl::Status depth = internal::CheckFormulaDepth(store_, *f, "infix formula"); !depth.ok()) return depth;
+    SGPLAN_RETURN_IF_ERROR(internal::CheckFormulaDepth(store_, *f, "infix formula"));
     return *f;
   }
 

@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/syntax.h"
 
@@ -205,9 +206,9 @@ class Exploration {
     initial = Intern(Dnf{Clause{progressor_.Obligation(nnf, true)}});
     const uint32_t reject = alphabet_.full ? 0 : Intern(Dnf{});
     for (uint32_t q = 0; q < state_dnfs.size(); ++q) {
-      if (absl::Status s = CheckLimits(q + 1); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(CheckLimits(q + 1));
       next.resize((q + 1) * num_letters_);
-      if (absl::Status s = ExpandState(q); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ExpandState(q));
       if (!alphabet_.full) next[q * num_letters_ + real_letters_] = reject;
     }
     return absl::OkStatus();
@@ -319,7 +320,7 @@ absl::StatusOr<Dfa> BuildDfa(FormulaStore& store, FormulaId f, std::vector<std::
   const FormulaId nnf = ToNnf(store, f);
   Progressor progressor(store, propositions, options.stop);
   Exploration exploration(progressor, alphabet, propositions.size(), options);
-  if (absl::Status s = exploration.Run(nnf); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(exploration.Run(nnf));
   std::vector<Dnf>& state_dnfs = exploration.state_dnfs;
   std::vector<bool> accepting(state_dnfs.size());
   for (size_t q = 0; q < state_dnfs.size(); ++q) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::plan {
 namespace {
@@ -252,7 +253,7 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
   if (num_levels < 1 || num_levels > 7) {
     return absl::InvalidArgumentError(absl::StrCat("domain has ", num_levels, " levels; 1 to 7 are supported"));
   }
-  if (absl::Status st = options_.Validate(num_levels); !st.ok()) return st;
+  SGPLAN_RETURN_IF_ERROR(options_.Validate(num_levels));
   t_.num_states = domain_.NumStates();
   if (t_.num_states >= kNone) {
     return absl::InvalidArgumentError(absl::StrCat("domain has ", t_.num_states, " states; at most 2^32 - 2"));

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/plan/amra_star.h"
 #include "core/plan/cost_to_go_walk.h"
@@ -71,7 +72,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   g.edge_costs = scene.edge_costs();
   g.node_label = labeling.node_label;
   g.num_labels = static_cast<uint32_t>(labeling.num_labels());
-  if (absl::Status st = g.Validate(); !st.ok()) return st;
+  SGPLAN_RETURN_IF_ERROR(g.Validate());
 
   std::vector<uint8_t> accepting(dfa.num_states());
   for (uint32_t q = 0; q < dfa.num_states(); ++q) accepting[q] = dfa.is_accepting(q) ? 1 : 0;
@@ -86,7 +87,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   p->tables_seconds_ = Seconds(t0);
   p->fields_ = std::make_unique<DistanceFields>(p->graph_);
   if (options.scene_cache != nullptr) {
-    if (absl::Status st = options.scene_cache->Bind(p->graph_); !st.ok()) return st;
+    SGPLAN_RETURN_IF_ERROR(options.scene_cache->Bind(p->graph_));
     p->fields_->set_cache(options.scene_cache);
   }
   for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));

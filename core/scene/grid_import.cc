@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/common/limit_status.h"
+#include "core/common/status_macros.h"
 #include "core/scene/distance_transform.h"
 #include "core/scene/grid_scene_assembly.h"
 #include "core/scene/png_gray_image.h"
@@ -328,8 +329,8 @@ absl::Status BuildFloorLayout(const std::filesystem::path& dir, const std::strin
   layout.origin = f.origin;
   layout.resolution = f.resolution;
   layout.ground_z = f.ground_z;
-  if (absl::Status s = FillRooms(dir, f, fi, index, maps->rooms, options.interrupt, layout); !s.ok()) return s;
-  if (absl::Status s = FillStatuses(file, f, maps->categories, options, layout); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(FillRooms(dir, f, fi, index, maps->rooms, options.interrupt, layout));
+  SGPLAN_RETURN_IF_ERROR(FillStatuses(file, f, maps->categories, options, layout));
   return FillFootprints(dir, f, fi, index, maps->categories, options.interrupt, layout);
 }
 
@@ -372,12 +373,12 @@ absl::Status ValidateGridImportOptions(const GridImportOptions& options) {
         absl::StrCat("default_reach_distance must be finite and >= 0, got ", options.default_reach_distance));
   }
   if (options.limits.max_grid_cells == 0) return absl::InvalidArgumentError("limits.max_grid_cells must be positive");
-  if (absl::Status s = common::ValidateFileAccess(options.files); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(common::ValidateFileAccess(options.files));
   return common::ValidateYamlLimits(options.yaml);
 }
 
 absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const GridImportOptions& options) {
-  if (absl::Status s = ValidateGridImportOptions(options); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(ValidateGridImportOptions(options));
   std::filesystem::path yaml_path(path);
   std::error_code ec;
   if (std::filesystem::is_directory(yaml_path, ec)) yaml_path /= "building.yaml";
@@ -388,7 +389,7 @@ absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const Gr
   absl::StatusOr<ReferenceBuilding> building = ParseReferenceBuilding(*text, file, options.yaml, options.interrupt);
   if (!building.ok()) return building.status();
   std::string().swap(*text);
-  if (absl::Status s = CheckBuilding(*building, file, options.limits); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckBuilding(*building, file, options.limits));
 
   SceneGraphBuilder builder;
   builder.set_name(building->name.empty() ? dir.filename().string() : building->name);
@@ -404,7 +405,7 @@ absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const Gr
   if (!stairs.ok()) return stairs.status();
   absl::StatusOr<GridSceneSize> size = CountGridScene(layouts, stairs->size(), options.interrupt);
   if (!size.ok()) return size.status();
-  if (absl::Status s = CheckGridSize(*size, file, options.limits); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(CheckGridSize(*size, file, options.limits));
   absl::StatusOr<SceneGraph> graph =
       AssembleGridScene(std::move(builder), std::move(layouts), *stairs, options.interrupt);
   if (!graph.ok()) return absl::Status(graph.status().code(), absl::StrCat(file, ": ", graph.status().message()));

@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/scene/grid_reach.h"
 
 namespace sgplan::scene {
@@ -36,7 +37,7 @@ absl::StatusOr<GridSceneSize> CountGridScene(std::span<const GridFloorLayout> fl
              f.status[static_cast<size_t>(r) * f.cols + c] == CellStatus::kFree;
     };
     for (int32_t r = 0; r < f.rows; ++r) {
-      if (absl::Status s = PollRow(r, interrupt, "counting nodes and edges"); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(PollRow(r, interrupt, "counting nodes and edges"));
       for (int32_t c = 0; c < f.cols; ++c) {
         if (!free(r, c)) continue;
         ++size.nodes;
@@ -69,7 +70,7 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     grid.ground_z = f.ground_z;
     grid.cell_node.assign(static_cast<size_t>(f.rows) * f.cols, kNoNode);
     for (int32_t r = 0; r < f.rows; ++r) {
-      if (absl::Status s = PollRow(r, interrupt, "adding nodes"); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(PollRow(r, interrupt, "adding nodes"));
       const double x = f.origin.x() + (r + 0.5) * f.resolution.x();
       for (int32_t c = 0; c < f.cols; ++c) {
         const size_t cell = static_cast<size_t>(r) * f.cols + c;
@@ -113,7 +114,7 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
       step_cost[k] = std::hypot(kNeighbourRow[k] * f.resolution.x(), kNeighbourCol[k] * f.resolution.y());
     }
     for (int32_t r = 0; r < f.rows; ++r) {
-      if (absl::Status s = PollRow(r, interrupt, "adding edges"); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(PollRow(r, interrupt, "adding edges"));
       for (int32_t c = 0; c < f.cols; ++c) {
         const NodeIndex n = grid.cell_node[static_cast<size_t>(r) * f.cols + c];
         if (n == kNoNode) continue;

@@ -11,6 +11,7 @@
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/scene/scene_graph_builder.h"
 
 namespace sgplan::scene {
@@ -310,7 +311,7 @@ absl::StatusOr<SceneGraph> Assembler::Run(absl::string_view source) {
   builder_.set_default_reach_distance(options_.default_reach_distance);
   AddFloors();
   AddRooms();
-  if (absl::Status s = AddPlaces(source); !s.ok()) return s;
+  SGPLAN_RETURN_IF_ERROR(AddPlaces(source));
   AddPlaceEdges();
   AddObjects();
   builder_.set_import_report({.dropped_edges = rel_.dangling, .dropped_nodes = dropped_places_});
