@@ -12,7 +12,7 @@ add_library(sgplan_plan STATIC
   mission_planner.cc
   paper_mission.cc
   path_validator.cc
-  planner_options.cc
+  search_options.cc
   product_domain.cc
   planner_config.cc
   product_graph.cc

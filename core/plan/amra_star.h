@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/plan/planner_options.h"
 #include "core/plan/search_domain.h"
+#include "core/plan/search_options.h"
 #include "core/plan/search_outcome.h"
 #include "core/plan/search_tables.h"
 

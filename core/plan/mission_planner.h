@@ -31,6 +31,7 @@
 #include "core/plan/path_validator.h"
 #include "core/plan/planner_config.h"
 #include "core/plan/product_graph.h"
+#include "core/plan/search_options.h"
 #include "core/plan/search_outcome.h"
 #include "core/plan/search_tables.h"
 #include "core/scene/labeling.h"
@@ -67,8 +68,8 @@ struct MissionPlannerOptions {
 
 struct PlanOptions {
   PlannerConfig config = PlannerConfig::kAll;
-  // 10 -> 2 -> 1: one greedy solution, one refinement, then the proof; slower decays re-expand more.
-  double w1 = 10.0, w2 = 10.0, w1_decay = 0.2, w2_decay = 0.2;
+  // The search's weight schedule (search_options.h): 10 -> 2 -> 1 by default.
+  double w1 = kDefaultWeight, w2 = kDefaultWeight, w1_decay = kDefaultWeightDecay, w2_decay = kDefaultWeightDecay;
   double time_limit_s = 0.0;  // 0 = until optimal
   // The caller's own deadline (max = none), e.g. its client's: the search stops there by itself, TIME_LIMIT with
   // the best path so far, as at time_limit_s.

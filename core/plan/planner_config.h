@@ -10,8 +10,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/plan/planner_options.h"
 #include "core/plan/product_domain.h"
+#include "core/plan/search_options.h"
 
 namespace sgplan::plan {
 

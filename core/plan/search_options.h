@@ -1,7 +1,7 @@
 // Typed, validated-once options of the anytime search (AMRA*): the weight schedule, the queues (one anchor plus
 // any number of inadmissible queues, each at a resolution level with a heuristic), time limit and cancellation.
-#ifndef SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_
-#define SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_
+#ifndef SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
+#define SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +15,11 @@ namespace sgplan::plan {
 
 class Heuristic;
 
+// The weight schedule's defaults, shared by SearchOptions and the planner's PlanOptions: 10 -> 2 -> 1, one greedy
+// solution, one refinement, then the proof (slower decays re-expand more).
+inline constexpr double kDefaultWeight = 10.0;
+inline constexpr double kDefaultWeightDecay = 0.2;
+
 // An inadmissible queue: expansions use the level's actions, keys g + w1 * h.
 struct QueueSpec {
   int level = 0;
@@ -24,10 +29,10 @@ struct QueueSpec {
 
 struct SearchOptions {
   // Weight schedule: start at w1, w2 and multiply by the decay factors after every iteration until both reach 1.
-  double w1 = 10.0;
-  double w2 = 10.0;
-  double w1_decay = 0.5;
-  double w2_decay = 0.5;
+  double w1 = kDefaultWeight;
+  double w2 = kDefaultWeight;
+  double w1_decay = kDefaultWeightDecay;
+  double w2_decay = kDefaultWeightDecay;
   // Consistent heuristic of the anchor queue (level 0 actions); required.
   Heuristic* anchor_heuristic = nullptr;
   std::vector<QueueSpec> queues;
@@ -47,4 +52,4 @@ struct SearchOptions {
 
 }  // namespace sgplan::plan
 
-#endif  // SGPLAN_CORE_PLAN_PLANNER_OPTIONS_H_
+#endif  // SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_

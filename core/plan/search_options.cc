@@ -1,4 +1,4 @@
-#include "core/plan/planner_options.h"
+#include "core/plan/search_options.h"
 
 #include <cmath>
 
