@@ -198,8 +198,8 @@ TEST_F(OffloadStopTest, HeavyCompileEndsAtItsDeadlineAndFreesItsWorker) {
   std::this_thread::sleep_for(milliseconds(200));
   EXPECT_LT(CpuSecondsOver(milliseconds(1000)), Bound(0.2));
   ExpectWorkersFree(*stub_, "after a deadline");
-  EXPECT_THAT(server_->output(), HasSubstr("method=CompileMission"));
-  EXPECT_THAT(server_->output(), HasSubstr("stopped_by=deadline"));
+  EXPECT_TRUE(server_->WaitForOutput("method=CompileMission")) << server_->output();
+  EXPECT_TRUE(server_->WaitForOutput("stopped_by=deadline")) << server_->output();
   ExpectDemoPlansOptimally("after a deadline");
 }
 
@@ -217,7 +217,7 @@ TEST_F(OffloadStopTest, HeavyCompileStopsWhenTheClientCancels) {
   std::this_thread::sleep_for(milliseconds(200));
   EXPECT_LT(CpuSecondsOver(milliseconds(1000)), Bound(0.2));
   ExpectWorkersFree(*stub_, "after a cancellation");
-  EXPECT_THAT(server_->output(), HasSubstr("stopped_by=cancelled"));
+  EXPECT_TRUE(server_->WaitForOutput("stopped_by=cancelled")) << server_->output();
   ExpectDemoPlansOptimally("after a cancellation");
 }
 

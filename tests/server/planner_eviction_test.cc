@@ -144,7 +144,7 @@ TEST_F(PlannerEvictionTest, ManyMissionsStayWithinTheBudgetAndEvictedOnesPlanThe
     EXPECT_LT(growth, static_cast<int64_t>(kBudget + one_planner * kMissions / 3))
         << "one planner " << one_planner << " bytes; resident growth " << growth;
   }
-  EXPECT_THAT(server_->output(), HasSubstr("msg=\"planner evicted\""));
+  EXPECT_TRUE(server_->WaitForOutput("msg=\"planner evicted\"")) << server_->output();
   // Mission 0's planner went first; planning it again rebuilds it, to the same optimum.
   EXPECT_EQ(PlanToOptimum(0), optimum[0]);
   EXPECT_GT(Stats().planners_evicted(), stats.planners_evicted() - 1);
@@ -181,7 +181,7 @@ TEST_F(PlannerEvictionTest, DroppedMissionIsNotFoundSayingSoUntilCompiledAgain) 
   EXPECT_EQ(stats.missions_compiled(), 1u);
   EXPECT_GE(stats.missions_evicted(), 1u);
   EXPECT_GT(stats.mission_bytes_evicted(), 0u);
-  EXPECT_THAT(server_->output(), HasSubstr("msg=\"mission evicted\""));
+  EXPECT_TRUE(server_->WaitForOutput("msg=\"mission evicted\"")) << server_->output();
   CompileMission(0);
   EXPECT_EQ(PlanToOptimum(0), optimum);
 }

@@ -118,9 +118,10 @@ class SharedRegistryTest : public ::testing::Test {
 TEST_F(SharedRegistryTest, EveryCallOfAWorkflowIsAnsweredByEitherReplica) {
   ASSERT_TRUE(Load(0, "b").ok());
   ASSERT_TRUE(Compile(1, "b", "m").ok());  // replica 1 never loaded b: it loads it from the record
-  EXPECT_THAT(replicas_[1].process->output(), HasSubstr("msg=\"rebuilt from the registry\" kind=scene scene=b"));
+  EXPECT_TRUE(replicas_[1].process->WaitForOutput("msg=\"rebuilt from the registry\" kind=scene scene=b"))
+      << replicas_[1].process->output();
   const double optimum = OptimumOn(0, "b", "m");  // replica 0 never compiled m
-  EXPECT_THAT(replicas_[0].process->output(), HasSubstr("kind=mission scene=b mission=m"));
+  EXPECT_TRUE(replicas_[0].process->WaitForOutput("kind=mission scene=b mission=m")) << replicas_[0].process->output();
   EXPECT_GT(optimum, 0);
   EXPECT_EQ(OptimumOn(1, "b", "m"), optimum);
 

@@ -150,6 +150,14 @@ const std::string& ServerProcess::output() {
   return output_;
 }
 
+bool ServerProcess::WaitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
+  const auto start = Clock::now();
+  while (output().find(text) == std::string::npos) {
+    if (Clock::now() - start >= timeout) return false;
+  }
+  return true;
+}
+
 int RunCommand(const std::vector<std::string>& argv, std::string* output, std::chrono::milliseconds timeout) {
   int fd = -1;
   const pid_t pid = SpawnWithPipe(argv, &fd);

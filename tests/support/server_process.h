@@ -38,6 +38,9 @@ class ServerProcess {
   ProcessExit Stop(int signal, std::chrono::milliseconds timeout);
   // Everything the process wrote to stdout/stderr so far.
   const std::string& output();
+  // Whether `text` appears in the output within `timeout`: the server writes its log from a queue on its own
+  // thread, so a line about a call may arrive after the call's answer.
+  bool WaitForOutput(const std::string& text, std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
  private:
   void DrainOutput(std::chrono::milliseconds wait);
