@@ -282,7 +282,7 @@ void ControlWorker(const std::string& address, const Options& options, const v1:
   }
 }
 
-// Starts `binary` with its output appended to `log` and waits (20 s) until it answers GetStats.
+// Starts `binary` with its output written to `log` (truncated) and waits (20 s) until it answers GetStats.
 pid_t StartServer(const std::string& binary, std::vector<std::string> args, const std::string& log,
                   const std::string& address) {
   args.insert(args.begin(), binary);
@@ -291,7 +291,7 @@ pid_t StartServer(const std::string& binary, std::vector<std::string> args, cons
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
   const int spawned = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
@@ -309,6 +309,28 @@ pid_t StartServer(const std::string& binary, std::vector<std::string> args, cons
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
   return -1;
+}
+
+// "exit code 66" or "killed by signal 11": a wait status as an operator reads it.
+std::string DescribeExit(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
+  return "wait status " + std::to_string(status);
+}
+
+// Prints the last `max_lines` lines of the server's log, so that a crash or a sanitizer report is seen where the
+// failure is (the log is a file only when --server-log names one).
+void PrintLogTail(const std::string& log, size_t max_lines) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(log, error)) return;
+  std::ifstream in(log);
+  std::vector<std::string> tail;
+  for (std::string line; std::getline(in, line);) {
+    tail.push_back(std::move(line));
+    if (tail.size() > max_lines) tail.erase(tail.begin());
+  }
+  std::printf("last %zu lines of the server's log (%s):\n", tail.size(), log.c_str());
+  for (const std::string& line : tail) std::printf("  %s\n", line.c_str());
 }
 
 }  // namespace
@@ -444,7 +466,8 @@ int main(int argc, char** argv) {
     int status = 0;
     waitpid(pid, &status, 0);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::printf("UNEXPECTED server exit after SIGTERM: status %d\n", status);
+      std::printf("UNEXPECTED server exit after SIGTERM: %s\n", DescribeExit(status).c_str());
+      PrintLogTail(options.server_log, 120);
       unexpected++;
     }
   }

@@ -332,20 +332,23 @@ class Bench {
         r.config = absl::StrCat(sgplan::plan::PlannerConfigName(config), config_suffix);
         sgplan::plan::PlanOptions opt;
         opt.config = config;
-        opt.time_limit_s = flags_.time_limit_s;
         opt.w1 = flags_.w1;
         opt.w2 = flags_.w2;
         opt.w1_decay = opt.w2_decay = flags_.decay;
         opt.walk_cost_to_go = flags_.walk;
         bool have_first = false;
         const double c1 = ThreadCpuSeconds();
-        auto outcome = planner.Plan(*start, opt, [&](const sgplan::plan::PlanUpdate& u) {
-          if (have_first) return;
-          have_first = true;
-          r.first_s = u.elapsed_s;
-          r.first_cost = u.cost;
-          r.first_expansions = u.stats.expansions;
-        });
+        const sgplan::common::Interrupt time_limit(nullptr, flags_.time_limit_s);
+        auto outcome = planner.Plan(
+            *start, opt,
+            [&](const sgplan::plan::PlanUpdate& u) {
+              if (have_first) return;
+              have_first = true;
+              r.first_s = u.elapsed_s;
+              r.first_cost = u.cost;
+              r.first_expansions = u.stats.expansions;
+            },
+            &time_limit);
         r.plan_cpu_s = ThreadCpuSeconds() - c1;
         if (!outcome.ok()) {
           std::fprintf(stderr, "%s mission %s start %d: %s\n", scene_name.c_str(), mission.c_str(), si,

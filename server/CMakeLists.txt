@@ -14,6 +14,8 @@ add_library(sgplan_server_lib STATIC
   metrics.cc
   path_rpcs.cc
   plan_budget.cc
+  plan_call.cc
+  plan_wire.cc
   plan_rpcs.cc
   planner_memory.cc
   redis_registry.cc
@@ -30,6 +32,7 @@ add_library(sgplan_server_lib STATIC
   auth_credentials.cc
   auth_tokens.cc
   request_limits.cc
+  rpc_log.cc
   tls_credentials.cc
   worker_pool.cc)
 add_library(sgplan::server ALIAS sgplan_server_lib)

@@ -108,18 +108,14 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
   spec.formula = result->formula.formula;
   spec.syntax = ltl::Syntax::kInfix;
   spec.mission_id = request.mission_id();
-  spec.max_states = config_.max_automaton_states;
   spec.stop = &call.interrupt();
-  SGPLAN_RETURN_IF_ERROR(CheckFormulaLimit(config_, spec.formula.size(), spec.field));
-  absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
-  if (!mission.ok()) return mission.status();
-  SGPLAN_RETURN_IF_ERROR(CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field));
-  v1::Mission& reply = (*mission)->reply;
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(**scene, std::move(spec)));
+  v1::Mission& reply = mission->reply;
   reply.set_grounded_text(result->mission_unique);
   FillAttempts(*result, &reply);
   FillUsage(result->llm_calls, result->cache_hits, result->usage, reply.mutable_llm_usage());
   *response = reply;
-  return StoreMission(**scene, *std::move(mission));
+  return StoreMission(**scene, std::move(mission));
 }
 
 absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceRequest& request, v1::Guidance* response,

@@ -40,7 +40,7 @@ std::string QuoteIfNeeded(absl::string_view value) {
   return absl::StrCat("\"", absl::StrReplaceAll(value, {{"\\", "\\\\"}, {"\"", "\\\""}, {"\n", "\\n"}}), "\"");
 }
 
-std::string FormatLine(LogLevel level, absl::string_view message, std::initializer_list<LogField> fields) {
+std::string FormatLine(LogLevel level, absl::string_view message, absl::Span<const LogField> fields) {
   std::string line = absl::StrCat("ts=", absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()),
                                   " level=", LevelName(level), " msg=", QuoteIfNeeded(message));
   for (const auto& [key, value] : fields) {
@@ -159,7 +159,7 @@ void SetMinLogLevel(LogLevel level) { min_level.store(static_cast<int>(level)); 
 
 void SetLogQueueLines(size_t lines) { Queue().SetCapacity(lines); }
 
-void Log(LogLevel level, absl::string_view message, std::initializer_list<LogField> fields) {
+void Log(LogLevel level, absl::string_view message, absl::Span<const LogField> fields) {
   if (static_cast<int>(level) < min_level.load()) return;
   Queue().Push(FormatLine(level, message, fields));
 }

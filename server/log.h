@@ -8,13 +8,13 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
 #include <string>
 #include <utility>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "absl/types/span.h"
 
 namespace sgplan::server {
 
@@ -34,7 +34,7 @@ using LogField = std::pair<absl::string_view, std::string>;
 // Queues one line if `level` passes the minimum. Values with spaces or quotes are quoted; a value longer than
 // kMaxLogValueChars is cut (Excerpt), so no field makes a line unbounded. Never blocks on the output.
 inline constexpr size_t kMaxLogValueChars = 4096;
-void Log(LogLevel level, absl::string_view message, std::initializer_list<LogField> fields = {});
+void Log(LogLevel level, absl::string_view message, absl::Span<const LogField> fields = {});
 
 // Lines dropped so far because the queue was full.
 uint64_t LogLinesDropped();

@@ -8,6 +8,7 @@
 #include "core/ltl/classify.h"
 #include "core/ltl/hoa.h"
 #include "core/ltl/ltlf_to_dfa.h"
+#include "core/ltl/mission.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
 #include "server/call_cancellation.h"
@@ -58,13 +59,9 @@ absl::StatusOr<std::shared_ptr<MissionEntry>> CompileMissionForScene(const Scene
   }
   const scene::SceneGraph& graph = *scene.graph;
   ltl::FormulaStore store;
-  absl::StatusOr<ltl::FormulaId> parsed = ltl::ParseFormula(spec.syntax, spec.formula, store);
-  if (!parsed.ok()) return common::WithContext(spec.field, parsed.status());
-  absl::StatusOr<ltl::FormulaId> formula = ltl::RenameAtoms(store, *parsed, spec.aliases, /*require_all=*/false);
+  const ltl::SceneIds ids = IdsOf(graph);
+  absl::StatusOr<ltl::FormulaId> formula = ltl::ParseMission(store, spec.syntax, spec.formula, spec.aliases, &ids);
   if (!formula.ok()) return common::WithContext(spec.field, formula.status());
-  if (absl::Status s = ltl::CheckAtomsAgainstScene(store, *formula, IdsOf(graph)); !s.ok()) {
-    return common::WithContext(spec.field, s);
-  }
 
   auto mission = std::make_shared<MissionEntry>();
   mission->propositions = store.Atoms(*formula);
@@ -129,15 +126,20 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.formula = request.formula();
   spec.syntax = SyntaxOf(request.syntax());
   spec.mission_id = request.mission_id();
-  spec.max_states = config_.max_automaton_states;
   spec.stop = &stop;
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(**scene, std::move(spec)));
+  *response = mission->reply;
+  return StoreMission(**scene, std::move(mission));
+}
+
+absl::StatusOr<std::shared_ptr<MissionEntry>> ScenePlannerService::CompileWithinLimits(const SceneEntry& scene,
+                                                                                       MissionSpec spec) {
+  spec.max_states = config_.max_automaton_states;
   SGPLAN_RETURN_IF_ERROR(CheckFormulaLimit(config_, spec.formula.size(), spec.field));
-  absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(**scene, spec);
-  if (!mission.ok()) return mission.status();
-  SGPLAN_RETURN_IF_ERROR(CheckAutomatonLimit(config_, (*mission)->dfa.num_states(), spec.field));
-  *response = (*mission)->reply;
-  return StoreMission(**scene, *std::move(mission));
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileMissionForScene(scene, spec));
+  SGPLAN_RETURN_IF_ERROR(CheckAutomatonLimit(config_, mission->dfa.num_states(), spec.field));
+  return mission;
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::CompileMission(grpc::CallbackServerContext* context,

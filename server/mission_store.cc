@@ -76,7 +76,7 @@ uint64_t MissionEntry::TablesBytes() const {
 }
 
 absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph& scene, const MissionEntry& mission,
-                                                        const std::atomic<bool>* cancel, double time_limit_s,
+                                                        const common::Interrupt* stop,
                                                         std::unique_ptr<plan::MissionPlanner>* unfinished) {
   Lease lease;
   std::optional<uint64_t> reused;
@@ -99,12 +99,10 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     return lease;
   }
   plan::MissionPlannerOptions options;
-  options.cancel = cancel;
-  options.time_limit_s = time_limit_s;
   options.keep_unfinished = unfinished;
   if (memory_ != nullptr) options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
   absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
-      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get(), options);
+      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get(), options, stop);
   if (!planner.ok()) return planner.status();
   lease.planner = *std::move(planner);
   lease.built = true;

@@ -13,6 +13,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "core/common/interrupt.h"
 #include "core/guide/guide_table.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/dfa.h"
@@ -49,11 +50,11 @@ class PlannerPool {
   // The mission was used (looked up for a call): the last to be dropped.
   void Touch() const;
   // An idle planner, or a new one built for (scene, mission) with the current guidance. Building stops with
-  // CancelledError when *cancel (may be null) turns true, DeadlineExceededError after time_limit_s (0 = none);
-  // nothing half-built is kept, so the next call builds again. A stopped or failed build is left in *unfinished
-  // (may be null: freed here) for the caller to destroy once it has given back what it held for it.
+  // CancelledError / DeadlineExceededError when `stop` (may be null) fires; nothing half-built is kept, so the
+  // next call builds again. A stopped or failed build is left in *unfinished (may be null: freed here) for the
+  // caller to destroy once it has given back what it held for it; `stop` must outlive it.
   absl::StatusOr<Lease> Acquire(const scene::SceneGraph& scene, const struct MissionEntry& mission,
-                                const std::atomic<bool>* cancel = nullptr, double time_limit_s = 0,
+                                const common::Interrupt* stop = nullptr,
                                 std::unique_ptr<plan::MissionPlanner>* unfinished = nullptr);
   void Release(Lease lease);
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);

@@ -50,6 +50,10 @@ class PlanStreamReactor::Sink final : public PlanSink {
 
 PlanStreamReactor::PlanStreamReactor(PlanBody body, const std::atomic<bool>* extra_cancel)
     : extra_cancel_(extra_cancel), sink_(std::make_unique<Sink>(this)) {
+  // Constructed under mutex_, which OnCancel and OnWriteDone take first: gRPC hands the new reactor to the thread
+  // that calls them inside the uninstrumented libgrpc, so without this edge ThreadSanitizer sees their stores race
+  // with the construction (it did, under load, on a reactor allocated where a finished one had been).
+  absl::MutexLock lock(&mutex_);
   // The planner polls sink_->cancelled(). The call's cancellation raises it at once (OnCancel, a failed write);
   // a watcher also folds in the server's shutdown flag.
   std::thread([this, body = std::move(body)] {

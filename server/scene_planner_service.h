@@ -1,8 +1,10 @@
 // The sgplan.v1.ScenePlanner gRPC service: a thin layer that maps requests onto the core planner and the LLM
-// client. Per-call state lives in each call's reactor (see plan_stream.h); state shared between calls — the
-// scene registry with its missions, the plan admission pool, the worker pool and the counters — lives here.
-// Implementations are split by concern: scene_rpcs.cc, mission_rpcs.cc, plan_rpcs.cc, path_rpcs.cc, llm_rpcs.cc,
-// and registry_rpcs.cc (the shared workflow registry that lets every replica answer every call).
+// client. Per-call state lives with each call (a Plan call's in its PlanCall, plan_call.h, run behind its
+// PlanStreamReactor, plan_stream.h); state shared between calls — the scene registry with its missions, the plan
+// admission pool, the worker pool and the counters — lives here.
+// Implementations are split by concern: scene_rpcs.cc, mission_rpcs.cc, plan_rpcs.cc (with plan_call.cc),
+// path_rpcs.cc, llm_rpcs.cc and registry_rpcs.cc (the shared workflow registry that lets every replica answer every
+// call).
 #ifndef SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 #define SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 
@@ -21,6 +23,7 @@
 #include "server/call_cancellation.h"
 #include "server/client_quota.h"
 #include "server/metrics.h"
+#include "server/plan_call.h"
 #include "server/planner_memory.h"
 #include "server/replica_generations.h"
 #include "server/scene_registry.h"
@@ -108,16 +111,14 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
                                                                      const common::Interrupt* stop);
   absl::Status RefreshGuide(const SceneEntry& scene, const MissionEntry& mission, const common::Interrupt* stop);
   // A plan's scene, mission and start node (plan_rpcs.cc).
-  struct PlanTarget {
-    std::shared_ptr<const SceneEntry> scene;
-    std::shared_ptr<const MissionEntry> mission;
-    scene::NodeIndex from = 0;
-  };
   absl::StatusOr<PlanTarget> ResolvePlanTarget(const sgplan::v1::PlanRequest& request, const common::Interrupt* stop);
   // Recording what a call created (no-ops without a registry). A scene id the registry holds with another digest
   // is ALREADY_EXISTS.
   absl::Status RecordScene(const sgplan::v1::LoadSceneRequest& request, const sgplan::v1::SceneInfo& info);
   absl::Status StoreMission(const SceneEntry& scene, std::shared_ptr<MissionEntry> mission);
+  // A client's mission (CompileMission's, or TranslateMission's translated formula) compiled for `scene` within the
+  // server's limits (formula size, automaton states), not yet stored: the caller may add to its reply first.
+  absl::StatusOr<std::shared_ptr<MissionEntry>> CompileWithinLimits(const SceneEntry& scene, MissionSpec spec);
   absl::Status RecordGuide(const SceneEntry& scene, const MissionEntry& mission, const guide::GuideTable& table);
   // DeleteScene: here and in the registry; whether either held it.
   absl::StatusOr<bool> ForgetScene(const std::string& scene_id);

@@ -18,6 +18,7 @@
 #include "server/log.h"
 #include "server/not_found.h"
 #include "server/request_limits.h"
+#include "server/rpc_log.h"
 #include "server/scene_planner_service.h"
 #include "server/scene_sources.h"
 
@@ -92,13 +93,8 @@ ScenePlannerService::~ScenePlannerService() = default;
 grpc::ServerUnaryReactor* ScenePlannerService::Answer(grpc::CallbackServerContext* context, const char* method,
                                                       const absl::Status& status, absl::Time start) {
   metrics_.CountCall(method, status.ok());
-  Log(status.ok() ? LogLevel::kDebug : LogLevel::kInfo, "rpc",
-      {{"method", method},
-       {"request_id", absl::StrCat(next_request_id_.fetch_add(1))},
-       {"peer", context->peer()},
-       {"code", absl::StatusCodeToString(status.code())},
-       {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
-       {"error", std::string(status.message())}});
+  LogRpc(status.ok() ? LogLevel::kDebug : LogLevel::kInfo,
+         RpcCall{method, next_request_id_.fetch_add(1), context->peer(), start}, status);
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(ToGrpcStatus(status));
   return reactor;
@@ -111,10 +107,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 
 grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerContext* context, const char* method,
                                                        std::function<absl::Status(const CallCancellation&)> work) {
-  const absl::Time start = absl::Now();
+  const RpcCall call_id{method, next_request_id_.fetch_add(1), context->peer(), absl::Now()};
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  const uint64_t request_id = next_request_id_.fetch_add(1);
-  const bool queued = workers_.TrySubmit([this, context, reactor, method, request_id, start, work = std::move(work)] {
+  const bool queued = workers_.TrySubmit([this, context, reactor, call_id, work = std::move(work)] {
     absl::Status status;
     const char* stopped_by = "none";
     {
@@ -127,24 +122,19 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
         stopped_by = CallCancellation::CauseName(call.cause());
       }
     }
-    metrics_.CountCall(method, status.ok());
-    Log(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, "rpc",
-        {{"method", method},
-         {"request_id", absl::StrCat(request_id)},
-         {"peer", context->peer()},
-         {"code", absl::StatusCodeToString(status.code())},
-         {"stopped_by", stopped_by},
-         {"ms", absl::StrCat(absl::ToDoubleMilliseconds(absl::Now() - start))},
-         {"error", std::string(status.message())}});
+    metrics_.CountCall(call_id.method, status.ok());
+    LogRpc(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, call_id, status, {{"stopped_by", stopped_by}});
     reactor->Finish(ToGrpcStatus(status));
     // Offloaded calls (imports, compiles, translations, renders) leave large temporaries behind; give the freed
     // pages back after answering, as Plan does, or the server keeps each call's peak as its size.
     malloc_trim(0);
   });
   if (!queued) {
+    const absl::Status busy = absl::ResourceExhaustedError(
+        absl::StrCat("server busy: the work queue is full (--worker-threads ", config_.worker_threads, ")"));
     metrics_.CountCall(method, false);
-    reactor->Finish(ToGrpcStatus(absl::ResourceExhaustedError(
-        absl::StrCat("server busy: the work queue is full (--worker-threads ", config_.worker_threads, ")"))));
+    LogRpc(LogLevel::kInfo, call_id, busy, {{"stopped_by", "none"}});
+    reactor->Finish(ToGrpcStatus(busy));
   }
   return reactor;
 }

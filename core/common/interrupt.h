@@ -38,19 +38,23 @@ class Interrupt {
 
   bool enabled() const { return cancel_ != nullptr || has_deadline_; }
 
-  // True once cancelled or past the deadline.
+  // True once cancelled or past the deadline. The deadline is read first: a poll that finds both (a client's
+  // deadline usually cancels its call too) stops for the deadline, so a search reports TIME_LIMIT.
   bool Stopped() const {
     if (reason_.load(std::memory_order_relaxed) != kRunning) return true;
-    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
-      Fire(kCancelled);
-      return true;
-    }
     if (has_deadline_ && std::chrono::steady_clock::now() >= deadline_) {
       Fire(kDeadline);
       return true;
     }
+    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+      Fire(kCancelled);
+      return true;
+    }
     return false;
   }
+
+  // After Stopped() returned true: whether the deadline (else the cancellation) stopped it.
+  bool StoppedByDeadline() const { return reason_.load(std::memory_order_relaxed) == kDeadline; }
 
   // For loops: polls every kPollEvery calls (`counter` is the caller's, one per thread).
   bool Poll(uint32_t& counter) const {

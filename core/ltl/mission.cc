@@ -1,17 +1,23 @@
-// Parse + rename + classify + translate in one call.
 #include "core/ltl/mission.h"
 
+#include "core/common/status_macros.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/ltlf_to_dfa.h"
 
 namespace sgplan::ltl {
 
+absl::StatusOr<FormulaId> ParseMission(FormulaStore& store, Syntax syntax, absl::string_view text,
+                                       const AtomAliases& aliases, const SceneIds* scene) {
+  SGPLAN_ASSIGN_OR_RETURN(const FormulaId parsed, ParseFormula(syntax, text, store));
+  SGPLAN_ASSIGN_OR_RETURN(const FormulaId renamed, RenameAtoms(store, parsed, aliases, /*require_all=*/false));
+  if (scene != nullptr) SGPLAN_RETURN_IF_ERROR(CheckAtomsAgainstScene(store, renamed, *scene));
+  return renamed;
+}
+
 absl::StatusOr<CompiledMission> CompileMission(FormulaStore& store, Syntax syntax, absl::string_view text,
                                                const AtomAliases& aliases, std::vector<std::string> propositions,
                                                const DfaBuildOptions& options) {
-  auto parsed = ParseFormula(syntax, text, store);
-  if (!parsed.ok()) return parsed.status();
-  auto renamed = RenameAtoms(store, *parsed, aliases, /*require_all=*/false);
+  auto renamed = ParseMission(store, syntax, text, aliases);
   if (!renamed.ok()) return renamed.status();
   CompiledMission mission;
   mission.formula = *renamed;

@@ -1,6 +1,7 @@
-// Convenience entry point: a mission formula text in any syntax, with optional aliases, to its parsed formula,
-// classification and automaton over its atoms in one call — for the benchmarks and the planner's tests. The
-// service compiles against a scene instead (server/mission_rpcs.cc, CompileMissionForScene).
+// A mission's text to what the planner needs, the one path every caller takes: ParseMission (parse in any syntax,
+// rename the atoms through aliases, check them against a scene's ids) and CompileMission (that, then the
+// classification and the minimal automaton over the atoms in one call, for the CLI, the benchmarks and the
+// tests). The service labels the scene between the two (server/mission_rpcs.cc, CompileMissionForScene).
 #ifndef SGPLAN_CORE_LTL_MISSION_H_
 #define SGPLAN_CORE_LTL_MISSION_H_
 
@@ -23,6 +24,12 @@ struct CompiledMission {
   bool co_safe = false;
   Dfa dfa;
 };
+
+// Parses `text` in `syntax` and renames its atoms through `aliases` (may be empty; atoms without one stay). With
+// `scene` (may be null), every atom must name one of its rooms, objects or floors: an unknown id is an error
+// listing the closest ones.
+absl::StatusOr<FormulaId> ParseMission(FormulaStore& store, Syntax syntax, absl::string_view text,
+                                       const AtomAliases& aliases = {}, const SceneIds* scene = nullptr);
 
 // Parses `text`, renames through `aliases` (may be empty), and builds the minimal DFA over the full alphabet of the
 // formula's atoms — or over `propositions` when given (in that order). Unsatisfiable formulas are an error;

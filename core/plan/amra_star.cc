@@ -15,7 +15,6 @@ constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 // Clock reads are amortised over this many expansions; one expansion costs microseconds, so the flags are
 // polled well within a millisecond.
 constexpr uint32_t kPollEvery = 16;
-constexpr double kKeyQuantum = kProofQuantum;
 
 double Decay(double w, double factor) {
   const double next = w * factor;
@@ -53,7 +52,7 @@ uint32_t AmraStar::SlotOf(StateId state) {
 double AmraStar::Key(uint32_t slot, int queue) {
   const double f = t_.slots[slot].g + w1_ * H(slot, queue);
   if (f == kInf) return f;
-  double k = std::floor(f / kKeyQuantum) * kKeyQuantum;
+  double k = std::floor(f / kProofQuantum) * kProofQuantum;
   while (k > f) k = std::nextafter(k, -kInf);
   return k;
 }
@@ -129,20 +128,12 @@ bool AmraStar::OutOfTime() {
   if (++poll_counter_ < kPollEvery) return false;
   poll_counter_ = 0;
   // Limits before the flag: a search that reached its deadline stops with TIME_LIMIT even when the cancellation
-  // the same deadline causes elsewhere (a client's call) has already arrived.
-  if (options_.max_expansions != 0 && expansions_ >= options_.max_expansions) {
-    stop_time_ = true;
-    return true;
-  }
-  if (stop_at_ != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() >= stop_at_) {
-    stop_time_ = true;
-    return true;
-  }
-  if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
-    stop_cancel_ = true;
-    return true;
-  }
-  return false;
+  // the same deadline causes elsewhere (a client's call) has already arrived (the Interrupt reads its deadline
+  // first).
+  if (options_.max_expansions != 0 && expansions_ >= options_.max_expansions) return true;
+  if (stop_ == nullptr || !stop_->Stopped()) return false;
+  stop_cancel_ = !stop_->StoppedByDeadline();
+  return true;
 }
 
 AmraStar::Step AmraStar::ImprovePath() {
@@ -248,7 +239,7 @@ SearchSolution AmraStar::Report(double bound, const SearchSolution* previous) {
   return again;
 }
 
-absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution) {
+absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop) {
   const int num_levels = domain_.NumLevels();
   if (num_levels < 1 || num_levels > 7) {
     return absl::InvalidArgumentError(absl::StrCat("domain has ", num_levels, " levels; 1 to 7 are supported"));
@@ -262,12 +253,8 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     return absl::InvalidArgumentError(absl::StrCat("start state ", start, " outside [0, ", t_.num_states, ")"));
   }
   start_time_ = std::chrono::steady_clock::now();
-  stop_at_ = options_.deadline;
-  // A limit of centuries is none (and would overflow the clock's arithmetic).
-  if (options_.time_limit_s > 0.0 && options_.time_limit_s < 1e9) {
-    stop_at_ = std::min(stop_at_, start_time_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                    std::chrono::duration<double>(options_.time_limit_s)));
-  }
+  stop_ = stop;
+  stop_cancel_ = false;
   t_.slot_of = ZeroedTable<uint32_t>(t_.num_states);
   if (!t_.slot_of.ok()) return absl::ResourceExhaustedError("cannot allocate the state table");
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/plan/interrupt.h"
 #include "core/plan/search_domain.h"
 #include "core/plan/search_options.h"
 #include "core/plan/search_outcome.h"
@@ -27,8 +28,10 @@ class AmraStar {
   AmraStar(SearchDomain& domain, SearchOptions options);
 
   // Runs the anytime search from `start`; `on_solution` (may be empty) fires on every improved solution and on
-  // the proof of optimality. InvalidArgument for bad options or a start id outside the domain.
-  absl::StatusOr<SearchResult> Run(StateId start, const SolutionCallback& on_solution);
+  // the proof of optimality. `stop` (may be null; polled at least every millisecond of search work) ends it with
+  // TIME_LIMIT at its deadline, CANCELLED at its cancellation, the best path so far kept. InvalidArgument for bad
+  // options or a start id outside the domain.
+  absl::StatusOr<SearchResult> Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop = nullptr);
 
   // After Run(): every state given a g-value, with it (for diagnostics such as "how far did it get").
   template <typename Fn>
@@ -43,7 +46,7 @@ class AmraStar {
 
   uint32_t SlotOf(StateId state);  // creates the slot (g = +inf) when missing
   double H(uint32_t slot, int queue);
-  // g + w1 h, rounded down to a multiple of kKeyQuantum: keys that differ by rounding (or by the heuristic's
+  // g + w1 h, rounded down to a multiple of kProofQuantum: keys that differ by rounding (or by the heuristic's
   // shrink) tie, and ties go to the smaller h — deeper along a path — instead of spreading over every
   // equal-cost path of a grid. Rounded down, a queue's minimum key stays a lower bound of its g + w1 h.
   double Key(uint32_t slot, int queue);
@@ -71,12 +74,12 @@ class AmraStar {
   uint32_t iteration_ = 0;
   size_t next_queue_ = 1;
   uint32_t poll_counter_ = 0;
-  bool stop_time_ = false, stop_cancel_ = false;
+  const Interrupt* stop_ = nullptr;  // Run()'s
+  bool stop_cancel_ = false;
   bool anchor_only_ = false;  // the last iteration (w1 = w2 = 1): anchor expansions only
   std::vector<uint64_t> queue_expansions_;
   uint64_t expansions_ = 0, generated_ = 0;
   std::chrono::steady_clock::time_point start_time_;
-  std::chrono::steady_clock::time_point stop_at_ = std::chrono::steady_clock::time_point::max();  // limit, deadline
 };
 
 }  // namespace sgplan::plan

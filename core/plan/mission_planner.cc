@@ -36,15 +36,11 @@ std::optional<double> CallCost(const scene::SceneGraph& scene, const guide::Guid
 
 absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     const scene::SceneGraph& scene, const scene::Labeling& labeling, std::vector<std::string> propositions,
-    const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options) {
+    const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options, const Interrupt* stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  // On the heap: the planner keeps it for the field threads a stop leaves running (DistanceFields::ComputeAll).
-  auto stop_owned = std::make_unique<Interrupt>(options.cancel, options.time_limit_s);
-  const Interrupt& stop = *stop_owned;
-  const Interrupt* stop_ptr = stop.enabled() ? &stop : nullptr;
-  if (options.time_limit_s < 0.0 || std::isnan(options.time_limit_s)) {
-    return absl::InvalidArgumentError(absl::StrCat("time_limit_s must be >= 0 (0 = none), got ", options.time_limit_s));
-  }
+  const Interrupt never;
+  const Interrupt& create_stop = stop != nullptr ? *stop : never;
+  const Interrupt* stop_ptr = create_stop.enabled() ? &create_stop : nullptr;
   if (dfa.propositions().size() != propositions.size()) {
     return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
                                                    " propositions but the mission lists ", propositions.size()));
@@ -54,7 +50,6 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
                                                    " propositions but the mission lists ", propositions.size()));
   }
   std::unique_ptr<MissionPlanner> p(new MissionPlanner(scene, labeling, dfa));
-  p->create_stop_ = std::move(stop_owned);
   // An early return below hands what was built so far to options.keep_unfinished, when set (else `p` frees it).
   struct HandBack {
     std::unique_ptr<MissionPlanner>& built;
@@ -127,10 +122,11 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     }
   }
 
-  if (stop.Stopped()) return stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
+  if (create_stop.Stopped())
+    return create_stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
   const auto t_fields = std::chrono::steady_clock::now();
   if (options.precompute_fields && !p->fields_->ComputeAll(options.field_threads, stop_ptr)) {
-    return stop.ToStatus(
+    return create_stop.ToStatus(
         absl::StrCat(p->fields_->num_computed(), " of ", p->fields_->num_sources(), " distance fields"));
   }
   p->create_fields_seconds_ = Seconds(t_fields);
@@ -262,11 +258,12 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
     reached[domain.QOf(s)] = 1;
     ++stored;
   });
-  // One stored state: the heuristic's cost-to-go already proved, at the start, that no accepting state is reachable.
+  // One stored state: h_LTL (its cost-to-go tables or its label abstraction) already proved, at the start, that no
+  // accepting state is reachable.
   std::string text =
       stored <= 1 ? absl::StrCat("no path from node ", start,
                                  " satisfies the mission: from its (node, automaton state) no accepting state is "
-                                 "reachable (proven by the cost-to-go tables before any search)")
+                                 "reachable (proven by h_LTL before any search)")
                   : absl::StrCat("no path from node ", start, " satisfies the mission: all ", stored,
                                  " reachable (node, automaton state) pairs were explored");
   auto remaining = ltl::ComputeRemainingMissions(dfa_, labeling_.label_mask);
@@ -309,7 +306,9 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
 }
 
 absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const PlanOptions& options,
-                                                 const std::function<void(const PlanUpdate&)>& on_update) {
+                                                 const std::function<void(const PlanUpdate&)>& on_update,
+                                                 const Interrupt* stop) {
+  if (stop != nullptr && !stop->enabled()) stop = nullptr;
   if (start >= scene_.num_nodes()) {
     return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
   }
@@ -333,12 +332,10 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
   if (options_.floor_level && !floor_targets_.empty()) levels.push_back({"floor", {}, floor_targets_});
   ProductDomain domain(graph_, automaton_, *fields_, std::move(levels));
-  const Interrupt stop(options.cancel, options.time_limit_s, options.deadline);
-  if (stop.enabled()) domain.set_interrupt(&stop);
+  if (stop != nullptr) domain.set_interrupt(stop);
 
   const StateId start_state = domain.Encode(start, q0);
-  if (options.walk_cost_to_go &&
-      WalkPlan(domain, start_state, options.max_expansions, stop.enabled() ? &stop : nullptr, &outcome)) {
+  if (options.walk_cost_to_go && WalkPlan(domain, start_state, options.max_expansions, stop, &outcome)) {
     if (on_update) on_update(outcome.best);
     outcome.fields_seconds = fields_->compute_seconds() - fields_before;
     return outcome;
@@ -348,17 +345,17 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   so.w2 = options.w2;
   so.w1_decay = options.w1_decay;
   so.w2_decay = options.w2_decay;
-  so.time_limit_s = options.time_limit_s;
-  so.deadline = options.deadline;
-  so.cancel = options.cancel;
   so.max_expansions = options.max_expansions;
   so.anchor_heuristic = ltl_.get();
   so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
   const std::vector<QueueSpec> queues = so.queues;
   AmraStar search(domain, std::move(so));
-  auto result = search.Run(start_state, [&](const SearchSolution& s) {
-    if (on_update) on_update(MakeUpdate(domain, s, queues));
-  });
+  auto result = search.Run(
+      start_state,
+      [&](const SearchSolution& s) {
+        if (on_update) on_update(MakeUpdate(domain, s, queues));
+      },
+      stop);
   if (!result.ok()) return result.status();
   outcome.status = result->status;
   outcome.stats = result->stats;

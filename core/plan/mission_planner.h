@@ -52,14 +52,10 @@ struct MissionPlannerOptions {
   int field_threads = 2;
   // h_LTL's per-automaton-state fields (on by default; off = the paper's label abstraction alone).
   LtlHeuristicOptions ltl;
-  // Create() stops (on every field thread, within about a millisecond) when *cancel turns true or after
-  // time_limit_s (0 = none), with CancelledError / DeadlineExceededError naming how far it got.
-  const std::atomic<bool>* cancel = nullptr;
-  double time_limit_s = 0.0;
   // When set, a Create() that stops or fails once it has begun building leaves the half-built planner here
   // instead of freeing it (and joining its field threads) before it returns: a caller that holds something for
-  // the precomputation (a server's plan slot) gives that back first and destroys this after. *cancel must outlive
-  // it.
+  // the precomputation (a server's plan slot) gives that back first and destroys this after. Create()'s stop must
+  // outlive it.
   std::unique_ptr<MissionPlanner>* keep_unfinished = nullptr;
   // Distance fields shared with the other missions on the same scene (may be null; one cache per scene; it must
   // outlive the planner and be destroyed with its scene). Fields found there are shared, new ones added.
@@ -70,13 +66,7 @@ struct PlanOptions {
   PlannerConfig config = PlannerConfig::kAll;
   // The search's weight schedule (search_options.h): 10 -> 2 -> 1 by default.
   double w1 = kDefaultWeight, w2 = kDefaultWeight, w1_decay = kDefaultWeightDecay, w2_decay = kDefaultWeightDecay;
-  double time_limit_s = 0.0;  // 0 = until optimal
-  // The caller's own deadline (max = none), e.g. its client's: the search stops there by itself, TIME_LIMIT with
-  // the best path so far, as at time_limit_s.
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  // Also stops distance fields computed lazily inside the search (precompute_fields = false).
-  const std::atomic<bool>* cancel = nullptr;
-  uint64_t max_expansions = 0;
+  uint64_t max_expansions = 0;  // 0 = no cap; reached, the search ends TIME_LIMIT
   // Where h_LTL is exact from the start (its per-state tables cover every state on the way), the optimum is a walk
   // down its gradient, proven by h(start), with no search (cost_to_go_walk.h); off: always search (to measure it).
   bool walk_cost_to_go = true;
@@ -132,17 +122,24 @@ struct PreprocessStats {
 class MissionPlanner {
  public:
   // `dfa` must be over the labeling's propositions in the same order; `guide` (may be null) is keyed by room id and
-  // the DFA's state numbers. All references must outlive the planner.
+  // the DFA's state numbers. All references must outlive the planner. `stop` (may be null) ends the
+  // precomputation (on every field thread, within about a millisecond) with CancelledError /
+  // DeadlineExceededError naming how far it got; a stopped build's last field threads poll it until the
+  // half-built planner is destroyed (options.keep_unfinished), so it must outlive that.
   static absl::StatusOr<std::unique_ptr<MissionPlanner>> Create(const scene::SceneGraph& scene,
                                                                 const scene::Labeling& labeling,
                                                                 std::vector<std::string> propositions,
                                                                 const ltl::Dfa& dfa, const guide::GuideTable* guide,
-                                                                const MissionPlannerOptions& options = {});
+                                                                const MissionPlannerOptions& options = {},
+                                                                const Interrupt* stop = nullptr);
 
   // Plans from a node. Errors (absl::Status) are for bad requests; an unsolvable one is an INFEASIBLE outcome
-  // with a reason. `on_update` (may be empty) fires on every improved solution.
+  // with a reason. `on_update` (may be empty) fires on every improved solution. `stop` (may be null) is the
+  // request's one stop condition — its time limit, its caller's deadline, its cancellation — for the walk, the
+  // search (TIME_LIMIT or CANCELLED with the best path so far) and fields computed lazily inside it.
   absl::StatusOr<PlanOutcome> Plan(scene::NodeIndex start, const PlanOptions& options,
-                                   const std::function<void(const PlanUpdate&)>& on_update);
+                                   const std::function<void(const PlanUpdate&)>& on_update,
+                                   const Interrupt* stop = nullptr);
 
   PreprocessStats preprocess_stats() const;
   const ProductGraph& graph() const { return graph_; }
@@ -170,8 +167,6 @@ class MissionPlanner {
   const ltl::Dfa& dfa_;
   std::vector<std::string> propositions_;
   MissionPlannerOptions options_;
-  // Create()'s stop: threads of a stopped precomputation poll it until the planner is destroyed.
-  std::unique_ptr<Interrupt> create_stop_;
   ProductGraph graph_;
   AutomatonTable automaton_;
   std::unique_ptr<DistanceFields> fields_;

@@ -26,9 +26,6 @@ absl::Status SearchOptions::Validate(int num_levels) const {
           absl::StrCat("queues[", i, "].level = ", queues[i].level, " outside [0, ", num_levels, ")"));
     }
   }
-  if (!(time_limit_s >= 0.0)) {
-    return absl::InvalidArgumentError(absl::StrCat("time_limit_s must be >= 0, got ", time_limit_s));
-  }
   return absl::OkStatus();
 }
 

@@ -1,10 +1,8 @@
 // Typed, validated-once options of the anytime search (AMRA*): the weight schedule, the queues (one anchor plus
-// any number of inadmissible queues, each at a resolution level with a heuristic), time limit and cancellation.
+// any number of inadmissible queues, each at a resolution level with a heuristic) and an expansion cap.
 #ifndef SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
 #define SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
 
-#include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,14 +34,8 @@ struct SearchOptions {
   // Consistent heuristic of the anchor queue (level 0 actions); required.
   Heuristic* anchor_heuristic = nullptr;
   std::vector<QueueSpec> queues;
-  // 0 = no limit. Measured from the start of Run().
-  double time_limit_s = 0.0;
-  // The caller's own deadline (e.g. its client's): the search stops there as at its time limit (TIME_LIMIT), on
-  // its own clock, and a limit reached at the same poll as a raised cancel flag wins.
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  // Polled at least every millisecond of search work; true stops the search with CANCELLED.
-  const std::atomic<bool>* cancel = nullptr;
-  // 0 = no limit; a hard cap on expansions (all queues), reported as TIME_LIMIT.
+  // 0 = no limit; a hard cap on expansions (all queues), reported as TIME_LIMIT. (The time limit, the caller's
+  // deadline and its cancellation are one Interrupt, given to AmraStar::Run.)
   uint64_t max_expansions = 0;
 
   // InvalidArgument naming the field.

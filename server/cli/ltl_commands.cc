@@ -5,12 +5,14 @@
 #include <optional>
 #include <sstream>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/dfa_export.h"
 #include "core/ltl/hoa.h"
 #include "core/ltl/ltlf_to_dfa.h"
+#include "core/ltl/mission.h"
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
 #include "core/ltl/word.h"
@@ -93,30 +95,23 @@ std::optional<LtlArgs> ParseArgs(const char* command, const std::vector<std::str
 
 // Parses the formula and applies --ap-dict; prints the error and returns nullopt on failure.
 std::optional<ltl::FormulaId> LoadFormula(const char* command, const LtlArgs& args, ltl::FormulaStore& store) {
-  auto f = ltl::ParseFormula(args.syntax, args.formula, store);
-  if (!f.ok()) {
-    std::fprintf(stderr, "sgplan %s: %s\n", command, std::string(f.status().message()).c_str());
+  auto fail = [command](const absl::Status& status) {
+    std::fprintf(stderr, "sgplan %s: %s\n", command, std::string(status.message()).c_str());
     return std::nullopt;
+  };
+  ltl::AtomAliases aliases;
+  if (!args.ap_dict.empty()) {
+    std::ifstream in(args.ap_dict);
+    if (!in) return fail(absl::NotFoundError(absl::StrCat("cannot read ", args.ap_dict)));
+    std::stringstream text;
+    text << in.rdbuf();
+    absl::StatusOr<ltl::AtomAliases> parsed = ltl::ParseApDict(text.str(), args.ap_dict);
+    if (!parsed.ok()) return fail(parsed.status());
+    aliases = *std::move(parsed);
   }
-  if (args.ap_dict.empty()) return *f;
-  std::ifstream in(args.ap_dict);
-  if (!in) {
-    std::fprintf(stderr, "sgplan %s: cannot read %s\n", command, args.ap_dict.c_str());
-    return std::nullopt;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  auto aliases = ltl::ParseApDict(text.str(), args.ap_dict);
-  if (!aliases.ok()) {
-    std::fprintf(stderr, "sgplan %s: %s\n", command, std::string(aliases.status().message()).c_str());
-    return std::nullopt;
-  }
-  auto renamed = ltl::RenameAtoms(store, *f, *aliases, /*require_all=*/false);
-  if (!renamed.ok()) {
-    std::fprintf(stderr, "sgplan %s: %s\n", command, std::string(renamed.status().message()).c_str());
-    return std::nullopt;
-  }
-  return *renamed;
+  absl::StatusOr<ltl::FormulaId> formula = ltl::ParseMission(store, args.syntax, args.formula, aliases);
+  if (!formula.ok()) return fail(formula.status());
+  return *formula;
 }
 
 int RunCheck(const GlobalOptions&, const std::vector<std::string>& raw) {

@@ -16,9 +16,9 @@ sgplan_add_test(cache_fault_test integration SOURCES cache_fault_test.cc
 add_dependencies(cache_fault_test sgplan-server)
 
 # The load generator (bench/load_soak.cc) for 5 s, so that it cannot rot: no unexpected error, RSS not checked
-# (too short for a warm-up).
+# (too short for a warm-up). The server's log goes to a file so that a crash or a sanitizer report in it is printed.
 add_test(NAME sgplan_load_smoke COMMAND $<TARGET_FILE:sgplan-load> --duration 5 --streams 3 --cancel-fraction 0.2
-  --control-rate 4 --max-rss-growth-pct 1000)
+  --control-rate 4 --max-rss-growth-pct 1000 --server-log ${CMAKE_CURRENT_BINARY_DIR}/sgplan_load_smoke.server.log)
 set_tests_properties(sgplan_load_smoke PROPERTIES LABELS integration TIMEOUT 120)
 
 sgplan_add_test(llm_limits_test integration SOURCES llm_limits_test.cc LIBS sgplan_fault_support sgplan_llm_test_support)

@@ -109,13 +109,12 @@ struct Fixture {
 
   // A search without the LLM queue that starts very inflated and decays slowly, so it streams a first solution
   // long before it could prove it optimal: the point at which the stop tests cancel or run out of time.
-  SearchOptions CancellableSearch(std::atomic<bool>* cancel) const {
+  SearchOptions SlowlyDecayingSearch() const {
     SearchOptions opt;
     opt.anchor_heuristic = ltl.get();
     opt.queues = QueuesFor(PlannerConfig::kNoLlm, *domain, ltl.get(), nullptr);
     opt.w1 = 50;
     opt.w1_decay = 0.9;
-    opt.cancel = cancel;
     return opt;
   }
 };
@@ -232,13 +231,16 @@ TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
 TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution) {
   Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
-  SearchOptions opt = f.CancellableSearch(&cancel);
-  AmraStar search(*f.domain, opt);
+  const Interrupt stop(&cancel, 0);
+  AmraStar search(*f.domain, f.SlowlyDecayingSearch());
   int calls = 0;
-  auto result = search.Run(f.Start(f.scene.Node(20, 3)), [&](const SearchSolution&) {
-    ++calls;
-    cancel = true;
-  });
+  auto result = search.Run(
+      f.Start(f.scene.Node(20, 3)),
+      [&](const SearchSolution&) {
+        ++calls;
+        cancel = true;
+      },
+      &stop);
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->status, SearchStatus::kCancelled);
   EXPECT_TRUE(result->has_solution);
@@ -250,15 +252,18 @@ TEST(AmraStarSyntheticTest, ADeadlineStopsTheSearchByItselfEvenWhenTheCancelFlag
   // the best solution so far, although the cancellation the same deadline raises elsewhere arrived with it.
   Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
-  SearchOptions opt = f.CancellableSearch(&cancel);
-  opt.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  AmraStar search(*f.domain, opt);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  const Interrupt stop(&cancel, 0, deadline);
+  AmraStar search(*f.domain, f.SlowlyDecayingSearch());
   std::vector<double> streamed;
-  auto result = search.Run(f.Start(f.scene.Node(20, 3)), [&](const SearchSolution& s) {
-    streamed.push_back(s.cost);
-    std::this_thread::sleep_until(opt.deadline + std::chrono::milliseconds(1));
-    cancel = true;
-  });
+  auto result = search.Run(
+      f.Start(f.scene.Node(20, 3)),
+      [&](const SearchSolution& s) {
+        streamed.push_back(s.cost);
+        std::this_thread::sleep_until(deadline + std::chrono::milliseconds(1));
+        cancel = true;
+      },
+      &stop);
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->status, SearchStatus::kTimeLimit);
   ASSERT_TRUE(result->has_solution);

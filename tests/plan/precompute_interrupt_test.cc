@@ -53,21 +53,21 @@ const Problem& GetProblem() {
   return *problem;
 }
 
-absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerOptions& options) {
+absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerOptions& options,
+                                                           const Interrupt* stop = nullptr) {
   const Problem& p = GetProblem();
-  return MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options);
+  return MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options, stop);
 }
 
-// Create() with `cancel` raised 5 ms in, while the fields are being built. Leaves `o` polling `cancel`, so a
-// later Create() with the same options watches the same flag.
-absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateCancelledMidway(MissionPlannerOptions& o,
-                                                                      std::atomic<bool>& cancel) {
-  o.cancel = &cancel;
+// Create() stopped by `stop`, whose flag `cancel` is raised 5 ms in, while the fields are being built.
+absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateCancelledMidway(const MissionPlannerOptions& o,
+                                                                      std::atomic<bool>& cancel,
+                                                                      const Interrupt& stop) {
   std::thread canceller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     cancel.store(true);
   });
-  auto planner = CreateWith(o);
+  auto planner = CreateWith(o, &stop);
   canceller.join();
   return planner;
 }
@@ -76,9 +76,8 @@ scene::NodeIndex Start() { return static_cast<scene::NodeIndex>(GetProblem().sce
 
 TEST(PrecomputeInterrupt, CancelledBeforeCreate) {
   std::atomic<bool> cancel{true};
-  MissionPlannerOptions o;
-  o.cancel = &cancel;
-  auto planner = CreateWith(o);
+  const Interrupt stop(&cancel, 0);
+  auto planner = CreateWith(MissionPlannerOptions{}, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
   EXPECT_NE(planner.status().message().find("cancelled after 0 of"), std::string::npos) << planner.status();
   EXPECT_NE(planner.status().message().find("distance fields"), std::string::npos) << planner.status();
@@ -92,13 +91,15 @@ TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) 
     MissionPlannerOptions o;
     o.field_threads = threads;
     o.ltl.threads = threads;
-    auto planner = CreateCancelledMidway(o, cancel);
+    const Interrupt stop(&cancel, 0);
+    auto planner = CreateCancelledMidway(o, cancel, stop);
     ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
     EXPECT_NE(planner.status().message().find("mission precomputation cancelled after "), std::string::npos)
         << planner.status();
 
     cancel.store(false);
-    auto again = CreateWith(o);
+    const Interrupt again_stop(&cancel, 0);  // the same flag, lowered: a new stop condition that has not fired
+    auto again = CreateWith(o, &again_stop);
     ASSERT_TRUE(again.ok()) << again.status();
     PlanOptions po;
     auto outcome = (*again)->Plan(Start(), po, nullptr);
@@ -113,12 +114,13 @@ TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) 
 TEST(PrecomputeInterrupt, CancelledCreateHandsItsHalfBuiltPlannerToTheCallerWhenAsked) {
   for (int threads : {1, 2}) {
     SCOPED_TRACE(absl::StrCat(threads, " field threads"));
-    std::atomic<bool> cancel{false};  // outlives `unfinished`: its field threads may still poll it
+    std::atomic<bool> cancel{false};  // with `stop`, outlives `unfinished`: its field threads may still poll it
+    const Interrupt stop(&cancel, 0);
     std::unique_ptr<MissionPlanner> unfinished;
     MissionPlannerOptions o;
     o.field_threads = threads;
     o.keep_unfinished = &unfinished;
-    auto planner = CreateCancelledMidway(o, cancel);
+    auto planner = CreateCancelledMidway(o, cancel, stop);
     ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
     ASSERT_NE(unfinished, nullptr) << "the stopped precomputation was freed inside Create()";
     unfinished.reset();  // joins whatever field thread is still finishing, then frees
@@ -134,9 +136,8 @@ TEST(PrecomputeInterrupt, CancelledCreateHandsItsHalfBuiltPlannerToTheCallerWhen
 }
 
 TEST(PrecomputeInterrupt, TinyTimeLimitIsDeadlineExceeded) {
-  MissionPlannerOptions o;
-  o.time_limit_s = 1e-6;
-  auto planner = CreateWith(o);
+  const Interrupt stop(nullptr, 1e-6);
+  auto planner = CreateWith(MissionPlannerOptions{}, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
   EXPECT_NE(planner.status().message().find("time limit after"), std::string::npos) << planner.status();
 }
@@ -145,17 +146,9 @@ TEST(PrecomputeInterrupt, TimeLimitDuringHltlFields) {
   // Fields are lazy here, so the deadline falls in h_LTL's proposition fields or its per-state fields.
   MissionPlannerOptions o;
   o.precompute_fields = false;
-  o.time_limit_s = 0.003;
-  auto planner = CreateWith(o);
+  const Interrupt stop(nullptr, 0.003);
+  auto planner = CreateWith(o, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
-}
-
-TEST(PrecomputeInterrupt, NegativeTimeLimitIsRefused) {
-  MissionPlannerOptions o;
-  o.time_limit_s = -1.0;
-  auto planner = CreateWith(o);
-  ASSERT_EQ(planner.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(planner.status().message().find("time_limit_s"), std::string::npos) << planner.status();
 }
 
 TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
@@ -166,9 +159,8 @@ TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
   const size_t before = (*planner)->preprocess_stats().fields_computed;
 
   std::atomic<bool> cancel{true};
-  PlanOptions po;
-  po.cancel = &cancel;
-  auto cancelled = (*planner)->Plan(Start(), po, nullptr);
+  const Interrupt stop(&cancel, 0);
+  auto cancelled = (*planner)->Plan(Start(), PlanOptions{}, nullptr, &stop);
   ASSERT_TRUE(cancelled.ok()) << cancelled.status();
   EXPECT_EQ(cancelled->status, SearchStatus::kCancelled);
   // No jump field was finished (or kept half-done) under the raised flag.
