@@ -2,6 +2,12 @@
 # The service benches start servers and drive them with tests/support's libraries, so bench/ is configured only
 # with the test tree (the top-level CMakeLists.txt adds it after tests/).
 
+# The benches' flags: sgplan::cli::ParseArgs with typed, range-checked values (sgplan-load, below the benchmarks,
+# reads its flags with it too).
+add_library(sgplan_bench_flags STATIC support/flag_values.cc)
+target_include_directories(sgplan_bench_flags PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_bench_flags PUBLIC sgplan::cli_args absl::strings)
+
 if(SGPLAN_BENCHMARKS)
   # What the service benches share: the paper-scene requests and the p50 / p99 figures they print.
   add_library(sgplan_bench_support STATIC support/paper_requests.cc support/percentiles.cc)
@@ -29,35 +35,36 @@ if(SGPLAN_BENCHMARKS)
   # Deployment: the latency a gRPC load-balancer hop adds (run against scripts/cluster-up.sh).
   add_executable(grpc_hop_bench grpc_hop_bench.cc)
   target_include_directories(grpc_hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(grpc_hop_bench PRIVATE sgplan::proto gRPC::grpc++)
+  target_link_libraries(grpc_hop_bench PRIVATE sgplan_bench_flags sgplan::proto gRPC::grpc++)
   # Deployment: the whole workflow through nginx with the shared registry — cold vs warm replicas, a killed
   # replica, a restarted Redis (starts the loopback cluster itself).
   add_executable(sgplan-cluster-bench cluster_workflow_bench.cc)
   target_include_directories(sgplan-cluster-bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sgplan-cluster-bench PRIVATE sgplan_deploy_test_support sgplan_bench_support sgplan::scene
-    sgplan::proto gRPC::grpc++ absl::strings)
+  target_link_libraries(sgplan-cluster-bench PRIVATE sgplan_deploy_test_support sgplan_bench_support sgplan_bench_flags
+    sgplan::scene sgplan::proto gRPC::grpc++ absl::strings)
   set_target_properties(sgplan-cluster-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   add_dependencies(sgplan-cluster-bench sgplan-server sgplan)
   # Planner: paper scenes and generated buildings against the plain-Dijkstra oracle (docs/benchmarks.md, planner).
   add_executable(sgplan-bench sgplan_bench.cc)
   target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-bench PRIVATE sgplan::plan sgplan::scene sgplan::ltl absl::strings)
+  target_link_libraries(sgplan-bench PRIVATE sgplan_bench_flags sgplan::plan sgplan::scene sgplan::ltl absl::strings)
   set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
   # Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
   add_executable(sgplan-stream-bench stream_bench.cc)
   target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-stream-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server sgplan_bench_support sgplan_process_support)
+  target_link_libraries(sgplan-stream-bench PRIVATE sgplan::server sgplan_bench_support sgplan_bench_flags
+    sgplan_process_support)
   add_dependencies(sgplan-stream-bench sgplan-server)
 
   # Service: how fast a cancelled / expired plan gives back its slot and memory (starts sgplan-server itself).
   add_executable(sgplan-cancel-bench cancel_bench.cc)
   target_include_directories(sgplan-cancel-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-cancel-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-cancel-bench PRIVATE sgplan_bench_support sgplan_process_support sgplan::proto sgplan::plan sgplan::scene gRPC::grpc++
-    absl::strings)
+  target_link_libraries(sgplan-cancel-bench PRIVATE sgplan_bench_support sgplan_bench_flags sgplan_process_support
+    sgplan::proto sgplan::plan sgplan::scene gRPC::grpc++ absl::strings)
   set_target_properties(sgplan-cancel-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   add_dependencies(sgplan-cancel-bench sgplan-server)
 endif()
@@ -66,5 +73,5 @@ endif()
 # latency percentiles, errors by code and the server's RSS growth (docs/benchmarks.md, "Load and soak").
 add_executable(sgplan-load load_soak.cc)
 target_include_directories(sgplan-load PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan-load PRIVATE sgplan_service_client_support sgplan_process_support)
+target_link_libraries(sgplan-load PRIVATE sgplan_service_client_support sgplan_process_support sgplan_bench_flags)
 add_dependencies(sgplan-load sgplan-server)

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -28,6 +29,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "bench/support/flag_values.h"
 #include "bench/support/paper_requests.h"
 #include "bench/support/percentiles.h"
 #include "core/scene/generator.h"
@@ -373,42 +375,33 @@ bool PaperWorkload(const Options& o, Workload* out) {
   return true;
 }
 
+// The flags into `o`. False on an unknown flag, a missing value or a value out of range (main prints the usage).
+bool ParseOptions(int argc, char** argv, Options* o) {
+  const std::optional<sgplan::bench::FlagValues> flags = sgplan::bench::FlagValues::Parse(
+      "sgplan-cancel-bench", argc, argv,
+      {"server-bin", "rounds", "nodes", "objects", "seed", "paper", "mission", "start", "shared"}, {"help"});
+  if (!flags || flags->Has("help")) return false;
+  flags->GetString("server-bin", &o->server_bin);
+  flags->GetString("paper", &o->paper);
+  flags->GetString("shared", &o->shared);
+  auto positive = [](int n) { return n > 0; };
+  return flags->GetInt("rounds", &o->rounds, "an integer > 0", positive) &&
+         flags->GetInt("nodes", &o->nodes, "an integer > 0", positive) &&
+         flags->GetInt("objects", &o->objects, "an integer in [1, 16]", [](int n) { return n > 0 && n <= 16; }) &&
+         flags->GetInt("seed", &o->seed, "an integer > 0", positive) &&
+         flags->GetInt("mission", &o->mission, "an integer > 0", positive) &&
+         flags->GetInt("start", &o->start, "an integer >= 0", [](int n) { return n >= 0; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    const bool has_value = i + 1 < argc;
-    auto int_flag = [&](int* out) { return has_value && absl::SimpleAtoi(argv[++i], out) && *out > 0; };
-    bool ok = true;
-    if (flag == "--server-bin" && has_value) {
-      o.server_bin = argv[++i];
-    } else if (flag == "--rounds") {
-      ok = int_flag(&o.rounds);
-    } else if (flag == "--nodes") {
-      ok = int_flag(&o.nodes);
-    } else if (flag == "--objects") {
-      ok = int_flag(&o.objects) && o.objects <= 16;
-    } else if (flag == "--seed") {
-      ok = int_flag(&o.seed);
-    } else if (flag == "--paper" && has_value) {
-      o.paper = argv[++i];
-    } else if (flag == "--mission") {
-      ok = int_flag(&o.mission);
-    } else if (flag == "--start") {
-      ok = has_value && absl::SimpleAtoi(argv[++i], &o.start) && o.start >= 0;
-    } else if (flag == "--shared" && has_value) {
-      o.shared = argv[++i];
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr,
-                   "usage: sgplan-cancel-bench [--rounds N] [--nodes N] [--objects N<=16] [--seed N] "
-                   "[--server-bin PATH] [--paper SCENE [--mission N] [--start N] [--shared DIR]]\n");
-      return 2;
-    }
+  if (!ParseOptions(argc, argv, &o)) {
+    std::fprintf(stderr,
+                 "usage: sgplan-cancel-bench [--rounds N] [--nodes N] [--objects N<=16] [--seed N] "
+                 "[--server-bin PATH] [--paper SCENE [--mission N] [--start N] [--shared DIR]]\n");
+    return 2;
   }
   if (o.server_bin.empty()) {
     o.server_bin = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();

@@ -14,14 +14,15 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "bench/support/flag_values.h"
 #include "bench/support/percentiles.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
@@ -114,6 +115,75 @@ void PlanThroughBalancer(const std::string& label, const std::string& lb, const 
   std::printf("\n");
 }
 
+// Which replicas answered the one LoadScene and the one CompileMission through nginx.
+struct Setup {
+  std::string loader, compiler;
+};
+
+// The building loaded and a mission over two of its rooms compiled through nginx, each call timed.
+bool LoadAndCompile(v1::ScenePlanner::Stub& stub, const scene::SceneGraph& building, Setup* setup) {
+  v1::LoadSceneRequest load;
+  load.set_scene_id("bench");
+  scene::ToProto(building, load.mutable_scene());
+  Clock::time_point start = Clock::now();
+  grpc::ClientContext load_context;
+  v1::SceneInfo info;
+  grpc::Status status = stub.LoadScene(&load_context, load, &info);
+  if (!status.ok()) return std::fprintf(stderr, "LoadScene: %s\n", status.error_message().c_str()), false;
+  setup->loader = AnsweredBy(load_context);
+  std::printf("LoadScene through nginx                 %8.1f ms (answered by %s)\n", MsSince(start),
+              setup->loader.c_str());
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("bench");
+  compile.set_mission_id("m");
+  compile.set_formula(absl::StrCat("F(enter(room_", building.entity(building.rooms()[1]).id, ") & F enter(room_",
+                                   building.entity(building.rooms().back()).id, "))"));
+  start = Clock::now();
+  grpc::ClientContext compile_context;
+  v1::Mission mission;
+  status = stub.CompileMission(&compile_context, compile, &mission);
+  if (!status.ok()) return std::fprintf(stderr, "CompileMission: %s\n", status.error_message().c_str()), false;
+  setup->compiler = AnsweredBy(compile_context);
+  std::printf("CompileMission through nginx            %8.1f ms (answered by %s)\n", MsSince(start),
+              setup->compiler.c_str());
+  return true;
+}
+
+// The first plan on each replica, called directly, against the median of kWarmPlans more. Sets *optimum to the
+// first plan's cost; false when a replica fails or finds another optimum.
+bool ColdAndWarmPlans(const testing::LoopbackCluster& cluster, int replicas, const Setup& setup,
+                      const v1::PlanRequest& request, double* optimum) {
+  std::printf(
+      "first plan on each replica (it rebuilds what it lacks from the registry, then precomputes) and the\n"
+      "median of %d more (warm), called directly:\n",
+      kWarmPlans);
+  for (int i = 1; i <= replicas; ++i) {
+    auto direct = v1::ScenePlanner::NewStub(ChannelTo(cluster.replica_address(i)));
+    const PlanResult cold = PlanOnce(*direct, request);
+    std::vector<double> warm_ms;
+    bool same = cold.status.ok() && (*optimum < 0 || cold.cost == *optimum);
+    if (*optimum < 0) *optimum = cold.cost;
+    for (int k = 0; k < kWarmPlans; ++k) {
+      const PlanResult warm = PlanOnce(*direct, request);
+      same = same && warm.status.ok() && warm.cost == *optimum;
+      warm_ms.push_back(warm.ms);
+    }
+    if (!same) {
+      std::fprintf(stderr, "replica %d: %s\n", i, cold.status.error_message().c_str());
+      return false;
+    }
+    const std::string address = cluster.replica_address(i);
+    const std::string role = address == setup.loader && address == setup.compiler ? "loaded+compiled"
+                             : address == setup.loader                            ? "loaded"
+                             : address == setup.compiler                          ? "compiled"
+                                                                                  : "neither";
+    const double warm = bench::Median(warm_ms);
+    std::printf("  replica %d (%-15s)  first %8.1f ms  warm %7.1f ms  ratio %5.1f  optimum same\n", i, role.c_str(),
+                cold.ms, warm, cold.ms / warm);
+  }
+  return true;
+}
+
 int Run(int replicas, int nodes, int plans, int clients) {
   testing::LoopbackCluster cluster;
   if (!cluster.Start(replicas)) {
@@ -123,72 +193,25 @@ int Run(int replicas, int nodes, int plans, int clients) {
   absl::StatusOr<scene::SceneGraph> building =
       scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(nodes, 2, /*seed=*/21));
   if (!building.ok()) return 1;
-  v1::LoadSceneRequest load;
-  load.set_scene_id("bench");
-  scene::ToProto(*building, load.mutable_scene());
   const std::string lb = cluster.load_balancer();
   auto stub = v1::ScenePlanner::NewStub(ChannelTo(lb));
   std::printf("cluster: %d replicas behind nginx, shared registry on %s; scene %zu nodes (inline)\n", replicas,
               cluster.Get("SGPLAN_CLUSTER_REDIS_URL").c_str(), building->num_nodes());
-
-  Clock::time_point start = Clock::now();
-  grpc::ClientContext load_context;
-  v1::SceneInfo info;
-  grpc::Status status = stub->LoadScene(&load_context, load, &info);
-  if (!status.ok()) return std::fprintf(stderr, "LoadScene: %s\n", status.error_message().c_str()), 1;
-  const std::string loader = AnsweredBy(load_context);
-  std::printf("LoadScene through nginx                 %8.1f ms (answered by %s)\n", MsSince(start), loader.c_str());
-  v1::CompileMissionRequest compile;
-  compile.set_scene_id("bench");
-  compile.set_mission_id("m");
-  compile.set_formula(absl::StrCat("F(enter(room_", building->entity(building->rooms()[1]).id, ") & F enter(room_",
-                                   building->entity(building->rooms().back()).id, "))"));
-  start = Clock::now();
-  grpc::ClientContext compile_context;
-  v1::Mission mission;
-  status = stub->CompileMission(&compile_context, compile, &mission);
-  if (!status.ok()) return std::fprintf(stderr, "CompileMission: %s\n", status.error_message().c_str()), 1;
-  const std::string compiler = AnsweredBy(compile_context);
-  std::printf("CompileMission through nginx            %8.1f ms (answered by %s)\n", MsSince(start), compiler.c_str());
+  Setup setup;
+  if (!LoadAndCompile(*stub, *building, &setup)) return 1;
 
   v1::PlanRequest request;
   request.set_scene_id("bench");
   request.set_mission_id("m");
   request.set_start_node(0);
   double optimum = -1;
-  std::printf(
-      "first plan on each replica (it rebuilds what it lacks from the registry, then precomputes) and the\n"
-      "median of %d more (warm), called directly:\n",
-      kWarmPlans);
-  for (int i = 1; i <= replicas; ++i) {
-    auto direct = v1::ScenePlanner::NewStub(ChannelTo(cluster.replica_address(i)));
-    const PlanResult cold = PlanOnce(*direct, request);
-    std::vector<double> warm_ms;
-    bool same = cold.status.ok() && (optimum < 0 || cold.cost == optimum);
-    if (optimum < 0) optimum = cold.cost;
-    for (int k = 0; k < kWarmPlans; ++k) {
-      const PlanResult warm = PlanOnce(*direct, request);
-      same = same && warm.status.ok() && warm.cost == optimum;
-      warm_ms.push_back(warm.ms);
-    }
-    if (!same) {
-      std::fprintf(stderr, "replica %d: %s\n", i, cold.status.error_message().c_str());
-      return 1;
-    }
-    const std::string address = cluster.replica_address(i);
-    const std::string role = address == loader && address == compiler ? "loaded+compiled"
-                             : address == loader                      ? "loaded"
-                             : address == compiler                    ? "compiled"
-                                                                      : "neither";
-    const double warm = bench::Median(warm_ms);
-    std::printf("  replica %d (%-15s)  first %8.1f ms  warm %7.1f ms  ratio %5.1f  optimum same\n", i, role.c_str(),
-                cold.ms, warm, cold.ms / warm);
-  }
+  if (!ColdAndWarmPlans(cluster, replicas, setup, request, &optimum)) return 1;
   PlanThroughBalancer("through nginx", lb, request, plans, clients, optimum);
 
+  // The replica that served LoadScene killed, then Redis restarted: the same plans through nginx after each.
   int loader_number = 0;
   for (int i = 1; i <= replicas; ++i) {
-    if (cluster.replica_address(i) == loader) loader_number = i;
+    if (cluster.replica_address(i) == setup.loader) loader_number = i;
   }
   if (loader_number > 0) {
     kill(cluster.replica_pid(loader_number), SIGKILL);
@@ -206,17 +229,15 @@ int Run(int replicas, int nodes, int plans, int clients) {
 
 int main(int argc, char** argv) {
   int replicas = 3, nodes = 20000, plans = 100, clients = 10;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    int* target = flag == "--replicas"  ? &replicas
-                  : flag == "--nodes"   ? &nodes
-                  : flag == "--plans"   ? &plans
-                  : flag == "--clients" ? &clients
-                                        : nullptr;
-    if (target == nullptr || !absl::SimpleAtoi(argv[i + 1], target) || *target <= 0) {
-      std::fprintf(stderr, "usage: %s [--replicas N] [--nodes N] [--plans P] [--clients C]\n", argv[0]);
-      return 2;
-    }
+  const std::optional<sgplan::bench::FlagValues> flags = sgplan::bench::FlagValues::Parse(
+      "sgplan-cluster-bench", argc, argv, {"replicas", "nodes", "plans", "clients"}, {"help"});
+  auto positive = [](int n) { return n > 0; };
+  if (!flags || flags->Has("help") || !flags->GetInt("replicas", &replicas, "an integer > 0", positive) ||
+      !flags->GetInt("nodes", &nodes, "an integer > 0", positive) ||
+      !flags->GetInt("plans", &plans, "an integer > 0", positive) ||
+      !flags->GetInt("clients", &clients, "an integer > 0", positive)) {
+    std::fprintf(stderr, "usage: %s [--replicas N] [--nodes N] [--plans P] [--clients C]\n", argv[0]);
+    return 2;
   }
   return sgplan::Run(replicas, nodes, plans, clients);
 }

@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
+#include "bench/support/flag_values.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace {
@@ -54,19 +55,14 @@ bool Measure(const std::string& target, int calls) {
 
 int main(int argc, char** argv) {
   int calls = 2000;
-  std::vector<std::string> targets;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--calls" && i + 1 < argc) {
-      calls = std::atoi(argv[++i]);
-    } else {
-      targets.push_back(arg);
-    }
-  }
-  if (targets.empty() || calls <= 0) {
+  const std::optional<sgplan::bench::FlagValues> flags =
+      sgplan::bench::FlagValues::Parse("grpc_hop_bench", argc, argv, {"calls"}, {"help"}, /*positionals=*/true);
+  if (!flags || flags->Has("help") || !flags->GetInt("calls", &calls, "an integer > 0", [](int n) { return n > 0; }) ||
+      flags->positionals().empty()) {
     std::fprintf(stderr, "usage: grpc_hop_bench [--calls N] TARGET...\n");
     return 2;
   }
+  const std::vector<std::string>& targets = flags->positionals();
   bool ok = true;
   for (const std::string& target : targets) ok = Measure(target, calls) && ok;
   return ok ? 0 : 1;

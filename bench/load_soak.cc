@@ -25,10 +25,12 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
+#include "bench/support/flag_values.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 #include "tests/support/loopback_port.h"
 #include "tests/support/service_client.h"
@@ -74,57 +76,29 @@ void Usage() {
 }
 
 bool ParseOptions(int argc, char** argv, Options* o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help") return false;
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "sgplan-load: %s needs a value\n", flag.c_str());
-      return false;
-    }
-    const std::string value = argv[++i];
-    char* end = nullptr;
-    const double number = std::strtod(value.c_str(), &end);
-    const bool numeric = end != value.c_str() && *end == '\0';
-    if (flag == "--server") {
-      o->server = value;
-      continue;
-    }
-    if (flag == "--server-binary") {
-      o->server_binary = value;
-      continue;
-    }
-    if (flag == "--server-log") {
-      o->server_log = value;
-      continue;
-    }
-    if (!numeric) {
-      std::fprintf(stderr, "sgplan-load: %s: '%s' is not a number\n", flag.c_str(), value.c_str());
-      return false;
-    }
-    if (flag == "--server-pid") {
-      o->server_pid = static_cast<pid_t>(number);
-    } else if (flag == "--duration") {
-      o->duration_s = number;
-    } else if (flag == "--streams") {
-      o->streams = static_cast<int>(number);
-    } else if (flag == "--cancel-fraction") {
-      o->cancel_fraction = number;
-    } else if (flag == "--control-rate") {
-      o->control_rate = number;
-    } else if (flag == "--max-plans") {
-      o->max_plans = static_cast<int>(number);
-    } else if (flag == "--max-queued-plans") {
-      o->max_queued_plans = static_cast<int>(number);
-    } else if (flag == "--warmup-fraction") {
-      o->warmup_fraction = number;
-    } else if (flag == "--max-rss-growth-pct") {
-      o->max_rss_growth_pct = number;
-    } else if (flag == "--seed") {
-      o->seed = static_cast<uint64_t>(number);
-    } else {
-      std::fprintf(stderr, "sgplan-load: unknown flag %s\n", flag.c_str());
-      return false;
-    }
+  const std::optional<sgplan::bench::FlagValues> flags = sgplan::bench::FlagValues::Parse(
+      "sgplan-load", argc, argv,
+      {"server", "server-binary", "server-log", "server-pid", "duration", "streams", "cancel-fraction", "control-rate",
+       "max-plans", "max-queued-plans", "warmup-fraction", "max-rss-growth-pct", "seed"},
+      {"help"});
+  if (!flags || flags->Has("help")) return false;
+  flags->GetString("server", &o->server);
+  flags->GetString("server-binary", &o->server_binary);
+  flags->GetString("server-log", &o->server_log);
+  // Every other flag is a number; the integer ones take its integer part.
+  auto number = [&](const char* name, auto* out) {
+    double value = 0;
+    if (!flags->Has(name)) return true;
+    if (!flags->GetDouble(name, &value)) return false;
+    *out = static_cast<std::remove_pointer_t<decltype(out)>>(value);
+    return true;
+  };
+  if (!number("server-pid", &o->server_pid) || !number("duration", &o->duration_s) || !number("streams", &o->streams) ||
+      !number("cancel-fraction", &o->cancel_fraction) || !number("control-rate", &o->control_rate) ||
+      !number("max-plans", &o->max_plans) || !number("max-queued-plans", &o->max_queued_plans) ||
+      !number("warmup-fraction", &o->warmup_fraction) || !number("max-rss-growth-pct", &o->max_rss_growth_pct) ||
+      !number("seed", &o->seed)) {
+    return false;
   }
   if (!(o->duration_s > 0) || o->streams < 1 || o->cancel_fraction < 0 || o->cancel_fraction > 1 ||
       o->control_rate < 0 || o->warmup_fraction <= 0 || o->warmup_fraction >= 1) {
@@ -333,54 +307,44 @@ void PrintLogTail(const std::string& log, size_t max_lines) {
   for (const std::string& line : tail) std::printf("  %s\n", line.c_str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options options;
-  if (!ParseOptions(argc, argv, &options)) {
-    Usage();
-    return 2;
+// Starts this run's own server (--server-binary, or sgplan-server next to this program) on a free loopback port,
+// with --max-plans / --max-queued-plans when given. False, with the reason on stderr, when it does not come up.
+bool StartOwnServer(const Options& options, std::string* address, pid_t* pid) {
+  std::string binary = options.server_binary;
+  if (binary.empty()) {
+    binary = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();
   }
-  bool own = false;
-  std::string address = options.server;
-  pid_t pid = options.server_pid;
-  if (address.empty()) {
-    std::string binary = options.server_binary;
-    if (binary.empty()) {
-      binary = (std::filesystem::canonical("/proc/self/exe").parent_path() / "sgplan-server").string();
-    }
-    address = "127.0.0.1:" + std::to_string(sgplan::testing::FreeLoopbackPort());
-    std::vector<std::string> args = {"--listen", address};
-    if (options.max_plans > 0) args.insert(args.end(), {"--max-plans", std::to_string(options.max_plans)});
-    if (options.max_queued_plans >= 0) {
-      args.insert(args.end(), {"--max-queued-plans", std::to_string(options.max_queued_plans)});
-    }
-    pid = StartServer(binary, args, options.server_log, address);
-    if (pid <= 0) {
-      std::fprintf(stderr, "sgplan-load: %s did not start on %s (log: %s)\n", binary.c_str(), address.c_str(),
-                   options.server_log.c_str());
-      return 1;
-    }
-    own = true;
+  *address = "127.0.0.1:" + std::to_string(sgplan::testing::FreeLoopbackPort());
+  std::vector<std::string> args = {"--listen", *address};
+  if (options.max_plans > 0) args.insert(args.end(), {"--max-plans", std::to_string(options.max_plans)});
+  if (options.max_queued_plans >= 0) {
+    args.insert(args.end(), {"--max-queued-plans", std::to_string(options.max_queued_plans)});
   }
+  *pid = StartServer(binary, args, options.server_log, *address);
+  if (*pid <= 0) {
+    std::fprintf(stderr, "sgplan-load: %s did not start on %s (log: %s)\n", binary.c_str(), address->c_str(),
+                 options.server_log.c_str());
+    return false;
+  }
+  return true;
+}
 
-  const v1::SceneGraph demo = sgplan::testing::DemoSceneMessage();
-  auto stub = sgplan::testing::NewPlannerStub(address);
-  if (!Check("LoadScene demo", Load(*stub, demo, "demo"))) return 1;
+// The demo scene and the missions the workers plan (ids "m0", "m1", ...).
+bool LoadDemo(v1::ScenePlanner::Stub& stub, const v1::SceneGraph& demo) {
+  if (!Check("LoadScene demo", Load(stub, demo, "demo"))) return false;
   for (size_t i = 0; i < kMissions.size(); ++i) {
-    if (!Check("CompileMission " + kMissions[i], Compile(*stub, "demo", kMissions[i], "m" + std::to_string(i)))) {
-      return 1;
+    if (!Check("CompileMission " + kMissions[i], Compile(stub, "demo", kMissions[i], "m" + std::to_string(i)))) {
+      return false;
     }
   }
+  return true;
+}
 
-  std::printf("sgplan-load: %.0f s, %d streams, cancel %.0f %%, control %.1f/s, server %s%s\n", options.duration_s,
-              options.streams, options.cancel_fraction * 100, options.control_rate, address.c_str(),
-              own ? " (started here)" : "");
-  std::fflush(stdout);
-
-  Results results;
+// The load itself: the workers for --duration seconds, the server's RSS (when `pid` is known) sampled every
+// second into `rss` as (seconds, KiB), and once more at the end. Returns the elapsed seconds.
+double RunLoad(const std::string& address, const Options& options, const v1::SceneGraph& demo, pid_t pid,
+               Results& results, std::vector<std::pair<double, long>>& rss) {
   std::atomic<bool> stop{false};
-  std::vector<std::pair<double, long>> rss;  // (seconds, KiB)
   const auto start = Clock::now();
   std::vector<std::thread> threads;
   for (int i = 0; i < options.streams; ++i) {
@@ -400,12 +364,15 @@ int main(int argc, char** argv) {
   for (std::thread& t : threads) t.join();
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   if (pid > 0) rss.push_back({elapsed, RssKib(pid)});
+  return elapsed;
+}
 
-  // A last check that the server is sane after the run: nothing left running.
+// A last check that the server is sane after the run: nothing left running. Returns its last stats.
+v1::ServerStats WaitUntilIdle(v1::ScenePlanner::Stub& stub, Results& results) {
   v1::ServerStats stats;
   for (int i = 0; i < 100; ++i) {
     auto context = sgplan::testing::ContextWithTimeout(std::chrono::seconds(10));
-    const grpc::Status status = stub->GetStats(context.get(), {}, &stats);
+    const grpc::Status status = stub.GetStats(context.get(), {}, &stats);
     if (!status.ok()) {
       results.Unexpected("GetStats", status);
       break;
@@ -416,7 +383,12 @@ int main(int argc, char** argv) {
   if (stats.plans_running() != 0 || stats.plans_queued() != 0) {
     results.unexpected["plans still running/queued 5 s after the run"]++;
   }
+  return stats;
+}
 
+// Plans, throughput, latencies, control calls, the server's own counters and the unexpected errors. Returns the
+// number of unexpected errors.
+long PrintResults(const Results& results, const v1::ServerStats& stats, double elapsed) {
   std::printf("plans: %ld started, %ld optimal, %ld cancelled (expected), %ld RESOURCE_EXHAUSTED (expected)\n",
               results.plans_started, results.plans_optimal, results.plans_cancelled, results.plans_rejected);
   std::printf("throughput: %.1f optimal plans/s, %.1f streams started/s over %.1f s\n",
@@ -438,39 +410,76 @@ int main(int argc, char** argv) {
     unexpected += count;
   }
   if (unexpected == 0) std::printf("unexpected errors: 0\n");
+  return unexpected;
+}
 
-  bool rss_ok = true;
-  if (!rss.empty() && rss.front().second > 0) {
-    long at_warmup = rss.back().second, peak = 0;
-    for (const auto& [t, kib] : rss) {
-      peak = std::max(peak, kib);
-    }
-    for (const auto& [t, kib] : rss) {
-      if (t >= options.warmup_fraction * elapsed) {
-        at_warmup = kib;
-        break;
-      }
-    }
-    const double growth = 100.0 * static_cast<double>(rss.back().second - at_warmup) / static_cast<double>(at_warmup);
-    std::printf("server RSS (%zu samples, 1/s): start %.1f MiB, at %.0f %% %.1f MiB, end %.1f MiB, peak %.1f MiB\n",
-                rss.size(), rss.front().second / 1024.0, options.warmup_fraction * 100, at_warmup / 1024.0,
-                rss.back().second / 1024.0, peak / 1024.0);
-    std::printf("RSS growth after warm-up: %+.1f %% (limit %.0f %%)\n", growth, options.max_rss_growth_pct);
-    rss_ok = growth <= options.max_rss_growth_pct;
-  } else {
+// The server's RSS at start, after warm-up, at the end and at its peak. False when it grew beyond
+// --max-rss-growth-pct after warm-up.
+bool ReportRss(const std::vector<std::pair<double, long>>& rss, const Options& options, double elapsed) {
+  if (rss.empty() || rss.front().second <= 0) {
     std::printf("server RSS: not sampled (no --server-pid)\n");
+    return true;
   }
-  if (own) {
-    // A graceful stop, as an operator's SIGTERM: it must exit 0 after this much load.
-    kill(pid, SIGTERM);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::printf("UNEXPECTED server exit after SIGTERM: %s\n", DescribeExit(status).c_str());
-      PrintLogTail(options.server_log, 120);
-      unexpected++;
+  long at_warmup = rss.back().second, peak = 0;
+  for (const auto& [t, kib] : rss) {
+    peak = std::max(peak, kib);
+  }
+  for (const auto& [t, kib] : rss) {
+    if (t >= options.warmup_fraction * elapsed) {
+      at_warmup = kib;
+      break;
     }
   }
+  const double growth = 100.0 * static_cast<double>(rss.back().second - at_warmup) / static_cast<double>(at_warmup);
+  std::printf("server RSS (%zu samples, 1/s): start %.1f MiB, at %.0f %% %.1f MiB, end %.1f MiB, peak %.1f MiB\n",
+              rss.size(), rss.front().second / 1024.0, options.warmup_fraction * 100, at_warmup / 1024.0,
+              rss.back().second / 1024.0, peak / 1024.0);
+  std::printf("RSS growth after warm-up: %+.1f %% (limit %.0f %%)\n", growth, options.max_rss_growth_pct);
+  return growth <= options.max_rss_growth_pct;
+}
+
+// A graceful stop, as an operator's SIGTERM: it must exit 0 after this much load. False (with its log's tail)
+// when it does not.
+bool StopOwnServer(pid_t pid, const std::string& log) {
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  std::printf("UNEXPECTED server exit after SIGTERM: %s\n", DescribeExit(status).c_str());
+  PrintLogTail(log, 120);
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!ParseOptions(argc, argv, &options)) {
+    Usage();
+    return 2;
+  }
+  const bool own = options.server.empty();
+  std::string address = options.server;
+  pid_t pid = options.server_pid;
+  if (own && !StartOwnServer(options, &address, &pid)) return 1;
+
+  const v1::SceneGraph demo = sgplan::testing::DemoSceneMessage();
+  auto stub = sgplan::testing::NewPlannerStub(address);
+  if (!LoadDemo(*stub, demo)) return 1;
+
+  std::printf("sgplan-load: %.0f s, %d streams, cancel %.0f %%, control %.1f/s, server %s%s\n", options.duration_s,
+              options.streams, options.cancel_fraction * 100, options.control_rate, address.c_str(),
+              own ? " (started here)" : "");
+  std::fflush(stdout);
+
+  Results results;
+  std::vector<std::pair<double, long>> rss;  // (seconds, KiB)
+  const double elapsed = RunLoad(address, options, demo, pid, results, rss);
+  const v1::ServerStats stats = WaitUntilIdle(*stub, results);
+
+  long unexpected = PrintResults(results, stats, elapsed);
+  const bool rss_ok = ReportRss(rss, options, elapsed);
+  if (own && !StopOwnServer(pid, options.server_log)) unexpected++;
   if (unexpected > 0 || !rss_ok) {
     std::printf("FAIL: %s\n", unexpected > 0 ? "unexpected errors" : "RSS grew beyond the limit");
     return 1;

@@ -28,10 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "absl/strings/str_split.h"
+#include "bench/support/flag_values.h"
 #include "core/ltl/mission.h"
 #include "core/plan/mission_planner.h"
 #include "core/plan/paper_mission.h"
@@ -42,6 +41,7 @@
 
 namespace {
 
+using sgplan::bench::FlagValues;
 using sgplan::plan::MissionPlanner;
 using sgplan::plan::PlannerConfig;
 using Clock = std::chrono::steady_clock;
@@ -91,119 +91,76 @@ struct Flags {
   std::string data_dir = std::string(SGPLAN_SHARED_DIR) + "/data/paper-scenes";
 };
 
-bool ParseFlags(int argc, char** argv, Flags* f) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--paper-hltl") {
-      f->paper_hltl = true;
-      continue;
+// --scenes, --missions, --starts, --hard-missions and the generated buildings: comma-separated lists ("none":
+// empty).
+bool ParseLists(const FlagValues& flags, Flags* f) {
+  if (auto scenes = flags.GetList("scenes")) f->scenes = *std::move(scenes);
+  if (auto hard = flags.GetList("hard-missions")) f->hard_missions = *std::move(hard);
+  if (!flags.GetIntList("missions", &f->missions) || !flags.GetIntList("starts", &f->starts) ||
+      !flags.GetIntList("generated-sizes", &f->generated_sizes) ||
+      !flags.GetIntList("generated-goals", &f->generated_goals)) {
+    return false;
+  }
+  if (auto shapes = flags.GetList("generated-shapes")) {
+    for (const std::string& shape : *shapes) {
+      if (shape != "seq" && shape != "any" && shape != "pairs") {
+        return flags.Invalid("generated-shapes", shape, "seq, any or pairs");
+      }
     }
-    if (a == "--no-scene-cache") {
-      f->scene_cache = false;
-      continue;
+    f->generated_shapes = *std::move(shapes);
+  }
+  return true;
+}
+
+// --configs and --label-distances: names of the planner configurations and of h_LTL's label distances.
+bool ParseModes(const FlagValues& flags, Flags* f) {
+  if (auto configs = flags.GetList("configs")) {
+    f->configs.clear();
+    for (const std::string& s : *configs) {
+      auto c = sgplan::plan::ParsePlannerConfig(s);
+      if (!c.ok()) return flags.Error("configs", c.status().ToString());
+      f->configs.push_back(*c);
     }
-    if (a == "--no-walk") {
-      f->walk = false;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "sgplan-bench: flag %s needs a value\n", a.c_str());
-      return false;
-    }
-    const std::string v = argv[++i];
-    const std::vector<std::string> items =
-        v == "none" ? std::vector<std::string>{} : std::vector<std::string>(absl::StrSplit(v, ',', absl::SkipEmpty()));
-    auto ints = [&](auto* out) {
-      out->clear();
-      for (const std::string& s : items) {
-        int64_t x;
-        if (!absl::SimpleAtoi(s, &x)) {
-          std::fprintf(stderr, "sgplan-bench: %s: '%s' is not an integer\n", a.c_str(), s.c_str());
-          return false;
-        }
-        out->push_back(static_cast<typename std::remove_reference_t<decltype(*out)>::value_type>(x));
+  }
+  if (auto modes = flags.GetList("label-distances")) {
+    f->label_distances.clear();
+    for (const std::string& s : *modes) {
+      if (s == "geodesic") {
+        f->label_distances.push_back(sgplan::plan::LabelDistance::kPerProposition);
+      } else if (s == "euclidean") {
+        f->label_distances.push_back(sgplan::plan::LabelDistance::kEuclidean);
+      } else {
+        return flags.Invalid("label-distances", s, "geodesic or euclidean");
       }
-      return true;
-    };
-    if (a == "--scenes") {
-      f->scenes = items;
-    } else if (a == "--configs") {
-      f->configs.clear();
-      for (const std::string& s : items) {
-        auto c = sgplan::plan::ParsePlannerConfig(s);
-        if (!c.ok()) {
-          std::fprintf(stderr, "sgplan-bench: --configs: %s\n", c.status().ToString().c_str());
-          return false;
-        }
-        f->configs.push_back(*c);
-      }
-    } else if (a == "--missions") {
-      if (!ints(&f->missions)) return false;
-    } else if (a == "--starts") {
-      if (!ints(&f->starts)) return false;
-    } else if (a == "--generated-sizes") {
-      if (!ints(&f->generated_sizes)) return false;
-    } else if (a == "--generated-goals") {
-      if (!ints(&f->generated_goals)) return false;
-    } else if (a == "--generated-shapes") {
-      for (const std::string& shape : items) {
-        if (shape != "seq" && shape != "any" && shape != "pairs") {
-          std::fprintf(stderr, "sgplan-bench: --generated-shapes: '%s' is not seq, any or pairs\n", shape.c_str());
-          return false;
-        }
-      }
-      f->generated_shapes = items;
-    } else if (a == "--time-limit") {
-      if (!absl::SimpleAtod(v, &f->time_limit_s) || f->time_limit_s < 0) {
-        std::fprintf(stderr, "sgplan-bench: --time-limit: '%s' is not a non-negative number\n", v.c_str());
-        return false;
-      }
-    } else if (a == "--w1" || a == "--w2") {
-      double w;
-      if (!absl::SimpleAtod(v, &w) || w < 1.0) {
-        std::fprintf(stderr, "sgplan-bench: %s: '%s' is not a number >= 1\n", a.c_str(), v.c_str());
-        return false;
-      }
-      (a == "--w1" ? f->w1 : f->w2) = w;
-    } else if (a == "--decay") {
-      if (!absl::SimpleAtod(v, &f->decay) || !(f->decay > 0.0 && f->decay < 1.0)) {
-        std::fprintf(stderr, "sgplan-bench: --decay: '%s' is not in (0, 1)\n", v.c_str());
-        return false;
-      }
-    } else if (a == "--hltl-budget-mib") {
-      if (!absl::SimpleAtoi(v, &f->hltl_budget_mib) || f->hltl_budget_mib < 0) {
-        std::fprintf(stderr, "sgplan-bench: --hltl-budget-mib: '%s' is not an integer >= 0\n", v.c_str());
-        return false;
-      }
-    } else if (a == "--field-threads") {
-      if (!absl::SimpleAtoi(v, &f->field_threads) || f->field_threads < 1) {
-        std::fprintf(stderr, "sgplan-bench: --field-threads: '%s' is not an integer >= 1\n", v.c_str());
-        return false;
-      }
-    } else if (a == "--label-distances") {
-      f->label_distances.clear();
-      for (const std::string& s : items) {
-        if (s == "geodesic") {
-          f->label_distances.push_back(sgplan::plan::LabelDistance::kPerProposition);
-        } else if (s == "euclidean") {
-          f->label_distances.push_back(sgplan::plan::LabelDistance::kEuclidean);
-        } else {
-          std::fprintf(stderr, "sgplan-bench: --label-distances: '%s' is not geodesic or euclidean\n", s.c_str());
-          return false;
-        }
-      }
-    } else if (a == "--hard-missions") {
-      f->hard_missions = items;
-    } else if (a == "--json") {
-      f->json_path = v;
-    } else if (a == "--data") {
-      f->data_dir = v;
-    } else {
-      std::fprintf(stderr, "sgplan-bench: unknown flag %s\n", a.c_str());
-      return false;
     }
   }
   return true;
+}
+
+// The search's numbers: time limit, weights and their decay, h_LTL's budget, field threads.
+bool ParseNumbers(const FlagValues& flags, Flags* f) {
+  return flags.GetDouble("time-limit", &f->time_limit_s, "a non-negative number", [](double s) { return s >= 0; }) &&
+         flags.GetDouble("w1", &f->w1, "a number >= 1", [](double w) { return w >= 1.0; }) &&
+         flags.GetDouble("w2", &f->w2, "a number >= 1", [](double w) { return w >= 1.0; }) &&
+         flags.GetDouble("decay", &f->decay, "in (0, 1)", [](double d) { return d > 0.0 && d < 1.0; }) &&
+         flags.GetInt("hltl-budget-mib", &f->hltl_budget_mib, "an integer >= 0", [](int n) { return n >= 0; }) &&
+         flags.GetInt("field-threads", &f->field_threads, "an integer >= 1", [](int n) { return n >= 1; });
+}
+
+bool ParseFlags(int argc, char** argv, Flags* f) {
+  const std::optional<FlagValues> flags =
+      FlagValues::Parse("sgplan-bench", argc, argv,
+                        {"scenes", "configs", "missions", "starts", "generated-sizes", "generated-goals",
+                         "generated-shapes", "time-limit", "w1", "w2", "decay", "field-threads", "label-distances",
+                         "hltl-budget-mib", "hard-missions", "json", "data"},
+                        {"paper-hltl", "no-scene-cache", "no-walk"});
+  if (!flags) return false;
+  if (flags->Has("paper-hltl")) f->paper_hltl = true;
+  if (flags->Has("no-scene-cache")) f->scene_cache = false;
+  if (flags->Has("no-walk")) f->walk = false;
+  flags->GetString("json", &f->json_path);
+  flags->GetString("data", &f->data_dir);
+  return ParseLists(*flags, f) && ParseModes(*flags, f) && ParseNumbers(*flags, f);
 }
 
 // One (scene, mission, start, config) row.

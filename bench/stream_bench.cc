@@ -4,23 +4,25 @@
 // (2) Concurrency: N simultaneous Plan streams of the demo missions on the demo scene: throughput and p50/p99
 // time to the first and to the optimal solution, as a client sees them.
 //   sgplan-stream-bench [--shared DIR] [--scene Allensville] [--mission 1] [--start 0] [--repeats 5]
-//                       [--streams 64] [--max-plans 0] [--server-bin PATH]
+//                       [--streams 64] [--max-plans 0] [--server-bin PATH] [--local-thread]
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "bench/support/flag_values.h"
 #include "bench/support/paper_requests.h"
 #include "bench/support/percentiles.h"
 #include "core/plan/mission_planner.h"
@@ -99,44 +101,41 @@ StreamTimes TimedPlan(v1::ScenePlanner::Stub& stub, const v1::PlanRequest& reque
   return times;
 }
 
-// Part 1. Returns false on any failure.
-bool StreamingOverhead(const Options& o, const std::string& server_bin) {
+// The in-process side of part 1: the paper scene imported, the mission compiled as the server does, and a planner
+// on it (warmed by the first run).
+struct LocalPlanner {
+  std::shared_ptr<const sgplan::scene::SceneGraph> graph;
+  std::shared_ptr<const sgplan::server::MissionEntry> mission;
+  sgplan::scene::NodeIndex start_node = 0;
+  std::unique_ptr<sgplan::plan::MissionPlanner> planner;
+};
+
+// False, with the reason on stderr, when the scene, the mission, the start or the planner fails.
+bool MakeLocalPlanner(const Options& o, const sgplan::bench::PaperRequests& paper, LocalPlanner* out) {
   namespace plan = ::sgplan::plan;
   namespace scene = ::sgplan::scene;
   namespace server = ::sgplan::server;
-  absl::StatusOr<sgplan::bench::PaperRequests> paper =
-      sgplan::bench::MakePaperRequests(o.shared, o.scene, o.mission, o.start, "paper", "m");
-  if (absl::IsNotFound(paper.status())) {
-    std::printf("streaming overhead: skipped, %s\n", std::string(paper.status().message()).c_str());
-    return true;
-  }
-  if (!paper.ok()) {
-    std::fprintf(stderr, "sgplan-stream-bench: %s\n", std::string(paper.status().message()).c_str());
-    return false;
-  }
   const plan::PaperRadii radii = plan::PaperRadiiFor(o.scene);
   scene::GridImportOptions grid;
   grid.robot_radius = radii.robot_radius;
   grid.default_reach_distance = radii.reach_distance;
-  absl::StatusOr<scene::SceneGraph> graph = scene::ImportReferenceGrid(paper->scene_dir, grid);
+  absl::StatusOr<scene::SceneGraph> graph = scene::ImportReferenceGrid(paper.scene_dir, grid);
   if (!graph.ok()) {
     std::fprintf(stderr, "sgplan-stream-bench: %s\n", std::string(graph.status().message()).c_str());
     return false;
   }
-  const auto cell = paper->start_cell;
-
-  // In process: the same compilation the server does, then a warm planner.
+  const auto cell = paper.start_cell;
   server::SceneEntry entry;
   entry.scene_id = o.scene;
   entry.graph = std::make_shared<const scene::SceneGraph>(*std::move(graph));
   server::MissionSpec spec;
   spec.field = "formula";
-  spec.formula = paper->mission.spot_formula;
+  spec.formula = paper.mission.spot_formula;
   spec.syntax = sgplan::ltl::Syntax::kSpotPrefix;
-  for (size_t i = 0; i < paper->mission.aliases.size(); ++i) {
-    spec.aliases[paper->mission.aliases[i]] = paper->mission.propositions[i];
+  for (size_t i = 0; i < paper.mission.aliases.size(); ++i) {
+    spec.aliases[paper.mission.aliases[i]] = paper.mission.propositions[i];
   }
-  absl::StatusOr<std::shared_ptr<const server::MissionEntry>> mission = server::CompileMissionForScene(entry, spec);
+  absl::StatusOr<std::shared_ptr<server::MissionEntry>> mission = server::CompileMissionForScene(entry, spec);
   if (!mission.ok()) {
     std::fprintf(stderr, "sgplan-stream-bench: %s\n", std::string(mission.status().message()).c_str());
     return false;
@@ -149,35 +148,43 @@ bool StreamingOverhead(const Options& o, const std::string& server_bin) {
                  planner.status().ToString().c_str());
     return false;
   }
-  // Through the service.
-  sgplan::testing::ServerProcess process(server_bin, {"--data-root", paper->data_root});
-  if (!process.Start()) {
-    std::fprintf(stderr, "sgplan-stream-bench: the server did not start:\n%s\n", process.output().c_str());
-    return false;
-  }
-  auto stub = NewStub(process.address());
+  out->graph = entry.graph;
+  out->mission = *std::move(mission);
+  out->start_node = *start_node;
+  out->planner = *std::move(planner);
+  return true;
+}
+
+// The paper scene loaded and its mission compiled on the server.
+bool LoadPaperScene(v1::ScenePlanner::Stub& stub, const sgplan::bench::PaperRequests& paper) {
   {
     grpc::ClientContext context;
     v1::SceneInfo info;
-    if (!Check(stub->LoadScene(&context, paper->load, &info), "LoadScene")) return false;
+    if (!Check(stub.LoadScene(&context, paper.load, &info), "LoadScene")) return false;
   }
-  {
-    grpc::ClientContext context;
-    v1::Mission reply;
-    if (!Check(stub->CompileMission(&context, paper->compile, &reply), "CompileMission")) return false;
-  }
-  const v1::PlanRequest request = paper->plan;
-  // Interleaved (in process, then through the service) so that load from other processes hits both alike.
+  grpc::ClientContext context;
+  v1::Mission reply;
+  return Check(stub.CompileMission(&context, paper.compile, &reply), "CompileMission");
+}
+
+// Part 1's warm runs both ways: times in seconds, the optima, the service's last update count.
+struct OverheadRuns {
   std::vector<double> local_s, service_s, server_search_s, stream_cost_s;
   double local_cost = 0, service_cost = 0;
   int updates = 0;
+};
+
+// Interleaved (in process, then through the service) so that load from other processes hits both alike.
+bool TimeOverheadRuns(const Options& o, LocalPlanner& local, v1::ScenePlanner::Stub& stub,
+                      const v1::PlanRequest& request, OverheadRuns* runs) {
+  namespace plan = ::sgplan::plan;
   for (int i = 0; i <= o.repeats; ++i) {  // run 0 warms the lazy distance fields and the server's pool
     plan::PlanOptions options;
     absl::StatusOr<plan::PlanOutcome> outcome = absl::UnknownError("not run");
     double s = 0;
     auto run_local = [&] {
       const auto t0 = Clock::now();
-      outcome = (*planner)->Plan(*start_node, options, {});
+      outcome = local.planner->Plan(local.start_node, options, {});
       s = Seconds(Clock::now() - t0);
     };
     if (o.local_thread) {
@@ -189,40 +196,72 @@ bool StreamingOverhead(const Options& o, const std::string& server_bin) {
       std::fprintf(stderr, "sgplan-stream-bench: in-process plan did not reach the optimum\n");
       return false;
     }
-    local_cost = outcome->best.cost;
-    const StreamTimes t = TimedPlan(*stub, request);
+    runs->local_cost = outcome->best.cost;
+    const StreamTimes t = TimedPlan(stub, request);
     if (!t.ok) return false;
-    service_cost = t.cost;
-    updates = t.updates;
+    runs->service_cost = t.cost;
+    runs->updates = t.updates;
     if (i > 0) {
-      local_s.push_back(s);
-      service_s.push_back(t.optimal_s);
-      server_search_s.push_back(t.server_search_s);
-      stream_cost_s.push_back(t.optimal_s - t.server_search_s);
+      runs->local_s.push_back(s);
+      runs->service_s.push_back(t.optimal_s);
+      runs->server_search_s.push_back(t.server_search_s);
+      runs->stream_cost_s.push_back(t.optimal_s - t.server_search_s);
     }
   }
-  process.Stop(SIGTERM, std::chrono::seconds(5));
+  return true;
+}
 
-  const double local = Median(local_s), remote = Median(service_s);
+// Part 1's figures. False when the two optima differ.
+bool PrintOverhead(const Options& o, const std::array<int32_t, 3>& cell, const OverheadRuns& runs) {
+  const double local = Median(runs.local_s), remote = Median(runs.service_s);
   std::printf("streaming overhead: %s mission %d start %d (cell %d,%d,%d), config ALL, median of %d warm runs\n",
               o.scene.c_str(), o.mission, o.start, cell[0], cell[1], cell[2], o.repeats);
-  std::printf("  in-process  MissionPlanner::Plan  %8.1f ms to optimum  cost %.6f\n", 1e3 * local, local_cost);
+  std::printf("  in-process  MissionPlanner::Plan  %8.1f ms to optimum  cost %.6f\n", 1e3 * local, runs.local_cost);
   std::printf(
       "  service     Plan stream (client)  %8.1f ms to optimum  cost %.6f  (%d updates; server search %.1f ms)\n",
-      1e3 * remote, service_cost, updates, 1e3 * Median(server_search_s));
-  std::printf("  fastest run: in-process %.1f ms, service %.1f ms\n", 1e3 * Percentile(local_s, 0),
-              1e3 * Percentile(service_s, 0));
+      1e3 * remote, runs.service_cost, runs.updates, 1e3 * Median(runs.server_search_s));
+  std::printf("  fastest run: in-process %.1f ms, service %.1f ms\n", 1e3 * Percentile(runs.local_s, 0),
+              1e3 * Percentile(runs.service_s, 0));
   // The planner's own time varies with the machine's load; what the service adds on top of its search in the
   // same run (request, admission, planner lease, wire conversion, streaming) is the stable figure.
   std::printf("  service cost on top of the server's search: median %.1f ms = %.2f%% of the in-process time\n",
-              1e3 * Median(stream_cost_s), 100.0 * Median(stream_cost_s) / local);
+              1e3 * Median(runs.stream_cost_s), 100.0 * Median(runs.stream_cost_s) / local);
   std::printf("  ratio service / in-process (medians): %.3f  (overhead %+.1f%%, %+.1f ms)\n", remote / local,
               100.0 * (remote / local - 1.0), 1e3 * (remote - local));
-  if (std::abs(service_cost - local_cost) > 1e-6 * local_cost) {
+  if (std::abs(runs.service_cost - runs.local_cost) > 1e-6 * runs.local_cost) {
     std::fprintf(stderr, "sgplan-stream-bench: the two optima differ\n");
     return false;
   }
   return true;
+}
+
+// Part 1. Returns false on any failure.
+bool StreamingOverhead(const Options& o, const std::string& server_bin) {
+  absl::StatusOr<sgplan::bench::PaperRequests> paper =
+      sgplan::bench::MakePaperRequests(o.shared, o.scene, o.mission, o.start, "paper", "m");
+  if (absl::IsNotFound(paper.status())) {
+    std::printf("streaming overhead: skipped, %s\n", std::string(paper.status().message()).c_str());
+    return true;
+  }
+  if (!paper.ok()) {
+    std::fprintf(stderr, "sgplan-stream-bench: %s\n", std::string(paper.status().message()).c_str());
+    return false;
+  }
+  // In process: the same compilation the server does, then a warm planner.
+  LocalPlanner local;
+  if (!MakeLocalPlanner(o, *paper, &local)) return false;
+  // Through the service.
+  sgplan::testing::ServerProcess process(server_bin, {"--data-root", paper->data_root});
+  if (!process.Start()) {
+    std::fprintf(stderr, "sgplan-stream-bench: the server did not start:\n%s\n", process.output().c_str());
+    return false;
+  }
+  auto stub = NewStub(process.address());
+  if (!LoadPaperScene(*stub, *paper)) return false;
+  OverheadRuns runs;
+  if (!TimeOverheadRuns(o, local, *stub, paper->plan, &runs)) return false;
+  process.Stop(SIGTERM, std::chrono::seconds(5));
+  return PrintOverhead(o, paper->start_cell, runs);
 }
 
 // Part 2.
@@ -304,42 +343,35 @@ bool ConcurrentStreams(const Options& o, const std::string& server_bin) {
   return true;
 }
 
+// The flags into `o`. False on an unknown flag, a missing value or a value out of range (main prints the usage).
+bool ParseOptions(int argc, char** argv, Options* o) {
+  const std::optional<sgplan::bench::FlagValues> flags = sgplan::bench::FlagValues::Parse(
+      "sgplan-stream-bench", argc, argv,
+      {"shared", "scene", "server-bin", "mission", "start", "repeats", "streams", "max-plans"},
+      {"local-thread", "help"});
+  if (!flags || flags->Has("help")) return false;
+  flags->GetString("shared", &o->shared);
+  flags->GetString("scene", &o->scene);
+  flags->GetString("server-bin", &o->server_bin);
+  if (flags->Has("local-thread")) o->local_thread = true;
+  auto at_least_0 = [](int n) { return n >= 0; };
+  auto at_least_1 = [](int n) { return n > 0; };
+  return flags->GetInt("mission", &o->mission, "an integer >= 0", at_least_0) &&
+         flags->GetInt("start", &o->start, "an integer >= 0", at_least_0) &&
+         flags->GetInt("repeats", &o->repeats, "an integer > 0", at_least_1) &&
+         flags->GetInt("streams", &o->streams, "an integer > 0", at_least_1) &&
+         flags->GetInt("max-plans", &o->max_plans, "an integer >= 0", at_least_0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    const bool has_value = i + 1 < argc;
-    auto int_flag = [&](int* out) { return has_value && absl::SimpleAtoi(argv[++i], out) && *out >= 0; };
-    bool ok = true;
-    if (flag == "--shared" && has_value) {
-      o.shared = argv[++i];
-    } else if (flag == "--scene" && has_value) {
-      o.scene = argv[++i];
-    } else if (flag == "--local-thread") {
-      o.local_thread = true;
-    } else if (flag == "--server-bin" && has_value) {
-      o.server_bin = argv[++i];
-    } else if (flag == "--mission") {
-      ok = int_flag(&o.mission);
-    } else if (flag == "--start") {
-      ok = int_flag(&o.start);
-    } else if (flag == "--repeats") {
-      ok = int_flag(&o.repeats) && o.repeats > 0;
-    } else if (flag == "--streams") {
-      ok = int_flag(&o.streams) && o.streams > 0;
-    } else if (flag == "--max-plans") {
-      ok = int_flag(&o.max_plans);
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr,
-                   "usage: sgplan-stream-bench [--shared DIR] [--scene NAME] [--mission N] [--start N] "
-                   "[--repeats N] [--streams N] [--max-plans N] [--server-bin PATH]\n");
-      return 2;
-    }
+  if (!ParseOptions(argc, argv, &o)) {
+    std::fprintf(stderr,
+                 "usage: sgplan-stream-bench [--shared DIR] [--scene NAME] [--mission N] [--start N] "
+                 "[--repeats N] [--streams N] [--max-plans N] [--server-bin PATH] [--local-thread]\n");
+    return 2;
   }
   std::string server_bin = o.server_bin;
   if (server_bin.empty()) {

@@ -9,6 +9,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "core/common/status_macros.h"
 #include "llm_client/body_decoder.h"
 
 namespace sgplan::llm {
@@ -77,6 +78,90 @@ absl::Status BodyError(const std::string& url, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat("POST ", url, ": ", status.message(), "; the transfer was stopped"));
 }
 
+// Sets every option of one POST on `easy` (just reset); libcurl uses the pointers given while the transfer runs.
+void SetTransferOptions(CURL* easy, const HttpRequest& request, const TransferOptions& options,
+                        const CurlTransportOptions& transport, curl_slist* headers, BodySink* sink,
+                        absl::flat_hash_map<std::string, std::string>* response_headers, char* error_buffer) {
+  curl_easy_setopt(easy, CURLOPT_URL, request.url.c_str());
+  curl_easy_setopt(easy, CURLOPT_POST, 1L);
+  curl_easy_setopt(easy, CURLOPT_POSTFIELDS, request.body.data());
+  curl_easy_setopt(easy, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
+  curl_easy_setopt(easy, CURLOPT_HTTPHEADER, headers);
+  curl_easy_setopt(easy, CURLOPT_WRITEFUNCTION, WriteBody);
+  curl_easy_setopt(easy, CURLOPT_WRITEDATA, sink);
+  // A Content-Length over the limit is refused before any of the body is read.
+  curl_easy_setopt(easy, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(options.max_response_bytes));
+  curl_easy_setopt(easy, CURLOPT_HEADERFUNCTION, WriteHeader);
+  curl_easy_setopt(easy, CURLOPT_HEADERDATA, response_headers);
+  curl_easy_setopt(easy, CURLOPT_ERRORBUFFER, error_buffer);
+  curl_easy_setopt(easy, CURLOPT_CONNECTTIMEOUT_MS,
+                   static_cast<long>(absl::ToInt64Milliseconds(options.connect_timeout)));
+  curl_easy_setopt(easy, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(options.total_timeout)));
+  curl_easy_setopt(easy, CURLOPT_NOSIGNAL, 1L);
+  curl_easy_setopt(easy, CURLOPT_TCP_KEEPALIVE, 1L);
+  // Compressed replies are asked for but decoded here (BoundedBodyDecoder), so both sizes are bounded.
+  curl_easy_setopt(easy, CURLOPT_ACCEPT_ENCODING, "gzip, deflate");
+  curl_easy_setopt(easy, CURLOPT_HTTP_CONTENT_DECODING, 0L);
+  curl_easy_setopt(easy, CURLOPT_USERAGENT, transport.user_agent.c_str());
+  curl_easy_setopt(easy, CURLOPT_FOLLOWLOCATION, 0L);
+  // TLS verification is not configurable off; only the trust store is.
+  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYPEER, 1L);
+  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYHOST, 2L);
+  if (!transport.ca_bundle_path.empty()) curl_easy_setopt(easy, CURLOPT_CAINFO, transport.ca_bundle_path.c_str());
+}
+
+// How a transfer ended: stopped by the caller, by a multi-interface error, or done with `result`.
+struct TransferOutcome {
+  bool cancelled = false;
+  CURLMcode multi_code = CURLM_OK;
+  CURLcode result = CURLE_OK;
+};
+
+// Runs the transfer of `easy` (added to `multi`) to its end, looking at `cancel` between slices of kPollSliceMs.
+TransferOutcome RunTransfer(CURLM* multi, CURL* easy, const CancellationToken* cancel) {
+  TransferOutcome outcome;
+  int running = 1;
+  while (true) {
+    outcome.multi_code = curl_multi_perform(multi, &running);
+    if (outcome.multi_code != CURLM_OK || running == 0) break;
+    if (cancel != nullptr && cancel->IsCancelled()) {
+      outcome.cancelled = true;
+      break;
+    }
+    outcome.multi_code = curl_multi_poll(multi, nullptr, 0, kPollSliceMs, nullptr);
+    if (outcome.multi_code != CURLM_OK) break;
+  }
+  if (!outcome.cancelled && outcome.multi_code == CURLM_OK) {
+    int queued = 0;
+    while (CURLMsg* message = curl_multi_info_read(multi, &queued)) {
+      if (message->msg == CURLMSG_DONE && message->easy_handle == easy) outcome.result = message->data.result;
+    }
+  }
+  return outcome;
+}
+
+// The status of a transfer that has ended: the caller's cancel, libcurl's errors, then the body's, whose decoding
+// is finished last.
+absl::Status TransferStatus(const TransferOutcome& outcome, BodySink& sink, const char* error_buffer,
+                            const std::string& url, int64_t max_response_bytes) {
+  if (outcome.cancelled) return absl::CancelledError(absl::StrCat("POST ", url, " cancelled by the caller"));
+  if (outcome.multi_code != CURLM_OK) {
+    return absl::InternalError(
+        absl::StrCat("POST ", url, ": libcurl multi error ", curl_multi_strerror(outcome.multi_code)));
+  }
+  if (!sink.status.ok()) return BodyError(url, sink.status);
+  if (outcome.result == CURLE_FILESIZE_EXCEEDED) {
+    return BodyError(
+        url, absl::ResourceExhaustedError(absl::StrCat("the response's Content-Length is over the limit of ",
+                                                       max_response_bytes, " bytes (--llm-max-response-bytes)")));
+  }
+  if (outcome.result != CURLE_OK) return TransferError(outcome.result, error_buffer, url);
+  if (sink.decoder != nullptr) {
+    if (absl::Status s = sink.decoder->Finish(); !s.ok()) return BodyError(url, s);
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 struct CurlTransport::Handle {
@@ -121,60 +206,16 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   CURL* easy = handle->easy;
   curl_easy_reset(easy);  // keeps the multi handle's connection cache: keep-alive survives
 
+  // `response`, `sink`, `error_buffer` and `headers` are libcurl's to write to or read until the handle is removed.
   HttpResponse response;
   BodySink sink{&response.body, &response.headers, options.max_response_bytes, nullptr, absl::OkStatus()};
   char error_buffer[CURL_ERROR_SIZE] = {0};
   curl_slist* headers = nullptr;
   for (const std::string& h : request.headers) headers = curl_slist_append(headers, h.c_str());
-
-  curl_easy_setopt(easy, CURLOPT_URL, request.url.c_str());
-  curl_easy_setopt(easy, CURLOPT_POST, 1L);
-  curl_easy_setopt(easy, CURLOPT_POSTFIELDS, request.body.data());
-  curl_easy_setopt(easy, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
-  curl_easy_setopt(easy, CURLOPT_HTTPHEADER, headers);
-  curl_easy_setopt(easy, CURLOPT_WRITEFUNCTION, WriteBody);
-  curl_easy_setopt(easy, CURLOPT_WRITEDATA, &sink);
-  // A Content-Length over the limit is refused before any of the body is read.
-  curl_easy_setopt(easy, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(options.max_response_bytes));
-  curl_easy_setopt(easy, CURLOPT_HEADERFUNCTION, WriteHeader);
-  curl_easy_setopt(easy, CURLOPT_HEADERDATA, &response.headers);
-  curl_easy_setopt(easy, CURLOPT_ERRORBUFFER, error_buffer);
-  curl_easy_setopt(easy, CURLOPT_CONNECTTIMEOUT_MS,
-                   static_cast<long>(absl::ToInt64Milliseconds(options.connect_timeout)));
-  curl_easy_setopt(easy, CURLOPT_TIMEOUT_MS, static_cast<long>(absl::ToInt64Milliseconds(options.total_timeout)));
-  curl_easy_setopt(easy, CURLOPT_NOSIGNAL, 1L);
-  curl_easy_setopt(easy, CURLOPT_TCP_KEEPALIVE, 1L);
-  // Compressed replies are asked for but decoded here (BoundedBodyDecoder), so both sizes are bounded.
-  curl_easy_setopt(easy, CURLOPT_ACCEPT_ENCODING, "gzip, deflate");
-  curl_easy_setopt(easy, CURLOPT_HTTP_CONTENT_DECODING, 0L);
-  curl_easy_setopt(easy, CURLOPT_USERAGENT, options_.user_agent.c_str());
-  curl_easy_setopt(easy, CURLOPT_FOLLOWLOCATION, 0L);
-  // TLS verification is not configurable off; only the trust store is.
-  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYPEER, 1L);
-  curl_easy_setopt(easy, CURLOPT_SSL_VERIFYHOST, 2L);
-  if (!options_.ca_bundle_path.empty()) curl_easy_setopt(easy, CURLOPT_CAINFO, options_.ca_bundle_path.c_str());
+  SetTransferOptions(easy, request, options, options_, headers, &sink, &response.headers, error_buffer);
 
   curl_multi_add_handle(handle->multi, easy);
-  bool cancelled = false;
-  CURLcode result = CURLE_OK;
-  CURLMcode multi_code = CURLM_OK;
-  int running = 1;
-  while (true) {
-    multi_code = curl_multi_perform(handle->multi, &running);
-    if (multi_code != CURLM_OK || running == 0) break;
-    if (options.cancel != nullptr && options.cancel->IsCancelled()) {
-      cancelled = true;
-      break;
-    }
-    multi_code = curl_multi_poll(handle->multi, nullptr, 0, kPollSliceMs, nullptr);
-    if (multi_code != CURLM_OK) break;
-  }
-  if (!cancelled && multi_code == CURLM_OK) {
-    int queued = 0;
-    while (CURLMsg* message = curl_multi_info_read(handle->multi, &queued)) {
-      if (message->msg == CURLMSG_DONE && message->easy_handle == easy) result = message->data.result;
-    }
-  }
+  const TransferOutcome outcome = RunTransfer(handle->multi, easy, options.cancel);
   long status = 0;
   long new_connections = 0;
   curl_easy_getinfo(easy, CURLINFO_RESPONSE_CODE, &status);
@@ -185,21 +226,7 @@ absl::StatusOr<HttpResponse> CurlTransport::Post(const HttpRequest& request, con
   curl_slist_free_all(headers);
   Release(std::move(handle));
 
-  if (cancelled) return absl::CancelledError(absl::StrCat("POST ", request.url, " cancelled by the caller"));
-  if (multi_code != CURLM_OK) {
-    return absl::InternalError(
-        absl::StrCat("POST ", request.url, ": libcurl multi error ", curl_multi_strerror(multi_code)));
-  }
-  if (!sink.status.ok()) return BodyError(request.url, sink.status);
-  if (result == CURLE_FILESIZE_EXCEEDED) {
-    return BodyError(request.url, absl::ResourceExhaustedError(
-                                      absl::StrCat("the response's Content-Length is over the limit of ",
-                                                   options.max_response_bytes, " bytes (--llm-max-response-bytes)")));
-  }
-  if (result != CURLE_OK) return TransferError(result, error_buffer, request.url);
-  if (sink.decoder != nullptr) {
-    if (absl::Status s = sink.decoder->Finish(); !s.ok()) return BodyError(request.url, s);
-  }
+  SGPLAN_RETURN_IF_ERROR(TransferStatus(outcome, sink, error_buffer, request.url, options.max_response_bytes));
   response.status = static_cast<int>(status);
   return response;
 }

@@ -23,6 +23,7 @@ add_library(sgplan_server_lib STATIC
   replica_generations.cc
   plan_stream.cc
   mission_rpcs.cc
+  mission_walks.cc
   mission_store.cc
   scene_registry.cc
   scene_rpcs.cc
@@ -44,8 +45,13 @@ target_link_libraries(sgplan_server_lib PUBLIC
 add_executable(sgplan-server server_main.cc)
 target_link_libraries(sgplan-server PRIVATE sgplan::server)
 
+# The CLI's checked option parser (server/cli/cli_args.h), also what the benchmarks read their flags with.
+add_library(sgplan_cli_args STATIC cli/cli_args.cc)
+add_library(sgplan::cli_args ALIAS sgplan_cli_args)
+target_include_directories(sgplan_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_cli_args PUBLIC absl::status absl::statusor absl::strings)
+
 add_executable(sgplan
-  cli/cli_args.cc
   cli/cli_main.cc
   cli/health_commands.cc
   cli/local_scene.cc
@@ -55,5 +61,5 @@ add_executable(sgplan
   cli/scene_commands.cc
   cli/service_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan PRIVATE sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)
+target_link_libraries(sgplan PRIVATE sgplan::cli_args sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)
 target_link_libraries(sgplan PRIVATE sgplan::ltl)

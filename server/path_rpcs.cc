@@ -6,33 +6,13 @@
 #include "core/common/text_excerpt.h"
 #include "core/plan/path_validator.h"
 #include "core/render/plan_render.h"
+#include "server/mission_walks.h"
 #include "server/scene_planner_service.h"
 
 namespace sgplan::server {
 namespace {
 
 namespace v1 = ::sgplan::v1;
-
-constexpr size_t kMaxPathNodes = 10'000'000;
-
-absl::StatusOr<std::vector<uint32_t>> CheckedNodes(const google::protobuf::RepeatedField<uint64_t>& nodes,
-                                                   const scene::SceneGraph& graph, absl::string_view field,
-                                                   bool allow_empty) {
-  if (nodes.empty() && !allow_empty) return absl::InvalidArgumentError(absl::StrCat(field, " is empty"));
-  if (static_cast<size_t>(nodes.size()) > kMaxPathNodes) {
-    return absl::InvalidArgumentError(absl::StrCat(field, " has ", nodes.size(), " nodes, over ", kMaxPathNodes));
-  }
-  std::vector<uint32_t> out;
-  out.reserve(nodes.size());
-  for (int i = 0; i < nodes.size(); ++i) {
-    if (nodes[i] >= graph.num_nodes()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, "[", i, "] = ", nodes[i], " is not a node (the scene has ", graph.num_nodes(), ")"));
-    }
-    out.push_back(static_cast<uint32_t>(nodes[i]));
-  }
-  return out;
-}
 
 // Automaton state after each node of the path, from the mission's own DFA.
 std::vector<uint32_t> RunAutomaton(const MissionEntry& mission, const std::vector<uint32_t>& nodes) {
@@ -77,16 +57,8 @@ absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& 
   response->set_cost(cost);
   response->set_accepted(mission->dfa.is_accepting(states.back()));
 
-  plan::ValidatorInputs inputs;
-  inputs.edge_offsets = scene->graph->edge_offsets();
-  inputs.edge_targets = scene->graph->edge_targets();
-  inputs.edge_costs = scene->graph->edge_costs();
-  inputs.node_mask = [&](uint32_t n) { return mission->labeling.MaskOf(n); };
-  inputs.next = [&](uint32_t q, uint64_t mask) { return mission->dfa.Next(q, mask); };
-  inputs.accepting = [&](uint32_t q) { return mission->dfa.is_accepting(q); };
-  inputs.initial = mission->dfa.initial_state();
   const double claimed = request.claimed_cost() > 0 ? request.claimed_cost() : cost;
-  const absl::Status verdict = plan::ValidatePath(inputs, *nodes, claimed);
+  const absl::Status verdict = plan::ValidatePath(ValidatorInputsFor(*scene->graph, *mission), *nodes, claimed);
   response->set_valid(verdict.ok());
   response->set_reason(std::string(verdict.message()));
   return absl::OkStatus();

@@ -121,14 +121,18 @@ absl::Status PlanCall::Search(plan::MissionPlanner& planner, bool built, PlanSin
   plan::PlanOptions options;
   options.config = PlannerConfigOf(request_.config());
   options.keep_tables = &tables_;
-  const absl::Time search_start = absl::Now();
-  const common::Interrupt stop(&sink.cancelled(), budget_->SearchSeconds(search_start, built),
-                               budget_->SteadyDeadline(search_start));
+  // The search's time counts from here, where its stop's time limit starts.
+  search_start_ = absl::Now();
+  const common::Interrupt stop(&sink.cancelled(), budget_->SearchSeconds(search_start_, built),
+                               budget_->SteadyDeadline(search_start_));
   const PlanTarget& target = *target_;
   auto send = [&](const plan::PlanUpdate& update) {
-    sink.Send(ToWire(update, *target.scene->graph, *target.mission, SinceRequest(), preprocessing_s, config_name_));
+    sink.Send(ToWire(update, *target.scene->graph, *target.mission, SinceRequest(), SinceSearch(), preprocessing_s,
+                     config_name_));
   };
-  SGPLAN_ASSIGN_OR_RETURN(const plan::PlanOutcome outcome, planner.Plan(target.from, options, send, &stop));
+  SGPLAN_ASSIGN_OR_RETURN(const plan::PlanOutcome outcome,
+                          target.state.has_value() ? planner.PlanFrom(target.from, *target.state, options, send, &stop)
+                                                   : planner.Plan(target.from, options, send, &stop));
   return SearchEnded(outcome, preprocessing_s, sink);
 }
 
@@ -143,8 +147,8 @@ absl::Status PlanCall::SearchEnded(const plan::PlanOutcome& outcome, double prep
     return absl::DeadlineExceededError(absl::StrCat("the call's deadline passed; the planner stopped at it after ",
                                                     expansions_, " expansions, the paths found were streamed"));
   }
-  sink.Send(FinalUpdate(outcome, *target_->scene->graph, *target_->mission, SinceRequest(), preprocessing_s,
-                        budget_->time_limit_s(), config_name_));
+  sink.Send(FinalUpdate(outcome, *target_->scene->graph, *target_->mission, SinceRequest(), SinceSearch(),
+                        preprocessing_s, budget_->time_limit_s(), config_name_));
   if (outcome.status == plan::SearchStatus::kCancelled) return CancelledStatus("the plan was cancelled");
   return absl::OkStatus();
 }

@@ -31,11 +31,12 @@
 
 namespace sgplan::server {
 
-// A plan's scene, mission and start node.
+// A plan's scene, mission, start node and, for a mission part-way done, the automaton state there.
 struct PlanTarget {
   std::shared_ptr<const SceneEntry> scene;
   std::shared_ptr<const MissionEntry> mission;
   scene::NodeIndex from = 0;
+  std::optional<uint32_t> state;  // empty: the mission starts at `from`
 };
 
 // What the service lends every Plan call; all of it outlives the calls.
@@ -71,6 +72,7 @@ class PlanCall {
   absl::Status CancelledStatus(absl::string_view why) const;
   void LogEnd(const absl::Status& status) const;
   double SinceRequest() const { return absl::ToDoubleSeconds(absl::Now() - call_.start); }
+  double SinceSearch() const { return absl::ToDoubleSeconds(absl::Now() - search_start_); }
 
   const PlanCallServices services_;
   const RpcCall call_;
@@ -84,6 +86,7 @@ class PlanCall {
   // Set once admitted.
   std::optional<PlanBudget> budget_;
   absl::Time admitted_;
+  absl::Time search_start_;
   // The precomputation's stop; its stopped field threads poll it until unfinished_ is freed.
   std::optional<common::Interrupt> precompute_stop_;
   // Freed only once the slot is back: unmapping a large search's tables, or freeing a stopped precomputation's

@@ -12,6 +12,7 @@
 #include "server/auth_tokens.h"
 #include "server/enum_fields.h"
 #include "server/grpc_status.h"
+#include "server/mission_walks.h"
 #include "server/plan_call.h"
 #include "server/plan_stream.h"
 #include "server/scene_planner_service.h"
@@ -53,7 +54,8 @@ absl::StatusOr<scene::NodeIndex> ResolveStart(const scene::SceneGraph& graph, co
       return node;
     }
     default:
-      return absl::InvalidArgumentError("PlanRequest.start: set start_node, start_cell or start_position");
+      return absl::InvalidArgumentError(
+          "PlanRequest.start: set start_node, start_cell or start_position (or progress.travelled)");
   }
 }
 
@@ -87,9 +89,17 @@ absl::Status CheckPlanRequest(const v1::PlanRequest& request, double max_plan_se
 absl::StatusOr<PlanTarget> ScenePlannerService::ResolvePlanTarget(const v1::PlanRequest& request,
                                                                   const common::Interrupt* stop) {
   SGPLAN_ASSIGN_OR_RETURN(auto found, FindMission(request.scene_id(), request.mission_id(), "PlanRequest", stop));
-  SGPLAN_ASSIGN_OR_RETURN(const scene::NodeIndex start_node,
-                          ResolveStart(*found.first->graph, request, config_.max_start_distance_m));
-  return PlanTarget{std::move(found.first), std::move(found.second), start_node};
+  PlanTarget target;
+  target.scene = std::move(found.first);
+  target.mission = std::move(found.second);
+  // A travelled path may stand for the start: the plan goes on from its last node.
+  const bool start_given = request.start_case() != v1::PlanRequest::START_NOT_SET;
+  const bool travelled = request.progress().progress_case() == v1::MissionProgress::kTravelled;
+  if (start_given || !travelled) {
+    SGPLAN_ASSIGN_OR_RETURN(target.from, ResolveStart(*target.scene->graph, request, config_.max_start_distance_m));
+  }
+  SGPLAN_RETURN_IF_ERROR(ApplyMissionProgress(request, start_given, &target));
+  return target;
 }
 
 grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::CallbackServerContext* context,

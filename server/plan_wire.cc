@@ -70,13 +70,13 @@ plan::PlannerConfig PlannerConfigOf(v1::PlannerConfig config) {
 }
 
 v1::PlanUpdate ToWire(const plan::PlanUpdate& update, const scene::SceneGraph& graph, const MissionEntry& mission,
-                      double since_request_s, double preprocessing_s, const std::string& config) {
+                      double since_request_s, double search_s, double preprocessing_s, const std::string& config) {
   v1::PlanUpdate out;
   out.set_iteration(update.iteration);
   out.set_cost(update.cost);
   out.set_suboptimality_bound(update.bound);
   out.set_elapsed_s(since_request_s);
-  out.set_search_s(update.elapsed_s);
+  out.set_search_s(search_s);
   out.set_preprocessing_s(preprocessing_s);
   out.set_expansions(update.stats.expansions);
   for (uint64_t e : update.stats.queue_expansions) out.add_queue_expansions(e);
@@ -88,10 +88,12 @@ v1::PlanUpdate ToWire(const plan::PlanUpdate& update, const scene::SceneGraph& g
 }
 
 v1::PlanUpdate FinalUpdate(const plan::PlanOutcome& outcome, const scene::SceneGraph& graph,
-                           const MissionEntry& mission, double since_request_s, double preprocessing_s,
+                           const MissionEntry& mission, double since_request_s, double search_s, double preprocessing_s,
                            double time_limit_s, const std::string& config) {
   v1::PlanUpdate last;
-  if (outcome.has_solution) last = ToWire(outcome.best, graph, mission, since_request_s, preprocessing_s, config);
+  if (outcome.has_solution) {
+    last = ToWire(outcome.best, graph, mission, since_request_s, search_s, preprocessing_s, config);
+  }
   last.set_status(StatusOf(outcome.status));
   last.set_message(outcome.reason);
   last.set_preprocessing_s(preprocessing_s);
@@ -102,7 +104,7 @@ v1::PlanUpdate FinalUpdate(const plan::PlanOutcome& outcome, const scene::SceneG
   }
   last.set_expansions(outcome.stats.expansions);
   last.set_elapsed_s(since_request_s);
-  last.set_search_s(outcome.stats.elapsed_s);
+  last.set_search_s(search_s);
   last.set_config(config);
   return last;
 }

@@ -17,16 +17,17 @@ namespace sgplan::server {
 plan::PlannerConfig PlannerConfigOf(sgplan::v1::PlannerConfig config);
 
 // An IMPROVED update: the path with each waypoint's node, cell, room and propositions. `since_request_s` is the
-// call's time so far, `preprocessing_s` its planner's precomputation.
+// call's time so far, `search_s` its search's (from where its time limit counts), `preprocessing_s` its planner's
+// precomputation.
 sgplan::v1::PlanUpdate ToWire(const plan::PlanUpdate& update, const scene::SceneGraph& graph,
-                              const MissionEntry& mission, double since_request_s, double preprocessing_s,
-                              const std::string& config);
+                              const MissionEntry& mission, double since_request_s, double search_s,
+                              double preprocessing_s, const std::string& config);
 
 // The stream's last update: the outcome's best path (if any) with how the search ended; a TIME_LIMIT with no
 // path says which limit to raise.
 sgplan::v1::PlanUpdate FinalUpdate(const plan::PlanOutcome& outcome, const scene::SceneGraph& graph,
-                                   const MissionEntry& mission, double since_request_s, double preprocessing_s,
-                                   double time_limit_s, const std::string& config);
+                                   const MissionEntry& mission, double since_request_s, double search_s,
+                                   double preprocessing_s, double time_limit_s, const std::string& config);
 
 }  // namespace sgplan::server
 

@@ -94,6 +94,10 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   // `interrupt` (the call's deadline and cancellation) is polled through the import.
   absl::Status DoLoadScene(const sgplan::v1::LoadSceneRequest& request, sgplan::v1::SceneInfo* response,
                            const common::Interrupt* interrupt);
+  // DoLoadScene's sources: an inline scene message, and a file under the data roots.
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> LoadInlineScene(const sgplan::v1::LoadSceneRequest& request);
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> LoadScenePath(const sgplan::v1::LoadSceneRequest& request,
+                                                                  const common::Interrupt* interrupt);
   // registry_rpcs.cc. The scene (and mission) of a request, as the registry has them when there is one: this
   // replica's copy when current, else rebuilt from the record (`stop`, may be null, bounds the rebuild).
   // NOT_FOUND naming whichever is missing; UNAVAILABLE when the registry cannot be reached.

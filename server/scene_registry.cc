@@ -1,6 +1,8 @@
 #include "server/scene_registry.h"
 
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
@@ -75,39 +77,10 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
   bool leader = false;
   {
     absl::MutexLock lock(&mutex_);
-    if (!scene_id.empty()) {
-      auto it = scenes_.find(scene_id);
-      if (it != scenes_.end()) {
-        if (!source_key.empty() && it->second->source_key == source_key) {
-          Touch(scene_id);
-          return std::shared_ptr<const SceneEntry>(it->second);
-        }
-        return absl::AlreadyExistsError(absl::StrCat("scene_id '", scene_id, "' is already loaded from ",
-                                                     it->second->source_key, "; DeleteScene it first"));
-      }
+    if (std::optional<absl::StatusOr<std::shared_ptr<const SceneEntry>>> found = FindLoaded(scene_id, source_key)) {
+      return *std::move(found);
     }
-    if (!source_key.empty()) {
-      // Same source already loaded under another id: share the graph, bind the new id.
-      for (auto& [id, entry] : scenes_) {
-        if (entry->source_key != source_key) continue;
-        if (scene_id.empty() || scene_id == id) {
-          Touch(id);
-          return std::shared_ptr<const SceneEntry>(entry);
-        }
-        auto alias = std::make_shared<SceneEntry>(*entry);
-        alias->scene_id = scene_id;
-        alias->missions = std::make_shared<MissionStore>(planners_, scene_id);
-        return Insert(std::move(alias));
-      }
-      auto it = loading_.find(source_key);
-      if (it == loading_.end()) {
-        flight = std::make_shared<InFlight>();
-        loading_[source_key] = flight;
-        leader = true;
-      } else {
-        flight = it->second;
-      }
-    }
+    if (!source_key.empty()) flight = JoinOrStartFlight(source_key, &leader);
   }
   if (flight != nullptr && !leader) {
     SGPLAN_RETURN_IF_ERROR(AwaitFlight(*flight, stop));
@@ -121,33 +94,88 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std:
   if (!graph.ok()) {
     result = graph.status();
   } else {
-    auto entry = std::make_shared<SceneEntry>();
-    entry->digest = SceneDigest(*graph);
-    entry->source_key = source_key.empty() ? absl::StrCat("inline:", entry->digest) : source_key;
-    entry->hierarchy = scene::BuildAttributeHierarchy(*graph);
-    entry->memory_bytes = graph->MemoryBytes();
-    entry->graph = std::make_shared<const scene::SceneGraph>(*std::move(graph));
-    entry->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
-    entry->scene_id = scene_id.empty() ? absl::StrCat("scene-", entry->digest.substr(0, 12)) : scene_id;
-    entry->missions = std::make_shared<MissionStore>(planners_, entry->scene_id);
-    absl::MutexLock lock(&mutex_);
-    auto existing = scenes_.find(entry->scene_id);
-    if (existing != scenes_.end()) {
-      result = existing->second->digest == entry->digest
-                   ? absl::StatusOr<std::shared_ptr<const SceneEntry>>(existing->second)
-                   : absl::AlreadyExistsError(
-                         absl::StrCat("scene_id '", entry->scene_id, "' is already loaded with other content"));
-    } else {
-      result = Insert(std::move(entry));
+    result = InsertLoaded(NewEntry(scene_id, source_key, *std::move(graph), start));
+  }
+  if (leader) FinishFlight(source_key, *flight, result);
+  return result;
+}
+
+// The scene Load answers with before loading anything: the one bound to `scene_id` (ALREADY_EXISTS when from
+// another source), or one loaded from `source_key` under another id (shared, the new id bound to it); none else.
+std::optional<absl::StatusOr<std::shared_ptr<const SceneEntry>>> SceneRegistry::FindLoaded(
+    const std::string& scene_id, const std::string& source_key) {
+  if (!scene_id.empty()) {
+    auto it = scenes_.find(scene_id);
+    if (it != scenes_.end()) {
+      if (!source_key.empty() && it->second->source_key == source_key) {
+        Touch(scene_id);
+        return std::shared_ptr<const SceneEntry>(it->second);
+      }
+      return absl::AlreadyExistsError(absl::StrCat("scene_id '", scene_id, "' is already loaded from ",
+                                                   it->second->source_key, "; DeleteScene it first"));
     }
   }
-  if (leader) {
-    absl::MutexLock lock(&mutex_);
-    loading_.erase(source_key);
-    flight->result = result;
-    flight->done.Notify();
+  if (source_key.empty()) return std::nullopt;
+  // Same source already loaded under another id: share the graph, bind the new id.
+  for (auto& [id, entry] : scenes_) {
+    if (entry->source_key != source_key) continue;
+    if (scene_id.empty() || scene_id == id) {
+      Touch(id);
+      return std::shared_ptr<const SceneEntry>(entry);
+    }
+    auto alias = std::make_shared<SceneEntry>(*entry);
+    alias->scene_id = scene_id;
+    alias->missions = std::make_shared<MissionStore>(planners_, scene_id);
+    return Insert(std::move(alias));
   }
-  return result;
+  return std::nullopt;
+}
+
+// The load of `source_key` in progress, or a new one that this call leads (`*leader` set).
+std::shared_ptr<SceneRegistry::InFlight> SceneRegistry::JoinOrStartFlight(const std::string& source_key, bool* leader) {
+  auto it = loading_.find(source_key);
+  if (it != loading_.end()) return it->second;
+  auto flight = std::make_shared<InFlight>();
+  loading_[source_key] = flight;
+  *leader = true;
+  return flight;
+}
+
+// The entry for a graph just loaded; an empty id or key is derived from the graph's digest.
+std::shared_ptr<SceneEntry> SceneRegistry::NewEntry(const std::string& scene_id, const std::string& source_key,
+                                                    scene::SceneGraph&& graph, absl::Time start) const {
+  auto entry = std::make_shared<SceneEntry>();
+  entry->digest = SceneDigest(graph);
+  entry->source_key = source_key.empty() ? absl::StrCat("inline:", entry->digest) : source_key;
+  entry->hierarchy = scene::BuildAttributeHierarchy(graph);
+  entry->memory_bytes = graph.MemoryBytes();
+  entry->graph = std::make_shared<const scene::SceneGraph>(std::move(graph));
+  entry->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
+  entry->scene_id = scene_id.empty() ? absl::StrCat("scene-", entry->digest.substr(0, 12)) : scene_id;
+  entry->missions = std::make_shared<MissionStore>(planners_, entry->scene_id);
+  return entry;
+}
+
+// Binds a loaded entry under its id; a scene already bound there is kept when it has the same content.
+absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::InsertLoaded(std::shared_ptr<SceneEntry> entry) {
+  absl::MutexLock lock(&mutex_);
+  auto existing = scenes_.find(entry->scene_id);
+  if (existing != scenes_.end()) {
+    return existing->second->digest == entry->digest
+               ? absl::StatusOr<std::shared_ptr<const SceneEntry>>(existing->second)
+               : absl::AlreadyExistsError(
+                     absl::StrCat("scene_id '", entry->scene_id, "' is already loaded with other content"));
+  }
+  return Insert(std::move(entry));
+}
+
+// Ends the leader's load of `source_key`: the calls waiting on `flight` wake up to its result.
+void SceneRegistry::FinishFlight(const std::string& source_key, InFlight& flight,
+                                 const absl::StatusOr<std::shared_ptr<const SceneEntry>>& result) {
+  absl::MutexLock lock(&mutex_);
+  loading_.erase(source_key);
+  flight.result = result;
+  flight.done.Notify();
 }
 
 absl::Status SceneRegistry::AwaitFlight(InFlight& flight, const common::Interrupt* stop) {

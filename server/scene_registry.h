@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "core/common/interrupt.h"
 #include "core/scene/attribute_hierarchy.h"
 #include "core/scene/scene_graph.h"
@@ -57,6 +59,18 @@ class SceneRegistry {
   struct InFlight;
   // Waits for `flight` unless `stop` fires first; its status then.
   static absl::Status AwaitFlight(InFlight& flight, const common::Interrupt* stop);
+  // Load's steps: the first two under Load's lock, the last two take the lock themselves.
+  std::optional<absl::StatusOr<std::shared_ptr<const SceneEntry>>> FindLoaded(const std::string& scene_id,
+                                                                              const std::string& source_key)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  std::shared_ptr<InFlight> JoinOrStartFlight(const std::string& source_key, bool* leader)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  std::shared_ptr<SceneEntry> NewEntry(const std::string& scene_id, const std::string& source_key,
+                                       scene::SceneGraph&& graph, absl::Time start) const;
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> InsertLoaded(std::shared_ptr<SceneEntry> entry)
+      ABSL_LOCKS_EXCLUDED(mutex_);
+  void FinishFlight(const std::string& source_key, InFlight& flight,
+                    const absl::StatusOr<std::shared_ptr<const SceneEntry>>& result) ABSL_LOCKS_EXCLUDED(mutex_);
 
   std::shared_ptr<const SceneEntry> Insert(std::shared_ptr<SceneEntry> entry) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void EvictOverBudget(const std::string& keep) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);

@@ -75,6 +75,51 @@ bool StoppedByAnotherCall(const absl::Status& status, const common::Interrupt* i
          !interrupt->Stopped();
 }
 
+// The checks of a LoadSceneRequest that come before its source is looked at.
+absl::Status CheckLoadSceneRequest(const v1::LoadSceneRequest& request) {
+  SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"));
+  SGPLAN_RETURN_IF_ERROR(CheckEnumField(request.format(), "LoadSceneRequest.format"));
+  SGPLAN_RETURN_IF_ERROR(CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"));
+  SGPLAN_RETURN_IF_ERROR(CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance"));
+  return absl::OkStatus();
+}
+
+// The grid import's options: the request's distances where set, the server's limits.
+scene::GridImportOptions GridImportOptionsFor(const v1::LoadSceneRequest& request, const ServerConfig& config,
+                                              const common::Interrupt* interrupt) {
+  scene::GridImportOptions grid_options;
+  if (request.robot_radius() > 0) grid_options.robot_radius = request.robot_radius();
+  if (request.object_reach_distance() > 0) grid_options.default_reach_distance = request.object_reach_distance();
+  // Every file the import reads is confined to the data roots as the request's own path is.
+  grid_options.files = SceneFileAccessOf(config);
+  grid_options.yaml = YamlLimitsOf(config);
+  grid_options.limits = SceneSizeLimitsOf(config);
+  grid_options.interrupt = interrupt;
+  return grid_options;
+}
+
+// The scene in the file at `path` (resolved under the data roots), read as `format`.
+absl::StatusOr<scene::SceneGraph> ImportSceneFile(const v1::LoadSceneRequest& request, const std::string& path,
+                                                  v1::SceneFormat format, const scene::GridImportOptions& grid_options,
+                                                  const ServerConfig& config, const common::Interrupt* interrupt) {
+  if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(path, grid_options);
+  if (format == v1::SPARK_DSG_JSON) {
+    SGPLAN_ASSIGN_OR_RETURN(scene::SparkDsgImportOptions options, SparkDsgOptions(request, config));
+    options.files = grid_options.files;
+    options.interrupt = interrupt;
+    return LoadSparkDsgPath(path, options);
+  }
+  SGPLAN_ASSIGN_OR_RETURN(const std::string bytes,
+                          common::ReadRegularFile(path, grid_options.files, "LoadSceneRequest.path", interrupt));
+  absl::StatusOr<scene::SceneGraph> graph = scene::ParseScene(
+      bytes, format == v1::NATIVE_JSON ? scene::NativeEncoding::kJson : scene::NativeEncoding::kBinary, request.path());
+  if (!graph.ok() || request.object_reach_distance() <= 0) return graph;
+  v1::SceneGraph message;
+  scene::ToProto(*graph, &message);
+  message.set_default_reach_distance(request.object_reach_distance());
+  return scene::FromProto(message);
+}
+
 }  // namespace
 
 ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm,
@@ -141,85 +186,15 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 
 absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& request, v1::SceneInfo* response,
                                               const common::Interrupt* interrupt) {
-  SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.scene_id(), "LoadSceneRequest.scene_id"));
-  SGPLAN_RETURN_IF_ERROR(CheckEnumField(request.format(), "LoadSceneRequest.format"));
-  SGPLAN_RETURN_IF_ERROR(CheckDistance(request.robot_radius(), "LoadSceneRequest.robot_radius"));
-  if (absl::Status s = CheckDistance(request.object_reach_distance(), "LoadSceneRequest.object_reach_distance");
-      !s.ok()) {
-    return s;
-  }
-  scene::GridImportOptions grid_options;
-  if (request.robot_radius() > 0) grid_options.robot_radius = request.robot_radius();
-  if (request.object_reach_distance() > 0) grid_options.default_reach_distance = request.object_reach_distance();
-  // Every file the import reads is confined to the data roots as the request's own path is.
-  grid_options.files = SceneFileAccessOf(config_);
-  grid_options.yaml = YamlLimitsOf(config_);
-  grid_options.limits = SceneSizeLimitsOf(config_);
-  grid_options.interrupt = interrupt;
-
+  SGPLAN_RETURN_IF_ERROR(CheckLoadSceneRequest(request));
   absl::StatusOr<std::shared_ptr<const SceneEntry>> entry;
   switch (request.source_case()) {
-    case v1::LoadSceneRequest::kScene: {
-      if (request.format() == v1::REFERENCE_GRID || request.format() == v1::SPARK_DSG_JSON) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("LoadSceneRequest.format = ", v1::SceneFormat_Name(request.format()),
-                         " needs LoadSceneRequest.path or file_content (an inline scene "
-                         "message is native)"));
-      }
-      const SceneRegistry::Loader load_inline = [&]() -> absl::StatusOr<scene::SceneGraph> {
-        if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
-        v1::SceneGraph copy = request.scene();
-        copy.set_default_reach_distance(request.object_reach_distance());
-        return scene::FromProto(copy);
-      };
-      entry = scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, load_inline, "LoadSceneRequest.scene"));
+    case v1::LoadSceneRequest::kScene:
+      entry = LoadInlineScene(request);
       break;
-    }
-    case v1::LoadSceneRequest::kPath: {
-      // No longer path can be opened; the bound also keeps the path's echo in later errors short.
-      if (request.path().size() > kMaxPathBytes) {
-        return absl::InvalidArgumentError(absl::StrCat("LoadSceneRequest.path has ", request.path().size(),
-                                                       " bytes, over the limit of ", kMaxPathBytes));
-      }
-      absl::StatusOr<std::string> path =
-          ResolveUnderDataRoots(request.path(), config_.data_roots, "LoadSceneRequest.path");
-      if (!path.ok()) return path.status();
-      v1::SceneFormat format = request.format();
-      if (format == v1::SCENE_FORMAT_UNSPECIFIED) format = DetectFileFormat(*path);
-      // Spark-DSG places are filtered by the radius as given (0 keeps all), not by the grid default.
-      const double radius = format == v1::SPARK_DSG_JSON ? request.robot_radius() : grid_options.robot_radius;
-      const std::string key = absl::StrCat(*path, "|", v1::SceneFormat_Name(format), "|r=", radius,
-                                           "|reach=", request.object_reach_distance(), LabelSpaceKey(request));
-      const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
-        if (format == v1::REFERENCE_GRID) return scene::ImportReferenceGrid(*path, grid_options);
-        if (format == v1::SPARK_DSG_JSON) {
-          absl::StatusOr<scene::SparkDsgImportOptions> options = SparkDsgOptions(request, config_);
-          if (!options.ok()) return options.status();
-          options->files = grid_options.files;
-          options->interrupt = interrupt;
-          return LoadSparkDsgPath(*path, *options);
-        }
-        absl::StatusOr<std::string> bytes =
-            common::ReadRegularFile(*path, grid_options.files, "LoadSceneRequest.path", interrupt);
-        if (!bytes.ok()) return bytes.status();
-        absl::StatusOr<scene::SceneGraph> graph = scene::ParseScene(
-            *bytes, format == v1::NATIVE_JSON ? scene::NativeEncoding::kJson : scene::NativeEncoding::kBinary,
-            request.path());
-        if (!graph.ok() || request.object_reach_distance() <= 0) return graph;
-        v1::SceneGraph message;
-        scene::ToProto(*graph, &message);
-        message.set_default_reach_distance(request.object_reach_distance());
-        return scene::FromProto(message);
-      };
-      const SceneRegistry::Loader limited = WithSceneLimits(config_, load_path, "LoadSceneRequest.path");
-      entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
-      // A concurrent load of the same source shares its result, even when that call's own deadline or cancel
-      // stopped it: this call, not stopped, imports for itself.
-      if (StoppedByAnotherCall(entry.status(), interrupt)) {
-        entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
-      }
+    case v1::LoadSceneRequest::kPath:
+      entry = LoadScenePath(request, interrupt);
       break;
-    }
     case v1::LoadSceneRequest::kFileContent:
       entry =
           scenes_.Load(request.scene_id(), "",
@@ -233,6 +208,53 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
   FillSceneInfo(**entry, /*with_hierarchy=*/false, response);
   FillImportInfo(*(*entry)->graph, /*with_symbols=*/false, response);
   return absl::OkStatus();
+}
+
+// LoadSceneRequest.scene: a native scene message, with the request's reach distance when it sets one.
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::LoadInlineScene(
+    const v1::LoadSceneRequest& request) {
+  if (request.format() == v1::REFERENCE_GRID || request.format() == v1::SPARK_DSG_JSON) {
+    return absl::InvalidArgumentError(absl::StrCat("LoadSceneRequest.format = ", v1::SceneFormat_Name(request.format()),
+                                                   " needs LoadSceneRequest.path or file_content (an inline scene "
+                                                   "message is native)"));
+  }
+  const SceneRegistry::Loader load_inline = [&]() -> absl::StatusOr<scene::SceneGraph> {
+    if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
+    v1::SceneGraph copy = request.scene();
+    copy.set_default_reach_distance(request.object_reach_distance());
+    return scene::FromProto(copy);
+  };
+  return scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, load_inline, "LoadSceneRequest.scene"));
+}
+
+// LoadSceneRequest.path: a file under the data roots, deduplicated by its path, format and import options.
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::LoadScenePath(
+    const v1::LoadSceneRequest& request, const common::Interrupt* interrupt) {
+  // No longer path can be opened; the bound also keeps the path's echo in later errors short.
+  if (request.path().size() > kMaxPathBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("LoadSceneRequest.path has ", request.path().size(), " bytes, over the limit of ", kMaxPathBytes));
+  }
+  SGPLAN_ASSIGN_OR_RETURN(const std::string path,
+                          ResolveUnderDataRoots(request.path(), config_.data_roots, "LoadSceneRequest.path"));
+  const scene::GridImportOptions grid_options = GridImportOptionsFor(request, config_, interrupt);
+  v1::SceneFormat format = request.format();
+  if (format == v1::SCENE_FORMAT_UNSPECIFIED) format = DetectFileFormat(path);
+  // Spark-DSG places are filtered by the radius as given (0 keeps all), not by the grid default.
+  const double radius = format == v1::SPARK_DSG_JSON ? request.robot_radius() : grid_options.robot_radius;
+  const std::string key = absl::StrCat(path, "|", v1::SceneFormat_Name(format), "|r=", radius,
+                                       "|reach=", request.object_reach_distance(), LabelSpaceKey(request));
+  const SceneRegistry::Loader load_path = [&]() -> absl::StatusOr<scene::SceneGraph> {
+    return ImportSceneFile(request, path, format, grid_options, config_, interrupt);
+  };
+  const SceneRegistry::Loader limited = WithSceneLimits(config_, load_path, "LoadSceneRequest.path");
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
+  // A concurrent load of the same source shares its result, even when that call's own deadline or cancel
+  // stopped it: this call, not stopped, imports for itself.
+  if (StoppedByAnotherCall(entry.status(), interrupt)) {
+    entry = scenes_.Load(request.scene_id(), key, limited, interrupt);
+  }
+  return entry;
 }
 
 grpc::ServerUnaryReactor* ScenePlannerService::LoadScene(grpc::CallbackServerContext* context,

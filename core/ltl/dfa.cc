@@ -7,6 +7,7 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::ltl {
 namespace {
@@ -15,17 +16,8 @@ uint64_t ValidBits(size_t num_propositions) {
   return num_propositions >= 64 ? ~uint64_t{0} : (uint64_t{1} << num_propositions) - 1;
 }
 
-}  // namespace
-
-Dfa::Dfa() : num_letters_(1), next_{0}, accepting_{false}, sink_{true}, accepting_sink_{false} {}
-
-size_t Dfa::NumLetters(const DfaAlphabet& alphabet, size_t num_propositions) {
-  if (alphabet.full) return size_t{1} << std::min(num_propositions, kMaxFullAlphabetPropositions);
-  return alphabet.listed.size() + 1;
-}
-
-absl::StatusOr<Dfa> Dfa::Create(std::vector<std::string> propositions, DfaAlphabet alphabet, uint32_t initial,
-                                std::vector<uint32_t> next, std::vector<bool> accepting) {
+// At most kMaxPropositions, no name twice, and few enough for a full alphabet to be tabulated.
+absl::Status CheckPropositions(const std::vector<std::string>& propositions, const DfaAlphabet& alphabet) {
   if (propositions.size() > kMaxPropositions) {
     return absl::InvalidArgumentError(absl::StrCat("automaton has ", propositions.size(), " propositions; at most ",
                                                    kMaxPropositions, " are supported"));
@@ -39,22 +31,28 @@ absl::StatusOr<Dfa> Dfa::Create(std::vector<std::string> propositions, DfaAlphab
                                                    " propositions is too large (at most ", kMaxFullAlphabetPropositions,
                                                    "); list the occurring labels"));
   }
-  const uint64_t valid = ValidBits(propositions.size());
-  if (!alphabet.full) {
-    absl::flat_hash_set<uint64_t> seen;
-    for (size_t i = 0; i < alphabet.listed.size(); ++i) {
-      const uint64_t m = alphabet.listed[i];
-      if ((m & ~valid) != 0) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("letter ", i, ": mask ", m, " has bits beyond the ", propositions.size(), " propositions"));
-      }
-      if (!seen.insert(m).second) {
-        return absl::InvalidArgumentError(absl::StrCat("letter ", i, ": mask ", m, " is listed twice"));
-      }
+  return absl::OkStatus();
+}
+
+// A listed alphabet's masks: distinct, and only bits of the propositions (`valid`).
+absl::Status CheckListedMasks(const std::vector<uint64_t>& listed, size_t num_propositions, uint64_t valid) {
+  absl::flat_hash_set<uint64_t> seen;
+  for (size_t i = 0; i < listed.size(); ++i) {
+    const uint64_t m = listed[i];
+    if ((m & ~valid) != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("letter ", i, ": mask ", m, " has bits beyond the ", num_propositions, " propositions"));
+    }
+    if (!seen.insert(m).second) {
+      return absl::InvalidArgumentError(absl::StrCat("letter ", i, ": mask ", m, " is listed twice"));
     }
   }
-  const size_t num_states = accepting.size();
-  const size_t num_letters = NumLetters(alphabet, propositions.size());
+  return absl::OkStatus();
+}
+
+// The table's shape, its initial state and every target.
+absl::Status CheckTransitions(size_t num_states, size_t num_letters, uint32_t initial,
+                              const std::vector<uint32_t>& next) {
   if (num_states == 0) return absl::InvalidArgumentError("automaton has no states");
   if (next.size() != num_states * num_letters) {
     return absl::InvalidArgumentError(absl::StrCat("transition table has ", next.size(), " entries; expected ",
@@ -70,6 +68,55 @@ absl::StatusOr<Dfa> Dfa::Create(std::vector<std::string> propositions, DfaAlphab
                                                      ": target ", next[i], " does not exist"));
     }
   }
+  return absl::OkStatus();
+}
+
+// Per state: the states with a transition into it.
+std::vector<std::vector<uint32_t>> ReverseTransitions(const std::vector<uint32_t>& next, size_t num_states,
+                                                      size_t num_letters) {
+  std::vector<std::vector<uint32_t>> reverse(num_states);
+  for (size_t q = 0; q < num_states; ++q) {
+    for (size_t a = 0; a < num_letters; ++a) reverse[next[q * num_letters + a]].push_back(static_cast<uint32_t>(q));
+  }
+  return reverse;
+}
+
+// The states from which some word reaches an accepting state (`from_accepting`) or a rejecting one (else).
+std::vector<bool> BackwardReachable(const std::vector<std::vector<uint32_t>>& reverse,
+                                    const std::vector<bool>& accepting, bool from_accepting) {
+  const size_t num_states = accepting.size();
+  std::vector<bool> reached(num_states, false);
+  std::deque<uint32_t> queue;
+  for (uint32_t q = 0; q < num_states; ++q) {
+    if (accepting[q] == from_accepting) reached[q] = true, queue.push_back(q);
+  }
+  while (!queue.empty()) {
+    const uint32_t q = queue.front();
+    queue.pop_front();
+    for (uint32_t p : reverse[q]) {
+      if (!reached[p]) reached[p] = true, queue.push_back(p);
+    }
+  }
+  return reached;
+}
+
+}  // namespace
+
+Dfa::Dfa() : num_letters_(1), next_{0}, accepting_{false}, sink_{true}, accepting_sink_{false} {}
+
+size_t Dfa::NumLetters(const DfaAlphabet& alphabet, size_t num_propositions) {
+  if (alphabet.full) return size_t{1} << std::min(num_propositions, kMaxFullAlphabetPropositions);
+  return alphabet.listed.size() + 1;
+}
+
+absl::StatusOr<Dfa> Dfa::Create(std::vector<std::string> propositions, DfaAlphabet alphabet, uint32_t initial,
+                                std::vector<uint32_t> next, std::vector<bool> accepting) {
+  SGPLAN_RETURN_IF_ERROR(CheckPropositions(propositions, alphabet));
+  const uint64_t valid = ValidBits(propositions.size());
+  if (!alphabet.full) SGPLAN_RETURN_IF_ERROR(CheckListedMasks(alphabet.listed, propositions.size(), valid));
+  const size_t num_states = accepting.size();
+  const size_t num_letters = NumLetters(alphabet, propositions.size());
+  SGPLAN_RETURN_IF_ERROR(CheckTransitions(num_states, num_letters, initial, next));
   Dfa dfa;
   dfa.propositions_ = std::move(propositions);
   dfa.alphabet_ = std::move(alphabet);
@@ -88,28 +135,9 @@ absl::StatusOr<Dfa> Dfa::Create(std::vector<std::string> propositions, DfaAlphab
 
   // Backward reachability over the reverse graph: from accepting states (for sinks) and from rejecting states
   // (for accepting sinks).
-  std::vector<std::vector<uint32_t>> reverse(num_states);
-  for (size_t q = 0; q < num_states; ++q) {
-    for (size_t a = 0; a < num_letters; ++a)
-      reverse[dfa.next_[q * num_letters + a]].push_back(static_cast<uint32_t>(q));
-  }
-  auto backward = [&](bool from_accepting) {
-    std::vector<bool> reached(num_states, false);
-    std::deque<uint32_t> queue;
-    for (uint32_t q = 0; q < num_states; ++q) {
-      if (dfa.accepting_[q] == from_accepting) reached[q] = true, queue.push_back(q);
-    }
-    while (!queue.empty()) {
-      const uint32_t q = queue.front();
-      queue.pop_front();
-      for (uint32_t p : reverse[q]) {
-        if (!reached[p]) reached[p] = true, queue.push_back(p);
-      }
-    }
-    return reached;
-  };
-  const std::vector<bool> can_accept = backward(true);
-  const std::vector<bool> can_reject = backward(false);
+  const std::vector<std::vector<uint32_t>> reverse = ReverseTransitions(dfa.next_, num_states, num_letters);
+  const std::vector<bool> can_accept = BackwardReachable(reverse, dfa.accepting_, true);
+  const std::vector<bool> can_reject = BackwardReachable(reverse, dfa.accepting_, false);
   dfa.sink_.resize(num_states);
   dfa.accepting_sink_.resize(num_states);
   for (size_t q = 0; q < num_states; ++q) {

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/common/interrupt.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::ltl {
 
@@ -32,18 +33,22 @@ std::string DescribeWord(const std::vector<std::string>& propositions, absl::Spa
   return absl::StrJoin(parts, ", then ");
 }
 
-absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa& dfa,
-                                                                       absl::Span<const uint64_t> letters,
-                                                                       const LetterStepCost& cost,
-                                                                       const common::Interrupt* stop) {
+namespace {
+
+// `stop`'s polling through the search and its error, which names the automaton's size.
+struct SearchStop {
+  const Dfa& dfa;
+  const common::Interrupt* stop;
   uint32_t poll = 0;
-  auto stopped = [&] { return stop != nullptr && stop->Poll(poll); };
-  auto stop_status = [&] {
+
+  bool Stopped() { return stop != nullptr && stop->Poll(poll); }
+  absl::Status Status() const {
     return stop->ToStatus(absl::StrCat(dfa.num_states(), " automaton states"), "the remaining missions' search");
-  };
-  if (letters.empty()) return absl::InvalidArgumentError("remaining mission: the letter list is empty");
-  const size_t n = dfa.num_states();
-  const size_t L = letters.size();
+  }
+};
+
+// step[p * L + l]: the cost of reading letter l after letter p (p = L: none read yet); 1 each without `cost`.
+absl::StatusOr<std::vector<double>> StepCosts(size_t L, const LetterStepCost& cost) {
   const size_t P = L + 1;  // previous-letter slots; slot L = none read yet
   std::vector<double> step(P * L, 1.0);
   if (cost) {
@@ -59,7 +64,20 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
       }
     }
   }
-  // Reverse transitions per (target, letter): CSR.
+  return step;
+}
+
+// The automaton's transitions over the letters, forward and reversed per (target, letter) as CSR.
+struct LetterTransitions {
+  std::vector<uint32_t> target;   // [q * L + l]: the state after reading letter l in q
+  std::vector<uint32_t> offsets;  // [q * L + l]: start of the states that reach q by letter l, in `sources`
+  std::vector<uint32_t> sources;
+};
+
+// Tabulates them for the given letters.
+LetterTransitions TransitionsOver(const Dfa& dfa, absl::Span<const uint64_t> letters) {
+  const size_t n = dfa.num_states();
+  const size_t L = letters.size();
   std::vector<uint32_t> target(n * L);
   std::vector<uint32_t> offsets(n * L + 1, 0);
   for (size_t q = 0; q < n; ++q) {
@@ -76,9 +94,23 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
       for (size_t l = 0; l < L; ++l) sources[fill[target[q * L + l] * L + l]++] = static_cast<uint32_t>(q);
     }
   }
-  // Node (q, p) = in state q with previous letter p. dist = cost to acceptance; choice = the letter to read.
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(n * P, inf);
+  return LetterTransitions{std::move(target), std::move(offsets), std::move(sources)};
+}
+
+// Node (q, p) = in state q with previous letter p. dist = cost to acceptance; choice = the letter to read.
+struct CostsToAcceptance {
+  std::vector<double> dist;
+  std::vector<uint32_t> choice;
+};
+
+// Backward Dijkstra from the accepting states over (state, previous letter) nodes.
+absl::StatusOr<CostsToAcceptance> SearchToAcceptance(const Dfa& dfa, size_t L, const double* step,
+                                                     const LetterTransitions& transitions, SearchStop& stop) {
+  const size_t n = dfa.num_states();
+  const size_t P = L + 1;
+  const uint32_t* offsets = transitions.offsets.data();
+  const uint32_t* sources = transitions.sources.data();
+  std::vector<double> dist(n * P, std::numeric_limits<double>::infinity());
   std::vector<uint32_t> choice(n * P, kNoLetter);
   using Item = std::pair<double, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -87,7 +119,7 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
     for (size_t p = 0; p < P; ++p) dist[q * P + p] = 0, queue.push({0.0, q * P + p});
   }
   while (!queue.empty()) {
-    if (stopped()) return stop_status();
+    if (stop.Stopped()) return stop.Status();
     const auto [d, node] = queue.top();
     queue.pop();
     if (d > dist[node]) continue;
@@ -105,26 +137,51 @@ absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa
       }
     }
   }
+  return CostsToAcceptance{std::move(dist), std::move(choice)};
+}
+
+// Each state's mission: its cost, and the letters of its cheapest word followed from the state with none read.
+absl::StatusOr<std::vector<RemainingMission>> ReadMissions(const Dfa& dfa, absl::Span<const uint64_t> letters,
+                                                           const LetterTransitions& transitions,
+                                                           const CostsToAcceptance& to_go, SearchStop& stop) {
+  const size_t n = dfa.num_states();
+  const size_t L = letters.size();
+  const size_t P = L + 1;
   std::vector<RemainingMission> out(n);
   for (size_t q = 0; q < n; ++q) {
-    if (stopped()) return stop_status();
+    if (stop.Stopped()) return stop.Status();
     RemainingMission& r = out[q];
     size_t node = q * P + L;
-    r.cost = dist[node];
-    r.reachable = r.cost < inf;
+    r.cost = to_go.dist[node];
+    r.reachable = r.cost < std::numeric_limits<double>::infinity();
     if (!r.reachable) {
       r.text = "impossible";
       continue;
     }
     while (!dfa.is_accepting(static_cast<uint32_t>(node / P))) {
-      const uint32_t l = choice[node];
+      const uint32_t l = to_go.choice[node];
       r.letters.push_back(l);
       r.masks.push_back(letters[l]);
-      node = target[(node / P) * L + l] * P + l;
+      node = transitions.target[(node / P) * L + l] * P + l;
     }
     r.text = r.letters.empty() ? "done" : DescribeWord(dfa.propositions(), r.masks);
   }
   return out;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<RemainingMission>> ComputeRemainingMissions(const Dfa& dfa,
+                                                                       absl::Span<const uint64_t> letters,
+                                                                       const LetterStepCost& cost,
+                                                                       const common::Interrupt* stop) {
+  SearchStop search_stop{dfa, stop};
+  if (letters.empty()) return absl::InvalidArgumentError("remaining mission: the letter list is empty");
+  SGPLAN_ASSIGN_OR_RETURN(const std::vector<double> step, StepCosts(letters.size(), cost));
+  const LetterTransitions transitions = TransitionsOver(dfa, letters);
+  SGPLAN_ASSIGN_OR_RETURN(const CostsToAcceptance to_go,
+                          SearchToAcceptance(dfa, letters.size(), step.data(), transitions, search_stop));
+  return ReadMissions(dfa, letters, transitions, to_go, search_stop);
 }
 
 }  // namespace sgplan::ltl

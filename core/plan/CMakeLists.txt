@@ -10,6 +10,7 @@ add_library(sgplan_plan STATIC
   llm_heuristic.cc
   ltl_heuristic.cc
   mission_planner.cc
+  mission_progress.cc
   paper_mission.cc
   path_validator.cc
   search_options.cc

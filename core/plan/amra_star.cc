@@ -239,7 +239,8 @@ SearchSolution AmraStar::Report(double bound, const SearchSolution* previous) {
   return again;
 }
 
-absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop) {
+// The domain's levels and size, the options and the start; records the domain's size in the tables.
+absl::Status AmraStar::CheckRun(StateId start) {
   const int num_levels = domain_.NumLevels();
   if (num_levels < 1 || num_levels > 7) {
     return absl::InvalidArgumentError(absl::StrCat("domain has ", num_levels, " levels; 1 to 7 are supported"));
@@ -252,6 +253,11 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
   if (start >= t_.num_states) {
     return absl::InvalidArgumentError(absl::StrCat("start state ", start, " outside [0, ", t_.num_states, ")"));
   }
+  return absl::OkStatus();
+}
+
+// A fresh search: the state table, the queues with their distinct heuristics, the first weights.
+absl::Status AmraStar::ResetForRun(const Interrupt* stop) {
   start_time_ = std::chrono::steady_clock::now();
   stop_ = stop;
   stop_cancel_ = false;
@@ -277,6 +283,12 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
   anchor_only_ = w1_ == 1.0 && w2_ == 1.0;
   best_cost_ = kInf;
   iteration_ = 0;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop) {
+  SGPLAN_RETURN_IF_ERROR(CheckRun(start));
+  SGPLAN_RETURN_IF_ERROR(ResetForRun(stop));
 
   SearchResult result;
   const uint32_t s0 = SlotOf(start);
@@ -292,54 +304,63 @@ absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback
     return result;
   }
   Enqueue(s0);
+  RunIterations(on_solution, &result);
+  result.stats = Stats();
+  return result;
+}
 
+// The anytime loop: one ImprovePath() per iteration, a report on each better path or bound, weights decaying
+// until the optimum is proven, the queues run dry or the search is stopped.
+void AmraStar::RunIterations(const SolutionCallback& on_solution, SearchResult* result) {
   double reported_cost = kInf;
   double reported_bound = kInf;
   while (true) {
     ++iteration_;
     const Step step = ImprovePath();
     if (step == Step::kTimeLimit || step == Step::kCancelled) {
-      result.status = step == Step::kCancelled ? SearchStatus::kCancelled : SearchStatus::kTimeLimit;
+      result->status = step == Step::kCancelled ? SearchStatus::kCancelled : SearchStatus::kTimeLimit;
       // A solution found inside the interrupted iteration has no proven bound of its own beyond the last one.
       if (best_cost_ < reported_cost) {
         const double lb = LowerBound();
         const double bound = lb > 0.0 && lb < kInf ? best_cost_ / lb : kInf;
-        result.best = Report(std::max(1.0, bound), result.has_solution ? &result.best : nullptr);
-        result.has_solution = true;
-        if (on_solution) on_solution(result.best);
+        result->best = Report(std::max(1.0, bound), result->has_solution ? &result->best : nullptr);
+        result->has_solution = true;
+        if (on_solution) on_solution(result->best);
       }
-      break;
+      return;
     }
     if (step == Step::kExhausted) {
-      result.status = SearchStatus::kInfeasible;
-      break;
+      result->status = SearchStatus::kInfeasible;
+      return;
     }
-    // kFound: cost <= w1 * w2 * optimum, and cost / min(g + h over OPEN_0 and INCONS) proves a bound too.
-    const double lb = LowerBound();
-    double bound = w1_ * w2_;
-    if (lb == kInf || ProvenOptimal(best_cost_, lb)) {
-      bound = 1.0;
-    } else if (lb > 0.0) {
-      bound = std::min(bound, best_cost_ / lb);
-    }
-    bound = std::max(1.0, bound);
+    const double bound = FoundBound();
     if (best_cost_ < reported_cost || (bound == 1.0 && reported_bound > 1.0)) {
-      result.best = Report(bound, result.has_solution ? &result.best : nullptr);
-      result.has_solution = true;
+      result->best = Report(bound, result->has_solution ? &result->best : nullptr);
+      result->has_solution = true;
       reported_cost = best_cost_;
       reported_bound = bound;
-      if (on_solution) on_solution(result.best);
+      if (on_solution) on_solution(result->best);
     }
     if (bound == 1.0) {
-      result.status = SearchStatus::kOptimal;
-      break;
+      result->status = SearchStatus::kOptimal;
+      return;
     }
     w1_ = Decay(w1_, options_.w1_decay);
     w2_ = Decay(w2_, options_.w2_decay);
     StartIteration();
   }
-  result.stats = Stats();
-  return result;
+}
+
+// kFound: cost <= w1 * w2 * optimum, and cost / min(g + h over OPEN_0 and INCONS) proves a bound too.
+double AmraStar::FoundBound() {
+  const double lb = LowerBound();
+  double bound = w1_ * w2_;
+  if (lb == kInf || ProvenOptimal(best_cost_, lb)) {
+    bound = 1.0;
+  } else if (lb > 0.0) {
+    bound = std::min(bound, best_cost_ / lb);
+  }
+  return std::max(1.0, bound);
 }
 
 }  // namespace sgplan::plan

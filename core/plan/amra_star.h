@@ -59,6 +59,12 @@ class AmraStar {
   SearchSolution MakeSolution(double bound);
   SearchSolution Report(double bound, const SearchSolution* previous);
   SearchStats Stats() const;
+  // Run()'s phases: the checks of its inputs, the reset of the search's state, the iterations into *result, and
+  // the bound a found solution proves.
+  absl::Status CheckRun(StateId start);
+  absl::Status ResetForRun(const Interrupt* stop);
+  void RunIterations(const SolutionCallback& on_solution, SearchResult* result);
+  double FoundBound();
 
   SearchDomain& domain_;
   SearchOptions options_;

@@ -12,14 +12,17 @@
 #include "core/plan/zeroed_table.h"
 
 namespace sgplan::plan {
-namespace {}  // namespace
-
 OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node) {
+  return SolveWithDijkstraFrom(graph, automaton, start_node,
+                               automaton.Next(automaton.initial, graph.node_label[start_node]));
+}
+
+OracleResult SolveWithDijkstraFrom(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node,
+                                   uint32_t q0) {
   const auto t0 = std::chrono::steady_clock::now();
   OracleResult r;
   const uint64_t nq = automaton.num_states;
   const uint64_t n = graph.num_nodes() * nq;
-  const uint32_t q0 = automaton.Next(automaton.initial, graph.node_label[start_node]);
   auto finish = [&] {
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;

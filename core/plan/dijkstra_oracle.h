@@ -24,6 +24,9 @@ struct OracleResult {
 
 // Start state (start_node, T(initial, l(start_node))); goal: the first accepting state.
 OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node);
+// From (start_node, q0): the rest of a mission part-way done, q0 being the state with start_node's label read.
+OracleResult SolveWithDijkstraFrom(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node,
+                                   uint32_t q0);
 
 }  // namespace sgplan::plan
 

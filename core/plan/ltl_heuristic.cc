@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::plan {
 namespace {
@@ -18,6 +19,58 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // h(s) <= c(s, s') + h(s') exact under floating-point rounding (a positively scaled consistent heuristic stays
 // consistent) at no measurable loss of strength.
 constexpr double kRoundingShrink = 1.0 - 1e-10;
+
+// The stop's error, naming the distance fields finished and, once per-state fields were due, how many of those.
+absl::Status StopStatus(const DistanceFields& fields, const Interrupt* stop, size_t rows_done, size_t rows_total) {
+  std::string done = absl::StrCat(fields.num_computed(), " of ", fields.num_sources(), " distance fields");
+  if (rows_total > 0) absl::StrAppend(&done, " and ", rows_done, " of ", rows_total, " h_LTL per-state fields");
+  return stop->ToStatus(done);
+}
+
+// Successors of each row state over the occurring labels (self-loops and dead targets left out), sorted and
+// distinct.
+std::vector<std::vector<uint32_t>> RowSuccessors(const AutomatonTable& automaton, const std::vector<uint32_t>& rows) {
+  const uint32_t nl = automaton.num_labels;
+  std::vector<std::vector<uint32_t>> succ(automaton.num_states);
+  for (uint32_t q : rows) {
+    for (uint32_t l = 0; l < nl; ++l) {
+      const uint32_t t = automaton.Next(q, l);
+      if (t != q && !automaton.dead[t]) succ[q].push_back(t);
+    }
+    std::sort(succ[q].begin(), succ[q].end());
+    succ[q].erase(std::unique(succ[q].begin(), succ[q].end()), succ[q].end());
+  }
+  return succ;
+}
+
+// A post-order DFS over the candidate states puts every state after the states it leads to, so one pass is exact
+// when there is no cycle; *cyclic tells whether there is one.
+std::vector<uint32_t> PostOrder(const std::vector<uint32_t>& rows, const std::vector<std::vector<uint32_t>>& succ,
+                                const std::vector<uint8_t>& candidate, bool* cyclic) {
+  std::vector<uint8_t> mark(succ.size(), 0);  // 0 new, 1 on the stack, 2 done
+  std::vector<uint32_t> order;
+  for (uint32_t root : rows) {
+    if (mark[root]) continue;
+    std::vector<std::pair<uint32_t, size_t>> stack = {{root, 0}};
+    mark[root] = 1;
+    while (!stack.empty()) {
+      auto& [q, i] = stack.back();
+      if (i < succ[q].size()) {
+        const uint32_t t = succ[q][i++];
+        if (mark[t] == 1) *cyclic = true;
+        if (mark[t] == 0 && candidate[t]) {
+          mark[t] = 1;
+          stack.push_back({t, 0});
+        }
+        continue;
+      }
+      mark[q] = 2;
+      order.push_back(q);
+      stack.pop_back();
+    }
+  }
+  return order;
+}
 
 }  // namespace
 
@@ -35,97 +88,133 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   h->automaton_ = &automaton;
   h->num_q_ = automaton.num_states;
   h->mode_ = mode;
-  const uint32_t nq = automaton.num_states;
-  const uint32_t nl = automaton.num_labels;
-  const size_t n = graph.num_nodes();
-  auto stopped = [&](size_t rows_done, size_t rows_total) {
-    std::string done = absl::StrCat(fields.num_computed(), " of ", fields.num_sources(), " distance fields");
-    if (rows_total > 0) absl::StrAppend(&done, " and ", rows_done, " of ", rows_total, " h_LTL per-state fields");
-    return stop->ToStatus(done);
-  };
-
-  // Active labels: those that move some live automaton state.
-  h->active_index_.assign(nl, -1);
-  for (uint32_t l = 0; l < nl; ++l) {
-    bool moves = false;
-    for (uint32_t q = 0; q < nq && !moves; ++q) moves = !automaton.dead[q] && automaton.Next(q, l) != q;
-    if (moves) {
-      h->active_index_[l] = static_cast<int32_t>(h->active_.size());
-      h->active_.push_back(l);
-    }
-  }
-  const size_t na = h->active_.size();
+  h->FindActiveLabels(automaton);
 
   // Distance columns.
   if (mode == LabelDistance::kEuclidean && !options.position) {
     return absl::InvalidArgumentError("label_distance EUCLIDEAN needs node positions (LtlHeuristicOptions.position)");
   }
   if (mode == LabelDistance::kPerProposition || mode == LabelDistance::kEuclidean) {
-    uint64_t used = 0;
-    for (uint32_t l : h->active_) used |= label_masks[l];
-    std::vector<int> used_props;
-    for (int p = 0; p < 64; ++p) {
-      if (!(used >> p & 1)) continue;
-      if (p >= static_cast<int>(proposition_fields.size())) {
-        return absl::InvalidArgumentError(absl::StrCat("label mask uses proposition ", p, " but only ",
-                                                       proposition_fields.size(), " proposition fields are given"));
-      }
-      used_props.push_back(p);
-    }
-    for (uint32_t l : h->active_) {
-      uint64_t m = 0;
-      for (size_t i = 0; i < used_props.size(); ++i) {
-        if (label_masks[l] >> used_props[i] & 1) m |= uint64_t{1} << i;
-      }
-      h->active_mask_.push_back(m);
-    }
-    h->width_ = used_props.size();
-    std::vector<const double*> columns;
-    std::vector<std::vector<double>> euclidean(mode == LabelDistance::kEuclidean ? used_props.size() : 0);
-    const double scale = mode == LabelDistance::kEuclidean ? EuclideanScale(graph, options.position) : 1.0;
-    for (size_t i = 0; i < used_props.size(); ++i) {
-      if (mode == LabelDistance::kEuclidean) {
-        if (stop != nullptr && stop->Stopped()) return stopped(0, 0);
-        euclidean[i].resize(n);
-        EuclideanDistances(fields.source(proposition_fields[used_props[i]]), n, options.position, euclidean[i].data());
-        for (double& x : euclidean[i]) x *= scale;
-        columns.push_back(euclidean[i].data());
-        continue;
-      }
-      const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
-      if (f == nullptr) return stopped(0, 0);
-      columns.push_back(f->dist.data());
-    }
-    h->FillColumns(columns, n);
+    SGPLAN_RETURN_IF_ERROR(h->FillPropositionColumns(graph, label_masks, proposition_fields, fields, options, stop));
   } else {
-    std::vector<std::vector<uint32_t>> label_nodes(na);
-    for (uint32_t v = 0; v < n; ++v) {
-      const int32_t a = h->active_index_[graph.node_label[v]];
-      if (a >= 0) label_nodes[a].push_back(v);
-    }
-    h->width_ = na;
-    std::vector<const double*> columns;
-    for (size_t a = 0; a < na; ++a) {
-      const DistanceField* f = fields.TryGet(fields.AddSource(std::move(label_nodes[a])), stop);
-      if (f == nullptr) return stopped(0, 0);
-      columns.push_back(f->dist.data());
-    }
-    h->FillColumns(columns, n);
+    SGPLAN_RETURN_IF_ERROR(h->FillLabelColumns(graph, fields, stop));
   }
 
-  // c_l(a, b) = min over nodes labelled a of D_b.
+  h->SolveLabelAbstraction(automaton, h->LabelStepCosts(graph));
+  h->num_nodes_ = graph.num_nodes();
+  if (stop != nullptr && stop->Stopped()) return StopStatus(fields, stop, 0, 0);
+  size_t rows_done = 0, rows_total = 0;
+  const auto t1 = std::chrono::steady_clock::now();
+  if (options.product_fields &&
+      !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
+    return StopStatus(fields, stop, rows_done, rows_total);
+  }
+  h->product_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return h;
+}
+
+// Active labels: those that move some live automaton state.
+void LtlHeuristic::FindActiveLabels(const AutomatonTable& automaton) {
+  const uint32_t nq = automaton.num_states;
+  const uint32_t nl = automaton.num_labels;
+  active_index_.assign(nl, -1);
+  for (uint32_t l = 0; l < nl; ++l) {
+    bool moves = false;
+    for (uint32_t q = 0; q < nq && !moves; ++q) moves = !automaton.dead[q] && automaton.Next(q, l) != q;
+    if (moves) {
+      active_index_[l] = static_cast<int32_t>(active_.size());
+      active_.push_back(l);
+    }
+  }
+}
+
+// One column per proposition the active labels use: its distance field, or for kEuclidean the straight-line
+// distance to its nodes, scaled.
+absl::Status LtlHeuristic::FillPropositionColumns(const ProductGraph& graph, std::span<const uint64_t> label_masks,
+                                                  std::span<const int> proposition_fields, DistanceFields& fields,
+                                                  const LtlHeuristicOptions& options, const Interrupt* stop) {
+  const size_t n = graph.num_nodes();
+  uint64_t used = 0;
+  for (uint32_t l : active_) used |= label_masks[l];
+  std::vector<int> used_props;
+  for (int p = 0; p < 64; ++p) {
+    if (!(used >> p & 1)) continue;
+    if (p >= static_cast<int>(proposition_fields.size())) {
+      return absl::InvalidArgumentError(absl::StrCat("label mask uses proposition ", p, " but only ",
+                                                     proposition_fields.size(), " proposition fields are given"));
+    }
+    used_props.push_back(p);
+  }
+  for (uint32_t l : active_) {
+    uint64_t m = 0;
+    for (size_t i = 0; i < used_props.size(); ++i) {
+      if (label_masks[l] >> used_props[i] & 1) m |= uint64_t{1} << i;
+    }
+    active_mask_.push_back(m);
+  }
+  width_ = used_props.size();
+  std::vector<const double*> columns;
+  std::vector<std::vector<double>> euclidean(mode_ == LabelDistance::kEuclidean ? used_props.size() : 0);
+  const double scale = mode_ == LabelDistance::kEuclidean ? EuclideanScale(graph, options.position) : 1.0;
+  for (size_t i = 0; i < used_props.size(); ++i) {
+    if (mode_ == LabelDistance::kEuclidean) {
+      if (stop != nullptr && stop->Stopped()) return StopStatus(fields, stop, 0, 0);
+      euclidean[i].resize(n);
+      EuclideanDistances(fields.source(proposition_fields[used_props[i]]), n, options.position, euclidean[i].data());
+      for (double& x : euclidean[i]) x *= scale;
+      columns.push_back(euclidean[i].data());
+      continue;
+    }
+    const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
+    if (f == nullptr) return StopStatus(fields, stop, 0, 0);
+    columns.push_back(f->dist.data());
+  }
+  FillColumns(columns, n);
+  return absl::OkStatus();
+}
+
+// One column per active label: the distance field of its nodes.
+absl::Status LtlHeuristic::FillLabelColumns(const ProductGraph& graph, DistanceFields& fields, const Interrupt* stop) {
+  const size_t n = graph.num_nodes();
+  const size_t na = active_.size();
+  std::vector<std::vector<uint32_t>> label_nodes(na);
+  for (uint32_t v = 0; v < n; ++v) {
+    const int32_t a = active_index_[graph.node_label[v]];
+    if (a >= 0) label_nodes[a].push_back(v);
+  }
+  width_ = na;
+  std::vector<const double*> columns;
+  for (size_t a = 0; a < na; ++a) {
+    const DistanceField* f = fields.TryGet(fields.AddSource(std::move(label_nodes[a])), stop);
+    if (f == nullptr) return StopStatus(fields, stop, 0, 0);
+    columns.push_back(f->dist.data());
+  }
+  FillColumns(columns, n);
+  return absl::OkStatus();
+}
+
+// c_l(a, b) = min over nodes labelled a of D_b.
+std::vector<double> LtlHeuristic::LabelStepCosts(const ProductGraph& graph) const {
+  const size_t n = graph.num_nodes();
+  const size_t na = active_.size();
   std::vector<double> cl(na * na, kInf);
   for (uint32_t v = 0; v < n; ++v) {
-    const int32_t a = h->active_index_[graph.node_label[v]];
+    const int32_t a = active_index_[graph.node_label[v]];
     if (a < 0) continue;
-    for (size_t b = 0; b < na; ++b) cl[a * na + b] = std::min(cl[a * na + b], h->Dist(v, b));
+    for (size_t b = 0; b < na; ++b) cl[a * na + b] = std::min(cl[a * na + b], Dist(v, b));
   }
+  return cl;
+}
 
-  // g(a, q): fixpoint of Eq. 4 over the label abstraction (Bellman-Ford; |active| x |Q| is small).
-  h->g_.assign(na * nq, kInf);
+// g(a, q): fixpoint of Eq. 4 over the label abstraction (Bellman-Ford; |active| x |Q| is small); then next_cost_.
+void LtlHeuristic::SolveLabelAbstraction(const AutomatonTable& automaton, const std::vector<double>& cl) {
+  const uint32_t nq = automaton.num_states;
+  const size_t na = active_.size();
+  g_.assign(na * nq, kInf);
   for (size_t a = 0; a < na; ++a) {
     for (uint32_t q = 0; q < nq; ++q) {
-      if (automaton.accepting[q]) h->g_[a * nq + q] = 0.0;
+      if (automaton.accepting[q]) g_[a * nq + q] = 0.0;
     }
   }
   for (bool changed = true; changed;) {
@@ -133,44 +222,32 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
     for (size_t a = 0; a < na; ++a) {
       for (uint32_t q = 0; q < nq; ++q) {
         if (automaton.accepting[q] || automaton.dead[q]) continue;
-        double best = h->g_[a * nq + q];
+        double best = g_[a * nq + q];
         for (size_t b = 0; b < na; ++b) {
-          const uint32_t to = automaton.Next(q, h->active_[b]);
-          const double c = cl[a * na + b] + h->g_[b * nq + to];
+          const uint32_t to = automaton.Next(q, active_[b]);
+          const double c = cl[a * na + b] + g_[b * nq + to];
           if (c < best) best = c;
         }
-        if (best < h->g_[a * nq + q]) {
-          h->g_[a * nq + q] = best;
+        if (best < g_[a * nq + q]) {
+          g_[a * nq + q] = best;
           changed = true;
         }
       }
     }
   }
-  h->next_cost_.assign(static_cast<size_t>(nq) * na, kInf);
+  next_cost_.assign(static_cast<size_t>(nq) * na, kInf);
   for (uint32_t q = 0; q < nq; ++q) {
     for (size_t a = 0; a < na; ++a) {
-      const uint32_t to = automaton.Next(q, h->active_[a]);
-      if (!automaton.dead[to]) h->next_cost_[q * na + a] = h->g_[a * nq + to];
+      const uint32_t to = automaton.Next(q, active_[a]);
+      if (!automaton.dead[to]) next_cost_[q * na + a] = g_[a * nq + to];
     }
   }
-  h->num_nodes_ = n;
-  if (stop != nullptr && stop->Stopped()) return stopped(0, 0);
-  size_t rows_done = 0, rows_total = 0;
-  const auto t1 = std::chrono::steady_clock::now();
-  if (options.product_fields &&
-      !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
-    return stopped(rows_done, rows_total);
-  }
-  h->product_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return h;
 }
 
 bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
                                       DistanceFields& fields, const LtlHeuristicOptions& options, const Interrupt* stop,
                                       size_t* rows_done, size_t* rows_total) {
   const uint32_t nq = automaton.num_states;
-  const uint32_t nl = automaton.num_labels;
   const size_t n = graph.num_nodes();
   std::vector<uint32_t> rows;  // live, non-accepting states: candidates for a field
   std::vector<uint8_t> candidate(nq, 0);
@@ -189,97 +266,84 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
     product_row_.clear();
     return true;
   }
-  // Successors of each row state over the occurring labels (self-loops and dead targets left out); a post-order
-  // DFS puts every state after the states it leads to, so one pass is exact when there is no cycle.
-  std::vector<std::vector<uint32_t>> succ(nq);
-  for (uint32_t q : rows) {
-    for (uint32_t l = 0; l < nl; ++l) {
-      const uint32_t t = automaton.Next(q, l);
-      if (t != q && !automaton.dead[t]) succ[q].push_back(t);
-    }
-    std::sort(succ[q].begin(), succ[q].end());
-    succ[q].erase(std::unique(succ[q].begin(), succ[q].end()), succ[q].end());
-  }
-  std::vector<uint8_t> mark(nq, 0);  // 0 new, 1 on the stack, 2 done
-  std::vector<uint32_t> order;
+  const std::vector<std::vector<uint32_t>> succ = RowSuccessors(automaton, rows);
   bool cyclic = false;
-  for (uint32_t root : rows) {
-    if (mark[root]) continue;
-    std::vector<std::pair<uint32_t, size_t>> stack = {{root, 0}};
-    mark[root] = 1;
-    while (!stack.empty()) {
-      auto& [q, i] = stack.back();
-      if (i < succ[q].size()) {
-        const uint32_t t = succ[q][i++];
-        if (mark[t] == 1) cyclic = true;
-        if (mark[t] == 0 && candidate[t]) {
-          mark[t] = 1;
-          stack.push_back({t, 0});
-        }
-        continue;
-      }
-      mark[q] = 2;
-      order.push_back(q);
-      stack.pop_back();
-    }
-  }
+  const std::vector<uint32_t> order = PostOrder(rows, succ, candidate, &cyclic);
   product_.resize(budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
   if (!cyclic && options.threads > 1 && order.size() > 1) {
-    // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
-    std::vector<int> pending(nq, 0);
-    std::vector<std::vector<uint32_t>> preds(nq);
-    for (uint32_t q : rows) {
-      for (uint32_t t : succ[q]) {
-        if (!candidate[t]) continue;
-        ++pending[q];
-        preds[t].push_back(q);
-      }
-    }
-    std::vector<uint32_t> ready;
-    for (uint32_t q : rows) {
-      if (pending[q] == 0) ready.push_back(q);
-    }
-    std::mutex mu;
-    std::condition_variable cv;
-    size_t assigned = 0, in_flight = 0;
-    bool aborted = false;
-    auto work = [&] {
-      RowScratch scratch(n);
-      std::unique_lock<std::mutex> lock(mu);
-      while (true) {
-        cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
-        if (aborted || ready.empty() || assigned >= budget_rows) return;
-        const uint32_t q = ready.back();
-        ready.pop_back();
-        product_row_[q] = static_cast<int32_t>(assigned++);
-        ++in_flight;
-        lock.unlock();
-        bool row_stopped = false;
-        ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
-        lock.lock();
-        --in_flight;
-        if (row_stopped) {
-          aborted = true;
-          cv.notify_all();
-          return;
-        }
-        ++*rows_done;
-        for (uint32_t p : preds[q]) {
-          if (--pending[p] == 0) ready.push_back(p);
-        }
-        cv.notify_all();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < options.threads; ++i) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
-    return !aborted;
+    return BuildAcyclicRowsInParallel(graph, automaton, fields, rows, succ, candidate, budget_rows, options.threads,
+                                      stop, rows_done);
   }
   for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
-  RowScratch scratch(n);
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
+  return BuildRowsInOrder(graph, automaton, fields, order, passes, stop, rows_done);
+}
+
+// Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
+bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const AutomatonTable& automaton,
+                                              DistanceFields& fields, const std::vector<uint32_t>& rows,
+                                              const std::vector<std::vector<uint32_t>>& succ,
+                                              const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
+                                              const Interrupt* stop, size_t* rows_done) {
+  const uint32_t nq = automaton.num_states;
+  const size_t n = graph.num_nodes();
+  std::vector<int> pending(nq, 0);
+  std::vector<std::vector<uint32_t>> preds(nq);
+  for (uint32_t q : rows) {
+    for (uint32_t t : succ[q]) {
+      if (!candidate[t]) continue;
+      ++pending[q];
+      preds[t].push_back(q);
+    }
+  }
+  std::vector<uint32_t> ready;
+  for (uint32_t q : rows) {
+    if (pending[q] == 0) ready.push_back(q);
+  }
+  std::mutex mu;
+  std::condition_variable cv;
+  size_t assigned = 0, in_flight = 0;
+  bool aborted = false;
+  auto work = [&] {
+    RowScratch scratch(n);
+    std::unique_lock<std::mutex> lock(mu);
+    while (true) {
+      cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
+      if (aborted || ready.empty() || assigned >= budget_rows) return;
+      const uint32_t q = ready.back();
+      ready.pop_back();
+      product_row_[q] = static_cast<int32_t>(assigned++);
+      ++in_flight;
+      lock.unlock();
+      bool row_stopped = false;
+      ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
+      lock.lock();
+      --in_flight;
+      if (row_stopped) {
+        aborted = true;
+        cv.notify_all();
+        return;
+      }
+      ++*rows_done;
+      for (uint32_t p : preds[q]) {
+        if (--pending[p] == 0) ready.push_back(p);
+      }
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return !aborted;
+}
+
+// The rows in `order` (states with a field only), repeated up to `passes` times while some row still changes.
+bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                                    const std::vector<uint32_t>& order, int passes, const Interrupt* stop,
+                                    size_t* rows_done) {
+  RowScratch scratch(graph.num_nodes());
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {

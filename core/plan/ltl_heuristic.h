@@ -77,6 +77,19 @@ class LtlHeuristic : public Heuristic {
   LtlHeuristic() = default;
   double Dist(uint32_t node, size_t a) const;
   void FillColumns(std::span<const double* const> columns, size_t n);
+  // Build()'s phases. Sets active_ and active_index_: the labels that move some live automaton state.
+  void FindActiveLabels(const AutomatonTable& automaton);
+  // node_dist_ with one column per proposition the active labels use (kPerProposition, kEuclidean); errors when a
+  // label uses a proposition without a field or when `stop` fired.
+  absl::Status FillPropositionColumns(const ProductGraph& graph, std::span<const uint64_t> label_masks,
+                                      std::span<const int> proposition_fields, DistanceFields& fields,
+                                      const LtlHeuristicOptions& options, const Interrupt* stop);
+  // node_dist_ with one column per active label (kPerLabel); errors when `stop` fired.
+  absl::Status FillLabelColumns(const ProductGraph& graph, DistanceFields& fields, const Interrupt* stop);
+  // c_l(a, b) = min over nodes labelled a of D_b, at [a * |active| + b].
+  std::vector<double> LabelStepCosts(const ProductGraph& graph) const;
+  // g_ (the fixpoint of Eq. 4) and next_cost_ from the costs c_l.
+  void SolveLabelAbstraction(const AutomatonTable& automaton, const std::vector<double>& cl);
 
   uint32_t num_q_ = 1;
   const AutomatonTable* automaton_ = nullptr;
@@ -98,6 +111,15 @@ class LtlHeuristic : public Heuristic {
   bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                           const LtlHeuristicOptions& options, const Interrupt* stop, size_t* rows_done,
                           size_t* rows_total);
+  // BuildProductFields()'s schedules, false when `stop` fired. Acyclic automaton: the rows on `threads` threads,
+  // each once its successors' rows are done (up to budget_rows of them).
+  bool BuildAcyclicRowsInParallel(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                                  const std::vector<uint32_t>& rows, const std::vector<std::vector<uint32_t>>& succ,
+                                  const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
+                                  const Interrupt* stop, size_t* rows_done);
+  // The rows of `order` with a field, `passes` times while some row still changes.
+  bool BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
+                        const std::vector<uint32_t>& order, int passes, const Interrupt* stop, size_t* rows_done);
   // One thread's work arrays for ComputeProductRow.
   struct RowScratch {
     explicit RowScratch(size_t num_nodes) : next(num_nodes), passable(num_nodes) {}

@@ -32,6 +32,36 @@ std::optional<double> CallCost(const scene::SceneGraph& scene, const guide::Guid
   return (scene.entity(*a).centre - scene.entity(*b).centre).norm();
 }
 
+// The automaton, the labeling and the mission must name the same number of propositions.
+absl::Status CheckPropositionCounts(const ltl::Dfa& dfa, const scene::Labeling& labeling, size_t num_propositions) {
+  if (dfa.propositions().size() != num_propositions) {
+    return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
+                                                   " propositions but the mission lists ", num_propositions));
+  }
+  if (labeling.proposition_nodes.size() != num_propositions) {
+    return absl::InvalidArgumentError(absl::StrCat("the labeling has ", labeling.proposition_nodes.size(),
+                                                   " propositions but the mission lists ", num_propositions));
+  }
+  return absl::OkStatus();
+}
+
+// [room ordinal * num_states + q]: the summed cost of the guide's calls for the room in state q; NaN where the
+// table has no answered guide.
+std::vector<double> GuideCosts(const scene::SceneGraph& scene, const guide::GuideTable& guide, uint32_t nq) {
+  std::vector<double> cost(scene.rooms().size() * nq, std::numeric_limits<double>::quiet_NaN());
+  for (size_t i = 0; i < scene.rooms().size(); ++i) {
+    const uint64_t room_id = scene.entity(scene.rooms()[i]).id;
+    for (uint32_t q = 0; q < nq; ++q) {
+      const guide::Guide* gd = guide.Find(static_cast<int64_t>(room_id), static_cast<int32_t>(q));
+      if (gd == nullptr || !gd->answered) continue;
+      double sum = 0.0;
+      for (const guide::GuideCall& call : gd->calls) sum += CallCost(scene, call).value_or(0.0);
+      cost[i * nq + q] = sum;
+    }
+  }
+  return cost;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
@@ -41,14 +71,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   const Interrupt never;
   const Interrupt& create_stop = stop != nullptr ? *stop : never;
   const Interrupt* stop_ptr = create_stop.enabled() ? &create_stop : nullptr;
-  if (dfa.propositions().size() != propositions.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("the automaton has ", dfa.propositions().size(),
-                                                   " propositions but the mission lists ", propositions.size()));
-  }
-  if (labeling.proposition_nodes.size() != propositions.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("the labeling has ", labeling.proposition_nodes.size(),
-                                                   " propositions but the mission lists ", propositions.size()));
-  }
+  SGPLAN_RETURN_IF_ERROR(CheckPropositionCounts(dfa, labeling, propositions.size()));
   std::unique_ptr<MissionPlanner> p(new MissionPlanner(scene, labeling, dfa));
   // An early return below hands what was built so far to options.keep_unfinished, when set (else `p` frees it).
   struct HandBack {
@@ -61,113 +84,137 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   p->propositions_ = std::move(propositions);
   p->options_ = options;
   p->options_.keep_unfinished = nullptr;
-  ProductGraph& g = p->graph_;
-  g.edge_offsets = scene.edge_offsets();
-  g.edge_targets = scene.edge_targets();
-  g.edge_costs = scene.edge_costs();
-  g.node_label = labeling.node_label;
-  g.num_labels = static_cast<uint32_t>(labeling.num_labels());
+  SGPLAN_RETURN_IF_ERROR(p->BuildTables());
+  p->tables_seconds_ = Seconds(t0);
+  SGPLAN_RETURN_IF_ERROR(p->AddFieldSources());
+  SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
+  SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
+  p->BuildLlmHeuristic(guide);
+  p->preprocess_seconds_ = Seconds(t0);
+  return p;
+}
+
+// The product graph (the scene's CSR and the labeling) and the automaton table over the occurring labels.
+absl::Status MissionPlanner::BuildTables() {
+  ProductGraph& g = graph_;
+  g.edge_offsets = scene_.edge_offsets();
+  g.edge_targets = scene_.edge_targets();
+  g.edge_costs = scene_.edge_costs();
+  g.node_label = labeling_.node_label;
+  g.num_labels = static_cast<uint32_t>(labeling_.num_labels());
   SGPLAN_RETURN_IF_ERROR(g.Validate());
 
-  std::vector<uint8_t> accepting(dfa.num_states());
-  for (uint32_t q = 0; q < dfa.num_states(); ++q) accepting[q] = dfa.is_accepting(q) ? 1 : 0;
-  auto table = MakeAutomatonTable(dfa.num_states(), dfa.initial_state(), accepting, labeling.label_mask,
-                                  [&dfa](uint32_t q, uint64_t m) { return dfa.Next(q, m); });
-  if (!table.ok()) return table.status();
-  p->automaton_ = *std::move(table);
-  if (p->automaton_.dead[p->automaton_.initial] && !p->automaton_.accepting[p->automaton_.initial]) {
-    // Not an error of the request: Plan() reports it per start. Nothing else to precompute.
-  }
+  std::vector<uint8_t> accepting(dfa_.num_states());
+  for (uint32_t q = 0; q < dfa_.num_states(); ++q) accepting[q] = dfa_.is_accepting(q) ? 1 : 0;
+  SGPLAN_ASSIGN_OR_RETURN(automaton_,
+                          MakeAutomatonTable(dfa_.num_states(), dfa_.initial_state(), accepting, labeling_.label_mask,
+                                             [&dfa = dfa_](uint32_t q, uint64_t m) { return dfa.Next(q, m); }));
+  // An initial state that is dead and not accepting is not an error of the request: Plan() reports it per start.
+  return absl::OkStatus();
+}
 
-  p->tables_seconds_ = Seconds(t0);
-  p->fields_ = std::make_unique<DistanceFields>(p->graph_);
-  if (options.scene_cache != nullptr) {
-    SGPLAN_RETURN_IF_ERROR(options.scene_cache->Bind(p->graph_));
-    p->fields_->set_cache(options.scene_cache);
+// The distance-field sources: one per proposition, then the hierarchy's targets.
+absl::Status MissionPlanner::AddFieldSources() {
+  fields_ = std::make_unique<DistanceFields>(graph_);
+  if (options_.scene_cache != nullptr) {
+    SGPLAN_RETURN_IF_ERROR(options_.scene_cache->Bind(graph_));
+    fields_->set_cache(options_.scene_cache);
   }
-  for (const auto& nodes : labeling.proposition_nodes) p->proposition_fields_.push_back(p->fields_->AddSource(nodes));
+  for (const auto& nodes : labeling_.proposition_nodes) proposition_fields_.push_back(fields_->AddSource(nodes));
 
   // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
+  SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, AddObjectTargets());
+  AddRoomAndFloorTargets(target_rooms);
+  return absl::OkStatus();
+}
+
+// Object targets: the fields of the mission's reach propositions, with their nodes in object_member_. Returns the
+// rooms the mission enters or holds its objects, sorted and distinct.
+absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddObjectTargets() {
   std::vector<scene::EntityIndex> target_rooms;
-  p->object_member_.assign(scene.num_nodes(), 0);
-  for (size_t i = 0; i < p->propositions_.size(); ++i) {
-    auto prop = scene::ParseProposition(p->propositions_[i]);
+  object_member_.assign(scene_.num_nodes(), 0);
+  for (size_t i = 0; i < propositions_.size(); ++i) {
+    auto prop = scene::ParseProposition(propositions_[i]);
     if (!prop.ok()) return prop.status();
-    auto e = scene.GetEntity(prop->entity_id);
+    auto e = scene_.GetEntity(prop->entity_id);
     if (!e.ok()) return e.status();
     if (prop->kind == scene::PropositionKind::kReachObject) {
-      p->object_targets_.push_back(p->proposition_fields_[i]);
-      for (scene::NodeIndex v : labeling.proposition_nodes[i]) p->object_member_[v] = 1;
-      const scene::EntityIndex room = scene.entity(*e).parent;
-      if (room != scene::kNoEntity && scene.entity(room).kind == scene::EntityKind::kRoom) target_rooms.push_back(room);
+      object_targets_.push_back(proposition_fields_[i]);
+      for (scene::NodeIndex v : labeling_.proposition_nodes[i]) object_member_[v] = 1;
+      const scene::EntityIndex room = scene_.entity(*e).parent;
+      if (room != scene::kNoEntity && scene_.entity(room).kind == scene::EntityKind::kRoom) {
+        target_rooms.push_back(room);
+      }
     } else if (prop->kind == scene::PropositionKind::kEnterRoom) {
       target_rooms.push_back(*e);
     }
   }
   std::sort(target_rooms.begin(), target_rooms.end());
   target_rooms.erase(std::unique(target_rooms.begin(), target_rooms.end()), target_rooms.end());
+  return target_rooms;
+}
+
+// Room targets: the members of each target room; floor targets (on a scene of several floors): the members of
+// their floors.
+void MissionPlanner::AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms) {
   std::vector<scene::EntityIndex> target_floors;
   for (scene::EntityIndex r : target_rooms) {
-    const auto members = scene.members(r);
+    const auto members = scene_.members(r);
     if (members.empty()) continue;
-    p->room_targets_.push_back(p->fields_->AddSource({members.begin(), members.end()}));
-    if (scene.entity(r).parent != scene::kNoEntity) target_floors.push_back(scene.entity(r).parent);
+    room_targets_.push_back(fields_->AddSource({members.begin(), members.end()}));
+    if (scene_.entity(r).parent != scene::kNoEntity) target_floors.push_back(scene_.entity(r).parent);
   }
   std::sort(target_floors.begin(), target_floors.end());
   target_floors.erase(std::unique(target_floors.begin(), target_floors.end()), target_floors.end());
-  if (scene.floors().size() > 1) {
+  if (scene_.floors().size() > 1) {
     for (scene::EntityIndex f : target_floors) {
-      const auto members = scene.members(f);
-      if (!members.empty()) p->floor_targets_.push_back(p->fields_->AddSource({members.begin(), members.end()}));
+      const auto members = scene_.members(f);
+      if (!members.empty()) floor_targets_.push_back(fields_->AddSource({members.begin(), members.end()}));
     }
   }
+}
 
+// Every field up front (with precompute_fields), so no Plan() computes one inside its search.
+absl::Status MissionPlanner::PrecomputeFields(const Interrupt& create_stop, const Interrupt* stop_ptr) {
   if (create_stop.Stopped())
-    return create_stop.ToStatus(absl::StrCat("0 of ", p->fields_->num_sources(), " distance fields"));
+    return create_stop.ToStatus(absl::StrCat("0 of ", fields_->num_sources(), " distance fields"));
   const auto t_fields = std::chrono::steady_clock::now();
-  if (options.precompute_fields && !p->fields_->ComputeAll(options.field_threads, stop_ptr)) {
+  if (options_.precompute_fields && !fields_->ComputeAll(options_.field_threads, stop_ptr)) {
     return create_stop.ToStatus(
-        absl::StrCat(p->fields_->num_computed(), " of ", p->fields_->num_sources(), " distance fields"));
+        absl::StrCat(fields_->num_computed(), " of ", fields_->num_sources(), " distance fields"));
   }
-  p->create_fields_seconds_ = Seconds(t_fields);
-  const auto t_ltl = std::chrono::steady_clock::now();
-  LtlHeuristicOptions ltl_options = options.ltl;
-  if (options.label_distance == LabelDistance::kEuclidean && !ltl_options.position) {
-    ltl_options.position = [&scene](uint32_t v) { return scene.position(v); };
-  }
-  auto ltl = LtlHeuristic::Build(p->graph_, p->automaton_, labeling.label_mask, p->proposition_fields_,
-                                 options.label_distance, *p->fields_, ltl_options, stop_ptr);
-  if (!ltl.ok()) return ltl.status();
-  p->ltl_ = *std::move(ltl);
-  p->ltl_seconds_ = Seconds(t_ltl);
-  const auto t_llm = std::chrono::steady_clock::now();
+  create_fields_seconds_ = Seconds(t_fields);
+  return absl::OkStatus();
+}
 
-  // h_LLM: guide cost per (room, automaton state).
-  std::vector<int32_t> room_ordinal(scene.num_entities(), -1);
-  for (size_t i = 0; i < scene.rooms().size(); ++i) room_ordinal[scene.rooms()[i]] = static_cast<int32_t>(i);
-  p->node_room_ordinal_.resize(scene.num_nodes());
-  for (scene::NodeIndex v = 0; v < scene.num_nodes(); ++v) {
-    const scene::EntityIndex r = scene.node_room(v);
-    p->node_room_ordinal_[v] = r == scene::kNoEntity ? -1 : room_ordinal[r];
+// h_LTL over the fields, with the scene's positions for Euclidean label distances unless the options give some.
+absl::Status MissionPlanner::BuildLtlHeuristic(const Interrupt* stop_ptr) {
+  const auto t_ltl = std::chrono::steady_clock::now();
+  LtlHeuristicOptions ltl_options = options_.ltl;
+  if (options_.label_distance == LabelDistance::kEuclidean && !ltl_options.position) {
+    ltl_options.position = [&scene = scene_](uint32_t v) { return scene.position(v); };
+  }
+  SGPLAN_ASSIGN_OR_RETURN(ltl_, LtlHeuristic::Build(graph_, automaton_, labeling_.label_mask, proposition_fields_,
+                                                    options_.label_distance, *fields_, ltl_options, stop_ptr));
+  ltl_seconds_ = Seconds(t_ltl);
+  return absl::OkStatus();
+}
+
+// h_LLM: guide cost per (room, automaton state), from the guide table when there is one.
+void MissionPlanner::BuildLlmHeuristic(const guide::GuideTable* guide) {
+  const auto t_llm = std::chrono::steady_clock::now();
+  std::vector<int32_t> room_ordinal(scene_.num_entities(), -1);
+  for (size_t i = 0; i < scene_.rooms().size(); ++i) room_ordinal[scene_.rooms()[i]] = static_cast<int32_t>(i);
+  node_room_ordinal_.resize(scene_.num_nodes());
+  for (scene::NodeIndex v = 0; v < scene_.num_nodes(); ++v) {
+    const scene::EntityIndex r = scene_.node_room(v);
+    node_room_ordinal_[v] = r == scene::kNoEntity ? -1 : room_ordinal[r];
   }
   if (guide != nullptr) {
-    const uint32_t nq = dfa.num_states();
-    std::vector<double> cost(scene.rooms().size() * nq, std::numeric_limits<double>::quiet_NaN());
-    for (size_t i = 0; i < scene.rooms().size(); ++i) {
-      const uint64_t room_id = scene.entity(scene.rooms()[i]).id;
-      for (uint32_t q = 0; q < nq; ++q) {
-        const guide::Guide* gd = guide->Find(static_cast<int64_t>(room_id), static_cast<int32_t>(q));
-        if (gd == nullptr || !gd->answered) continue;
-        double sum = 0.0;
-        for (const guide::GuideCall& call : gd->calls) sum += CallCost(scene, call).value_or(0.0);
-        cost[i * nq + q] = sum;
-      }
-    }
-    p->llm_ = std::make_unique<LlmHeuristic>(p->node_room_ordinal_, std::move(cost), p->automaton_, p->ltl_.get());
+    llm_ = std::make_unique<LlmHeuristic>(node_room_ordinal_, GuideCosts(scene_, *guide, dfa_.num_states()), automaton_,
+                                          ltl_.get());
   }
-  p->llm_seconds_ = Seconds(t_llm);
-  p->preprocess_seconds_ = Seconds(t0);
-  return p;
+  llm_seconds_ = Seconds(t_llm);
 }
 
 PreprocessStats MissionPlanner::preprocess_stats() const {
@@ -308,15 +355,12 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
 absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const PlanOptions& options,
                                                  const std::function<void(const PlanUpdate&)>& on_update,
                                                  const Interrupt* stop) {
-  if (stop != nullptr && !stop->enabled()) stop = nullptr;
   if (start >= scene_.num_nodes()) {
     return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
   }
-  PlanOutcome outcome;
-  const double fields_before = fields_->compute_seconds();
   const uint32_t q0 = automaton_.Next(automaton_.initial, graph_.node_label[start]);
   if (automaton_.dead[q0]) {
-    outcome.status = SearchStatus::kInfeasible;
+    PlanOutcome outcome;
     outcome.reason = absl::StrCat("the start's own label already violates the mission: at node ", start, " '",
                                   ltl::DescribeLetter(propositions_, labeling_.MaskOf(start)),
                                   "' holds, and no continuation can satisfy the mission after it");
@@ -327,6 +371,36 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
     }
     return outcome;
   }
+  return PlanFromState(start, q0, options, on_update, stop);
+}
+
+absl::StatusOr<PlanOutcome> MissionPlanner::PlanFrom(scene::NodeIndex start, uint32_t state, const PlanOptions& options,
+                                                     const std::function<void(const PlanUpdate&)>& on_update,
+                                                     const Interrupt* stop) {
+  if (start >= scene_.num_nodes()) {
+    return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
+  }
+  if (state >= automaton_.num_states) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("automaton state ", state, " outside [0, ", automaton_.num_states, ")"));
+  }
+  if (automaton_.dead[state]) {
+    PlanOutcome outcome;
+    outcome.reason =
+        absl::StrCat("in automaton state ", state, " the mission is already violated: no continuation from node ",
+                     start, " can satisfy it");
+    return outcome;
+  }
+  return PlanFromState(start, state, options, on_update, stop);
+}
+
+absl::StatusOr<PlanOutcome> MissionPlanner::PlanFromState(scene::NodeIndex start, uint32_t q0,
+                                                          const PlanOptions& options,
+                                                          const std::function<void(const PlanUpdate&)>& on_update,
+                                                          const Interrupt* stop) {
+  if (stop != nullptr && !stop->enabled()) stop = nullptr;
+  const auto plan_start = std::chrono::steady_clock::now();
+  const double fields_before = fields_->compute_seconds();
   std::vector<HierarchyLevel> levels;
   if (options_.object_level && !object_targets_.empty()) levels.push_back({"object", object_member_, object_targets_});
   if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
@@ -335,11 +409,20 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   if (stop != nullptr) domain.set_interrupt(stop);
 
   const StateId start_state = domain.Encode(start, q0);
+  PlanOutcome outcome;
   if (options.walk_cost_to_go && WalkPlan(domain, start_state, options.max_expansions, stop, &outcome)) {
     if (on_update) on_update(outcome.best);
-    outcome.fields_seconds = fields_->compute_seconds() - fields_before;
-    return outcome;
+  } else {
+    SGPLAN_RETURN_IF_ERROR(Search(domain, start_state, start, options, on_update, stop, plan_start, &outcome));
   }
+  outcome.fields_seconds = fields_->compute_seconds() - fields_before;
+  return outcome;
+}
+
+absl::Status MissionPlanner::Search(ProductDomain& domain, StateId start_state, scene::NodeIndex start,
+                                    const PlanOptions& options, const std::function<void(const PlanUpdate&)>& on_update,
+                                    const Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
+                                    PlanOutcome* outcome) const {
   SearchOptions so;
   so.w1 = options.w1;
   so.w2 = options.w2;
@@ -350,21 +433,28 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
   so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
   const std::vector<QueueSpec> queues = so.queues;
   AmraStar search(domain, std::move(so));
+  // Times count from Plan()'s start, as its stop's time limit does: the walk tried first is part of it.
+  const double before_search_s = Seconds(plan_start);
+  auto update_of = [&](const SearchSolution& s) {
+    PlanUpdate update = MakeUpdate(domain, s, queues);
+    update.elapsed_s += before_search_s;
+    return update;
+  };
   auto result = search.Run(
       start_state,
       [&](const SearchSolution& s) {
-        if (on_update) on_update(MakeUpdate(domain, s, queues));
+        if (on_update) on_update(update_of(s));
       },
       stop);
   if (!result.ok()) return result.status();
-  outcome.status = result->status;
-  outcome.stats = result->stats;
-  outcome.has_solution = result->has_solution;
-  if (result->has_solution) outcome.best = MakeUpdate(domain, result->best, queues);
-  if (result->status == SearchStatus::kInfeasible) outcome.reason = InfeasibleReason(search, domain, start);
-  outcome.fields_seconds = fields_->compute_seconds() - fields_before;
+  outcome->status = result->status;
+  outcome->stats = result->stats;
+  outcome->stats.elapsed_s += before_search_s;
+  outcome->has_solution = result->has_solution;
+  if (result->has_solution) outcome->best = update_of(result->best);
+  if (result->status == SearchStatus::kInfeasible) outcome->reason = InfeasibleReason(search, domain, start);
   if (options.keep_tables != nullptr) *options.keep_tables = search.TakeTables();
-  return outcome;
+  return absl::OkStatus();
 }
 
 }  // namespace sgplan::plan

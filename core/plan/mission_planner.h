@@ -140,6 +140,11 @@ class MissionPlanner {
   absl::StatusOr<PlanOutcome> Plan(scene::NodeIndex start, const PlanOptions& options,
                                    const std::function<void(const PlanUpdate&)>& on_update,
                                    const Interrupt* stop = nullptr);
+  // The rest of a mission part-way done: from `start` in automaton `state` (the state with start's label read, as
+  // a Waypoint reports it). InvalidArgument for a state the automaton lacks; a violated state is INFEASIBLE.
+  absl::StatusOr<PlanOutcome> PlanFrom(scene::NodeIndex start, uint32_t state, const PlanOptions& options,
+                                       const std::function<void(const PlanUpdate&)>& on_update,
+                                       const Interrupt* stop = nullptr);
 
   PreprocessStats preprocess_stats() const;
   const ProductGraph& graph() const { return graph_; }
@@ -147,16 +152,36 @@ class MissionPlanner {
   const LtlHeuristic& ltl_heuristic() const { return *ltl_; }
   // Plain Dijkstra on V × Q from `start`, for checks.
   OracleResult SolveWithOracle(scene::NodeIndex start) const { return SolveWithDijkstra(graph_, automaton_, start); }
+  OracleResult SolveWithOracleFrom(scene::NodeIndex start, uint32_t state) const {
+    return SolveWithDijkstraFrom(graph_, automaton_, start, state);
+  }
   // Inputs for ValidatePath built from the scene's CSR, the labeling and the DFA itself.
   ValidatorInputs Validator() const;
 
  private:
   MissionPlanner(const scene::SceneGraph& scene, const scene::Labeling& labeling, const ltl::Dfa& dfa)
       : scene_(scene), labeling_(labeling), dfa_(dfa) {}
+  // Create()'s phases, in order (on an error Create() hands the planner, as far as it got, to keep_unfinished).
+  absl::Status BuildTables();
+  absl::Status AddFieldSources();
+  absl::StatusOr<std::vector<scene::EntityIndex>> AddObjectTargets();
+  void AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms);
+  absl::Status PrecomputeFields(const Interrupt& create_stop, const Interrupt* stop_ptr);
+  absl::Status BuildLtlHeuristic(const Interrupt* stop_ptr);
+  void BuildLlmHeuristic(const guide::GuideTable* guide);
   PlanUpdate MakeUpdate(class ProductDomain& domain, const SearchSolution& solution,
                         const std::vector<QueueSpec>& queues) const;
   // The optimum as a walk down h_LTL's exact tables (cost_to_go_walk.h) into *outcome; false where they are not
   // exact along the way (the caller then searches).
+  // Plan() and PlanFrom() once the start state is known not to violate the mission: a walk, else a search.
+  absl::StatusOr<PlanOutcome> PlanFromState(scene::NodeIndex start, uint32_t q0, const PlanOptions& options,
+                                            const std::function<void(const PlanUpdate&)>& on_update,
+                                            const Interrupt* stop);
+  // AMRA* over `domain` from `start_state` into *outcome (with the reason when infeasible).
+  absl::Status Search(class ProductDomain& domain, StateId start_state, scene::NodeIndex start,
+                      const PlanOptions& options, const std::function<void(const PlanUpdate&)>& on_update,
+                      const Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
+                      PlanOutcome* outcome) const;
   bool WalkPlan(class ProductDomain& domain, StateId start, uint64_t max_steps, const Interrupt* stop,
                 PlanOutcome* outcome) const;
   std::string InfeasibleReason(const class AmraStar& search, const class ProductDomain& domain,

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -48,16 +49,14 @@ absl::StatusOr<GridSceneSize> CountGridScene(std::span<const GridFloorLayout> fl
   return size;
 }
 
-absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
-                                             std::span<const StairsLink> stairs, const common::Interrupt* interrupt) {
-  // Nodes: free cells, floor by floor, row-major.
-  absl::StatusOr<GridSceneSize> size = CountGridScene(floors, stairs.size(), interrupt);
-  if (!size.ok()) return size.status();
-  const size_t num_nodes = size->nodes;
-  if (num_nodes >= kNoNode) {
-    return absl::ResourceExhaustedError(absl::StrCat("grid scene has ", num_nodes, " free cells; too many"));
-  }
-  builder.ReserveNodes(num_nodes);
+namespace {
+
+// A stairs edge waiting for its source's out-edges: (source, (target, cost)).
+using StairsEdge = std::pair<NodeIndex, std::pair<NodeIndex, double>>;
+
+// One node per free cell, floor by floor, row-major; returns each floor's grid with its cell -> node map.
+absl::StatusOr<std::vector<GridFloor>> AddGridNodes(std::span<const GridFloorLayout> floors, SceneGraphBuilder& builder,
+                                                    const common::Interrupt* interrupt) {
   std::vector<GridFloor> grids(floors.size());
   for (size_t fi = 0; fi < floors.size(); ++fi) {
     const GridFloorLayout& f = floors[fi];
@@ -80,8 +79,13 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
       }
     }
   }
-  // Stairs edges per portal node, emitted right after that node's grid moves.
-  std::vector<std::pair<NodeIndex, std::pair<NodeIndex, double>>> stairs_edges;
+  return grids;
+}
+
+// Both directions of each stairs link, sorted by source node; the portal cells must be free.
+absl::StatusOr<std::vector<StairsEdge>> StairsEdgesBySource(std::span<const StairsLink> stairs,
+                                                            std::span<const GridFloor> grids) {
+  std::vector<StairsEdge> stairs_edges;
   for (const StairsLink& s : stairs) {
     if (s.floor_a >= grids.size() || s.floor_b >= grids.size() || s.cell_a >= grids[s.floor_a].cell_node.size() ||
         s.cell_b >= grids[s.floor_b].cell_node.size()) {
@@ -96,8 +100,16 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     stairs_edges.push_back({b, {a, s.cost}});
   }
   std::sort(stairs_edges.begin(), stairs_edges.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  // Edges straight into CSR: nodes are visited in index order. Counted first so each array is sized once.
-  const size_t num_edges = size->edges;
+  return stairs_edges;
+}
+
+// Edges straight into CSR: nodes are visited in index order, each node's grid moves followed by its stairs
+// edges. Counted first (`size`) so each array is sized once.
+absl::Status AddGridEdges(std::span<const GridFloorLayout> floors, std::span<const GridFloor> grids,
+                          std::span<const StairsEdge> stairs_edges, const GridSceneSize& size,
+                          SceneGraphBuilder& builder, const common::Interrupt* interrupt) {
+  const size_t num_nodes = size.nodes;
+  const size_t num_edges = size.edges;
   BigVector<uint64_t> offsets;
   BigVector<NodeIndex> targets;
   BigVector<double> costs;
@@ -136,30 +148,58 @@ absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vec
     }
   }
   builder.SetCsrEdges(std::move(offsets), std::move(targets), std::move(costs));
+  return absl::OkStatus();
+}
+
+// Objects with a footprint on this floor: their members gain the floor's nodes that reach the footprint at
+// `reach`.
+absl::Status AddObjectReach(const GridFloorLayout& f, const GridFloor& grid, double reach, SceneGraphBuilder& builder,
+                            const common::Interrupt* interrupt) {
+  const int32_t hr = ReachHalfWindow(reach, f.resolution.x()), hc = ReachHalfWindow(reach, f.resolution.y());
+  for (size_t k = 0; k < f.footprint_entity.size(); ++k) {
+    if (interrupt != nullptr && interrupt->Stopped()) {
+      return interrupt->ToStatus(absl::StrCat("reach sets of ", k, " objects"), "scene import");
+    }
+    std::span<const uint32_t> cells(f.footprint_cells.data() + f.footprint_offsets[k],
+                                    f.footprint_offsets[k + 1] - f.footprint_offsets[k]);
+    // An object may have footprints on several floors (a staircase's): its members are all of their reach.
+    std::vector<NodeIndex> nodes = builder.entity_spec(f.footprint_entity[k]).member_nodes;
+    const std::vector<NodeIndex> more = ReachWindowNodes(f.rows, f.cols, grid.cell_node, cells, hr, hc);
+    nodes.insert(nodes.end(), more.begin(), more.end());
+    builder.SetMemberNodes(f.footprint_entity[k], std::move(nodes));
+  }
+  return absl::OkStatus();
+}
+
+// The grid takes over the layout's cell statuses and footprints (the rooms are no longer needed) and goes to
+// the builder.
+void AddFinishedGrid(GridFloorLayout& f, GridFloor& grid, SceneGraphBuilder& builder) {
+  grid.cell_status = std::move(f.status);
+  grid.footprint_entity = std::move(f.footprint_entity);
+  grid.footprint_offsets = std::move(f.footprint_offsets);
+  grid.footprint_cells = std::move(f.footprint_cells);
+  std::vector<EntityIndex>().swap(f.room);
+  builder.AddGridFloor(std::move(grid));
+}
+
+}  // namespace
+
+absl::StatusOr<SceneGraph> AssembleGridScene(SceneGraphBuilder builder, std::vector<GridFloorLayout> floors,
+                                             std::span<const StairsLink> stairs, const common::Interrupt* interrupt) {
+  SGPLAN_ASSIGN_OR_RETURN(const GridSceneSize size, CountGridScene(floors, stairs.size(), interrupt));
+  const size_t num_nodes = size.nodes;
+  if (num_nodes >= kNoNode) {
+    return absl::ResourceExhaustedError(absl::StrCat("grid scene has ", num_nodes, " free cells; too many"));
+  }
+  builder.ReserveNodes(num_nodes);
+  SGPLAN_ASSIGN_OR_RETURN(std::vector<GridFloor> grids, AddGridNodes(floors, builder, interrupt));
+  SGPLAN_ASSIGN_OR_RETURN(const std::vector<StairsEdge> stairs_edges, StairsEdgesBySource(stairs, grids));
+  SGPLAN_RETURN_IF_ERROR(AddGridEdges(floors, grids, stairs_edges, size, builder, interrupt));
   // Objects: the nodes that reach them at the default distance.
   const double reach = builder.default_reach_distance();
   for (size_t fi = 0; fi < floors.size(); ++fi) {
-    GridFloorLayout& f = floors[fi];
-    GridFloor& grid = grids[fi];
-    const int32_t hr = ReachHalfWindow(reach, f.resolution.x()), hc = ReachHalfWindow(reach, f.resolution.y());
-    for (size_t k = 0; k < f.footprint_entity.size(); ++k) {
-      if (interrupt != nullptr && interrupt->Stopped()) {
-        return interrupt->ToStatus(absl::StrCat("reach sets of ", k, " objects"), "scene import");
-      }
-      std::span<const uint32_t> cells(f.footprint_cells.data() + f.footprint_offsets[k],
-                                      f.footprint_offsets[k + 1] - f.footprint_offsets[k]);
-      // An object may have footprints on several floors (a staircase's): its members are all of their reach.
-      std::vector<NodeIndex> nodes = builder.entity_spec(f.footprint_entity[k]).member_nodes;
-      const std::vector<NodeIndex> more = ReachWindowNodes(f.rows, f.cols, grid.cell_node, cells, hr, hc);
-      nodes.insert(nodes.end(), more.begin(), more.end());
-      builder.SetMemberNodes(f.footprint_entity[k], std::move(nodes));
-    }
-    grid.cell_status = std::move(f.status);
-    grid.footprint_entity = std::move(f.footprint_entity);
-    grid.footprint_offsets = std::move(f.footprint_offsets);
-    grid.footprint_cells = std::move(f.footprint_cells);
-    std::vector<EntityIndex>().swap(f.room);
-    builder.AddGridFloor(std::move(grid));
+    SGPLAN_RETURN_IF_ERROR(AddObjectReach(floors[fi], grids[fi], reach, builder, interrupt));
+    AddFinishedGrid(floors[fi], grids[fi], builder);
   }
   return std::move(builder).Build();
 }

@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/scene/scene_graph_builder.h"
 
 namespace sgplan::scene {
@@ -124,31 +125,15 @@ void ToProto(const SceneGraph& graph, sgplan::v1::SceneGraph* out) {
   }
 }
 
-absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
-  SceneGraphBuilder builder;
-  builder.set_name(message.name());
-  builder.set_default_reach_distance(message.default_reach_distance());
+namespace {
+
+// The message's entity ids -> builder indices (the first entity of each id: Build() reports duplicates).
+struct EntityIds {
+  const SceneGraphBuilder& builder;
   absl::flat_hash_map<uint64_t, EntityIndex> index_of_id;
-  for (int e = 0; e < message.entities_size(); ++e) {
-    const sgplan::v1::SceneEntity& m = message.entities(e);
-    absl::StatusOr<EntityKind> kind = KindFromProto(m.kind(), e, m.id());
-    if (!kind.ok()) return kind.status();
-    EntitySpec spec;
-    spec.entity.id = m.id();
-    spec.entity.kind = *kind;
-    spec.entity.kind_name = m.kind_name();
-    spec.entity.name = m.name();
-    spec.entity.centre = GetVector(m.centre());
-    spec.entity.size = GetVector(m.size());
-    spec.entity.affordances.assign(m.affordances().begin(), m.affordances().end());
-    for (const auto& [key, value] : m.properties()) spec.entity.properties.emplace_back(key, value);
-    spec.entity.external_id = m.has_external_id() ? m.external_id() : -1;
-    spec.parent_id = m.parent_id();
-    spec.connected_ids.assign(m.connected_ids().begin(), m.connected_ids().end());
-    spec.member_nodes.assign(m.node_indices().begin(), m.node_indices().end());
-    index_of_id.try_emplace(m.id(), builder.AddEntity(std::move(spec)));  // duplicates: Build() reports them
-  }
-  auto resolve = [&](uint64_t id, EntityKind kind, EntityIndex* out) {
+
+  // Id 0 is kNoEntity; false when the id is not an entity of `kind`.
+  bool Resolve(uint64_t id, EntityKind kind, EntityIndex* out) const {
     if (id == 0) {
       *out = kNoEntity;
       return true;
@@ -157,16 +142,48 @@ absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
     if (it == index_of_id.end() || builder.entity_spec(it->second).entity.kind != kind) return false;
     *out = it->second;
     return true;
-  };
+  }
+};
+
+// entities[index] as the builder takes it; links stay ids, resolved by Build().
+absl::StatusOr<EntitySpec> EntitySpecFromProto(const sgplan::v1::SceneEntity& m, int index) {
+  SGPLAN_ASSIGN_OR_RETURN(const EntityKind kind, KindFromProto(m.kind(), index, m.id()));
+  EntitySpec spec;
+  spec.entity.id = m.id();
+  spec.entity.kind = kind;
+  spec.entity.kind_name = m.kind_name();
+  spec.entity.name = m.name();
+  spec.entity.centre = GetVector(m.centre());
+  spec.entity.size = GetVector(m.size());
+  spec.entity.affordances.assign(m.affordances().begin(), m.affordances().end());
+  for (const auto& [key, value] : m.properties()) spec.entity.properties.emplace_back(key, value);
+  spec.entity.external_id = m.has_external_id() ? m.external_id() : -1;
+  spec.parent_id = m.parent_id();
+  spec.connected_ids.assign(m.connected_ids().begin(), m.connected_ids().end());
+  spec.member_nodes.assign(m.node_indices().begin(), m.node_indices().end());
+  return spec;
+}
+
+// Entities in message order (entities[e] is the builder's entity e), indexed by id.
+absl::Status AddEntities(const sgplan::v1::SceneGraph& message, SceneGraphBuilder& builder, EntityIds& ids) {
+  for (int e = 0; e < message.entities_size(); ++e) {
+    SGPLAN_ASSIGN_OR_RETURN(EntitySpec spec, EntitySpecFromProto(message.entities(e), e));
+    ids.index_of_id.try_emplace(message.entities(e).id(), builder.AddEntity(std::move(spec)));
+  }
+  return absl::OkStatus();
+}
+
+// Nodes with their floor and room; external ids for every node or for none.
+absl::Status AddNodes(const sgplan::v1::SceneGraph& message, const EntityIds& ids, SceneGraphBuilder& builder) {
   builder.ReserveNodes(message.nodes_size());
   BigVector<uint64_t> external_ids;
   for (int n = 0; n < message.nodes_size(); ++n) {
     const sgplan::v1::SceneNode& m = message.nodes(n);
     EntityIndex floor, room;
-    if (!resolve(m.floor_id(), EntityKind::kFloor, &floor)) {
+    if (!ids.Resolve(m.floor_id(), EntityKind::kFloor, &floor)) {
       return absl::InvalidArgumentError(absl::StrCat("node ", n, ": floor_id ", m.floor_id(), " is not a floor"));
     }
-    if (!resolve(m.room_id(), EntityKind::kRoom, &room)) {
+    if (!ids.Resolve(m.room_id(), EntityKind::kRoom, &room)) {
       return absl::InvalidArgumentError(absl::StrCat("node ", n, ": room_id ", m.room_id(), " is not a room"));
     }
     builder.AddNode(GetVector(m.position()), floor, room);
@@ -177,6 +194,11 @@ absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
     if (m.has_external_id()) external_ids.push_back(m.external_id());
   }
   builder.SetNodeExternalIds(std::move(external_ids));
+  return absl::OkStatus();
+}
+
+// Edges as given (Build() checks them); cost 0 between two nodes stands for their Euclidean distance.
+void AddEdges(const sgplan::v1::SceneGraph& message, SceneGraphBuilder& builder) {
   builder.ReserveEdges(message.edges_size());
   const uint32_t num_nodes = static_cast<uint32_t>(message.nodes_size());
   for (int k = 0; k < message.edges_size(); ++k) {
@@ -191,52 +213,84 @@ absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
       builder.AddEdge(m.source(), m.target(), cost);
     }
   }
+}
+
+// Cell statuses (one byte each, a known CellStatus) and the free cells' nodes, one per free cell in row-major
+// order.
+absl::Status ReadGridCells(const sgplan::v1::GridFloorInfo& m, uint64_t cells, const std::string& where,
+                           GridFloor& grid) {
+  grid.cell_status.resize(cells);
+  grid.cell_node.assign(cells, kNoNode);
+  int next_free = 0;
+  for (uint64_t cell = 0; cell < cells; ++cell) {
+    const uint8_t s = static_cast<uint8_t>(m.cell_status()[cell]);
+    if (s > static_cast<uint8_t>(CellStatus::kNoRoom)) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ": cell ", cell, " has unknown status ", s));
+    }
+    grid.cell_status[cell] = static_cast<CellStatus>(s);
+    if (grid.cell_status[cell] != CellStatus::kFree) continue;
+    if (next_free >= m.free_cell_nodes_size()) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ": more free cells than free_cell_nodes"));
+    }
+    grid.cell_node[cell] = m.free_cell_nodes(next_free++);
+  }
+  if (next_free != m.free_cell_nodes_size()) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": more free_cell_nodes than free cells"));
+  }
+  return absl::OkStatus();
+}
+
+// Object footprints as CSR; each footprint's object_id must be an object.
+absl::Status ReadFootprints(const sgplan::v1::GridFloorInfo& m, const std::string& where, const EntityIds& ids,
+                            GridFloor& grid) {
+  grid.footprint_offsets.push_back(0);
+  for (const sgplan::v1::ObjectFootprint& fp : m.footprints()) {
+    EntityIndex object;
+    if (!ids.Resolve(fp.object_id(), EntityKind::kObject, &object) || object == kNoEntity) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": footprint object_id ", fp.object_id(), " is not an object"));
+    }
+    grid.footprint_entity.push_back(object);
+    grid.footprint_cells.insert(grid.footprint_cells.end(), fp.cells().begin(), fp.cells().end());
+    grid.footprint_offsets.push_back(static_cast<uint32_t>(grid.footprint_cells.size()));
+  }
+  return absl::OkStatus();
+}
+
+// grid_floors[index]: its floor, a cell_status byte per cell, then the cells' nodes and the footprints.
+absl::StatusOr<GridFloor> GridFloorFromProto(const sgplan::v1::GridFloorInfo& m, int index, const EntityIds& ids) {
+  const std::string where = absl::StrCat("grid_floors[", index, "]");
+  GridFloor grid;
+  if (!ids.Resolve(m.floor_id(), EntityKind::kFloor, &grid.floor) || grid.floor == kNoEntity) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": floor_id ", m.floor_id(), " is not a floor"));
+  }
+  const uint64_t cells = static_cast<uint64_t>(std::max(m.rows(), 0)) * static_cast<uint64_t>(std::max(m.cols(), 0));
+  if (m.rows() <= 0 || m.cols() <= 0 || m.cell_status().size() != cells) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": ", m.rows(), "x", m.cols(), " grid needs ", cells,
+                                                   " cell_status bytes, has ", m.cell_status().size()));
+  }
+  grid.rows = m.rows();
+  grid.cols = m.cols();
+  grid.origin = Eigen::Vector2d(m.origin_x(), m.origin_y());
+  grid.resolution = Eigen::Vector2d(m.resolution_x(), m.resolution_y());
+  grid.ground_z = m.ground_z();
+  SGPLAN_RETURN_IF_ERROR(ReadGridCells(m, cells, where, grid));
+  SGPLAN_RETURN_IF_ERROR(ReadFootprints(m, where, ids, grid));
+  return grid;
+}
+
+}  // namespace
+
+absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
+  SceneGraphBuilder builder;
+  builder.set_name(message.name());
+  builder.set_default_reach_distance(message.default_reach_distance());
+  EntityIds ids{builder, {}};
+  SGPLAN_RETURN_IF_ERROR(AddEntities(message, builder, ids));
+  SGPLAN_RETURN_IF_ERROR(AddNodes(message, ids, builder));
+  AddEdges(message, builder);
   for (int g = 0; g < message.grid_floors_size(); ++g) {
-    const sgplan::v1::GridFloorInfo& m = message.grid_floors(g);
-    const std::string where = absl::StrCat("grid_floors[", g, "]");
-    GridFloor grid;
-    if (!resolve(m.floor_id(), EntityKind::kFloor, &grid.floor) || grid.floor == kNoEntity) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": floor_id ", m.floor_id(), " is not a floor"));
-    }
-    const uint64_t cells = static_cast<uint64_t>(std::max(m.rows(), 0)) * static_cast<uint64_t>(std::max(m.cols(), 0));
-    if (m.rows() <= 0 || m.cols() <= 0 || m.cell_status().size() != cells) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": ", m.rows(), "x", m.cols(), " grid needs ", cells,
-                                                     " cell_status bytes, has ", m.cell_status().size()));
-    }
-    grid.rows = m.rows();
-    grid.cols = m.cols();
-    grid.origin = Eigen::Vector2d(m.origin_x(), m.origin_y());
-    grid.resolution = Eigen::Vector2d(m.resolution_x(), m.resolution_y());
-    grid.ground_z = m.ground_z();
-    grid.cell_status.resize(cells);
-    grid.cell_node.assign(cells, kNoNode);
-    int next_free = 0;
-    for (uint64_t cell = 0; cell < cells; ++cell) {
-      const uint8_t s = static_cast<uint8_t>(m.cell_status()[cell]);
-      if (s > static_cast<uint8_t>(CellStatus::kNoRoom)) {
-        return absl::InvalidArgumentError(absl::StrCat(where, ": cell ", cell, " has unknown status ", s));
-      }
-      grid.cell_status[cell] = static_cast<CellStatus>(s);
-      if (grid.cell_status[cell] != CellStatus::kFree) continue;
-      if (next_free >= m.free_cell_nodes_size()) {
-        return absl::InvalidArgumentError(absl::StrCat(where, ": more free cells than free_cell_nodes"));
-      }
-      grid.cell_node[cell] = m.free_cell_nodes(next_free++);
-    }
-    if (next_free != m.free_cell_nodes_size()) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": more free_cell_nodes than free cells"));
-    }
-    grid.footprint_offsets.push_back(0);
-    for (const sgplan::v1::ObjectFootprint& fp : m.footprints()) {
-      EntityIndex object;
-      if (!resolve(fp.object_id(), EntityKind::kObject, &object) || object == kNoEntity) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(where, ": footprint object_id ", fp.object_id(), " is not an object"));
-      }
-      grid.footprint_entity.push_back(object);
-      grid.footprint_cells.insert(grid.footprint_cells.end(), fp.cells().begin(), fp.cells().end());
-      grid.footprint_offsets.push_back(static_cast<uint32_t>(grid.footprint_cells.size()));
-    }
+    SGPLAN_ASSIGN_OR_RETURN(GridFloor grid, GridFloorFromProto(message.grid_floors(g), g, ids));
     builder.AddGridFloor(std::move(grid));
   }
   return std::move(builder).Build();

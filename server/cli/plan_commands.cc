@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 #include "server/cli/cli_args.h"
 #include "server/cli/rpc_client.h"
 
@@ -91,23 +92,43 @@ absl::Status SetStart(const ParsedArgs& args, v1::PlanRequest* request) {
     request->mutable_start_position()->set_z((*values)[2]);
     ++given;
   }
+  // A travelled path stands for the start: the plan goes on from its last node.
+  if (given == 0 && args.Has("travelled")) return absl::OkStatus();
   if (given != 1) {
     return absl::InvalidArgumentError("give exactly one of --start-node, --start-cell, --start-position");
   }
   return absl::OkStatus();
 }
 
+// --from-state Q (an automaton state, as the waypoints report it) or --travelled N1,N2,... (the nodes driven so far).
+absl::Status SetProgress(const ParsedArgs& args, v1::PlanRequest* request) {
+  const auto state = args.Get("from-state");
+  const auto travelled = args.Get("travelled");
+  if (state && travelled) return absl::InvalidArgumentError("give at most one of --from-state, --travelled");
+  if (state) {
+    uint32_t q = 0;
+    if (!absl::SimpleAtoi(*state, &q)) return absl::InvalidArgumentError("--from-state takes an automaton state");
+    request->mutable_progress()->set_automaton_state(q);
+  }
+  if (travelled) {
+    SGPLAN_ASSIGN_OR_RETURN(const std::vector<uint64_t> nodes, ParseUintList(*travelled, "--travelled"));
+    for (uint64_t n : nodes) request->mutable_progress()->mutable_travelled()->add_nodes(n);
+  }
+  return absl::OkStatus();
+}
+
 int Plan(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  auto args = ParseArgs(
-      raw,
-      {"start-node", "start-cell", "start-position", "config", "time-limit", "render", "render-format", "deadline"},
-      {"json", "quiet"});
+  auto args = ParseArgs(raw,
+                        {"start-node", "start-cell", "start-position", "from-state", "travelled", "config",
+                         "time-limit", "render", "render-format", "deadline"},
+                        {"json", "quiet"});
   if (!args.ok()) return ReportUsage("plan", std::string(args.status().message()));
   if (args->positionals.size() != 2) return ReportUsage("plan", "give SCENE_ID and MISSION_ID");
   v1::PlanRequest request;
   request.set_scene_id(args->positionals[0]);
   request.set_mission_id(args->positionals[1]);
   if (absl::Status s = SetStart(*args, &request); !s.ok()) return ReportUsage("plan", std::string(s.message()));
+  if (absl::Status s = SetProgress(*args, &request); !s.ok()) return ReportUsage("plan", std::string(s.message()));
   if (auto config = args->Get("config")) {
     v1::PlannerConfig value;
     if (!v1::PlannerConfig_Parse(*config, &value)) {
@@ -207,9 +228,10 @@ int Render(const GlobalOptions& options, const std::vector<std::string>& raw) {
 std::vector<CliCommand> PlanCommands() {
   return {
       {{"plan"},
-       "SCENE_ID MISSION_ID --start-node N|--start-cell R,C,F|--start-position X,Y,Z [--config C] "
-       "[--time-limit S] [--deadline S] [--render DIR] [--json]",
-       "plan; prints each improved solution as it streams, then the path room by room",
+       "SCENE_ID MISSION_ID --start-node N|--start-cell R,C,F|--start-position X,Y,Z "
+       "[--from-state Q|--travelled N1,N2,...] [--config C] [--time-limit S] [--deadline S] [--render DIR] [--json]",
+       "plan (the rest of a mission part-way done: --from-state, or --travelled with or without a start); prints each "
+       "improved solution as it streams, then the path room by room",
        Plan},
       {{"validate"}, "SCENE_ID MISSION_ID --nodes N1,N2,... [--cost C]", "check a path independently", Validate},
       {{"render"}, "SCENE_ID MISSION_ID [--nodes ...] [--format svg|png] [--out DIR]", "draw a path per floor", Render},

@@ -6,3 +6,4 @@ sgplan_add_test(plan_precompute_interrupt_test unit SOURCES precompute_interrupt
 sgplan_add_test(plan_start_position_test unit SOURCES start_position_test.cc LIBS sgplan::plan)
 sgplan_add_test(plan_infeasible_reason_test unit SOURCES infeasible_reason_test.cc LIBS sgplan::plan GTest::gmock)
 sgplan_add_test(plan_hard_missions_test unit SOURCES hard_missions_test.cc LIBS sgplan::plan)
+sgplan_add_test(plan_mission_progress_test unit SOURCES mission_progress_test.cc LIBS sgplan::plan)
