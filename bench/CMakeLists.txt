@@ -12,8 +12,8 @@ if(SGPLAN_BENCHMARKS)
   # What the service benches share: the paper-scene requests and the p50 / p99 figures they print.
   add_library(sgplan_bench_support STATIC support/paper_requests.cc support/percentiles.cc)
   target_include_directories(sgplan_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sgplan_bench_support PUBLIC sgplan::proto sgplan::plan absl::status absl::statusor
-    absl::strings)
+  target_link_libraries(sgplan_bench_support PUBLIC sgplan::proto sgplan::plan sgplan_paper_mission_support
+    absl::status absl::statusor absl::strings)
 
   # Scene graph: reference-grid import (+ labels) and generator scaling.
   add_executable(scene_import_bench scene_import_bench.cc)
@@ -48,7 +48,8 @@ if(SGPLAN_BENCHMARKS)
   add_executable(sgplan-bench sgplan_bench.cc)
   target_include_directories(sgplan-bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sgplan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  target_link_libraries(sgplan-bench PRIVATE sgplan_bench_flags sgplan::plan sgplan::scene sgplan::ltl absl::strings)
+  target_link_libraries(sgplan-bench PRIVATE sgplan_bench_flags sgplan_paper_mission_support sgplan::plan sgplan::scene
+    sgplan::ltl absl::strings)
   set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
   # Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).

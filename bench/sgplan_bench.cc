@@ -33,11 +33,11 @@
 #include "bench/support/flag_values.h"
 #include "core/ltl/mission.h"
 #include "core/plan/mission_planner.h"
-#include "core/plan/paper_mission.h"
 #include "core/plan/start_cell.h"
 #include "core/scene/generator.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/labeling.h"
+#include "tests/support/paper_mission.h"
 
 namespace {
 

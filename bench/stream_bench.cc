@@ -26,7 +26,6 @@
 #include "bench/support/paper_requests.h"
 #include "bench/support/percentiles.h"
 #include "core/plan/mission_planner.h"
-#include "core/plan/paper_mission.h"
 #include "core/plan/start_cell.h"
 #include "core/scene/generator.h"
 #include "core/scene/grid_import.h"
@@ -34,6 +33,7 @@
 #include "server/mission_store.h"
 #include "server/scene_registry.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
+#include "tests/support/paper_mission.h"
 #include "tests/support/server_process.h"
 
 namespace {

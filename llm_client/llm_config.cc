@@ -124,20 +124,14 @@ absl::StatusOr<LlmConfig> LlmConfigFromEnvironment(const EnvLookup& getenv, LlmC
     config.cache_url = absl::StrCat("sqlite://", default_cache_dir, "/llm_cache.db");
   }
   SGPLAN_RETURN_IF_ERROR(ReadSeconds(getenv, "SGPLAN_LLM_TIMEOUT_S", &config.request_timeout));
-  if (absl::Status s = ReadSeconds(getenv, "SGPLAN_LLM_CONNECT_TIMEOUT_S", &config.connect_timeout); !s.ok()) {
-    return s;
-  }
+  SGPLAN_RETURN_IF_ERROR(ReadSeconds(getenv, "SGPLAN_LLM_CONNECT_TIMEOUT_S", &config.connect_timeout));
   if (auto v = getenv("SGPLAN_LLM_MAX_ATTEMPTS"); v && !v->empty()) {
     if (!absl::SimpleAtoi(*v, &config.retry.max_attempts)) {
       return absl::InvalidArgumentError(absl::StrCat("SGPLAN_LLM_MAX_ATTEMPTS='", *v, "': expected an integer"));
     }
   }
-  if (absl::Status s = ReadCount(getenv, "SGPLAN_LLM_MAX_RESPONSE_BYTES", &config.max_response_bytes); !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = ReadCount(getenv, "SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", &config.max_guidance_prompts); !s.ok()) {
-    return s;
-  }
+  SGPLAN_RETURN_IF_ERROR(ReadCount(getenv, "SGPLAN_LLM_MAX_RESPONSE_BYTES", &config.max_response_bytes));
+  SGPLAN_RETURN_IF_ERROR(ReadCount(getenv, "SGPLAN_LLM_MAX_GUIDANCE_PROMPTS", &config.max_guidance_prompts));
   SGPLAN_RETURN_IF_ERROR(ValidateLlmConfig(config));
   return config;
 }

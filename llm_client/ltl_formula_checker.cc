@@ -1,6 +1,7 @@
 #include "llm_client/ltl_formula_checker.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/dfa.h"
 #include "core/ltl/syntax.h"
@@ -26,9 +27,8 @@ absl::StatusOr<CheckedFormula> LtlFormulaChecker::Check(absl::string_view candid
   checked.propositions = store.Atoms(*formula);
   // Satisfiability is decided over the full alphabet; beyond its limit the compile step judges the formula.
   if (checked.propositions.size() <= ltl::kMaxFullAlphabetPropositions) {
-    absl::StatusOr<bool> satisfiable = ltl::IsSatisfiable(store, *formula);
-    if (!satisfiable.ok()) return satisfiable.status();
-    if (!*satisfiable) {
+    SGPLAN_ASSIGN_OR_RETURN(const bool satisfiable, ltl::IsSatisfiable(store, *formula));
+    if (!satisfiable) {
       return absl::InvalidArgumentError(
           "the formula is unsatisfiable: no finite path of the robot can satisfy it (check for contradictory "
           "requirements, e.g. a room that must both be entered and always avoided)");

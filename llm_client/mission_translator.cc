@@ -57,30 +57,27 @@ absl::StatusOr<ChatResponse> MissionTranslator::Ask(const std::vector<ChatMessag
   request.messages = messages;
   request.temperature = 0.0;
   request.template_version = version;
-  absl::StatusOr<ChatResponse> response = client_->Complete(std::move(request), cancel);
-  if (!response.ok()) return response;
+  SGPLAN_ASSIGN_OR_RETURN(ChatResponse response, client_->Complete(std::move(request), cancel));
   result->llm_calls++;
-  if (response->from_cache) {
+  if (response.from_cache) {
     result->cache_hits++;
   } else {
-    result->usage += response->usage;
+    result->usage += response.usage;
   }
   return response;
 }
 
 absl::Status MissionTranslator::Ground(absl::string_view mission, const SceneContext& scene,
                                        const CancellationToken* cancel, TranslationResult* result) const {
-  absl::StatusOr<const PromptTemplate*> grounding = prompts_->Get("grounding");
-  if (!grounding.ok()) return grounding.status();
-  absl::StatusOr<const PromptTemplate*> correction = prompts_->Get("grounding_correction");
-  if (!correction.ok()) return correction.status();
-  absl::StatusOr<std::vector<ChatMessage>> messages =
-      RenderPrompt(**grounding, {{"hierarchy", scene.hierarchy_yaml}, {"mission", std::string(mission)}});
-  if (!messages.ok()) return messages.status();
-  std::string version = (*grounding)->VersionTag();
+  SGPLAN_ASSIGN_OR_RETURN(const PromptTemplate* grounding, prompts_->Get("grounding"));
+  SGPLAN_ASSIGN_OR_RETURN(const PromptTemplate* correction, prompts_->Get("grounding_correction"));
+  SGPLAN_ASSIGN_OR_RETURN(
+      std::vector<ChatMessage> messages,
+      RenderPrompt(*grounding, {{"hierarchy", scene.hierarchy_yaml}, {"mission", std::string(mission)}}));
+  std::string version = grounding->VersionTag();
 
   for (int attempt = 1; attempt <= max_attempts_; ++attempt) {
-    absl::StatusOr<ChatResponse> response = Ask(*messages, version, cancel, result);
+    absl::StatusOr<ChatResponse> response = Ask(messages, version, cancel, result);
     if (!response.ok()) {
       return absl::Status(response.status().code(), absl::StrCat("mission grounding: ", response.status().message()));
     }
@@ -105,11 +102,10 @@ absl::Status MissionTranslator::Ground(absl::string_view mission, const SceneCon
       return absl::OkStatus();
     }
     record.verdict = problem;
-    absl::StatusOr<std::vector<ChatMessage>> retry = RenderPrompt(**correction, {{"problem", problem}});
-    if (!retry.ok()) return retry.status();
-    messages->push_back({"assistant", response->content});
-    *messages = Concat(*std::move(messages), *retry);
-    version = absl::StrCat((*grounding)->VersionTag(), "+", (*correction)->VersionTag());
+    SGPLAN_ASSIGN_OR_RETURN(std::vector<ChatMessage> retry, RenderPrompt(*correction, {{"problem", problem}}));
+    messages.push_back({"assistant", response->content});
+    messages = Concat(std::move(messages), retry);
+    version = absl::StrCat(grounding->VersionTag(), "+", correction->VersionTag());
     result->attempts.push_back(std::move(record));
   }
   const TranslationAttempt& last = result->attempts.back();
@@ -120,18 +116,15 @@ absl::Status MissionTranslator::Ground(absl::string_view mission, const SceneCon
 
 absl::Status MissionTranslator::TranslateGrounded(const SceneContext& scene, const CancellationToken* cancel,
                                                   TranslationResult* result) const {
-  absl::StatusOr<const PromptTemplate*> translation = prompts_->Get("translation");
-  if (!translation.ok()) return translation.status();
-  absl::StatusOr<const PromptTemplate*> correction = prompts_->Get("translation_correction");
-  if (!correction.ok()) return correction.status();
+  SGPLAN_ASSIGN_OR_RETURN(const PromptTemplate* translation, prompts_->Get("translation"));
+  SGPLAN_ASSIGN_OR_RETURN(const PromptTemplate* correction, prompts_->Get("translation_correction"));
   const std::string entities = absl::StrCat("[", absl::StrJoin(result->mission_entities, ", "), "]");
-  absl::StatusOr<std::vector<ChatMessage>> messages =
-      RenderPrompt(**translation, {{"mission", result->mission_unique}, {"entities", entities}});
-  if (!messages.ok()) return messages.status();
-  std::string version = (*translation)->VersionTag();
+  SGPLAN_ASSIGN_OR_RETURN(std::vector<ChatMessage> messages,
+                          RenderPrompt(*translation, {{"mission", result->mission_unique}, {"entities", entities}}));
+  std::string version = translation->VersionTag();
 
   for (int attempt = 1; attempt <= max_attempts_; ++attempt) {
-    absl::StatusOr<ChatResponse> response = Ask(*messages, version, cancel, result);
+    absl::StatusOr<ChatResponse> response = Ask(messages, version, cancel, result);
     if (!response.ok()) {
       return absl::Status(response.status().code(), absl::StrCat("mission translation: ", response.status().message()));
     }
@@ -156,12 +149,12 @@ absl::Status MissionTranslator::TranslateGrounded(const SceneContext& scene, con
       return absl::OkStatus();
     }
     record.verdict = std::string(checked.status().message());
-    absl::StatusOr<std::vector<ChatMessage>> retry =
-        RenderPrompt(**correction, {{"candidate", record.candidate}, {"checker_message", record.verdict}});
-    if (!retry.ok()) return retry.status();
-    messages->push_back({"assistant", response->content});
-    *messages = Concat(*std::move(messages), *retry);
-    version = absl::StrCat((*translation)->VersionTag(), "+", (*correction)->VersionTag());
+    SGPLAN_ASSIGN_OR_RETURN(
+        std::vector<ChatMessage> retry,
+        RenderPrompt(*correction, {{"candidate", record.candidate}, {"checker_message", record.verdict}}));
+    messages.push_back({"assistant", response->content});
+    messages = Concat(std::move(messages), retry);
+    version = absl::StrCat(translation->VersionTag(), "+", correction->VersionTag());
     result->attempts.push_back(std::move(record));
   }
   const TranslationAttempt& last = result->attempts.back();

@@ -112,9 +112,8 @@ absl::Status PromptLibrary::Add(PromptTemplate prompt) {
 absl::StatusOr<PromptLibrary> PromptLibrary::Builtin() {
   PromptLibrary library;
   for (const auto& [file, text] : CompiledPromptFiles()) {
-    absl::StatusOr<PromptTemplate> prompt = ParsePromptTemplate(text, file);
-    if (!prompt.ok()) return prompt.status();
-    SGPLAN_RETURN_IF_ERROR(library.Add(*std::move(prompt)));
+    SGPLAN_ASSIGN_OR_RETURN(PromptTemplate prompt, ParsePromptTemplate(text, file));
+    SGPLAN_RETURN_IF_ERROR(library.Add(std::move(prompt)));
   }
   return library;
 }
@@ -127,9 +126,8 @@ absl::StatusOr<PromptLibrary> PromptLibrary::FromDirectory(const std::string& di
     std::ifstream in(entry.path());
     std::stringstream text;
     text << in.rdbuf();
-    absl::StatusOr<PromptTemplate> prompt = ParsePromptTemplate(text.str(), entry.path().string());
-    if (!prompt.ok()) return prompt.status();
-    SGPLAN_RETURN_IF_ERROR(library.Add(*std::move(prompt)));
+    SGPLAN_ASSIGN_OR_RETURN(PromptTemplate prompt, ParsePromptTemplate(text.str(), entry.path().string()));
+    SGPLAN_RETURN_IF_ERROR(library.Add(std::move(prompt)));
   }
   if (error) {
     return absl::NotFoundError(absl::StrCat("prompt directory '", directory, "': ", error.message()));

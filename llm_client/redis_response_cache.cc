@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::llm {
 namespace {
@@ -14,12 +15,10 @@ constexpr const char* kIndexKey = "sgplan:llm:index";
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<ResponseCache>> RedisResponseCache::Open(absl::string_view url, CacheLimits limits) {
-  absl::StatusOr<redis::Endpoint> endpoint = redis::ParseRedisUrl(url, "redis cache url");
-  if (!endpoint.ok()) return endpoint.status();
-  absl::StatusOr<std::unique_ptr<redis::Connection>> connection =
-      redis::Connection::Open(*std::move(endpoint), "llm cache");
-  if (!connection.ok()) return connection.status();
-  return std::unique_ptr<ResponseCache>(new RedisResponseCache(*std::move(connection), std::move(limits)));
+  SGPLAN_ASSIGN_OR_RETURN(redis::Endpoint endpoint, redis::ParseRedisUrl(url, "redis cache url"));
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<redis::Connection> connection,
+                          redis::Connection::Open(std::move(endpoint), "llm cache"));
+  return std::unique_ptr<ResponseCache>(new RedisResponseCache(std::move(connection), std::move(limits)));
 }
 
 RedisResponseCache::~RedisResponseCache() = default;

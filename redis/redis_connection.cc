@@ -150,9 +150,8 @@ absl::StatusOr<std::vector<Value>> Connection::SendLocked(const std::vector<std:
 }
 
 absl::StatusOr<Value> Connection::Run(const std::vector<std::string>& args) {
-  absl::StatusOr<std::vector<Value>> values = RunAll({args});
-  if (!values.ok()) return values.status();
-  return std::move(values->front());
+  SGPLAN_ASSIGN_OR_RETURN(std::vector<Value> values, RunAll({args}));
+  return std::move(values.front());
 }
 
 absl::StatusOr<std::vector<Value>> Connection::RunAll(const std::vector<std::vector<std::string>>& commands) {

@@ -219,10 +219,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::LoadInlin
                                                    "message is native)"));
   }
   const SceneRegistry::Loader load_inline = [&]() -> absl::StatusOr<scene::SceneGraph> {
-    if (request.object_reach_distance() <= 0) return scene::FromProto(request.scene());
-    v1::SceneGraph copy = request.scene();
-    copy.set_default_reach_distance(request.object_reach_distance());
-    return scene::FromProto(copy);
+    return scene::FromProto(request.scene(), request.object_reach_distance());
   };
   return scenes_.Load(request.scene_id(), "", WithSceneLimits(config_, load_inline, "LoadSceneRequest.scene"));
 }

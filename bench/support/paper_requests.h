@@ -10,8 +10,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "core/plan/paper_mission.h"
 #include "sgplan/v1/scene_planner.pb.h"
+#include "tests/support/paper_mission.h"
 
 namespace sgplan::bench {
 

@@ -145,9 +145,7 @@ absl::StatusOr<std::string> ReadRegularFile(const std::string& path, const FileA
   SGPLAN_RETURN_IF_ERROR(ValidateFileAccess(access));
   std::string resolved = path;
   if (access.confined) {
-    absl::StatusOr<std::string> inside = ResolveUnderRoots(path, access.roots, field);
-    if (!inside.ok()) return inside.status();
-    resolved = *std::move(inside);
+    SGPLAN_ASSIGN_OR_RETURN(resolved, ResolveUnderRoots(path, access.roots, field));
   }
   // Non-blocking, so opening a FIFO returns at once (and is then refused); a confined path has no symlink left,
   // so one swapped in since the resolution is refused too.

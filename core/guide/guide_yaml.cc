@@ -5,6 +5,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/confined_files.h"
+#include "core/common/status_macros.h"
 #include "yaml-cpp/yaml.h"
 
 namespace sgplan::guide {
@@ -91,10 +92,10 @@ absl::StatusOr<GuideTable> ParseTree(const YAML::Node& root, absl::string_view s
 
 absl::StatusOr<GuideTable> ParseGuideTableYaml(absl::string_view yaml_text, absl::string_view source,
                                                const GuideYamlOptions& options) {
-  absl::StatusOr<YAML::Node> root = common::LoadBoundedYaml(yaml_text, source, options.limits, options.interrupt);
-  if (!root.ok()) return root.status();
+  SGPLAN_ASSIGN_OR_RETURN(YAML::Node root,
+                          common::LoadBoundedYaml(yaml_text, source, options.limits, options.interrupt));
   try {
-    return ParseTree(*root, source, options.interrupt);
+    return ParseTree(root, source, options.interrupt);
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(source, ":", e.mark.line + 1, ": invalid YAML: ", e.msg));
   }
@@ -103,9 +104,8 @@ absl::StatusOr<GuideTable> ParseGuideTableYaml(absl::string_view yaml_text, absl
 absl::StatusOr<GuideTable> ReadGuideTableFile(const std::string& path) {
   common::FileAccess access;  // a local tool's file: any path, but a regular file of bounded size
   access.max_file_bytes = GuideYamlOptions().limits.max_bytes;
-  absl::StatusOr<std::string> text = common::ReadRegularFile(path, access, "guide table file");
-  if (!text.ok()) return text.status();
-  return ParseGuideTableYaml(*text, path);
+  SGPLAN_ASSIGN_OR_RETURN(std::string text, common::ReadRegularFile(path, access, "guide table file"));
+  return ParseGuideTableYaml(text, path);
 }
 
 std::string GuideTableToYaml(const GuideTable& table) {

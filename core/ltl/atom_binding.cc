@@ -9,6 +9,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::ltl {
 namespace {
@@ -57,15 +58,13 @@ absl::StatusOr<AtomAliases> ParseApDict(absl::string_view text, absl::string_vie
   ++i;
   skip();
   while (i < text.size() && text[i] != '}') {
-    auto proposition = read_string();
-    if (!proposition.ok()) return proposition.status();
+    SGPLAN_ASSIGN_OR_RETURN(auto proposition, read_string());
     skip();
     if (i >= text.size() || text[i] != ':') return error("expected ':' after the proposition");
     ++i;
-    auto alias = read_string();
-    if (!alias.ok()) return alias.status();
-    if (!aliases.try_emplace(*alias, *proposition).second) {
-      return error(absl::StrCat("alias '", *alias, "' is used twice"));
+    SGPLAN_ASSIGN_OR_RETURN(auto alias, read_string());
+    if (!aliases.try_emplace(alias, proposition).second) {
+      return error(absl::StrCat("alias '", alias, "' is used twice"));
     }
     skip();
     if (i < text.size() && text[i] == ',') ++i, skip();
@@ -111,17 +110,16 @@ absl::StatusOr<SceneAtom> ParseSceneAtom(absl::string_view atom) {
 
 absl::Status CheckAtomsAgainstScene(const FormulaStore& store, FormulaId f, const SceneIds& scene) {
   for (const std::string& atom : store.Atoms(f)) {
-    auto parsed = ParseSceneAtom(atom);
-    if (!parsed.ok()) return parsed.status();
+    SGPLAN_ASSIGN_OR_RETURN(auto parsed, ParseSceneAtom(atom));
     const std::vector<int64_t>* ids = &scene.rooms;
     absl::string_view kind = "room";
-    if (parsed->kind == AtomKind::kReachObject) ids = &scene.objects, kind = "object";
-    if (parsed->kind == AtomKind::kEnterFloor) ids = &scene.floors, kind = "floor";
-    if (std::find(ids->begin(), ids->end(), parsed->id) != ids->end()) continue;
+    if (parsed.kind == AtomKind::kReachObject) ids = &scene.objects, kind = "object";
+    if (parsed.kind == AtomKind::kEnterFloor) ids = &scene.floors, kind = "floor";
+    if (std::find(ids->begin(), ids->end(), parsed.id) != ids->end()) continue;
     std::vector<int64_t> closest = *ids;
     std::sort(closest.begin(), closest.end());
     closest.erase(std::unique(closest.begin(), closest.end()), closest.end());
-    const int64_t id = parsed->id;
+    const int64_t id = parsed.id;
     std::stable_sort(closest.begin(), closest.end(),
                      [id](int64_t a, int64_t b) { return std::llabs(a - id) < std::llabs(b - id); });
     if (closest.size() > 5) closest.resize(5);

@@ -2,6 +2,7 @@
 #include "core/ltl/classify.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/dfa.h"
 #include "core/ltl/ltlf_to_dfa.h"
 
@@ -140,10 +141,9 @@ bool IsSyntacticallyCoSafe(FormulaStore& store, FormulaId f) { return CoSafeNnf(
 absl::StatusOr<bool> IsSatisfiable(FormulaStore& store, FormulaId f) {
   DfaBuildOptions options;
   options.allow_unsatisfiable = true;
-  auto dfa = BuildDfa(store, f, store.Atoms(f), DfaAlphabet::Full(), options);
-  if (!dfa.ok()) return dfa.status();
-  for (uint32_t q = 0; q < dfa->num_states(); ++q) {
-    if (dfa->is_accepting(q)) return true;  // minimised: every state is reachable
+  SGPLAN_ASSIGN_OR_RETURN(auto dfa, BuildDfa(store, f, store.Atoms(f), DfaAlphabet::Full(), options));
+  for (uint32_t q = 0; q < dfa.num_states(); ++q) {
+    if (dfa.is_accepting(q)) return true;  // minimised: every state is reachable
   }
   return false;
 }

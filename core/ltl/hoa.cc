@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/common/interrupt.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/dfa_export.h"
 
 namespace sgplan::ltl {
@@ -271,9 +272,8 @@ class Parser {
       ensure(q);
       if (Peek().kind == T::kString) ++pos_;
       if (Peek().kind == T::kPunct && Peek().text == "{") {
-        auto marks = ParseMarks();
-        if (!marks.ok()) return marks.status();
-        if (*marks) accepting[q] = true;
+        SGPLAN_ASSIGN_OR_RETURN(const bool marks, ParseMarks());
+        if (marks) accepting[q] = true;
       }
       while (!(Peek().kind == T::kHeader && Peek().text == "State") && Peek().kind != T::kEnd) {
         if (Peek().kind == T::kEof || Peek().kind == T::kAbort) return Err("automaton ends before --END--");
@@ -283,9 +283,9 @@ class Parser {
         const size_t line = Peek().line;
         ++pos_;
         std::vector<LabelOp> program;
-        if (auto s = ParseOr(program, num_ap, 0); !s.ok()) return s;
+        SGPLAN_RETURN_IF_ERROR(ParseOr(program, num_ap, 0));
         if (!Expect("]")) return Err("expected ']' after the label");
-        if (auto s = ChargeLabel(program.size(), num_ap, line); !s.ok()) return s;
+        SGPLAN_RETURN_IF_ERROR(ChargeLabel(program.size(), num_ap, line));
         if (Peek().kind != T::kInt) return Err("expected a target state after the label");
         const int64_t target = t_[pos_++].value;
         if (Peek().kind == T::kPunct && Peek().text == "&") return Err("alternating transitions are not supported");
@@ -324,7 +324,7 @@ class Parser {
         if (Charge(e.label.size() * sets.words() + letters)) {
           return stop_->ToStatus(absl::StrCat("expanding state ", q, " of ", n), "HOA import");
         }
-        if (auto s = PlaceEdge(sets.Evaluate(e.label), e, q, sink, row); !s.ok()) return s;
+        SGPLAN_RETURN_IF_ERROR(PlaceEdge(sets.Evaluate(e.label), e, q, sink, row));
       }
       for (size_t m = 0; m < letters && !need_sink; ++m) need_sink = row[m] == sink;
     }
@@ -354,18 +354,18 @@ class Parser {
   }
 
   absl::Status ParseOr(std::vector<LabelOp>& out, int64_t num_ap, size_t depth) {
-    if (auto s = ParseAnd(out, num_ap, depth); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(ParseAnd(out, num_ap, depth));
     while (Expect("|")) {
-      if (auto s = ParseAnd(out, num_ap, depth); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ParseAnd(out, num_ap, depth));
       out.push_back({LabelOp::kOr});
     }
     return absl::OkStatus();
   }
 
   absl::Status ParseAnd(std::vector<LabelOp>& out, int64_t num_ap, size_t depth) {
-    if (auto s = ParseAtom(out, num_ap, depth); !s.ok()) return s;
+    SGPLAN_RETURN_IF_ERROR(ParseAtom(out, num_ap, depth));
     while (Expect("&")) {
-      if (auto s = ParseAtom(out, num_ap, depth); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ParseAtom(out, num_ap, depth));
       out.push_back({LabelOp::kAnd});
     }
     return absl::OkStatus();
@@ -374,12 +374,12 @@ class Parser {
   absl::Status ParseAtom(std::vector<LabelOp>& out, int64_t num_ap, size_t depth) {
     if (depth > kMaxLabelDepth) return Err("label nested too deeply");
     if (Expect("!")) {
-      if (auto s = ParseAtom(out, num_ap, depth + 1); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ParseAtom(out, num_ap, depth + 1));
       out.push_back({LabelOp::kNot});
       return absl::OkStatus();
     }
     if (Expect("(")) {
-      if (auto s = ParseOr(out, num_ap, depth + 1); !s.ok()) return s;
+      SGPLAN_RETURN_IF_ERROR(ParseOr(out, num_ap, depth + 1));
       if (!Expect(")")) return Err("expected ')' in label");
       return absl::OkStatus();
     }
@@ -459,9 +459,8 @@ std::string Quote(absl::string_view s) {
 
 absl::StatusOr<Dfa> ParseHoa(absl::string_view text, absl::string_view source, const common::Interrupt* stop) {
   Reader reader(text, source);
-  auto tokens = reader.Lex();
-  if (!tokens.ok()) return tokens.status();
-  return Parser(*std::move(tokens), reader, stop).Parse();
+  SGPLAN_ASSIGN_OR_RETURN(auto tokens, reader.Lex());
+  return Parser(std::move(tokens), reader, stop).Parse();
 }
 
 absl::StatusOr<std::string> WriteHoa(const Dfa& dfa, absl::string_view name, const common::Interrupt* stop) {

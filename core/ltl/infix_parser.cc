@@ -172,15 +172,14 @@ class Parser {
   Parser(std::vector<Token> tokens, FormulaStore& store) : tokens_(std::move(tokens)), store_(store) {}
 
   absl::StatusOr<FormulaId> ParseAll() {
-    auto f = ParseBinary(1, 0);
-    if (!f.ok()) return f.status();
+    SGPLAN_ASSIGN_OR_RETURN(const FormulaId f, ParseBinary(1, 0));
     if (Peek().kind != Tok::kEnd) {
       if (Peek().kind == Tok::kRParen) return Error("unbalanced ')': no '(' is open; expected the formula to end");
       return Error(absl::StrCat("leftover input after a complete formula; expected a binary operator ",
                                 "(& | -> <-> xor U R W M) or the end"));
     }
-    SGPLAN_RETURN_IF_ERROR(internal::CheckFormulaDepth(store_, *f, "infix formula"));
-    return *f;
+    SGPLAN_RETURN_IF_ERROR(internal::CheckFormulaDepth(store_, f, "infix formula"));
+    return f;
   }
 
  private:
@@ -194,16 +193,13 @@ class Parser {
   }
 
   absl::StatusOr<FormulaId> ParseBinary(int min_precedence, size_t depth) {
-    auto lhs = ParseUnary(depth);
-    if (!lhs.ok()) return lhs.status();
-    FormulaId result = *lhs;
+    SGPLAN_ASSIGN_OR_RETURN(FormulaId result, ParseUnary(depth));
     while (Peek().kind == Tok::kBinary && Precedence(Peek().op) >= min_precedence) {
       const Op op = Peek().op;
       ++pos_;
       const int next_min = RightAssociative(op) ? Precedence(op) : Precedence(op) + 1;
-      auto rhs = ParseBinary(next_min, depth + 1);
-      if (!rhs.ok()) return rhs.status();
-      result = store_.Binary(op, result, *rhs);
+      SGPLAN_ASSIGN_OR_RETURN(const FormulaId rhs, ParseBinary(next_min, depth + 1));
+      result = store_.Binary(op, result, rhs);
     }
     return result;
   }
@@ -217,9 +213,8 @@ class Parser {
       case Tok::kUnary: {
         const Op op = t.op;
         ++pos_;
-        auto operand = ParseUnary(depth + 1);
-        if (!operand.ok()) return operand.status();
-        return store_.Unary(op, *operand);
+        SGPLAN_ASSIGN_OR_RETURN(const FormulaId operand, ParseUnary(depth + 1));
+        return store_.Unary(op, operand);
       }
       case Tok::kAtom:
         if (internal::HasUnprintableAtomCharacter(t.text))
@@ -238,13 +233,12 @@ class Parser {
         return store_.False();
       case Tok::kLParen: {
         ++pos_;
-        auto inner = ParseBinary(1, depth + 1);
-        if (!inner.ok()) return inner.status();
+        SGPLAN_ASSIGN_OR_RETURN(const FormulaId inner, ParseBinary(1, depth + 1));
         if (Peek().kind != Tok::kRParen) {
           return Error("unbalanced '(': expected ')' or a binary operator (& | -> <-> xor U R W M)");
         }
         ++pos_;
-        return *inner;
+        return inner;
       }
       case Tok::kRParen:
         return Error(absl::StrCat("missing operand before ')'; expected ", kOperandHint));
@@ -265,10 +259,9 @@ class Parser {
 }  // namespace
 
 absl::StatusOr<FormulaId> ParseInfix(absl::string_view text, FormulaStore& store) {
-  auto tokens = Lex(text);
-  if (!tokens.ok()) return tokens.status();
-  if (tokens->size() == 1) return absl::InvalidArgumentError("infix formula is empty; expected a formula");
-  return Parser(*std::move(tokens), store).ParseAll();
+  SGPLAN_ASSIGN_OR_RETURN(auto tokens, Lex(text));
+  if (tokens.size() == 1) return absl::InvalidArgumentError("infix formula is empty; expected a formula");
+  return Parser(std::move(tokens), store).ParseAll();
 }
 
 }  // namespace sgplan::ltl

@@ -17,15 +17,12 @@ absl::StatusOr<FormulaId> ParseMission(FormulaStore& store, Syntax syntax, absl:
 absl::StatusOr<CompiledMission> CompileMission(FormulaStore& store, Syntax syntax, absl::string_view text,
                                                const AtomAliases& aliases, std::vector<std::string> propositions,
                                                const DfaBuildOptions& options) {
-  auto renamed = ParseMission(store, syntax, text, aliases);
-  if (!renamed.ok()) return renamed.status();
+  SGPLAN_ASSIGN_OR_RETURN(const FormulaId renamed, ParseMission(store, syntax, text, aliases));
   CompiledMission mission;
-  mission.formula = *renamed;
-  mission.propositions = propositions.empty() ? store.Atoms(*renamed) : std::move(propositions);
-  mission.co_safe = IsSyntacticallyCoSafe(store, *renamed);
-  auto dfa = BuildDfa(store, *renamed, mission.propositions, DfaAlphabet::Full(), options);
-  if (!dfa.ok()) return dfa.status();
-  mission.dfa = *std::move(dfa);
+  mission.formula = renamed;
+  mission.propositions = propositions.empty() ? store.Atoms(renamed) : std::move(propositions);
+  mission.co_safe = IsSyntacticallyCoSafe(store, renamed);
+  SGPLAN_ASSIGN_OR_RETURN(mission.dfa, BuildDfa(store, renamed, mission.propositions, DfaAlphabet::Full(), options));
   return mission;
 }
 

@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/status_macros.h"
 #include "core/ltl/syntax.h"
 #include "core/ltl/syntax_tokens.h"
 
@@ -274,17 +275,15 @@ absl::StatusOr<std::vector<PrefixToken>> TokenizeWords(absl::string_view text) {
 }  // namespace
 
 absl::StatusOr<FormulaId> ParseSpotPrefix(absl::string_view text, FormulaStore& store) {
-  auto tokens = TokenizeSpot(text);
-  if (!tokens.ok()) return tokens.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto tokens, TokenizeSpot(text));
   const Dialect kSpot{"Spot prefix formula", ClassifySpot};
-  return EvaluatePrefix(*tokens, kSpot, store);
+  return EvaluatePrefix(tokens, kSpot, store);
 }
 
 absl::StatusOr<FormulaId> ParseWordPrefix(absl::string_view text, FormulaStore& store) {
-  auto tokens = TokenizeWords(text);
-  if (!tokens.ok()) return tokens.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto tokens, TokenizeWords(text));
   const Dialect kWords{"word-list formula", ClassifyWord};
-  return EvaluatePrefix(*tokens, kWords, store);
+  return EvaluatePrefix(tokens, kWords, store);
 }
 
 }  // namespace sgplan::ltl

@@ -11,7 +11,6 @@ add_library(sgplan_plan STATIC
   ltl_heuristic.cc
   mission_planner.cc
   mission_progress.cc
-  paper_mission.cc
   path_validator.cc
   search_options.cc
   product_domain.cc
@@ -24,4 +23,4 @@ add_library(sgplan_plan STATIC
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::scene sgplan::ltl sgplan::guide
-  absl::status absl::statusor absl::strings Eigen3::Eigen yaml-cpp protobuf::libprotobuf Threads::Threads)
+  absl::status absl::statusor absl::strings Eigen3::Eigen Threads::Threads)

@@ -134,19 +134,17 @@ absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddObjectTargets
   std::vector<scene::EntityIndex> target_rooms;
   object_member_.assign(scene_.num_nodes(), 0);
   for (size_t i = 0; i < propositions_.size(); ++i) {
-    auto prop = scene::ParseProposition(propositions_[i]);
-    if (!prop.ok()) return prop.status();
-    auto e = scene_.GetEntity(prop->entity_id);
-    if (!e.ok()) return e.status();
-    if (prop->kind == scene::PropositionKind::kReachObject) {
+    SGPLAN_ASSIGN_OR_RETURN(auto prop, scene::ParseProposition(propositions_[i]));
+    SGPLAN_ASSIGN_OR_RETURN(auto e, scene_.GetEntity(prop.entity_id));
+    if (prop.kind == scene::PropositionKind::kReachObject) {
       object_targets_.push_back(proposition_fields_[i]);
       for (scene::NodeIndex v : labeling_.proposition_nodes[i]) object_member_[v] = 1;
-      const scene::EntityIndex room = scene_.entity(*e).parent;
+      const scene::EntityIndex room = scene_.entity(e).parent;
       if (room != scene::kNoEntity && scene_.entity(room).kind == scene::EntityKind::kRoom) {
         target_rooms.push_back(room);
       }
-    } else if (prop->kind == scene::PropositionKind::kEnterRoom) {
-      target_rooms.push_back(*e);
+    } else if (prop.kind == scene::PropositionKind::kEnterRoom) {
+      target_rooms.push_back(e);
     }
   }
   std::sort(target_rooms.begin(), target_rooms.end());
@@ -440,19 +438,18 @@ absl::Status MissionPlanner::Search(ProductDomain& domain, StateId start_state, 
     update.elapsed_s += before_search_s;
     return update;
   };
-  auto result = search.Run(
-      start_state,
-      [&](const SearchSolution& s) {
-        if (on_update) on_update(update_of(s));
-      },
-      stop);
-  if (!result.ok()) return result.status();
-  outcome->status = result->status;
-  outcome->stats = result->stats;
+  SGPLAN_ASSIGN_OR_RETURN(auto result, search.Run(
+                                           start_state,
+                                           [&](const SearchSolution& s) {
+                                             if (on_update) on_update(update_of(s));
+                                           },
+                                           stop));
+  outcome->status = result.status;
+  outcome->stats = result.stats;
   outcome->stats.elapsed_s += before_search_s;
-  outcome->has_solution = result->has_solution;
-  if (result->has_solution) outcome->best = update_of(result->best);
-  if (result->status == SearchStatus::kInfeasible) outcome->reason = InfeasibleReason(search, domain, start);
+  outcome->has_solution = result.has_solution;
+  if (result.has_solution) outcome->best = update_of(result.best);
+  if (result.status == SearchStatus::kInfeasible) outcome->reason = InfeasibleReason(search, domain, start);
   if (options.keep_tables != nullptr) *options.keep_tables = search.TakeTables();
   return absl::OkStatus();
 }

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
+#include "core/common/status_macros.h"
 #include "core/render/floor_canvas.h"
 #include "core/render/label_layout.h"
 #include "core/render/text_raster.h"
@@ -171,8 +172,7 @@ absl::StatusOr<std::string> RenderPng(const scene::SceneGraph& scene, const Plan
 
 absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const PlanDrawing& drawing,
                                       scene::EntityIndex floor, const FloorCanvas& canvas) {
-  absl::StatusOr<std::string> base = canvas.PaintBase().EncodePng();
-  if (!base.ok()) return base.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::string base, canvas.PaintBase().EncodePng());
   const int stroke = StrokeWidth(canvas);
   const std::vector<Marker> markers = MarkersOf(drawing, stroke);
   const FloorLabels labels = LayOutLabels(scene, drawing, floor, canvas, markers, LabelFont(canvas));
@@ -183,7 +183,7 @@ absl::StatusOr<std::string> RenderSvg(const scene::SceneGraph& scene, const Plan
       "<image x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" style=\"image-rendering:pixelated\" "
       "href=\"data:image/png;base64,%s\"/>\n",
       canvas.width(), canvas.height(), canvas.width(), canvas.height(), Escape(drawing.title),
-      Escape(floor_entity.name), floor_entity.id, canvas.width(), canvas.height(), absl::Base64Escape(*base));
+      Escape(floor_entity.name), floor_entity.id, canvas.width(), canvas.height(), absl::Base64Escape(base));
 
   absl::StrAppend(&svg, "<g id=\"objects\" fill=\"#6b4f2a\">\n");
   for (scene::EntityIndex object : scene.objects()) {
@@ -251,20 +251,18 @@ absl::StatusOr<std::vector<FloorImage>> RenderPlan(const scene::SceneGraph& scen
   }
   std::unique_ptr<TextRaster> text;
   if (format == ImageFormat::kPng) {
-    absl::StatusOr<std::unique_ptr<TextRaster>> opened = TextRaster::Open();
-    if (!opened.ok()) return opened.status();
-    text = *std::move(opened);
+    SGPLAN_ASSIGN_OR_RETURN(text, TextRaster::Open());
   }
   std::vector<FloorImage> images;
   for (scene::EntityIndex floor : scene.floors()) {
     const FloorCanvas canvas(scene, floor);
     FloorImage image;
     image.floor = floor;
-    absl::StatusOr<std::string> bytes = format == ImageFormat::kPng ? RenderPng(scene, drawing, floor, canvas, *text)
-                                                                    : RenderSvg(scene, drawing, floor, canvas);
-    if (!bytes.ok()) return bytes.status();
+    SGPLAN_ASSIGN_OR_RETURN(std::string bytes, format == ImageFormat::kPng
+                                                   ? RenderPng(scene, drawing, floor, canvas, *text)
+                                                   : RenderSvg(scene, drawing, floor, canvas));
     image.mime_type = format == ImageFormat::kPng ? "image/png" : "image/svg+xml";
-    image.bytes = *std::move(bytes);
+    image.bytes = std::move(bytes);
     images.push_back(std::move(image));
   }
   return images;

@@ -60,13 +60,10 @@ absl::StatusOr<FloorMaps> ReadFloorMaps(const std::filesystem::path& dir, const 
   for (auto [key, rel, image] : {std::tuple{"room_map", &floor.room_map, &maps.rooms},
                                  std::tuple{"cat_map", &floor.cat_map, &maps.categories}}) {
     const std::string field = absl::StrCat("building.yaml floor ", floor.id, " ", key);
-    absl::StatusOr<std::string> bytes =
-        common::ReadRegularFile((dir / *rel).string(), options.files, field, options.interrupt);
-    if (!bytes.ok()) return bytes.status();
-    absl::StatusOr<GrayImage> read =
-        DecodeGrayPng(*bytes, absl::StrCat(field, " '", *rel, "'"), floor.rows, floor.cols, options.interrupt);
-    if (!read.ok()) return read.status();
-    *image = *std::move(read);
+    SGPLAN_ASSIGN_OR_RETURN(std::string bytes,
+                            common::ReadRegularFile((dir / *rel).string(), options.files, field, options.interrupt));
+    SGPLAN_ASSIGN_OR_RETURN(
+        *image, DecodeGrayPng(bytes, absl::StrCat(field, " '", *rel, "'"), floor.rows, floor.cols, options.interrupt));
   }
   return maps;
 }
@@ -194,16 +191,12 @@ absl::Status FillRooms(const std::filesystem::path& dir, const ReferenceFloor& f
   const size_t cells = static_cast<size_t>(layout.rows) * layout.cols;
   layout.room.resize(cells);
   const uint8_t* room_px = rooms.pixels.data();
-  if (absl::Status s = ForCellChunks(cells, interrupt, "reading rooms",
-                                     [&](size_t begin, size_t end) {
-                                       for (size_t cell = begin; cell < end; ++cell) {
-                                         layout.room[cell] = room_of_pixel[room_px[cell]];
-                                         pixel_seen[room_px[cell]] = true;
-                                       }
-                                     });
-      !s.ok()) {
-    return s;
-  }
+  SGPLAN_RETURN_IF_ERROR(ForCellChunks(cells, interrupt, "reading rooms", [&](size_t begin, size_t end) {
+    for (size_t cell = begin; cell < end; ++cell) {
+      layout.room[cell] = room_of_pixel[room_px[cell]];
+      pixel_seen[room_px[cell]] = true;
+    }
+  }));
   for (int v = kPixelOffset + 1; v < 256; ++v) {
     if (pixel_seen[v] && room_of_pixel[v] == kNoEntity) {
       return absl::InvalidArgumentError(absl::StrCat((dir / f.room_map).string(), ": room id ", v - kPixelOffset,
@@ -228,40 +221,31 @@ absl::Status FillStatuses(const std::string& file, const ReferenceFloor& f, cons
   if (radius_sq > 0) {
     // Obstacles for inflation: not ground and not stairs.
     std::vector<uint8_t> obstacle(cells);
-    if (absl::Status s = ForCellChunks(cells, interrupt, "finding obstacles",
-                                       [&](size_t begin, size_t end) {
-                                         for (size_t cell = begin; cell < end; ++cell) {
-                                           const uint8_t v = cat_px[cell];
-                                           obstacle[cell] =
-                                               v != kGroundPixel && v != kStairsUpPixel && v != kStairsDownPixel;
-                                         }
-                                       });
-        !s.ok()) {
-      return s;
-    }
+    SGPLAN_RETURN_IF_ERROR(ForCellChunks(cells, interrupt, "finding obstacles", [&](size_t begin, size_t end) {
+      for (size_t cell = begin; cell < end; ++cell) {
+        const uint8_t v = cat_px[cell];
+        obstacle[cell] = v != kGroundPixel && v != kStairsUpPixel && v != kStairsDownPixel;
+      }
+    }));
     dist_sq = SquaredDistanceTransform(obstacle, rows, cols, f.resolution.x(), f.resolution.y(), interrupt);
     if (interrupt != nullptr && interrupt->Stopped()) {
       return interrupt->ToStatus(absl::StrCat("inflating obstacles on floor ", f.id), "scene import");
     }
   }
   layout.status.resize(cells);
-  if (absl::Status s = ForCellChunks(cells, interrupt, "classifying cells",
-                                     [&](size_t begin, size_t end) {
-                                       for (size_t cell = begin; cell < end; ++cell) {
-                                         CellStatus st = CellStatus::kFree;
-                                         if (cat_px[cell] != kGroundPixel) {
-                                           st = CellStatus::kObstacle;
-                                         } else if (radius_sq > 0 && dist_sq[cell] <= radius_sq) {
-                                           st = CellStatus::kInflated;
-                                         } else if (layout.room[cell] == kNoEntity) {
-                                           st = CellStatus::kNoRoom;
-                                         }
-                                         layout.status[cell] = st;
-                                       }
-                                     });
-      !s.ok()) {
-    return s;
-  }
+  SGPLAN_RETURN_IF_ERROR(ForCellChunks(cells, interrupt, "classifying cells", [&](size_t begin, size_t end) {
+    for (size_t cell = begin; cell < end; ++cell) {
+      CellStatus st = CellStatus::kFree;
+      if (cat_px[cell] != kGroundPixel) {
+        st = CellStatus::kObstacle;
+      } else if (radius_sq > 0 && dist_sq[cell] <= radius_sq) {
+        st = CellStatus::kInflated;
+      } else if (layout.room[cell] == kNoEntity) {
+        st = CellStatus::kNoRoom;
+      }
+      layout.status[cell] = st;
+    }
+  }));
   for (const auto& portal : {f.up_portal, f.down_portal}) {
     if (!portal) continue;
     if (portal->row < 0 || portal->col < 0 || portal->row >= rows || portal->col >= cols) {
@@ -282,17 +266,13 @@ absl::Status FillFootprints(const std::filesystem::path& dir, const ReferenceFlo
   const uint8_t* cat_px = categories.pixels.data();
   uint32_t pixel_count[256] = {0};
   uint32_t first_cell[256] = {0};
-  if (absl::Status s = ForCellChunks(cells, interrupt, "counting footprints",
-                                     [&](size_t begin, size_t end) {
-                                       for (size_t cell = begin; cell < end; ++cell) {
-                                         if (pixel_count[cat_px[cell]]++ == 0) {
-                                           first_cell[cat_px[cell]] = static_cast<uint32_t>(cell);
-                                         }
-                                       }
-                                     });
-      !s.ok()) {
-    return s;
-  }
+  SGPLAN_RETURN_IF_ERROR(ForCellChunks(cells, interrupt, "counting footprints", [&](size_t begin, size_t end) {
+    for (size_t cell = begin; cell < end; ++cell) {
+      if (pixel_count[cat_px[cell]]++ == 0) {
+        first_cell[cat_px[cell]] = static_cast<uint32_t>(cell);
+      }
+    }
+  }));
   int32_t object_of_pixel[256];
   std::fill(std::begin(object_of_pixel), std::end(object_of_pixel), -1);
   for (int v = kPixelOffset + 1; v < 256; ++v) {
@@ -321,17 +301,16 @@ absl::Status FillFootprints(const std::filesystem::path& dir, const ReferenceFlo
 absl::Status BuildFloorLayout(const std::filesystem::path& dir, const std::string& file, size_t fi,
                               const ReferenceFloor& f, const EntityIndexes& index, const GridImportOptions& options,
                               GridFloorLayout& layout) {
-  absl::StatusOr<FloorMaps> maps = ReadFloorMaps(dir, f, options);
-  if (!maps.ok()) return maps.status();
+  SGPLAN_ASSIGN_OR_RETURN(FloorMaps maps, ReadFloorMaps(dir, f, options));
   layout.floor = index.floor[fi];
   layout.rows = static_cast<int32_t>(f.rows);
   layout.cols = static_cast<int32_t>(f.cols);
   layout.origin = f.origin;
   layout.resolution = f.resolution;
   layout.ground_z = f.ground_z;
-  SGPLAN_RETURN_IF_ERROR(FillRooms(dir, f, fi, index, maps->rooms, options.interrupt, layout));
-  SGPLAN_RETURN_IF_ERROR(FillStatuses(file, f, maps->categories, options, layout));
-  return FillFootprints(dir, f, fi, index, maps->categories, options.interrupt, layout);
+  SGPLAN_RETURN_IF_ERROR(FillRooms(dir, f, fi, index, maps.rooms, options.interrupt, layout));
+  SGPLAN_RETURN_IF_ERROR(FillStatuses(file, f, maps.categories, options, layout));
+  return FillFootprints(dir, f, fi, index, maps.categories, options.interrupt, layout);
 }
 
 // A floor's up portal joins the down portal of the floor whose down_stairs_id matches (else the next floor in
@@ -384,30 +363,26 @@ absl::StatusOr<SceneGraph> ImportReferenceGrid(const std::string& path, const Gr
   if (std::filesystem::is_directory(yaml_path, ec)) yaml_path /= "building.yaml";
   const std::filesystem::path dir = yaml_path.parent_path();
   const std::string file = yaml_path.string();
-  absl::StatusOr<std::string> text = common::ReadRegularFile(file, options.files, "scene file", options.interrupt);
-  if (!text.ok()) return text.status();
-  absl::StatusOr<ReferenceBuilding> building = ParseReferenceBuilding(*text, file, options.yaml, options.interrupt);
-  if (!building.ok()) return building.status();
-  std::string().swap(*text);
-  SGPLAN_RETURN_IF_ERROR(CheckBuilding(*building, file, options.limits));
+  SGPLAN_ASSIGN_OR_RETURN(std::string text,
+                          common::ReadRegularFile(file, options.files, "scene file", options.interrupt));
+  SGPLAN_ASSIGN_OR_RETURN(ReferenceBuilding building,
+                          ParseReferenceBuilding(text, file, options.yaml, options.interrupt));
+  std::string().swap(text);
+  SGPLAN_RETURN_IF_ERROR(CheckBuilding(building, file, options.limits));
 
   SceneGraphBuilder builder;
-  builder.set_name(building->name.empty() ? dir.filename().string() : building->name);
+  builder.set_name(building.name.empty() ? dir.filename().string() : building.name);
   builder.set_default_reach_distance(options.default_reach_distance);
-  const EntityIndexes index = AddEntities(*building, builder);
-  std::vector<GridFloorLayout> layouts(building->floors.size());
-  for (size_t fi = 0; fi < building->floors.size(); ++fi) {
-    if (absl::Status s = BuildFloorLayout(dir, file, fi, building->floors[fi], index, options, layouts[fi]); !s.ok()) {
-      return s;
-    }
+  const EntityIndexes index = AddEntities(building, builder);
+  std::vector<GridFloorLayout> layouts(building.floors.size());
+  for (size_t fi = 0; fi < building.floors.size(); ++fi) {
+    SGPLAN_RETURN_IF_ERROR(BuildFloorLayout(dir, file, fi, building.floors[fi], index, options, layouts[fi]));
   }
-  absl::StatusOr<std::vector<StairsLink>> stairs = LinkStairs(*building, file);
-  if (!stairs.ok()) return stairs.status();
-  absl::StatusOr<GridSceneSize> size = CountGridScene(layouts, stairs->size(), options.interrupt);
-  if (!size.ok()) return size.status();
-  SGPLAN_RETURN_IF_ERROR(CheckGridSize(*size, file, options.limits));
+  SGPLAN_ASSIGN_OR_RETURN(std::vector<StairsLink> stairs, LinkStairs(building, file));
+  SGPLAN_ASSIGN_OR_RETURN(GridSceneSize size, CountGridScene(layouts, stairs.size(), options.interrupt));
+  SGPLAN_RETURN_IF_ERROR(CheckGridSize(size, file, options.limits));
   absl::StatusOr<SceneGraph> graph =
-      AssembleGridScene(std::move(builder), std::move(layouts), *stairs, options.interrupt);
+      AssembleGridScene(std::move(builder), std::move(layouts), stairs, options.interrupt);
   if (!graph.ok()) return absl::Status(graph.status().code(), absl::StrCat(file, ": ", graph.status().message()));
   return graph;
 }

@@ -11,6 +11,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
+#include "core/common/status_macros.h"
 #include "core/scene/grid_reach.h"
 
 namespace sgplan::scene {
@@ -193,9 +194,8 @@ absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<cons
   std::vector<Proposition> parsed;
   parsed.reserve(propositions.size());
   for (const std::string& text : propositions) {
-    absl::StatusOr<Proposition> p = ParseProposition(text);
-    if (!p.ok()) return p.status();
-    parsed.push_back(*p);
+    SGPLAN_ASSIGN_OR_RETURN(Proposition p, ParseProposition(text));
+    parsed.push_back(p);
   }
   return ComputeLabeling(graph, std::span<const Proposition>(parsed));
 }

@@ -281,10 +281,10 @@ absl::StatusOr<GridFloor> GridFloorFromProto(const sgplan::v1::GridFloorInfo& m,
 
 }  // namespace
 
-absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message) {
+absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message, double reach_distance) {
   SceneGraphBuilder builder;
   builder.set_name(message.name());
-  builder.set_default_reach_distance(message.default_reach_distance());
+  builder.set_default_reach_distance(reach_distance > 0 ? reach_distance : message.default_reach_distance());
   EntityIds ids{builder, {}};
   SGPLAN_RETURN_IF_ERROR(AddEntities(message, builder, ids));
   SGPLAN_RETURN_IF_ERROR(AddNodes(message, ids, builder));

@@ -18,7 +18,9 @@ enum class NativeEncoding { kBinary, kJson };
 // Core -> message. Always succeeds.
 void ToProto(const SceneGraph& graph, sgplan::v1::SceneGraph* out);
 // Message -> core, validated like SceneGraphBuilder::Build (errors name the node/edge/entity).
-absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message);
+// `reach_distance` > 0 replaces the message's default_reach_distance (a load request's own, without a copy of
+// the message).
+absl::StatusOr<SceneGraph> FromProto(const sgplan::v1::SceneGraph& message, double reach_distance = 0);
 
 // Bytes <-> graph. Parse errors name `source` (a file name or "request").
 absl::StatusOr<std::string> SerializeScene(const SceneGraph& graph, NativeEncoding encoding);

@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/bounded_yaml.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::scene {
 namespace {
@@ -220,11 +221,10 @@ ReferenceFloor ParseFloor(const Reader& r, const YAML::Node& node) {
 absl::StatusOr<ReferenceBuilding> ParseReferenceBuilding(const std::string& yaml_text, const std::string& file,
                                                          const common::YamlLimits& limits,
                                                          const common::Interrupt* interrupt) {
-  absl::StatusOr<YAML::Node> loaded = common::LoadBoundedYaml(yaml_text, file, limits, interrupt);
-  if (!loaded.ok()) return loaded.status();
+  SGPLAN_ASSIGN_OR_RETURN(YAML::Node loaded, common::LoadBoundedYaml(yaml_text, file, limits, interrupt));
   Walk walk{interrupt};
   try {
-    const YAML::Node& root = *loaded;
+    const YAML::Node& root = loaded;
     if (!root.IsMap()) return absl::InvalidArgumentError(absl::StrCat(file, ": top level is not a mapping"));
     Reader r(file, &walk);
     ReferenceBuilding b;

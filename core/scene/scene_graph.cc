@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::scene {
 
@@ -76,9 +77,8 @@ const Entity* SceneGraph::FindOfKind(EntityKind kind, uint64_t id) const {
 }
 
 absl::StatusOr<const Entity*> SceneGraph::GetOfKind(EntityKind kind, uint64_t id) const {
-  absl::StatusOr<EntityIndex> e = GetEntity(kind, id);
-  if (!e.ok()) return e.status();
-  return &entities_[*e];
+  SGPLAN_ASSIGN_OR_RETURN(EntityIndex e, GetEntity(kind, id));
+  return &entities_[e];
 }
 
 std::optional<int32_t> SceneGraph::GridFloorOf(EntityIndex floor) const {

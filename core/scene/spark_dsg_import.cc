@@ -327,25 +327,22 @@ absl::StatusOr<SceneGraph> BuildSceneFromDsg(const DsgFile& file, absl::string_v
   if (!(options.robot_radius >= 0) || !(options.default_reach_distance >= 0)) {
     return absl::InvalidArgumentError("robot_radius and reach distance must be >= 0");
   }
-  absl::StatusOr<absl::flat_hash_map<uint64_t, uint32_t>> index = IndexRecords(file, source);
-  if (!index.ok()) return index.status();
-  const EdgeRelations relations = RelateEdges(file, *index);
+  SGPLAN_ASSIGN_OR_RETURN(auto index, IndexRecords(file, source));
+  const EdgeRelations relations = RelateEdges(file, index);
   return Assembler(file, relations, options).Run(source);
 }
 
 absl::StatusOr<SceneGraph> ImportSparkDsg(absl::string_view bytes, absl::string_view source,
                                           const SparkDsgImportOptions& options) {
-  absl::StatusOr<DsgFile> file = ParseSparkDsgJson(bytes, source, options.limits);
-  if (!file.ok()) return file.status();
-  return BuildSceneFromDsg(*file, source, options);
+  SGPLAN_ASSIGN_OR_RETURN(DsgFile file, ParseSparkDsgJson(bytes, source, options.limits));
+  return BuildSceneFromDsg(file, source, options);
 }
 
 absl::StatusOr<SceneGraph> ImportSparkDsgFile(const std::string& path, const SparkDsgImportOptions& options) {
   common::FileAccess access = options.files;
   access.max_file_bytes = std::min<uint64_t>(access.max_file_bytes, options.limits.max_bytes);
-  absl::StatusOr<std::string> bytes = common::ReadRegularFile(path, access, path, options.interrupt);
-  if (!bytes.ok()) return bytes.status();
-  return ImportSparkDsg(*bytes, path, options);
+  SGPLAN_ASSIGN_OR_RETURN(std::string bytes, common::ReadRegularFile(path, access, path, options.interrupt));
+  return ImportSparkDsg(bytes, path, options);
 }
 
 }  // namespace sgplan::scene

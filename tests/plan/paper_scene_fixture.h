@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "core/plan/mission_planner.h"
-#include "core/plan/paper_mission.h"
 #include "core/scene/grid_import.h"
 #include "core/scene/labeling.h"
 #include "core/scene/scene_graph.h"
+#include "tests/support/paper_mission.h"
 
 namespace sgplan::plan::testing {
 

@@ -154,6 +154,23 @@ TEST(NativeFormat, ZeroCostMeansEuclideanAndBidirectionalAddsBothDirections) {
   EXPECT_EQ(g->out_targets(1)[0], 0u);
 }
 
+TEST(NativeFormat, AGivenReachDistanceReplacesTheMessagesAndZeroKeepsIt) {
+  sgplan::v1::SceneGraph m;
+  auto* floor = m.add_entities();
+  floor->set_id(1);
+  floor->set_kind(sgplan::v1::ENTITY_KIND_FLOOR);
+  auto* node = m.add_nodes();
+  node->set_floor_id(1);
+  m.set_default_reach_distance(0.7);
+  absl::StatusOr<SceneGraph> kept = FromProto(m);
+  ASSERT_TRUE(kept.ok()) << kept.status();
+  EXPECT_DOUBLE_EQ(kept->default_reach_distance(), 0.7);
+  absl::StatusOr<SceneGraph> replaced = FromProto(m, 1.25);
+  ASSERT_TRUE(replaced.ok()) << replaced.status();
+  EXPECT_DOUBLE_EQ(replaced->default_reach_distance(), 1.25);
+  EXPECT_DOUBLE_EQ(m.default_reach_distance(), 0.7);  // the message is left as it was
+}
+
 TEST(NativeFormat, MalformedInputNamesTheSource) {
   absl::Status bin = ParseScene("\xff\xff\xff garbage", NativeEncoding::kBinary, "upload.pb").status();
   EXPECT_EQ(bin.code(), absl::StatusCode::kInvalidArgument);

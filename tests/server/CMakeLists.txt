@@ -12,7 +12,7 @@ target_include_directories(sgplan_service_test_support PUBLIC ${PROJECT_SOURCE_D
 target_link_libraries(sgplan_service_test_support PUBLIC sgplan::proto sgplan::scene gRPC::grpc++)
 foreach(topic scene plan progress limits spark_dsg)
   sgplan_add_test(service_${topic}_test integration SOURCES service_${topic}_test.cc
-    LIBS sgplan_service_test_support sgplan::core GTest::gmock)
+    LIBS sgplan_service_test_support sgplan_paper_mission_support sgplan::core GTest::gmock)
   add_dependencies(service_${topic}_test sgplan-server)
 endforeach()
 add_dependencies(service_spark_dsg_test sgplan)

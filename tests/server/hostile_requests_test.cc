@@ -111,19 +111,8 @@ class HostileRequestsTest : public ::testing::Test {
     server_ = new ServerProcess(binary, args);
     ASSERT_TRUE(server_->Start()) << server_->output();
     auto stub = NewPlannerStub(server_->address());
-    v1::LoadSceneRequest load;
-    load.set_scene_id("demo");
-    *load.mutable_scene() = testing::DemoSceneMessage();
-    auto context = ContextWithTimeout(std::chrono::seconds(60));
-    v1::SceneInfo info;
-    ASSERT_TRUE(stub->LoadScene(context.get(), load, &info).ok());
-    v1::CompileMissionRequest compile;
-    compile.set_scene_id("demo");
-    compile.set_mission_id("m");
-    compile.set_formula(kDemoFormula);
-    context = ContextWithTimeout(std::chrono::seconds(30));
-    v1::Mission mission;
-    ASSERT_TRUE(stub->CompileMission(context.get(), compile, &mission).ok());
+    ASSERT_TRUE(testing::LoadDemoScene(*stub, "demo").ok());
+    ASSERT_TRUE(testing::CompileFormula(*stub, "demo", "m", kDemoFormula).ok());
   }
   static void TearDownTestSuite() {
     delete server_;

@@ -16,10 +16,10 @@
 #include "core/ltl/ltlf_to_dfa.h"
 #include "core/ltl/syntax.h"
 #include "core/plan/mission_planner.h"
-#include "core/plan/paper_mission.h"
 #include "core/scene/generator.h"
 #include "core/scene/labeling.h"
 #include "core/scene/native_format.h"
+#include "tests/support/paper_mission.h"
 #include "tests/support/server_process.h"
 #include "tests/support/service_client.h"
 
@@ -83,21 +83,10 @@ class ServicePlanTest : public ::testing::Test {
     server_ = new ServerProcess(kServer, args);
     ASSERT_TRUE(server_->Start()) << server_->output();
     auto stub = NewPlannerStub(server_->address());
-    v1::LoadSceneRequest load;
-    load.set_scene_id("demo");
-    *load.mutable_scene() = testing::DemoSceneMessage();
-    auto context = ContextWithTimeout(std::chrono::seconds(60));
-    v1::SceneInfo info;
-    const grpc::Status status = stub->LoadScene(context.get(), load, &info);
+    const grpc::Status status = testing::LoadDemoScene(*stub, "demo");
     ASSERT_TRUE(status.ok()) << status.error_message();
     for (const DemoMission& m : kDemoMissions) {
-      v1::CompileMissionRequest compile;
-      compile.set_scene_id("demo");
-      compile.set_mission_id(m.id);
-      compile.set_formula(m.formula);
-      context = ContextWithTimeout(std::chrono::seconds(30));
-      v1::Mission mission;
-      const grpc::Status compiled = stub->CompileMission(context.get(), compile, &mission);
+      const grpc::Status compiled = testing::CompileFormula(*stub, "demo", m.id, m.formula);
       ASSERT_TRUE(compiled.ok()) << m.formula << ": " << compiled.error_message();
     }
   }

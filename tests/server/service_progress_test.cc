@@ -42,21 +42,10 @@ class ServiceProgressTest : public ::testing::Test {
     server_ = new ServerProcess(kServer, {});
     ASSERT_TRUE(server_->Start()) << server_->output();
     auto stub = NewPlannerStub(server_->address());
-    v1::LoadSceneRequest load;
-    load.set_scene_id("demo");
-    *load.mutable_scene() = testing::DemoSceneMessage();
-    auto context = ContextWithTimeout(std::chrono::seconds(60));
-    v1::SceneInfo info;
-    const grpc::Status loaded = stub->LoadScene(context.get(), load, &info);
+    const grpc::Status loaded = testing::LoadDemoScene(*stub, "demo");
     ASSERT_TRUE(loaded.ok()) << loaded.error_message();
     for (const auto& [id, formula] : {std::pair{"avoid", kMission}, std::pair{"into", kIntoRoom6}}) {
-      v1::CompileMissionRequest compile;
-      compile.set_scene_id("demo");
-      compile.set_mission_id(id);
-      compile.set_formula(formula);
-      context = ContextWithTimeout(std::chrono::seconds(30));
-      v1::Mission mission;
-      const grpc::Status compiled = stub->CompileMission(context.get(), compile, &mission);
+      const grpc::Status compiled = testing::CompileFormula(*stub, "demo", id, formula);
       ASSERT_TRUE(compiled.ok()) << formula << ": " << compiled.error_message();
     }
   }

@@ -7,3 +7,8 @@ target_include_directories(sgplan_process_support PUBLIC ${PROJECT_SOURCE_DIR})
 add_library(sgplan_service_client_support STATIC service_client.cc)
 target_include_directories(sgplan_service_client_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_service_client_support PUBLIC sgplan::proto sgplan::scene gRPC::grpc++)
+# The paper's published scenes and missions (../shared/data/paper-scenes) as planner inputs, with the exact results:
+# for the plan and server tests and the planner benchmarks.
+add_library(sgplan_paper_mission_support STATIC paper_mission.cc)
+target_include_directories(sgplan_paper_mission_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_paper_mission_support PUBLIC sgplan::plan yaml-cpp protobuf::libprotobuf absl::strings)

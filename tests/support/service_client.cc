@@ -74,6 +74,26 @@ v1::SceneGraph DemoSceneMessage() {
   return message;
 }
 
+grpc::Status LoadDemoScene(v1::ScenePlanner::Stub& stub, const std::string& scene_id) {
+  v1::LoadSceneRequest load;
+  load.set_scene_id(scene_id);
+  *load.mutable_scene() = DemoSceneMessage();
+  auto context = ContextWithTimeout(std::chrono::seconds(60));
+  v1::SceneInfo info;
+  return stub.LoadScene(context.get(), load, &info);
+}
+
+grpc::Status CompileFormula(v1::ScenePlanner::Stub& stub, const std::string& scene_id, const std::string& mission_id,
+                            const std::string& formula, v1::Mission* mission) {
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id(scene_id);
+  compile.set_mission_id(mission_id);
+  compile.set_formula(formula);
+  auto context = ContextWithTimeout(std::chrono::seconds(30));
+  v1::Mission reply;
+  return stub.CompileMission(context.get(), compile, mission != nullptr ? mission : &reply);
+}
+
 long ProcessCpuTicks(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

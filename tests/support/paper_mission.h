@@ -1,8 +1,8 @@
 // Loaders for the paper's published scenes (../shared/data/paper-scenes, see its README.md): per-mission files
 // (Spot formula, ap_desc.yaml, automaton.aut, llm_heuristic.yaml), the start cells, the radii the paper used,
 // and the exact-results.json cross-check. For tests and benchmarks; not used by the planner itself.
-#ifndef SGPLAN_CORE_PLAN_PAPER_MISSION_H_
-#define SGPLAN_CORE_PLAN_PAPER_MISSION_H_
+#ifndef SGPLAN_TESTS_SUPPORT_PAPER_MISSION_H_
+#define SGPLAN_TESTS_SUPPORT_PAPER_MISSION_H_
 
 #include <array>
 #include <cstdint>
@@ -74,4 +74,4 @@ absl::StatusOr<std::vector<HardMission>> LoadHardMissions(const std::string& pat
 
 }  // namespace sgplan::plan
 
-#endif  // SGPLAN_CORE_PLAN_PAPER_MISSION_H_
+#endif  // SGPLAN_TESTS_SUPPORT_PAPER_MISSION_H_

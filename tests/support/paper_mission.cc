@@ -1,4 +1,4 @@
-#include "core/plan/paper_mission.h"
+#include "tests/support/paper_mission.h"
 
 #include <fstream>
 #include <sstream>
@@ -9,6 +9,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/guide/guide_yaml.h"
 #include "core/ltl/hoa.h"
 
@@ -26,10 +27,9 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
 using JsonFields = google::protobuf::Map<std::string, google::protobuf::Value>;
 
 absl::StatusOr<google::protobuf::Struct> LoadJsonStruct(const std::string& path) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   google::protobuf::Struct root;
-  const auto st = google::protobuf::util::JsonStringToMessage(*text, &root);
+  const auto st = google::protobuf::util::JsonStringToMessage(text, &root);
   if (!st.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ": ", st.ToString()));
   return root;
 }
@@ -61,10 +61,9 @@ std::string StringField(const JsonFields& fields, const std::string& key) {
 }
 
 absl::StatusOr<YAML::Node> LoadYaml(const std::string& path) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   try {
-    return YAML::Load(*text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(path, ":", e.mark.line + 1, ": ", e.what()));
   }
@@ -76,23 +75,18 @@ absl::StatusOr<PaperMission> LoadPaperMission(const std::string& mission_dir, in
   PaperMission m;
   m.number = number;
   m.dir = mission_dir;
-  auto formula = ReadFile(mission_dir + "/Spot_LTL_formula.txt");
-  if (!formula.ok()) return formula.status();
-  m.spot_formula = std::string(absl::StripAsciiWhitespace(*formula));
+  SGPLAN_ASSIGN_OR_RETURN(auto formula, ReadFile(mission_dir + "/Spot_LTL_formula.txt"));
+  m.spot_formula = std::string(absl::StripAsciiWhitespace(formula));
   const std::string aut_path = mission_dir + "/automaton.aut";
-  auto aut = ReadFile(aut_path);
-  if (!aut.ok()) return aut.status();
-  auto dfa = ltl::ParseHoa(*aut, aut_path);
-  if (!dfa.ok()) return dfa.status();
-  m.hoa_dfa = *std::move(dfa);
+  SGPLAN_ASSIGN_OR_RETURN(auto aut, ReadFile(aut_path));
+  SGPLAN_ASSIGN_OR_RETURN(m.hoa_dfa, ltl::ParseHoa(aut, aut_path));
   m.aliases = m.hoa_dfa.propositions();
 
   const std::string desc_path = mission_dir + "/ap_desc.yaml";
-  auto desc = LoadYaml(desc_path);
-  if (!desc.ok()) return desc.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto desc, LoadYaml(desc_path));
   try {
     // Every described proposition, also those Spot simplified out of the automaton (Allensville 3's p3).
-    for (const auto& entry : *desc) {
+    for (const auto& entry : desc) {
       const std::string alias = entry.first.as<std::string>();
       const YAML::Node& d = entry.second;
       const std::string type = d["type"].as<std::string>();
@@ -121,18 +115,15 @@ absl::StatusOr<PaperMission> LoadPaperMission(const std::string& mission_dir, in
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(desc_path, ":", e.mark.line + 1, ": ", e.what()));
   }
-  auto guide = guide::ReadGuideTableFile(mission_dir + "/llm_heuristic.yaml");
-  if (!guide.ok()) return guide.status();
-  m.guide = *std::move(guide);
+  SGPLAN_ASSIGN_OR_RETURN(m.guide, guide::ReadGuideTableFile(mission_dir + "/llm_heuristic.yaml"));
   return m;
 }
 
 absl::StatusOr<std::vector<std::array<int32_t, 3>>> LoadPaperStarts(const std::string& path) {
-  auto y = LoadYaml(path);
-  if (!y.ok()) return y.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto y, LoadYaml(path));
   std::vector<std::array<int32_t, 3>> starts;
   try {
-    for (const YAML::Node& s : *y) starts.push_back({s[0].as<int32_t>(), s[1].as<int32_t>(), s[2].as<int32_t>()});
+    for (const YAML::Node& s : y) starts.push_back({s[0].as<int32_t>(), s[1].as<int32_t>(), s[2].as<int32_t>()});
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(path, ":", e.mark.line + 1, ": ", e.what()));
   }
@@ -145,12 +136,10 @@ PaperRadii PaperRadiiFor(const std::string& scene_name) {
 }
 
 absl::StatusOr<std::vector<ExactResult>> LoadExactResults(const std::string& path) {
-  auto root = LoadJsonStruct(path);
-  if (!root.ok()) return root.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto root, LoadJsonStruct(path));
   std::vector<ExactResult> out;
-  auto runs = ArrayField(root->fields(), "runs", path);
-  if (!runs.ok()) return runs.status();
-  for (const auto& v : **runs) {
+  SGPLAN_ASSIGN_OR_RETURN(auto runs, ArrayField(root.fields(), "runs", path));
+  for (const auto& v : *runs) {
     const JsonFields& f = v.struct_value().fields();
     ExactResult r;
     r.scene = StringField(f, "scene");
@@ -166,12 +155,10 @@ absl::StatusOr<std::vector<ExactResult>> LoadExactResults(const std::string& pat
 }
 
 absl::StatusOr<std::vector<HardMission>> LoadHardMissions(const std::string& path) {
-  auto root = LoadJsonStruct(path);
-  if (!root.ok()) return root.status();
-  auto missions = ArrayField(root->fields(), "missions", path);
-  if (!missions.ok()) return missions.status();
+  SGPLAN_ASSIGN_OR_RETURN(auto root, LoadJsonStruct(path));
+  SGPLAN_ASSIGN_OR_RETURN(auto missions, ArrayField(root.fields(), "missions", path));
   std::vector<HardMission> out;
-  for (const auto& v : **missions) {
+  for (const auto& v : *missions) {
     const JsonFields& f = v.struct_value().fields();
     HardMission m;
     m.scene = StringField(f, "scene");
@@ -183,9 +170,8 @@ absl::StatusOr<std::vector<HardMission>> LoadHardMissions(const std::string& pat
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": mission ", out.size() + 1, " lacks its scene, formula_infix, robot_radius or reach"));
     }
-    auto runs = ArrayField(f, "runs", path);
-    if (!runs.ok()) return runs.status();
-    for (const auto& rv : **runs) {
+    SGPLAN_ASSIGN_OR_RETURN(auto runs, ArrayField(f, "runs", path));
+    for (const auto& rv : *runs) {
       const JsonFields& rf = rv.struct_value().fields();
       m.runs.push_back({static_cast<int>(NumberField(rf, "start")), StringField(rf, "status"),
                         OptionalNumberField(rf, "optimal_cost"), static_cast<uint64_t>(NumberField(rf, "settled"))});
