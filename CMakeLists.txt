@@ -91,6 +91,7 @@ add_subdirectory(core)
 add_subdirectory(redis)
 add_subdirectory(llm_client)
 add_subdirectory(server)
+add_subdirectory(cli)
 
 # bench/ drives real servers through tests/support, so it comes with the test tree (the container image builds
 # neither: its context has no tests/).

@@ -1,4 +1,4 @@
-# server/: process concerns over core/ and llm_client/ — the gRPC service, its executable and the CLI.
+# server/: process concerns over core/ and llm_client/ — the gRPC service and its executable.
 add_library(sgplan_server_lib STATIC
   admission.cc
   call_cancellation.cc
@@ -44,22 +44,3 @@ target_link_libraries(sgplan_server_lib PUBLIC
 
 add_executable(sgplan-server server_main.cc)
 target_link_libraries(sgplan-server PRIVATE sgplan::server)
-
-# The CLI's checked option parser (server/cli/cli_args.h), also what the benchmarks read their flags with.
-add_library(sgplan_cli_args STATIC cli/cli_args.cc)
-add_library(sgplan::cli_args ALIAS sgplan_cli_args)
-target_include_directories(sgplan_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_cli_args PUBLIC absl::status absl::statusor absl::strings)
-
-add_executable(sgplan
-  cli/cli_main.cc
-  cli/health_commands.cc
-  cli/local_scene.cc
-  cli/ltl_commands.cc
-  cli/plan_commands.cc
-  cli/rpc_client.cc
-  cli/scene_commands.cc
-  cli/service_commands.cc)
-target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan PRIVATE sgplan::cli_args sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)
-target_link_libraries(sgplan PRIVATE sgplan::ltl)

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "server/cli/cli_args.h"
+#include "cli/cli_args.h"
 
 namespace sgplan::bench {
 

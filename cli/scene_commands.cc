@@ -6,13 +6,13 @@
 #include <vector>
 
 #include "absl/strings/numbers.h"
+#include "cli/cli_command.h"
+#include "cli/local_scene.h"
 #include "core/scene/attribute_hierarchy.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
 #include "core/scene/spark_dsg_format.h"
-#include "server/cli/cli_command.h"
-#include "server/cli/local_scene.h"
 
 namespace sgplan::cli {
 namespace {

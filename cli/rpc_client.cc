@@ -1,4 +1,4 @@
-#include "server/cli/rpc_client.h"
+#include "cli/rpc_client.h"
 
 #include <cstdio>
 #include <fstream>

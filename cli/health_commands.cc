@@ -4,9 +4,9 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "cli/cli_command.h"
+#include "cli/rpc_client.h"
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "server/cli/cli_command.h"
-#include "server/cli/rpc_client.h"
 
 namespace sgplan::cli {
 namespace {

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "absl/strings/str_join.h"
-#include "server/cli/cli_command.h"
-#include "server/cli/rpc_client.h"
+#include "cli/cli_command.h"
+#include "cli/rpc_client.h"
 
 namespace {
 

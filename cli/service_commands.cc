@@ -10,9 +10,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
+#include "cli/cli_args.h"
+#include "cli/rpc_client.h"
 #include "core/scene/spark_dsg_format.h"
-#include "server/cli/cli_args.h"
-#include "server/cli/rpc_client.h"
 
 namespace sgplan::cli {
 namespace {

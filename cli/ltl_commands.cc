@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "cli/cli_command.h"
 #include "core/ltl/atom_binding.h"
 #include "core/ltl/classify.h"
 #include "core/ltl/dfa_export.h"
@@ -16,7 +17,6 @@
 #include "core/ltl/remaining_mission.h"
 #include "core/ltl/syntax.h"
 #include "core/ltl/word.h"
-#include "server/cli/cli_command.h"
 
 namespace sgplan::cli {
 namespace {

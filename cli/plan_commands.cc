@@ -7,9 +7,9 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "cli/cli_args.h"
+#include "cli/rpc_client.h"
 #include "core/common/status_macros.h"
-#include "server/cli/cli_args.h"
-#include "server/cli/rpc_client.h"
 
 namespace sgplan::cli {
 namespace {

@@ -1,7 +1,7 @@
 // Command-line arguments of one CLI command: positionals and `--name value` / `--name=value` / `--switch`
 // options, checked against what the command accepts so a typo is an error, not silently ignored.
-#ifndef SGPLAN_SERVER_CLI_CLI_ARGS_H_
-#define SGPLAN_SERVER_CLI_CLI_ARGS_H_
+#ifndef SGPLAN_CLI_CLI_ARGS_H_
+#define SGPLAN_CLI_CLI_ARGS_H_
 
 #include <map>
 #include <optional>
@@ -26,4 +26,4 @@ absl::StatusOr<ParsedArgs> ParseArgs(const std::vector<std::string>& args, const
 
 }  // namespace sgplan::cli
 
-#endif  // SGPLAN_SERVER_CLI_CLI_ARGS_H_
+#endif  // SGPLAN_CLI_CLI_ARGS_H_

@@ -1,7 +1,7 @@
 // What every remote CLI command needs: a ScenePlanner stub for --server, error reporting that maps gRPC
 // codes to the CLI's exit codes, and small parsers for comma-separated values.
-#ifndef SGPLAN_SERVER_CLI_RPC_CLIENT_H_
-#define SGPLAN_SERVER_CLI_RPC_CLIENT_H_
+#ifndef SGPLAN_CLI_RPC_CLIENT_H_
+#define SGPLAN_CLI_RPC_CLIENT_H_
 
 #include <memory>
 #include <string>
@@ -10,7 +10,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
-#include "server/cli/cli_command.h"
+#include "cli/cli_command.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 
 namespace sgplan::cli {
@@ -38,4 +38,4 @@ std::string ToJsonLine(const google::protobuf::Message& message);
 
 }  // namespace sgplan::cli
 
-#endif  // SGPLAN_SERVER_CLI_RPC_CLIENT_H_
+#endif  // SGPLAN_CLI_RPC_CLIENT_H_

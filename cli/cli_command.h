@@ -1,7 +1,7 @@
 // The `sgplan` command-line client's command table: each command group (health, scene, ltl, ...)
 // contributes its commands from its own file, and cli_main dispatches on the leading words.
-#ifndef SGPLAN_SERVER_CLI_CLI_COMMAND_H_
-#define SGPLAN_SERVER_CLI_CLI_COMMAND_H_
+#ifndef SGPLAN_CLI_CLI_COMMAND_H_
+#define SGPLAN_CLI_CLI_COMMAND_H_
 
 #include <functional>
 #include <string>
@@ -38,9 +38,9 @@ std::vector<CliCommand> HealthCommands();
 std::vector<CliCommand> ServiceCommands();
 std::vector<CliCommand> PlanCommands();
 std::vector<CliCommand> SceneCommands();
-// `sgplan ltl ...`: offline mission formula tools (server/cli/ltl_commands.cc).
+// `sgplan ltl ...`: offline mission formula tools (cli/ltl_commands.cc).
 std::vector<CliCommand> LtlCommands();
 
 }  // namespace sgplan::cli
 
-#endif  // SGPLAN_SERVER_CLI_CLI_COMMAND_H_
+#endif  // SGPLAN_CLI_CLI_COMMAND_H_

@@ -1,4 +1,4 @@
-#include "server/cli/local_scene.h"
+#include "cli/local_scene.h"
 
 #include <fstream>
 #include <sstream>

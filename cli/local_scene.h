@@ -1,7 +1,7 @@
 // Loading a local scene for `sgplan scene inspect|convert`: any format scene_loader reads, with the options a
 // Spark-DSG file takes (--labels label space, --robot-radius as clearance filter) applied when it is one.
-#ifndef SGPLAN_SERVER_CLI_LOCAL_SCENE_H_
-#define SGPLAN_SERVER_CLI_LOCAL_SCENE_H_
+#ifndef SGPLAN_CLI_LOCAL_SCENE_H_
+#define SGPLAN_CLI_LOCAL_SCENE_H_
 
 #include <optional>
 #include <string>
@@ -22,4 +22,4 @@ absl::StatusOr<scene::SceneGraph> LoadLocalScene(const std::string& path, const 
 
 }  // namespace sgplan::cli
 
-#endif  // SGPLAN_SERVER_CLI_LOCAL_SCENE_H_
+#endif  // SGPLAN_CLI_LOCAL_SCENE_H_
