@@ -2,7 +2,8 @@
 // bounded both ways: the bytes received and the bytes decoded may each reach the limit, no more. libcurl's own
 // decoding cannot bound the received side (its counters count decoded bytes), so a compressed body that decodes
 // to nothing could otherwise run for ever; and a small one may inflate to gigabytes.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_BODY_DECODER_H_
+#define SGPLAN_LLM_CLIENT_BODY_DECODER_H_
 
 #include <cstdint>
 #include <memory>
@@ -44,3 +45,5 @@ class BoundedBodyDecoder {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_BODY_DECODER_H_

@@ -1,6 +1,7 @@
 // llm_client: caller-side cancellation of LLM work. The caller keeps the token and calls Cancel(); transfers
 // in flight abort within one poll interval and backoff waits wake at once.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_CANCELLATION_H_
+#define SGPLAN_LLM_CLIENT_CANCELLATION_H_
 
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
@@ -31,3 +32,5 @@ class CancellationToken {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_CANCELLATION_H_

@@ -2,7 +2,8 @@
 // when it can, otherwise POSTs {base_url}/chat/completions with retries (retry_policy.h) and stores the answer.
 // Thread-safe: one client serves many concurrent requests. The API key goes only into the Authorization
 // header; every message that leaves this class has it redacted.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_CHAT_CLIENT_H_
+#define SGPLAN_LLM_CLIENT_CHAT_CLIENT_H_
 
 #include <atomic>
 #include <cstdint>
@@ -60,3 +61,5 @@ class ChatClient {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_CHAT_CLIENT_H_

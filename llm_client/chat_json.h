@@ -1,7 +1,8 @@
 // llm_client: JSON encoding of chat requests and decoding of chat responses / `{"error": …}` bodies.
 // JSON is handled with nlohmann::json (Debian's nlohmann-json3-dev, header-only): it gives sorted-key
 // serialisation for canonical cache keys and precise parse errors; protobuf's Struct would lose integer types.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_CHAT_JSON_H_
+#define SGPLAN_LLM_CLIENT_CHAT_JSON_H_
 
 #include <string>
 
@@ -26,3 +27,5 @@ absl::StatusOr<ChatResponse> ParseChatResponseJson(absl::string_view body);
 std::string ExtractErrorMessage(absl::string_view body);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_CHAT_JSON_H_

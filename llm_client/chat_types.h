@@ -1,5 +1,6 @@
 // llm_client: the plain request/response types of the OpenAI-compatible chat completions API.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_CHAT_TYPES_H_
+#define SGPLAN_LLM_CLIENT_CHAT_TYPES_H_
 
 #include <cstdint>
 #include <optional>
@@ -48,3 +49,5 @@ struct ChatResponse {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_CHAT_TYPES_H_

@@ -2,7 +2,8 @@
 // kept alive and reused across requests and threads; polls in short slices so cancellation is prompt.
 // TLS peer and host verification are always on; proxies come from the environment as curl reads them. The body is
 // decoded here, not by libcurl, and bounded as received and as decoded (body_decoder.h).
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_CURL_TRANSPORT_H_
+#define SGPLAN_LLM_CLIENT_CURL_TRANSPORT_H_
 
 #include <atomic>
 #include <memory>
@@ -43,3 +44,5 @@ class CurlTransport : public HttpTransport {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_CURL_TRANSPORT_H_

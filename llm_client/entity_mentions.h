@@ -1,7 +1,8 @@
 // llm_client: the unique-id entity mentions in text — μ_regex of the paper's translation step (b), the
 // id check of grounded missions and formulas, and the answer-cleaning helpers shared by translation and
 // guidance.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_ENTITY_MENTIONS_H_
+#define SGPLAN_LLM_CLIENT_ENTITY_MENTIONS_H_
 
 #include <cstdint>
 #include <string>
@@ -33,3 +34,5 @@ std::string UnknownEntities(const std::vector<EntityMention>& mentions, const Sc
 std::string StripCodeFences(absl::string_view answer);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_ENTITY_MENTIONS_H_

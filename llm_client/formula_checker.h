@@ -2,7 +2,8 @@
 // LLM produced (the paper's prefix word list, e.g. ['AND', 'EVENTUALLY', 'enter(room_2)', …]) and either
 // accepts it — normalised formula, proposition list, co-safety — or rejects it with the exact message the
 // LLM is re-prompted with (syntax error naming the token position, unsatisfiable formula, …).
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_FORMULA_CHECKER_H_
+#define SGPLAN_LLM_CLIENT_FORMULA_CHECKER_H_
 
 #include <string>
 #include <vector>
@@ -25,3 +26,5 @@ class FormulaChecker {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_FORMULA_CHECKER_H_

@@ -2,7 +2,8 @@
 // is neither accepting nor a sink, one prompt with the attribute hierarchy, the motion functions, a worked
 // example and that state's remaining mission; answers parsed tolerantly (guidance_parser.h) into the guide
 // table the planner's h_LLM reads. Several requests are in flight at once (bounded by `concurrency`).
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_GUIDANCE_GENERATOR_H_
+#define SGPLAN_LLM_CLIENT_GUIDANCE_GENERATOR_H_
 
 #include <cstdint>
 #include <string>
@@ -63,3 +64,5 @@ class GuidanceGenerator {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_GUIDANCE_GENERATOR_H_

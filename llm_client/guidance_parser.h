@@ -3,7 +3,8 @@
 // may be elements (<move from="room_1" to="room_2"/>, <reach>room_2, object_5</reach>) or call text
 // (move(room_1, room_2), reach(2, 5)); calls with the wrong arity or argument kinds are dropped as invalid,
 // calls naming ids the scene does not have are dropped as unknown — both counted.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_GUIDANCE_PARSER_H_
+#define SGPLAN_LLM_CLIENT_GUIDANCE_PARSER_H_
 
 #include <vector>
 
@@ -22,3 +23,5 @@ struct ParsedGuidance {
 ParsedGuidance ParseGuidanceAnswer(absl::string_view answer, const SceneContext& scene);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_GUIDANCE_PARSER_H_

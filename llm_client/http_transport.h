@@ -1,6 +1,7 @@
 // llm_client: the HTTP POST seam between the chat client and the network. `CurlTransport` (curl_transport.h)
 // is the real one; tests may substitute their own.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_HTTP_TRANSPORT_H_
+#define SGPLAN_LLM_CLIENT_HTTP_TRANSPORT_H_
 
 #include <cstdint>
 #include <string>
@@ -43,3 +44,5 @@ class HttpTransport {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_HTTP_TRANSPORT_H_

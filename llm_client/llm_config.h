@@ -5,7 +5,8 @@
 //   SGPLAN_LLM_MODEL, SGPLAN_LLM_CACHE_URL (sqlite:///path/cache.db | redis://host:port/db | none),
 //   SGPLAN_LLM_TIMEOUT_S, SGPLAN_LLM_CONNECT_TIMEOUT_S, SGPLAN_LLM_MAX_ATTEMPTS, SGPLAN_LLM_CA_BUNDLE,
 //   SGPLAN_LLM_MAX_RESPONSE_BYTES, SGPLAN_LLM_MAX_GUIDANCE_PROMPTS.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_LLM_CONFIG_H_
+#define SGPLAN_LLM_CLIENT_LLM_CONFIG_H_
 
 #include <cstdint>
 #include <functional>
@@ -65,3 +66,5 @@ absl::StatusOr<LlmConfig> LlmConfigFromEnvironment(const EnvLookup& getenv, LlmC
 EnvLookup ProcessEnvironment();
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_LLM_CONFIG_H_

@@ -2,7 +2,8 @@
 // the paper's word-prefix list syntax (['AND', 'EVENTUALLY', 'enter(room_2)', …]) is parsed (errors name
 // the token), its atoms are bound to the scene's ids (an unknown id lists the closest ones), and it must be
 // satisfiable on some finite path; the accepted formula is returned in Spot infix with co-safety reported.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_LTL_FORMULA_CHECKER_H_
+#define SGPLAN_LLM_CLIENT_LTL_FORMULA_CHECKER_H_
 
 #include "core/ltl/atom_binding.h"
 #include "llm_client/formula_checker.h"
@@ -23,3 +24,5 @@ class LtlFormulaChecker : public FormulaChecker {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_LTL_FORMULA_CHECKER_H_

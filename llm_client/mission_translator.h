@@ -3,7 +3,8 @@
 // (μ_regex); (c) a translation prompt with μ_unique, μ_regex and prefix-notation examples asks for the
 // formula; (d) the FormulaChecker and the scene's id set judge it, and the LLM is re-prompted with the exact
 // verdict, up to max_attempts; then the user is told what to rephrase, with the last candidate.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_MISSION_TRANSLATOR_H_
+#define SGPLAN_LLM_CLIENT_MISSION_TRANSLATOR_H_
 
 #include <string>
 #include <vector>
@@ -65,3 +66,5 @@ class MissionTranslator {
 std::string ExtractFormulaCandidate(absl::string_view answer);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_MISSION_TRANSLATOR_H_

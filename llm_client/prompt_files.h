@@ -1,5 +1,6 @@
 // llm_client: the prompt template files compiled into the library (generated from llm_client/prompts/).
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_PROMPT_FILES_H_
+#define SGPLAN_LLM_CLIENT_PROMPT_FILES_H_
 
 #include <utility>
 #include <vector>
@@ -10,3 +11,5 @@ namespace sgplan::llm {
 const std::vector<std::pair<const char*, const char*>>& CompiledPromptFiles();
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_PROMPT_FILES_H_

@@ -1,7 +1,8 @@
 // llm_client: versioned prompt templates (the files in llm_client/prompts/, see its README.md). A template is
 // a list of role-tagged sections with {{placeholders}}; rendering gives the chat messages. The library holds
 // the templates compiled into the binary, or those of a directory given at run time.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_PROMPT_TEMPLATE_H_
+#define SGPLAN_LLM_CLIENT_PROMPT_TEMPLATE_H_
 
 #include <map>
 #include <string>
@@ -50,3 +51,5 @@ class PromptLibrary {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_PROMPT_TEMPLATE_H_

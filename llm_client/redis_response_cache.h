@@ -1,7 +1,8 @@
 // llm_client: the shared response cache on Redis, so several server replicas reuse each other's answers.
 // Entries are `sgplan:llm:<key>` strings with a TTL; a sorted set `sgplan:llm:index` (by store time) enforces
 // the size limit. One connection (redis/redis_connection.h), reopened when it breaks.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_REDIS_RESPONSE_CACHE_H_
+#define SGPLAN_LLM_CLIENT_REDIS_RESPONSE_CACHE_H_
 
 #include <memory>
 #include <string>
@@ -32,3 +33,5 @@ class RedisResponseCache : public ResponseCache {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_REDIS_RESPONSE_CACHE_H_

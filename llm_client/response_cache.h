@@ -2,7 +2,8 @@
 // temperature, max_tokens, seed, response_format, template version). Backends: SQLite (embedded, persistent,
 // sqlite_response_cache.h) and Redis (shared by replicas, redis_response_cache.h); OpenResponseCache picks
 // one by URL. Entries carry a checksum: a corrupted entry is detected, counted, removed and treated as a miss.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_RESPONSE_CACHE_H_
+#define SGPLAN_LLM_CLIENT_RESPONSE_CACHE_H_
 
 #include <atomic>
 #include <cstdint>
@@ -72,3 +73,5 @@ absl::StatusOr<CachedAnswer> DecodeCacheEntry(absl::string_view key, absl::strin
 absl::StatusOr<std::unique_ptr<ResponseCache>> OpenResponseCache(absl::string_view url, CacheLimits limits);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_RESPONSE_CACHE_H_

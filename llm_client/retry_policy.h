@@ -1,6 +1,7 @@
 // llm_client: when and how long to wait before retrying a chat request: exponential backoff with full
 // jitter on 408/409/429/5xx and transport errors, a server's `Retry-After` honoured, other 4xx never retried.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_RETRY_POLICY_H_
+#define SGPLAN_LLM_CLIENT_RETRY_POLICY_H_
 
 #include <cstdint>
 #include <optional>
@@ -29,3 +30,5 @@ absl::Duration BackoffDelay(const RetryPolicy& policy, int attempt, double unit_
 std::optional<absl::Duration> ParseRetryAfter(absl::string_view value, absl::Time now);
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_RETRY_POLICY_H_

@@ -1,7 +1,8 @@
 // llm_client: what the LLM client needs to know about a scene — the attribute hierarchy text given to the
 // model, and the ids that exist, to reject answers that mention entities the scene does not have.
 // Built by the caller (the adapter over core/scene, or tests) — llm_client never reads scene files itself.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_SCENE_CONTEXT_H_
+#define SGPLAN_LLM_CLIENT_SCENE_CONTEXT_H_
 
 #include <cstdint>
 #include <string>
@@ -21,3 +22,5 @@ struct SceneContext {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_SCENE_CONTEXT_H_

@@ -1,6 +1,7 @@
 // llm_client: a string that holds a credential (the API key). It cannot be streamed, formatted or
 // concatenated by accident: the only way to the bytes is `Reveal()`, used where the HTTP header is built.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_SECRET_STRING_H_
+#define SGPLAN_LLM_CLIENT_SECRET_STRING_H_
 
 #include <string>
 #include <utility>
@@ -22,3 +23,5 @@ class SecretString {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_SECRET_STRING_H_

@@ -5,7 +5,8 @@
 // Two connections: lookups (and the removal of a corrupt or expired entry they find) wait at most
 // kLookupBusyTimeout for another process's lock, stores up to kStoreBusyTimeout; a store never holds a lookup.
 // In the server the stores run on a background writer (write_behind_cache.h), off the request path.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_SQLITE_RESPONSE_CACHE_H_
+#define SGPLAN_LLM_CLIENT_SQLITE_RESPONSE_CACHE_H_
 
 #include <memory>
 #include <string>
@@ -51,3 +52,5 @@ class SqliteResponseCache : public ResponseCache {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_SQLITE_RESPONSE_CACHE_H_

@@ -4,7 +4,8 @@
 // write-locked SQLite file or a slow Redis never holds a request. Lookup() answers entries still queued itself
 // before asking the backend. At destruction the queue gets a bounded flush; whatever is still queued then (or
 // when the process is SIGKILLed) is lost — never an entry the backend already holds.
-#pragma once
+#ifndef SGPLAN_LLM_CLIENT_WRITE_BEHIND_CACHE_H_
+#define SGPLAN_LLM_CLIENT_WRITE_BEHIND_CACHE_H_
 
 #include <cstdint>
 #include <deque>
@@ -65,3 +66,5 @@ class WriteBehindCache : public ResponseCache {
 };
 
 }  // namespace sgplan::llm
+
+#endif  // SGPLAN_LLM_CLIENT_WRITE_BEHIND_CACHE_H_

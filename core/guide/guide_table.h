@@ -2,7 +2,8 @@
 // For each (room id, automaton state) it holds the sequence of motion calls move(room_a, room_b) /
 // reach(room, object) an LLM suggested for finishing the mission from that room in that state. Plain data:
 // no HTTP, no LLM; llm_client/ produces it, core/plan consumes it, guide_yaml.h reads and writes it.
-#pragma once
+#ifndef SGPLAN_CORE_GUIDE_GUIDE_TABLE_H_
+#define SGPLAN_CORE_GUIDE_GUIDE_TABLE_H_
 
 #include <cstdint>
 #include <string>
@@ -64,3 +65,5 @@ class GuideTable {
 };
 
 }  // namespace sgplan::guide
+
+#endif  // SGPLAN_CORE_GUIDE_GUIDE_TABLE_H_

@@ -4,7 +4,8 @@
 //     - move(2, 9)
 //     - reach(9, 14)
 // An empty guide is `[]`; a guide without an answer is an empty value (`null`).
-#pragma once
+#ifndef SGPLAN_CORE_GUIDE_GUIDE_YAML_H_
+#define SGPLAN_CORE_GUIDE_GUIDE_YAML_H_
 
 #include <string>
 
@@ -33,3 +34,5 @@ std::string GuideTableToYaml(const GuideTable& table);
 absl::Status WriteGuideTableFile(const GuideTable& table, const std::string& path);
 
 }  // namespace sgplan::guide
+
+#endif  // SGPLAN_CORE_GUIDE_GUIDE_YAML_H_

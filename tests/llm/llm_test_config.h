@@ -1,5 +1,6 @@
 // tests/llm: an LlmConfig pointed at a mock server, with small retry delays so retry tests stay fast.
-#pragma once
+#ifndef SGPLAN_TESTS_LLM_LLM_TEST_CONFIG_H_
+#define SGPLAN_TESTS_LLM_LLM_TEST_CONFIG_H_
 
 #include <string>
 
@@ -21,3 +22,5 @@ inline LlmConfig MockConfig(const std::string& base_url) {
 }
 
 }  // namespace sgplan::llm::testing
+
+#endif  // SGPLAN_TESTS_LLM_LLM_TEST_CONFIG_H_

@@ -4,7 +4,8 @@
 // slow answers, malformed JSON, a dropped connection, a gzip body that inflates to gigabytes, a chunked body that
 // never ends or a compressed one that never ends and decodes to nothing. Every request is recorded with its arrival
 // time.
-#pragma once
+#ifndef SGPLAN_TESTS_LLM_MOCK_LLM_SERVER_H_
+#define SGPLAN_TESTS_LLM_MOCK_LLM_SERVER_H_
 
 #include <atomic>
 #include <cstdint>
@@ -109,3 +110,5 @@ class MockLlmServer {
 };
 
 }  // namespace sgplan::llm::testing
+
+#endif  // SGPLAN_TESTS_LLM_MOCK_LLM_SERVER_H_

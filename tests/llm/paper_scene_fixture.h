@@ -1,7 +1,8 @@
 // tests/llm: the paper's scenes and missions from ../shared as LLM client inputs — the SceneContext of a
 // scene (ids from building.yaml, hierarchy text from a mission's building_desc.yaml) and a mission's
 // recorded GPT-4 files.
-#pragma once
+#ifndef SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_
+#define SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_
 
 #include <optional>
 #include <string>
@@ -28,3 +29,5 @@ std::optional<PaperMission> LoadPaperMission(const std::string& scene, int numbe
 std::optional<SceneContext> LoadPaperSceneContext(const std::string& scene);
 
 }  // namespace sgplan::llm::testing
+
+#endif  // SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_

@@ -1,7 +1,8 @@
 // tests/llm: a private redis-server on a free loopback port, in a temporary directory, without persistence
 // (or, when asked, with its append-only file, as a deployment keeps the workflow registry); started by the test
 // that needs it and stopped with it. Never a system service.
-#pragma once
+#ifndef SGPLAN_TESTS_LLM_REDIS_SERVER_PROCESS_H_
+#define SGPLAN_TESTS_LLM_REDIS_SERVER_PROCESS_H_
 
 #include <sys/types.h>
 
@@ -35,3 +36,5 @@ class RedisServerProcess {
 };
 
 }  // namespace sgplan::llm::testing
+
+#endif  // SGPLAN_TESTS_LLM_REDIS_SERVER_PROCESS_H_

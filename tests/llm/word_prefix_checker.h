@@ -1,7 +1,8 @@
 // tests/llm: a FormulaChecker for tests — parses the paper's prefix word lists (['AND', 'EVENTUALLY',
 // 'enter(room_2)', …]) with arity checks and token-position errors, normalises to Spot's prefix tokens over
 // the proposition names, and reports syntactic co-safety. A stand-in for the LTL module's checker.
-#pragma once
+#ifndef SGPLAN_TESTS_LLM_WORD_PREFIX_CHECKER_H_
+#define SGPLAN_TESTS_LLM_WORD_PREFIX_CHECKER_H_
 
 #include "llm_client/formula_checker.h"
 
@@ -16,3 +17,5 @@ class WordPrefixChecker : public FormulaChecker {
 std::string RenameToNumberedPropositions(const CheckedFormula& formula);
 
 }  // namespace sgplan::llm::testing
+
+#endif  // SGPLAN_TESTS_LLM_WORD_PREFIX_CHECKER_H_
