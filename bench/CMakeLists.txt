@@ -60,6 +60,14 @@ if(SGPLAN_BENCHMARKS)
     sgplan_process_support)
   add_dependencies(sgplan-stream-bench sgplan-server)
 
+  # Replanning for a moving robot: a scene update on the way, the rest of the mission from where the robot is,
+  # against a warm plan and a fresh load, checked against the oracle (docs/benchmarks.md, "Replanning").
+  add_executable(sgplan-replan-bench replan_bench.cc)
+  target_include_directories(sgplan-replan-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(sgplan-replan-bench PRIVATE SGPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_link_libraries(sgplan-replan-bench PRIVATE sgplan::server sgplan_bench_support sgplan_bench_flags)
+  set_target_properties(sgplan-replan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
   # Service: how fast a cancelled / expired plan gives back its slot and memory (starts sgplan-server itself).
   add_executable(sgplan-cancel-bench cancel_bench.cc)
   target_include_directories(sgplan-cancel-bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -312,16 +312,16 @@ class Bench {
                        outcome.status().ToString().c_str());
           r.match = false;
         } else {
-          r.status = std::string(sgplan::plan::SearchStatusName(outcome->status));
+          r.status = std::string(sgplan::search::SearchStatusName(outcome->status));
           r.expansions = outcome->stats.expansions;
           r.search_mib = outcome->stats.memory_bytes / 1048576.0;
           r.final_s = outcome->has_solution ? outcome->stats.elapsed_s : outcome->stats.elapsed_s;
           r.final_cost = outcome->has_solution ? outcome->best.cost : 0.0;
           if (oracle.feasible) {
-            r.match = outcome->status == sgplan::plan::SearchStatus::kOptimal &&
+            r.match = outcome->status == sgplan::search::SearchStatus::kOptimal &&
                       std::abs(r.final_cost - oracle.cost) <= 1e-9 * oracle.cost;
           } else {
-            r.match = outcome->status == sgplan::plan::SearchStatus::kInfeasible;
+            r.match = outcome->status == sgplan::search::SearchStatus::kInfeasible;
           }
           if (file != expected.end() && !AgreesWithFile(r, file->second)) {
             std::printf("  MISMATCH against %s: the independent program found %s %s\n", "hard-missions.json",

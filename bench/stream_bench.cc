@@ -178,6 +178,7 @@ struct OverheadRuns {
 bool TimeOverheadRuns(const Options& o, LocalPlanner& local, v1::ScenePlanner::Stub& stub,
                       const v1::PlanRequest& request, OverheadRuns* runs) {
   namespace plan = ::sgplan::plan;
+  namespace search = ::sgplan::search;
   for (int i = 0; i <= o.repeats; ++i) {  // run 0 warms the lazy distance fields and the server's pool
     plan::PlanOptions options;
     absl::StatusOr<plan::PlanOutcome> outcome = absl::UnknownError("not run");
@@ -192,7 +193,7 @@ bool TimeOverheadRuns(const Options& o, LocalPlanner& local, v1::ScenePlanner::S
     } else {
       run_local();
     }
-    if (!outcome.ok() || outcome->status != plan::SearchStatus::kOptimal) {
+    if (!outcome.ok() || outcome->status != search::SearchStatus::kOptimal) {
       std::fprintf(stderr, "sgplan-stream-bench: in-process plan did not reach the optimum\n");
       return false;
     }

@@ -14,6 +14,7 @@ add_executable(sgplan
   plan_commands.cc
   rpc_client.cc
   scene_commands.cc
+  scene_update_command.cc
   service_commands.cc)
 target_include_directories(sgplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan PRIVATE sgplan::cli_args sgplan::proto gRPC::grpc++ absl::strings sgplan::scene)

@@ -38,6 +38,8 @@ std::vector<CliCommand> HealthCommands();
 std::vector<CliCommand> ServiceCommands();
 std::vector<CliCommand> PlanCommands();
 std::vector<CliCommand> SceneCommands();
+// `sgplan scene update ...`: UpdateScene (cli/scene_update_command.cc).
+std::vector<CliCommand> SceneUpdateCommands();
 // `sgplan ltl ...`: offline mission formula tools (cli/ltl_commands.cc).
 std::vector<CliCommand> LtlCommands();
 

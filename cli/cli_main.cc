@@ -14,7 +14,7 @@ namespace {
 std::vector<sgplan::cli::CliCommand> AllCommands() {
   std::vector<sgplan::cli::CliCommand> all;
   for (auto group : {sgplan::cli::HealthCommands, sgplan::cli::SceneCommands, sgplan::cli::ServiceCommands,
-                     sgplan::cli::PlanCommands, sgplan::cli::LtlCommands}) {
+                     sgplan::cli::SceneUpdateCommands, sgplan::cli::PlanCommands, sgplan::cli::LtlCommands}) {
     for (auto& command : group()) all.push_back(std::move(command));
   }
   return all;

@@ -121,7 +121,7 @@ int Plan(const GlobalOptions& options, const std::vector<std::string>& raw) {
   auto args = ParseArgs(raw,
                         {"start-node", "start-cell", "start-position", "from-state", "travelled", "config",
                          "time-limit", "render", "render-format", "deadline"},
-                        {"json", "quiet"});
+                        {"json", "quiet", "waypoints"});
   if (!args.ok()) return ReportUsage("plan", std::string(args.status().message()));
   if (args->positionals.size() != 2) return ReportUsage("plan", "give SCENE_ID and MISSION_ID");
   v1::PlanRequest request;
@@ -174,6 +174,13 @@ int Plan(const GlobalOptions& options, const std::vector<std::string>& raw) {
   if (last.path_size() == 0) return kExitFailure;  // INFEASIBLE (printed above)
   if (!json && !args->Has("quiet")) {
     std::printf("path: %d waypoints, cost %.4f\n  %s\n", last.path_size(), last.cost(), RoomSummary(last).c_str());
+  }
+  if (args->Has("waypoints")) {
+    // One line per waypoint, for scripts that drive the path: node, room id (0: none), automaton state.
+    for (const v1::Waypoint& w : last.path()) {
+      std::printf("waypoint %llu %llu %u\n", static_cast<unsigned long long>(w.node()),
+                  static_cast<unsigned long long>(w.room_id()), w.automaton_state());
+    }
   }
   if (auto dir = args->Get("render")) {
     return WriteRenders(options, request.scene_id(), request.mission_id(), PathNodes(last),
@@ -229,9 +236,10 @@ std::vector<CliCommand> PlanCommands() {
   return {
       {{"plan"},
        "SCENE_ID MISSION_ID --start-node N|--start-cell R,C,F|--start-position X,Y,Z "
-       "[--from-state Q|--travelled N1,N2,...] [--config C] [--time-limit S] [--deadline S] [--render DIR] [--json]",
+       "[--from-state Q|--travelled N1,N2,...] [--config C] [--time-limit S] [--deadline S] [--render DIR] [--json] "
+       "[--waypoints]",
        "plan (the rest of a mission part-way done: --from-state, or --travelled with or without a start); prints each "
-       "improved solution as it streams, then the path room by room",
+       "improved solution as it streams, then the path room by room (--waypoints: and each node, room and state)",
        Plan},
       {{"validate"}, "SCENE_ID MISSION_ID --nodes N1,N2,... [--cost C]", "check a path independently", Validate},
       {{"render"}, "SCENE_ID MISSION_ID [--nodes ...] [--format svg|png] [--out DIR]", "draw a path per floor", Render},

@@ -26,7 +26,10 @@ add_library(sgplan_server_lib STATIC
   mission_walks.cc
   mission_store.cc
   scene_registry.cc
+  scene_changes.cc
   scene_rpcs.cc
+  scene_update_rpcs.cc
+  scene_versions.cc
   scene_sources.cc
   server_config.cc
   server_runner.cc

@@ -146,6 +146,13 @@ void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
   replaced = std::exchange(slot, std::move(mission));
 }
 
+std::vector<std::shared_ptr<const MissionEntry>> MissionStore::All() const {
+  absl::MutexLock lock(&mutex_);
+  std::vector<std::shared_ptr<const MissionEntry>> all;
+  for (const auto& [id, mission] : missions_) all.push_back(mission);
+  return all;
+}
+
 absl::StatusOr<std::shared_ptr<const MissionEntry>> MissionStore::Get(const std::string& mission_id,
                                                                       const std::string& scene_id) const {
   absl::MutexLock lock(&mutex_);

@@ -111,6 +111,7 @@ class MissionStore final : public MissionHolder, public std::enable_shared_from_
   absl::StatusOr<std::shared_ptr<const MissionEntry>> Get(const std::string& mission_id,
                                                           const std::string& scene_id) const;
   std::vector<std::string> Ids() const;
+  std::vector<std::shared_ptr<const MissionEntry>> All() const;
   bool DropIdleMission(const std::string& mission_id) override;
 
  private:

@@ -27,7 +27,8 @@ absl::Status ApplyAutomatonState(uint32_t q, PlanTarget* target) {
 
 absl::Status ApplyTravelled(const v1::TravelledPath& travelled, bool start_given, PlanTarget* target) {
   constexpr absl::string_view kField = "PlanRequest.progress.travelled.nodes";
-  const scene::SceneGraph& graph = *target->scene->graph;
+  // A walk of the scene as loaded: the robot may have passed a door that an update closed since.
+  const scene::SceneGraph& graph = *target->scene->loaded;
   const MissionEntry& mission = *target->mission;
   SGPLAN_ASSIGN_OR_RETURN(std::vector<uint32_t> nodes,
                           CheckedNodes(travelled.nodes(), graph, kField, /*allow_empty=*/false));

@@ -88,7 +88,7 @@ absl::Status PlanCall::PrecomputeStopped(const absl::Status& status, PlanSink& s
   if ((absl::IsDeadlineExceeded(status) && budget_->deadline_binds()) ||
       (absl::IsCancelled(status) && budget_->DeadlinePassed(absl::Now()))) {
     // The client's deadline, not the request's limit, ended it: the client has given up, nothing to send.
-    outcome_ = plan::SearchStatus::kTimeLimit;
+    outcome_ = search::SearchStatus::kTimeLimit;
     stopped_at_deadline_ = true;
     return absl::DeadlineExceededError(
         absl::StrCat("the call's deadline passed during the mission's precomputation (", status.message(), ")"));
@@ -96,7 +96,7 @@ absl::Status PlanCall::PrecomputeStopped(const absl::Status& status, PlanSink& s
   if (absl::IsDeadlineExceeded(status)) {
     // Out of budget before any search: the same answer as a search that found nothing in time (TIME_LIMIT,
     // no path, a hint), not an error — the request was fine, its limit was too short for a cold planner.
-    outcome_ = plan::SearchStatus::kTimeLimit;
+    outcome_ = search::SearchStatus::kTimeLimit;
     v1::PlanUpdate last;
     last.set_status(v1::TIME_LIMIT);
     last.set_message(absl::StrCat("no solution within the time limit of ", budget_->time_limit_s(),
@@ -105,11 +105,12 @@ absl::Status PlanCall::PrecomputeStopped(const absl::Status& status, PlanSink& s
     last.set_elapsed_s(SinceRequest());
     last.set_preprocessing_s(absl::ToDoubleSeconds(absl::Now() - admitted_));
     last.set_config(config_name_);
+    last.set_scene_version(target_->scene->version);
     sink.Send(std::move(last));
     return absl::OkStatus();
   }
   if (absl::IsCancelled(status)) {
-    outcome_ = plan::SearchStatus::kCancelled;
+    outcome_ = search::SearchStatus::kCancelled;
     return CancelledStatus(
         absl::StrCat("the plan was cancelled during the mission's precomputation (", status.message(), ")"));
   }
@@ -127,8 +128,10 @@ absl::Status PlanCall::Search(plan::MissionPlanner& planner, bool built, PlanSin
                                budget_->SteadyDeadline(search_start_));
   const PlanTarget& target = *target_;
   auto send = [&](const plan::PlanUpdate& update) {
-    sink.Send(ToWire(update, *target.scene->graph, *target.mission, SinceRequest(), SinceSearch(), preprocessing_s,
-                     config_name_));
+    v1::PlanUpdate wire = ToWire(update, *target.scene->graph, *target.mission, SinceRequest(), SinceSearch(),
+                                 preprocessing_s, config_name_);
+    wire.set_scene_version(target.scene->version);
+    sink.Send(std::move(wire));
   };
   SGPLAN_ASSIGN_OR_RETURN(const plan::PlanOutcome outcome,
                           target.state.has_value() ? planner.PlanFrom(target.from, *target.state, options, send, &stop)
@@ -141,15 +144,17 @@ absl::Status PlanCall::SearchEnded(const plan::PlanOutcome& outcome, double prep
   expansions_ = outcome.stats.expansions;
   // TIME_LIMIT under a binding deadline is the deadline (it comes before the limit); CANCELLED after it is the
   // deadline's cancellation arriving first.
-  stopped_at_deadline_ = (outcome.status == plan::SearchStatus::kTimeLimit && budget_->deadline_binds()) ||
-                         (outcome.status == plan::SearchStatus::kCancelled && budget_->DeadlinePassed(absl::Now()));
+  stopped_at_deadline_ = (outcome.status == search::SearchStatus::kTimeLimit && budget_->deadline_binds()) ||
+                         (outcome.status == search::SearchStatus::kCancelled && budget_->DeadlinePassed(absl::Now()));
   if (stopped_at_deadline_) {
     return absl::DeadlineExceededError(absl::StrCat("the call's deadline passed; the planner stopped at it after ",
                                                     expansions_, " expansions, the paths found were streamed"));
   }
-  sink.Send(FinalUpdate(outcome, *target_->scene->graph, *target_->mission, SinceRequest(), SinceSearch(),
-                        preprocessing_s, budget_->time_limit_s(), config_name_));
-  if (outcome.status == plan::SearchStatus::kCancelled) return CancelledStatus("the plan was cancelled");
+  v1::PlanUpdate last = FinalUpdate(outcome, *target_->scene->graph, *target_->mission, SinceRequest(), SinceSearch(),
+                                    preprocessing_s, budget_->time_limit_s(), config_name_);
+  last.set_scene_version(target_->scene->version);
+  sink.Send(std::move(last));
+  if (outcome.status == search::SearchStatus::kCancelled) return CancelledStatus("the plan was cancelled");
   return absl::OkStatus();
 }
 
@@ -160,7 +165,7 @@ absl::Status PlanCall::CancelledStatus(absl::string_view why) const {
 
 void PlanCall::ReleaseAfterPlan(Admission::Slot slot, const PlanSink& sink) {
   Metrics& metrics = services_.metrics;
-  metrics.AddPlan(expansions_, outcome_ == plan::SearchStatus::kOptimal);
+  metrics.AddPlan(expansions_, outcome_ == search::SearchStatus::kOptimal);
   // The client's quota and then the slot go back before the stream's last write (so whoever the slot goes to next
   // sees the quota already free) and before the search's tables or a stopped precomputation's planner are freed
   // (nobody waits for that); then freed pages go back to the system — glibc keeps them otherwise, and a server
@@ -189,7 +194,7 @@ void PlanCall::LogEnd(const absl::Status& status) const {
          {{"client", client_},
           {"scene", target_->scene->scene_id},
           {"mission", target_->mission->mission_id},
-          {"outcome", std::string(plan::SearchStatusName(outcome_))},
+          {"outcome", std::string(search::SearchStatusName(outcome_))},
           {"expansions", absl::StrCat(expansions_)},
           {"stop_ms", stop_ms_}});
 }

@@ -17,7 +17,7 @@
 #include "absl/time/time.h"
 #include "core/common/interrupt.h"
 #include "core/plan/mission_planner.h"
-#include "core/plan/search_tables.h"
+#include "core/search/search_tables.h"
 #include "server/admission.h"
 #include "server/client_quota.h"
 #include "server/metrics.h"
@@ -91,11 +91,11 @@ class PlanCall {
   std::optional<common::Interrupt> precompute_stop_;
   // Freed only once the slot is back: unmapping a large search's tables, or freeing a stopped precomputation's
   // half-built planner and joining its field threads, takes tens of milliseconds.
-  plan::SearchTables tables_;
+  search::SearchTables tables_;
   std::unique_ptr<plan::MissionPlanner> unfinished_;
 
   // What the log and the counters say of it.
-  plan::SearchStatus outcome_ = plan::SearchStatus::kInfeasible;
+  search::SearchStatus outcome_ = search::SearchStatus::kInfeasible;
   uint64_t expansions_ = 0;
   bool precomputed_ = false;  // a precomputation ran, finished or not
   // Kept, not derived at the end: by then the deadline has also passed for a plan cancelled just before it.

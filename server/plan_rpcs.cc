@@ -99,6 +99,11 @@ absl::StatusOr<PlanTarget> ScenePlannerService::ResolvePlanTarget(const v1::Plan
     SGPLAN_ASSIGN_OR_RETURN(target.from, ResolveStart(*target.scene->graph, request, config_.max_start_distance_m));
   }
   SGPLAN_RETURN_IF_ERROR(ApplyMissionProgress(request, start_given, &target));
+  if (target.scene->edits != nullptr && target.scene->edits->blocked(target.from)) {
+    return absl::FailedPreconditionError(absl::StrCat("the start node ", target.from, " is blocked in version ",
+                                                      target.scene->version, " of scene '", request.scene_id(),
+                                                      "' (UpdateScene); unblock it or start elsewhere"));
+  }
   return target;
 }
 

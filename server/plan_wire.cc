@@ -8,15 +8,15 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 
-v1::PlanStatus StatusOf(plan::SearchStatus status) {
+v1::PlanStatus StatusOf(search::SearchStatus status) {
   switch (status) {
-    case plan::SearchStatus::kOptimal:
+    case search::SearchStatus::kOptimal:
       return v1::OPTIMAL;
-    case plan::SearchStatus::kTimeLimit:
+    case search::SearchStatus::kTimeLimit:
       return v1::TIME_LIMIT;
-    case plan::SearchStatus::kCancelled:
+    case search::SearchStatus::kCancelled:
       return v1::CANCELLED;
-    case plan::SearchStatus::kInfeasible:
+    case search::SearchStatus::kInfeasible:
       return v1::INFEASIBLE;
   }
   return v1::INFEASIBLE;
@@ -97,7 +97,7 @@ v1::PlanUpdate FinalUpdate(const plan::PlanOutcome& outcome, const scene::SceneG
   last.set_status(StatusOf(outcome.status));
   last.set_message(outcome.reason);
   last.set_preprocessing_s(preprocessing_s);
-  if (!outcome.has_solution && outcome.reason.empty() && outcome.status == plan::SearchStatus::kTimeLimit) {
+  if (!outcome.has_solution && outcome.reason.empty() && outcome.status == search::SearchStatus::kTimeLimit) {
     // Without this the client gets a bare TIME_LIMIT with no path and no hint of what to change.
     last.set_message(absl::StrCat("no solution within the time limit of ", time_limit_s, " s (",
                                   outcome.stats.expansions, " expansions); raise PlanRequest.time_limit_s"));

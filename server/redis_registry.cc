@@ -7,6 +7,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sgplan::server {
 namespace {
@@ -19,6 +20,20 @@ constexpr absl::string_view kPrefix = "sgplan:registry:v1:";
 std::string Key(absl::string_view kind, absl::string_view id = "") {
   return id.empty() ? absl::StrCat(kPrefix, kind) : absl::StrCat(kPrefix, kind, ":", id);
 }
+
+std::string VersionToken(const v1::SceneRecord& record, uint64_t version) {
+  return absl::StrCat(record.generation(), ":", version);
+}
+
+// KEYS: scene, scene-version. ARGV: expected token, new token, new record, the token a record written without a
+// version key stands for. Returns 1 when written, else the token found.
+constexpr absl::string_view kConditionalSceneUpdate = R"lua(
+local found = redis.call('GET', KEYS[2]) or ARGV[4]
+if found ~= ARGV[1] then return found end
+redis.call('SET', KEYS[1], ARGV[3])
+redis.call('SET', KEYS[2], ARGV[2])
+return 1
+)lua";
 
 // A stored record: absent for nil, DATA_LOSS naming the key when it does not parse.
 template <typename Message>
@@ -58,6 +73,7 @@ absl::Status RedisRegistry::PutScene(const v1::SceneRecord& record, const v1::Lo
       {"MULTI"},
       {"SET", Key("scene-request", id), request.SerializeAsString()},
       {"SET", Key("scene", id), record.SerializeAsString()},
+      {"SET", Key("scene-version", id), VersionToken(record, record.info().version())},
       {"SADD", Key("scenes"), id},
       {"EXEC"},
   });
@@ -88,12 +104,25 @@ absl::StatusOr<std::vector<v1::SceneRecord>> RedisRegistry::ListScenes() {
   return records;
 }
 
+absl::Status RedisRegistry::PutSceneUpdate(const v1::SceneRecord& record, uint64_t expected_version) {
+  const std::string& id = record.scene_id();
+  SGPLAN_ASSIGN_OR_RETURN(
+      const redis::Value written,
+      connection_->Run({"EVAL", std::string(kConditionalSceneUpdate), "2", Key("scene", id), Key("scene-version", id),
+                        VersionToken(record, expected_version), VersionToken(record, record.info().version()),
+                        record.SerializeAsString(), VersionToken(record, 0)}));
+  if (written.kind == redis::Value::Kind::kInteger) return absl::OkStatus();
+  return absl::AbortedError(absl::StrCat("scene '", id, "' was updated by another replica or loaded again (the ",
+                                         "registry holds ", written.str, ", not version ", expected_version,
+                                         "); retry"));
+}
+
 absl::Status RedisRegistry::DeleteScene(const std::string& scene_id) {
   return connection_
       ->RunAll({
           {"MULTI"},
-          {"DEL", Key("scene", scene_id), Key("scene-request", scene_id), Key("missions", scene_id),
-           Key("guides", scene_id), Key("guide-generations", scene_id)},
+          {"DEL", Key("scene", scene_id), Key("scene-request", scene_id), Key("scene-version", scene_id),
+           Key("missions", scene_id), Key("guides", scene_id), Key("guide-generations", scene_id)},
           {"SREM", Key("scenes"), scene_id},
           {"EXEC"},
       })

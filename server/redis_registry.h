@@ -4,10 +4,12 @@
 //   scenes                 set of scene ids
 //   scene:<id>             SceneRecord
 //   scene-request:<id>     LoadSceneRequest (inline scenes and file bytes included)
+//   scene-version:<id>     "<generation>:<version>" of scene:<id>, what a scene update is conditional on
 //   missions:<id>          hash mission id -> MissionRecord
 //   guides:<id>            hash mission id -> GuideRecord
 //   guide-generations:<id> hash mission id -> the guide's generation
-// Writes that change several keys run as one MULTI/EXEC transaction.
+// Writes that change several keys run as one MULTI/EXEC transaction; a scene update as one script, checked
+// against scene-version.
 #ifndef SGPLAN_SERVER_REDIS_REGISTRY_H_
 #define SGPLAN_SERVER_REDIS_REGISTRY_H_
 
@@ -26,6 +28,7 @@ class RedisRegistry final : public WorkflowRegistry {
   absl::Status PutScene(const sgplan::v1::SceneRecord& record, const sgplan::v1::LoadSceneRequest& request) override;
   absl::StatusOr<std::optional<sgplan::v1::LoadSceneRequest>> FindSceneRequest(const std::string& scene_id) override;
   absl::StatusOr<std::vector<sgplan::v1::SceneRecord>> ListScenes() override;
+  absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, uint64_t expected_version) override;
   absl::Status DeleteScene(const std::string& scene_id) override;
   absl::Status PutMission(const std::string& scene_id, const sgplan::v1::MissionRecord& record) override;
   absl::Status PutGuide(const std::string& scene_id, const std::string& mission_id,

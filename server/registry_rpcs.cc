@@ -15,6 +15,7 @@
 #include "server/not_found.h"
 #include "server/request_limits.h"
 #include "server/scene_planner_service.h"
+#include "server/scene_versions.h"
 
 namespace sgplan::server {
 namespace {
@@ -80,12 +81,32 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFrom
     return SceneNotLoaded(scene_id);
   }
   absl::StatusOr<std::shared_ptr<const SceneEntry>> local = scenes_.Get(scene_id);
-  if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
+  const auto same_load = [&] { return local.ok() && generations_.Scene(scene_id) == record->generation(); };
+  if (same_load() && (*local)->version == record->info().version()) return local;
   const RebuildTurn turn(rebuild_mutex_, stop);
   if (!turn.status().ok()) return turn.status();
   local = scenes_.Get(scene_id);  // another call may have rebuilt it while this one waited
-  if (local.ok() && generations_.Scene(scene_id) == record->generation()) return local;
-  return RebuildScene(*record, /*stale_copy=*/local.ok(), stop);
+  if (same_load() && (*local)->version <= record->info().version()) return CatchUpWithRecord(*local, *record);
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const SceneEntry> rebuilt,
+                          RebuildScene(*record, /*stale_copy=*/local.ok(), stop));
+  return CatchUpWithRecord(std::move(rebuilt), *record);
+}
+
+absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::CatchUpWithRecord(
+    std::shared_ptr<const SceneEntry> local, const v1::SceneRecord& record) {
+  const auto& updates = record.info().updates();
+  while (local->version < record.info().version()) {
+    if (local->version >= static_cast<uint64_t>(updates.size())) {
+      return absl::DataLossError(absl::StrCat("the registry's record of scene '", record.scene_id(), "' is at version ",
+                                              record.info().version(), " but lists ", updates.size(), " updates"));
+    }
+    SGPLAN_ASSIGN_OR_RETURN(
+        std::shared_ptr<SceneEntry> next,
+        ReplaySceneUpdate(*local, updates[static_cast<int>(local->version)], scenes_.planner_memory()));
+    SGPLAN_RETURN_IF_ERROR(scenes_.Replace(*local, next));
+    local = std::move(next);
+  }
+  return local;
 }
 
 absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::RebuildScene(const v1::SceneRecord& record,
@@ -204,7 +225,8 @@ absl::Status ScenePlannerService::RecordScene(const v1::LoadSceneRequest& reques
   absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(id, "");
   if (!found.ok()) return RegistryError(*registry_, found.status());
   if (found->scene.has_value()) {
-    if (found->scene->info().digest() != info.digest()) {
+    const v1::SceneInfo& recorded = found->scene->info();
+    if (info.digest() != recorded.digest() && info.digest() != recorded.loaded_digest()) {
       return absl::AlreadyExistsError(
           absl::StrCat("scene_id '", id, "' is loaded (through another replica) with digest ",
                        found->scene->info().digest(), ", not ", info.digest(), "; DeleteScene it first"));
@@ -250,6 +272,18 @@ absl::Status ScenePlannerService::RecordGuide(const SceneEntry& scene, const Mis
     return RegistryError(*registry_, s);
   }
   generations_.SetGuide(scene.scene_id, mission.mission_id, record.generation());
+  return absl::OkStatus();
+}
+
+absl::Status ScenePlannerService::RecordSceneUpdate(const SceneEntry& current, const SceneEntry& next) {
+  if (registry_ == nullptr) return absl::OkStatus();
+  v1::SceneRecord record;
+  record.set_scene_id(next.scene_id);
+  FillSceneInfo(next, /*with_hierarchy=*/false, record.mutable_info());
+  record.set_generation(generations_.Scene(next.scene_id));
+  if (absl::Status s = registry_->PutSceneUpdate(record, current.version); !s.ok()) {
+    return s.code() == absl::StatusCode::kAborted ? s : RegistryError(*registry_, s);
+  }
   return absl::OkStatus();
 }
 

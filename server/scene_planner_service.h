@@ -38,6 +38,8 @@ class LlmServiceState;
 
 // Letters, digits, '-', '_', '.', at most 128 characters (scene and mission ids).
 absl::Status CheckRequestId(absl::string_view id, absl::string_view field);
+// What LoadScene, GetScene (with the hierarchy) and ListScenes answer of a scene.
+void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, sgplan::v1::SceneInfo* info);
 
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:
@@ -79,6 +81,9 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
                                        sgplan::v1::RenderPlanResponse* response) override;
   grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* context, const sgplan::v1::GetStatsRequest* request,
                                      sgplan::v1::ServerStats* response) override;
+  grpc::ServerUnaryReactor* UpdateScene(grpc::CallbackServerContext* context,
+                                        const sgplan::v1::UpdateSceneRequest* request,
+                                        sgplan::v1::SceneInfo* response) override;
 
  private:
   // Runs `work` on the worker pool and finishes the call with its status; logs and counts the call, with what
@@ -120,6 +125,14 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   // is ALREADY_EXISTS.
   absl::Status RecordScene(const sgplan::v1::LoadSceneRequest& request, const sgplan::v1::SceneInfo& info);
   absl::Status StoreMission(const SceneEntry& scene, std::shared_ptr<MissionEntry> mission);
+  // UpdateScene's new version `next` of `current` in the registry, conditional on `current` being its version there.
+  absl::Status RecordSceneUpdate(const SceneEntry& current, const SceneEntry& next);
+  // `local` brought to the record's version by replaying the updates it lists (registry_rpcs.cc).
+  absl::StatusOr<std::shared_ptr<const SceneEntry>> CatchUpWithRecord(std::shared_ptr<const SceneEntry> local,
+                                                                      const sgplan::v1::SceneRecord& record);
+  // scene_update_rpcs.cc: validates, makes the next version, records it and puts it in place.
+  absl::Status DoUpdateScene(const sgplan::v1::UpdateSceneRequest& request, sgplan::v1::SceneInfo* response,
+                             const common::Interrupt& stop);
   // A client's mission (CompileMission's, or TranslateMission's translated formula) compiled for `scene` within the
   // server's limits (formula size, automaton states), not yet stored: the caller may add to its reply first.
   absl::StatusOr<std::shared_ptr<MissionEntry>> CompileWithinLimits(const SceneEntry& scene, MissionSpec spec);
@@ -153,6 +166,7 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   const std::unique_ptr<WorkflowRegistry> registry_;
   ReplicaGenerations generations_;
   absl::Mutex rebuild_mutex_;  // one rebuild from the registry at a time (registry_rpcs.cc)
+  absl::Mutex update_mutex_;   // one UpdateScene at a time, so versions follow each other
   WorkerPool workers_;         // last: joined first on destruction, while the rest still exists
 };
 

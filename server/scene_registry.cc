@@ -116,9 +116,9 @@ std::optional<absl::StatusOr<std::shared_ptr<const SceneEntry>>> SceneRegistry::
     }
   }
   if (source_key.empty()) return std::nullopt;
-  // Same source already loaded under another id: share the graph, bind the new id.
+  // Same source already loaded under another id: share the graph, bind the new id (not an updated version's).
   for (auto& [id, entry] : scenes_) {
-    if (entry->source_key != source_key) continue;
+    if (entry->source_key != source_key || entry->version > 0) continue;
     if (scene_id.empty() || scene_id == id) {
       Touch(id);
       return std::shared_ptr<const SceneEntry>(entry);
@@ -150,6 +150,8 @@ std::shared_ptr<SceneEntry> SceneRegistry::NewEntry(const std::string& scene_id,
   entry->hierarchy = scene::BuildAttributeHierarchy(graph);
   entry->memory_bytes = graph.MemoryBytes();
   entry->graph = std::make_shared<const scene::SceneGraph>(std::move(graph));
+  entry->loaded = entry->graph;
+  entry->loaded_digest = entry->digest;
   entry->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
   entry->scene_id = scene_id.empty() ? absl::StrCat("scene-", entry->digest.substr(0, 12)) : scene_id;
   entry->missions = std::make_shared<MissionStore>(planners_, entry->scene_id);
@@ -250,6 +252,24 @@ bool SceneRegistry::Delete(const std::string& scene_id) {
   last_use_.erase(scene_id);
   evicted_.erase(scene_id);
   return scenes_.erase(scene_id) > 0;
+}
+
+absl::Status SceneRegistry::Replace(const SceneEntry& current, std::shared_ptr<SceneEntry> next) {
+  std::shared_ptr<const SceneEntry> replaced;  // freed after the lock
+  absl::MutexLock lock(&mutex_);
+  auto it = scenes_.find(current.scene_id);
+  if (it == scenes_.end()) {
+    auto why = evicted_.find(current.scene_id);
+    return SceneNotLoaded(current.scene_id, why == evicted_.end() ? "" : why->second);
+  }
+  if (it->second.get() != &current) {
+    return absl::AbortedError(absl::StrCat("scene '", current.scene_id, "' was updated by another call (now version ",
+                                           it->second->version, "); retry"));
+  }
+  replaced = std::exchange(it->second, std::move(next));
+  Touch(current.scene_id);
+  EvictOverBudget(current.scene_id);
+  return absl::OkStatus();
 }
 
 size_t SceneRegistry::memory_bytes() const {

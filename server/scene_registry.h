@@ -17,6 +17,7 @@
 #include "absl/time/time.h"
 #include "core/common/interrupt.h"
 #include "core/scene/attribute_hierarchy.h"
+#include "core/scene/scene_edits.h"
 #include "core/scene/scene_graph.h"
 #include "server/mission_store.h"
 
@@ -32,6 +33,14 @@ struct SceneEntry {
   double load_seconds = 0;
   size_t memory_bytes = 0;
   std::shared_ptr<MissionStore> missions = std::make_shared<MissionStore>();
+  // UpdateScene (scene_versions.h): 0 as loaded, +1 per update; the graph as loaded, which every version is made
+  // from (the same as `graph` at version 0); the edits that make this version of it (null at version 0); the
+  // updates applied, oldest first.
+  uint64_t version = 0;
+  std::string loaded_digest;
+  std::shared_ptr<const scene::SceneGraph> loaded;
+  std::shared_ptr<const scene::SceneEdits> edits;
+  std::vector<sgplan::v1::SceneUpdate> updates;
 };
 
 class SceneRegistry {
@@ -53,6 +62,11 @@ class SceneRegistry {
   absl::StatusOr<std::shared_ptr<const SceneEntry>> Get(const std::string& scene_id);
   std::vector<std::shared_ptr<const SceneEntry>> List() const;
   bool Delete(const std::string& scene_id);
+  // Puts `next`, the next version of `current` (an entry Get or Load answered), in its place: ABORTED when another
+  // update replaced `current` first, NOT_FOUND when it was deleted or evicted meanwhile. Plans holding `current`
+  // run on with it; it is freed when the last lets go.
+  absl::Status Replace(const SceneEntry& current, std::shared_ptr<SceneEntry> next);
+  PlannerMemory* planner_memory() const { return planners_; }
   size_t memory_bytes() const;
 
  private:

@@ -55,6 +55,8 @@ absl::Status CheckDistance(double value, absl::string_view field) {
   return absl::OkStatus();
 }
 
+}  // namespace
+
 void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* info) {
   const scene::SceneGraph& graph = *entry.graph;
   info->set_scene_id(entry.scene_id);
@@ -68,7 +70,12 @@ void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* 
   info->set_memory_bytes(entry.memory_bytes);
   info->set_load_seconds(entry.load_seconds);
   info->set_hierarchy_tokens(entry.hierarchy.approx_tokens);
+  info->set_version(entry.version);
+  for (const v1::SceneUpdate& update : entry.updates) *info->add_updates() = update;
+  info->set_loaded_digest(entry.loaded_digest);
 }
+
+namespace {
 
 bool StoppedByAnotherCall(const absl::Status& status, const common::Interrupt* interrupt) {
   return (absl::IsCancelled(status) || absl::IsDeadlineExceeded(status)) && interrupt != nullptr &&

@@ -6,6 +6,7 @@
 #ifndef SGPLAN_SERVER_WORKFLOW_REGISTRY_H_
 #define SGPLAN_SERVER_WORKFLOW_REGISTRY_H_
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,10 @@ class WorkflowRegistry {
   virtual absl::Status PutScene(const sgplan::v1::SceneRecord& record, const sgplan::v1::LoadSceneRequest& request) = 0;
   virtual absl::StatusOr<std::optional<sgplan::v1::LoadSceneRequest>> FindSceneRequest(const std::string& scene_id) = 0;
   virtual absl::StatusOr<std::vector<sgplan::v1::SceneRecord>> ListScenes() = 0;
+  // Replaces the scene's record by `record` (the same generation, the next version with its update listed) only if
+  // the stored one is still at `expected_version` of that generation: ABORTED when another replica's update (or a
+  // new load under the id) came first.
+  virtual absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, uint64_t expected_version) = 0;
   // Removes the scene with its missions and guides.
   virtual absl::Status DeleteScene(const std::string& scene_id) = 0;
   // Records a compiled mission; a mission recorded again under its id loses its guide.

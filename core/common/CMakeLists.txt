@@ -1,5 +1,6 @@
 # core/common: what every core component shares — the stop condition (cancellation + deadline) of long work, the
-# status-propagation macros, a polling wait that honours the stop condition.
+# status-propagation macros, a polling wait that honours the stop condition, and the huge-page allocator
+# (HugeVector) of the large flat arrays of scenes, distance fields and searches.
 add_library(sgplan_common INTERFACE)
 add_library(sgplan::common ALIAS sgplan_common)
 target_include_directories(sgplan_common INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
-# core/plan: hierarchical product domain, h_LTL, h_LLM, AMRA*, Dijkstra oracle and path validator.
+# core/plan: hierarchical product domain, h_LTL, h_LLM, the mission planner over core/search's AMRA*, Dijkstra oracle
+# and path validator.
 add_library(sgplan_plan STATIC
-  amra_star.cc
   cost_to_go_walk.cc
   automaton_table.cc
   dijkstra_oracle.cc
@@ -12,7 +12,6 @@ add_library(sgplan_plan STATIC
   mission_planner.cc
   mission_progress.cc
   path_validator.cc
-  search_options.cc
   product_domain.cc
   planner_config.cc
   product_graph.cc
@@ -22,5 +21,5 @@ add_library(sgplan_plan STATIC
   unreachable_goals.cc)
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::scene sgplan::ltl sgplan::guide
+target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::search sgplan::scene sgplan::ltl sgplan::guide
   absl::status absl::statusor absl::strings Eigen3::Eigen Threads::Threads)

@@ -8,17 +8,18 @@
 
 #include <optional>
 
-#include "core/plan/interrupt.h"
+#include "core/common/interrupt.h"
 #include "core/plan/product_domain.h"
-#include "core/plan/search_domain.h"
-#include "core/plan/search_outcome.h"
+#include "core/search/search_domain.h"
+#include "core/search/search_outcome.h"
 
 namespace sgplan::plan {
 
 // The proven-optimal path from `start` (bound 1, one iteration), or nullopt when the heuristic is not exact along
 // the way, the path would take more than `max_steps` (0 = no limit) or `stop` (may be null) fired.
-std::optional<SearchSolution> WalkCostToGo(ProductDomain& domain, Heuristic& heuristic, StateId start,
-                                           uint64_t max_steps = 0, const Interrupt* stop = nullptr);
+std::optional<search::SearchSolution> WalkCostToGo(ProductDomain& domain, search::Heuristic& heuristic,
+                                                   search::StateId start, uint64_t max_steps = 0,
+                                                   const common::Interrupt* stop = nullptr);
 
 }  // namespace sgplan::plan
 

@@ -8,8 +8,8 @@
 #include <memory>
 #include <utility>
 
-#include "core/plan/radix_heap.h"
-#include "core/plan/zeroed_table.h"
+#include "core/search/radix_heap.h"
+#include "core/search/zeroed_table.h"
 
 namespace sgplan::plan {
 OracleResult SolveWithDijkstra(const ProductGraph& graph, const AutomatonTable& automaton, uint32_t start_node) {
@@ -34,15 +34,15 @@ OracleResult SolveWithDijkstraFrom(const ProductGraph& graph, const AutomatonTab
   }
   // Zero-filled on demand, so only the states reached cost memory. parent == 0 means "not reached", else parent
   // state + 1; a popped entry whose key exceeds the state's distance is stale (keys only ever decrease).
-  ZeroedTable<double> dist_table(n, /*dense=*/true);
-  ZeroedTable<uint32_t> parent_table(n, /*dense=*/true);
+  search::ZeroedTable<double> dist_table(n, /*dense=*/true);
+  search::ZeroedTable<uint32_t> parent_table(n, /*dense=*/true);
   if (!dist_table.ok() || !parent_table.ok()) {
     r.error = "cannot map the state tables";
     return finish();
   }
   double* dist = dist_table.data();
   uint32_t* parent = parent_table.data();
-  RadixHeap open;
+  search::RadixHeap open;
   const uint32_t s0 = static_cast<uint32_t>(start_node * nq + q0);
   dist[s0] = 0.0;
   parent[s0] = s0 + 1;
@@ -56,9 +56,9 @@ OracleResult SolveWithDijkstraFrom(const ProductGraph& graph, const AutomatonTab
   const uint32_t* next = automaton.next.data();
   const uint8_t* dead = automaton.dead.data();
   while (!open.empty()) {
-    const RadixHeap::Item item = open.Pop();
+    const search::RadixHeap::Item item = open.Pop();
     const uint32_t s = item.id;
-    const double d = RadixHeap::DoubleOf(item.key);
+    const double d = search::RadixHeap::DoubleOf(item.key);
     if (d > dist[s]) continue;
     ++r.settled;
     const uint64_t v = s / nq;

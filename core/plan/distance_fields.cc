@@ -8,15 +8,15 @@
 #include <thread>
 #include <utility>
 
-#include "core/plan/bucket_queue.h"
-#include "core/plan/radix_heap.h"
+#include "core/search/bucket_queue.h"
+#include "core/search/radix_heap.h"
 
 namespace sgplan::plan {
 
 // Per-thread work arrays of one Dijkstra, reused across fields.
 struct DijkstraScratch {
-  RadixHeap heap;
-  BucketQueue buckets;
+  search::RadixHeap heap;
+  search::BucketQueue buckets;
   std::vector<uint8_t> settled;
   std::vector<uint32_t> order;                     // nodes in settling order
   std::vector<std::pair<double, uint32_t>> seeds;  // (value, node), ascending
@@ -75,12 +75,12 @@ struct BucketScan {
   const uint32_t* rfrom;
   size_t num_nodes;
   double min_cost, max_cost;
-  const Interrupt* stop;
+  const common::Interrupt* stop;
 
   template <typename CostFn, typename CostData, typename Gate>
   bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
            CostFn cost, const CostData* cost_data, Gate gate) const {
-    BucketQueue& q = scratch.buckets;
+    search::BucketQueue& q = scratch.buckets;
     q.Reset(seeds.front().first, min_cost, max_cost);
     scratch.settled.assign(num_nodes, 0);
     uint8_t* settled = scratch.settled.data();
@@ -150,7 +150,7 @@ void DistanceFields::BuildReverse() {
     max_cost_ = std::max(max_cost_, c);
   }
   first_edges_after_ = min_cost_ > 0.0;
-  use_buckets_ = !graph_.edge_costs.empty() && BucketQueue::Suits(min_cost_, max_cost_);
+  use_buckets_ = !graph_.edge_costs.empty() && search::BucketQueue::Suits(min_cost_, max_cost_);
   reverse_ready_ = true;
   if (first_edges_after_ && IsSymmetric(graph_)) {
     roff_ = graph_.edge_offsets;
@@ -208,7 +208,7 @@ void DistanceFields::BuildCostCodes() {
 
 template <typename Gate>
 bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch,
-                         bool record_order, uint32_t* next, const Interrupt* stop, Gate gate) const {
+                         bool record_order, uint32_t* next, const common::Interrupt* stop, Gate gate) const {
   const uint64_t* roff = roff_.data();
   const uint32_t* rfrom = rfrom_.data();
   const double* rcost = rcost_.data();
@@ -225,7 +225,7 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
     return scan.Run(
         seeds, d, scratch, record_order, [rcost](uint64_t r) { return rcost[r]; }, rcost, gate);
   }
-  RadixHeap& heap = scratch.heap;
+  search::RadixHeap& heap = scratch.heap;
   heap.Clear();
   for (const auto& [value, node] : seeds) {
     if (value < d[node]) {
@@ -237,9 +237,9 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
   uint32_t polls = 0;
   while (!heap.empty()) {
     if (stop != nullptr && stop->Poll(polls)) return false;
-    const RadixHeap::Item item = heap.Pop();
+    const search::RadixHeap::Item item = heap.Pop();
     const uint32_t v = item.id;
-    const double dv = RadixHeap::DoubleOf(item.key);
+    const double dv = search::RadixHeap::DoubleOf(item.key);
     if (dv > d[v]) continue;  // stale: v settled earlier at a smaller distance
     if (record_order) scratch.order.push_back(v);
     for (uint64_t r = roff[v]; r < roff[v + 1]; ++r) {
@@ -255,7 +255,8 @@ bool DistanceFields::Run(std::span<const std::pair<double, uint32_t>> seeds, dou
   return true;
 }
 
-std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch, const Interrupt* stop) const {
+std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& scratch,
+                                                       const common::Interrupt* stop) const {
   if (stop != nullptr && stop->Stopped()) return nullptr;  // before allocating anything
   const size_t n = graph_.num_nodes();
   std::shared_ptr<const SceneField> shared = cache_ != nullptr ? cache_->Find(sources_[id]) : nullptr;
@@ -334,12 +335,12 @@ void DistanceFields::FillRunEnds(DistanceField& field, std::span<const uint32_t>
 }
 
 bool DistanceFields::SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
-                                     const Interrupt* stop, Workspace* workspace) {
+                                     const common::Interrupt* stop, Workspace* workspace) {
   return SeededRun(nodes, values, d, stop, workspace, PassAll{});
 }
 
 bool DistanceFields::GatedSeededDistances(std::span<const uint32_t> nodes, std::span<const double> values,
-                                          std::span<const uint8_t> passable, double* d, const Interrupt* stop,
+                                          std::span<const uint8_t> passable, double* d, const common::Interrupt* stop,
                                           Workspace* workspace) {
   const uint8_t* open = passable.data();
   return SeededRun(nodes, values, d, stop, workspace, [open](uint32_t v) { return open[v] != 0; });
@@ -347,7 +348,7 @@ bool DistanceFields::GatedSeededDistances(std::span<const uint32_t> nodes, std::
 
 template <typename Gate>
 bool DistanceFields::SeededRun(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
-                               const Interrupt* stop, Workspace* workspace, Gate gate) {
+                               const common::Interrupt* stop, Workspace* workspace, Gate gate) {
   if (!reverse_ready_) BuildReverse();
   const size_t n = graph_.num_nodes();
   std::fill(d, d + n, std::numeric_limits<double>::infinity());
@@ -363,7 +364,7 @@ bool DistanceFields::SeededRun(std::span<const uint32_t> nodes, std::span<const 
 
 const DistanceField& DistanceFields::Get(int id) { return *TryGet(id, nullptr); }
 
-const DistanceField* DistanceFields::TryGet(int id, const Interrupt* stop) {
+const DistanceField* DistanceFields::TryGet(int id, const common::Interrupt* stop) {
   if (!stopped_threads_.empty()) JoinStopped();  // one may be writing fields_[id]
   if (fields_[id] != nullptr) return fields_[id].get();
   const auto t0 = std::chrono::steady_clock::now();
@@ -375,7 +376,7 @@ const DistanceField* DistanceFields::TryGet(int id, const Interrupt* stop) {
   return fields_[id].get();
 }
 
-bool DistanceFields::ComputeAll(int threads, const Interrupt* stop) {
+bool DistanceFields::ComputeAll(int threads, const common::Interrupt* stop) {
   JoinStopped();
   // Shared with the threads, which may outlive this call when it stops.
   struct Run {

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/plan/huge_page_allocator.h"
-#include "core/plan/interrupt.h"
+#include "core/common/huge_page_allocator.h"
+#include "core/common/interrupt.h"
 #include "core/plan/product_graph.h"
 #include "core/plan/scene_field_cache.h"
 
@@ -32,7 +32,7 @@ struct DistanceField {
   // Per node v outside the set: the last node u of the longest stretch of the shortest path after v whose nodes
   // all carry the label of v's successor (u = v's successor when the next label differs). A jump walks these
   // stretches, one automaton step each where the state is stable under the label, instead of every node.
-  HugeVector<uint32_t> run_end;
+  common::HugeVector<uint32_t> run_end;
   // The arrays that depend on the scene alone (shared with a SceneFieldCache and other missions' planners).
   std::shared_ptr<const SceneField> scene;
 };
@@ -47,7 +47,7 @@ class DistanceFields {
   // The field of a registered set, computed on first use.
   const DistanceField& Get(int id);
   // As Get(), but null when `stop` fires while the field is computed (nothing is kept; a later call starts over).
-  const DistanceField* TryGet(int id, const Interrupt* stop);
+  const DistanceField* TryGet(int id, const common::Interrupt* stop);
   // Multi-source Dijkstra toward seeds with initial values: dist[v] = min over seeds i of d(v, nodes[i]) +
   // values[i] (+inf when none is reachable). `dist` has num_nodes entries. Not counted as a field.
   // Thread-safe once PrepareReverse() has run (it builds the reversed graph every Dijkstra here walks), with one
@@ -62,12 +62,12 @@ class DistanceFields {
     std::unique_ptr<struct DijkstraScratch> scratch_;
   };
   bool SeededDistances(std::span<const uint32_t> nodes, std::span<const double> values, double* dist,
-                       const Interrupt* stop = nullptr, Workspace* workspace = nullptr);
+                       const common::Interrupt* stop = nullptr, Workspace* workspace = nullptr);
   // As SeededDistances(), but a path may enter only nodes with passable[v] != 0 (beyond its seed): nothing relaxes
   // into a node that is not passable, so a seed keeps its value and any other such node stays +inf. For cost-to-go
   // fields of the product, where entering some nodes changes or kills the automaton state.
   bool GatedSeededDistances(std::span<const uint32_t> nodes, std::span<const double> values,
-                            std::span<const uint8_t> passable, double* dist, const Interrupt* stop = nullptr,
+                            std::span<const uint8_t> passable, double* dist, const common::Interrupt* stop = nullptr,
                             Workspace* workspace = nullptr);
   void PrepareReverse() {
     if (!reverse_ready_) BuildReverse();
@@ -76,7 +76,7 @@ class DistanceFields {
   // when `stop` fired: the fields finished before it are kept, the others are not. It returns as soon as the
   // calling thread sees the stop; the other threads (each within a poll of it) are joined later, by the next call
   // here or by the destructor, so a caller can give back what it held first. `stop` must then outlive this object.
-  bool ComputeAll(int threads, const Interrupt* stop = nullptr);
+  bool ComputeAll(int threads, const common::Interrupt* stop = nullptr);
   // Fields are looked up in (and added to) `cache` (may be null; must outlive this object), which must be bound
   // to this graph (SceneFieldCache::Bind).
   void set_cache(SceneFieldCache* cache) { cache_ = cache; }
@@ -100,7 +100,7 @@ class DistanceFields {
   void BuildCostCodes();
   void FillRunEnds(DistanceField& field, std::span<const uint32_t> order) const;
   // Null when `stop` fired.
-  std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const Interrupt* stop) const;
+  std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const common::Interrupt* stop) const;
   // Multi-source Dijkstra on the reversed graph from (value, node) seeds in ascending order into `d` (+inf
   // filled); records the settling order in the scratch when asked, and first edges in `next` only for the
   // comparison-queue fallback. False when `stop` fired.
@@ -110,10 +110,10 @@ class DistanceFields {
   };
   template <typename Gate>
   bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
-           uint32_t* next, const Interrupt* stop, Gate gate) const;
+           uint32_t* next, const common::Interrupt* stop, Gate gate) const;
   template <typename Gate>
-  bool SeededRun(std::span<const uint32_t> nodes, std::span<const double> values, double* d, const Interrupt* stop,
-                 Workspace* workspace, Gate gate);
+  bool SeededRun(std::span<const uint32_t> nodes, std::span<const double> values, double* d,
+                 const common::Interrupt* stop, Workspace* workspace, Gate gate);
 
   // Waits for the threads a stopped ComputeAll() left finishing their last field.
   void JoinStopped();

@@ -4,7 +4,7 @@
 
 namespace sgplan::plan {
 
-double LlmHeuristic::Value(StateId state) {
+double LlmHeuristic::Value(search::StateId state) {
   const uint32_t node = state / nq_;
   const uint32_t q = state % nq_;
   if (automaton_.accepting[q]) return 0.0;

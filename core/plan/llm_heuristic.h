@@ -9,23 +9,23 @@
 #include <vector>
 
 #include "core/plan/automaton_table.h"
-#include "core/plan/search_domain.h"
+#include "core/search/search_domain.h"
 
 namespace sgplan::plan {
 
-class LlmHeuristic : public Heuristic {
+class LlmHeuristic : public search::Heuristic {
  public:
   // `node_room[v]`: room index of node v or -1; `room_state_cost[room * num_states + q]`: the guide's cost, NaN
   // when there is none. `fallback` may be null (then 0). References must outlive the heuristic.
   LlmHeuristic(std::span<const int32_t> node_room, std::vector<double> room_state_cost, const AutomatonTable& automaton,
-               Heuristic* fallback)
+               search::Heuristic* fallback)
       : node_room_(node_room),
         cost_(std::move(room_state_cost)),
         automaton_(automaton),
         nq_(automaton.num_states),
         fallback_(fallback) {}
 
-  double Value(StateId state) override;
+  double Value(search::StateId state) override;
   // Share of (room, state) pairs with a guide, for reports.
   double Coverage() const;
 
@@ -34,7 +34,7 @@ class LlmHeuristic : public Heuristic {
   std::vector<double> cost_;
   const AutomatonTable& automaton_;
   uint32_t nq_;
-  Heuristic* fallback_;
+  search::Heuristic* fallback_;
 };
 
 }  // namespace sgplan::plan

@@ -21,7 +21,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRoundingShrink = 1.0 - 1e-10;
 
 // The stop's error, naming the distance fields finished and, once per-state fields were due, how many of those.
-absl::Status StopStatus(const DistanceFields& fields, const Interrupt* stop, size_t rows_done, size_t rows_total) {
+absl::Status StopStatus(const DistanceFields& fields, const common::Interrupt* stop, size_t rows_done,
+                        size_t rows_total) {
   std::string done = absl::StrCat(fields.num_computed(), " of ", fields.num_sources(), " distance fields");
   if (rows_total > 0) absl::StrAppend(&done, " and ", rows_done, " of ", rows_total, " h_LTL per-state fields");
   return stop->ToStatus(done);
@@ -77,7 +78,7 @@ std::vector<uint32_t> PostOrder(const std::vector<uint32_t>& rows, const std::ve
 absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
     const ProductGraph& graph, const AutomatonTable& automaton, std::span<const uint64_t> label_masks,
     std::span<const int> proposition_fields, LabelDistance mode, DistanceFields& fields,
-    const LtlHeuristicOptions& options, const Interrupt* stop) {
+    const LtlHeuristicOptions& options, const common::Interrupt* stop) {
   const auto t0 = std::chrono::steady_clock::now();
   if (label_masks.size() != automaton.num_labels || graph.num_labels != automaton.num_labels) {
     return absl::InvalidArgumentError(absl::StrCat("label counts disagree: ", label_masks.size(), " masks, ",
@@ -133,7 +134,7 @@ void LtlHeuristic::FindActiveLabels(const AutomatonTable& automaton) {
 // distance to its nodes, scaled.
 absl::Status LtlHeuristic::FillPropositionColumns(const ProductGraph& graph, std::span<const uint64_t> label_masks,
                                                   std::span<const int> proposition_fields, DistanceFields& fields,
-                                                  const LtlHeuristicOptions& options, const Interrupt* stop) {
+                                                  const LtlHeuristicOptions& options, const common::Interrupt* stop) {
   const size_t n = graph.num_nodes();
   uint64_t used = 0;
   for (uint32_t l : active_) used |= label_masks[l];
@@ -175,7 +176,8 @@ absl::Status LtlHeuristic::FillPropositionColumns(const ProductGraph& graph, std
 }
 
 // One column per active label: the distance field of its nodes.
-absl::Status LtlHeuristic::FillLabelColumns(const ProductGraph& graph, DistanceFields& fields, const Interrupt* stop) {
+absl::Status LtlHeuristic::FillLabelColumns(const ProductGraph& graph, DistanceFields& fields,
+                                            const common::Interrupt* stop) {
   const size_t n = graph.num_nodes();
   const size_t na = active_.size();
   std::vector<std::vector<uint32_t>> label_nodes(na);
@@ -245,8 +247,8 @@ void LtlHeuristic::SolveLabelAbstraction(const AutomatonTable& automaton, const 
 }
 
 bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
-                                      DistanceFields& fields, const LtlHeuristicOptions& options, const Interrupt* stop,
-                                      size_t* rows_done, size_t* rows_total) {
+                                      DistanceFields& fields, const LtlHeuristicOptions& options,
+                                      const common::Interrupt* stop, size_t* rows_done, size_t* rows_total) {
   const uint32_t nq = automaton.num_states;
   const size_t n = graph.num_nodes();
   std::vector<uint32_t> rows;  // live, non-accepting states: candidates for a field
@@ -285,7 +287,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
                                               DistanceFields& fields, const std::vector<uint32_t>& rows,
                                               const std::vector<std::vector<uint32_t>>& succ,
                                               const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
-                                              const Interrupt* stop, size_t* rows_done) {
+                                              const common::Interrupt* stop, size_t* rows_done) {
   const uint32_t nq = automaton.num_states;
   const size_t n = graph.num_nodes();
   std::vector<int> pending(nq, 0);
@@ -341,7 +343,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
 
 // The rows in `order` (states with a field only), repeated up to `passes` times while some row still changes.
 bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                                    const std::vector<uint32_t>& order, int passes, const Interrupt* stop,
+                                    const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
                                     size_t* rows_done) {
   RowScratch scratch(graph.num_nodes());
   for (int pass = 0; pass < passes; ++pass) {
@@ -359,7 +361,7 @@ bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTa
 }
 
 bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
-                                     DistanceFields& fields, RowScratch& scratch, const Interrupt* stop,
+                                     DistanceFields& fields, RowScratch& scratch, const common::Interrupt* stop,
                                      bool* stopped) {
   const size_t n = graph.num_nodes();
   scratch.seed_nodes.clear();

@@ -28,13 +28,13 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/huge_page_allocator.h"
+#include "core/common/interrupt.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
 #include "core/plan/euclidean_distance.h"
-#include "core/plan/huge_page_allocator.h"
-#include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
-#include "core/plan/search_domain.h"
+#include "core/search/search_domain.h"
 
 namespace sgplan::plan {
 
@@ -51,7 +51,7 @@ struct LtlHeuristicOptions {
   PositionFn position;       // node positions, for LabelDistance::kEuclidean
 };
 
-class LtlHeuristic : public Heuristic {
+class LtlHeuristic : public search::Heuristic {
  public:
   // `proposition_fields[p]`: the field id (in `fields`) of proposition p's node set (bit p of the masks).
   static absl::StatusOr<std::unique_ptr<LtlHeuristic>> Build(const ProductGraph& graph, const AutomatonTable& automaton,
@@ -59,10 +59,10 @@ class LtlHeuristic : public Heuristic {
                                                              std::span<const int> proposition_fields,
                                                              LabelDistance mode, DistanceFields& fields,
                                                              const LtlHeuristicOptions& options = {},
-                                                             const Interrupt* stop = nullptr);
+                                                             const common::Interrupt* stop = nullptr);
 
   // State id = node * num_states + q.
-  double Value(StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
+  double Value(search::StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
   double NodeValue(uint32_t node, uint32_t q) const;
 
   size_t num_active_labels() const { return active_.size(); }
@@ -83,9 +83,9 @@ class LtlHeuristic : public Heuristic {
   // label uses a proposition without a field or when `stop` fired.
   absl::Status FillPropositionColumns(const ProductGraph& graph, std::span<const uint64_t> label_masks,
                                       std::span<const int> proposition_fields, DistanceFields& fields,
-                                      const LtlHeuristicOptions& options, const Interrupt* stop);
+                                      const LtlHeuristicOptions& options, const common::Interrupt* stop);
   // node_dist_ with one column per active label (kPerLabel); errors when `stop` fired.
-  absl::Status FillLabelColumns(const ProductGraph& graph, DistanceFields& fields, const Interrupt* stop);
+  absl::Status FillLabelColumns(const ProductGraph& graph, DistanceFields& fields, const common::Interrupt* stop);
   // c_l(a, b) = min over nodes labelled a of D_b, at [a * |active| + b].
   std::vector<double> LabelStepCosts(const ProductGraph& graph) const;
   // g_ (the fixpoint of Eq. 4) and next_cost_ from the costs c_l.
@@ -97,29 +97,30 @@ class LtlHeuristic : public Heuristic {
   std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
-  size_t width_ = 0;                  // columns of node_dist_
-  HugeVector<double> node_dist_;      // [node * width_ + column]: per proposition used, or per active label
-  std::vector<double> g_;             // [a * num_q + q]: g(l_a, q)
-  std::vector<double> next_cost_;     // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
-  std::vector<int32_t> product_row_;  // per q: row of product_ (-1: none)
-  HugeVector<double> product_;        // [row * num_nodes + node]: H_q
+  size_t width_ = 0;                      // columns of node_dist_
+  common::HugeVector<double> node_dist_;  // [node * width_ + column]: per proposition used, or per active label
+  std::vector<double> g_;                 // [a * num_q + q]: g(l_a, q)
+  std::vector<double> next_cost_;         // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
+  std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none)
+  common::HugeVector<double> product_;    // [row * num_nodes + node]: H_q
   size_t num_nodes_ = 0;
   double build_seconds_ = 0.0;
   double product_seconds_ = 0.0;
 
   // False when `stop` fired; `*rows_done` counts the fields finished.
   bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                          const LtlHeuristicOptions& options, const Interrupt* stop, size_t* rows_done,
+                          const LtlHeuristicOptions& options, const common::Interrupt* stop, size_t* rows_done,
                           size_t* rows_total);
   // BuildProductFields()'s schedules, false when `stop` fired. Acyclic automaton: the rows on `threads` threads,
   // each once its successors' rows are done (up to budget_rows of them).
   bool BuildAcyclicRowsInParallel(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                                   const std::vector<uint32_t>& rows, const std::vector<std::vector<uint32_t>>& succ,
                                   const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
-                                  const Interrupt* stop, size_t* rows_done);
+                                  const common::Interrupt* stop, size_t* rows_done);
   // The rows of `order` with a field, `passes` times while some row still changes.
   bool BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                        const std::vector<uint32_t>& order, int passes, const Interrupt* stop, size_t* rows_done);
+                        const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
+                        size_t* rows_done);
   // One thread's work arrays for ComputeProductRow.
   struct RowScratch {
     explicit RowScratch(size_t num_nodes) : next(num_nodes), passable(num_nodes) {}
@@ -132,7 +133,7 @@ class LtlHeuristic : public Heuristic {
   // H_q from the current rows of q's successors; true when it changed. Sets *stopped (row unchanged) when `stop`
   // fired.
   bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                         RowScratch& scratch, const Interrupt* stop, bool* stopped);
+                         RowScratch& scratch, const common::Interrupt* stop, bool* stopped);
 };
 
 }  // namespace sgplan::plan

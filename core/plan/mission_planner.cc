@@ -8,14 +8,14 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/interrupt.h"
 #include "core/common/status_macros.h"
 #include "core/ltl/remaining_mission.h"
-#include "core/plan/amra_star.h"
 #include "core/plan/cost_to_go_walk.h"
 #include "core/plan/forbidden_exits.h"
-#include "core/plan/interrupt.h"
 #include "core/plan/product_domain.h"
 #include "core/plan/unreachable_goals.h"
+#include "core/search/amra_star.h"
 
 namespace sgplan::plan {
 namespace {
@@ -66,11 +66,12 @@ std::vector<double> GuideCosts(const scene::SceneGraph& scene, const guide::Guid
 
 absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     const scene::SceneGraph& scene, const scene::Labeling& labeling, std::vector<std::string> propositions,
-    const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options, const Interrupt* stop) {
+    const ltl::Dfa& dfa, const guide::GuideTable* guide, const MissionPlannerOptions& options,
+    const common::Interrupt* stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Interrupt never;
-  const Interrupt& create_stop = stop != nullptr ? *stop : never;
-  const Interrupt* stop_ptr = create_stop.enabled() ? &create_stop : nullptr;
+  const common::Interrupt never;
+  const common::Interrupt& create_stop = stop != nullptr ? *stop : never;
+  const common::Interrupt* stop_ptr = create_stop.enabled() ? &create_stop : nullptr;
   SGPLAN_RETURN_IF_ERROR(CheckPropositionCounts(dfa, labeling, propositions.size()));
   std::unique_ptr<MissionPlanner> p(new MissionPlanner(scene, labeling, dfa));
   // An early return below hands what was built so far to options.keep_unfinished, when set (else `p` frees it).
@@ -173,7 +174,7 @@ void MissionPlanner::AddRoomAndFloorTargets(const std::vector<scene::EntityIndex
 }
 
 // Every field up front (with precompute_fields), so no Plan() computes one inside its search.
-absl::Status MissionPlanner::PrecomputeFields(const Interrupt& create_stop, const Interrupt* stop_ptr) {
+absl::Status MissionPlanner::PrecomputeFields(const common::Interrupt& create_stop, const common::Interrupt* stop_ptr) {
   if (create_stop.Stopped())
     return create_stop.ToStatus(absl::StrCat("0 of ", fields_->num_sources(), " distance fields"));
   const auto t_fields = std::chrono::steady_clock::now();
@@ -186,7 +187,7 @@ absl::Status MissionPlanner::PrecomputeFields(const Interrupt& create_stop, cons
 }
 
 // h_LTL over the fields, with the scene's positions for Euclidean label distances unless the options give some.
-absl::Status MissionPlanner::BuildLtlHeuristic(const Interrupt* stop_ptr) {
+absl::Status MissionPlanner::BuildLtlHeuristic(const common::Interrupt* stop_ptr) {
   const auto t_ltl = std::chrono::steady_clock::now();
   LtlHeuristicOptions ltl_options = options_.ltl;
   if (options_.label_distance == LabelDistance::kEuclidean && !ltl_options.position) {
@@ -244,19 +245,19 @@ ValidatorInputs MissionPlanner::Validator() const {
   return in;
 }
 
-bool MissionPlanner::WalkPlan(ProductDomain& domain, StateId start, uint64_t max_steps, const Interrupt* stop,
-                              PlanOutcome* outcome) const {
-  std::optional<SearchSolution> walked = WalkCostToGo(domain, *ltl_, start, max_steps, stop);
+bool MissionPlanner::WalkPlan(ProductDomain& domain, search::StateId start, uint64_t max_steps,
+                              const common::Interrupt* stop, PlanOutcome* outcome) const {
+  std::optional<search::SearchSolution> walked = WalkCostToGo(domain, *ltl_, start, max_steps, stop);
   if (!walked) return false;
-  outcome->status = SearchStatus::kOptimal;
+  outcome->status = search::SearchStatus::kOptimal;
   outcome->stats = walked->stats;
   outcome->has_solution = true;
   outcome->best = MakeUpdate(domain, *walked, {});
   return true;
 }
 
-PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const SearchSolution& solution,
-                                      const std::vector<QueueSpec>& queues) const {
+PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const search::SearchSolution& solution,
+                                      const std::vector<search::QueueSpec>& queues) const {
   PlanUpdate u;
   u.iteration = solution.iteration;
   u.cost = solution.cost;
@@ -264,7 +265,7 @@ PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const SearchSolutio
   u.elapsed_s = solution.stats.elapsed_s;
   u.stats = solution.stats;
   u.queue_names.push_back("anchor");
-  for (const QueueSpec& q : queues) u.queue_names.push_back(q.name);
+  for (const search::QueueSpec& q : queues) u.queue_names.push_back(q.name);
   const ProductDomain::NodePath path = domain.ToNodePath(solution.states, solution.actions);
   u.path.reserve(path.nodes.size());
   uint64_t last_room = 0, last_floor = 0, reached = 0;
@@ -295,11 +296,11 @@ PlanUpdate MissionPlanner::MakeUpdate(ProductDomain& domain, const SearchSolutio
   return u;
 }
 
-std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const ProductDomain& domain,
+std::string MissionPlanner::InfeasibleReason(const search::AmraStar& amra, const ProductDomain& domain,
                                              scene::NodeIndex start) const {
   std::vector<uint8_t> reached(automaton_.num_states, 0);
   uint64_t stored = 0;
-  search.ForEachStored([&](StateId s, double) {
+  amra.ForEachStored([&](search::StateId s, double) {
     reached[domain.QOf(s)] = 1;
     ++stored;
   });
@@ -352,7 +353,7 @@ std::string MissionPlanner::InfeasibleReason(const AmraStar& search, const Produ
 
 absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const PlanOptions& options,
                                                  const std::function<void(const PlanUpdate&)>& on_update,
-                                                 const Interrupt* stop) {
+                                                 const common::Interrupt* stop) {
   if (start >= scene_.num_nodes()) {
     return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
   }
@@ -374,7 +375,7 @@ absl::StatusOr<PlanOutcome> MissionPlanner::Plan(scene::NodeIndex start, const P
 
 absl::StatusOr<PlanOutcome> MissionPlanner::PlanFrom(scene::NodeIndex start, uint32_t state, const PlanOptions& options,
                                                      const std::function<void(const PlanUpdate&)>& on_update,
-                                                     const Interrupt* stop) {
+                                                     const common::Interrupt* stop) {
   if (start >= scene_.num_nodes()) {
     return absl::InvalidArgumentError(absl::StrCat("start node ", start, " outside [0, ", scene_.num_nodes(), ")"));
   }
@@ -395,7 +396,7 @@ absl::StatusOr<PlanOutcome> MissionPlanner::PlanFrom(scene::NodeIndex start, uin
 absl::StatusOr<PlanOutcome> MissionPlanner::PlanFromState(scene::NodeIndex start, uint32_t q0,
                                                           const PlanOptions& options,
                                                           const std::function<void(const PlanUpdate&)>& on_update,
-                                                          const Interrupt* stop) {
+                                                          const common::Interrupt* stop) {
   if (stop != nullptr && !stop->enabled()) stop = nullptr;
   const auto plan_start = std::chrono::steady_clock::now();
   const double fields_before = fields_->compute_seconds();
@@ -406,7 +407,7 @@ absl::StatusOr<PlanOutcome> MissionPlanner::PlanFromState(scene::NodeIndex start
   ProductDomain domain(graph_, automaton_, *fields_, std::move(levels));
   if (stop != nullptr) domain.set_interrupt(stop);
 
-  const StateId start_state = domain.Encode(start, q0);
+  const search::StateId start_state = domain.Encode(start, q0);
   PlanOutcome outcome;
   if (options.walk_cost_to_go && WalkPlan(domain, start_state, options.max_expansions, stop, &outcome)) {
     if (on_update) on_update(outcome.best);
@@ -417,11 +418,11 @@ absl::StatusOr<PlanOutcome> MissionPlanner::PlanFromState(scene::NodeIndex start
   return outcome;
 }
 
-absl::Status MissionPlanner::Search(ProductDomain& domain, StateId start_state, scene::NodeIndex start,
+absl::Status MissionPlanner::Search(ProductDomain& domain, search::StateId start_state, scene::NodeIndex start,
                                     const PlanOptions& options, const std::function<void(const PlanUpdate&)>& on_update,
-                                    const Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
+                                    const common::Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
                                     PlanOutcome* outcome) const {
-  SearchOptions so;
+  search::SearchOptions so;
   so.w1 = options.w1;
   so.w2 = options.w2;
   so.w1_decay = options.w1_decay;
@@ -429,18 +430,18 @@ absl::Status MissionPlanner::Search(ProductDomain& domain, StateId start_state, 
   so.max_expansions = options.max_expansions;
   so.anchor_heuristic = ltl_.get();
   so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
-  const std::vector<QueueSpec> queues = so.queues;
-  AmraStar search(domain, std::move(so));
+  const std::vector<search::QueueSpec> queues = so.queues;
+  search::AmraStar amra(domain, std::move(so));
   // Times count from Plan()'s start, as its stop's time limit does: the walk tried first is part of it.
   const double before_search_s = Seconds(plan_start);
-  auto update_of = [&](const SearchSolution& s) {
+  auto update_of = [&](const search::SearchSolution& s) {
     PlanUpdate update = MakeUpdate(domain, s, queues);
     update.elapsed_s += before_search_s;
     return update;
   };
-  SGPLAN_ASSIGN_OR_RETURN(auto result, search.Run(
+  SGPLAN_ASSIGN_OR_RETURN(auto result, amra.Run(
                                            start_state,
-                                           [&](const SearchSolution& s) {
+                                           [&](const search::SearchSolution& s) {
                                              if (on_update) on_update(update_of(s));
                                            },
                                            stop));
@@ -449,8 +450,8 @@ absl::Status MissionPlanner::Search(ProductDomain& domain, StateId start_state, 
   outcome->stats.elapsed_s += before_search_s;
   outcome->has_solution = result.has_solution;
   if (result.has_solution) outcome->best = update_of(result.best);
-  if (result.status == SearchStatus::kInfeasible) outcome->reason = InfeasibleReason(search, domain, start);
-  if (options.keep_tables != nullptr) *options.keep_tables = search.TakeTables();
+  if (result.status == search::SearchStatus::kInfeasible) outcome->reason = InfeasibleReason(amra, domain, start);
+  if (options.keep_tables != nullptr) *options.keep_tables = amra.TakeTables();
   return absl::OkStatus();
 }
 

@@ -20,22 +20,26 @@
 #include <Eigen/Core>
 
 #include "absl/status/statusor.h"
+#include "core/common/interrupt.h"
 #include "core/guide/guide_table.h"
 #include "core/ltl/dfa.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/dijkstra_oracle.h"
 #include "core/plan/distance_fields.h"
-#include "core/plan/interrupt.h"
 #include "core/plan/llm_heuristic.h"
 #include "core/plan/ltl_heuristic.h"
 #include "core/plan/path_validator.h"
 #include "core/plan/planner_config.h"
 #include "core/plan/product_graph.h"
-#include "core/plan/search_options.h"
-#include "core/plan/search_outcome.h"
-#include "core/plan/search_tables.h"
 #include "core/scene/labeling.h"
 #include "core/scene/scene_graph.h"
+#include "core/search/search_options.h"
+#include "core/search/search_outcome.h"
+#include "core/search/search_tables.h"
+
+namespace sgplan::search {
+class AmraStar;
+}  // namespace sgplan::search
 
 namespace sgplan::plan {
 
@@ -65,14 +69,15 @@ struct MissionPlannerOptions {
 struct PlanOptions {
   PlannerConfig config = PlannerConfig::kAll;
   // The search's weight schedule (search_options.h): 10 -> 2 -> 1 by default.
-  double w1 = kDefaultWeight, w2 = kDefaultWeight, w1_decay = kDefaultWeightDecay, w2_decay = kDefaultWeightDecay;
+  double w1 = search::kDefaultWeight, w2 = search::kDefaultWeight, w1_decay = search::kDefaultWeightDecay,
+         w2_decay = search::kDefaultWeightDecay;
   uint64_t max_expansions = 0;  // 0 = no cap; reached, the search ends TIME_LIMIT
   // Where h_LTL is exact from the start (its per-state tables cover every state on the way), the optimum is a walk
   // down its gradient, proven by h(start), with no search (cost_to_go_walk.h); off: always search (to measure it).
   bool walk_cost_to_go = true;
   // When set, Plan() leaves the search's tables here instead of freeing them before it returns: a caller that
   // holds something for the search (a server's plan slot) gives that back first and frees them after.
-  SearchTables* keep_tables = nullptr;
+  search::SearchTables* keep_tables = nullptr;
 };
 
 struct Waypoint {
@@ -86,20 +91,20 @@ struct Waypoint {
 struct PlanUpdate {
   uint32_t iteration = 0;
   double cost = 0.0;
-  double bound = 0.0;      // proven: cost <= bound * optimum
-  double elapsed_s = 0.0;  // search time since Plan() started
-  SearchStats stats;       // expansions per queue ([0] anchor), ...
+  double bound = 0.0;         // proven: cost <= bound * optimum
+  double elapsed_s = 0.0;     // search time since Plan() started
+  search::SearchStats stats;  // expansions per queue ([0] anchor), ...
   std::vector<std::string> queue_names;
   std::vector<Waypoint> path;
   std::vector<uint64_t> entities_entered;  // ids of rooms, floors entered and objects reached, in order
 };
 
 struct PlanOutcome {
-  SearchStatus status = SearchStatus::kInfeasible;
+  search::SearchStatus status = search::SearchStatus::kInfeasible;
   std::string reason;  // for INFEASIBLE: why, and how far the search got
   bool has_solution = false;
   PlanUpdate best;  // the last solution when has_solution
-  SearchStats stats;
+  search::SearchStats stats;
   double fields_seconds = 0.0;  // distance fields computed during this request
 };
 
@@ -131,7 +136,7 @@ class MissionPlanner {
                                                                 std::vector<std::string> propositions,
                                                                 const ltl::Dfa& dfa, const guide::GuideTable* guide,
                                                                 const MissionPlannerOptions& options = {},
-                                                                const Interrupt* stop = nullptr);
+                                                                const common::Interrupt* stop = nullptr);
 
   // Plans from a node. Errors (absl::Status) are for bad requests; an unsolvable one is an INFEASIBLE outcome
   // with a reason. `on_update` (may be empty) fires on every improved solution. `stop` (may be null) is the
@@ -139,12 +144,12 @@ class MissionPlanner {
   // search (TIME_LIMIT or CANCELLED with the best path so far) and fields computed lazily inside it.
   absl::StatusOr<PlanOutcome> Plan(scene::NodeIndex start, const PlanOptions& options,
                                    const std::function<void(const PlanUpdate&)>& on_update,
-                                   const Interrupt* stop = nullptr);
+                                   const common::Interrupt* stop = nullptr);
   // The rest of a mission part-way done: from `start` in automaton `state` (the state with start's label read, as
   // a Waypoint reports it). InvalidArgument for a state the automaton lacks; a violated state is INFEASIBLE.
   absl::StatusOr<PlanOutcome> PlanFrom(scene::NodeIndex start, uint32_t state, const PlanOptions& options,
                                        const std::function<void(const PlanUpdate&)>& on_update,
-                                       const Interrupt* stop = nullptr);
+                                       const common::Interrupt* stop = nullptr);
 
   PreprocessStats preprocess_stats() const;
   const ProductGraph& graph() const { return graph_; }
@@ -166,25 +171,25 @@ class MissionPlanner {
   absl::Status AddFieldSources();
   absl::StatusOr<std::vector<scene::EntityIndex>> AddObjectTargets();
   void AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms);
-  absl::Status PrecomputeFields(const Interrupt& create_stop, const Interrupt* stop_ptr);
-  absl::Status BuildLtlHeuristic(const Interrupt* stop_ptr);
+  absl::Status PrecomputeFields(const common::Interrupt& create_stop, const common::Interrupt* stop_ptr);
+  absl::Status BuildLtlHeuristic(const common::Interrupt* stop_ptr);
   void BuildLlmHeuristic(const guide::GuideTable* guide);
-  PlanUpdate MakeUpdate(class ProductDomain& domain, const SearchSolution& solution,
-                        const std::vector<QueueSpec>& queues) const;
+  PlanUpdate MakeUpdate(class ProductDomain& domain, const search::SearchSolution& solution,
+                        const std::vector<search::QueueSpec>& queues) const;
   // The optimum as a walk down h_LTL's exact tables (cost_to_go_walk.h) into *outcome; false where they are not
   // exact along the way (the caller then searches).
   // Plan() and PlanFrom() once the start state is known not to violate the mission: a walk, else a search.
   absl::StatusOr<PlanOutcome> PlanFromState(scene::NodeIndex start, uint32_t q0, const PlanOptions& options,
                                             const std::function<void(const PlanUpdate&)>& on_update,
-                                            const Interrupt* stop);
+                                            const common::Interrupt* stop);
   // AMRA* over `domain` from `start_state` into *outcome (with the reason when infeasible).
-  absl::Status Search(class ProductDomain& domain, StateId start_state, scene::NodeIndex start,
+  absl::Status Search(class ProductDomain& domain, search::StateId start_state, scene::NodeIndex start,
                       const PlanOptions& options, const std::function<void(const PlanUpdate&)>& on_update,
-                      const Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
+                      const common::Interrupt* stop, std::chrono::steady_clock::time_point plan_start,
                       PlanOutcome* outcome) const;
-  bool WalkPlan(class ProductDomain& domain, StateId start, uint64_t max_steps, const Interrupt* stop,
+  bool WalkPlan(class ProductDomain& domain, search::StateId start, uint64_t max_steps, const common::Interrupt* stop,
                 PlanOutcome* outcome) const;
-  std::string InfeasibleReason(const class AmraStar& search, const class ProductDomain& domain,
+  std::string InfeasibleReason(const search::AmraStar& amra, const class ProductDomain& domain,
                                scene::NodeIndex start) const;
 
   const scene::SceneGraph& scene_;

@@ -42,8 +42,9 @@ absl::StatusOr<PlannerConfig> ParsePlannerConfig(absl::string_view text) {
 
 bool UsesLlm(PlannerConfig config) { return config != PlannerConfig::kNoLlm && config != PlannerConfig::kAStar; }
 
-std::vector<QueueSpec> QueuesFor(PlannerConfig config, const ProductDomain& domain, Heuristic* ltl, Heuristic* llm) {
-  std::vector<QueueSpec> queues;
+std::vector<search::QueueSpec> QueuesFor(PlannerConfig config, const ProductDomain& domain, search::Heuristic* ltl,
+                                         search::Heuristic* llm) {
+  std::vector<search::QueueSpec> queues;
   if (config == PlannerConfig::kAStar) return queues;
   auto llm_at = [&](absl::string_view level_name) {
     if (llm == nullptr) return false;

@@ -11,7 +11,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/plan/product_domain.h"
-#include "core/plan/search_options.h"
+#include "core/search/search_options.h"
 
 namespace sgplan::plan {
 
@@ -27,7 +27,8 @@ bool UsesLlm(PlannerConfig config);
 
 // The inadmissible queues of `config`. Hierarchy levels are recognised by name ("object", "room", "floor");
 // `llm` may be null, and then no h_LLM queue is made.
-std::vector<QueueSpec> QueuesFor(PlannerConfig config, const ProductDomain& domain, Heuristic* ltl, Heuristic* llm);
+std::vector<search::QueueSpec> QueuesFor(PlannerConfig config, const ProductDomain& domain, search::Heuristic* ltl,
+                                         search::Heuristic* llm);
 
 }  // namespace sgplan::plan
 

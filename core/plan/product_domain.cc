@@ -13,14 +13,14 @@ ProductDomain::ProductDomain(const ProductGraph& graph, const AutomatonTable& au
       nq_(automaton.num_states),
       blocked_(automaton.num_labels, 0) {}
 
-bool ProductDomain::InLevel(int level, StateId state) const {
+bool ProductDomain::InLevel(int level, search::StateId state) const {
   if (level == 0) return true;
   const HierarchyLevel& l = levels_[level - 1];
   return l.member.empty() || l.member[state / nq_] != 0;
 }
 
-bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<StateId>* trace,
-                             StateId* end, double* cost) {
+bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<search::StateId>* trace,
+                             search::StateId* end, double* cost) {
   double c = 0.0;
   uint32_t v = node;
   while (field.next_edge[v] != kNoEdge) {
@@ -58,7 +58,7 @@ bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& fie
   return true;
 }
 
-void ProductDomain::Successors(int level, StateId state, std::vector<Successor>* out) {
+void ProductDomain::Successors(int level, search::StateId state, std::vector<search::Successor>* out) {
   const uint32_t node = state / nq_;
   const uint32_t q = state % nq_;
   if (level == 0) {
@@ -82,7 +82,7 @@ void ProductDomain::Successors(int level, StateId state, std::vector<Successor>*
     const DistanceField& field = *f;
     // Already inside the target, or it is unreachable: no jump.
     if (field.next_edge[node] == kNoEdge) continue;
-    StateId end;
+    search::StateId end;
     double cost;
     if (!WalkJump(node, q, field, nullptr, &end, &cost)) continue;
     ++jumps_;
@@ -90,17 +90,18 @@ void ProductDomain::Successors(int level, StateId state, std::vector<Successor>*
   }
 }
 
-void ProductDomain::AppendActionStates(StateId from, uint32_t action, StateId to, std::vector<StateId>* out) {
+void ProductDomain::AppendActionStates(search::StateId from, uint32_t action, search::StateId to,
+                                       std::vector<search::StateId>* out) {
   if (action == 0) {
     out->push_back(to);
     return;
   }
-  StateId end;
+  search::StateId end;
   double cost;
   WalkJump(from / nq_, from % nq_, fields_.Get(static_cast<int>(action - 1)), out, &end, &cost);
 }
 
-double ProductDomain::ActionCost(StateId from, uint32_t action, StateId to) {
+double ProductDomain::ActionCost(search::StateId from, uint32_t action, search::StateId to) {
   const uint32_t node = from / nq_;
   if (action == 0) {
     double best = std::numeric_limits<double>::infinity();
@@ -109,20 +110,21 @@ double ProductDomain::ActionCost(StateId from, uint32_t action, StateId to) {
     }
     return best;
   }
-  StateId end;
+  search::StateId end;
   double cost;
   WalkJump(node, from % nq_, fields_.Get(static_cast<int>(action - 1)), nullptr, &end, &cost);
   return cost;
 }
 
-ProductDomain::NodePath ProductDomain::ToNodePath(std::span<const StateId> states, std::span<const uint32_t> actions) {
-  std::vector<StateId> walked;
+ProductDomain::NodePath ProductDomain::ToNodePath(std::span<const search::StateId> states,
+                                                  std::span<const uint32_t> actions) {
+  std::vector<search::StateId> walked;
   if (!states.empty()) walked.push_back(states[0]);
   for (size_t i = 1; i < states.size(); ++i) AppendActionStates(states[i - 1], actions[i], states[i], &walked);
   NodePath path;
   path.nodes.reserve(walked.size());
   path.states.reserve(walked.size());
-  for (StateId s : walked) {
+  for (search::StateId s : walked) {
     path.nodes.push_back(NodeOf(s));
     path.states.push_back(QOf(s));
   }

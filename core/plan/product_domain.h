@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "core/common/interrupt.h"
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
-#include "core/plan/interrupt.h"
 #include "core/plan/product_graph.h"
-#include "core/plan/search_domain.h"
+#include "core/search/search_domain.h"
 
 namespace sgplan::plan {
 
@@ -28,7 +28,7 @@ struct HierarchyLevel {
   std::vector<int> targets;     // field ids (in the shared DistanceFields) of the attributes jumps may go to
 };
 
-class ProductDomain : public SearchDomain {
+class ProductDomain : public search::SearchDomain {
  public:
   // All references must outlive the domain.
   ProductDomain(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
@@ -36,30 +36,30 @@ class ProductDomain : public SearchDomain {
 
   // Lazily computed jump fields stop when `stop` fires (may be null); the jumps that needed them are left out,
   // which only drops shortcuts: the occupancy level keeps every path.
-  void set_interrupt(const Interrupt* stop) { stop_ = stop; }
+  void set_interrupt(const common::Interrupt* stop) { stop_ = stop; }
 
   uint64_t NumStates() const override { return static_cast<uint64_t>(graph_.num_nodes()) * nq_; }
   int NumLevels() const override { return 1 + static_cast<int>(levels_.size()); }
-  bool InLevel(int level, StateId state) const override;
-  void Successors(int level, StateId state, std::vector<Successor>* out) override;
-  bool IsGoal(StateId state) const override { return automaton_.accepting[state % nq_] != 0; }
-  double ActionCost(StateId from, uint32_t action, StateId to) override;
+  bool InLevel(int level, search::StateId state) const override;
+  void Successors(int level, search::StateId state, std::vector<search::Successor>* out) override;
+  bool IsGoal(search::StateId state) const override { return automaton_.accepting[state % nq_] != 0; }
+  double ActionCost(search::StateId from, uint32_t action, search::StateId to) override;
 
-  StateId Encode(uint32_t node, uint32_t q) const { return node * nq_ + q; }
-  uint32_t NodeOf(StateId s) const { return s / nq_; }
-  uint32_t QOf(StateId s) const { return s % nq_; }
+  search::StateId Encode(uint32_t node, uint32_t q) const { return node * nq_ + q; }
+  uint32_t NodeOf(search::StateId s) const { return s / nq_; }
+  uint32_t QOf(search::StateId s) const { return s % nq_; }
   const HierarchyLevel& level(int k) const { return levels_[k - 1]; }
 
   // Appends the product states the action from `from` to `to` passes through, `from` excluded and `to` included:
   // `to` for an edge, the whole walked path for a jump. Turns a search path into a node path.
-  void AppendActionStates(StateId from, uint32_t action, StateId to, std::vector<StateId>* out);
+  void AppendActionStates(search::StateId from, uint32_t action, search::StateId to, std::vector<search::StateId>* out);
 
   struct NodePath {
     std::vector<uint32_t> nodes;   // start ... goal
     std::vector<uint32_t> states;  // automaton state after each node
   };
   // A search path (states, and the action into each) as the node path it stands for, jumps walked out.
-  NodePath ToNodePath(std::span<const StateId> states, std::span<const uint32_t> actions);
+  NodePath ToNodePath(std::span<const search::StateId> states, std::span<const uint32_t> actions);
 
   // How often a move into a dead automaton state was pruned, per label id (for infeasibility reports).
   const std::vector<uint64_t>& blocked_by_label() const { return blocked_; }
@@ -67,15 +67,15 @@ class ProductDomain : public SearchDomain {
 
  private:
   // Walks the field's shortest path from (node, q); false when it passes through a dead automaton state.
-  bool WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<StateId>* trace, StateId* end,
-                double* cost);
+  bool WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<search::StateId>* trace,
+                search::StateId* end, double* cost);
 
   const ProductGraph& graph_;
   const AutomatonTable& automaton_;
   DistanceFields& fields_;
   std::vector<HierarchyLevel> levels_;
   uint32_t nq_;
-  const Interrupt* stop_ = nullptr;
+  const common::Interrupt* stop_ = nullptr;
   std::vector<uint64_t> blocked_;
   uint64_t jumps_ = 0;
 };

@@ -17,16 +17,16 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "core/plan/huge_page_allocator.h"
+#include "core/common/huge_page_allocator.h"
 #include "core/plan/product_graph.h"
 
 namespace sgplan::plan {
 
 // The scene-only part of a distance field (see distance_fields.h), immutable once built and shared.
 struct SceneField {
-  HugeVector<double> dist;
-  HugeVector<uint32_t> next_edge;
-  HugeVector<uint32_t> order;  // nodes in settling order (successors before the nodes whose path they continue)
+  common::HugeVector<double> dist;
+  common::HugeVector<uint32_t> next_edge;
+  common::HugeVector<uint32_t> order;  // nodes in settling order (successors before the nodes whose path they continue)
   size_t MemoryBytes() const { return dist.capacity() * 8 + (next_edge.capacity() + order.capacity()) * 4; }
 };
 

@@ -204,6 +204,24 @@ std::optional<NodeIndex> SceneGraph::NearestNode(const Eigen::Vector3d& p) const
   return best;
 }
 
+SceneGraph SceneGraph::WithEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
+                                 common::HugeVector<double> costs,
+                                 const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const {
+  SceneGraph copy(*this);
+  copy.edge_offset_ = std::move(offsets);
+  copy.edge_target_ = std::move(targets);
+  copy.edge_cost_ = std::move(costs);
+  copy.connected_.clear();
+  copy.connected_offset_.assign(1, 0);
+  for (size_t e = 0; e < entities_.size(); ++e) {
+    for (EntityIndex other : connected(static_cast<EntityIndex>(e))) {
+      if (keep_connection(static_cast<EntityIndex>(e), other)) copy.connected_.push_back(other);
+    }
+    copy.connected_offset_.push_back(static_cast<uint32_t>(copy.connected_.size()));
+  }
+  return copy;
+}
+
 size_t SceneGraph::MemoryBytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   size_t total = name_.capacity() + bytes(position_) + bytes(node_floor_) + bytes(node_room_) +

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -20,7 +21,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/scene/big_array.h"
+#include "core/common/huge_page_allocator.h"
 
 namespace sgplan::scene {
 
@@ -95,8 +96,6 @@ class SceneGraph {
   SceneGraph() = default;
   SceneGraph(SceneGraph&&) noexcept = default;
   SceneGraph& operator=(SceneGraph&&) noexcept = default;
-  // Copying a 10^7-node graph by accident would hurt; share it (e.g. by shared_ptr<const SceneGraph>) instead.
-  SceneGraph(const SceneGraph&) = delete;
   SceneGraph& operator=(const SceneGraph&) = delete;
 
   const std::string& name() const { return name_; }
@@ -183,27 +182,36 @@ class SceneGraph {
   // Number of weakly connected components of (V, E).
   size_t CountConnectedComponents() const;
 
+  // This graph with other edges (CSR, over the same nodes) and the same nodes, entities and grid, its rooms listed
+  // as connected only where `keep_connection(room_a, room_b)`: a scene version after UpdateScene (scene_edits.h).
+  SceneGraph WithEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
+                       common::HugeVector<double> costs,
+                       const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const;
+
  private:
   friend class SceneGraphBuilder;
+  // Copying a 10^7-node graph by accident would hurt: share it (e.g. by shared_ptr<const SceneGraph>) instead.
+  // Copied only by WithEdges.
+  SceneGraph(const SceneGraph&) = default;
   const Entity* FindOfKind(EntityKind kind, uint64_t id) const;
   absl::StatusOr<const Entity*> GetOfKind(EntityKind kind, uint64_t id) const;
 
   std::string name_;
   double default_reach_distance_ = 0.0;
 
-  BigVector<Eigen::Vector3d> position_;
-  BigVector<EntityIndex> node_floor_;
-  BigVector<EntityIndex> node_room_;
-  BigVector<uint64_t> node_external_id_;  // empty, or one per node
+  common::HugeVector<Eigen::Vector3d> position_;
+  common::HugeVector<EntityIndex> node_floor_;
+  common::HugeVector<EntityIndex> node_room_;
+  common::HugeVector<uint64_t> node_external_id_;  // empty, or one per node
   ImportReport import_report_;
-  BigVector<uint64_t> edge_offset_{0};
-  BigVector<NodeIndex> edge_target_;
-  BigVector<double> edge_cost_;
+  common::HugeVector<uint64_t> edge_offset_{0};
+  common::HugeVector<NodeIndex> edge_target_;
+  common::HugeVector<double> edge_cost_;
 
   std::vector<Entity> entities_;
   std::vector<EntityIndex> floors_, rooms_, objects_, customs_;
   std::vector<uint64_t> member_offset_{0};
-  BigVector<NodeIndex> member_nodes_;
+  common::HugeVector<NodeIndex> member_nodes_;
   std::vector<uint32_t> connected_offset_{0};
   std::vector<EntityIndex> connected_;
   std::vector<uint32_t> children_offset_{0};
@@ -212,7 +220,7 @@ class SceneGraph {
 
   std::vector<GridFloor> grid_floors_;
   std::vector<int32_t> grid_floor_of_entity_;  // per entity: grid floor index or -1
-  BigVector<uint32_t> node_cell_;              // per node: row-major cell index (grid scenes only)
+  common::HugeVector<uint32_t> node_cell_;     // per node: row-major cell index (grid scenes only)
 };
 
 }  // namespace sgplan::scene

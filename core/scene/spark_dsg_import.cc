@@ -223,7 +223,7 @@ void Assembler::AddRooms() {
 }
 
 absl::Status Assembler::AddPlaces(absl::string_view source) {
-  BigVector<uint64_t> symbols;
+  common::HugeVector<uint64_t> symbols;
   size_t places = 0;
   for (uint32_t r = 0; r < file_.nodes.size(); ++r) {
     const DsgNode& place = file_.nodes[r];

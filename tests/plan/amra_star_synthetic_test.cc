@@ -12,7 +12,6 @@
 
 #include "absl/strings/str_cat.h"
 
-#include "core/plan/amra_star.h"
 #include "core/plan/dijkstra_oracle.h"
 #include "core/plan/distance_fields.h"
 #include "core/plan/llm_heuristic.h"
@@ -20,6 +19,7 @@
 #include "core/plan/path_validator.h"
 #include "core/plan/planner_config.h"
 #include "core/plan/product_domain.h"
+#include "core/search/amra_star.h"
 #include "tests/plan/synthetic_scene.h"
 
 namespace sgplan::plan {
@@ -103,14 +103,14 @@ struct Fixture {
     return in;
   }
 
-  StateId Start(uint32_t node) const {
+  search::StateId Start(uint32_t node) const {
     return domain->Encode(node, automaton.Next(automaton.initial, graph.node_label[node]));
   }
 
   // A search without the LLM queue that starts very inflated and decays slowly, so it streams a first solution
   // long before it could prove it optimal: the point at which the stop tests cancel or run out of time.
-  SearchOptions SlowlyDecayingSearch() const {
-    SearchOptions opt;
+  search::SearchOptions SlowlyDecayingSearch() const {
+    search::SearchOptions opt;
     opt.anchor_heuristic = ltl.get();
     opt.queues = QueuesFor(PlannerConfig::kNoLlm, *domain, ltl.get(), nullptr);
     opt.w1 = 50;
@@ -127,14 +127,14 @@ TEST(AmraStarSyntheticTest, EveryConfigurationReachesTheOracleOptimumWithAValidM
   ASSERT_TRUE(ValidatePath(f.Validator(), oracle.path_nodes, oracle.cost, oracle.path_states).ok());
   for (PlannerConfig config : kAllPlannerConfigs) {
     SCOPED_TRACE(std::string(PlannerConfigName(config)));
-    SearchOptions opt;
+    search::SearchOptions opt;
     opt.anchor_heuristic = f.ltl.get();
     opt.queues = QueuesFor(config, *f.domain, f.ltl.get(), f.llm.get());
-    AmraStar search(*f.domain, opt);
-    std::vector<SearchSolution> stream;
-    auto result = search.Run(f.Start(start), [&](const SearchSolution& s) { stream.push_back(s); });
+    search::AmraStar amra(*f.domain, opt);
+    std::vector<search::SearchSolution> stream;
+    auto result = amra.Run(f.Start(start), [&](const search::SearchSolution& s) { stream.push_back(s); });
     ASSERT_TRUE(result.ok()) << result.status();
-    EXPECT_EQ(result->status, SearchStatus::kOptimal);
+    EXPECT_EQ(result->status, search::SearchStatus::kOptimal);
     ASSERT_FALSE(stream.empty());
     EXPECT_NEAR(stream.back().cost, oracle.cost, 1e-9 * oracle.cost);
     EXPECT_EQ(stream.back().bound, 1.0);
@@ -216,13 +216,13 @@ TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
   Fixture f(MissionScene(/*wall_off_b=*/true));
   const uint32_t start = f.scene.Node(20, 3);
   EXPECT_FALSE(SolveWithDijkstra(f.graph, f.automaton, start).feasible);
-  SearchOptions opt;
+  search::SearchOptions opt;
   opt.anchor_heuristic = f.ltl.get();
   opt.queues = QueuesFor(PlannerConfig::kAll, *f.domain, f.ltl.get(), f.llm.get());
-  AmraStar search(*f.domain, opt);
-  auto result = search.Run(f.Start(start), nullptr);
+  search::AmraStar amra(*f.domain, opt);
+  auto result = amra.Run(f.Start(start), nullptr);
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result->status, SearchStatus::kInfeasible);
+  EXPECT_EQ(result->status, search::SearchStatus::kInfeasible);
   EXPECT_FALSE(result->has_solution);
 }
 
@@ -231,18 +231,18 @@ TEST(AmraStarSyntheticTest, WalledOffGoalIsInfeasible) {
 TEST(AmraStarSyntheticTest, CancellationFromTheCallbackStopsWithTheBestSolution) {
   Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
-  const Interrupt stop(&cancel, 0);
-  AmraStar search(*f.domain, f.SlowlyDecayingSearch());
+  const common::Interrupt stop(&cancel, 0);
+  search::AmraStar amra(*f.domain, f.SlowlyDecayingSearch());
   int calls = 0;
-  auto result = search.Run(
+  auto result = amra.Run(
       f.Start(f.scene.Node(20, 3)),
-      [&](const SearchSolution&) {
+      [&](const search::SearchSolution&) {
         ++calls;
         cancel = true;
       },
       &stop);
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result->status, SearchStatus::kCancelled);
+  EXPECT_EQ(result->status, search::SearchStatus::kCancelled);
   EXPECT_TRUE(result->has_solution);
   EXPECT_EQ(calls, 1);
 }
@@ -253,19 +253,19 @@ TEST(AmraStarSyntheticTest, ADeadlineStopsTheSearchByItselfEvenWhenTheCancelFlag
   Fixture f(MissionScene(), LabelDistance::kEuclidean, /*product_fields=*/false);
   std::atomic<bool> cancel{false};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  const Interrupt stop(&cancel, 0, deadline);
-  AmraStar search(*f.domain, f.SlowlyDecayingSearch());
+  const common::Interrupt stop(&cancel, 0, deadline);
+  search::AmraStar amra(*f.domain, f.SlowlyDecayingSearch());
   std::vector<double> streamed;
-  auto result = search.Run(
+  auto result = amra.Run(
       f.Start(f.scene.Node(20, 3)),
-      [&](const SearchSolution& s) {
+      [&](const search::SearchSolution& s) {
         streamed.push_back(s.cost);
         std::this_thread::sleep_until(deadline + std::chrono::milliseconds(1));
         cancel = true;
       },
       &stop);
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result->status, SearchStatus::kTimeLimit);
+  EXPECT_EQ(result->status, search::SearchStatus::kTimeLimit);
   ASSERT_TRUE(result->has_solution);
   ASSERT_EQ(streamed.size(), 1u);
   EXPECT_EQ(result->best.cost, streamed.front());
@@ -274,23 +274,23 @@ TEST(AmraStarSyntheticTest, ADeadlineStopsTheSearchByItselfEvenWhenTheCancelFlag
 
 TEST(AmraStarSyntheticTest, TheTablesGoToTheCallerWholeAndAreFreedWhenItSays) {
   Fixture f(MissionScene());
-  SearchOptions opt;
+  search::SearchOptions opt;
   opt.anchor_heuristic = f.ltl.get();
   opt.queues = QueuesFor(PlannerConfig::kAll, *f.domain, f.ltl.get(), f.llm.get());
-  AmraStar search(*f.domain, opt);
-  auto result = search.Run(f.Start(f.scene.Node(20, 3)), nullptr);
+  search::AmraStar amra(*f.domain, opt);
+  auto result = amra.Run(f.Start(f.scene.Node(20, 3)), nullptr);
   ASSERT_TRUE(result.ok());
-  ASSERT_EQ(result->status, SearchStatus::kOptimal);
+  ASSERT_EQ(result->status, search::SearchStatus::kOptimal);
   ASSERT_GT(result->stats.states_stored, 0u);
 
-  SearchTables tables = search.TakeTables();
+  search::SearchTables tables = amra.TakeTables();
   EXPECT_EQ(tables.slots.size(), result->stats.states_stored);
   EXPECT_TRUE(tables.slot_of.ok());
   EXPECT_EQ(tables.MemoryBytes(), result->stats.memory_bytes);
   // Every stored state is found through the state table the caller now holds; the search keeps nothing.
   for (uint32_t i = 0; i < tables.slots.size(); ++i) EXPECT_EQ(tables.slot_of[tables.slots[i].state], i + 1);
   uint64_t left = 0;
-  search.ForEachStored([&](StateId, double) { ++left; });
+  amra.ForEachStored([&](search::StateId, double) { ++left; });
   EXPECT_EQ(left, 0u);
 
   tables.Release();
@@ -300,24 +300,24 @@ TEST(AmraStarSyntheticTest, TheTablesGoToTheCallerWholeAndAreFreedWhenItSays) {
 
 TEST(AmraStarSyntheticTest, ExpansionLimitEndsWithTimeLimitStatus) {
   Fixture f(MissionScene());
-  SearchOptions opt;
+  search::SearchOptions opt;
   opt.anchor_heuristic = f.ltl.get();
   opt.w1 = 1.0;
   opt.max_expansions = 50;
-  AmraStar search(*f.domain, opt);
-  auto result = search.Run(f.Start(f.scene.Node(20, 3)), nullptr);
+  search::AmraStar amra(*f.domain, opt);
+  auto result = amra.Run(f.Start(f.scene.Node(20, 3)), nullptr);
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result->status, SearchStatus::kTimeLimit);
+  EXPECT_EQ(result->status, search::SearchStatus::kTimeLimit);
   EXPECT_LE(result->stats.expansions, 50u + 16u);
 }
 
 TEST(AmraStarSyntheticTest, InvalidOptionsAreRejectedNamingTheField) {
   Fixture f(MissionScene());
-  SearchOptions opt;
+  search::SearchOptions opt;
   opt.anchor_heuristic = f.ltl.get();
   opt.w1 = 0.5;
-  AmraStar search(*f.domain, opt);
-  auto result = search.Run(0, nullptr);
+  search::AmraStar amra(*f.domain, opt);
+  auto result = amra.Run(0, nullptr);
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.status().message().find("w1"), std::string::npos);
 }

@@ -63,7 +63,7 @@ std::string InfeasibleReason(const scene::SceneGraph& graph, const std::string& 
   EXPECT_TRUE(planner.ok()) << planner.status();
   absl::StatusOr<PlanOutcome> outcome = (*planner)->Plan(0, {}, nullptr);
   EXPECT_TRUE(outcome.ok()) << outcome.status();
-  EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
+  EXPECT_EQ(outcome->status, search::SearchStatus::kInfeasible);
   return outcome->reason;
 }
 

@@ -71,7 +71,7 @@ PlanOutcome PlanOptimally(const Problem& p, std::optional<uint32_t> state, scene
   options.walk_cost_to_go = walk;
   auto outcome = state ? p.planner->PlanFrom(from, *state, options, nullptr) : p.planner->Plan(from, options, nullptr);
   EXPECT_TRUE(outcome.ok()) << outcome.status();
-  EXPECT_EQ(outcome->status, SearchStatus::kOptimal);
+  EXPECT_EQ(outcome->status, search::SearchStatus::kOptimal);
   return *outcome;
 }
 

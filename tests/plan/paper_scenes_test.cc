@@ -172,7 +172,7 @@ TEST_F(PaperInfeasibleTest, StartLabelThatViolatesTheMissionIsReported) {
   ASSERT_TRUE(start.ok()) << start.status();
   auto outcome = (*planner)->Plan(*start, {}, nullptr);
   ASSERT_TRUE(outcome.ok());
-  EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
+  EXPECT_EQ(outcome->status, search::SearchStatus::kInfeasible);
   EXPECT_NE(outcome->reason.find("start's own label already violates the mission"), std::string::npos)
       << outcome->reason;
 }
@@ -189,7 +189,7 @@ TEST_F(PaperInfeasibleTest, UnreachableAcceptanceSaysHowFarTheSearchGot) {
   ASSERT_TRUE(start.ok()) << start.status();
   auto outcome = (*planner)->Plan(*start, {}, nullptr);
   ASSERT_TRUE(outcome.ok());
-  EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
+  EXPECT_EQ(outcome->status, search::SearchStatus::kInfeasible);
   EXPECT_NE(outcome->reason.find("the mission still needs"), std::string::npos) << outcome->reason;
   EXPECT_NE(outcome->reason.find("forbids"), std::string::npos) << outcome->reason;
 }

@@ -61,7 +61,7 @@ inline std::vector<ConfigRun> RunAllConfigs(MissionPlanner& planner, scene::Node
 inline void ExpectOptimalStream(const MissionPlanner& planner, const ConfigRun& run, double optimum) {
   SCOPED_TRACE(std::string(PlannerConfigName(run.config)));
   ASSERT_TRUE(run.outcome.ok()) << run.outcome.status();
-  ASSERT_EQ(run.outcome->status, SearchStatus::kOptimal);
+  ASSERT_EQ(run.outcome->status, search::SearchStatus::kOptimal);
   const std::vector<PlanUpdate>& stream = run.stream;
   ASSERT_FALSE(stream.empty());
   EXPECT_NEAR(stream.back().cost, optimum, 1e-9 * optimum);
@@ -80,7 +80,7 @@ inline void ExpectOptimalStream(const MissionPlanner& planner, const ConfigRun& 
 inline void ExpectInfeasible(const ConfigRun& run) {
   SCOPED_TRACE(std::string(PlannerConfigName(run.config)));
   ASSERT_TRUE(run.outcome.ok()) << run.outcome.status();
-  EXPECT_EQ(run.outcome->status, SearchStatus::kInfeasible);
+  EXPECT_EQ(run.outcome->status, search::SearchStatus::kInfeasible);
   EXPECT_FALSE(run.outcome->reason.empty());
   EXPECT_TRUE(run.stream.empty());
 }
@@ -92,10 +92,10 @@ inline void ExpectPlanEndsAtTheOracle(MissionPlanner& planner, scene::NodeIndex 
   auto outcome = planner.Plan(start, options, nullptr);
   ASSERT_TRUE(outcome.ok()) << outcome.status();
   if (!oracle.feasible) {
-    EXPECT_EQ(outcome->status, SearchStatus::kInfeasible);
+    EXPECT_EQ(outcome->status, search::SearchStatus::kInfeasible);
     return;
   }
-  ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
+  ASSERT_EQ(outcome->status, search::SearchStatus::kOptimal);
   EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
 }
 

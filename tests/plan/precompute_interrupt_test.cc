@@ -54,7 +54,7 @@ const Problem& GetProblem() {
 }
 
 absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerOptions& options,
-                                                           const Interrupt* stop = nullptr) {
+                                                           const common::Interrupt* stop = nullptr) {
   const Problem& p = GetProblem();
   return MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options, stop);
 }
@@ -62,7 +62,7 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateWith(const MissionPlannerO
 // Create() stopped by `stop`, whose flag `cancel` is raised 5 ms in, while the fields are being built.
 absl::StatusOr<std::unique_ptr<MissionPlanner>> CreateCancelledMidway(const MissionPlannerOptions& o,
                                                                       std::atomic<bool>& cancel,
-                                                                      const Interrupt& stop) {
+                                                                      const common::Interrupt& stop) {
   std::thread canceller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     cancel.store(true);
@@ -76,7 +76,7 @@ scene::NodeIndex Start() { return static_cast<scene::NodeIndex>(GetProblem().sce
 
 TEST(PrecomputeInterrupt, CancelledBeforeCreate) {
   std::atomic<bool> cancel{true};
-  const Interrupt stop(&cancel, 0);
+  const common::Interrupt stop(&cancel, 0);
   auto planner = CreateWith(MissionPlannerOptions{}, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
   EXPECT_NE(planner.status().message().find("cancelled after 0 of"), std::string::npos) << planner.status();
@@ -91,14 +91,14 @@ TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) 
     MissionPlannerOptions o;
     o.field_threads = threads;
     o.ltl.threads = threads;
-    const Interrupt stop(&cancel, 0);
+    const common::Interrupt stop(&cancel, 0);
     auto planner = CreateCancelledMidway(o, cancel, stop);
     ASSERT_EQ(planner.status().code(), absl::StatusCode::kCancelled) << planner.status();
     EXPECT_NE(planner.status().message().find("mission precomputation cancelled after "), std::string::npos)
         << planner.status();
 
     cancel.store(false);
-    const Interrupt again_stop(&cancel, 0);  // the same flag, lowered: a new stop condition that has not fired
+    const common::Interrupt again_stop(&cancel, 0);  // the same flag, lowered: a new stop condition that has not fired
     auto again = CreateWith(o, &again_stop);
     ASSERT_TRUE(again.ok()) << again.status();
     PlanOptions po;
@@ -106,7 +106,7 @@ TEST(PrecomputeInterrupt, CancelledWhileFieldsAreBuiltThenALaterCreateSucceeds) 
     ASSERT_TRUE(outcome.ok()) << outcome.status();
     const OracleResult oracle = (*again)->SolveWithOracle(Start());
     ASSERT_TRUE(oracle.feasible);
-    EXPECT_EQ(outcome->status, SearchStatus::kOptimal);
+    EXPECT_EQ(outcome->status, search::SearchStatus::kOptimal);
     EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
   }
 }
@@ -115,7 +115,7 @@ TEST(PrecomputeInterrupt, CancelledCreateHandsItsHalfBuiltPlannerToTheCallerWhen
   for (int threads : {1, 2}) {
     SCOPED_TRACE(absl::StrCat(threads, " field threads"));
     std::atomic<bool> cancel{false};  // with `stop`, outlives `unfinished`: its field threads may still poll it
-    const Interrupt stop(&cancel, 0);
+    const common::Interrupt stop(&cancel, 0);
     std::unique_ptr<MissionPlanner> unfinished;
     MissionPlannerOptions o;
     o.field_threads = threads;
@@ -136,7 +136,7 @@ TEST(PrecomputeInterrupt, CancelledCreateHandsItsHalfBuiltPlannerToTheCallerWhen
 }
 
 TEST(PrecomputeInterrupt, TinyTimeLimitIsDeadlineExceeded) {
-  const Interrupt stop(nullptr, 1e-6);
+  const common::Interrupt stop(nullptr, 1e-6);
   auto planner = CreateWith(MissionPlannerOptions{}, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
   EXPECT_NE(planner.status().message().find("time limit after"), std::string::npos) << planner.status();
@@ -146,7 +146,7 @@ TEST(PrecomputeInterrupt, TimeLimitDuringHltlFields) {
   // Fields are lazy here, so the deadline falls in h_LTL's proposition fields or its per-state fields.
   MissionPlannerOptions o;
   o.precompute_fields = false;
-  const Interrupt stop(nullptr, 0.003);
+  const common::Interrupt stop(nullptr, 0.003);
   auto planner = CreateWith(o, &stop);
   ASSERT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded) << planner.status();
 }
@@ -159,10 +159,10 @@ TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
   const size_t before = (*planner)->preprocess_stats().fields_computed;
 
   std::atomic<bool> cancel{true};
-  const Interrupt stop(&cancel, 0);
+  const common::Interrupt stop(&cancel, 0);
   auto cancelled = (*planner)->Plan(Start(), PlanOptions{}, nullptr, &stop);
   ASSERT_TRUE(cancelled.ok()) << cancelled.status();
-  EXPECT_EQ(cancelled->status, SearchStatus::kCancelled);
+  EXPECT_EQ(cancelled->status, search::SearchStatus::kCancelled);
   // No jump field was finished (or kept half-done) under the raised flag.
   EXPECT_EQ((*planner)->preprocess_stats().fields_computed, before);
 
@@ -173,20 +173,20 @@ TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
   EXPECT_GT((*planner)->preprocess_stats().fields_computed, before);
   const OracleResult oracle = (*planner)->SolveWithOracle(Start());
   ASSERT_TRUE(oracle.feasible);
-  EXPECT_EQ(outcome->status, SearchStatus::kOptimal);
+  EXPECT_EQ(outcome->status, search::SearchStatus::kOptimal);
   EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost);
 }
 
 TEST(PlanTables, PlanLeavesTheSearchTablesToTheCallerWhenAsked) {
   auto planner = CreateWith(MissionPlannerOptions{});
   ASSERT_TRUE(planner.ok()) << planner.status();
-  SearchTables tables;
+  search::SearchTables tables;
   PlanOptions po;
   po.keep_tables = &tables;
   po.walk_cost_to_go = false;  // a search (a walk keeps no tables)
   auto outcome = (*planner)->Plan(Start(), po, nullptr);
   ASSERT_TRUE(outcome.ok()) << outcome.status();
-  ASSERT_EQ(outcome->status, SearchStatus::kOptimal);
+  ASSERT_EQ(outcome->status, search::SearchStatus::kOptimal);
   // What the search stored is still there after Plan() returned, as much as the search reported.
   EXPECT_EQ(tables.slots.size(), outcome->stats.states_stored);
   EXPECT_EQ(tables.MemoryBytes(), outcome->stats.memory_bytes);

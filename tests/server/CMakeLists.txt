@@ -10,7 +10,7 @@ add_dependencies(server_process_test sgplan-server sgplan)
 add_library(sgplan_service_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/service_client.cc)
 target_include_directories(sgplan_service_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_service_test_support PUBLIC sgplan::proto sgplan::scene gRPC::grpc++)
-foreach(topic scene plan progress limits spark_dsg)
+foreach(topic scene plan progress scene_update limits spark_dsg)
   sgplan_add_test(service_${topic}_test integration SOURCES service_${topic}_test.cc
     LIBS sgplan_service_test_support sgplan_paper_mission_support sgplan::core GTest::gmock)
   add_dependencies(service_${topic}_test sgplan-server)

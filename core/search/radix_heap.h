@@ -2,8 +2,8 @@
 // (monotone for non-negative doubles), items sit in 65 buckets by the highest bit in which they differ from the
 // last popped key, and a pop redistributes at most one bucket. Every key pushed must be >= the last popped key,
 // which Dijkstra with non-negative edge costs guarantees. Lazy deletion: callers skip stale entries.
-#ifndef SGPLAN_CORE_PLAN_RADIX_HEAP_H_
-#define SGPLAN_CORE_PLAN_RADIX_HEAP_H_
+#ifndef SGPLAN_CORE_SEARCH_RADIX_HEAP_H_
+#define SGPLAN_CORE_SEARCH_RADIX_HEAP_H_
 
 #include <bit>
 #include <cstdint>
@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 class RadixHeap {
  public:
@@ -77,6 +77,6 @@ class RadixHeap {
   size_t size_ = 0;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_RADIX_HEAP_H_
+#endif  // SGPLAN_CORE_SEARCH_RADIX_HEAP_H_

@@ -3,8 +3,8 @@
 // with its own heuristic, a w1/w2 schedule decaying to 1 and reuse of all search effort across iterations
 // (g-values kept; OPEN and INCONS re-keyed). State data is flat and index-addressed: a lazily touched table
 // state id -> slot, per-slot records and intrusive heaps (SearchTables); no per-state allocation.
-#ifndef SGPLAN_CORE_PLAN_AMRA_STAR_H_
-#define SGPLAN_CORE_PLAN_AMRA_STAR_H_
+#ifndef SGPLAN_CORE_SEARCH_AMRA_STAR_H_
+#define SGPLAN_CORE_SEARCH_AMRA_STAR_H_
 
 #include <chrono>
 #include <cstdint>
@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/plan/interrupt.h"
-#include "core/plan/search_domain.h"
-#include "core/plan/search_options.h"
-#include "core/plan/search_outcome.h"
-#include "core/plan/search_tables.h"
+#include "core/common/interrupt.h"
+#include "core/search/search_domain.h"
+#include "core/search/search_options.h"
+#include "core/search/search_outcome.h"
+#include "core/search/search_tables.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 class AmraStar {
  public:
@@ -31,7 +31,8 @@ class AmraStar {
   // the proof of optimality. `stop` (may be null; polled at least every millisecond of search work) ends it with
   // TIME_LIMIT at its deadline, CANCELLED at its cancellation, the best path so far kept. InvalidArgument for bad
   // options or a start id outside the domain.
-  absl::StatusOr<SearchResult> Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop = nullptr);
+  absl::StatusOr<SearchResult> Run(StateId start, const SolutionCallback& on_solution,
+                                   const common::Interrupt* stop = nullptr);
 
   // After Run(): every state given a g-value, with it (for diagnostics such as "how far did it get").
   template <typename Fn>
@@ -62,7 +63,7 @@ class AmraStar {
   // Run()'s phases: the checks of its inputs, the reset of the search's state, the iterations into *result, and
   // the bound a found solution proves.
   absl::Status CheckRun(StateId start);
-  absl::Status ResetForRun(const Interrupt* stop);
+  absl::Status ResetForRun(const common::Interrupt* stop);
   void RunIterations(const SolutionCallback& on_solution, SearchResult* result);
   double FoundBound();
 
@@ -80,7 +81,7 @@ class AmraStar {
   uint32_t iteration_ = 0;
   size_t next_queue_ = 1;
   uint32_t poll_counter_ = 0;
-  const Interrupt* stop_ = nullptr;  // Run()'s
+  const common::Interrupt* stop_ = nullptr;  // Run()'s
   bool stop_cancel_ = false;
   bool anchor_only_ = false;  // the last iteration (w1 = w2 = 1): anchor expansions only
   std::vector<uint64_t> queue_expansions_;
@@ -88,6 +89,6 @@ class AmraStar {
   std::chrono::steady_clock::time_point start_time_;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_AMRA_STAR_H_
+#endif  // SGPLAN_CORE_SEARCH_AMRA_STAR_H_

@@ -1,4 +1,4 @@
-#include "core/plan/amra_star.h"
+#include "core/search/amra_star.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -257,7 +257,7 @@ absl::Status AmraStar::CheckRun(StateId start) {
 }
 
 // A fresh search: the state table, the queues with their distinct heuristics, the first weights.
-absl::Status AmraStar::ResetForRun(const Interrupt* stop) {
+absl::Status AmraStar::ResetForRun(const common::Interrupt* stop) {
   start_time_ = std::chrono::steady_clock::now();
   stop_ = stop;
   stop_cancel_ = false;
@@ -286,7 +286,8 @@ absl::Status AmraStar::ResetForRun(const Interrupt* stop) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution, const Interrupt* stop) {
+absl::StatusOr<SearchResult> AmraStar::Run(StateId start, const SolutionCallback& on_solution,
+                                           const common::Interrupt* stop) {
   SGPLAN_RETURN_IF_ERROR(CheckRun(start));
   SGPLAN_RETURN_IF_ERROR(ResetForRun(stop));
 
@@ -363,4 +364,4 @@ double AmraStar::FoundBound() {
   return std::max(1.0, bound);
 }
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search

@@ -1,15 +1,15 @@
 // ZeroedTable<T>: a fixed-size array of zero bytes mapped straight from the kernel (anonymous mmap), so only the
 // pages a search touches cost time and memory, and every allocation starts zeroed without a memset (calloc may
 // hand back reused heap memory and then has to clear all of it). For state-indexed tables over V x Q.
-#ifndef SGPLAN_CORE_PLAN_ZEROED_TABLE_H_
-#define SGPLAN_CORE_PLAN_ZEROED_TABLE_H_
+#ifndef SGPLAN_CORE_SEARCH_ZEROED_TABLE_H_
+#define SGPLAN_CORE_SEARCH_ZEROED_TABLE_H_
 
 #include <sys/mman.h>
 
 #include <cstddef>
 #include <utility>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 template <typename T>
 class ZeroedTable {
@@ -52,6 +52,6 @@ class ZeroedTable {
   size_t bytes_ = 0;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_ZEROED_TABLE_H_
+#endif  // SGPLAN_CORE_SEARCH_ZEROED_TABLE_H_

@@ -1,10 +1,10 @@
-#include "core/plan/search_options.h"
+#include "core/search/search_options.h"
 
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 absl::Status SearchOptions::Validate(int num_levels) const {
   if (!(w1 >= 1.0) || !std::isfinite(w1)) return absl::InvalidArgumentError(absl::StrCat("w1 must be >= 1, got ", w1));
@@ -29,4 +29,4 @@ absl::Status SearchOptions::Validate(int num_levels) const {
   return absl::OkStatus();
 }
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search

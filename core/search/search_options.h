@@ -1,7 +1,7 @@
 // Typed, validated-once options of the anytime search (AMRA*): the weight schedule, the queues (one anchor plus
 // any number of inadmissible queues, each at a resolution level with a heuristic) and an expansion cap.
-#ifndef SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
-#define SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
+#ifndef SGPLAN_CORE_SEARCH_SEARCH_OPTIONS_H_
+#define SGPLAN_CORE_SEARCH_SEARCH_OPTIONS_H_
 
 #include <cstdint>
 #include <string>
@@ -9,7 +9,7 @@
 
 #include "absl/status/status.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 class Heuristic;
 
@@ -42,6 +42,6 @@ struct SearchOptions {
   absl::Status Validate(int num_levels) const;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_SEARCH_OPTIONS_H_
+#endif  // SGPLAN_CORE_SEARCH_SEARCH_OPTIONS_H_

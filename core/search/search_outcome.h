@@ -1,8 +1,8 @@
 // What the anytime search reports: each improved solution as it is found (cost, proven suboptimality bound,
 // iteration, elapsed time, expansions per queue) and, at the end, how it ended — a status value separate from
 // errors, which are absl::Status.
-#ifndef SGPLAN_CORE_PLAN_SEARCH_OUTCOME_H_
-#define SGPLAN_CORE_PLAN_SEARCH_OUTCOME_H_
+#ifndef SGPLAN_CORE_SEARCH_SEARCH_OUTCOME_H_
+#define SGPLAN_CORE_SEARCH_SEARCH_OUTCOME_H_
 
 #include <cstdint>
 #include <functional>
@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "absl/strings/string_view.h"
-#include "core/plan/search_domain.h"
+#include "core/search/search_domain.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 enum class SearchStatus {
   kOptimal,     // the last solution is proven optimal (bound 1; within 1e-9 + 2e-10 of its cost, see amra_star.cc)
@@ -61,6 +61,6 @@ struct SearchResult {
   SearchStats stats;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_SEARCH_OUTCOME_H_
+#endif  // SGPLAN_CORE_SEARCH_SEARCH_OUTCOME_H_

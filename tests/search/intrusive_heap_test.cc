@@ -1,12 +1,12 @@
 // The intrusive heap agrees with a sorted reference under random pushes, key changes, removals and rekeys.
-#include "core/plan/intrusive_heap.h"
+#include "core/search/intrusive_heap.h"
 
 #include <map>
 #include <random>
 
 #include <gtest/gtest.h>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 namespace {
 
 TEST(IntrusiveHeapTest, MatchesReferenceUnderRandomOperations) {
@@ -50,4 +50,4 @@ TEST(IntrusiveHeapTest, MatchesReferenceUnderRandomOperations) {
 }
 
 }  // namespace
-}  // namespace sgplan::plan
+}  // namespace sgplan::search

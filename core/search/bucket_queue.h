@@ -4,15 +4,15 @@
 // insertion order, which follows the wavefront and keeps memory access local. Buckets live in a ring of
 // ceil(c_max / w) + 2 slots: every live key lies within c_max of the current bucket. Ids only (4 bytes an
 // entry); the caller keeps the distances and drops entries of nodes already settled.
-#ifndef SGPLAN_CORE_PLAN_BUCKET_QUEUE_H_
-#define SGPLAN_CORE_PLAN_BUCKET_QUEUE_H_
+#ifndef SGPLAN_CORE_SEARCH_BUCKET_QUEUE_H_
+#define SGPLAN_CORE_SEARCH_BUCKET_QUEUE_H_
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 class BucketQueue {
  public:
@@ -78,6 +78,6 @@ class BucketQueue {
   size_t size_ = 0;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_BUCKET_QUEUE_H_
+#endif  // SGPLAN_CORE_SEARCH_BUCKET_QUEUE_H_

@@ -4,20 +4,20 @@
 // search hands its tables to the caller when it ends (AmraStar::TakeTables, PlanOptions::keep_tables), so a
 // caller holding something for the search — a server's plan slot — can give that back first and free the
 // tables after.
-#ifndef SGPLAN_CORE_PLAN_SEARCH_TABLES_H_
-#define SGPLAN_CORE_PLAN_SEARCH_TABLES_H_
+#ifndef SGPLAN_CORE_SEARCH_SEARCH_TABLES_H_
+#define SGPLAN_CORE_SEARCH_SEARCH_TABLES_H_
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "core/plan/huge_page_allocator.h"
-#include "core/plan/intrusive_heap.h"
-#include "core/plan/search_domain.h"
-#include "core/plan/zeroed_table.h"
+#include "core/common/huge_page_allocator.h"
+#include "core/search/intrusive_heap.h"
+#include "core/search/search_domain.h"
+#include "core/search/zeroed_table.h"
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 // One stored state of the search.
 struct SearchSlot {
@@ -32,8 +32,8 @@ struct SearchSlot {
 struct SearchTables {
   ZeroedTable<uint32_t> slot_of;  // state -> slot + 1; 0 = none (pages on demand)
   uint64_t num_states = 0;        // entries of slot_of
-  HugeVector<SearchSlot> slots;
-  HugeVector<double> h_cache;  // [slot * heuristics + k], NaN until computed
+  common::HugeVector<SearchSlot> slots;
+  common::HugeVector<double> h_cache;  // [slot * heuristics + k], NaN until computed
   std::vector<IntrusiveHeap> open;
   std::vector<uint32_t> incons;
 
@@ -51,6 +51,6 @@ inline size_t SearchTables::MemoryBytes() const {
   return bytes;
 }
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_SEARCH_TABLES_H_
+#endif  // SGPLAN_CORE_SEARCH_SEARCH_TABLES_H_

@@ -1,8 +1,8 @@
 // Binary min-heap over dense integer ids whose positions live in a caller-visible flat array, so a search can
 // decrease a key, test membership or remove an element in O(log n) without any per-element allocation. Equal
 // keys are ordered by a second value (`tie`, smaller first; 0 when not given).
-#ifndef SGPLAN_CORE_PLAN_INTRUSIVE_HEAP_H_
-#define SGPLAN_CORE_PLAN_INTRUSIVE_HEAP_H_
+#ifndef SGPLAN_CORE_SEARCH_INTRUSIVE_HEAP_H_
+#define SGPLAN_CORE_SEARCH_INTRUSIVE_HEAP_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 class IntrusiveHeap {
  public:
@@ -145,6 +145,6 @@ class IntrusiveHeap {
   std::vector<uint32_t> pos_;  // id -> index in entries_, kAbsent when not queued
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_INTRUSIVE_HEAP_H_
+#endif  // SGPLAN_CORE_SEARCH_INTRUSIVE_HEAP_H_

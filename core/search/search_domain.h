@@ -1,13 +1,13 @@
 // The abstract planning domain and heuristic interfaces the anytime search runs on. The search never sees scene
 // or automaton types: states are dense integer ids, successors come per resolution level, and heuristics are
 // functions of a state id. Level 0 is the finest (occupancy) level, whose actions are the anchor's actions.
-#ifndef SGPLAN_CORE_PLAN_SEARCH_DOMAIN_H_
-#define SGPLAN_CORE_PLAN_SEARCH_DOMAIN_H_
+#ifndef SGPLAN_CORE_SEARCH_SEARCH_DOMAIN_H_
+#define SGPLAN_CORE_SEARCH_SEARCH_DOMAIN_H_
 
 #include <cstdint>
 #include <vector>
 
-namespace sgplan::plan {
+namespace sgplan::search {
 
 using StateId = uint32_t;
 inline constexpr StateId kNoState = UINT32_MAX;
@@ -42,6 +42,6 @@ class Heuristic {
   virtual double Value(StateId state) = 0;
 };
 
-}  // namespace sgplan::plan
+}  // namespace sgplan::search
 
-#endif  // SGPLAN_CORE_PLAN_SEARCH_DOMAIN_H_
+#endif  // SGPLAN_CORE_SEARCH_SEARCH_DOMAIN_H_

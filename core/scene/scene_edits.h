@@ -1,0 +1,76 @@
+// Changes to a loaded scene graph, as a robot's world changes while it plans (UpdateScene): blocked nodes, closed
+// passages between rooms, traversal-cost factors over regions. SceneEdits is the sum of every change so far,
+// relative to the graph as loaded; a scene version is that graph with its edits applied (ApplySceneEdits), so
+// unblocking a node or opening a passage gives back exactly the edges it had. Nodes and entities are untouched:
+// indices, ids, labels and missions' propositions mean the same in every version.
+#ifndef SGPLAN_CORE_SCENE_SCENE_EDITS_H_
+#define SGPLAN_CORE_SCENE_SCENE_EDITS_H_
+
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include "absl/container/btree_set.h"
+#include "absl/status/statusor.h"
+#include "core/scene/scene_graph.h"
+
+namespace sgplan::scene {
+
+// A region of one floor in metres, in the floor's (x, y): a disk, or an axis-aligned box.
+struct FloorRegion {
+  EntityIndex floor = kNoEntity;
+  bool is_disk = true;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // disk
+  double radius = 0;
+  Eigen::Vector2d min = Eigen::Vector2d::Zero();  // box
+  Eigen::Vector2d max = Eigen::Vector2d::Zero();
+};
+
+// The nodes of the region's floor inside it, ascending.
+std::vector<NodeIndex> NodesInRegion(const SceneGraph& graph, const FloorRegion& region);
+
+// What the edits did to the loaded graph, for the caller's report.
+struct EditTotals {
+  uint64_t nodes_blocked = 0;
+  uint64_t edges_removed = 0;  // directed edges
+  uint64_t edges_scaled = 0;   // directed edges that cost more than as loaded
+};
+
+class SceneEdits {
+ public:
+  explicit SceneEdits(size_t num_nodes) : blocked_(num_nodes, false) {}
+
+  void Block(std::span<const NodeIndex> nodes, bool blocked);
+  // The passage between two rooms (entity indices): closed removes every edge between their nodes.
+  void SetPassageClosed(EntityIndex room_a, EntityIndex room_b, bool closed);
+  // Sets the nodes' cost factor (>= 1, checked by the caller): an edge costs its loaded cost times the larger
+  // factor of its two ends.
+  void SetCostFactor(std::span<const NodeIndex> nodes, double factor);
+
+  bool blocked(NodeIndex n) const { return blocked_[n]; }
+  double cost_factor(NodeIndex n) const { return cost_factor_.empty() ? 1.0 : cost_factor_[n]; }
+  bool PassageClosed(EntityIndex a, EntityIndex b) const { return closed_.contains(Ordered(a, b)); }
+  bool HasClosedPassages() const { return !closed_.empty(); }
+
+ private:
+  static std::pair<EntityIndex, EntityIndex> Ordered(EntityIndex a, EntityIndex b) {
+    return a < b ? std::pair{a, b} : std::pair{b, a};
+  }
+  std::vector<bool> blocked_;
+  std::vector<double> cost_factor_;  // empty until a factor is set: all 1
+  absl::btree_set<std::pair<EntityIndex, EntityIndex>> closed_;
+};
+
+// Whether the loaded graph has an edge between the two rooms' nodes (either way).
+bool RoomsShareAnEdge(const SceneGraph& graph, EntityIndex room_a, EntityIndex room_b);
+
+// `loaded` with `edits` applied: an edge is kept unless an end is blocked or it crosses a closed passage, and
+// costs its loaded cost times the larger factor of its ends; rooms joined only by closed passages are no longer
+// listed as connected. `totals` (may be null) gets what changed.
+SceneGraph ApplySceneEdits(const SceneGraph& loaded, const SceneEdits& edits, EditTotals* totals = nullptr);
+
+}  // namespace sgplan::scene
+
+#endif  // SGPLAN_CORE_SCENE_SCENE_EDITS_H_

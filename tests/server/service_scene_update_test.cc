@@ -1,0 +1,276 @@
+// Integration: UpdateScene on a real sgplan-server over the demo building, as a robot's world changes under it. A
+// closed door on the optimal path is never crossed by the next plan, which runs on the new version and validates
+// there; reopening it gives back the first optimum; a bad update is INVALID_ARGUMENT naming its field and changes
+// nothing; GetScene lists the versions; a plan running while an update lands finishes on its own version; and 15
+// plans racing an updater that closes and opens a door each get the optimum of the version they report.
+#include <atomic>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "tests/support/server_process.h"
+#include "tests/support/service_client.h"
+
+namespace sgplan {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using ::sgplan::testing::ContextWithTimeout;
+using ::sgplan::testing::NewPlannerStub;
+using ::sgplan::testing::PlanRun;
+using ::sgplan::testing::RunPlan;
+using ::sgplan::testing::ServerProcess;
+using ::testing::HasSubstr;
+
+const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
+constexpr const char* kMission = "F (reach(object_14) & F enter(room_3))";
+constexpr uint64_t kStart = 9000;
+
+class ServiceSceneUpdateTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess(kServer, {});
+    ASSERT_TRUE(server_->Start()) << server_->output();
+  }
+  static void TearDownTestSuite() { delete server_; }
+  void SetUp() override {
+    ASSERT_NE(server_, nullptr);
+    stub_ = NewPlannerStub(server_->address());
+    // A scene of its own per test: updates change it.
+    scene_id_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    scene_id_ = scene_id_.substr(0, 60);
+    ASSERT_TRUE(testing::LoadDemoScene(*stub_, scene_id_).ok());
+    ASSERT_TRUE(testing::CompileFormula(*stub_, scene_id_, "m", kMission).ok());
+  }
+
+  v1::PlanRequest Request() const {
+    v1::PlanRequest request;
+    request.set_scene_id(scene_id_);
+    request.set_mission_id("m");
+    request.set_start_node(kStart);
+    return request;
+  }
+  v1::PlanUpdate Optimum() {
+    const PlanRun run = RunPlan(*stub_, Request());
+    EXPECT_TRUE(run.status.ok()) << run.status.error_message();
+    if (run.updates.empty()) return {};
+    EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL) << run.updates.back().message();
+    return run.updates.back();
+  }
+  grpc::Status Update(const v1::UpdateSceneRequest& request, v1::SceneInfo* info = nullptr) {
+    v1::SceneInfo ignored;
+    return stub_->UpdateScene(ContextWithTimeout(std::chrono::seconds(30)).get(), request,
+                              info != nullptr ? info : &ignored);
+  }
+  v1::UpdateSceneRequest Passage(std::pair<uint64_t, uint64_t> rooms, bool close) const {
+    v1::UpdateSceneRequest request;
+    request.set_scene_id(scene_id_);
+    v1::Passage* passage =
+        close ? request.add_changes()->mutable_close_passage() : request.add_changes()->mutable_open_passage();
+    passage->set_room_a(rooms.first);
+    passage->set_room_b(rooms.second);
+    return request;
+  }
+  v1::SceneInfo Scene() {
+    v1::GetSceneRequest request;
+    request.set_scene_id(scene_id_);
+    v1::SceneInfo info;
+    EXPECT_TRUE(stub_->GetScene(ContextWithTimeout(std::chrono::seconds(30)).get(), request, &info).ok());
+    return info;
+  }
+  // The room ids of the first step of `plan` from one room into another.
+  static std::pair<uint64_t, uint64_t> FirstPassage(const v1::PlanUpdate& plan) {
+    for (int i = 1; i < plan.path_size(); ++i) {
+      const uint64_t a = plan.path(i - 1).room_id(), b = plan.path(i).room_id();
+      if (a != 0 && b != 0 && a != b) return {a, b};
+    }
+    return {0, 0};
+  }
+  static bool Crosses(const v1::PlanUpdate& plan, std::pair<uint64_t, uint64_t> rooms) {
+    for (int i = 1; i < plan.path_size(); ++i) {
+      const std::pair<uint64_t, uint64_t> step{plan.path(i - 1).room_id(), plan.path(i).room_id()};
+      if (step == rooms || step == std::pair{rooms.second, rooms.first}) return true;
+    }
+    return false;
+  }
+
+  static ServerProcess* server_;
+  std::unique_ptr<v1::ScenePlanner::Stub> stub_;
+  std::string scene_id_;
+};
+
+ServerProcess* ServiceSceneUpdateTest::server_ = nullptr;
+
+TEST_F(ServiceSceneUpdateTest, AClosedDoorOnThePathIsNeverCrossedAndReopeningItRestoresTheOptimum) {
+  const v1::PlanUpdate before = Optimum();
+  EXPECT_EQ(before.scene_version(), 0u);
+  const auto door = FirstPassage(before);
+  ASSERT_NE(door.first, 0u) << "the optimal path crosses no door";
+  const v1::SceneInfo loaded = Scene();
+  v1::SceneInfo closed;
+  ASSERT_TRUE(Update(Passage(door, true), &closed).ok());
+  EXPECT_EQ(closed.version(), 1u);
+  EXPECT_NE(closed.digest(), closed.loaded_digest());
+  const uint64_t removed = Scene().updates(0).edges_removed();
+  EXPECT_GT(removed, 0u);
+  EXPECT_EQ(closed.num_edges() + removed, loaded.num_edges());
+
+  const v1::PlanUpdate after = Optimum();
+  EXPECT_EQ(after.scene_version(), 1u);
+  EXPECT_FALSE(Crosses(after, door));
+  EXPECT_GT(after.cost(), before.cost());
+  v1::ValidatePathRequest validate;
+  validate.set_scene_id(scene_id_);
+  validate.set_mission_id("m");
+  for (const v1::Waypoint& w : before.path()) validate.add_nodes(w.node());
+  v1::ValidatePathResponse verdict;
+  ASSERT_TRUE(stub_->ValidatePath(ContextWithTimeout(std::chrono::seconds(30)).get(), validate, &verdict).ok());
+  EXPECT_FALSE(verdict.valid()) << "the old path goes through the closed door";
+
+  v1::SceneInfo reopened;
+  ASSERT_TRUE(Update(Passage(door, false), &reopened).ok());
+  EXPECT_EQ(reopened.version(), 2u);
+  EXPECT_EQ(reopened.digest(), reopened.loaded_digest());
+  EXPECT_DOUBLE_EQ(Optimum().cost(), before.cost());
+}
+
+TEST_F(ServiceSceneUpdateTest, ABadUpdateIsInvalidArgumentNamingTheFieldAndChangesNothing) {
+  const v1::PlanUpdate plan = Optimum();
+  const auto door = FirstPassage(plan);
+  ASSERT_NE(door.first, 0u);
+  const uint64_t floor = plan.path(0).floor_id();
+  const auto expect_refused = [&](const v1::UpdateSceneRequest& request, const std::string& field) {
+    const grpc::Status status = Update(request);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field << ": " << status.error_message();
+    EXPECT_THAT(status.error_message(), HasSubstr(field));
+  };
+  v1::UpdateSceneRequest request = Passage({door.first, 987654321}, true);
+  expect_refused(request, "changes[0].close_passage.room_b");
+  request = Passage({door.first, door.first}, true);
+  expect_refused(request, "changes[0].close_passage");
+  // A good first change and a bad second one: nothing applies.
+  request = Passage(door, true);
+  v1::CostScale* scale = request.add_changes()->mutable_scale_costs();
+  scale->set_factor(0.5);
+  scale->mutable_region()->set_floor_id(floor);
+  scale->mutable_region()->mutable_disk()->set_radius(2);
+  expect_refused(request, "changes[1].scale_costs.factor");
+  request = Passage(door, true);
+  v1::Region* region = request.add_changes()->mutable_block()->mutable_region();
+  region->set_floor_id(floor);
+  region->mutable_disk()->set_x(1e4);
+  region->mutable_disk()->set_radius(1);
+  expect_refused(request, "changes[1].block.region");
+  request = Passage(door, true);
+  request.add_changes()->mutable_unblock()->add_nodes(uint64_t{1} << 40);
+  expect_refused(request, "changes[1].unblock.nodes[0]");
+  request = Passage(door, true);
+  request.add_changes();
+  expect_refused(request, "changes[1] sets no change");
+  request.clear_changes();
+  expect_refused(request, "changes is empty");
+
+  const v1::SceneInfo info = Scene();
+  EXPECT_EQ(info.version(), 0u);
+  EXPECT_EQ(info.updates_size(), 0);
+  EXPECT_EQ(info.digest(), info.loaded_digest());
+}
+
+TEST_F(ServiceSceneUpdateTest, GetSceneListsTheVersionAndTheUpdatesAndAStaleExpectedVersionIsAborted) {
+  const auto door = FirstPassage(Optimum());
+  ASSERT_NE(door.first, 0u);
+  v1::UpdateSceneRequest close = Passage(door, true);
+  close.set_note("door closed");
+  close.set_expected_version(0);
+  ASSERT_TRUE(Update(close).ok());
+  v1::UpdateSceneRequest block;
+  block.set_scene_id(scene_id_);
+  block.add_changes()->mutable_block()->add_nodes(kStart + 7);
+  ASSERT_TRUE(Update(block).ok());
+  const grpc::Status stale = Update(close);  // still expects version 0
+  EXPECT_EQ(stale.error_code(), grpc::StatusCode::ABORTED) << stale.error_message();
+  EXPECT_THAT(stale.error_message(), HasSubstr("is at version 2"));
+
+  const v1::SceneInfo info = Scene();
+  EXPECT_EQ(info.version(), 2u);
+  ASSERT_EQ(info.updates_size(), 2);
+  EXPECT_EQ(info.updates(0).version(), 1u);
+  EXPECT_EQ(info.updates(0).note(), "door closed");
+  EXPECT_GT(info.updates(0).edges_removed(), 0u);
+  EXPECT_EQ(info.updates(1).nodes_blocked(), 1u);
+  EXPECT_EQ(info.updates(1).digest(), info.digest());
+  EXPECT_NE(info.updates(0).digest(), info.updates(1).digest());
+
+  v1::PlanRequest from_blocked = Request();
+  from_blocked.set_start_node(kStart + 7);
+  const grpc::Status refused = RunPlan(*stub_, from_blocked).status;
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(refused.error_message(), HasSubstr("is blocked in version 2"));
+}
+
+TEST_F(ServiceSceneUpdateTest, APlanRunningWhileAnUpdateLandsFinishesOnItsOwnVersion) {
+  const v1::PlanUpdate before = Optimum();
+  const auto door = FirstPassage(before);
+  ASSERT_NE(door.first, 0u);
+  bool updated = false;
+  const PlanRun run =
+      RunPlan(*stub_, Request(), std::chrono::seconds(120), [&](const v1::PlanUpdate&, grpc::ClientContext&) {
+        if (!updated) updated = Update(Passage(door, true)).ok();
+      });
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_TRUE(updated);
+  for (const v1::PlanUpdate& update : run.updates) EXPECT_EQ(update.scene_version(), 0u);
+  EXPECT_DOUBLE_EQ(run.updates.back().cost(), before.cost());
+  const v1::PlanUpdate next = Optimum();
+  EXPECT_EQ(next.scene_version(), 1u);
+  EXPECT_FALSE(Crosses(next, door));
+}
+
+TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTheyReport) {
+  const v1::PlanUpdate open_plan = Optimum();
+  const auto door = FirstPassage(open_plan);
+  ASSERT_NE(door.first, 0u);
+  ASSERT_TRUE(Update(Passage(door, true)).ok());
+  const double closed_cost = Optimum().cost();
+  ASSERT_TRUE(Update(Passage(door, false)).ok());  // version 2: open again; odd versions have the door closed
+
+  std::atomic<bool> done{false};
+  std::thread updater([&] {
+    auto stub = NewPlannerStub(server_->address());
+    for (int i = 0; i < 40 && !done.load(); ++i) {
+      v1::SceneInfo ignored;
+      const grpc::Status s =
+          stub->UpdateScene(ContextWithTimeout(std::chrono::seconds(30)).get(), Passage(door, i % 2 == 0), &ignored);
+      EXPECT_TRUE(s.ok()) << s.error_message();
+    }
+  });
+  std::vector<std::thread> planners;
+  std::atomic<int> plans{0};
+  for (int t = 0; t < 15; ++t) {
+    planners.emplace_back([&] {
+      auto stub = NewPlannerStub(server_->address());
+      for (int i = 0; i < 4; ++i) {
+        const PlanRun run = RunPlan(*stub, Request());
+        ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+        const v1::PlanUpdate& last = run.updates.back();
+        ASSERT_EQ(last.status(), v1::OPTIMAL);
+        const bool closed = last.scene_version() % 2 == 1;
+        EXPECT_DOUBLE_EQ(last.cost(), closed ? closed_cost : open_plan.cost()) << "version " << last.scene_version();
+        EXPECT_FALSE(closed && Crosses(last, door)) << "version " << last.scene_version();
+        plans.fetch_add(1);
+      }
+    });
+  }
+  for (std::thread& t : planners) t.join();
+  done.store(true);
+  updater.join();
+  EXPECT_EQ(plans.load(), 60);
+}
+
+}  // namespace
+}  // namespace sgplan
