@@ -27,6 +27,7 @@
 #include "core/plan/mission_planner.h"
 #include "core/plan/start_cell.h"
 #include "core/scene/grid_import.h"
+#include "core/scene/labeling.h"
 #include "server/mission_store.h"
 #include "server/scene_registry.h"
 #include "server/scene_versions.h"
@@ -75,31 +76,42 @@ server::MissionSpec SpecOf(const plan::PaperMission& mission, const std::string&
   spec.formula = mission.spot_formula;
   spec.syntax = sgplan::ltl::Syntax::kSpotPrefix;
   spec.mission_id = id;
-  for (size_t i = 0; i < mission.aliases.size(); ++i) spec.aliases[mission.aliases[i]] = mission.propositions[i];
+  // Every ap_desc.yaml entry: the automaton's AP list can lack an atom Spot simplified away.
+  for (const auto& [alias, proposition] : mission.described)
+    spec.aliases[alias] = scene::FormatProposition(proposition);
   return spec;
 }
 
-// What happens on the way: the door after the driven half, else a 1 m disk on the path ahead.
-v1::UpdateSceneRequest ChangeAhead(const scene::SceneGraph& g, const std::vector<plan::Waypoint>& path, size_t half,
-                                   std::string* what) {
+// A change on the way ahead, and its name for the table.
+struct Change {
   v1::UpdateSceneRequest request;
+  std::string what;
+};
+
+// What may happen on the way, in the order tried: each door the path goes through after the driven half, then a
+// 1 m disk blocked at a quarter, half and three quarters of the way left.
+std::vector<Change> ChangesAhead(const scene::SceneGraph& g, const std::vector<plan::Waypoint>& path, size_t half) {
+  std::vector<Change> changes;
   for (size_t i = half; i < path.size(); ++i) {
     const uint64_t a = path[i - 1].room_id, b = path[i].room_id;
-    if (a != 0 && b != 0 && a != b) {
-      request.add_changes()->mutable_close_passage()->set_room_a(a);
-      request.mutable_changes(0)->mutable_close_passage()->set_room_b(b);
-      *what = absl::StrCat("door ", a, "-", b);
-      return request;
-    }
+    if (a == 0 || b == 0 || a == b) continue;
+    Change door{{}, absl::StrCat("door ", a, "-", b)};
+    v1::Passage* passage = door.request.add_changes()->mutable_close_passage();
+    passage->set_room_a(a);
+    passage->set_room_b(b);
+    changes.push_back(std::move(door));
   }
-  const plan::Waypoint& ahead = path[std::min(path.size() - 1, half + (path.size() - half) / 2)];
-  v1::Region* region = request.add_changes()->mutable_block()->mutable_region();
-  region->set_floor_id(ahead.floor_id);
-  region->mutable_disk()->set_x(g.position(ahead.node).x());
-  region->mutable_disk()->set_y(g.position(ahead.node).y());
-  region->mutable_disk()->set_radius(1.0);
-  *what = "1 m disk";
-  return request;
+  for (size_t quarter = 1; quarter <= 3; ++quarter) {
+    const plan::Waypoint& ahead = path[half + (path.size() - half) * quarter / 4];
+    Change disk{{}, absl::StrCat("1 m disk at ", quarter, "/4")};
+    v1::Region* region = disk.request.add_changes()->mutable_block()->mutable_region();
+    region->set_floor_id(ahead.floor_id);
+    region->mutable_disk()->set_x(g.position(ahead.node).x());
+    region->mutable_disk()->set_y(g.position(ahead.node).y());
+    region->mutable_disk()->set_radius(1.0);
+    changes.push_back(std::move(disk));
+  }
+  return changes;
 }
 
 struct CaseResult {
@@ -140,50 +152,92 @@ double FreshReplan(const LoadedScene& loaded, const server::SceneEntry& updated,
   return Seconds(t0);
 }
 
+// One change applied and the rest replanned on the new version, timed from the update.
+struct Replanned {
+  bool ran = false;
+  double update_s = 0, replan_s = 0;
+  std::shared_ptr<server::SceneEntry> version;
+  plan::PlanOutcome rest;
+  plan::OracleResult oracle;
+};
+
+Replanned ReplanAfter(const server::SceneEntry& entry, const std::string& mission_id, const plan::Waypoint& here,
+                      const Change& change, const std::string& label) {
+  Replanned r;
+  const Clock::time_point t0 = Clock::now();
+  absl::StatusOr<std::shared_ptr<server::SceneEntry>> next = server::NextSceneVersion(entry, change.request, nullptr);
+  if (!next.ok()) {
+    Fail(absl::StrCat(label, ": ", next.status().ToString()));
+    return r;
+  }
+  r.update_s = Seconds(t0);
+  r.version = *std::move(next);
+  auto mission = r.version->missions->Get(mission_id, "bench");
+  if (!mission.ok()) return r;
+  auto lease = (*mission)->planners.Acquire(*r.version->graph, **mission);
+  if (!lease.ok()) return r;
+  absl::StatusOr<plan::PlanOutcome> rest = Rest(*lease->planner, here);
+  r.replan_s = Seconds(t0);
+  if (!rest.ok()) return r;
+  r.rest = *std::move(rest);
+  r.oracle = lease->planner->SolveWithOracleFrom(here.node, here.automaton_state);
+  r.ran = true;
+  return r;
+}
+
+// The optimal path from `start` and a warm replan from its half-way point (in *warm_s), on the loaded version.
+std::optional<plan::PlanOutcome> WholeAndWarm(const server::SceneEntry& entry, const std::string& mission_id,
+                                              scene::NodeIndex start, double* warm_s) {
+  auto mission = entry.missions->Get(mission_id, "bench");
+  if (!mission.ok()) return std::nullopt;
+  auto lease = (*mission)->planners.Acquire(*entry.graph, **mission);
+  if (!lease.ok()) return std::nullopt;
+  absl::StatusOr<plan::PlanOutcome> whole = lease->planner->Plan(start, plan::PlanOptions{}, {});
+  std::optional<plan::PlanOutcome> out;
+  if (whole.ok() && whole->status == search::SearchStatus::kOptimal && whole->best.path.size() >= 4) {
+    const Clock::time_point t0 = Clock::now();
+    if (Rest(*lease->planner, whole->best.path[whole->best.path.size() / 2 - 1]).ok()) out = *std::move(whole);
+    *warm_s = Seconds(t0);
+  }
+  (*mission)->planners.Release(*std::move(lease));
+  return out;
+}
+
+// Drives half, tries the changes ahead until one leaves the mission feasible (the infeasible ones are checked
+// against the oracle too), and times that replan beside a fresh load.
 CaseResult RunCase(LoadedScene& loaded, const plan::PaperMission& paper, const std::string& mission_id,
                    scene::NodeIndex start, const std::string& label) {
   CaseResult result;
   const server::SceneEntry& entry = *loaded.entry;
-  auto mission = entry.missions->Get(mission_id, "bench");
-  if (!mission.ok()) return result;
-  auto lease = (*mission)->planners.Acquire(*entry.graph, **mission);
-  if (!lease.ok()) return result;
-  const absl::StatusOr<plan::PlanOutcome> whole = lease->planner->Plan(start, plan::PlanOptions{}, {});
-  if (!whole.ok() || whole->status != search::SearchStatus::kOptimal || whole->best.path.size() < 4) {
-    std::printf("%-44s skipped: no optimal path of 4 or more waypoints\n", label.c_str());
-    (*mission)->planners.Release(*std::move(lease));
+  const std::optional<plan::PlanOutcome> whole = WholeAndWarm(entry, mission_id, start, &result.warm_s);
+  if (!whole) {
+    std::printf("%-40s skipped: no optimal path of 4 or more waypoints\n", label.c_str());
+    result.ok = true;  // nothing to replan (e.g. an infeasible mission from this start)
     return result;
   }
   const std::vector<plan::Waypoint>& path = whole->best.path;
-  const size_t half = path.size() / 2;
-  const plan::Waypoint here = path[half - 1];
-  Clock::time_point t0 = Clock::now();
-  if (!Rest(*lease->planner, here).ok()) return result;
-  result.warm_s = Seconds(t0);
-  (*mission)->planners.Release(*std::move(lease));
-
-  std::string what;
-  v1::UpdateSceneRequest request = ChangeAhead(*entry.graph, path, half, &what);
-  t0 = Clock::now();
-  absl::StatusOr<std::shared_ptr<server::SceneEntry>> next = server::NextSceneVersion(entry, request, nullptr);
-  if (!next.ok()) {
-    Fail(absl::StrCat(label, ": ", next.status().ToString()));
+  const plan::Waypoint here = path[path.size() / 2 - 1];
+  int infeasible = 0;
+  for (const Change& change : ChangesAhead(*entry.graph, path, path.size() / 2)) {
+    const Replanned r = ReplanAfter(entry, mission_id, here, change, label);
+    if (!r.ran) return result;
+    if (!SameCost(r.rest, r.oracle, absl::StrCat(label, " ", change.what))) return result;
+    if (!r.oracle.feasible) {
+      ++infeasible;
+      continue;
+    }
+    result = {true, r.update_s, r.replan_s, result.warm_s, FreshReplan(loaded, *r.version, paper, here)};
+    std::printf(
+        "%-40s %-18s (%d infeasible before) update %6.2f ms  replan %7.2f ms  warm %5.2f ms  fresh %7.1f ms"
+        "  rest %.3f\n",
+        label.c_str(), change.what.c_str(), infeasible, 1e3 * result.update_s, 1e3 * result.replan_s,
+        1e3 * result.warm_s, 1e3 * result.fresh_s, r.rest.best.cost);
     return result;
   }
-  result.update_s = Seconds(t0);
-  auto next_mission = (*next)->missions->Get(mission_id, "bench");
-  auto next_lease = (*next_mission)->planners.Acquire(*(*next)->graph, **next_mission);
-  if (!next_lease.ok()) return result;
-  const absl::StatusOr<plan::PlanOutcome> rest = Rest(*next_lease->planner, here);
-  result.replan_s = Seconds(t0);
-  if (!rest.ok()) return result;
-  const plan::OracleResult oracle = next_lease->planner->SolveWithOracleFrom(here.node, here.automaton_state);
-  result.ok = SameCost(*rest, oracle, label);
-  result.fresh_s = FreshReplan(loaded, **next, paper, here);
-  std::printf("%-44s %-16s update %7.2f ms  replan %7.2f ms  warm %6.2f ms  fresh %8.1f ms  cost %.3f -> %.3f\n",
-              label.c_str(), what.c_str(), 1e3 * result.update_s, 1e3 * result.replan_s, 1e3 * result.warm_s,
-              1e3 * result.fresh_s, whole->best.cost,
-              rest->status == search::SearchStatus::kOptimal ? rest->best.cost : -1.0);
+  std::printf("%-40s every change ahead makes the mission infeasible (%d, each checked against the oracle)\n",
+              label.c_str(), infeasible);
+  result.ok = true;  // checked, but no feasible replan to time
+  result.replan_s = 0;
   return result;
 }
 
@@ -236,8 +290,8 @@ bool RunScene(const Options& o, const std::string& name) {
       if (!start.ok()) continue;  // a start that is not free (the paper's data has some)
       const CaseResult r =
           RunCase(loaded, paper->mission, id, *start, absl::StrCat(name, " mission ", m, " start ", s));
-      if (r.ok) results.push_back(r);
-      all_ok = all_ok && (r.ok || r.replan_s == 0);
+      if (r.ok && r.replan_s > 0) results.push_back(r);
+      all_ok = all_ok && r.ok;
     }
   }
   PrintSummary(name, results);

@@ -2,7 +2,7 @@
 # The demo client: against a running sgplan-server whose data root holds demo_scene.pb (the bundled
 # generated building), loads the scene, compiles three missions (or translates their text when an LLM
 # endpoint is configured through SGPLAN_LLM_BASE_URL), plans each, renders the last plan to SVG, and then replans
-# for a moving robot: it drives half of mission 2's plan, a door ahead of it closes (UpdateScene), and it plans the
+# for a moving robot: it drives half of mission 3's plan, a door ahead of it closes (UpdateScene), and it plans the
 # rest from where it is; both parts and the validated whole are printed.
 #   scripts/demo.sh [--server HOST:PORT] [--bin DIR] [--out DIR]
 #   SGPLAN_SERVER  default for --server; SGPLAN_CLI  the client command to use instead of DIR/sgplan
@@ -66,37 +66,49 @@ for i in 0 1 2; do
 done
 
 echo
-echo "== a moving robot: drive half of demo-2's plan, a door ahead closes, replan from where the robot is"
-mapfile -t planned < <(sgplan plan demo demo-2 --start-node "${starts[1]}" --quiet --waypoints | grep '^waypoint ')
+echo "== a moving robot: drive half of demo-3's plan, a door ahead closes, replan from where the robot is"
+mapfile -t planned < <(sgplan plan demo demo-3 --start-node "${starts[2]}" --quiet --waypoints | grep '^waypoint ')
 half=$(( ${#planned[@]} / 2 ))
 travelled=() rooms=()
 for line in "${planned[@]}"; do
   read -r _ node room _ <<< "$line"
   travelled+=("$node") rooms+=("$room")
 done
-door=""
+doors=()
 for ((i = half; i < ${#planned[@]}; i++)); do
   if [ "${rooms[i-1]}" != 0 ] && [ "${rooms[i]}" != 0 ] && [ "${rooms[i-1]}" != "${rooms[i]}" ]; then
-    door="${rooms[i-1]},${rooms[i]}"
-    break
+    doors+=("${rooms[i-1]},${rooms[i]}")
   fi
 done
 driven=$(IFS=,; echo "${travelled[*]:0:half}")
 echo "driven: ${half} of ${#planned[@]} waypoints, now at node ${travelled[half-1]}"
-if [ -n "$door" ]; then
+rest_out=$(mktemp)
+trap 'rm -f "$rest_out"' EXIT
+replanned=""
+for door in "${doors[@]}"; do
   echo "the door between rooms ${door} on the way ahead closes:"
   sgplan scene update demo --close "$door" --note "door ahead of the robot closed"
-else
-  echo "no door ahead on this plan: nothing closes"
+  echo "the rest, from where the robot is:"
+  if sgplan plan demo demo-3 --travelled "$driven" --waypoints > "$rest_out"; then
+    replanned=1
+    break
+  fi
+  grep -v '^waypoint ' "$rest_out" || true
+  echo "no way on without that door (proven above); it opens again"
+  sgplan scene update demo --open "$door" --note "door reopened"
+done
+if [ -z "$replanned" ]; then
+  echo "no door ahead can close without cutting the mission off; the rest on the scene as it is:"
+  sgplan plan demo demo-3 --travelled "$driven" --waypoints > "$rest_out"
 fi
-echo "the rest, from where the robot is:"
-mapfile -t rest < <(sgplan plan demo demo-2 --travelled "$driven" --waypoints | tee /dev/stderr | grep '^waypoint ')
+grep -v '^waypoint ' "$rest_out"
+mapfile -t rest < <(grep '^waypoint ' "$rest_out")
 whole=("${travelled[@]:0:half}")
 for line in "${rest[@]:1}"; do
   read -r _ node _ <<< "$line"
   whole+=("$node")
 done
-echo "the whole path driven and planned, validated on the updated scene:"
-sgplan validate demo demo-2 --nodes "$(IFS=,; echo "${whole[*]}")"
+echo "the whole path driven and planned (${half} + $(( ${#rest[@]} - 1 )) waypoints), validated on the updated scene:"
+sgplan validate demo demo-3 --nodes "$(IFS=,; echo "${whole[*]}")"
 echo
 echo "demo done: the last plan is drawn in $out/"

@@ -4,6 +4,7 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/guide/guide_yaml.h"
 #include "core/ltl/hoa.h"
 
@@ -79,19 +80,16 @@ absl::StatusOr<ImportedGuide> ImportReferenceGuide(const scene::SceneGraph& grap
                                                    const ltl::AtomAliases& aliases,
                                                    const guide::GuideYamlOptions& yaml_options) {
   const common::Interrupt* interrupt = yaml_options.interrupt;
-  absl::StatusOr<guide::GuideTable> reference = guide::ParseGuideTableYaml(yaml, kYamlField, yaml_options);
-  if (!reference.ok()) return reference.status();
+  SGPLAN_ASSIGN_OR_RETURN(const guide::GuideTable reference,
+                          guide::ParseGuideTableYaml(yaml, kYamlField, yaml_options));
   absl::flat_hash_map<uint32_t, uint32_t> state_map;
   if (!hoa.empty()) {
-    absl::StatusOr<ltl::Dfa> automaton = ltl::ParseHoa(hoa, kHoaField, interrupt);
-    if (!automaton.ok()) return automaton.status();
-    absl::StatusOr<absl::flat_hash_map<uint32_t, uint32_t>> mapped = MapStates(*automaton, aliases, mission, interrupt);
-    if (!mapped.ok()) return mapped.status();
-    state_map = *std::move(mapped);
+    SGPLAN_ASSIGN_OR_RETURN(const ltl::Dfa automaton, ltl::ParseHoa(hoa, kHoaField, interrupt));
+    SGPLAN_ASSIGN_OR_RETURN(state_map, MapStates(automaton, aliases, mission, interrupt));
   }
   ImportedGuide out;
   uint32_t poll_counter = 0;
-  for (const auto& [key, guide] : reference->entries()) {
+  for (const auto& [key, guide] : reference.entries()) {
     if (interrupt != nullptr && interrupt->Poll(poll_counter)) {
       return interrupt->ToStatus(absl::StrCat(out.table.entries().size(), " guide entries checked"), "guide import");
     }

@@ -91,31 +91,30 @@ absl::Status ScenePlannerService::DoTranslateMission(const v1::TranslateMissionR
     return absl::InvalidArgumentError(absl::StrCat("TranslateMissionRequest.text has ", request.text().size(),
                                                    " bytes, over the limit of ", kMaxMissionTextBytes));
   }
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &call.interrupt());
-  if (!scene.ok()) return scene.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SceneEntry> scene,
+                          FindScene(request.scene_id(), &call.interrupt()));
 
-  const llm::SceneContext context = llm::SceneContextFromGraph(*(*scene)->graph, (*scene)->hierarchy);
+  const llm::SceneContext context = llm::SceneContextFromGraph(*scene->graph, scene->hierarchy);
   const llm::LtlFormulaChecker checker = llm::LtlFormulaChecker::ForScene(context);
   const llm::MissionTranslator translator(&llm_->client(), &llm_->prompts(), &checker,
                                           llm_->config().translation_attempts);
-  absl::StatusOr<llm::TranslationResult> result = translator.Translate(request.text(), context, cancel);
-  if (!result.ok()) return result.status();
+  SGPLAN_ASSIGN_OR_RETURN(const llm::TranslationResult result, translator.Translate(request.text(), context, cancel));
 
   // The checker's normalised formula (Spot infix) goes through CompileMission's own path and limits: an LLM
   // answer may not make the server build what a client could not ask for directly.
   MissionSpec spec;
   spec.field = "TranslateMissionRequest.text's translated formula";
-  spec.formula = result->formula.formula;
+  spec.formula = result.formula.formula;
   spec.syntax = ltl::Syntax::kInfix;
   spec.mission_id = request.mission_id();
   spec.stop = &call.interrupt();
-  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(**scene, std::move(spec)));
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(*scene, std::move(spec)));
   v1::Mission& reply = mission->reply;
-  reply.set_grounded_text(result->mission_unique);
-  FillAttempts(*result, &reply);
-  FillUsage(result->llm_calls, result->cache_hits, result->usage, reply.mutable_llm_usage());
+  reply.set_grounded_text(result.mission_unique);
+  FillAttempts(result, &reply);
+  FillUsage(result.llm_calls, result.cache_hits, result.usage, reply.mutable_llm_usage());
   *response = reply;
-  return StoreMission(**scene, std::move(mission));
+  return StoreMission(*scene, std::move(mission));
 }
 
 absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceRequest& request, v1::Guidance* response,
@@ -131,9 +130,9 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
     return absl::InvalidArgumentError(
         "GenerateGuidanceRequest.reference_automaton_hoa is given without reference_guide_yaml");
   }
-  auto found = FindMission(request.scene_id(), request.mission_id(), "GenerateGuidanceRequest", interrupt);
-  if (!found.ok()) return found.status();
-  const auto& [scene, mission] = *found;
+  SGPLAN_ASSIGN_OR_RETURN(const auto found,
+                          FindMission(request.scene_id(), request.mission_id(), "GenerateGuidanceRequest", interrupt));
+  const auto& [scene, mission] = found;
   response->set_scene_id(scene->scene_id);
   response->set_mission_id(mission->mission_id);
 
@@ -168,9 +167,8 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
     }
     response->set_max_prompts(static_cast<uint32_t>(llm_->config().max_guidance_prompts));
     const llm::GuidanceGenerator generator(&llm_->client(), &llm_->prompts(), llm_->config().guidance_concurrency);
-    absl::StatusOr<llm::GuidanceResult> result = generator.Generate(job, cancel);
-    if (!result.ok()) return result.status();
-    const llm::GuidanceStats& stats = result->stats;
+    SGPLAN_ASSIGN_OR_RETURN(llm::GuidanceResult result, generator.Generate(job, cancel));
+    const llm::GuidanceStats& stats = result.stats;
     response->set_prompts_sent(static_cast<uint32_t>(stats.requests));
     response->set_prompts_answered(static_cast<uint32_t>(stats.answered));
     response->set_prompts_failed(static_cast<uint32_t>(stats.failed));
@@ -181,7 +179,7 @@ absl::Status ScenePlannerService::DoGenerateGuidance(const v1::GenerateGuidanceR
     response->set_calls_dropped(static_cast<uint32_t>(stats.calls_dropped_invalid + stats.calls_dropped_unknown));
     response->set_first_error(stats.first_error);
     FillUsage(stats.requests, stats.cache_hits, stats.usage, response->mutable_llm_usage());
-    table = std::move(result->table);
+    table = std::move(result.table);
   }
   FillEntries(table, response);
   if (request.include_yaml()) response->set_guide_yaml(guide::GuideTableToYaml(table));

@@ -4,6 +4,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "llm_client/write_behind_cache.h"
 #include "server/log.h"
 
@@ -41,9 +42,7 @@ absl::StatusOr<std::unique_ptr<LlmServiceState>> LlmServiceState::Create(const l
     state->cache_ = std::make_unique<llm::WriteBehindCache>(*std::move(cache), std::move(write_behind));
   }
 
-  absl::StatusOr<llm::PromptLibrary> prompts = llm::PromptLibrary::Builtin();
-  if (!prompts.ok()) return prompts.status();
-  state->prompts_ = *std::move(prompts);
+  SGPLAN_ASSIGN_OR_RETURN(state->prompts_, llm::PromptLibrary::Builtin());
 
   state->client_ = std::make_unique<llm::ChatClient>(config, state->transport_.get(), state->cache_.get(),
                                                      [](absl::string_view line) {

@@ -119,8 +119,7 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   if (request.scene_id().empty()) return absl::InvalidArgumentError("CompileMissionRequest.scene_id is required");
   SGPLAN_RETURN_IF_ERROR(CheckRequestId(request.mission_id(), "CompileMissionRequest.mission_id"));
   SGPLAN_RETURN_IF_ERROR(CheckEnumField(request.syntax(), "CompileMissionRequest.syntax"));
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &stop);
-  if (!scene.ok()) return scene.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SceneEntry> scene, FindScene(request.scene_id(), &stop));
   MissionSpec spec;
   spec.field = "CompileMissionRequest.formula";
   spec.formula = request.formula();
@@ -128,9 +127,9 @@ absl::Status ScenePlannerService::DoCompileMission(const v1::CompileMissionReque
   spec.mission_id = request.mission_id();
   spec.stop = &stop;
   for (const auto& [alias, proposition] : request.propositions()) spec.aliases[alias] = proposition;
-  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(**scene, std::move(spec)));
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileWithinLimits(*scene, std::move(spec)));
   *response = mission->reply;
-  return StoreMission(**scene, std::move(mission));
+  return StoreMission(*scene, std::move(mission));
 }
 
 absl::StatusOr<std::shared_ptr<MissionEntry>> ScenePlannerService::CompileWithinLimits(const SceneEntry& scene,

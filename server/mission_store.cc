@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "server/not_found.h"
 
@@ -101,10 +102,8 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
   plan::MissionPlannerOptions options;
   options.keep_unfinished = unfinished;
   if (memory_ != nullptr) options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
-  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner = plan::MissionPlanner::Create(
-      scene, mission.labeling, mission.propositions, mission.dfa, lease.guide.get(), options, stop);
-  if (!planner.ok()) return planner.status();
-  lease.planner = *std::move(planner);
+  SGPLAN_ASSIGN_OR_RETURN(lease.planner, plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions,
+                                                                      mission.dfa, lease.guide.get(), options, stop));
   lease.built = true;
   if (memory_ != nullptr) {
     lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);

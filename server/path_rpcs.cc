@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "core/common/text_excerpt.h"
 #include "core/plan/path_validator.h"
 #include "core/render/plan_render.h"
@@ -27,16 +28,10 @@ std::vector<uint32_t> RunAutomaton(const MissionEntry& mission, const std::vecto
 }
 
 // Sum of the cheapest edge between consecutive nodes; infinity when some step has no edge.
-double WalkCost(const scene::SceneGraph& graph, const std::vector<uint32_t>& nodes) {
+double WalkCost(const plan::ValidatorInputs& inputs, const std::vector<uint32_t>& nodes) {
   double cost = 0;
   for (size_t i = 1; i < nodes.size(); ++i) {
-    const auto targets = graph.out_targets(nodes[i - 1]);
-    const auto costs = graph.out_costs(nodes[i - 1]);
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < targets.size(); ++k) {
-      if (targets[k] == nodes[i]) best = std::min(best, costs[k]);
-    }
-    cost += best;
+    cost += plan::CheapestEdge(inputs, nodes[i - 1], nodes[i]).value_or(std::numeric_limits<double>::infinity());
   }
   return cost;
 }
@@ -45,20 +40,21 @@ double WalkCost(const scene::SceneGraph& graph, const std::vector<uint32_t>& nod
 
 absl::Status ScenePlannerService::DoValidatePath(const v1::ValidatePathRequest& request,
                                                  v1::ValidatePathResponse* response, const common::Interrupt& stop) {
-  auto found = FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest", &stop);
-  if (!found.ok()) return found.status();
-  const auto& scene = found->first;  // plain references: clang 14 cannot capture structured bindings in lambdas
-  const auto& mission = found->second;
-  absl::StatusOr<std::vector<uint32_t>> nodes =
-      CheckedNodes(request.nodes(), *scene->graph, "ValidatePathRequest.nodes", /*allow_empty=*/false);
-  if (!nodes.ok()) return nodes.status();
-  const double cost = WalkCost(*scene->graph, *nodes);
-  const std::vector<uint32_t> states = RunAutomaton(*mission, *nodes);
+  SGPLAN_ASSIGN_OR_RETURN(const auto found,
+                          FindMission(request.scene_id(), request.mission_id(), "ValidatePathRequest", &stop));
+  const auto& scene = found.first;  // plain references: clang 14 cannot capture structured bindings in lambdas
+  const auto& mission = found.second;
+  SGPLAN_ASSIGN_OR_RETURN(
+      const std::vector<uint32_t> nodes,
+      CheckedNodes(request.nodes(), *scene->graph, "ValidatePathRequest.nodes", /*allow_empty=*/false));
+  const plan::ValidatorInputs inputs = ValidatorInputsFor(*scene->graph, *mission);
+  const double cost = WalkCost(inputs, nodes);
+  const std::vector<uint32_t> states = RunAutomaton(*mission, nodes);
   response->set_cost(cost);
   response->set_accepted(mission->dfa.is_accepting(states.back()));
 
   const double claimed = request.claimed_cost() > 0 ? request.claimed_cost() : cost;
-  const absl::Status verdict = plan::ValidatePath(ValidatorInputsFor(*scene->graph, *mission), *nodes, claimed);
+  const absl::Status verdict = plan::ValidatePath(inputs, nodes, claimed);
   response->set_valid(verdict.ok());
   response->set_reason(std::string(verdict.message()));
   return absl::OkStatus();
@@ -73,27 +69,23 @@ absl::Status ScenePlannerService::DoRenderPlan(const v1::RenderPlanRequest& requ
     return absl::InvalidArgumentError(
         absl::StrCat("RenderPlanRequest.image_format '", Excerpt(request.image_format()), "' is not svg or png"));
   }
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = FindScene(request.scene_id(), &stop);
-  if (!scene.ok()) return scene.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SceneEntry> scene, FindScene(request.scene_id(), &stop));
   render::PlanDrawing drawing;
-  absl::StatusOr<std::vector<uint32_t>> nodes =
-      CheckedNodes(request.nodes(), *(*scene)->graph, "RenderPlanRequest.nodes", /*allow_empty=*/true);
-  if (!nodes.ok()) return nodes.status();
-  drawing.nodes = *std::move(nodes);
+  SGPLAN_ASSIGN_OR_RETURN(drawing.nodes, CheckedNodes(request.nodes(), *scene->graph, "RenderPlanRequest.nodes",
+                                                      /*allow_empty=*/true));
   if (!request.mission_id().empty()) {
-    auto found = FindMission(request.scene_id(), request.mission_id(), "RenderPlanRequest", &stop);
-    if (!found.ok()) return found.status();
-    const MissionEntry& mission = *found->second;
+    SGPLAN_ASSIGN_OR_RETURN(const auto found,
+                            FindMission(request.scene_id(), request.mission_id(), "RenderPlanRequest", &stop));
+    const MissionEntry& mission = *found.second;
     drawing.automaton_states = RunAutomaton(mission, drawing.nodes);
     drawing.title = absl::StrCat(mission.reply.formula_infix(), " on ", request.scene_id());
   } else {
     drawing.title = request.scene_id();
   }
-  absl::StatusOr<std::vector<render::FloorImage>> images = render::RenderPlan(*(*scene)->graph, drawing, format);
-  if (!images.ok()) return images.status();
-  for (render::FloorImage& image : *images) {
+  SGPLAN_ASSIGN_OR_RETURN(std::vector<render::FloorImage> images, render::RenderPlan(*scene->graph, drawing, format));
+  for (render::FloorImage& image : images) {
     v1::RenderedFloor* floor = response->add_floors();
-    floor->set_floor_id((*scene)->graph->entity(image.floor).id);
+    floor->set_floor_id(scene->graph->entity(image.floor).id);
     floor->set_mime_type(image.mime_type);
     floor->set_image(std::move(image.bytes));
   }

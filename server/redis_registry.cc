@@ -53,12 +53,10 @@ absl::StatusOr<std::unique_ptr<WorkflowRegistry>> OpenWorkflowRegistry(absl::str
   if (!absl::StartsWith(url, "redis://")) {
     return absl::InvalidArgumentError("--registry-url must be none or redis://[:password@]host:port[/db]");
   }
-  absl::StatusOr<redis::Endpoint> endpoint = redis::ParseRedisUrl(url, "--registry-url");
-  if (!endpoint.ok()) return endpoint.status();
-  absl::StatusOr<std::unique_ptr<redis::Connection>> connection =
-      redis::Connection::Open(*std::move(endpoint), "registry");
-  if (!connection.ok()) return connection.status();
-  return std::unique_ptr<WorkflowRegistry>(std::make_unique<RedisRegistry>(*std::move(connection)));
+  SGPLAN_ASSIGN_OR_RETURN(redis::Endpoint endpoint, redis::ParseRedisUrl(url, "--registry-url"));
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<redis::Connection> connection,
+                          redis::Connection::Open(std::move(endpoint), "registry"));
+  return std::unique_ptr<WorkflowRegistry>(std::make_unique<RedisRegistry>(std::move(connection)));
 }
 
 std::string NewRecordGeneration() {
@@ -82,24 +80,20 @@ absl::Status RedisRegistry::PutScene(const v1::SceneRecord& record, const v1::Lo
 
 absl::StatusOr<std::optional<v1::LoadSceneRequest>> RedisRegistry::FindSceneRequest(const std::string& scene_id) {
   const std::string key = Key("scene-request", scene_id);
-  absl::StatusOr<redis::Value> value = connection_->Run({"GET", key});
-  if (!value.ok()) return value.status();
-  return Decode<v1::LoadSceneRequest>(*value, key);
+  SGPLAN_ASSIGN_OR_RETURN(const redis::Value value, connection_->Run({"GET", key}));
+  return Decode<v1::LoadSceneRequest>(value, key);
 }
 
 absl::StatusOr<std::vector<v1::SceneRecord>> RedisRegistry::ListScenes() {
-  absl::StatusOr<redis::Value> ids = connection_->Run({"SMEMBERS", Key("scenes")});
-  if (!ids.ok()) return ids.status();
+  SGPLAN_ASSIGN_OR_RETURN(const redis::Value ids, connection_->Run({"SMEMBERS", Key("scenes")}));
   std::vector<Command> gets;
-  for (const redis::Value& id : ids->elements) gets.push_back({"GET", Key("scene", id.str)});
+  for (const redis::Value& id : ids.elements) gets.push_back({"GET", Key("scene", id.str)});
   std::vector<v1::SceneRecord> records;
   if (gets.empty()) return records;
-  absl::StatusOr<std::vector<redis::Value>> values = connection_->RunAll(gets);
-  if (!values.ok()) return values.status();
-  for (size_t i = 0; i < values->size(); ++i) {
-    absl::StatusOr<std::optional<v1::SceneRecord>> record = Decode<v1::SceneRecord>((*values)[i], gets[i][1]);
-    if (!record.ok()) return record.status();
-    if (record->has_value()) records.push_back(**std::move(record));  // deleted between the two reads: skipped
+  SGPLAN_ASSIGN_OR_RETURN(const std::vector<redis::Value> values, connection_->RunAll(gets));
+  for (size_t i = 0; i < values.size(); ++i) {
+    SGPLAN_ASSIGN_OR_RETURN(std::optional<v1::SceneRecord> record, Decode<v1::SceneRecord>(values[i], gets[i][1]));
+    if (record.has_value()) records.push_back(*std::move(record));  // deleted between the two reads: skipped
   }
   return records;
 }
@@ -157,9 +151,8 @@ absl::Status RedisRegistry::PutGuide(const std::string& scene_id, const std::str
 absl::StatusOr<std::optional<v1::GuideRecord>> RedisRegistry::FindGuide(const std::string& scene_id,
                                                                         const std::string& mission_id) {
   const std::string key = Key("guides", scene_id);
-  absl::StatusOr<redis::Value> value = connection_->Run({"HGET", key, mission_id});
-  if (!value.ok()) return value.status();
-  return Decode<v1::GuideRecord>(*value, absl::StrCat(key, " ", mission_id));
+  SGPLAN_ASSIGN_OR_RETURN(const redis::Value value, connection_->Run({"HGET", key, mission_id}));
+  return Decode<v1::GuideRecord>(value, absl::StrCat(key, " ", mission_id));
 }
 
 absl::StatusOr<WorkflowRegistry::Found> RedisRegistry::Find(const std::string& scene_id,
@@ -169,18 +162,13 @@ absl::StatusOr<WorkflowRegistry::Found> RedisRegistry::Find(const std::string& s
     reads.push_back({"HGET", Key("missions", scene_id), mission_id});
     reads.push_back({"HGET", Key("guide-generations", scene_id), mission_id});
   }
-  absl::StatusOr<std::vector<redis::Value>> values = connection_->RunAll(reads);
-  if (!values.ok()) return values.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::vector<redis::Value> values, connection_->RunAll(reads));
   Found found;
-  absl::StatusOr<std::optional<v1::SceneRecord>> scene = Decode<v1::SceneRecord>((*values)[0], reads[0][1]);
-  if (!scene.ok()) return scene.status();
-  found.scene = *std::move(scene);
+  SGPLAN_ASSIGN_OR_RETURN(found.scene, Decode<v1::SceneRecord>(values[0], reads[0][1]));
   if (mission_id.empty()) return found;
-  absl::StatusOr<std::optional<v1::MissionRecord>> mission =
-      Decode<v1::MissionRecord>((*values)[1], absl::StrCat(reads[1][1], " ", mission_id));
-  if (!mission.ok()) return mission.status();
-  found.mission = *std::move(mission);
-  if ((*values)[2].kind == redis::Value::Kind::kString) found.guide_generation = (*values)[2].str;
+  SGPLAN_ASSIGN_OR_RETURN(found.mission,
+                          Decode<v1::MissionRecord>(values[1], absl::StrCat(reads[1][1], " ", mission_id)));
+  if (values[2].kind == redis::Value::Kind::kString) found.guide_generation = values[2].str;
   return found;
 }
 

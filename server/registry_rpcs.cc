@@ -84,7 +84,7 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFrom
   const auto same_load = [&] { return local.ok() && generations_.Scene(scene_id) == record->generation(); };
   if (same_load() && (*local)->version == record->info().version()) return local;
   const RebuildTurn turn(rebuild_mutex_, stop);
-  if (!turn.status().ok()) return turn.status();
+  SGPLAN_RETURN_IF_ERROR(turn.status());
   local = scenes_.Get(scene_id);  // another call may have rebuilt it while this one waited
   if (same_load() && (*local)->version <= record->info().version()) return CatchUpWithRecord(*local, *record);
   SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const SceneEntry> rebuilt,
@@ -141,16 +141,13 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
   SGPLAN_RETURN_IF_ERROR(CheckRequestId(scene_id, absl::StrCat(request_name, ".scene_id")));
   SGPLAN_RETURN_IF_ERROR(CheckRequestId(mission_id, absl::StrCat(request_name, ".mission_id")));
   if (registry_ == nullptr) {
-    absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = scenes_.Get(scene_id);
-    if (!scene.ok()) return scene.status();
-    absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
-    if (!mission.ok()) return mission.status();
-    return std::make_pair(*std::move(scene), *std::move(mission));
+    SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const SceneEntry> scene, scenes_.Get(scene_id));
+    SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const MissionEntry> mission, scene->missions->Get(mission_id, scene_id));
+    return std::make_pair(std::move(scene), std::move(mission));
   }
   absl::StatusOr<WorkflowRegistry::Found> found = registry_->Find(scene_id, mission_id);
   if (!found.ok()) return RegistryError(*registry_, found.status());
-  absl::StatusOr<std::shared_ptr<const SceneEntry>> scene = SceneFromRecord(scene_id, found->scene, stop);
-  if (!scene.ok()) return scene.status();
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const SceneEntry> scene, SceneFromRecord(scene_id, found->scene, stop));
   if (!found->mission.has_value()) {
     return MissionNotCompiled(mission_id, scene_id);
   }
@@ -158,20 +155,19 @@ ScenePlannerService::FindMission(const std::string& scene_id, const std::string&
     return copy.ok() && generations_.Mission(scene_id, mission_id) == found->mission->generation() &&
            (found->guide_generation.empty() || generations_.Guide(scene_id, mission_id) == found->guide_generation);
   };
-  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = (*scene)->missions->Get(mission_id, scene_id);
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> mission = scene->missions->Get(mission_id, scene_id);
   if (!current(mission)) {
     const RebuildTurn turn(rebuild_mutex_, stop);
-    if (!turn.status().ok()) return turn.status();
-    mission = (*scene)->missions->Get(mission_id, scene_id);  // rebuilt by another call meanwhile?
+    SGPLAN_RETURN_IF_ERROR(turn.status());
+    mission = scene->missions->Get(mission_id, scene_id);  // rebuilt by another call meanwhile?
     if (!mission.ok() || generations_.Mission(scene_id, mission_id) != found->mission->generation()) {
-      mission = RebuildMission(**scene, *found->mission, stop);
-      if (!mission.ok()) return mission.status();
+      SGPLAN_ASSIGN_OR_RETURN(mission, RebuildMission(*scene, *found->mission, stop));
     }
     if (!found->guide_generation.empty() && generations_.Guide(scene_id, mission_id) != found->guide_generation) {
-      SGPLAN_RETURN_IF_ERROR(RefreshGuide(**scene, **mission, stop));
+      SGPLAN_RETURN_IF_ERROR(RefreshGuide(*scene, **mission, stop));
     }
   }
-  return std::make_pair(*std::move(scene), *std::move(mission));
+  return std::make_pair(std::move(scene), *std::move(mission));
 }
 
 absl::StatusOr<std::shared_ptr<const MissionEntry>> ScenePlannerService::RebuildMission(const SceneEntry& scene,
@@ -185,17 +181,16 @@ absl::StatusOr<std::shared_ptr<const MissionEntry>> ScenePlannerService::Rebuild
   spec.mission_id = record.mission_id();
   spec.max_states = config_.max_automaton_states;
   spec.stop = stop;
-  absl::StatusOr<std::shared_ptr<MissionEntry>> mission = CompileMissionForScene(scene, spec);
-  if (!mission.ok()) return mission.status();
-  if ((*mission)->dfa.num_states() != record.reply().automaton_states()) {
-    return absl::InternalError(absl::StrCat(spec.field, " compiled to ", (*mission)->dfa.num_states(),
+  SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<MissionEntry> mission, CompileMissionForScene(scene, spec));
+  if (mission->dfa.num_states() != record.reply().automaton_states()) {
+    return absl::InternalError(absl::StrCat(spec.field, " compiled to ", mission->dfa.num_states(),
                                             " automaton states, not the recorded ", record.reply().automaton_states()));
   }
-  (*mission)->reply = record.reply();  // what the compiling call answered, translation details included
-  scene.missions->Put(*mission);
+  mission->reply = record.reply();  // what the compiling call answered, translation details included
+  scene.missions->Put(mission);
   generations_.SetMission(scene.scene_id, record.mission_id(), record.generation());
   LogRebuilt("mission", scene.scene_id, record.mission_id(), start);
-  return std::shared_ptr<const MissionEntry>(*std::move(mission));
+  return std::shared_ptr<const MissionEntry>(std::move(mission));
 }
 
 absl::Status ScenePlannerService::RefreshGuide(const SceneEntry& scene, const MissionEntry& mission,

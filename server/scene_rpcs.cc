@@ -291,10 +291,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetScene(grpc::CallbackServerCont
                                                         const v1::GetSceneRequest* request, v1::SceneInfo* response) {
   const absl::Time start = absl::Now();
   auto describe = [this, request, response](const common::Interrupt* stop) {
-    absl::StatusOr<std::shared_ptr<const SceneEntry>> entry = FindScene(request->scene_id(), stop);
-    if (!entry.ok()) return entry.status();
-    FillSceneInfo(**entry, /*with_hierarchy=*/true, response);
-    FillImportInfo(*(*entry)->graph, /*with_symbols=*/true, response);
+    SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SceneEntry> entry, FindScene(request->scene_id(), stop));
+    FillSceneInfo(*entry, /*with_hierarchy=*/true, response);
+    FillImportInfo(*entry->graph, /*with_symbols=*/true, response);
     return absl::OkStatus();
   };
   // With a registry this replica may have to load the scene first: that is worker's work.

@@ -3,6 +3,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/confined_files.h"
+#include "core/common/status_macros.h"
 #include "core/scene/native_format.h"
 #include "core/scene/scene_loader.h"
 #include "core/scene/spark_dsg_format.h"
@@ -60,23 +61,19 @@ absl::StatusOr<scene::SparkDsgImportOptions> SparkDsgOptions(const v1::LoadScene
       source = "LoadSceneRequest.label_space_yaml";
       break;
     case v1::LoadSceneRequest::kLabelSpacePath: {
-      absl::StatusOr<std::string> path =
-          ResolveUnderDataRoots(request.label_space_path(), config.data_roots, "LoadSceneRequest.label_space_path");
-      if (!path.ok()) return path.status();
+      SGPLAN_ASSIGN_OR_RETURN(
+          const std::string path,
+          ResolveUnderDataRoots(request.label_space_path(), config.data_roots, "LoadSceneRequest.label_space_path"));
       common::FileAccess access = SceneFileAccessOf(config);  // confined, regular files only
       access.max_file_bytes = kMaxLabelSpaceBytes;
-      absl::StatusOr<std::string> bytes = common::ReadRegularFile(*path, access, "LoadSceneRequest.label_space_path");
-      if (!bytes.ok()) return bytes.status();
-      yaml = *std::move(bytes);
+      SGPLAN_ASSIGN_OR_RETURN(yaml, common::ReadRegularFile(path, access, "LoadSceneRequest.label_space_path"));
       source = request.label_space_path();
       break;
     }
     default:
       return options;
   }
-  absl::StatusOr<scene::LabelNames> names = scene::ParseLabelSpace(yaml, source);
-  if (!names.ok()) return names.status();
-  options.label_names = *std::move(names);
+  SGPLAN_ASSIGN_OR_RETURN(options.label_names, scene::ParseLabelSpace(yaml, source));
   return options;
 }
 
@@ -108,9 +105,8 @@ SceneRegistry::Loader FileContentLoader(const v1::LoadSceneRequest& request, con
           "LoadSceneRequest.format = REFERENCE_GRID is a directory of maps: give it as LoadSceneRequest.path");
     }
     if (format == v1::SPARK_DSG_JSON) {
-      absl::StatusOr<scene::SparkDsgImportOptions> options = SparkDsgOptions(request, config);
-      if (!options.ok()) return options.status();
-      absl::StatusOr<scene::SceneGraph> graph = scene::ImportSparkDsg(bytes, "LoadSceneRequest.file_content", *options);
+      SGPLAN_ASSIGN_OR_RETURN(const scene::SparkDsgImportOptions options, SparkDsgOptions(request, config));
+      absl::StatusOr<scene::SceneGraph> graph = scene::ImportSparkDsg(bytes, "LoadSceneRequest.file_content", options);
       if (graph.ok()) LogDropped(*graph, "LoadSceneRequest.file_content");
       return graph;
     }

@@ -134,17 +134,14 @@ const std::vector<Option>& Options() {
          const std::vector<absl::string_view> roots =
              from_env ? absl::StrSplit(v, ':', absl::SkipEmpty()) : std::vector<absl::string_view>{v};
          for (absl::string_view root : roots) {
-           absl::StatusOr<std::string> canonical = CanonicalDirectory(root);
-           if (!canonical.ok()) return canonical.status();
-           c.data_roots.push_back(*std::move(canonical));
+           SGPLAN_ASSIGN_OR_RETURN(std::string canonical, CanonicalDirectory(root));
+           c.data_roots.push_back(std::move(canonical));
          }
          return absl::OkStatus();
        }},
       {"--log-level", "SGPLAN_LOG_LEVEL", "LEVEL", "debug, info, warning or error (default info)",
        [](ServerConfig& c, absl::string_view v, bool) {
-         absl::StatusOr<LogLevel> level = ParseLogLevel(v);
-         if (!level.ok()) return level.status();
-         c.log_level = *level;
+         SGPLAN_ASSIGN_OR_RETURN(c.log_level, ParseLogLevel(v));
          return absl::OkStatus();
        }},
       {"--log-queue-lines", "SGPLAN_LOG_QUEUE_LINES", "N",
@@ -249,9 +246,7 @@ const std::vector<Option>& Options() {
       {"--llm-cache", "SGPLAN_LLM_CACHE", "CACHE",
        "response cache: none, a sqlite path, or redis://HOST:PORT[/DB] (default: STATE_DIR/llm_cache.db)",
        [](ServerConfig& c, absl::string_view v, bool) {
-         absl::StatusOr<std::string> url = CacheUrlOf(v);
-         if (!url.ok()) return url.status();
-         c.llm_cache = *std::move(url);
+         SGPLAN_ASSIGN_OR_RETURN(c.llm_cache, CacheUrlOf(v));
          return absl::OkStatus();
        },
        "SGPLAN_LLM_CACHE_URL"},
@@ -326,9 +321,7 @@ const std::vector<Option>& Options() {
       {nullptr, "SGPLAN_AUTH_TOKENS", "TOKENS",
        "accepted bearer tokens, comma separated (environment only); empty refused",
        [](ServerConfig& c, absl::string_view v, bool) {
-         absl::StatusOr<std::vector<std::string>> tokens = ParseTokens(v, "value", /*commas=*/true);
-         if (!tokens.ok()) return tokens.status();
-         c.auth_tokens = *std::move(tokens);
+         SGPLAN_ASSIGN_OR_RETURN(c.auth_tokens, ParseTokens(v, "value", /*commas=*/true));
          return absl::OkStatus();
        },
        nullptr, false, /*refuse_blank=*/true},

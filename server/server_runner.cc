@@ -16,6 +16,7 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "core/common/status_macros.h"
 #include "grpc/health/v1/health.pb.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
@@ -107,33 +108,29 @@ absl::Status RunServer(const ServerConfig& config) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   // Transport and token checks come first: a refused configuration must not leave a half-started server.
-  absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> authenticator = MakeAuthenticator(config);
-  if (!authenticator.ok()) return authenticator.status();
+  SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const TokenAuthenticator> authenticator, MakeAuthenticator(config));
   std::shared_ptr<TokenAuthenticatorSource> tokens;
-  if (*authenticator != nullptr) tokens = std::make_shared<TokenAuthenticatorSource>(*authenticator);
-  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = MakeServerCredentials(config, tokens);
-  if (!credentials.ok()) return credentials.status();
+  if (authenticator != nullptr) tokens = std::make_shared<TokenAuthenticatorSource>(authenticator);
+  SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<grpc::ServerCredentials> credentials,
+                          MakeServerCredentials(config, tokens));
 
   // The LLM side is built before listening so a bad cache setting stops the start, not a later call.
   std::unique_ptr<LlmServiceState> llm;
   std::string llm_summary = "none";  // for the log: no key, no cache password
   if (LlmEnabled(config)) {
-    absl::StatusOr<std::unique_ptr<LlmServiceState>> state = LlmServiceState::Create(config.llm);
-    if (!state.ok()) return state.status();
-    llm = *std::move(state);
+    SGPLAN_ASSIGN_OR_RETURN(llm, LlmServiceState::Create(config.llm));
     llm_summary = absl::StrCat(config.llm.base_url, " model=", config.llm.model,
                                " key=", config.llm.api_key.empty() ? "none" : "set",
                                " cache=", llm->cache() != nullptr ? llm->cache()->Describe() : "none");
   }
   // Likewise the registry: replicas that cannot reach it would each answer only half of a workflow.
-  absl::StatusOr<std::unique_ptr<WorkflowRegistry>> registry = OpenWorkflowRegistry(config.registry_url);
-  if (!registry.ok()) return registry.status();
-  const std::string registry_summary = *registry != nullptr ? (*registry)->Describe() : "none";
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<WorkflowRegistry> registry, OpenWorkflowRegistry(config.registry_url));
+  const std::string registry_summary = registry != nullptr ? registry->Describe() : "none";
   ShutdownWatchdog watchdog;
-  ScenePlannerService service(config, std::move(llm), *std::move(registry));
+  ScenePlannerService service(config, std::move(llm), std::move(registry));
   grpc::ServerBuilder builder;
   int selected_port = 0;
-  builder.AddListeningPort(config.listen_address, *credentials, &selected_port);
+  builder.AddListeningPort(config.listen_address, credentials, &selected_port);
   // Without this a second server could bind the same port (SO_REUSEPORT) and split the traffic.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
@@ -154,7 +151,7 @@ absl::Status RunServer(const ServerConfig& config) {
        {"transport", config.tls_cert_file.empty()        ? "plaintext"
                      : config.tls_client_ca_file.empty() ? "tls"
                                                          : "mtls"},
-       {"auth", *authenticator == nullptr ? "none" : absl::StrCat((*authenticator)->token_count(), " tokens")}});
+       {"auth", authenticator == nullptr ? "none" : absl::StrCat(authenticator->token_count(), " tokens")}});
   int received = 0;
   while (sigwait(&handled, &received) == 0 && received == SIGHUP) ReloadTokens(config, tokens.get());
 

@@ -106,12 +106,9 @@ absl::Status CheckTransportPolicy(const ServerConfig& config) {
 absl::StatusOr<std::shared_ptr<const TokenAuthenticator>> MakeAuthenticator(const ServerConfig& config) {
   std::vector<std::string> tokens;
   if (!config.auth_token_file.empty()) {
-    absl::StatusOr<std::string> text = ReadSmallFile(config.auth_token_file, "--auth-token-file");
-    if (!text.ok()) return text.status();
-    absl::StatusOr<std::vector<std::string>> parsed =
-        ParseTokens(*text, absl::StrCat("--auth-token-file '", config.auth_token_file, "'"), /*commas=*/false);
-    if (!parsed.ok()) return parsed.status();
-    tokens = *std::move(parsed);
+    SGPLAN_ASSIGN_OR_RETURN(const std::string text, ReadSmallFile(config.auth_token_file, "--auth-token-file"));
+    SGPLAN_ASSIGN_OR_RETURN(
+        tokens, ParseTokens(text, absl::StrCat("--auth-token-file '", config.auth_token_file, "'"), /*commas=*/false));
   }
   tokens.insert(tokens.end(), config.auth_tokens.begin(), config.auth_tokens.end());
   if (tokens.empty()) return std::shared_ptr<const TokenAuthenticator>();
@@ -126,16 +123,13 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     return std::make_shared<AuthenticatingServerCredentials>(grpc_insecure_server_credentials_create(),
                                                              std::move(authenticator));
   }
-  absl::StatusOr<std::string> cert = ReadSmallFile(config.tls_cert_file, "--tls-cert");
-  if (!cert.ok()) return cert.status();
-  absl::StatusOr<std::string> key = ReadSmallFile(config.tls_key_file, "--tls-key");
-  if (!key.ok()) return key.status();
-  SGPLAN_RETURN_IF_ERROR(CheckPem(*cert, *key, config));
+  SGPLAN_ASSIGN_OR_RETURN(const std::string cert, ReadSmallFile(config.tls_cert_file, "--tls-cert"));
+  SGPLAN_ASSIGN_OR_RETURN(const std::string key, ReadSmallFile(config.tls_key_file, "--tls-key"));
+  SGPLAN_RETURN_IF_ERROR(CheckPem(cert, key, config));
   const bool mutual = !config.tls_client_ca_file.empty();
   if (mutual) {
-    absl::StatusOr<std::string> ca = ReadSmallFile(config.tls_client_ca_file, "--tls-client-ca");
-    if (!ca.ok()) return ca.status();
-    SGPLAN_RETURN_IF_ERROR(CheckCaPem(*ca, config));
+    SGPLAN_ASSIGN_OR_RETURN(const std::string ca, ReadSmallFile(config.tls_client_ca_file, "--tls-client-ca"));
+    SGPLAN_RETURN_IF_ERROR(CheckCaPem(ca, config));
   }
   // The watcher reads the files once now and again every interval; a rotation that leaves a mismatched or
   // unreadable pair is ignored by it (the previous pair stays in use) until the files are consistent again.

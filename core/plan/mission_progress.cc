@@ -1,6 +1,6 @@
 #include "core/plan/mission_progress.h"
 
-#include <limits>
+#include <optional>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -8,15 +8,6 @@
 
 namespace sgplan::plan {
 namespace {
-
-// The cheapest edge from `from` to `to`; infinity when there is none.
-double CheapestEdge(const ValidatorInputs& in, uint32_t from, uint32_t to) {
-  double best = std::numeric_limits<double>::infinity();
-  for (uint64_t e = in.edge_offsets[from]; e < in.edge_offsets[from + 1]; ++e) {
-    if (in.edge_targets[e] == to && in.edge_costs[e] < best) best = in.edge_costs[e];
-  }
-  return best;
-}
 
 // "enter(room_3), reach(object_7)" or "none of the mission's propositions".
 std::string HoldingAt(uint64_t mask, std::span<const std::string> propositions) {
@@ -44,12 +35,12 @@ absl::StatusOr<TravelledReplay> ReplayTravelled(const ValidatorInputs& in,
           absl::StrCat("[", i, "] = ", node, " is not a node (the scene has ", num_nodes, ")"));
     }
     if (i > 0) {
-      const double edge = CheapestEdge(in, travelled[i - 1], node);
-      if (edge == std::numeric_limits<double>::infinity()) {
+      const std::optional<double> edge = CheapestEdge(in, travelled[i - 1], node);
+      if (!edge.has_value()) {
         return absl::InvalidArgumentError(
             absl::StrCat("[", i - 1, "] -> [", i, "]: no edge from node ", travelled[i - 1], " to ", node));
       }
-      replay.cost += edge;
+      replay.cost += *edge;
     }
     const uint64_t mask = in.node_mask(node);
     const uint32_t next = in.next(q, mask);

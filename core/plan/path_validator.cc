@@ -1,11 +1,21 @@
 #include "core/plan/path_validator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
 
 namespace sgplan::plan {
+
+std::optional<double> CheapestEdge(const ValidatorInputs& in, uint32_t from, uint32_t to) {
+  double best = std::numeric_limits<double>::infinity();
+  for (uint64_t e = in.edge_offsets[from]; e < in.edge_offsets[from + 1]; ++e) {
+    if (in.edge_targets[e] == to && in.edge_costs[e] < best) best = in.edge_costs[e];
+  }
+  if (best == std::numeric_limits<double>::infinity()) return std::nullopt;
+  return best;
+}
 
 absl::Status ValidatePath(const ValidatorInputs& in, std::span<const uint32_t> nodes, double claimed_cost,
                           std::span<const uint32_t> claimed_states) {
@@ -20,15 +30,12 @@ absl::Status ValidatePath(const ValidatorInputs& in, std::span<const uint32_t> n
   for (size_t i = 0; i < nodes.size(); ++i) {
     if (nodes[i] >= n) return absl::InvalidArgumentError(absl::StrCat("path[", i, "] = node ", nodes[i], " >= ", n));
     if (i > 0) {
-      double best = std::numeric_limits<double>::infinity();
-      for (uint64_t e = in.edge_offsets[nodes[i - 1]]; e < in.edge_offsets[nodes[i - 1] + 1]; ++e) {
-        if (in.edge_targets[e] == nodes[i] && in.edge_costs[e] < best) best = in.edge_costs[e];
-      }
-      if (best == std::numeric_limits<double>::infinity()) {
+      const std::optional<double> edge = CheapestEdge(in, nodes[i - 1], nodes[i]);
+      if (!edge.has_value()) {
         return absl::InvalidArgumentError(
             absl::StrCat("path[", i - 1, "] -> path[", i, "]: no edge from node ", nodes[i - 1], " to ", nodes[i]));
       }
-      cost += best;
+      cost += *edge;
     }
     if (i > 0 && in.accepting(q)) {
       return absl::InvalidArgumentError(

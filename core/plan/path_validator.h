@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 
 #include "absl/status/status.h"
@@ -21,6 +22,10 @@ struct ValidatorInputs {
   std::function<bool(uint32_t q)> accepting;
   uint32_t initial = 0;
 };
+
+// The cost of the cheapest edge from `from` to `to` in the inputs' CSR; nullopt when there is none (an edge of
+// infinite cost counts as none). `from` must be a node of the graph.
+std::optional<double> CheapestEdge(const ValidatorInputs& inputs, uint32_t from, uint32_t to);
 
 // OK when: every consecutive pair is joined by an edge, the edge costs sum to `claimed_cost` (relative 1e-9),
 // the run from `initial` over the labels of every node is accepted at the last node and at no earlier node, and

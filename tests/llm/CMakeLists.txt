@@ -18,19 +18,19 @@ target_link_libraries(sgplan_redis_test_support PUBLIC PkgConfig::HIREDIS absl::
 sgplan_add_test(llm_response_cache_test unit SOURCES response_cache_test.cc
   LIBS sgplan::llm sgplan_llm_test_support sgplan_redis_test_support SQLite::SQLite3 PkgConfig::HIREDIS)
 
-add_library(sgplan_llm_paper_fixture STATIC paper_scene_fixture.cc word_prefix_checker.cc)
-target_include_directories(sgplan_llm_paper_fixture PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sgplan_llm_paper_fixture PRIVATE SGPLAN_SHARED_DIR="${SGPLAN_SHARED_DIR}")
-target_link_libraries(sgplan_llm_paper_fixture PUBLIC sgplan::llm yaml-cpp absl::strings absl::flat_hash_map)
+# A FormulaChecker over the paper's prefix word lists (the paper scenes themselves: sgplan_paper_llm_support).
+add_library(sgplan_llm_word_prefix_checker STATIC word_prefix_checker.cc)
+target_include_directories(sgplan_llm_word_prefix_checker PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sgplan_llm_word_prefix_checker PUBLIC sgplan::llm absl::strings absl::flat_hash_map)
 
 sgplan_add_test(llm_mission_translation_test unit SOURCES mission_translation_test.cc
-  LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_paper_llm_support sgplan_llm_word_prefix_checker)
 
 sgplan_add_test(llm_guidance_parser_test unit SOURCES guidance_parser_test.cc LIBS sgplan::llm)
 sgplan_add_test(llm_guidance_generation_test unit SOURCES guidance_generation_test.cc
-  LIBS sgplan::llm sgplan_llm_test_support sgplan_llm_paper_fixture)
+  LIBS sgplan::llm sgplan_llm_test_support sgplan_paper_llm_support)
 sgplan_add_test(llm_ltl_formula_checker_test unit SOURCES ltl_formula_checker_test.cc
-  LIBS sgplan::llm sgplan_llm_paper_fixture)
+  LIBS sgplan::llm sgplan_paper_llm_support)
 sgplan_add_test(llm_write_behind_cache_test unit SOURCES write_behind_cache_test.cc LIBS sgplan::llm)
 sgplan_add_test(llm_response_limit_test unit SOURCES response_limit_test.cc LIBS sgplan::llm sgplan_llm_test_support)
 sgplan_add_test(llm_body_decoder_test unit SOURCES body_decoder_test.cc LIBS sgplan::llm ZLIB::ZLIB)

@@ -10,7 +10,7 @@
 #include "llm_client/guidance_generator.h"
 #include "tests/llm/llm_test_config.h"
 #include "tests/llm/mock_llm_server.h"
-#include "tests/llm/paper_scene_fixture.h"
+#include "tests/support/paper_llm_inputs.h"
 
 namespace sgplan::llm {
 namespace {

@@ -8,7 +8,7 @@
 #include "core/scene/generator.h"
 #include "gtest/gtest.h"
 #include "llm_client/scene_context_builder.h"
-#include "tests/llm/paper_scene_fixture.h"
+#include "tests/support/paper_llm_inputs.h"
 
 namespace sgplan::llm {
 namespace {

@@ -10,8 +10,8 @@
 #include "llm_client/sqlite_response_cache.h"
 #include "tests/llm/llm_test_config.h"
 #include "tests/llm/mock_llm_server.h"
-#include "tests/llm/paper_scene_fixture.h"
 #include "tests/llm/word_prefix_checker.h"
+#include "tests/support/paper_llm_inputs.h"
 
 namespace sgplan::llm {
 namespace {

@@ -17,7 +17,7 @@ foreach(topic scene plan progress scene_update limits spark_dsg)
 endforeach()
 add_dependencies(service_spark_dsg_test sgplan)
 sgplan_add_test(llm_rpcs_test integration SOURCES llm_rpcs_test.cc
-  LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_llm_paper_fixture)
+  LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_paper_llm_support)
 add_dependencies(llm_rpcs_test sgplan-server sgplan)
 sgplan_add_test(auth_tokens_test unit SOURCES auth_tokens_test.cc LIBS sgplan::server)
 sgplan_add_test(security_test integration SOURCES security_test.cc LIBS sgplan::proto gRPC::grpc++)

@@ -24,7 +24,7 @@
 #include "core/scene/native_format.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 #include "tests/llm/mock_llm_server.h"
-#include "tests/llm/paper_scene_fixture.h"
+#include "tests/support/paper_llm_inputs.h"
 #include "tests/support/server_process.h"
 
 namespace sgplan {

@@ -184,6 +184,72 @@ TEST_F(SharedRegistryTest, AFreshReplicaAndARestartedRedisStillAnswer) {
   EXPECT_GT(OptimumOn(0, "b", "m2"), 0);
 }
 
+v1::UpdateSceneRequest CloseFirstDoor(const v1::PlanUpdate& plan, const std::string& scene_id) {
+  v1::UpdateSceneRequest request;
+  request.set_scene_id(scene_id);
+  for (int i = 1; i < plan.path_size(); ++i) {
+    const uint64_t a = plan.path(i - 1).room_id(), b = plan.path(i).room_id();
+    if (a != 0 && b != 0 && a != b) {
+      request.add_changes()->mutable_close_passage()->set_room_a(a);
+      request.mutable_changes(0)->mutable_close_passage()->set_room_b(b);
+      break;
+    }
+  }
+  return request;
+}
+
+TEST_F(SharedRegistryTest, AnUpdateThroughOneReplicaIsReplayedByEveryOther) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  ASSERT_GT(OptimumOn(1, "b", "m"), 0);  // replica 1 holds version 0 now
+  const PlanRun before = Plan(0, "b", "m");
+  ASSERT_TRUE(before.status.ok());
+  const v1::UpdateSceneRequest close = CloseFirstDoor(before.updates.back(), "b");
+  ASSERT_EQ(close.changes_size(), 1) << "the optimal path crosses no door";
+  v1::SceneInfo updated;
+  ASSERT_TRUE(On(0).UpdateScene(ContextWithTimeout(kCallTimeout).get(), close, &updated).ok());
+  ASSERT_EQ(updated.version(), 1u);
+
+  const auto final_on = [&](int i) {
+    const PlanRun run = Plan(i, "b", "m");
+    EXPECT_TRUE(run.status.ok()) << "replica " << i << ": " << run.status.error_message();
+    return run.updates.empty() ? v1::PlanUpdate() : run.updates.back();
+  };
+  const v1::PlanUpdate on0 = final_on(0), on1 = final_on(1);
+  EXPECT_EQ(on1.scene_version(), 1u);
+  EXPECT_EQ(on1.status(), on0.status());
+  EXPECT_DOUBLE_EQ(on1.cost(), on0.cost());
+  EXPECT_TRUE(replicas_[1].process->WaitForOutput("scene=b")) << replicas_[1].process->output();
+  v1::SceneInfo info1;
+  v1::GetSceneRequest get;
+  get.set_scene_id("b");
+  ASSERT_TRUE(On(1).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &info1).ok());
+  EXPECT_EQ(info1.version(), 1u);
+  EXPECT_EQ(info1.digest(), updated.digest());
+  ASSERT_EQ(info1.updates_size(), 1);
+
+  // The next update through the other replica builds on version 1 (the registry's conditional write accepts it);
+  // one that expects version 0 is refused.
+  v1::UpdateSceneRequest reopen = close;
+  *reopen.mutable_changes(0)->mutable_open_passage() = close.changes(0).close_passage();
+  reopen.set_expected_version(1);
+  v1::SceneInfo reopened;
+  ASSERT_TRUE(On(1).UpdateScene(ContextWithTimeout(kCallTimeout).get(), reopen, &reopened).ok());
+  EXPECT_EQ(reopened.version(), 2u);
+  EXPECT_EQ(reopened.digest(), reopened.loaded_digest());
+  v1::UpdateSceneRequest stale = close;
+  stale.set_expected_version(0);
+  EXPECT_EQ(On(0).UpdateScene(ContextWithTimeout(kCallTimeout).get(), stale, &updated).error_code(),
+            grpc::StatusCode::ABORTED);
+
+  // A replica started afresh loads the scene from its record and replays both updates.
+  replicas_[0].process->Stop(SIGKILL, std::chrono::seconds(5));
+  ASSERT_NO_FATAL_FAILURE(StartReplica(0));
+  const v1::PlanUpdate fresh = final_on(0);
+  EXPECT_EQ(fresh.scene_version(), 2u);
+  EXPECT_DOUBLE_EQ(fresh.cost(), before.updates.back().cost());
+}
+
 // Occurrences of `needle` in `text`.
 int Count(const std::string& text, const std::string& needle) {
   int n = 0;

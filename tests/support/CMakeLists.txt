@@ -12,3 +12,8 @@ target_link_libraries(sgplan_service_client_support PUBLIC sgplan::proto sgplan:
 add_library(sgplan_paper_mission_support STATIC paper_mission.cc)
 target_include_directories(sgplan_paper_mission_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_paper_mission_support PUBLIC sgplan::plan yaml-cpp protobuf::libprotobuf absl::strings)
+# The same scenes and missions as LLM client inputs (SceneContext, the recorded GPT-4 files): for the LLM tests.
+add_library(sgplan_paper_llm_support STATIC paper_llm_inputs.cc)
+target_include_directories(sgplan_paper_llm_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sgplan_paper_llm_support PRIVATE SGPLAN_SHARED_DIR="${SGPLAN_SHARED_DIR}")
+target_link_libraries(sgplan_paper_llm_support PUBLIC sgplan::llm yaml-cpp absl::strings absl::flat_hash_map)

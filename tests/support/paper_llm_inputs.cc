@@ -1,4 +1,4 @@
-#include "tests/llm/paper_scene_fixture.h"
+#include "tests/support/paper_llm_inputs.h"
 
 #include <filesystem>
 #include <fstream>

@@ -1,8 +1,8 @@
-// tests/llm: the paper's scenes and missions from ../shared as LLM client inputs — the SceneContext of a
+// The paper's scenes and missions from ../shared as LLM client inputs — the SceneContext of a
 // scene (ids from building.yaml, hierarchy text from a mission's building_desc.yaml) and a mission's
 // recorded GPT-4 files.
-#ifndef SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_
-#define SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_
+#ifndef SGPLAN_TESTS_SUPPORT_PAPER_LLM_INPUTS_H_
+#define SGPLAN_TESTS_SUPPORT_PAPER_LLM_INPUTS_H_
 
 #include <optional>
 #include <string>
@@ -30,4 +30,4 @@ std::optional<SceneContext> LoadPaperSceneContext(const std::string& scene);
 
 }  // namespace sgplan::llm::testing
 
-#endif  // SGPLAN_TESTS_LLM_PAPER_SCENE_FIXTURE_H_
+#endif  // SGPLAN_TESTS_SUPPORT_PAPER_LLM_INPUTS_H_
