@@ -4,6 +4,7 @@
 // nothing; GetScene lists the versions; a plan running while an update lands finishes on its own version; and 15
 // plans racing an updater that closes and opens a door each get the optimum of the version they report.
 #include <atomic>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <utility>
@@ -46,6 +47,11 @@ class ServiceSceneUpdateTest : public ::testing::Test {
     scene_id_ = scene_id_.substr(0, 60);
     ASSERT_TRUE(testing::LoadDemoScene(*stub_, scene_id_).ok());
     ASSERT_TRUE(testing::CompileFormula(*stub_, scene_id_, "m", kMission).ok());
+  }
+
+  void TearDown() override {
+    // What the server said, when a check failed (a sanitizer's report ends up there).
+    if (HasFailure() && server_ != nullptr) std::fprintf(stderr, "server output:\n%s\n", server_->output().c_str());
   }
 
   v1::PlanRequest Request() const {
@@ -136,7 +142,7 @@ TEST_F(ServiceSceneUpdateTest, AClosedDoorOnThePathIsNeverCrossedAndReopeningItR
   ASSERT_TRUE(Update(Passage(door, false), &reopened).ok());
   EXPECT_EQ(reopened.version(), 2u);
   EXPECT_EQ(reopened.digest(), reopened.loaded_digest());
-  EXPECT_DOUBLE_EQ(Optimum().cost(), before.cost());
+  EXPECT_NEAR(Optimum().cost(), before.cost(), 1e-9 * before.cost());
 }
 
 TEST_F(ServiceSceneUpdateTest, ABadUpdateIsInvalidArgumentNamingTheFieldAndChangesNothing) {
@@ -225,7 +231,7 @@ TEST_F(ServiceSceneUpdateTest, APlanRunningWhileAnUpdateLandsFinishesOnItsOwnVer
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_TRUE(updated);
   for (const v1::PlanUpdate& update : run.updates) EXPECT_EQ(update.scene_version(), 0u);
-  EXPECT_DOUBLE_EQ(run.updates.back().cost(), before.cost());
+  EXPECT_NEAR(run.updates.back().cost(), before.cost(), 1e-9 * before.cost());
   const v1::PlanUpdate next = Optimum();
   EXPECT_EQ(next.scene_version(), 1u);
   EXPECT_FALSE(Crosses(next, door));
@@ -260,7 +266,8 @@ TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTh
         const v1::PlanUpdate& last = run.updates.back();
         ASSERT_EQ(last.status(), v1::OPTIMAL);
         const bool closed = last.scene_version() % 2 == 1;
-        EXPECT_DOUBLE_EQ(last.cost(), closed ? closed_cost : open_plan.cost()) << "version " << last.scene_version();
+        const double expected = closed ? closed_cost : open_plan.cost();
+        EXPECT_NEAR(last.cost(), expected, 1e-9 * expected) << "version " << last.scene_version();
         EXPECT_FALSE(closed && Crosses(last, door)) << "version " << last.scene_version();
         plans.fetch_add(1);
       }

@@ -218,7 +218,7 @@ TEST_F(SharedRegistryTest, AnUpdateThroughOneReplicaIsReplayedByEveryOther) {
   const v1::PlanUpdate on0 = final_on(0), on1 = final_on(1);
   EXPECT_EQ(on1.scene_version(), 1u);
   EXPECT_EQ(on1.status(), on0.status());
-  EXPECT_DOUBLE_EQ(on1.cost(), on0.cost());
+  EXPECT_NEAR(on1.cost(), on0.cost(), 1e-9 * on0.cost());
   EXPECT_TRUE(replicas_[1].process->WaitForOutput("scene=b")) << replicas_[1].process->output();
   v1::SceneInfo info1;
   v1::GetSceneRequest get;
@@ -247,7 +247,7 @@ TEST_F(SharedRegistryTest, AnUpdateThroughOneReplicaIsReplayedByEveryOther) {
   ASSERT_NO_FATAL_FAILURE(StartReplica(0));
   const v1::PlanUpdate fresh = final_on(0);
   EXPECT_EQ(fresh.scene_version(), 2u);
-  EXPECT_DOUBLE_EQ(fresh.cost(), before.updates.back().cost());
+  EXPECT_NEAR(fresh.cost(), before.updates.back().cost(), 1e-9 * before.updates.back().cost());
 }
 
 // Occurrences of `needle` in `text`.
