@@ -19,28 +19,6 @@ namespace v1 = ::sgplan::v1;
 
 constexpr const char* kCommand = "scene update";
 
-absl::StatusOr<std::vector<double>> Numbers(const std::string& text, const std::string& flag) {
-  std::vector<double> out;
-  for (absl::string_view part : absl::StrSplit(text, ',')) {
-    double value = 0;
-    if (!absl::SimpleAtod(part, &value))
-      return absl::InvalidArgumentError(absl::StrCat(flag, ": '", part, "' is not a number"));
-    out.push_back(value);
-  }
-  return out;
-}
-
-absl::StatusOr<std::vector<uint64_t>> Ids(const std::string& text, const std::string& flag) {
-  std::vector<uint64_t> out;
-  for (absl::string_view part : absl::StrSplit(text, ',')) {
-    uint64_t id = 0;
-    if (!absl::SimpleAtoi(part, &id))
-      return absl::InvalidArgumentError(absl::StrCat(flag, ": '", part, "' is not an id"));
-    out.push_back(id);
-  }
-  return out;
-}
-
 // "FLOOR:X,Y,R" (a disk) or "FLOOR:X0,Y0,X1,Y1" (a box).
 absl::StatusOr<v1::Region> ParseRegion(const std::string& text, const std::string& flag) {
   const std::vector<std::string> parts = absl::StrSplit(text, absl::MaxSplits(':', 1));
@@ -48,7 +26,7 @@ absl::StatusOr<v1::Region> ParseRegion(const std::string& text, const std::strin
   if (parts.size() != 2 || !absl::SimpleAtoi(parts[0], &floor)) {
     return absl::InvalidArgumentError(absl::StrCat(flag, " takes FLOOR_ID:X,Y,RADIUS or FLOOR_ID:X0,Y0,X1,Y1"));
   }
-  absl::StatusOr<std::vector<double>> v = Numbers(parts[1], flag);
+  absl::StatusOr<std::vector<double>> v = ParseDoubleList(parts[1], flag);
   if (!v.ok()) return v.status();
   v1::Region region;
   region.set_floor_id(floor);
@@ -75,14 +53,14 @@ absl::Status AddNodeSet(const std::string& text, const std::string& flag, v1::No
     *set->mutable_region() = *std::move(region);
     return absl::OkStatus();
   }
-  absl::StatusOr<std::vector<uint64_t>> ids = Ids(text, flag);
+  absl::StatusOr<std::vector<uint64_t>> ids = ParseUintList(text, flag);
   if (!ids.ok()) return ids.status();
   for (uint64_t id : *ids) set->add_nodes(id);
   return absl::OkStatus();
 }
 
 absl::Status AddPassage(const std::string& text, const std::string& flag, v1::Passage* passage) {
-  absl::StatusOr<std::vector<uint64_t>> ids = Ids(text, flag);
+  absl::StatusOr<std::vector<uint64_t>> ids = ParseUintList(text, flag);
   if (!ids.ok()) return ids.status();
   if (ids->size() != 2) return absl::InvalidArgumentError(absl::StrCat(flag, " takes ROOM_A,ROOM_B"));
   passage->set_room_a((*ids)[0]);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <thread>
 
 #include "absl/strings/ascii.h"
@@ -121,8 +122,9 @@ absl::Status ParseBool(absl::string_view text, bool* out) {
   return absl::OkStatus();
 }
 
-const std::vector<Option>& Options() {
-  static const std::vector<Option> options = {
+// Where the server listens and which directories LoadScene may read.
+std::vector<Option> ListenAndDataRootOptions() {
+  return {
       {"--listen", "SGPLAN_LISTEN", "HOST:PORT", "address to serve on (default 127.0.0.1:50051)",
        [](ServerConfig& c, absl::string_view v, bool) {
          SGPLAN_RETURN_IF_ERROR(CheckListenAddress(v));
@@ -139,6 +141,12 @@ const std::vector<Option>& Options() {
          }
          return absl::OkStatus();
        }},
+  };
+}
+
+// Log level and the bound on log lines held while stderr is not drained.
+std::vector<Option> LoggingOptions() {
+  return {
       {"--log-level", "SGPLAN_LOG_LEVEL", "LEVEL", "debug, info, warning or error (default info)",
        [](ServerConfig& c, absl::string_view v, bool) {
          SGPLAN_ASSIGN_OR_RETURN(c.log_level, ParseLogLevel(v));
@@ -149,6 +157,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 1, 1 << 24, &c.log_queue_lines);
        }},
+  };
+}
+
+// How many Plan calls run or wait, per server and per client, and how large and long they may be.
+std::vector<Option> PlanAdmissionOptions() {
+  return {
       {"--max-plans", "SGPLAN_MAX_PLANS", "N", "Plan calls running at once (default: number of cores)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 4096, &c.max_plans); }},
       {"--max-queued-plans", "SGPLAN_MAX_QUEUED_PLANS", "N",
@@ -178,6 +192,12 @@ const std::vector<Option>& Options() {
          c.max_plan_seconds = seconds;
          return absl::OkStatus();
        }},
+  };
+}
+
+// The persistent state directory, memory budgets of scenes and planners, worker threads and malloc arenas.
+std::vector<Option> StateAndResourceOptions() {
+  return {
       {"--state-dir", "SGPLAN_STATE_DIR", "DIR", "persistent state such as the LLM response cache (default: none)",
        [](ServerConfig& c, absl::string_view v, bool) {
          c.state_dir = std::string(v);
@@ -208,6 +228,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 0, 1024, &c.malloc_arena_max);
        }},
+  };
+}
+
+// Which LLM endpoint and model to call and where its API key is.
+std::vector<Option> LlmEndpointOptions() {
+  return {
       {"--llm-base-url", "SGPLAN_LLM_BASE_URL", "URL",
        "OpenAI-compatible endpoint, e.g. https://api.openai.com/v1 (default: none, no LLM RPCs)",
        [](ServerConfig& c, absl::string_view v, bool) {
@@ -229,6 +255,12 @@ const std::vector<Option>& Options() {
          c.llm_api_key_file = std::string(v);
          return absl::OkStatus();
        }},
+  };
+}
+
+// The shared workflow registry and the LLM response cache.
+std::vector<Option> RegistryAndCacheOptions() {
+  return {
       {"--registry-url", "SGPLAN_REGISTRY_URL", "URL",
        "shared workflow registry of replicas behind one load balancer: none, or redis://HOST:PORT[/DB] "
        "(default: none, scenes and missions live in this process only)",
@@ -250,6 +282,12 @@ const std::vector<Option>& Options() {
          return absl::OkStatus();
        },
        "SGPLAN_LLM_CACHE_URL"},
+  };
+}
+
+// LLM request timeouts, CA bundle, retries, concurrency and response/prompt limits.
+std::vector<Option> LlmRequestOptions() {
+  return {
       {"--llm-timeout-s", "SGPLAN_LLM_TIMEOUT_S", "S", "per HTTP attempt (default 120)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseSeconds(v, 3600, &c.llm.request_timeout); }},
       {"--llm-connect-timeout-s", "SGPLAN_LLM_CONNECT_TIMEOUT_S", "S", "TCP/TLS connect timeout (default 10)",
@@ -286,7 +324,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<int64_t>(v, 1, llm::kMaxMaxGuidancePrompts, &c.llm.max_guidance_prompts);
        }},
-      // Transport security and authentication.
+  };
+}
+
+// Transport security: server certificate and key, client CA (mTLS), reload interval, insecure remote.
+std::vector<Option> TlsOptions() {
+  return {
       {"--tls-cert", "SGPLAN_TLS_CERT", "FILE", "PEM certificate chain: serve TLS (with --tls-key)",
        [](ServerConfig& c, absl::string_view v, bool) {
          c.tls_cert_file = std::string(v);
@@ -311,6 +354,12 @@ const std::vector<Option>& Options() {
        "allow plaintext on a non-loopback --listen address (default false)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.allow_insecure_remote); }, nullptr,
        true},
+  };
+}
+
+// Bearer-token authentication and the RPCs exempt from it.
+std::vector<Option> AuthOptions() {
+  return {
       {"--auth-token-file", "SGPLAN_AUTH_TOKEN_FILE", "FILE",
        "accepted bearer tokens, one a line (blank and # lines ignored); re-read on SIGHUP; empty refused",
        [](ServerConfig& c, absl::string_view v, bool) {
@@ -331,7 +380,12 @@ const std::vector<Option>& Options() {
        "server reflection needs no token (default true)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.auth_public_reflection); }, nullptr,
        true},
-      // Request size limits.
+  };
+}
+
+// Request size limits on scenes, mission formulas and automata.
+std::vector<Option> SceneAndMissionSizeOptions() {
+  return {
       {"--max-scene-nodes", "SGPLAN_MAX_SCENE_NODES", "N", "largest scene accepted, in nodes (default 50000000)",
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 1, 1ull << 40, &c.max_scene_nodes);
@@ -354,6 +408,12 @@ const std::vector<Option>& Options() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint32_t>(v, 2, 1u << 30, &c.max_automaton_states);
        }},
+  };
+}
+
+// Limits on imported grids, YAML and scene files, and on how far a Plan start may snap.
+std::vector<Option> ImportAndStartLimitOptions() {
+  return {
       {"--max-grid-cells", "SGPLAN_MAX_GRID_CELLS", "N",
        "largest reference grid imported, in cells of all floors, refused before decoding a map "
        "(default 4 x max-scene-nodes)",
@@ -390,6 +450,20 @@ const std::vector<Option>& Options() {
          return absl::OkStatus();
        }},
   };
+}
+
+const std::vector<Option>& Options() {
+  static const std::vector<Option> options = [] {
+    std::vector<Option> all;
+    for (std::vector<Option> (*group)() :
+         {ListenAndDataRootOptions, LoggingOptions, PlanAdmissionOptions, StateAndResourceOptions, LlmEndpointOptions,
+          RegistryAndCacheOptions, LlmRequestOptions, TlsOptions, AuthOptions, SceneAndMissionSizeOptions,
+          ImportAndStartLimitOptions}) {
+      std::vector<Option> part = group();
+      all.insert(all.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
+    }
+    return all;
+  }();
   return options;
 }
 
