@@ -2,7 +2,8 @@
 # The newcomer path, as CI runs it: README's test command and then its main job (run.sh, exiting after the demo)
 # in a fresh Debian 12 container — scripts/container-base.sh's debootstrap image, nothing installed — on a clean
 # clone of this repository's HEAD, with ../shared mounted read-only beside the clone as on a developer's machine.
-# Passes when the test command passes and the demo's three plans end OPTIMAL with their renders written.
+# Passes when the test command passes and the demo's four plans (three missions, then the moving robot's replan)
+# end OPTIMAL, the driven and replanned path validates, and the renders are written.
 #   fresh-container-test.sh [--keep]   --keep leaves the container (sgplan-fresh-PID) and its work dir behind
 # SGPLAN_JOBS, SGPLAN_SANITIZERS, SGPLAN_FUZZ, SGPLAN_FUZZ_RUNS and SGPLAN_TEST_LABEL go to the test command.
 set -euo pipefail
@@ -69,8 +70,10 @@ if timed "main job (container)" podman exec --env SGPLAN_EXIT_AFTER_DEMO=1 --env
   renders="$(in_fresh sh -c 'ls build/demo/render/*.svg 2>/dev/null | wc -l')"
   echo "fresh-container-test: main job: $optimal plans ended OPTIMAL, $renders floor renders written"
   grep -E '^== |[[:space:]](OPTIMAL|TIME_LIMIT|INFEASIBLE|CANCELLED)$' "$run_log"
-  if [ "$optimal" != 3 ] || [ "$renders" -lt 1 ]; then
-    echo "fresh-container-test: FAIL the main job's demo must end OPTIMAL three times and write its renders"
+  validated="$(grep -c '^valid: .*mission accomplished' "$run_log" || true)"
+  if [ "$optimal" != 4 ] || [ "$validated" != 1 ] || [ "$renders" -lt 1 ]; then
+    echo "fresh-container-test: FAIL the main job's demo must end OPTIMAL four times (the missions and the replan)," \
+      "validate the replanned path once and write its renders"
     tail -n 40 "$run_log"
     status=1
   fi
