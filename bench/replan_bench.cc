@@ -3,8 +3,9 @@
 // the path ahead), and plan the rest from where the robot is. Timed, in this process, with the service's own code
 // (server::NextSceneVersion, the mission's planner pool, MissionPlanner::PlanFrom):
 //   update  the new scene version (edits applied, digest, hierarchy, missions carried over)
-//   replan  from the update to the proven optimum: the update, the planner's precomputation on the new version
-//           and the search
+//   replan  from the update to the proven optimum: the update, the new version's planner (which, after a change
+//           that only raises costs, starts from the old planner's h_LTL instead of precomputing) and the search
+//   rebuilt the same replan on a planner precomputed from scratch on the new version (update not included)
 //   warm    the same replan on the old version's warm planner (what a plan costs when nothing changed)
 //   fresh   recomputing everything from a fresh load of the building (import, the edits, compile, precompute,
 //           search), side by side in the same run
@@ -116,7 +117,7 @@ std::vector<Change> ChangesAhead(const scene::SceneGraph& g, const std::vector<p
 
 struct CaseResult {
   bool ok = false;
-  double update_s = 0, replan_s = 0, warm_s = 0, fresh_s = 0;
+  double update_s = 0, replan_s = 0, warm_s = 0, fresh_s = 0, rebuilt_s = 0;
 };
 
 // The rest from (node, state) on `planner`: its outcome and the time it took.
@@ -152,10 +153,21 @@ double FreshReplan(const LoadedScene& loaded, const server::SceneEntry& updated,
   return Seconds(t0);
 }
 
+// Rebuilt: a planner precomputed from scratch on the updated version, and the search.
+double RebuiltReplan(const server::SceneEntry& updated, const server::MissionEntry& mission,
+                     const plan::Waypoint& here) {
+  const Clock::time_point t0 = Clock::now();
+  auto planner =
+      plan::MissionPlanner::Create(*updated.graph, mission.labeling, mission.propositions, mission.dfa, nullptr);
+  if (!planner.ok() || !Rest(**planner, here).ok()) return -1;
+  return Seconds(t0);
+}
+
 // One change applied and the rest replanned on the new version, timed from the update.
 struct Replanned {
   bool ran = false;
-  double update_s = 0, replan_s = 0;
+  double update_s = 0, replan_s = 0, rebuilt_s = 0;
+  bool inherited = false;  // the new version's planner started from the old one's h_LTL
   std::shared_ptr<server::SceneEntry> version;
   plan::PlanOutcome rest;
   plan::OracleResult oracle;
@@ -181,6 +193,8 @@ Replanned ReplanAfter(const server::SceneEntry& entry, const std::string& missio
   if (!rest.ok()) return r;
   r.rest = *std::move(rest);
   r.oracle = lease->planner->SolveWithOracleFrom(here.node, here.automaton_state);
+  r.inherited = lease->planner->preprocess_stats().inherited_lower_bounds;
+  r.rebuilt_s = RebuiltReplan(*r.version, **mission, here);
   r.ran = true;
   return r;
 }
@@ -226,12 +240,13 @@ CaseResult RunCase(LoadedScene& loaded, const plan::PaperMission& paper, const s
       ++infeasible;
       continue;
     }
-    result = {true, r.update_s, r.replan_s, result.warm_s, FreshReplan(loaded, *r.version, paper, here)};
+    result = {true, r.update_s, r.replan_s, result.warm_s, FreshReplan(loaded, *r.version, paper, here), r.rebuilt_s};
     std::printf(
-        "%-40s %-18s (%d infeasible before) update %6.2f ms  replan %7.2f ms  warm %5.2f ms  fresh %7.1f ms"
-        "  rest %.3f\n",
+        "%-40s %-18s (%d infeasible before) update %6.2f ms  replan %7.2f ms (%s, %llu expansions)  warm %5.2f ms"
+        "  rebuilt %7.2f ms  fresh %7.1f ms  rest %.3f\n",
         label.c_str(), change.what.c_str(), infeasible, 1e3 * result.update_s, 1e3 * result.replan_s,
-        1e3 * result.warm_s, 1e3 * result.fresh_s, r.rest.best.cost);
+        r.inherited ? "inherited bounds" : "precomputed", static_cast<unsigned long long>(r.rest.stats.expansions),
+        1e3 * result.warm_s, 1e3 * result.rebuilt_s, 1e3 * result.fresh_s, r.rest.best.cost);
     return result;
   }
   std::printf("%-40s every change ahead makes the mission infeasible (%d, each checked against the oracle)\n",
@@ -253,9 +268,10 @@ bool LoadScene(const Options& o, const std::string& name, LoadedScene* loaded) {
 }
 
 void PrintSummary(const std::string& name, const std::vector<CaseResult>& results) {
-  std::vector<double> replan, ratio_warm, ratio_fresh;
+  std::vector<double> replan, ratio_warm, ratio_fresh, rebuilt;
   for (const CaseResult& r : results) {
     replan.push_back(1e3 * r.replan_s);
+    rebuilt.push_back(1e3 * (r.update_s + r.rebuilt_s));
     ratio_warm.push_back(r.replan_s / std::max(r.warm_s, 1e-6));
     ratio_fresh.push_back(r.fresh_s / r.replan_s);
   }
@@ -263,10 +279,11 @@ void PrintSummary(const std::string& name, const std::vector<CaseResult>& result
   const auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
   const auto least = [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
   std::printf(
-      "%s: %zu replans  update->optimum median %.2f ms worst %.2f ms  replan/warm median %.1fx worst %.1fx"
-      "  fresh/replan median %.1fx least %.1fx\n",
-      name.c_str(), replan.size(), sgplan::bench::Median(replan), worst(replan), sgplan::bench::Median(ratio_warm),
-      worst(ratio_warm), sgplan::bench::Median(ratio_fresh), least(ratio_fresh));
+      "%s: %zu replans  update->optimum median %.2f ms worst %.2f ms  (update + rebuilt median %.2f ms worst %.2f ms)"
+      "  replan/warm median %.1fx worst %.1fx  fresh/replan median %.1fx least %.1fx\n",
+      name.c_str(), replan.size(), sgplan::bench::Median(replan), worst(replan), sgplan::bench::Median(rebuilt),
+      worst(rebuilt), sgplan::bench::Median(ratio_warm), worst(ratio_warm), sgplan::bench::Median(ratio_fresh),
+      least(ratio_fresh));
 }
 
 // Every mission and start of one scene; false on a cost that differs from the oracle or a failed step.

@@ -43,7 +43,9 @@ class PlannerPool::Idle final : public IdlePlannerHolder {
 
   absl::Mutex mutex;
   std::shared_ptr<const guide::GuideTable> guide ABSL_GUARDED_BY(mutex);
-  std::vector<Entry> entries ABSL_GUARDED_BY(mutex);  // most recently released last
+  LowerBounds inherited ABSL_GUARDED_BY(mutex);
+  std::weak_ptr<plan::LtlHeuristic> newest_built ABSL_GUARDED_BY(mutex);  // of the last fully precomputed planner
+  std::vector<Entry> entries ABSL_GUARDED_BY(mutex);                      // most recently released last
 };
 
 PlannerPool::PlannerPool() : idle_(std::make_shared<Idle>()) {}
@@ -81,6 +83,7 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
                                                         std::unique_ptr<plan::MissionPlanner>* unfinished) {
   Lease lease;
   std::optional<uint64_t> reused;
+  plan::MissionPlannerOptions options;
   {
     absl::MutexLock lock(&idle_->mutex);
     if (!idle_->entries.empty()) {
@@ -89,6 +92,7 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
       idle_->entries.pop_back();
     } else {
       lease.guide = idle_->guide;
+      options.lower_bounds = idle_->inherited.heuristic;
     }
   }
   if (reused) {
@@ -99,12 +103,15 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     }
     return lease;
   }
-  plan::MissionPlannerOptions options;
   options.keep_unfinished = unfinished;
   if (memory_ != nullptr) options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
   SGPLAN_ASSIGN_OR_RETURN(lease.planner, plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions,
                                                                       mission.dfa, lease.guide.get(), options, stop));
   lease.built = true;
+  if (options.lower_bounds == nullptr) {
+    absl::MutexLock lock(&idle_->mutex);
+    idle_->newest_built = lease.planner->shared_ltl_heuristic();
+  }
   if (memory_ != nullptr) {
     lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);
     memory_->Enforce();  // the new planner may push the idle ones over the budget
@@ -133,6 +140,17 @@ void PlannerPool::SetGuide(std::shared_ptr<const guide::GuideTable> guide) {
 std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
   absl::MutexLock lock(&idle_->mutex);
   return idle_->guide;
+}
+
+void PlannerPool::InheritLowerBounds(LowerBounds bounds) {
+  absl::MutexLock lock(&idle_->mutex);
+  idle_->inherited = std::move(bounds);
+}
+
+PlannerPool::LowerBounds PlannerPool::LowerBoundsFor(std::shared_ptr<const scene::SceneEdits> own_edits) const {
+  absl::MutexLock lock(&idle_->mutex);
+  if (std::shared_ptr<plan::LtlHeuristic> built = idle_->newest_built.lock()) return {built, std::move(own_edits)};
+  return idle_->inherited;
 }
 
 void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {

@@ -20,6 +20,7 @@
 #include "core/ltl/syntax.h"
 #include "core/plan/mission_planner.h"
 #include "core/scene/labeling.h"
+#include "core/scene/scene_edits.h"
 #include "server/planner_memory.h"
 #include "sgplan/v1/scene_planner.pb.h"
 
@@ -31,6 +32,13 @@ namespace sgplan::server {
 // count in the planner budget, and idle ones may be freed from here when the service is over it.
 class PlannerPool {
  public:
+  // An h_LTL to start planners from on a later scene version (MissionPlannerOptions::lower_bounds), with the
+  // edits of the version it was built on (null: the scene as loaded); valid there while the version's edits cost
+  // at least as much (scene::SceneEdits::CostsAtLeast).
+  struct LowerBounds {
+    std::shared_ptr<plan::LtlHeuristic> heuristic;
+    std::shared_ptr<const scene::SceneEdits> base_edits;
+  };
   struct Lease {
     std::shared_ptr<const guide::GuideTable> guide;  // keeps the table the planner points to alive
     std::unique_ptr<plan::MissionPlanner> planner;
@@ -59,6 +67,11 @@ class PlannerPool {
   void Release(Lease lease);
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;
+  // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives.
+  void InheritLowerBounds(LowerBounds bounds);
+  // What the mission's next scene version may inherit: the h_LTL of this pool's newest fully precomputed planner
+  // while a planner still holds it (built on `own_edits`, this pool's version's), else what this pool inherited.
+  LowerBounds LowerBoundsFor(std::shared_ptr<const scene::SceneEdits> own_edits) const;
 
  private:
   class Idle;

@@ -8,12 +8,14 @@
 #ifndef SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 #define SGPLAN_SERVER_SCENE_PLANNER_SERVICE_H_
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "absl/hash/hash.h"
 #include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
@@ -166,8 +168,13 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   const std::unique_ptr<WorkflowRegistry> registry_;
   ReplicaGenerations generations_;
   absl::Mutex rebuild_mutex_;  // one rebuild from the registry at a time (registry_rpcs.cc)
-  absl::Mutex update_mutex_;   // one UpdateScene at a time, so versions follow each other
-  WorkerPool workers_;         // last: joined first on destruction, while the rest still exists
+  // One UpdateScene per scene at a time, so its versions follow each other; scenes share a lock only when their
+  // ids hash to the same one of these (a bounded set: nothing to clean up when scenes go).
+  std::array<absl::Mutex, 64> update_locks_;
+  absl::Mutex& UpdateLockOf(const std::string& scene_id) {
+    return update_locks_[absl::HashOf(scene_id) % update_locks_.size()];
+  }
+  WorkerPool workers_;  // last: joined first on destruction, while the rest still exists
 };
 
 }  // namespace sgplan::server

@@ -69,6 +69,29 @@ std::string SceneDigest(const scene::SceneGraph& graph) {
   return sha.HexDigest();
 }
 
+std::string SceneVersionDigest(const std::string& loaded_digest, const scene::SceneEdits& edits) {
+  const std::vector<scene::NodeIndex> blocked = edits.BlockedNodes();
+  const std::vector<std::pair<scene::EntityIndex, scene::EntityIndex>> closed = edits.ClosedPassages();
+  const std::vector<std::pair<scene::NodeIndex, double>> factors = edits.CostFactors();
+  if (blocked.empty() && closed.empty() && factors.empty()) return loaded_digest;
+  SceneHasher sha;
+  sha.Add(absl::string_view("scene version of"));
+  sha.Add(absl::string_view(loaded_digest));
+  sha.Add(absl::string_view("blocked"));
+  sha.Add(std::span<const scene::NodeIndex>(blocked));
+  sha.Add(absl::string_view("closed"));
+  for (const auto& [a, b] : closed) {
+    const scene::EntityIndex rooms[2] = {a, b};
+    sha.Add(std::span<const scene::EntityIndex>(rooms));
+  }
+  sha.Add(absl::string_view("factors"));
+  for (const auto& [node, factor] : factors) {
+    sha.Add(std::span<const scene::NodeIndex>(&node, 1));
+    sha.Add(std::span<const double>(&factor, 1));
+  }
+  return sha.HexDigest();
+}
+
 absl::StatusOr<std::shared_ptr<const SceneEntry>> SceneRegistry::Load(const std::string& scene_id,
                                                                       const std::string& source_key,
                                                                       const Loader& loader,

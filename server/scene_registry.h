@@ -102,6 +102,10 @@ class SceneRegistry {
 
 // SHA-256 over the graph's nodes, edges and entities (hex).
 std::string SceneDigest(const scene::SceneGraph& graph);
+// The digest of a scene version: the loaded graph's digest when the edits change nothing, else a SHA-256 over
+// that digest and the edits in their canonical order (hex). The version's graph is a function of the two, so this
+// names it as SceneDigest would, without hashing every node and edge again on each update.
+std::string SceneVersionDigest(const std::string& loaded_digest, const scene::SceneEdits& edits);
 
 }  // namespace sgplan::server
 

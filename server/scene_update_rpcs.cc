@@ -29,7 +29,7 @@ absl::Status CheckUpdateRequest(const v1::UpdateSceneRequest& request) {
 absl::Status ScenePlannerService::DoUpdateScene(const v1::UpdateSceneRequest& request, v1::SceneInfo* response,
                                                 const common::Interrupt& stop) {
   SGPLAN_RETURN_IF_ERROR(CheckUpdateRequest(request));
-  absl::MutexLock lock(&update_mutex_);
+  absl::MutexLock lock(&UpdateLockOf(request.scene_id()));
   SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const SceneEntry> current, FindScene(request.scene_id(), &stop));
   if (request.has_expected_version() && request.expected_version() != current->version) {
     return absl::AbortedError(absl::StrCat("scene '", request.scene_id(), "' is at version ", current->version,

@@ -13,8 +13,10 @@ namespace {
 
 namespace v1 = sgplan::v1;
 
-// The mission as compiled for the previous version, with no planners yet.
-std::shared_ptr<MissionEntry> CarriedMission(const MissionEntry& previous) {
+// The mission as compiled for the previous version, with no planners yet; they start from the previous
+// planners' h_LTL where the new version's edits make every edge cost at least what it did there.
+std::shared_ptr<MissionEntry> CarriedMission(const MissionEntry& previous, const SceneEntry& current,
+                                             const scene::SceneEdits& next_edits) {
   auto mission = std::make_shared<MissionEntry>();
   mission->mission_id = previous.mission_id;
   mission->propositions = previous.propositions;
@@ -22,6 +24,10 @@ std::shared_ptr<MissionEntry> CarriedMission(const MissionEntry& previous) {
   mission->labeling = previous.labeling;
   mission->reply = previous.reply;
   mission->planners.SetGuide(previous.planners.guide());
+  PlannerPool::LowerBounds bounds = previous.planners.LowerBoundsFor(current.edits);
+  if (bounds.heuristic != nullptr && (bounds.base_edits == nullptr || next_edits.CostsAtLeast(*bounds.base_edits))) {
+    mission->planners.InheritLowerBounds(std::move(bounds));
+  }
   return mission;
 }
 
@@ -33,7 +39,7 @@ std::shared_ptr<SceneEntry> MakeVersion(const SceneEntry& current, scene::SceneE
   auto next = std::make_shared<SceneEntry>();
   next->scene_id = current.scene_id;
   next->source_key = current.source_key;
-  next->digest = SceneDigest(graph);
+  next->digest = SceneVersionDigest(current.loaded_digest, edits);
   next->hierarchy = scene::BuildAttributeHierarchy(graph);
   next->memory_bytes = graph.MemoryBytes() + current.loaded->MemoryBytes();
   next->graph = std::make_shared<const scene::SceneGraph>(std::move(graph));
@@ -43,7 +49,9 @@ std::shared_ptr<SceneEntry> MakeVersion(const SceneEntry& current, scene::SceneE
   next->version = current.version + 1;
   next->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
   next->missions = std::make_shared<MissionStore>(memory, current.scene_id);
-  for (const auto& mission : current.missions->All()) next->missions->Put(CarriedMission(*mission));
+  for (const auto& mission : current.missions->All()) {
+    next->missions->Put(CarriedMission(*mission, current, *next->edits));
+  }
   update.set_version(next->version);
   update.set_digest(next->digest);
   update.set_nodes_blocked(totals.nodes_blocked);

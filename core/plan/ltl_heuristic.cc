@@ -86,7 +86,8 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
                                                    " in the automaton table"));
   }
   std::unique_ptr<LtlHeuristic> h(new LtlHeuristic());
-  h->automaton_ = &automaton;
+  h->accepting_ = automaton.accepting;
+  h->dead_ = automaton.dead;
   h->num_q_ = automaton.num_states;
   h->mode_ = mode;
   h->FindActiveLabels(automaton);
@@ -434,8 +435,8 @@ double LtlHeuristic::Dist(uint32_t node, size_t a) const {
 }
 
 double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
-  if (automaton_->accepting[q]) return 0.0;
-  if (automaton_->dead[q]) return kInf;
+  if (accepting_[q]) return 0.0;
+  if (dead_[q]) return kInf;
   const size_t na = active_.size();
   const double* cost = next_cost_.data() + static_cast<size_t>(q) * na;
   double best = kInf;

@@ -66,6 +66,8 @@ class LtlHeuristic : public search::Heuristic {
   double NodeValue(uint32_t node, uint32_t q) const;
 
   size_t num_active_labels() const { return active_.size(); }
+  uint32_t num_states() const { return num_q_; }
+  size_t num_nodes() const { return num_nodes_; }
   // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state).
   double LabelCost(uint32_t label, uint32_t q) const;
   double build_seconds() const { return build_seconds_; }
@@ -92,7 +94,9 @@ class LtlHeuristic : public search::Heuristic {
   void SolveLabelAbstraction(const AutomatonTable& automaton, const std::vector<double>& cl);
 
   uint32_t num_q_ = 1;
-  const AutomatonTable* automaton_ = nullptr;
+  // Per q, copied from the automaton table so that the heuristic stands on its own: a planner on a later scene
+  // version may keep using it after the planner that built it is gone (MissionPlannerOptions::lower_bounds).
+  std::vector<uint8_t> accepting_, dead_;
   std::vector<uint32_t> active_;       // active label ids
   std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_

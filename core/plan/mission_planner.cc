@@ -87,9 +87,13 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   p->options_.keep_unfinished = nullptr;
   SGPLAN_RETURN_IF_ERROR(p->BuildTables());
   p->tables_seconds_ = Seconds(t0);
-  SGPLAN_RETURN_IF_ERROR(p->AddFieldSources());
-  SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
-  SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
+  if (p->options_.lower_bounds != nullptr) {
+    SGPLAN_RETURN_IF_ERROR(p->InheritLowerBounds());
+  } else {
+    SGPLAN_RETURN_IF_ERROR(p->AddFieldSources());
+    SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
+    SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
+  }
   p->BuildLlmHeuristic(guide);
   p->preprocess_seconds_ = Seconds(t0);
   return p;
@@ -111,6 +115,18 @@ absl::Status MissionPlanner::BuildTables() {
                           MakeAutomatonTable(dfa_.num_states(), dfa_.initial_state(), accepting, labeling_.label_mask,
                                              [&dfa = dfa_](uint32_t q, uint64_t m) { return dfa.Next(q, m); }));
   // An initial state that is dead and not accepting is not an error of the request: Plan() reports it per start.
+  return absl::OkStatus();
+}
+
+absl::Status MissionPlanner::InheritLowerBounds() {
+  const LtlHeuristic& bounds = *options_.lower_bounds;
+  if (bounds.num_states() != automaton_.num_states || bounds.num_nodes() != graph_.num_nodes()) {
+    return absl::InvalidArgumentError(absl::StrCat("the inherited h_LTL is over ", bounds.num_nodes(), " nodes and ",
+                                                   bounds.num_states(), " automaton states, the mission over ",
+                                                   graph_.num_nodes(), " and ", automaton_.num_states));
+  }
+  fields_ = std::make_unique<DistanceFields>(graph_);  // none: no hierarchy levels
+  ltl_ = options_.lower_bounds;
   return absl::OkStatus();
 }
 
@@ -227,6 +243,7 @@ PreprocessStats MissionPlanner::preprocess_stats() const {
   s.fields_computed = fields_->num_computed();
   s.fields_seconds = fields_->compute_seconds();
   s.fields_from_cache = fields_->cache_hits();
+  s.inherited_lower_bounds = options_.lower_bounds != nullptr;
   s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +
                    node_room_ordinal_.capacity() * 4 + object_member_.capacity();
   s.active_labels = ltl_->num_active_labels();

@@ -64,6 +64,12 @@ struct MissionPlannerOptions {
   // Distance fields shared with the other missions on the same scene (may be null; one cache per scene; it must
   // outlive the planner and be destroyed with its scene). Fields found there are shared, new ones added.
   SceneFieldCache* scene_cache = nullptr;
+  // h_LTL of a planner of the same mission on an earlier version of the scene whose every edge costs at most what
+  // it costs on this one (scene::SceneEdits::CostsAtLeast): still a consistent lower bound here, so it is used as
+  // is and Create() computes no distance field and no h_LTL — a replan right after a door closes starts at once.
+  // Without fields there are no hierarchy levels (their jumps would cost the old distances); the cost-to-go walk
+  // still proves what it finds by h(start), and where the old bounds are no longer exact the search takes over.
+  std::shared_ptr<LtlHeuristic> lower_bounds;
 };
 
 struct PlanOptions {
@@ -121,7 +127,8 @@ struct PreprocessStats {
   double llm_seconds = 0.0;
   size_t memory_bytes = 0;  // fields + heuristic tables
   size_t active_labels = 0;
-  size_t fields_from_cache = 0;  // of fields_computed: copied from the scene cache
+  size_t fields_from_cache = 0;         // of fields_computed: copied from the scene cache
+  bool inherited_lower_bounds = false;  // h_LTL came from MissionPlannerOptions::lower_bounds
 };
 
 class MissionPlanner {
@@ -155,6 +162,8 @@ class MissionPlanner {
   const ProductGraph& graph() const { return graph_; }
   const AutomatonTable& automaton() const { return automaton_; }
   const LtlHeuristic& ltl_heuristic() const { return *ltl_; }
+  // For MissionPlannerOptions::lower_bounds of a planner on a later scene version (shared: it only reads).
+  std::shared_ptr<LtlHeuristic> shared_ltl_heuristic() const { return ltl_; }
   // Plain Dijkstra on V × Q from `start`, for checks.
   OracleResult SolveWithOracle(scene::NodeIndex start) const { return SolveWithDijkstra(graph_, automaton_, start); }
   OracleResult SolveWithOracleFrom(scene::NodeIndex start, uint32_t state) const {
@@ -173,6 +182,8 @@ class MissionPlanner {
   void AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms);
   absl::Status PrecomputeFields(const common::Interrupt& create_stop, const common::Interrupt* stop_ptr);
   absl::Status BuildLtlHeuristic(const common::Interrupt* stop_ptr);
+  // Instead of AddFieldSources() .. BuildLtlHeuristic(): options_.lower_bounds, checked against the automaton.
+  absl::Status InheritLowerBounds();
   void BuildLlmHeuristic(const guide::GuideTable* guide);
   PlanUpdate MakeUpdate(class ProductDomain& domain, const search::SearchSolution& solution,
                         const std::vector<search::QueueSpec>& queues) const;
@@ -201,7 +212,7 @@ class MissionPlanner {
   AutomatonTable automaton_;
   std::unique_ptr<DistanceFields> fields_;
   std::vector<int> proposition_fields_;
-  std::unique_ptr<LtlHeuristic> ltl_;
+  std::shared_ptr<LtlHeuristic> ltl_;
   std::vector<int32_t> node_room_ordinal_;  // per node: index into scene.rooms(), -1 none
   std::unique_ptr<LlmHeuristic> llm_;
   std::vector<int> object_targets_, room_targets_, floor_targets_;

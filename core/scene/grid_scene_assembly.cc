@@ -110,9 +110,9 @@ absl::Status AddGridEdges(std::span<const GridFloorLayout> floors, std::span<con
                           SceneGraphBuilder& builder, const common::Interrupt* interrupt) {
   const size_t num_nodes = size.nodes;
   const size_t num_edges = size.edges;
-  common::HugeVector<uint64_t> offsets;
-  common::HugeVector<NodeIndex> targets;
-  common::HugeVector<double> costs;
+  common::DenseHugeVector<uint64_t> offsets;
+  common::DenseHugeVector<NodeIndex> targets;
+  common::DenseHugeVector<double> costs;
   offsets.reserve(num_nodes + 1);
   targets.reserve(num_edges);
   costs.reserve(num_edges);

@@ -176,7 +176,7 @@ absl::Status AddEntities(const sgplan::v1::SceneGraph& message, SceneGraphBuilde
 // Nodes with their floor and room; external ids for every node or for none.
 absl::Status AddNodes(const sgplan::v1::SceneGraph& message, const EntityIds& ids, SceneGraphBuilder& builder) {
   builder.ReserveNodes(message.nodes_size());
-  common::HugeVector<uint64_t> external_ids;
+  common::DenseHugeVector<uint64_t> external_ids;
   for (int n = 0; n < message.nodes_size(); ++n) {
     const sgplan::v1::SceneNode& m = message.nodes(n);
     EntityIndex floor, room;

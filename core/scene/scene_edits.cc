@@ -32,6 +32,31 @@ void SceneEdits::SetCostFactor(std::span<const NodeIndex> nodes, double factor) 
   for (NodeIndex n : nodes) cost_factor_[n] = factor;
 }
 
+bool SceneEdits::CostsAtLeast(const SceneEdits& base) const {
+  if (base.blocked_.size() != blocked_.size()) return false;
+  for (size_t n = 0; n < blocked_.size(); ++n) {
+    if (base.blocked_[n] && !blocked_[n]) return false;
+    if (cost_factor(static_cast<NodeIndex>(n)) < base.cost_factor(static_cast<NodeIndex>(n))) return false;
+  }
+  return std::includes(closed_.begin(), closed_.end(), base.closed_.begin(), base.closed_.end());
+}
+
+std::vector<NodeIndex> SceneEdits::BlockedNodes() const {
+  std::vector<NodeIndex> nodes;
+  for (size_t n = 0; n < blocked_.size(); ++n) {
+    if (blocked_[n]) nodes.push_back(static_cast<NodeIndex>(n));
+  }
+  return nodes;
+}
+
+std::vector<std::pair<NodeIndex, double>> SceneEdits::CostFactors() const {
+  std::vector<std::pair<NodeIndex, double>> factors;
+  for (size_t n = 0; n < cost_factor_.size(); ++n) {
+    if (cost_factor_[n] != 1.0) factors.emplace_back(static_cast<NodeIndex>(n), cost_factor_[n]);
+  }
+  return factors;
+}
+
 bool RoomsShareAnEdge(const SceneGraph& graph, EntityIndex room_a, EntityIndex room_b) {
   for (auto [from, to] : {std::pair{room_a, room_b}, std::pair{room_b, room_a}}) {
     for (NodeIndex n : graph.members(from)) {
@@ -56,9 +81,9 @@ bool EdgeRemoved(const SceneGraph& loaded, const SceneEdits& edits, NodeIndex fr
 
 SceneGraph ApplySceneEdits(const SceneGraph& loaded, const SceneEdits& edits, EditTotals* totals) {
   EditTotals counted;
-  common::HugeVector<uint64_t> offsets;
-  common::HugeVector<NodeIndex> targets;
-  common::HugeVector<double> costs;
+  common::DenseHugeVector<uint64_t> offsets;
+  common::DenseHugeVector<NodeIndex> targets;
+  common::DenseHugeVector<double> costs;
   offsets.reserve(loaded.num_nodes() + 1);
   targets.reserve(loaded.num_edges());
   costs.reserve(loaded.num_edges());

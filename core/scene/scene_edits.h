@@ -53,6 +53,16 @@ class SceneEdits {
   double cost_factor(NodeIndex n) const { return cost_factor_.empty() ? 1.0 : cost_factor_[n]; }
   bool PassageClosed(EntityIndex a, EntityIndex b) const { return closed_.contains(Ordered(a, b)); }
   bool HasClosedPassages() const { return !closed_.empty(); }
+  // Whether every edge costs at least as much under these edits as under `base` (a removed edge: infinitely
+  // much): every node `base` blocks is blocked, every passage it closes is closed, no node's factor is lower.
+  // Then lower bounds computed on base's version (a planner's h_LTL) are lower bounds on this one.
+  bool CostsAtLeast(const SceneEdits& base) const;
+
+  // What the edits consist of, in a canonical order (for a digest): the blocked nodes ascending, the closed
+  // passages as (smaller, larger) room indices ascending, and (node, factor) for every factor other than 1.
+  std::vector<NodeIndex> BlockedNodes() const;
+  std::vector<std::pair<EntityIndex, EntityIndex>> ClosedPassages() const { return {closed_.begin(), closed_.end()}; }
+  std::vector<std::pair<NodeIndex, double>> CostFactors() const;
 
  private:
   static std::pair<EntityIndex, EntityIndex> Ordered(EntityIndex a, EntityIndex b) {

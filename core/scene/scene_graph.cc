@@ -204,13 +204,36 @@ std::optional<NodeIndex> SceneGraph::NearestNode(const Eigen::Vector3d& p) const
   return best;
 }
 
-SceneGraph SceneGraph::WithEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
-                                 common::HugeVector<double> costs,
+SceneGraph SceneGraph::WithEdges(common::DenseHugeVector<uint64_t> offsets, common::DenseHugeVector<NodeIndex> targets,
+                                 common::DenseHugeVector<double> costs,
                                  const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const {
-  SceneGraph copy(*this);
+  // Member by member, all but the edges (which the caller brings) and the room connections (filtered below):
+  // copying the old edges only to drop them was a third of an update's time. A member added to SceneGraph is
+  // added here too (SceneEditsTest.AVersionKeepsEveryNodeEntityAndCellOfTheLoadedGraph checks what it can).
+  SceneGraph copy;
+  copy.name_ = name_;
+  copy.default_reach_distance_ = default_reach_distance_;
+  copy.position_ = position_;
+  copy.node_floor_ = node_floor_;
+  copy.node_room_ = node_room_;
+  copy.node_external_id_ = node_external_id_;
+  copy.import_report_ = import_report_;
   copy.edge_offset_ = std::move(offsets);
   copy.edge_target_ = std::move(targets);
   copy.edge_cost_ = std::move(costs);
+  copy.entities_ = entities_;
+  copy.floors_ = floors_;
+  copy.rooms_ = rooms_;
+  copy.objects_ = objects_;
+  copy.customs_ = customs_;
+  copy.member_offset_ = member_offset_;
+  copy.member_nodes_ = member_nodes_;
+  copy.children_offset_ = children_offset_;
+  copy.children_ = children_;
+  copy.index_of_id_ = index_of_id_;
+  copy.grid_floors_ = grid_floors_;
+  copy.grid_floor_of_entity_ = grid_floor_of_entity_;
+  copy.node_cell_ = node_cell_;
   copy.connected_.clear();
   copy.connected_offset_.assign(1, 0);
   for (size_t e = 0; e < entities_.size(); ++e) {

@@ -184,34 +184,34 @@ class SceneGraph {
 
   // This graph with other edges (CSR, over the same nodes) and the same nodes, entities and grid, its rooms listed
   // as connected only where `keep_connection(room_a, room_b)`: a scene version after UpdateScene (scene_edits.h).
-  SceneGraph WithEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
-                       common::HugeVector<double> costs,
+  SceneGraph WithEdges(common::DenseHugeVector<uint64_t> offsets, common::DenseHugeVector<NodeIndex> targets,
+                       common::DenseHugeVector<double> costs,
                        const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const;
 
  private:
   friend class SceneGraphBuilder;
   // Copying a 10^7-node graph by accident would hurt: share it (e.g. by shared_ptr<const SceneGraph>) instead.
-  // Copied only by WithEdges.
-  SceneGraph(const SceneGraph&) = default;
+  // WithEdges copies what it keeps, member by member.
+  SceneGraph(const SceneGraph&) = delete;
   const Entity* FindOfKind(EntityKind kind, uint64_t id) const;
   absl::StatusOr<const Entity*> GetOfKind(EntityKind kind, uint64_t id) const;
 
   std::string name_;
   double default_reach_distance_ = 0.0;
 
-  common::HugeVector<Eigen::Vector3d> position_;
-  common::HugeVector<EntityIndex> node_floor_;
-  common::HugeVector<EntityIndex> node_room_;
-  common::HugeVector<uint64_t> node_external_id_;  // empty, or one per node
+  common::DenseHugeVector<Eigen::Vector3d> position_;
+  common::DenseHugeVector<EntityIndex> node_floor_;
+  common::DenseHugeVector<EntityIndex> node_room_;
+  common::DenseHugeVector<uint64_t> node_external_id_;  // empty, or one per node
   ImportReport import_report_;
-  common::HugeVector<uint64_t> edge_offset_{0};
-  common::HugeVector<NodeIndex> edge_target_;
-  common::HugeVector<double> edge_cost_;
+  common::DenseHugeVector<uint64_t> edge_offset_{0};
+  common::DenseHugeVector<NodeIndex> edge_target_;
+  common::DenseHugeVector<double> edge_cost_;
 
   std::vector<Entity> entities_;
   std::vector<EntityIndex> floors_, rooms_, objects_, customs_;
   std::vector<uint64_t> member_offset_{0};
-  common::HugeVector<NodeIndex> member_nodes_;
+  common::DenseHugeVector<NodeIndex> member_nodes_;
   std::vector<uint32_t> connected_offset_{0};
   std::vector<EntityIndex> connected_;
   std::vector<uint32_t> children_offset_{0};
@@ -219,8 +219,8 @@ class SceneGraph {
   absl::flat_hash_map<uint64_t, EntityIndex> index_of_id_;
 
   std::vector<GridFloor> grid_floors_;
-  std::vector<int32_t> grid_floor_of_entity_;  // per entity: grid floor index or -1
-  common::HugeVector<uint32_t> node_cell_;     // per node: row-major cell index (grid scenes only)
+  std::vector<int32_t> grid_floor_of_entity_;    // per entity: grid floor index or -1
+  common::DenseHugeVector<uint32_t> node_cell_;  // per node: row-major cell index (grid scenes only)
 };
 
 }  // namespace sgplan::scene

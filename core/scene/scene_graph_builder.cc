@@ -213,11 +213,11 @@ absl::Status CheckEdges(bool csr, std::span<const NodeIndex> source, std::span<c
 
 // AddEdge's edges as CSR, stable per source: each node's out-edges keep the order in which they were added.
 void GroupEdgesBySource(size_t num_nodes, std::span<const NodeIndex> source, std::span<const NodeIndex> target,
-                        std::span<const double> cost, common::HugeVector<uint64_t>& offsets,
-                        common::HugeVector<NodeIndex>& csr_target, common::HugeVector<double>& csr_cost) {
-  common::HugeVector<uint64_t> counts(num_nodes, 0);
+                        std::span<const double> cost, common::DenseHugeVector<uint64_t>& offsets,
+                        common::DenseHugeVector<NodeIndex>& csr_target, common::DenseHugeVector<double>& csr_cost) {
+  common::DenseHugeVector<uint64_t> counts(num_nodes, 0);
   for (NodeIndex s : source) ++counts[s];
-  common::HugeVector<uint64_t> cursor = OffsetsFromCounts(counts);
+  common::DenseHugeVector<uint64_t> cursor = OffsetsFromCounts(counts);
   offsets = std::move(counts);
   csr_target.resize(target.size());
   csr_cost.resize(target.size());
@@ -256,7 +256,7 @@ absl::Status SortMemberLists(std::span<EntitySpec> entities, size_t num_nodes, s
 // Member node sets as CSR: floors and rooms from the nodes, other kinds from their (then released) lists.
 absl::Status LayOutMembers(std::span<const EntityIndex> node_floor, std::span<const EntityIndex> node_room,
                            std::span<EntitySpec> entities, std::vector<uint64_t>& member_offset,
-                           common::HugeVector<NodeIndex>& member_nodes) {
+                           common::DenseHugeVector<NodeIndex>& member_nodes) {
   const size_t num_nodes = node_floor.size();
   std::vector<uint64_t> offsets(entities.size(), 0);
   for (size_t n = 0; n < num_nodes; ++n) {
@@ -349,7 +349,7 @@ absl::StatusOr<uint64_t> RegisterGridFloor(const GridFloor& grid, size_t gi, con
 // Free cells map to a node of the grid's floor, other cells to none, and no node is on two cells; fills
 // node_cell for the grid's nodes.
 absl::Status MapGridCells(const GridFloor& grid, uint64_t cells, const std::string& where,
-                          std::span<const EntityIndex> node_floor, common::HugeVector<uint32_t>& node_cell) {
+                          std::span<const EntityIndex> node_floor, common::DenseHugeVector<uint32_t>& node_cell) {
   const size_t num_nodes = node_floor.size();
   for (uint32_t cell = 0; cell < cells; ++cell) {
     const NodeIndex n = grid.cell_node[cell];
@@ -397,7 +397,7 @@ absl::Status CheckFootprints(GridFloor& grid, uint64_t cells, const std::string&
 // All grid floors, in order; fills the per-entity grid index and, when there is a grid, the per-node cell.
 absl::Status CheckGridFloors(std::span<GridFloor> grids, std::span<const Entity> entities,
                              std::span<const EntityIndex> node_floor, std::vector<int32_t>& grid_floor_of_entity,
-                             common::HugeVector<uint32_t>& node_cell) {
+                             common::DenseHugeVector<uint32_t>& node_cell) {
   grid_floor_of_entity.assign(entities.size(), -1);
   if (!grids.empty()) node_cell.assign(node_floor.size(), UINT32_MAX);
   for (size_t gi = 0; gi < grids.size(); ++gi) {
@@ -442,8 +442,8 @@ void SceneGraphBuilder::AddEdge(NodeIndex source, NodeIndex target, double cost)
   edge_cost_.push_back(cost);
 }
 
-void SceneGraphBuilder::SetCsrEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
-                                    common::HugeVector<double> costs) {
+void SceneGraphBuilder::SetCsrEdges(common::DenseHugeVector<uint64_t> offsets,
+                                    common::DenseHugeVector<NodeIndex> targets, common::DenseHugeVector<double> costs) {
   csr_edges_ = true;
   csr_offsets_ = std::move(offsets);
   edge_target_ = std::move(targets);
@@ -476,8 +476,8 @@ absl::StatusOr<SceneGraph> SceneGraphBuilder::Build() && {
   } else {
     GroupEdgesBySource(num_nodes, edge_source_, edge_target_, edge_cost_, g.edge_offset_, g.edge_target_, g.edge_cost_);
     std::vector<NodeIndex>().swap(edge_source_);
-    common::HugeVector<NodeIndex>().swap(edge_target_);
-    common::HugeVector<double>().swap(edge_cost_);
+    common::DenseHugeVector<NodeIndex>().swap(edge_target_);
+    common::DenseHugeVector<double>().swap(edge_cost_);
   }
 
   // Member node sets, children, kind lists, entities.

@@ -44,7 +44,7 @@ class SceneGraphBuilder {
   size_t num_nodes() const { return position_.size(); }
 
   // The source's id of each node (all nodes, in node order), e.g. Spark-DSG NodeSymbols; optional.
-  void SetNodeExternalIds(common::HugeVector<uint64_t> ids) { node_external_id_ = std::move(ids); }
+  void SetNodeExternalIds(common::DenseHugeVector<uint64_t> ids) { node_external_id_ = std::move(ids); }
   void set_import_report(const ImportReport& report) { import_report_ = report; }
 
   // A directed edge; out-edges of a node keep the order in which they were added.
@@ -57,8 +57,8 @@ class SceneGraphBuilder {
 
   // All edges at once as CSR (offsets: num_nodes + 1 entries), for producers that emit them in source order;
   // cannot be combined with AddEdge.
-  void SetCsrEdges(common::HugeVector<uint64_t> offsets, common::HugeVector<NodeIndex> targets,
-                   common::HugeVector<double> costs);
+  void SetCsrEdges(common::DenseHugeVector<uint64_t> offsets, common::DenseHugeVector<NodeIndex> targets,
+                   common::DenseHugeVector<double> costs);
 
   // Grid form of a floor: cell_node/cell_status must be rows*cols long; footprints are optional.
   void AddGridFloor(GridFloor grid);
@@ -71,16 +71,16 @@ class SceneGraphBuilder {
   std::string name_;
   double default_reach_distance_ = 0.0;
   std::vector<EntitySpec> entities_;
-  common::HugeVector<Eigen::Vector3d> position_;
-  common::HugeVector<EntityIndex> node_floor_;
-  common::HugeVector<EntityIndex> node_room_;
-  common::HugeVector<uint64_t> node_external_id_;
+  common::DenseHugeVector<Eigen::Vector3d> position_;
+  common::DenseHugeVector<EntityIndex> node_floor_;
+  common::DenseHugeVector<EntityIndex> node_room_;
+  common::DenseHugeVector<uint64_t> node_external_id_;
   ImportReport import_report_;
   std::vector<NodeIndex> edge_source_;
-  common::HugeVector<NodeIndex> edge_target_;
-  common::HugeVector<double> edge_cost_;
+  common::DenseHugeVector<NodeIndex> edge_target_;
+  common::DenseHugeVector<double> edge_cost_;
   bool csr_edges_ = false;
-  common::HugeVector<uint64_t> csr_offsets_;
+  common::DenseHugeVector<uint64_t> csr_offsets_;
   std::vector<GridFloor> grid_floors_;
 };
 

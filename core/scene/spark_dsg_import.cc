@@ -223,7 +223,7 @@ void Assembler::AddRooms() {
 }
 
 absl::Status Assembler::AddPlaces(absl::string_view source) {
-  common::HugeVector<uint64_t> symbols;
+  common::DenseHugeVector<uint64_t> symbols;
   size_t places = 0;
   for (uint32_t r = 0; r < file_.nodes.size(); ++r) {
     const DsgNode& place = file_.nodes[r];

@@ -1,9 +1,12 @@
 // Plans on an updated scene, on a generated building the planner was never tuned on: after each kind of change
 // (a closed passage, a blocked region, a crowded region) the planner's optimum equals our oracle on the updated
 // graph, a closed passage is never crossed, blocking every way to the goal is INFEASIBLE with a reason, and
-// undoing the change gives back the original optimum.
+// undoing the change gives back the original optimum; a planner that starts from the loaded scene's h_LTL instead
+// of precomputing (MissionPlannerOptions::lower_bounds) gives the oracle optimum after every cost-raising update.
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -157,6 +160,58 @@ TEST(SceneUpdatePlansTest, BlockingEveryWayToTheGoalIsInfeasibleWithAReason) {
   EXPECT_FALSE(after.oracle.feasible);
   EXPECT_EQ(after.plan.status, search::SearchStatus::kInfeasible);
   EXPECT_FALSE(after.plan.reason.empty());
+}
+
+// The edits each kind of cost-raising update makes along the loaded optimum, and all of them at once.
+std::vector<std::pair<std::string, SceneEdits>> CostRaisingEdits(const SceneGraph& g, const PlanOutcome& plan) {
+  const std::vector<Waypoint>& path = plan.best.path;
+  scene::FloorRegion disk;
+  const NodeIndex middle = path[path.size() / 2].node;
+  disk.floor = g.node_floor(middle);
+  disk.centre = g.position(middle).head<2>();
+  disk.radius = 1.0;
+  const std::vector<NodeIndex> inside = scene::NodesInRegion(g, disk);
+  const auto [a, b] = FirstPassage(g, plan);
+  std::vector<std::pair<std::string, SceneEdits>> out;
+  out.emplace_back("closed passage", SceneEdits(g.num_nodes()));
+  out.back().second.SetPassageClosed(a, b, true);
+  out.emplace_back("blocked disk", SceneEdits(g.num_nodes()));
+  out.back().second.Block(inside, true);
+  out.emplace_back("crowded disk", SceneEdits(g.num_nodes()));
+  out.back().second.SetCostFactor(inside, 3.0);
+  out.emplace_back("all three", SceneEdits(g.num_nodes()));
+  out.back().second.SetPassageClosed(a, b, true);
+  out.back().second.SetCostFactor(inside, 3.0);
+  out.back().second.Block(std::span(inside).first(inside.size() / 2), true);
+  return out;
+}
+
+TEST(SceneUpdatePlansTest, PlannersStartedFromTheLoadedScenesBoundsGiveTheOracleOptimumAfterCostRaisingUpdates) {
+  const Problem& p = GetProblem();
+  auto labeling = scene::ComputeLabeling(p.loaded, p.props);
+  ASSERT_TRUE(labeling.ok());
+  auto loaded_planner = MissionPlanner::Create(p.loaded, *labeling, p.props, p.dfa, nullptr);
+  ASSERT_TRUE(loaded_planner.ok()) << loaded_planner.status();
+  auto before = (*loaded_planner)->Plan(Start(), PlanOptions{}, nullptr);
+  ASSERT_TRUE(before.ok() && before->status == search::SearchStatus::kOptimal);
+  for (auto& [what, edits] : CostRaisingEdits(p.loaded, *before)) {
+    SCOPED_TRACE(what);
+    ASSERT_TRUE(edits.CostsAtLeast(SceneEdits(p.loaded.num_nodes())));
+    const SceneGraph updated = scene::ApplySceneEdits(p.loaded, edits);
+    MissionPlannerOptions options;
+    options.lower_bounds = (*loaded_planner)->shared_ltl_heuristic();
+    auto planner = MissionPlanner::Create(updated, *labeling, p.props, p.dfa, nullptr, options);
+    ASSERT_TRUE(planner.ok()) << planner.status();
+    EXPECT_TRUE((*planner)->preprocess_stats().inherited_lower_bounds);
+    EXPECT_EQ((*planner)->preprocess_stats().fields_computed, 0u);
+    const NodeIndex n = static_cast<NodeIndex>(updated.num_nodes());
+    for (const NodeIndex start : {Start(), n / 3, n / 2, 2 * n / 3, n - 1}) {
+      SCOPED_TRACE(absl::StrCat("start ", start));
+      auto outcome = (*planner)->Plan(start, PlanOptions{}, nullptr);
+      ASSERT_TRUE(outcome.ok()) << outcome.status();
+      ExpectOracleOptimum({*outcome, (*planner)->SolveWithOracle(start)});
+    }
+  }
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // Scene edits on a generated building: blocking isolates exactly the blocked nodes, closing a passage removes every
 // edge between the two rooms both ways and nothing else, a cost factor scales the edges at the larger factor of
-// their ends, and undoing every edit gives back the graph as loaded, edge for edge.
+// their ends, undoing every edit gives back the graph as loaded, edge for edge, and CostsAtLeast holds exactly when
+// no edge got cheaper.
 #include "core/scene/scene_edits.h"
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -119,6 +121,78 @@ TEST(SceneEditsTest, UndoingEveryEditGivesBackTheGraphAsLoaded) {
   const SceneGraph restored = ApplySceneEdits(g, edits);
   EXPECT_TRUE(SameEdges(restored, g));
   EXPECT_TRUE(std::ranges::equal(restored.connected(a), g.connected(a)));
+}
+
+TEST(SceneEditsTest, CostsAtLeastHoldsForMoreBlockedClosedOrCrowdedAndFailsForAnyUndoing) {
+  const SceneGraph& g = Building();
+  const auto [a, b] = SomePassage(g);
+  const std::vector<NodeIndex> some = {1, 2, 3};
+  SceneEdits base(g.num_nodes());
+  base.Block(some, true);
+  base.SetPassageClosed(a, b, true);
+  base.SetCostFactor(std::vector<NodeIndex>{10, 11}, 2.0);
+  EXPECT_TRUE(base.CostsAtLeast(SceneEdits(g.num_nodes()))) << "every edit costs at least the loaded graph";
+  EXPECT_TRUE(base.CostsAtLeast(base));
+
+  SceneEdits more = base;
+  more.Block(std::vector<NodeIndex>{7}, true);
+  more.SetCostFactor(std::vector<NodeIndex>{10}, 5.0);
+  EXPECT_TRUE(more.CostsAtLeast(base));
+  EXPECT_FALSE(base.CostsAtLeast(more));
+
+  SceneEdits unblocked = base;
+  unblocked.Block(std::vector<NodeIndex>{2}, false);
+  EXPECT_FALSE(unblocked.CostsAtLeast(base));
+  SceneEdits opened = base;
+  opened.SetPassageClosed(a, b, false);
+  EXPECT_FALSE(opened.CostsAtLeast(base));
+  SceneEdits cheaper = base;
+  cheaper.SetCostFactor(std::vector<NodeIndex>{11}, 1.5);
+  EXPECT_FALSE(cheaper.CostsAtLeast(base));
+  EXPECT_FALSE(base.CostsAtLeast(SceneEdits(g.num_nodes() + 1))) << "edits of another graph";
+}
+
+TEST(SceneEditsTest, AVersionKeepsEveryNodeEntityAndCellOfTheLoadedGraph) {
+  const SceneGraph& g = Building();
+  SceneEdits edits(g.num_nodes());
+  edits.Block(std::vector<NodeIndex>{5, 6, 7}, true);
+  const SceneGraph v = ApplySceneEdits(g, edits);
+  EXPECT_EQ(v.name(), g.name());
+  EXPECT_EQ(v.default_reach_distance(), g.default_reach_distance());
+  EXPECT_EQ(v.import_report().dropped_edges, g.import_report().dropped_edges);
+  EXPECT_EQ(v.import_report().dropped_nodes, g.import_report().dropped_nodes);
+  ASSERT_EQ(v.num_nodes(), g.num_nodes());
+  EXPECT_EQ(v.has_node_external_ids(), g.has_node_external_ids());
+  size_t cells = 0;
+  for (NodeIndex n = 0; n < g.num_nodes(); ++n) {
+    ASSERT_EQ(v.position(n), g.position(n)) << "node " << n;
+    ASSERT_EQ(v.node_floor(n), g.node_floor(n)) << "node " << n;
+    ASSERT_EQ(v.node_room(n), g.node_room(n)) << "node " << n;
+    ASSERT_EQ(v.FindNodeExternalId(n), g.FindNodeExternalId(n)) << "node " << n;
+    const auto cell = g.CellOfNode(n);
+    ASSERT_EQ(v.CellOfNode(n).has_value(), cell.has_value()) << "node " << n;
+    if (!cell) continue;
+    ++cells;
+    ASSERT_EQ(v.CellOfNode(n)->row, cell->row);
+    ASSERT_EQ(v.CellOfNode(n)->col, cell->col);
+    ASSERT_EQ(v.CellOfNode(n)->grid_floor, cell->grid_floor);
+    const uint64_t floor_id = g.entity(g.node_floor(n)).id;
+    ASSERT_EQ(v.NodeAtCell(cell->row, cell->col, floor_id).value_or(~0u), n);
+  }
+  EXPECT_GT(cells, 0u) << "a grid building: the cells are compared";
+  ASSERT_EQ(v.num_entities(), g.num_entities());
+  for (EntityIndex e = 0; e < static_cast<EntityIndex>(g.num_entities()); ++e) {
+    EXPECT_EQ(v.entity(e).id, g.entity(e).id);
+    EXPECT_EQ(v.entity(e).name, g.entity(e).name);
+    EXPECT_EQ(v.FindEntity(g.entity(e).id), std::optional<EntityIndex>(e));
+    EXPECT_TRUE(std::ranges::equal(v.members(e), g.members(e))) << "entity " << e;
+    EXPECT_TRUE(std::ranges::equal(v.children(e), g.children(e))) << "entity " << e;
+    EXPECT_TRUE(std::ranges::equal(v.connected(e), g.connected(e))) << "entity " << e << ": no passage was closed";
+  }
+  EXPECT_TRUE(std::ranges::equal(v.floors(), g.floors()));
+  EXPECT_TRUE(std::ranges::equal(v.rooms(), g.rooms()));
+  EXPECT_TRUE(std::ranges::equal(v.objects(), g.objects()));
+  EXPECT_TRUE(std::ranges::equal(v.customs(), g.customs()));
 }
 
 }  // namespace
