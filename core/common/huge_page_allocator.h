@@ -4,24 +4,27 @@
 //
 // Why: these arrays are megabytes to gigabytes, filled once and then read at random. On 4 KiB pages, the page
 // faults of their first touch dominated scene import and plan preprocessing on virtual machines (where a fault
-// costs the most), and the planners' random access to them missed the TLB. So blocks of at least 2 MiB are
-// 2 MiB-aligned whole huge pages marked for transparent huge pages (madvise(MADV_HUGEPAGE), advisory: without THP
-// it has no effect). Smaller blocks, and systems without MADV_HUGEPAGE, use operator new.
+// costs the most), and the planners' random access to them missed the TLB. So large blocks are 2 MiB-aligned whole
+// huge pages marked for transparent huge pages (madvise(MADV_HUGEPAGE), advisory: without THP it has no effect).
+// Smaller blocks, and systems without MADV_HUGEPAGE, use operator new.
 //
 // Where the large blocks come from (BlockSource), because the two kinds of array want opposite things:
-// - kFreshMapping (HugeVector): an anonymous mmap per block, unmapped when freed. The kernel hands it out zeroed
+// - kFreshMapping (HugeVector): an anonymous mmap per block of 2 MiB or more, unmapped when freed. The kernel hands it
+// out zeroed
 //   and a page costs nothing until touched — right for search and heuristic tables, of which a search touches a
 //   small part.
-// - kHeap (DenseHugeVector): aligned_alloc from glibc's heap, cleared by us. Freed blocks are kept by the heap and
-//   reused without a page fault — right for arrays written whole and built again and again (the scene's: every
-//   import and every scene version), where fresh mappings made a repeated Benevolence import 195 → 240–320 ms.
+// - kHeap (DenseHugeVector): glibc's heap (aligned_alloc from 4 MiB on), elements value-initialised as by
+//   std::allocator. Freed blocks are kept by the heap and reused without a page fault — right for arrays written
+//   whole and built again and again (the scene's: every import and every scene version), where fresh mappings made
+//   repeated imports slower (Allensville 48 → 86 ms, Benevolence 195 → 240 ms) and aligning the 2–4 MiB blocks
+//   too cost the heap its reuse (Allensville 99 ms).
 //
-// Zeroed blocks: every block comes zeroed, and construct() without arguments default-initialises instead of
-// value-initialising, so a zero-filled array costs no pass of its own beyond the clearing — resize(n) on a fresh
-// vector leaves n zeros without writing them again. That is only right for types whose all-zero bytes are their
-// value-initialised value: arithmetic types, PODs of them, Eigen fixed-size vectors (whose default constructor
-// leaves the zero bytes alone). Caveat: capacity a vector reuses is not zeroed again — resize() after a shrink (or
-// after clear()) leaves the old values in the reused elements, not zeros; pass a value (resize(n, T{}),
+// Fresh mappings' zeroed blocks: every block comes zeroed (small ones are cleared), and construct() without
+// arguments default-initialises instead of value-initialising, so a zero-filled array costs no pass of its own —
+// resize(n) on a fresh vector leaves n zeros without writing them. That is only right for types whose all-zero
+// bytes are their value-initialised value: arithmetic types, PODs of them, Eigen fixed-size vectors (whose default
+// constructor leaves the zero bytes alone). Caveat: capacity a vector reuses is not zeroed again — resize() after a
+// shrink (or after clear()) leaves the old values in the reused elements, not zeros; pass a value (resize(n, T{}),
 // assign(n, T{})) where that matters.
 //
 // Stateless; any two instances of one source are equal.
@@ -43,6 +46,9 @@ namespace sgplan::common {
 
 namespace huge_pages {
 inline constexpr size_t kHugePage = size_t{2} << 20;
+
+// Heap blocks from this size on are huge-page aligned: below it, aligning them costs the heap more than it gains.
+inline constexpr size_t kHugeHeapBlock = size_t{4} << 20;
 
 inline size_t WholeHugePages(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 
@@ -69,7 +75,7 @@ inline void* FromHeap(size_t bytes, size_t alignment, bool cleared) {
 // Fresh mappings come zeroed; heap blocks are not cleared (their elements are value-initialised when constructed).
 inline void* Allocate(size_t bytes, bool fresh_mapping) {
 #ifdef MADV_HUGEPAGE
-  if (bytes >= kHugePage) {
+  if (bytes >= (fresh_mapping ? kHugePage : kHugeHeapBlock)) {
     void* p = fresh_mapping ? MapFresh(bytes) : FromHeap(bytes, kHugePage, false);
     madvise(p, WholeHugePages(bytes), MADV_HUGEPAGE);
     return p;
@@ -80,7 +86,7 @@ inline void* Allocate(size_t bytes, bool fresh_mapping) {
 
 inline void Free(void* p, size_t bytes, bool fresh_mapping) {
 #ifdef MADV_HUGEPAGE
-  if (bytes >= kHugePage) {
+  if (bytes >= (fresh_mapping ? kHugePage : kHugeHeapBlock)) {
     if (fresh_mapping) {
       munmap(p, WholeHugePages(bytes));
     } else {
