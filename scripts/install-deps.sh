@@ -21,6 +21,8 @@ PACKAGES=(
   # balancer (loopback cluster); grpc_tools imports pkg_resources, which python3-grpc-tools does not depend on
   libgtest-dev libgmock-dev libcpp-httplib-dev zlib1g-dev python3-grpcio python3-grpc-tools python3-pkg-resources
   python3-protobuf redis-server nginx-light openssl procps ca-certificates
+  # tests: a real Prometheus text-format parser for the HTTP door's /metrics
+  python3-prometheus-client
 )
 # podman-compose and iptables (netavark's firewall driver) bring docker/compose.yaml up on a bridge network
 CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit iptables podman-compose)

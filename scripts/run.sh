@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: installs dependencies, builds Release, generates the bundled demo scene, starts
-# sgplan-server on 127.0.0.1:50051 (SGPLAN_LISTEN overrides) and runs the demo client against it; the
+# sgplan-server on 127.0.0.1:50051 (SGPLAN_LISTEN overrides), with its HTTP door (metrics, health, JSON) on
+# 127.0.0.1:8080 (SGPLAN_HTTP_LISTEN overrides; empty turns it off), and runs the demo client against it; the
 # server then keeps serving until Ctrl-C. Extra arguments go to the server (e.g. --data-root DIR).
 #   SGPLAN_EXIT_AFTER_DEMO=1  stop the server and exit once the demo has run (0 when it passed), for checks such
 #                             as CI's run of this command on a fresh machine
@@ -17,7 +18,10 @@ roots=(--data-root build/demo)
 if [ -d ../shared/data/paper-scenes ]; then roots+=(--data-root ../shared/data/paper-scenes); fi
 
 listen="${SGPLAN_LISTEN:-127.0.0.1:50051}"
-build/bin/sgplan-server --listen "$listen" "${roots[@]}" "$@" &
+http="${SGPLAN_HTTP_LISTEN-127.0.0.1:8080}"
+http_args=()
+if [ -n "$http" ]; then http_args=(--http-listen "$http"); fi
+build/bin/sgplan-server --listen "$listen" "${http_args[@]}" "${roots[@]}" "$@" &
 server_pid=$!
 trap 'kill -TERM "$server_pid" 2> /dev/null || true' INT TERM EXIT
 
@@ -33,4 +37,7 @@ if [ "${SGPLAN_EXIT_AFTER_DEMO:-0}" = "1" ]; then
 fi
 echo
 echo "sgplan-server is serving on $listen (pid $server_pid); Ctrl-C stops it."
+if [ -n "$http" ]; then
+  echo "HTTP: http://$http/metrics (Prometheus), /healthz, /readyz, POST http://$http/v1/<Method> (JSON)"
+fi
 wait "$server_pid"

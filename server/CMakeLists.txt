@@ -1,4 +1,6 @@
 # server/: process concerns over core/ and llm_client/ — the gRPC service and its executable.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(sgplan_server_lib STATIC
   admission.cc
   call_cancellation.cc
@@ -7,6 +9,10 @@ add_library(sgplan_server_lib STATIC
   enum_fields.cc
   grpc_status.cc
   guide_import.cc
+  http_connection_pool.cc
+  http_door.cc
+  http_json_api.cc
+  http_plan_events.cc
   llm_rpcs.cc
   llm_service_state.cc
   log.cc
@@ -18,6 +24,7 @@ add_library(sgplan_server_lib STATIC
   plan_wire.cc
   plan_rpcs.cc
   planner_memory.cc
+  prometheus_text.cc
   redis_registry.cc
   registry_rpcs.cc
   replica_generations.cc
@@ -43,6 +50,7 @@ add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_server_lib PUBLIC
   sgplan::core sgplan::common_hash sgplan::llm sgplan::redis sgplan::proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto
+  OpenSSL::SSL PkgConfig::HTTPLIB
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization absl::time)
 
 add_executable(sgplan-server server_main.cc)

@@ -452,13 +452,43 @@ std::vector<Option> ImportAndStartLimitOptions() {
   };
 }
 
+// The optional HTTP door (http_door.h).
+std::vector<Option> HttpOptions() {
+  return {
+      {"--http-listen", "SGPLAN_HTTP_LISTEN", "HOST:PORT",
+       "also serve /metrics, /healthz, /readyz and the unary RPCs as JSON (POST /v1/<Method>) over HTTP here; the "
+       "--listen rules apply: loopback unless --tls-cert/--tls-key or --allow-insecure-remote (default off)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         c.http_listen = std::string(v);
+         return absl::OkStatus();
+       }},
+      {"--http-max-connections", "SGPLAN_HTTP_MAX_CONNECTIONS", "N",
+       "HTTP connections served at once (as many more may wait; beyond, 503) (default 16)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 1, 1024, &c.http_max_connections);
+       }},
+      {"--http-io-timeout-s", "SGPLAN_HTTP_IO_TIMEOUT_S", "S",
+       "time to read an HTTP request and to write its answer (default 10)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 1, 3600, &c.http_io_timeout_s);
+       }},
+      {"--http-call-timeout-s", "SGPLAN_HTTP_CALL_TIMEOUT_S", "S", "deadline of each call made over HTTP (default 300)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint32_t>(v, 1, 86400, &c.http_call_timeout_s);
+       }},
+      {"--http-public-metrics", "SGPLAN_HTTP_PUBLIC_METRICS", "[=BOOL]",
+       "/metrics, /healthz and /readyz need no token (default true)",
+       [](ServerConfig& c, absl::string_view v, bool) { return ParseBool(v, &c.http_public_metrics); }, nullptr, true},
+  };
+}
+
 const std::vector<Option>& Options() {
   static const std::vector<Option> options = [] {
     std::vector<Option> all;
     for (std::vector<Option> (*group)() :
          {ListenAndDataRootOptions, LoggingOptions, PlanAdmissionOptions, StateAndResourceOptions, LlmEndpointOptions,
           RegistryAndCacheOptions, LlmRequestOptions, TlsOptions, AuthOptions, SceneAndMissionSizeOptions,
-          ImportAndStartLimitOptions}) {
+          ImportAndStartLimitOptions, HttpOptions}) {
       std::vector<Option> part = group();
       all.insert(all.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
     }

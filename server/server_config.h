@@ -59,6 +59,13 @@ struct ServerConfig {
   bool auth_public_health = true;        // health checks need no token
   bool auth_public_reflection = true;    // reflection needs no token
 
+  // The optional HTTP door (http_door.h); "" = off.
+  std::string http_listen;
+  uint32_t http_max_connections = 16;
+  uint32_t http_io_timeout_s = 10;
+  uint32_t http_call_timeout_s = 300;
+  bool http_public_metrics = true;
+
   // Request size limits (request_limits.h): RESOURCE_EXHAUSTED beyond them.
   uint64_t max_scene_nodes = 50'000'000;
   uint64_t max_scene_edges = 500'000'000;  // directed

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <memory>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "absl/time/time.h"
 #include "core/common/status_macros.h"
 #include "grpc/health/v1/health.pb.h"
+#include "server/http_door.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
 #include "server/scene_planner_service.h"
@@ -94,6 +96,34 @@ class ShutdownWatchdog {
   std::thread thread_;
 };
 
+// The HTTP door when --http-listen is set (null otherwise), calling the service through an in-process channel.
+absl::StatusOr<std::unique_ptr<HttpDoor>> StartHttpDoor(const ServerConfig& config, grpc::Server& server,
+                                                        std::shared_ptr<TokenAuthenticatorSource> tokens,
+                                                        const std::atomic<bool>& serving) {
+  if (config.http_listen.empty()) return nullptr;
+  HttpDoorOptions options;
+  options.listen = config.http_listen;
+  options.tls_cert_file = config.tls_cert_file;
+  options.tls_key_file = config.tls_key_file;
+  options.allow_insecure_remote = config.allow_insecure_remote;
+  options.public_metrics = config.http_public_metrics;
+  options.max_body_bytes = config.max_message_bytes;
+  options.max_connections = config.http_max_connections;
+  options.io_timeout = absl::Seconds(config.http_io_timeout_s);
+  options.call_timeout = absl::Seconds(config.http_call_timeout_s);
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
+  args.SetMaxSendMessageSize(static_cast<int>(config.max_message_bytes));
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<HttpDoor> door,
+                          HttpDoor::Start(options, server.InProcessChannel(args), std::move(tokens),
+                                          [&serving] { return serving.load(); }));
+  Log(LogLevel::kInfo, "serving http",
+      {{"listen", config.http_listen},
+       {"port", absl::StrCat(door->port())},
+       {"transport", config.tls_cert_file.empty() ? "plaintext" : "tls"}});
+  return door;
+}
+
 }  // namespace
 
 absl::Status RunServer(const ServerConfig& config) {
@@ -141,6 +171,8 @@ absl::Status RunServer(const ServerConfig& config) {
         absl::StrCat("cannot listen on ", config.listen_address, ": address in use or not available"));
   }
   server->GetHealthCheckService()->SetServingStatus(true);
+  std::atomic<bool> serving{true};
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<HttpDoor> http, StartHttpDoor(config, *server, tokens, serving));
 
   Log(LogLevel::kInfo, "serving",
       {{"listen", config.listen_address},
@@ -159,6 +191,8 @@ absl::Status RunServer(const ServerConfig& config) {
       {{"signal", received == SIGINT ? "SIGINT" : "SIGTERM"},
        {"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
   watchdog.Arm();
+  serving = false;
+  if (http != nullptr) http->Stop();
   server->GetHealthCheckService()->SetServingStatus(false);
   service.CancelAll();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));

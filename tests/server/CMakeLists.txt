@@ -16,6 +16,11 @@ foreach(topic scene plan progress scene_update limits spark_dsg)
   add_dependencies(service_${topic}_test sgplan-server)
 endforeach()
 add_dependencies(service_spark_dsg_test sgplan)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+sgplan_add_test(http_door_test integration SOURCES http_door_test.cc
+  LIBS sgplan_service_test_support sgplan::proto GTest::gmock PkgConfig::HTTPLIB OpenSSL::SSL)
+add_dependencies(http_door_test sgplan-server)
 sgplan_add_test(llm_rpcs_test integration SOURCES llm_rpcs_test.cc
   LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_paper_llm_support)
 add_dependencies(llm_rpcs_test sgplan-server sgplan)

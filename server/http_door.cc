@@ -1,0 +1,172 @@
+#include "server/http_door.h"
+
+#include <httplib.h>
+
+#include <algorithm>
+#include <ctime>
+#include <utility>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+#include "server/http_connection_pool.h"
+#include "server/prometheus_text.h"
+#include "server/tls_credentials.h"
+
+namespace sgplan::server {
+namespace {
+
+constexpr char kServicePath[] = "/sgplan.v1.ScenePlanner/";
+
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+
+// "HOST:PORT" or "[V6]:PORT".
+absl::StatusOr<HostPort> ParseListen(absl::string_view listen) {
+  const size_t colon = listen.rfind(':');
+  HostPort out;
+  if (colon == absl::string_view::npos || colon == 0 || !absl::SimpleAtoi(listen.substr(colon + 1), &out.port) ||
+      out.port < 0 || out.port > 65535) {
+    return absl::InvalidArgumentError(absl::StrCat("--http-listen '", listen, "' is not HOST:PORT"));
+  }
+  out.host = std::string(listen.substr(0, colon));
+  if (out.host.size() > 2 && out.host.front() == '[' && out.host.back() == ']') {
+    out.host = out.host.substr(1, out.host.size() - 2);
+  }
+  return out;
+}
+
+void Answer(const HttpReply& reply, httplib::Response& res) {
+  res.status = reply.status;
+  res.set_content(reply.body, reply.content_type);
+}
+
+absl::StatusOr<std::unique_ptr<httplib::Server>> MakeServer(const HttpDoorOptions& options) {
+  const bool tls = !options.tls_cert_file.empty() && !options.tls_key_file.empty();
+  if (!tls && !options.allow_insecure_remote && !IsLoopbackAddress(options.listen)) {
+    return absl::InvalidArgumentError(absl::StrCat("refusing plaintext HTTP on non-loopback address ", options.listen,
+                                                   ": give --tls-cert and --tls-key, or --allow-insecure-remote"));
+  }
+  if (!tls) return std::make_unique<httplib::Server>();
+  auto server = std::make_unique<httplib::SSLServer>(options.tls_cert_file.c_str(), options.tls_key_file.c_str());
+  if (!server->is_valid()) {
+    return absl::InvalidArgumentError(absl::StrCat("--http-listen: cannot use the certificate ", options.tls_cert_file,
+                                                   " with the key ", options.tls_key_file));
+  }
+  return server;
+}
+
+}  // namespace
+
+HttpDoor::HttpDoor(const HttpDoorOptions& options, std::shared_ptr<grpc::Channel> service,
+                   std::shared_ptr<TokenAuthenticatorSource> tokens, std::function<bool()> ready)
+    : options_(options), api_(std::move(service)), tokens_(std::move(tokens)), ready_(std::move(ready)) {}
+
+absl::StatusOr<std::unique_ptr<HttpDoor>> HttpDoor::Start(const HttpDoorOptions& options,
+                                                          std::shared_ptr<grpc::Channel> service,
+                                                          std::shared_ptr<TokenAuthenticatorSource> tokens,
+                                                          std::function<bool()> ready) {
+  SGPLAN_ASSIGN_OR_RETURN(const HostPort where, ParseListen(options.listen));
+  std::unique_ptr<HttpDoor> door(new HttpDoor(options, std::move(service), std::move(tokens), std::move(ready)));
+  SGPLAN_ASSIGN_OR_RETURN(door->server_, MakeServer(options));
+  door->Route();
+  httplib::Server& server = *door->server_;
+  const size_t connections = options.max_connections;
+  server.new_task_queue = [connections] { return new HttpConnectionPool(connections, connections); };
+  server.set_payload_max_length(options.max_body_bytes);
+  const auto io = absl::ToChronoMilliseconds(options.io_timeout);
+  server.set_read_timeout(io);
+  server.set_write_timeout(io);
+  server.set_keep_alive_timeout(std::max<time_t>(1, absl::ToInt64Seconds(options.io_timeout)));
+  server.set_keep_alive_max_count(100);
+  door->port_ = where.port == 0 ? server.bind_to_any_port(where.host) : where.port;
+  if (door->port_ <= 0 || (where.port != 0 && !server.bind_to_port(where.host, where.port))) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", options.listen, " for HTTP: address in use or not available"));
+  }
+  door->thread_ = std::thread([&server] { server.listen_after_bind(); });
+  return door;
+}
+
+HttpDoor::~HttpDoor() { Stop(); }
+
+void HttpDoor::Stop() {
+  if (server_ != nullptr) server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+absl::Status HttpDoor::Authorize(absl::string_view resource, absl::string_view authorization, bool is_public) const {
+  if (tokens_ == nullptr || is_public) return absl::OkStatus();
+  return tokens_->Get()->Check(resource, authorization);
+}
+
+void HttpDoor::Route() {
+  httplib::Server& s = *server_;
+  s.set_pre_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!HttpConnectionPool::ServingOverflow()) return httplib::Server::HandlerResponse::Unhandled;
+    Answer(ErrorReply(absl::UnavailableError("too many HTTP connections; retry later")), res);
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  // httplib's own refusals (413 for a body over the limit, 400 for a malformed request, 404) get a body saying so.
+  s.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const std::string what = res.status == 413   ? absl::StrCat("the body is over ", options_.max_body_bytes, " bytes")
+                             : res.status == 404 ? absl::StrCat("no resource ", req.method, " ", req.path)
+                                                 : "malformed request";
+    res.set_content(ErrorReply(absl::Status(res.status == 413   ? absl::StatusCode::kResourceExhausted
+                                            : res.status == 404 ? absl::StatusCode::kNotFound
+                                                                : absl::StatusCode::kInvalidArgument,
+                                            what))
+                        .body,
+                    "application/json");
+  });
+  s.Get("/healthz", [this](const httplib::Request& req, httplib::Response& res) {
+    const absl::Status allowed = Authorize("/healthz", req.get_header_value("Authorization"), options_.public_metrics);
+    if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
+    res.set_content("ok\n", "text/plain");
+  });
+  s.Get("/readyz", [this](const httplib::Request& req, httplib::Response& res) {
+    const absl::Status allowed = Authorize("/readyz", req.get_header_value("Authorization"), options_.public_metrics);
+    if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
+    const bool ready = ready_ == nullptr || ready_();
+    res.status = ready ? 200 : 503;
+    res.set_content(ready ? "ready\n" : "not serving\n", "text/plain");
+  });
+  s.Get("/metrics", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string authorization = req.get_header_value("Authorization");
+    const absl::Status allowed = Authorize("/metrics", authorization, options_.public_metrics);
+    if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
+    absl::StatusOr<sgplan::v1::ServerStats> stats = api_.Stats(authorization, options_.call_timeout);
+    if (!stats.ok()) return Answer(ErrorReply(stats.status()), res);
+    res.set_content(PrometheusText(*stats), kPrometheusTextType);
+  });
+  // Plan as Server-Sent Events, streamed as the updates come (http_json_api.h).
+  s.Post("/v1/Plan", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string authorization = req.get_header_value("Authorization");
+    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, "Plan"), authorization, false);
+    if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_chunked_content_provider(
+        "text/event-stream", [this, body = req.body, authorization](size_t, httplib::DataSink& sink) {
+          api_.PlanEvents(body, authorization, options_.call_timeout,
+                          [&sink](absl::string_view event) { return sink.write(event.data(), event.size()); });
+          sink.done();
+          return true;
+        });
+  });
+  s.Post(R"(/v1/([A-Za-z]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string method = req.matches[1];
+    if (!api_.Has(method)) {
+      return Answer(ErrorReply(absl::NotFoundError(absl::StrCat("no unary method '", method, "' (POST /v1/<Method>)"))),
+                    res);
+    }
+    const std::string authorization = req.get_header_value("Authorization");
+    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, method), authorization, false);
+    if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
+    Answer(api_.Call(method, req.body, authorization, options_.call_timeout), res);
+  });
+}
+
+}  // namespace sgplan::server

@@ -1,0 +1,168 @@
+#include "server/http_json_api.h"
+
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "server/http_plan_events.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+namespace pb = ::google::protobuf;
+
+template <typename Request, typename Response>
+using StubMethod = grpc::Status (v1::ScenePlanner::Stub::*)(grpc::ClientContext*, const Request&, Response*);
+
+constexpr absl::Duration kHeartbeat = absl::Milliseconds(250);
+
+}  // namespace
+
+std::string MessageJson(const pb::Message& message) {
+  std::string out;
+  pb::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;  // a reader sees every field, zero values included
+  if (!pb::util::MessageToJsonString(message, &out, options).ok()) out = "{}";
+  return out;
+}
+
+namespace {
+
+// A typed call: JSON in, the stub's method, JSON out.
+template <typename Request, typename Response>
+std::function<HttpReply(v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view)> Unary(
+    StubMethod<Request, Response> method) {
+  return [method](v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, absl::string_view body) {
+    Request request;
+    pb::util::JsonParseOptions options;
+    options.ignore_unknown_fields = false;
+    const pb::util::Status parsed =
+        pb::util::JsonStringToMessage(body.empty() ? "{}" : std::string(body), &request, options);
+    if (!parsed.ok()) {
+      return ErrorReply(absl::InvalidArgumentError(absl::StrCat(
+          "the body is not a ", Request::descriptor()->full_name(), " in JSON: ", std::string(parsed.message()))));
+    }
+    Response response;
+    const grpc::Status status = (stub.*method)(&context, request, &response);
+    if (!status.ok()) {
+      return ErrorReply(absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message()));
+    }
+    return HttpReply{200, MessageJson(response)};
+  };
+}
+
+}  // namespace
+
+int HttpStatusOf(absl::StatusCode code) {
+  switch (code) {
+    case absl::StatusCode::kOk:
+      return 200;
+    case absl::StatusCode::kInvalidArgument:
+    case absl::StatusCode::kFailedPrecondition:
+    case absl::StatusCode::kOutOfRange:
+      return 400;
+    case absl::StatusCode::kUnauthenticated:
+      return 401;
+    case absl::StatusCode::kPermissionDenied:
+      return 403;
+    case absl::StatusCode::kNotFound:
+      return 404;
+    case absl::StatusCode::kAborted:
+    case absl::StatusCode::kAlreadyExists:
+      return 409;
+    case absl::StatusCode::kResourceExhausted:
+      return 429;
+    case absl::StatusCode::kCancelled:
+      return 499;
+    case absl::StatusCode::kUnimplemented:
+      return 501;
+    case absl::StatusCode::kUnavailable:
+      return 503;
+    case absl::StatusCode::kDeadlineExceeded:
+      return 504;
+    default:
+      return 500;
+  }
+}
+
+HttpReply ErrorReply(const absl::Status& status) {
+  pb::Struct body;
+  (*body.mutable_fields())["code"].set_number_value(static_cast<double>(status.code()));
+  (*body.mutable_fields())["status"].set_string_value(absl::StatusCodeToString(status.code()));
+  (*body.mutable_fields())["message"].set_string_value(std::string(status.message()));
+  return HttpReply{HttpStatusOf(status.code()), MessageJson(body)};
+}
+
+HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service) : stub_(v1::ScenePlanner::NewStub(service)) {
+  using Stub = v1::ScenePlanner::Stub;
+  const std::pair<std::string, Method> methods[] = {
+      {"LoadScene", Unary(&Stub::LoadScene)},
+      {"ListScenes", Unary(&Stub::ListScenes)},
+      {"GetScene", Unary(&Stub::GetScene)},
+      {"DeleteScene", Unary(&Stub::DeleteScene)},
+      {"TranslateMission", Unary(&Stub::TranslateMission)},
+      {"CompileMission", Unary(&Stub::CompileMission)},
+      {"GenerateGuidance", Unary(&Stub::GenerateGuidance)},
+      {"ValidatePath", Unary(&Stub::ValidatePath)},
+      {"RenderPlan", Unary(&Stub::RenderPlan)},
+      {"GetStats", Unary(&Stub::GetStats)},
+      {"UpdateScene", Unary(&Stub::UpdateScene)},
+  };
+  for (const auto& [name, method] : methods) {
+    order_.push_back(name);
+    methods_.emplace(name, method);
+  }
+}
+
+std::vector<std::string> HttpJsonApi::Methods() const { return order_; }
+
+namespace {
+void PrepareContext(grpc::ClientContext& context, absl::string_view authorization, absl::Duration timeout) {
+  context.set_deadline(absl::ToChronoTime(absl::Now() + timeout));
+  if (!authorization.empty()) context.AddMetadata("authorization", std::string(authorization));
+}
+}  // namespace
+
+absl::StatusOr<v1::ServerStats> HttpJsonApi::Stats(absl::string_view authorization, absl::Duration timeout) const {
+  grpc::ClientContext context;
+  PrepareContext(context, authorization, timeout);
+  v1::ServerStats stats;
+  const grpc::Status status = stub_->GetStats(&context, v1::GetStatsRequest(), &stats);
+  if (!status.ok()) return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+  return stats;
+}
+
+void HttpJsonApi::PlanEvents(absl::string_view json_body, absl::string_view authorization, absl::Duration timeout,
+                             const std::function<bool(absl::string_view event)>& write_event) const {
+  v1::PlanRequest request;
+  pb::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const pb::util::Status parsed =
+      pb::util::JsonStringToMessage(json_body.empty() ? "{}" : std::string(json_body), &request, options);
+  if (!parsed.ok()) {
+    write_event(ServerSentEvent(
+        "end", ErrorReply(absl::InvalidArgumentError(absl::StrCat("the body is not a sgplan.v1.PlanRequest in JSON: ",
+                                                                  std::string(parsed.message()))))
+                   .body));
+    return;
+  }
+  grpc::ClientContext context;
+  PrepareContext(context, authorization, timeout);
+  StreamPlanEvents(*stub_, context, request, kHeartbeat, write_event);
+}
+
+HttpReply HttpJsonApi::Call(absl::string_view method, absl::string_view json_body, absl::string_view authorization,
+                            absl::Duration timeout) const {
+  auto it = methods_.find(method);
+  if (it == methods_.end()) {
+    return ErrorReply(absl::NotFoundError(absl::StrCat("no unary method '", method, "'")));
+  }
+  grpc::ClientContext context;
+  PrepareContext(context, authorization, timeout);
+  return it->second(*stub_, context, json_body);
+}
+
+}  // namespace sgplan::server

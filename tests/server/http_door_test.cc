@@ -1,0 +1,382 @@
+// Integration: the HTTP door of a real sgplan-server (--http-listen). Every unary RPC answers POST /v1/<Method> in
+// the proto's JSON mapping as it answers over gRPC; bad JSON, an unknown field, an unknown method, an oversized
+// body and a missing or wrong token each get their HTTP code and a JSON message; /metrics is Prometheus text that
+// the Prometheus client's own parser accepts, public, with counters that move with the calls; /healthz and /readyz
+// answer; Plan streams as Server-Sent Events ending with the call's status, and a client that goes away mid-stream
+// frees the plan.
+#include <httplib.h>
+
+#include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/scene/generator.h"
+#include "core/scene/native_format.h"
+#include "tests/support/server_process.h"
+#include "tests/support/service_client.h"
+
+namespace sgplan {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+using ::sgplan::testing::ServerProcess;
+using ::testing::HasSubstr;
+
+const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
+constexpr char kToken[] = "http-door-test-token-0123456789";
+
+std::string ToJson(const google::protobuf::Message& message) {
+  std::string out;
+  EXPECT_TRUE(google::protobuf::util::MessageToJsonString(message, &out).ok());
+  return out;
+}
+
+template <typename Message>
+Message FromJson(const std::string& json) {
+  Message message;
+  const auto status = google::protobuf::util::JsonStringToMessage(json, &message);
+  EXPECT_TRUE(status.ok()) << status.ToString() << " in " << json.substr(0, 300);
+  return message;
+}
+
+// A server with the HTTP door on, and its HTTP port.
+struct Door {
+  explicit Door(std::vector<std::string> args) : server(kServer, WithHttp(std::move(args))) {}
+  static std::vector<std::string> WithHttp(std::vector<std::string> args) {
+    args.insert(args.end(), {"--http-listen", "127.0.0.1:0"});
+    return args;
+  }
+  bool Start() {
+    if (!server.Start()) return false;
+    std::smatch match;
+    const std::regex line(R"(msg="serving http" .*port=(\d+))");
+    const std::string& out = server.output();
+    if (!std::regex_search(out, match, line)) return false;
+    port = std::stoi(match[1]);
+    return true;
+  }
+  httplib::Client Client() const {
+    httplib::Client client("127.0.0.1", port);
+    client.set_read_timeout(60, 0);
+    return client;
+  }
+  ServerProcess server;
+  int port = 0;
+};
+
+class HttpDoorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new testing::TempDir();
+    // A large building and a mission over 10 objects in any order: its optimum takes seconds, so a plan is still
+    // running when its client goes away (as in service_limits_test).
+    absl::StatusOr<scene::SceneGraph> big =
+        scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(300000, 2, /*seed=*/7));
+    ASSERT_TRUE(big.ok()) << big.status();
+    ASSERT_TRUE(scene::WriteSceneFile(*big, root_->path() + "/big.pb").ok());
+    long_formula_ = new std::string();
+    const auto& objects = big->objects();
+    for (size_t i = 0; i < 10; ++i) {
+      absl::StrAppend(long_formula_, i > 0 ? " & " : "", "F reach(object_",
+                      big->entity(objects[(2 * i + 1) * objects.size() / 20]).id, ")");
+    }
+    open_ = new Door({"--data-root", root_->path(), "--max-plans-per-client", "0"});
+    ASSERT_TRUE(open_->Start()) << open_->server.output();
+    guarded_ = new Door({"--max-message-bytes", "1000000"});
+    setenv("SGPLAN_AUTH_TOKENS", kToken, 1);
+    const bool started = guarded_->Start();
+    unsetenv("SGPLAN_AUTH_TOKENS");
+    ASSERT_TRUE(started) << guarded_->server.output();
+  }
+  static void TearDownTestSuite() {
+    delete open_;
+    delete guarded_;
+    delete root_;
+    delete long_formula_;
+  }
+  void TearDown() override {
+    if (HasFailure()) std::fprintf(stderr, "server output:\n%s\n", open_->server.output().c_str());
+  }
+  static httplib::Result Post(const Door& door, const std::string& method, const std::string& body,
+                              const std::string& token = "") {
+    httplib::Headers headers;
+    if (!token.empty()) headers.emplace("Authorization", absl::StrCat("Bearer ", token));
+    return door.Client().Post(absl::StrCat("/v1/", method).c_str(), headers, body, "application/json");
+  }
+  static Door* open_;
+  static Door* guarded_;
+  static testing::TempDir* root_;
+  static std::string* long_formula_;
+};
+Door* HttpDoorTest::open_ = nullptr;
+Door* HttpDoorTest::guarded_ = nullptr;
+testing::TempDir* HttpDoorTest::root_ = nullptr;
+std::string* HttpDoorTest::long_formula_ = nullptr;
+
+// The events of a Server-Sent Events body: (name, data) in order, comment lines (": ...") skipped. (By hand:
+// std::regex recurses per character and a path's JSON is hundreds of kilobytes.)
+std::vector<std::pair<std::string, std::string>> Events(const std::string& body) {
+  std::vector<std::pair<std::string, std::string>> out;
+  size_t at = 0;
+  while (at < body.size()) {
+    const size_t end = body.find("\n\n", at);
+    if (end == std::string::npos) break;
+    const std::string block = body.substr(at, end - at);
+    at = end + 2;
+    if (block.rfind(":", 0) == 0) continue;
+    const size_t line = block.find('\n');
+    if (block.rfind("event: ", 0) != 0 || line == std::string::npos || block.compare(line + 1, 6, "data: ") != 0) {
+      ADD_FAILURE() << "not an event: " << block.substr(0, 200);
+      continue;
+    }
+    out.emplace_back(block.substr(7, line - 7), block.substr(line + 7));
+  }
+  return out;
+}
+
+TEST_F(HttpDoorTest, EveryUnaryMethodAnswersOverJsonAsOverGrpc) {
+  std::map<std::string, int> called;
+  auto call = [&](const std::string& method, const google::protobuf::Message& request, int want) {
+    httplib::Result res = Post(*open_, method, ToJson(request));
+    EXPECT_TRUE(res) << method;
+    if (!res) return std::string();
+    EXPECT_EQ(res->status, want) << method << ": " << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json") << method;
+    ++called[method];
+    return res->body;
+  };
+  v1::LoadSceneRequest load;
+  load.set_scene_id("json");
+  *load.mutable_scene() = testing::DemoSceneMessage();
+  const auto loaded = FromJson<v1::SceneInfo>(call("LoadScene", load, 200));
+  EXPECT_EQ(loaded.scene_id(), "json");
+  EXPECT_GT(loaded.num_nodes(), 1000u);
+
+  auto stub = testing::NewPlannerStub(open_->server.address());
+  v1::GetSceneRequest get;
+  get.set_scene_id("json");
+  v1::SceneInfo over_grpc;
+  ASSERT_TRUE(stub->GetScene(testing::ContextWithTimeout(std::chrono::seconds(30)).get(), get, &over_grpc).ok());
+  const auto over_json = FromJson<v1::SceneInfo>(call("GetScene", get, 200));
+  EXPECT_EQ(over_json.digest(), over_grpc.digest());
+  EXPECT_EQ(over_json.num_nodes(), over_grpc.num_nodes());
+  EXPECT_EQ(over_json.attribute_hierarchy_yaml(), over_grpc.attribute_hierarchy_yaml());
+  EXPECT_FALSE(over_json.attribute_hierarchy_yaml().empty());
+  EXPECT_THAT(call("ListScenes", v1::ListScenesRequest(), 200), HasSubstr("\"json\""));
+
+  v1::CompileMissionRequest compile;
+  compile.set_scene_id("json");
+  compile.set_mission_id("m");
+  compile.set_formula("F (reach(object_14) & F enter(room_3))");
+  EXPECT_EQ(FromJson<v1::Mission>(call("CompileMission", compile, 200)).mission_id(), "m");
+
+  v1::PlanRequest plan;
+  plan.set_scene_id("json");
+  plan.set_mission_id("m");
+  plan.set_start_node(9000);
+  const testing::PlanRun run = testing::RunPlan(*stub, plan);
+  ASSERT_TRUE(run.status.ok() && !run.updates.empty()) << run.status.error_message();
+  const v1::PlanUpdate& best = run.updates.back();
+  v1::ValidatePathRequest validate;
+  validate.set_scene_id("json");
+  validate.set_mission_id("m");
+  for (const v1::Waypoint& w : best.path()) validate.add_nodes(w.node());
+  const auto valid = FromJson<v1::ValidatePathResponse>(call("ValidatePath", validate, 200));
+  EXPECT_TRUE(valid.valid()) << valid.reason();
+  EXPECT_NEAR(valid.cost(), best.cost(), 1e-9 * best.cost());
+
+  v1::RenderPlanRequest render;
+  render.set_scene_id("json");
+  render.set_mission_id("m");
+  *render.mutable_nodes() = validate.nodes();
+  const auto rendered = FromJson<v1::RenderPlanResponse>(call("RenderPlan", render, 200));
+  ASSERT_GT(rendered.floors_size(), 0);
+  EXPECT_THAT(rendered.floors(0).image(), HasSubstr("<svg"));
+
+  v1::UpdateSceneRequest update;
+  update.set_scene_id("json");
+  update.add_changes()->mutable_block()->add_nodes(best.path(best.path_size() / 2).node());
+  EXPECT_EQ(FromJson<v1::SceneInfo>(call("UpdateScene", update, 200)).version(), 1u);
+
+  // Without an LLM endpoint, as over gRPC: FAILED_PRECONDITION, as 400 with the status named.
+  v1::TranslateMissionRequest translate;
+  translate.set_scene_id("json");
+  translate.set_text("go to the kitchen");
+  EXPECT_THAT(call("TranslateMission", translate, 400), HasSubstr("FAILED_PRECONDITION"));
+  v1::GenerateGuidanceRequest guidance;
+  guidance.set_scene_id("json");
+  guidance.set_mission_id("m");
+  EXPECT_THAT(call("GenerateGuidance", guidance, 400), HasSubstr("FAILED_PRECONDITION"));
+
+  const auto stats = FromJson<v1::ServerStats>(call("GetStats", v1::GetStatsRequest(), 200));
+  EXPECT_GE(stats.scenes_loaded(), 1u);
+  v1::DeleteSceneRequest del;
+  del.set_scene_id("json");
+  EXPECT_TRUE(FromJson<v1::DeleteSceneResponse>(call("DeleteScene", del, 200)).deleted());
+  EXPECT_THAT(call("GetScene", get, 404), HasSubstr("NOT_FOUND"));
+  EXPECT_EQ(called.size(), 11u) << "every unary method of the proto";
+}
+
+TEST_F(HttpDoorTest, BadRequestsGetTheirHttpCodeAndAJsonMessage) {
+  httplib::Result bad = Post(*open_, "GetScene", "{not json");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_THAT(bad->body, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(bad->body, HasSubstr("sgplan.v1.GetSceneRequest in JSON"));
+
+  httplib::Result unknown_field = Post(*open_, "GetScene", R"({"sceneId": "x", "colour": "red"})");
+  ASSERT_TRUE(unknown_field);
+  EXPECT_EQ(unknown_field->status, 400);
+  EXPECT_THAT(unknown_field->body, HasSubstr("colour"));
+
+  httplib::Result unknown_method = Post(*open_, "Teleport", "{}");
+  ASSERT_TRUE(unknown_method);
+  EXPECT_EQ(unknown_method->status, 404);
+  EXPECT_THAT(unknown_method->body, HasSubstr("Teleport"));
+
+  httplib::Result wrong_verb = open_->Client().Get("/v1/GetScene");
+  ASSERT_TRUE(wrong_verb);
+  EXPECT_EQ(wrong_verb->status, 404);
+  EXPECT_THAT(wrong_verb->body, HasSubstr("NOT_FOUND"));
+
+  httplib::Result oversized = Post(*guarded_, "GetScene", std::string(2'000'000, ' '), kToken);
+  ASSERT_TRUE(oversized);
+  EXPECT_EQ(oversized->status, 413);
+  EXPECT_THAT(oversized->body, HasSubstr("over 1000000 bytes"));
+}
+
+TEST_F(HttpDoorTest, CallsNeedTheTokenWhileMetricsAndHealthArePublic) {
+  httplib::Result none = Post(*guarded_, "ListScenes", "{}");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 401);
+  EXPECT_THAT(none->body, HasSubstr("UNAUTHENTICATED"));
+  httplib::Result wrong = Post(*guarded_, "ListScenes", "{}", "not-the-token");
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 401);
+  EXPECT_THAT(wrong->body, ::testing::Not(HasSubstr("not-the-token")));
+  httplib::Result right = Post(*guarded_, "ListScenes", "{}", kToken);
+  ASSERT_TRUE(right);
+  EXPECT_EQ(right->status, 200) << right->body;
+  for (const char* path : {"/metrics", "/healthz", "/readyz"}) {
+    httplib::Result res = guarded_->Client().Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 200) << path << ": " << res->body;
+  }
+}
+
+// The samples of one scrape, as the Prometheus client's parser read them: "type name{labels} value" lines.
+std::string ParsedScrape(const Door& door) {
+  httplib::Result res = door.Client().Get("/metrics");
+  EXPECT_TRUE(res);
+  if (!res) return "";
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "text/plain; version=0.0.4; charset=utf-8");
+  const std::string file = ::testing::TempDir() + "/scrape.txt";
+  std::ofstream(file) << res->body;
+  std::string parsed;
+  const int code = testing::RunCommand(
+      {"/usr/bin/python3", std::string(SGPLAN_SOURCE_DIR) + "/tests/tools/parse_prometheus.py", file}, &parsed);
+  EXPECT_EQ(code, 0) << parsed << "\n" << res->body;
+  return parsed;
+}
+
+double SampleValue(const std::string& parsed, const std::string& sample) {
+  const size_t at = parsed.find(sample + " ");
+  if (at == std::string::npos) return -1;
+  return std::stod(parsed.substr(at + sample.size() + 1));
+}
+
+TEST_F(HttpDoorTest, MetricsAreValidPrometheusTextAndMoveWithTheCalls) {
+  ASSERT_EQ(Post(*open_, "ListScenes", "{}")->status, 200);
+  const std::string before = ParsedScrape(*open_);
+  const std::string calls = R"(sgplan_rpc_calls_total{method="ListScenes"})";
+  const double listed = SampleValue(before, calls);
+  ASSERT_GE(listed, 1) << before;
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(Post(*open_, "ListScenes", "{}")->status, 200);
+  ASSERT_EQ(Post(*open_, "GetScene", R"({"sceneId": "absent"})")->status, 404);
+  const std::string after = ParsedScrape(*open_);
+  EXPECT_EQ(SampleValue(after, calls), listed + 3) << after;
+  EXPECT_GE(SampleValue(after, R"(sgplan_rpc_errors_total{method="GetScene"})"), 1) << after;
+  EXPECT_THAT(after, HasSubstr("counter sgplan_plans_started_total{}"));
+  EXPECT_THAT(after, HasSubstr("gauge sgplan_plans_running{}"));
+  EXPECT_GT(SampleValue(after, "gauge process_resident_memory_bytes{}"), 0) << after;
+  EXPECT_GT(SampleValue(after, "counter process_cpu_seconds_total{}"), 0) << after;
+}
+
+TEST_F(HttpDoorTest, PlanStreamsServerSentEventsEndingWithTheStatusAndTheGrpcOptimum) {
+  auto stub = testing::NewPlannerStub(open_->server.address());
+  ASSERT_TRUE(testing::LoadDemoScene(*stub, "sse").ok());
+  ASSERT_TRUE(testing::CompileFormula(*stub, "sse", "m", "F (reach(object_14) & F enter(room_3))").ok());
+  v1::PlanRequest plan;
+  plan.set_scene_id("sse");
+  plan.set_mission_id("m");
+  plan.set_start_node(9000);
+  const testing::PlanRun over_grpc = testing::RunPlan(*stub, plan);
+  ASSERT_TRUE(over_grpc.status.ok() && !over_grpc.updates.empty());
+
+  httplib::Result res = Post(*open_, "Plan", ToJson(plan));
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_THAT(res->get_header_value("Content-Type"), HasSubstr("text/event-stream"));
+  const auto events = Events(res->body);
+  ASSERT_GE(events.size(), 2u) << res->body;
+  for (size_t i = 0; i + 1 < events.size(); ++i) EXPECT_EQ(events[i].first, "update") << i;
+  const auto last = FromJson<v1::PlanUpdate>(events[events.size() - 2].second);
+  EXPECT_EQ(last.status(), v1::OPTIMAL);
+  EXPECT_NEAR(last.cost(), over_grpc.updates.back().cost(), 1e-9 * last.cost());
+  EXPECT_EQ(events.back().first, "end");
+  EXPECT_THAT(events.back().second, HasSubstr("\"status\":\"OK\""));
+
+  plan.set_mission_id("absent");
+  httplib::Result refused = Post(*open_, "Plan", ToJson(plan));
+  ASSERT_TRUE(refused);
+  const auto refusal = Events(refused->body);
+  ASSERT_EQ(refusal.size(), 1u) << refused->body;
+  EXPECT_EQ(refusal[0].first, "end");
+  EXPECT_THAT(refusal[0].second, HasSubstr("NOT_FOUND"));
+}
+
+TEST_F(HttpDoorTest, AnEventStreamClientThatGoesAwayFreesThePlan) {
+  auto stub = testing::NewPlannerStub(open_->server.address());
+  v1::LoadSceneRequest load;
+  load.set_scene_id("big");
+  load.set_path(root_->path() + "/big.pb");
+  v1::SceneInfo info;
+  ASSERT_TRUE(stub->LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
+  ASSERT_TRUE(testing::CompileFormula(*stub, "big", "long", *long_formula_).ok());
+  v1::PlanRequest plan;
+  plan.set_scene_id("big");
+  plan.set_mission_id("long");
+  plan.set_start_node(0);
+  std::string received;
+  httplib::Request request;
+  request.method = "POST";
+  request.path = "/v1/Plan";
+  request.body = ToJson(plan);
+  request.set_header("Content-Type", "application/json");
+  request.content_receiver = [&received](const char* data, size_t size, uint64_t, uint64_t) {
+    received.append(data, size);
+    return received.find("event: update") == std::string::npos;  // gone at the first path
+  };
+  httplib::Result res = open_->Client().send(request);
+  EXPECT_FALSE(res) << "the client hung up";
+  EXPECT_THAT(received, HasSubstr("event: update"));
+  ASSERT_TRUE(testing::WaitForStats(
+      *stub, [](const v1::ServerStats& s) { return s.plans_running() == 0 && s.plans_started() > 0; },
+      std::chrono::seconds(5)))
+      << "the plan of the client that went away still holds its slot";
+  EXPECT_TRUE(open_->server.WaitForOutput("method=Plan") && open_->server.WaitForOutput("code=CANCELLED"))
+      << "the plan ended cancelled, not on its own";
+}
+
+}  // namespace
+}  // namespace sgplan
