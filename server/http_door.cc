@@ -76,6 +76,7 @@ absl::StatusOr<std::unique_ptr<HttpDoor>> HttpDoor::Start(const HttpDoorOptions&
   const size_t connections = options.max_connections;
   server.new_task_queue = [connections] { return new HttpConnectionPool(connections, connections); };
   server.set_payload_max_length(options.max_body_bytes);
+  server.set_tcp_nodelay(true);  // an answer's headers and body go in two writes: no 40 ms wait for the ACK between
   const auto io = absl::ToChronoMilliseconds(options.io_timeout);
   server.set_read_timeout(io);
   server.set_write_timeout(io);
