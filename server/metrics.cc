@@ -1,12 +1,25 @@
 #include "server/metrics.h"
 
+#include "absl/time/clock.h"
+
 namespace sgplan::server {
 
-void Metrics::CountCall(const std::string& method, bool ok) {
+void LatencyHistogram::Add(double seconds) {
+  size_t bucket = 0;
+  while (bucket < kUpperBounds.size() && seconds > kUpperBounds[bucket]) ++bucket;
+  ++counts[bucket];
+  sum += seconds;
+  ++count;
+}
+
+void Metrics::CountCall(const std::string& method, const absl::Status& status, absl::Time start) {
+  const double seconds = absl::ToDoubleSeconds(absl::Now() - start);
   absl::MutexLock lock(&mutex_);
-  auto& [calls, errors] = calls_[method];
-  ++calls;
-  if (!ok) ++errors;
+  MethodCounts& counts = calls_[method];
+  ++counts.calls;
+  if (!status.ok()) ++counts.errors;
+  ++counts.by_code[absl::StatusCodeToString(status.code())];
+  counts.latency.Add(seconds);
 }
 
 void Metrics::AddPlan(uint64_t plan_expansions, bool optimal) {
@@ -20,9 +33,21 @@ void Metrics::AddLlm(uint64_t requests, uint64_t cache_hits) {
   llm_cache_hits.fetch_add(cache_hits);
 }
 
-absl::flat_hash_map<std::string, std::pair<uint64_t, uint64_t>> Metrics::CallCounts() const {
+absl::flat_hash_map<std::string, MethodCounts> Metrics::CallCounts() const {
   absl::MutexLock lock(&mutex_);
   return calls_;
+}
+
+void FillMethodStats(const std::string& method, const MethodCounts& counts, sgplan::v1::MethodStats* out) {
+  out->set_method(method);
+  out->set_calls(counts.calls);
+  out->set_errors(counts.errors);
+  for (const auto& [code, calls] : counts.by_code) (*out->mutable_calls_by_code())[code] = calls;
+  sgplan::v1::Histogram* latency = out->mutable_latency_s();
+  for (double bound : LatencyHistogram::kUpperBounds) latency->add_upper_bounds(bound);
+  for (uint64_t count : counts.latency.counts) latency->add_counts(count);
+  latency->set_sum(counts.latency.sum);
+  latency->set_count(counts.latency.count);
 }
 
 }  // namespace sgplan::server

@@ -3,18 +3,40 @@
 #ifndef SGPLAN_SERVER_METRICS_H_
 #define SGPLAN_SERVER_METRICS_H_
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <string>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "sgplan/v1/scene_planner.pb.h"
 
 namespace sgplan::server {
 
+// Seconds in fixed buckets (from 0.5 ms to 5 min), with their sum and count.
+struct LatencyHistogram {
+  static constexpr std::array<double, 18> kUpperBounds = {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25,
+                                                          0.5,    1,     2.5,    5,     10,   30,    60,   120, 300};
+  std::array<uint64_t, kUpperBounds.size() + 1> counts{};  // the last: above every bound
+  double sum = 0;
+  uint64_t count = 0;
+  void Add(double seconds);
+};
+
+struct MethodCounts {
+  uint64_t calls = 0;
+  uint64_t errors = 0;
+  absl::flat_hash_map<std::string, uint64_t> by_code;  // gRPC code name -> calls
+  LatencyHistogram latency;
+};
+
 class Metrics {
  public:
-  void CountCall(const std::string& method, bool ok);
+  // A call of `method` that arrived at `start` ended now with `status`.
+  void CountCall(const std::string& method, const absl::Status& status, absl::Time start);
   void AddPlan(uint64_t expansions, bool optimal);
   void AddLlm(uint64_t requests, uint64_t cache_hits);
   std::atomic<uint64_t> plans_started{0};  // admitted (given a running slot)
@@ -27,13 +49,15 @@ class Metrics {
   std::atomic<uint64_t> expansions{0};
   std::atomic<uint64_t> llm_requests{0};
   std::atomic<uint64_t> llm_cache_hits{0};
-  // method -> (calls, errors)
-  absl::flat_hash_map<std::string, std::pair<uint64_t, uint64_t>> CallCounts() const;
+  absl::flat_hash_map<std::string, MethodCounts> CallCounts() const;
 
  private:
   mutable absl::Mutex mutex_;
-  absl::flat_hash_map<std::string, std::pair<uint64_t, uint64_t>> calls_ ABSL_GUARDED_BY(mutex_);
+  absl::flat_hash_map<std::string, MethodCounts> calls_ ABSL_GUARDED_BY(mutex_);
 };
+
+// The GetStats form of one method's counts.
+void FillMethodStats(const std::string& method, const MethodCounts& counts, sgplan::v1::MethodStats* out);
 
 }  // namespace sgplan::server
 

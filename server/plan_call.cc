@@ -48,7 +48,7 @@ absl::Status PlanCall::Run(PlanSink& sink) {
     absl::StatusOr<PlanTarget> found = services_.resolve(request_, &stop);
     if (!found.ok()) {
       ticket_.reset();
-      services_.metrics.CountCall("Plan", false);
+      services_.metrics.CountCall("Plan", found.status(), call_.start);
       LogRpc(LogLevel::kInfo, call_, found.status(), {{"client", client_}});
       return found.status();
     }
@@ -63,7 +63,7 @@ absl::Status PlanCall::Run(PlanSink& sink) {
     ReleaseAfterPlan(*std::move(slot), sink);
   }
   ticket_.reset();
-  services_.metrics.CountCall("Plan", status.ok());
+  services_.metrics.CountCall("Plan", status, call_.start);
   LogEnd(status);
   return status;
 }

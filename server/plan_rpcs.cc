@@ -125,7 +125,7 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
       valid.ok() ? client_quota_.Acquire(client) : absl::StatusOr<ClientQuota::Ticket>(valid);
   if (!ticket.ok()) {
     if (absl::IsResourceExhausted(ticket.status())) metrics_.plans_refused.fetch_add(1);
-    metrics_.CountCall("Plan", false);
+    metrics_.CountCall("Plan", ticket.status(), call.start);
     LogRpc(LogLevel::kInfo, call, ticket.status(), {{"client", client}});
     return new RejectedStream(ticket.status());
   }

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <fstream>
+#include <initializer_list>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -16,12 +18,21 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 
-// Whole numbers (every counter) exactly, others with every significant digit (StrCat would keep six).
+// Whole numbers (every counter) exactly, others with 15 significant digits (StrCat would keep six).
 std::string FormatValue(double value) {
   if (value == static_cast<double>(static_cast<int64_t>(value)) && value < 9.0e15 && value > -9.0e15) {
     return absl::StrCat(static_cast<int64_t>(value));
   }
-  return absl::StrFormat("%.17g", value);
+  return absl::StrFormat("%.15g", value);  // round-trips what the service computed, without noise digits
+}
+
+// The format's escapes in label values: backslash, double quote and line feed.
+std::string EscapeLabelValue(absl::string_view value) {
+  return absl::StrReplaceAll(value, {{"\\", "\\\\"}, {"\"", "\\\""}, {"\n", "\\n"}});
+}
+
+void Header(std::string* out, absl::string_view name, absl::string_view type, absl::string_view help) {
+  absl::StrAppend(out, "# HELP ", name, " ", help, "\n# TYPE ", name, " ", type, "\n");
 }
 
 // One metric family: its HELP and TYPE lines, then its samples.
@@ -29,7 +40,7 @@ class Family {
  public:
   Family(std::string* out, absl::string_view name, absl::string_view type, absl::string_view help)
       : out_(out), name_(name) {
-    absl::StrAppend(out_, "# HELP ", name, " ", help, "\n# TYPE ", name, " ", type, "\n");
+    Header(out_, name, type, help);
   }
   void Sample(double value) { absl::StrAppend(out_, name_, " ", FormatValue(value), "\n"); }
   void Sample(absl::string_view label, absl::string_view label_value, double value) {
@@ -37,10 +48,6 @@ class Family {
   }
 
  private:
-  // The format's escapes in label values: backslash, double quote and line feed.
-  static std::string EscapeLabelValue(absl::string_view value) {
-    return absl::StrReplaceAll(value, {{"\\", "\\\\"}, {"\"", "\\\""}, {"\n", "\\n"}});
-  }
   std::string* out_;
   absl::string_view name_;
 };
@@ -49,11 +56,47 @@ void One(std::string* out, absl::string_view name, absl::string_view type, absl:
   Family(out, name, type, help).Sample(value);
 }
 
+// A label set in the format: {a="x",b="y"}.
+std::string Labels(std::initializer_list<std::pair<absl::string_view, absl::string_view>> labels) {
+  std::string out = "{";
+  for (const auto& [name, value] : labels) {
+    absl::StrAppend(&out, out.size() > 1 ? "," : "", name, "=\"", EscapeLabelValue(value), "\"");
+  }
+  return out + "}";
+}
+
 void AppendCalls(const v1::ServerStats& s, std::string* out) {
-  Family calls(out, "sgplan_rpc_calls_total", "counter", "Calls per RPC method, whatever their outcome.");
-  for (const v1::MethodStats& m : s.methods()) calls.Sample("method", m.method(), static_cast<double>(m.calls()));
+  Header(out, "sgplan_rpc_calls_total", "counter", "Calls per RPC method and gRPC code.");
+  for (const v1::MethodStats& m : s.methods()) {
+    for (const auto& [code, calls] : m.calls_by_code()) {
+      absl::StrAppend(out, "sgplan_rpc_calls_total", Labels({{"method", m.method()}, {"code", code}}), " ",
+                      FormatValue(static_cast<double>(calls)), "\n");
+    }
+  }
   Family errors(out, "sgplan_rpc_errors_total", "counter", "Calls per RPC method that ended in an error status.");
   for (const v1::MethodStats& m : s.methods()) errors.Sample("method", m.method(), static_cast<double>(m.errors()));
+}
+
+// A histogram family's samples for one label set: cumulative buckets, +Inf, sum and count.
+void AppendHistogram(std::string* out, absl::string_view name, absl::string_view method, const v1::Histogram& h) {
+  uint64_t cumulative = 0;
+  for (int i = 0; i < h.counts_size(); ++i) {
+    cumulative += h.counts(i);
+    const std::string le = i < h.upper_bounds_size() ? FormatValue(h.upper_bounds(i)) : "+Inf";
+    absl::StrAppend(out, name, "_bucket", Labels({{"method", method}, {"le", le}}), " ",
+                    FormatValue(static_cast<double>(cumulative)), "\n");
+  }
+  absl::StrAppend(out, name, "_sum", Labels({{"method", method}}), " ", FormatValue(h.sum()), "\n");
+  absl::StrAppend(out, name, "_count", Labels({{"method", method}}), " ", FormatValue(static_cast<double>(h.count())),
+                  "\n");
+}
+
+void AppendLatencies(const v1::ServerStats& s, std::string* out) {
+  Header(out, "sgplan_rpc_duration_seconds", "histogram",
+         "Time from a call's arrival to its answer (a Plan: to its stream's end), per RPC method.");
+  for (const v1::MethodStats& m : s.methods()) {
+    if (m.has_latency_s()) AppendHistogram(out, "sgplan_rpc_duration_seconds", m.method(), m.latency_s());
+  }
 }
 
 void AppendPlans(const v1::ServerStats& s, std::string* out) {
@@ -113,6 +156,7 @@ void AppendProcess(const v1::ServerStats& s, std::string* out) {
 std::string PrometheusText(const v1::ServerStats& stats) {
   std::string out;
   AppendCalls(stats, &out);
+  AppendLatencies(stats, &out);
   AppendPlans(stats, &out);
   AppendMemory(stats, &out);
   AppendLlm(stats, &out);

@@ -144,7 +144,7 @@ ScenePlannerService::~ScenePlannerService() = default;
 
 grpc::ServerUnaryReactor* ScenePlannerService::Answer(grpc::CallbackServerContext* context, const char* method,
                                                       const absl::Status& status, absl::Time start) {
-  metrics_.CountCall(method, status.ok());
+  metrics_.CountCall(method, status, start);
   LogRpc(status.ok() ? LogLevel::kDebug : LogLevel::kInfo,
          RpcCall{method, next_request_id_.fetch_add(1), context->peer(), start}, status);
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
@@ -174,7 +174,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
         stopped_by = CallCancellation::CauseName(call.cause());
       }
     }
-    metrics_.CountCall(call_id.method, status.ok());
+    metrics_.CountCall(call_id.method, status, call_id.start);
     LogRpc(status.ok() ? LogLevel::kInfo : LogLevel::kWarning, call_id, status, {{"stopped_by", stopped_by}});
     reactor->Finish(ToGrpcStatus(status));
     // Offloaded calls (imports, compiles, translations, renders) leave large temporaries behind; give the freed
@@ -184,7 +184,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
   if (!queued) {
     const absl::Status busy = absl::ResourceExhaustedError(
         absl::StrCat("server busy: the work queue is full (--worker-threads ", config_.worker_threads, ")"));
-    metrics_.CountCall(method, false);
+    metrics_.CountCall(method, busy, call_id.start);
     LogRpc(LogLevel::kInfo, call_id, busy, {{"stopped_by", "none"}});
     reactor->Finish(ToGrpcStatus(busy));
   }
@@ -317,12 +317,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::DeleteScene(grpc::CallbackServerC
 grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerContext* context,
                                                         const v1::GetStatsRequest*, v1::ServerStats* response) {
   const absl::Time start = absl::Now();
-  for (const auto& [method, counts] : metrics_.CallCounts()) {
-    v1::MethodStats* stats = response->add_methods();
-    stats->set_method(method);
-    stats->set_calls(counts.first);
-    stats->set_errors(counts.second);
-  }
+  for (const auto& [method, counts] : metrics_.CallCounts()) FillMethodStats(method, counts, response->add_methods());
   response->set_plans_started(metrics_.plans_started.load());
   response->set_plans_refused(metrics_.plans_refused.load());
   response->set_last_plan_stopped_unix_s(metrics_.last_plan_stopped_unix_s.load());

@@ -14,6 +14,11 @@ spec:
   template:
     metadata:
       labels: {app.kubernetes.io/name: sgplan, app.kubernetes.io/component: server}
+      # Prometheus's kubernetes-pods discovery scrapes each pod's HTTP door (SGPLAN_HTTP_LISTEN below).
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "8080"
+        prometheus.io/path: /metrics
     spec:
       # SIGTERM: the server turns NOT_SERVING, drains for 1.5 s and exits; this leaves room for that.
       terminationGracePeriodSeconds: 10
@@ -29,10 +34,13 @@ spec:
           imagePullPolicy: IfNotPresent
           ports:
             - {name: grpc, containerPort: 50051, protocol: TCP}
+            - {name: http, containerPort: 8080, protocol: TCP}
           envFrom:
             - configMapRef: {name: sgplan-config}
           env:
             - {name: SGPLAN_LISTEN, value: "0.0.0.0:50051"}
+            # /metrics, /healthz, /readyz and JSON (POST /v1/<Method>) on the same rules as the gRPC port.
+            - {name: SGPLAN_HTTP_LISTEN, value: "0.0.0.0:8080"}
             # Plaintext inside the cluster network; mount a certificate and set SGPLAN_TLS_CERT/KEY for TLS.
             - {name: SGPLAN_ALLOW_INSECURE_REMOTE, value: "true"}
             - {name: SGPLAN_LLM_API_KEY_FILE, value: /var/run/secrets/sgplan/api-key}

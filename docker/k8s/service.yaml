@@ -12,6 +12,7 @@ spec:
   selector: {app.kubernetes.io/name: sgplan, app.kubernetes.io/component: server}
   ports:
     - {name: grpc, port: 50051, targetPort: grpc, protocol: TCP, appProtocol: grpc}
+    - {name: http, port: 8080, targetPort: http, protocol: TCP, appProtocol: http}
 ---
 apiVersion: v1
 kind: Service

@@ -63,6 +63,27 @@ TEST(DeploymentManifestsTest, KubernetesProbesAskTheGrpcHealthServiceOnTheServed
   }
 }
 
+TEST(DeploymentManifestsTest, PodsAreScrapedOnTheHttpPortTheServerListensOn) {
+  const YAML::Node deployment = Load(kDocker + "/k8s/deployment.yaml");
+  const YAML::Node annotations = deployment["spec"]["template"]["metadata"]["annotations"];
+  ASSERT_TRUE(annotations.IsMap()) << "the pod template has no scrape annotations";
+  EXPECT_EQ(annotations["prometheus.io/scrape"].as<std::string>(), "true");
+  EXPECT_EQ(annotations["prometheus.io/path"].as<std::string>(), "/metrics");
+  const std::string port = annotations["prometheus.io/port"].as<std::string>();
+  const YAML::Node container = ServerContainer();
+  bool http_port = false, http_listen = false;
+  for (const auto& p : container["ports"]) {
+    if (p["name"].as<std::string>() == "http") http_port = std::to_string(p["containerPort"].as<int>()) == port;
+  }
+  for (const auto& env : container["env"]) {
+    if (env["name"].as<std::string>() == "SGPLAN_HTTP_LISTEN") {
+      http_listen = env["value"].as<std::string>() == "0.0.0.0:" + port;
+    }
+  }
+  EXPECT_TRUE(http_port) << "no container port named http is the scraped port " << port;
+  EXPECT_TRUE(http_listen) << "SGPLAN_HTTP_LISTEN does not serve the scraped port " << port;
+}
+
 TEST(DeploymentManifestsTest, PodsRunAsTheImagesNonRootUser) {
   const YAML::Node pod = Load(kDocker + "/k8s/deployment.yaml")["spec"]["template"]["spec"];
   ASSERT_GT(ImageUid(), 0) << "no `useradd --uid N` in docker/Dockerfile";

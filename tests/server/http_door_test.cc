@@ -298,7 +298,7 @@ double SampleValue(const std::string& parsed, const std::string& sample) {
 TEST_F(HttpDoorTest, MetricsAreValidPrometheusTextAndMoveWithTheCalls) {
   ASSERT_EQ(Post(*open_, "ListScenes", "{}")->status, 200);
   const std::string before = ParsedScrape(*open_);
-  const std::string calls = R"(sgplan_rpc_calls_total{method="ListScenes"})";
+  const std::string calls = R"(sgplan_rpc_calls_total{code="OK",method="ListScenes"})";
   const double listed = SampleValue(before, calls);
   ASSERT_GE(listed, 1) << before;
   for (int i = 0; i < 3; ++i) ASSERT_EQ(Post(*open_, "ListScenes", "{}")->status, 200);
@@ -306,6 +306,13 @@ TEST_F(HttpDoorTest, MetricsAreValidPrometheusTextAndMoveWithTheCalls) {
   const std::string after = ParsedScrape(*open_);
   EXPECT_EQ(SampleValue(after, calls), listed + 3) << after;
   EXPECT_GE(SampleValue(after, R"(sgplan_rpc_errors_total{method="GetScene"})"), 1) << after;
+  EXPECT_GE(SampleValue(after, R"(sgplan_rpc_calls_total{code="NOT_FOUND",method="GetScene"})"), 1) << after;
+  // The latency histogram counts every call, in cumulative buckets up to +Inf.
+  const double timed = SampleValue(after, R"(sgplan_rpc_duration_seconds_count{method="ListScenes"})");
+  EXPECT_EQ(timed, listed + 3) << after;
+  EXPECT_EQ(SampleValue(after, R"(sgplan_rpc_duration_seconds_bucket{le="+Inf",method="ListScenes"})"), timed);
+  EXPECT_LE(SampleValue(after, R"(sgplan_rpc_duration_seconds_bucket{le="0.0005",method="ListScenes"})"), timed);
+  EXPECT_GT(SampleValue(after, R"(sgplan_rpc_duration_seconds_sum{method="ListScenes"})"), 0) << after;
   EXPECT_THAT(after, HasSubstr("counter sgplan_plans_started_total{}"));
   EXPECT_THAT(after, HasSubstr("gauge sgplan_plans_running{}"));
   EXPECT_GT(SampleValue(after, "gauge process_resident_memory_bytes{}"), 0) << after;
