@@ -31,20 +31,24 @@ std::string MessageJson(const pb::Message& message) {
 
 namespace {
 
+// The request in `body` (empty: all defaults); InvalidArgument naming the message type and what is wrong.
+absl::Status ParseRequest(absl::string_view body, pb::Message* request) {
+  pb::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const pb::util::Status parsed =
+      pb::util::JsonStringToMessage(body.empty() ? "{}" : std::string(body), request, options);
+  if (parsed.ok()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat("the body is not a ", request->GetDescriptor()->full_name(),
+                                                 " in JSON: ", std::string(parsed.message())));
+}
+
 // A typed call: JSON in, the stub's method, JSON out.
 template <typename Request, typename Response>
 std::function<HttpReply(v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view)> Unary(
     StubMethod<Request, Response> method) {
   return [method](v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, absl::string_view body) {
     Request request;
-    pb::util::JsonParseOptions options;
-    options.ignore_unknown_fields = false;
-    const pb::util::Status parsed =
-        pb::util::JsonStringToMessage(body.empty() ? "{}" : std::string(body), &request, options);
-    if (!parsed.ok()) {
-      return ErrorReply(absl::InvalidArgumentError(absl::StrCat(
-          "the body is not a ", Request::descriptor()->full_name(), " in JSON: ", std::string(parsed.message()))));
-    }
+    if (absl::Status parsed = ParseRequest(body, &request); !parsed.ok()) return ErrorReply(parsed);
     Response response;
     const grpc::Status status = (stub.*method)(&context, request, &response);
     if (!status.ok()) {
@@ -138,15 +142,8 @@ absl::StatusOr<v1::ServerStats> HttpJsonApi::Stats(absl::string_view authorizati
 void HttpJsonApi::PlanEvents(absl::string_view json_body, absl::string_view authorization, absl::Duration timeout,
                              const std::function<bool(absl::string_view event)>& write_event) const {
   v1::PlanRequest request;
-  pb::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
-  const pb::util::Status parsed =
-      pb::util::JsonStringToMessage(json_body.empty() ? "{}" : std::string(json_body), &request, options);
-  if (!parsed.ok()) {
-    write_event(ServerSentEvent(
-        "end", ErrorReply(absl::InvalidArgumentError(absl::StrCat("the body is not a sgplan.v1.PlanRequest in JSON: ",
-                                                                  std::string(parsed.message()))))
-                   .body));
+  if (absl::Status parsed = ParseRequest(json_body, &request); !parsed.ok()) {
+    write_event(ServerSentEvent("end", ErrorReply(parsed).body));
     return;
   }
   grpc::ClientContext context;
