@@ -22,10 +22,19 @@ void Metrics::CountCall(const std::string& method, const absl::Status& status, a
   counts.latency.Add(seconds);
 }
 
-void Metrics::AddPlan(uint64_t plan_expansions, bool optimal) {
+void Metrics::AddPlan(uint64_t plan_expansions, bool optimal, std::optional<double> first_path_s,
+                      std::optional<double> optimum_s) {
   plans_finished.fetch_add(1);
   if (optimal) plans_optimal.fetch_add(1);
   expansions.fetch_add(plan_expansions);
+  absl::MutexLock lock(&mutex_);
+  if (first_path_s) first_path_.Add(*first_path_s);
+  if (optimum_s) optimum_.Add(*optimum_s);
+}
+
+std::pair<LatencyHistogram, LatencyHistogram> Metrics::PlanTimes() const {
+  absl::MutexLock lock(&mutex_);
+  return {first_path_, optimum_};
 }
 
 void Metrics::AddLlm(uint64_t requests, uint64_t cache_hits) {
@@ -43,11 +52,14 @@ void FillMethodStats(const std::string& method, const MethodCounts& counts, sgpl
   out->set_calls(counts.calls);
   out->set_errors(counts.errors);
   for (const auto& [code, calls] : counts.by_code) (*out->mutable_calls_by_code())[code] = calls;
-  sgplan::v1::Histogram* latency = out->mutable_latency_s();
-  for (double bound : LatencyHistogram::kUpperBounds) latency->add_upper_bounds(bound);
-  for (uint64_t count : counts.latency.counts) latency->add_counts(count);
-  latency->set_sum(counts.latency.sum);
-  latency->set_count(counts.latency.count);
+  FillHistogram(counts.latency, out->mutable_latency_s());
+}
+
+void FillHistogram(const LatencyHistogram& histogram, sgplan::v1::Histogram* out) {
+  for (double bound : LatencyHistogram::kUpperBounds) out->add_upper_bounds(bound);
+  for (uint64_t count : histogram.counts) out->add_counts(count);
+  out->set_sum(histogram.sum);
+  out->set_count(histogram.count);
 }
 
 }  // namespace sgplan::server

@@ -6,7 +6,9 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
@@ -37,7 +39,9 @@ class Metrics {
  public:
   // A call of `method` that arrived at `start` ended now with `status`.
   void CountCall(const std::string& method, const absl::Status& status, absl::Time start);
-  void AddPlan(uint64_t expansions, bool optimal);
+  // A plan ended: its expansions, whether proven optimal, and its seconds from the request to the first path and
+  // to the optimum (absent: none streamed).
+  void AddPlan(uint64_t expansions, bool optimal, std::optional<double> first_path_s, std::optional<double> optimum_s);
   void AddLlm(uint64_t requests, uint64_t cache_hits);
   std::atomic<uint64_t> plans_started{0};  // admitted (given a running slot)
   std::atomic<uint64_t> plans_refused{0};  // RESOURCE_EXHAUSTED by admission or the per-client limit
@@ -50,14 +54,18 @@ class Metrics {
   std::atomic<uint64_t> llm_requests{0};
   std::atomic<uint64_t> llm_cache_hits{0};
   absl::flat_hash_map<std::string, MethodCounts> CallCounts() const;
+  // The plans' first-path and optimum times.
+  std::pair<LatencyHistogram, LatencyHistogram> PlanTimes() const;
 
  private:
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<std::string, MethodCounts> calls_ ABSL_GUARDED_BY(mutex_);
+  LatencyHistogram first_path_ ABSL_GUARDED_BY(mutex_), optimum_ ABSL_GUARDED_BY(mutex_);
 };
 
-// The GetStats form of one method's counts.
+// The GetStats form of one method's counts, and of a histogram.
 void FillMethodStats(const std::string& method, const MethodCounts& counts, sgplan::v1::MethodStats* out);
+void FillHistogram(const LatencyHistogram& histogram, sgplan::v1::Histogram* out);
 
 }  // namespace sgplan::server
 

@@ -131,6 +131,7 @@ absl::Status PlanCall::Search(plan::MissionPlanner& planner, bool built, PlanSin
     v1::PlanUpdate wire = ToWire(update, *target.scene->graph, *target.mission, SinceRequest(), SinceSearch(),
                                  preprocessing_s, config_name_);
     wire.set_scene_version(target.scene->version);
+    if (!first_path_s_) first_path_s_ = wire.elapsed_s();
     sink.Send(std::move(wire));
   };
   SGPLAN_ASSIGN_OR_RETURN(const plan::PlanOutcome outcome,
@@ -153,6 +154,10 @@ absl::Status PlanCall::SearchEnded(const plan::PlanOutcome& outcome, double prep
   v1::PlanUpdate last = FinalUpdate(outcome, *target_->scene->graph, *target_->mission, SinceRequest(), SinceSearch(),
                                     preprocessing_s, budget_->time_limit_s(), config_name_);
   last.set_scene_version(target_->scene->version);
+  if (outcome.status == search::SearchStatus::kOptimal) {
+    optimum_s_ = last.elapsed_s();
+    if (!first_path_s_) first_path_s_ = optimum_s_;  // the walk's proven path is the first as well
+  }
   sink.Send(std::move(last));
   if (outcome.status == search::SearchStatus::kCancelled) return CancelledStatus("the plan was cancelled");
   return absl::OkStatus();
@@ -165,7 +170,7 @@ absl::Status PlanCall::CancelledStatus(absl::string_view why) const {
 
 void PlanCall::ReleaseAfterPlan(Admission::Slot slot, const PlanSink& sink) {
   Metrics& metrics = services_.metrics;
-  metrics.AddPlan(expansions_, outcome_ == search::SearchStatus::kOptimal);
+  metrics.AddPlan(expansions_, outcome_ == search::SearchStatus::kOptimal, first_path_s_, optimum_s_);
   // The client's quota and then the slot go back before the stream's last write (so whoever the slot goes to next
   // sees the quota already free) and before the search's tables or a stopped precomputation's planner are freed
   // (nobody waits for that); then freed pages go back to the system — glibc keeps them otherwise, and a server

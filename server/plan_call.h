@@ -97,6 +97,8 @@ class PlanCall {
   // What the log and the counters say of it.
   search::SearchStatus outcome_ = search::SearchStatus::kInfeasible;
   uint64_t expansions_ = 0;
+  // From the request to the first path streamed and to the proven optimum (for the metrics); absent if none.
+  std::optional<double> first_path_s_, optimum_s_;
   bool precomputed_ = false;  // a precomputation ran, finished or not
   // Kept, not derived at the end: by then the deadline has also passed for a plan cancelled just before it.
   bool stopped_at_deadline_ = false;

@@ -77,18 +77,20 @@ void AppendCalls(const v1::ServerStats& s, std::string* out) {
   for (const v1::MethodStats& m : s.methods()) errors.Sample("method", m.method(), static_cast<double>(m.errors()));
 }
 
-// A histogram family's samples for one label set: cumulative buckets, +Inf, sum and count.
+// A histogram family's samples for one label set ({} or {method="..."}): cumulative buckets, +Inf, sum, count.
 void AppendHistogram(std::string* out, absl::string_view name, absl::string_view method, const v1::Histogram& h) {
+  auto labels = [method](absl::string_view le) {
+    if (method.empty()) return le.empty() ? std::string() : Labels({{"le", le}});
+    return le.empty() ? Labels({{"method", method}}) : Labels({{"method", method}, {"le", le}});
+  };
   uint64_t cumulative = 0;
   for (int i = 0; i < h.counts_size(); ++i) {
     cumulative += h.counts(i);
     const std::string le = i < h.upper_bounds_size() ? FormatValue(h.upper_bounds(i)) : "+Inf";
-    absl::StrAppend(out, name, "_bucket", Labels({{"method", method}, {"le", le}}), " ",
-                    FormatValue(static_cast<double>(cumulative)), "\n");
+    absl::StrAppend(out, name, "_bucket", labels(le), " ", FormatValue(static_cast<double>(cumulative)), "\n");
   }
-  absl::StrAppend(out, name, "_sum", Labels({{"method", method}}), " ", FormatValue(h.sum()), "\n");
-  absl::StrAppend(out, name, "_count", Labels({{"method", method}}), " ", FormatValue(static_cast<double>(h.count())),
-                  "\n");
+  absl::StrAppend(out, name, "_sum", labels(""), " ", FormatValue(h.sum()), "\n");
+  absl::StrAppend(out, name, "_count", labels(""), " ", FormatValue(static_cast<double>(h.count())), "\n");
 }
 
 void AppendLatencies(const v1::ServerStats& s, std::string* out) {
@@ -108,6 +110,13 @@ void AppendPlans(const v1::ServerStats& s, std::string* out) {
   One(out, "sgplan_plans_running", "gauge", "Plans running now.", s.plans_running());
   One(out, "sgplan_plans_queued", "gauge", "Plans waiting for a slot now.", s.plans_queued());
   One(out, "sgplan_search_expansions_total", "counter", "States expanded by all searches.", s.expansions());
+}
+
+void AppendPlanTimes(const v1::ServerStats& s, std::string* out) {
+  Header(out, "sgplan_plan_first_path_seconds", "histogram", "Time from a plan's request to its first path.");
+  AppendHistogram(out, "sgplan_plan_first_path_seconds", "", s.plan_first_path_s());
+  Header(out, "sgplan_plan_optimum_seconds", "histogram", "Time from a plan's request to its proven optimum.");
+  AppendHistogram(out, "sgplan_plan_optimum_seconds", "", s.plan_optimum_s());
 }
 
 void AppendMemory(const v1::ServerStats& s, std::string* out) {
@@ -158,6 +167,7 @@ std::string PrometheusText(const v1::ServerStats& stats) {
   AppendCalls(stats, &out);
   AppendLatencies(stats, &out);
   AppendPlans(stats, &out);
+  AppendPlanTimes(stats, &out);
   AppendMemory(stats, &out);
   AppendLlm(stats, &out);
   AppendProcess(stats, &out);

@@ -318,6 +318,9 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetStats(grpc::CallbackServerCont
                                                         const v1::GetStatsRequest*, v1::ServerStats* response) {
   const absl::Time start = absl::Now();
   for (const auto& [method, counts] : metrics_.CallCounts()) FillMethodStats(method, counts, response->add_methods());
+  const auto [first_path, optimum] = metrics_.PlanTimes();
+  FillHistogram(first_path, response->mutable_plan_first_path_s());
+  FillHistogram(optimum, response->mutable_plan_optimum_s());
   response->set_plans_started(metrics_.plans_started.load());
   response->set_plans_refused(metrics_.plans_refused.load());
   response->set_last_plan_stopped_unix_s(metrics_.last_plan_stopped_unix_s.load());

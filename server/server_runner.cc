@@ -192,9 +192,10 @@ absl::Status RunServer(const ServerConfig& config) {
        {"grace_ms", absl::StrCat(absl::ToInt64Milliseconds(kShutdownGrace))}});
   watchdog.Arm();
   serving = false;
-  if (http != nullptr) http->Stop();
   server->GetHealthCheckService()->SetServingStatus(false);
   service.CancelAll();
+  // After the cancellation: the door's Stop() waits for its connections, and an event stream ends with its plan.
+  if (http != nullptr) http->Stop();
   server->Shutdown(absl::ToChronoTime(absl::Now() + kShutdownGrace));
   server->Wait();
   watchdog.Disarm();  // every call has finished: no work is left on the workers

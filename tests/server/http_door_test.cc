@@ -8,11 +8,14 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -319,6 +322,30 @@ TEST_F(HttpDoorTest, MetricsAreValidPrometheusTextAndMoveWithTheCalls) {
   EXPECT_GT(SampleValue(after, "counter process_cpu_seconds_total{}"), 0) << after;
 }
 
+TEST_F(HttpDoorTest, PlanTimesAreHistogramsThatCountEveryOptimalPlan) {
+  auto stub = testing::NewPlannerStub(open_->server.address());
+  ASSERT_TRUE(testing::LoadDemoScene(*stub, "times").ok());
+  ASSERT_TRUE(testing::CompileFormula(*stub, "times", "m", "F (reach(object_14) & F enter(room_3))").ok());
+  const std::string before = ParsedScrape(*open_);
+  const double optimal_before = SampleValue(before, "sgplan_plan_optimum_seconds_count{}");
+  ASSERT_GE(optimal_before, 0) << before;
+  v1::PlanRequest plan;
+  plan.set_scene_id("times");
+  plan.set_mission_id("m");
+  for (uint64_t start : {9000, 100, 5000}) {
+    plan.set_start_node(start);
+    const testing::PlanRun run = testing::RunPlan(*stub, plan);
+    ASSERT_TRUE(run.status.ok() && !run.updates.empty() && run.updates.back().status() == v1::OPTIMAL);
+  }
+  const std::string after = ParsedScrape(*open_);
+  EXPECT_EQ(SampleValue(after, "sgplan_plan_optimum_seconds_count{}"), optimal_before + 3) << after;
+  EXPECT_EQ(SampleValue(after, "sgplan_plan_first_path_seconds_count{}"),
+            SampleValue(before, "sgplan_plan_first_path_seconds_count{}") + 3)
+      << after;
+  EXPECT_EQ(SampleValue(after, R"(sgplan_plan_optimum_seconds_bucket{le="+Inf"})"), optimal_before + 3);
+  EXPECT_GT(SampleValue(after, "sgplan_plan_optimum_seconds_sum{}"), 0);
+}
+
 TEST_F(HttpDoorTest, PlanStreamsServerSentEventsEndingWithTheStatusAndTheGrpcOptimum) {
   auto stub = testing::NewPlannerStub(open_->server.address());
   ASSERT_TRUE(testing::LoadDemoScene(*stub, "sse").ok());
@@ -383,6 +410,45 @@ TEST_F(HttpDoorTest, AnEventStreamClientThatGoesAwayFreesThePlan) {
       << "the plan of the client that went away still holds its slot";
   EXPECT_TRUE(open_->server.WaitForOutput("method=Plan") && open_->server.WaitForOutput("code=CANCELLED"))
       << "the plan ended cancelled, not on its own";
+}
+
+TEST_F(HttpDoorTest, SigtermDuringAnEventStreamEndsItAndTheServerExitsPromptly) {
+  Door door({"--data-root", root_->path()});
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  auto stub = testing::NewPlannerStub(door.server.address());
+  v1::LoadSceneRequest load;
+  load.set_scene_id("big");
+  load.set_path(root_->path() + "/big.pb");
+  v1::SceneInfo info;
+  ASSERT_TRUE(stub->LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
+  ASSERT_TRUE(testing::CompileFormula(*stub, "big", "long", *long_formula_).ok());
+  v1::PlanRequest plan;
+  plan.set_scene_id("big");
+  plan.set_mission_id("long");
+  plan.set_start_node(0);
+  std::atomic<bool> streaming{false};
+  std::string received;
+  std::thread client([&] {
+    httplib::Request request;
+    request.method = "POST";
+    request.path = "/v1/Plan";
+    request.body = ToJson(plan);
+    request.content_receiver = [&](const char* data, size_t size, uint64_t, uint64_t) {
+      received.append(data, size);
+      if (received.find("event: update") != std::string::npos) streaming = true;
+      return true;
+    };
+    door.Client().send(request);
+  });
+  for (int i = 0; i < 600 && !streaming; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(streaming.load()) << "no path streamed";
+  const testing::ProcessExit exit = door.server.Stop(SIGTERM, std::chrono::seconds(5));
+  client.join();
+  EXPECT_TRUE(exit.exited) << door.server.output();
+  EXPECT_EQ(exit.exit_code, 0);
+  EXPECT_LT(exit.waited, std::chrono::milliseconds(2500)) << "the server took " << exit.waited.count() << " ms";
+  EXPECT_THAT(received, HasSubstr("event: end")) << "the stream was cut, not ended";
+  EXPECT_THAT(door.server.output(), ::testing::Not(HasSubstr("stopped with work still running")));
 }
 
 }  // namespace
