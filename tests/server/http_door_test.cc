@@ -24,6 +24,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
+#include "tests/support/sanitized_build.h"
 #include "tests/support/server_process.h"
 #include "tests/support/service_client.h"
 
@@ -446,7 +447,10 @@ TEST_F(HttpDoorTest, SigtermDuringAnEventStreamEndsItAndTheServerExitsPromptly) 
   client.join();
   EXPECT_TRUE(exit.exited) << door.server.output();
   EXPECT_EQ(exit.exit_code, 0);
-  EXPECT_LT(exit.waited, std::chrono::milliseconds(2500)) << "the server took " << exit.waited.count() << " ms";
+  // The server's own shutdown is bounded at 1.85 s (its watchdog, whose line is checked below); a sanitized
+  // process then spends seconds more on its exit (leak check over a 300 K-node scene).
+  const auto bound = testing::kSanitizedBuild ? std::chrono::milliseconds(15000) : std::chrono::milliseconds(2500);
+  EXPECT_LT(exit.waited, bound) << "the server took " << exit.waited.count() << " ms";
   EXPECT_THAT(received, HasSubstr("event: end")) << "the stream was cut, not ended";
   EXPECT_THAT(door.server.output(), ::testing::Not(HasSubstr("stopped with work still running")));
 }
