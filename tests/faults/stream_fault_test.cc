@@ -142,6 +142,8 @@ TEST_F(StreamFaultTest, ClientsKilledMidStreamLeaveNoPlanBehind) {
   ExpectStillServing();
 }
 
+// Each call plans a mission compiled for it alone, so it precomputes (about 0.5 s here) before its search: a warm
+// planner answers this scene in tens of milliseconds, before most cancels could land.
 TEST_F(StreamFaultTest, PlansCancelledAtRandomPointsLeaveNoPlanBehind) {
   std::mt19937 random(7);
   int cancelled = 0;
@@ -153,8 +155,11 @@ TEST_F(StreamFaultTest, PlansCancelledAtRandomPointsLeaveNoPlanBehind) {
       const int how = std::uniform_int_distribution<int>(0, 2)(random);
       const int delay_ms = std::uniform_int_distribution<int>(0, 400)(random);
       const int after_updates = std::uniform_int_distribution<int>(1, 3)(random);
-      threads.emplace_back([&, i, how, delay_ms, after_updates] {
-        const v1::PlanRequest request = LongPlan();
+      threads.emplace_back([&, round, i, how, delay_ms, after_updates] {
+        v1::PlanRequest request = LongPlan();
+        request.set_mission_id(absl::StrCat("long-", round, "-", i));
+        statuses[i] = sgplan::testing::CompileFormula(server_->stub(), "mid", request.mission_id(), kLongMission);
+        if (!statuses[i].ok()) return;
         if (how == 0) {
           // TryCancel from another thread after a random delay.
           grpc::ClientContext context;
@@ -191,7 +196,7 @@ TEST_F(StreamFaultTest, PlansCancelledAtRandomPointsLeaveNoPlanBehind) {
       cancelled += s.ok() ? 0 : 1;
     }
   }
-  EXPECT_GT(cancelled, 20) << "too few calls were cut short to test anything";
+  EXPECT_GT(cancelled, 40) << "too few calls were cut short to test anything";
   ExpectStillServing();
 }
 

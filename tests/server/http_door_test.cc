@@ -110,6 +110,18 @@ class HttpDoorTest : public ::testing::Test {
   void TearDown() override {
     if (HasFailure()) std::fprintf(stderr, "server output:\n%s\n", open_->server.output().c_str());
   }
+  // Loads the large building as "big" and compiles the 10-object mission on it as "long"; *plan plans it from node 0.
+  static void PrepareLongPlan(v1::ScenePlanner::Stub& stub, v1::PlanRequest* plan) {
+    v1::LoadSceneRequest load;
+    load.set_scene_id("big");
+    load.set_path(root_->path() + "/big.pb");
+    v1::SceneInfo info;
+    ASSERT_TRUE(stub.LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
+    ASSERT_TRUE(testing::CompileFormula(stub, "big", "long", *long_formula_).ok());
+    plan->set_scene_id("big");
+    plan->set_mission_id("long");
+    plan->set_start_node(0);
+  }
   static httplib::Result Post(const Door& door, const std::string& method, const std::string& body,
                               const std::string& token = "") {
     httplib::Headers headers;
@@ -382,16 +394,8 @@ TEST_F(HttpDoorTest, PlanStreamsServerSentEventsEndingWithTheStatusAndTheGrpcOpt
 
 TEST_F(HttpDoorTest, AnEventStreamClientThatGoesAwayFreesThePlan) {
   auto stub = testing::NewPlannerStub(open_->server.address());
-  v1::LoadSceneRequest load;
-  load.set_scene_id("big");
-  load.set_path(root_->path() + "/big.pb");
-  v1::SceneInfo info;
-  ASSERT_TRUE(stub->LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
-  ASSERT_TRUE(testing::CompileFormula(*stub, "big", "long", *long_formula_).ok());
   v1::PlanRequest plan;
-  plan.set_scene_id("big");
-  plan.set_mission_id("long");
-  plan.set_start_node(0);
+  ASSERT_NO_FATAL_FAILURE(PrepareLongPlan(*stub, &plan));
   std::string received;
   httplib::Request request;
   request.method = "POST";
@@ -417,16 +421,8 @@ TEST_F(HttpDoorTest, SigtermDuringAnEventStreamEndsItAndTheServerExitsPromptly) 
   Door door({"--data-root", root_->path()});
   ASSERT_TRUE(door.Start()) << door.server.output();
   auto stub = testing::NewPlannerStub(door.server.address());
-  v1::LoadSceneRequest load;
-  load.set_scene_id("big");
-  load.set_path(root_->path() + "/big.pb");
-  v1::SceneInfo info;
-  ASSERT_TRUE(stub->LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
-  ASSERT_TRUE(testing::CompileFormula(*stub, "big", "long", *long_formula_).ok());
   v1::PlanRequest plan;
-  plan.set_scene_id("big");
-  plan.set_mission_id("long");
-  plan.set_start_node(0);
+  ASSERT_NO_FATAL_FAILURE(PrepareLongPlan(*stub, &plan));
   std::atomic<bool> streaming{false};
   std::string received;
   std::thread client([&] {
