@@ -1,8 +1,9 @@
 // Integration: UpdateScene on a real sgplan-server over the demo building, as a robot's world changes under it. A
 // closed door on the optimal path is never crossed by the next plan, which runs on the new version and validates
 // there; reopening it gives back the first optimum; a bad update is INVALID_ARGUMENT naming its field and changes
-// nothing; GetScene lists the versions; a plan running while an update lands finishes on its own version; and 15
-// plans racing an updater that closes and opens a door each get the optimum of the version they report.
+// nothing; GetScene lists the versions; 15 plans racing an updater that closes and opens a door each get the optimum
+// of the version they report; and, on a large building, a plan still searching when an update lands finishes on its
+// own version.
 #include <atomic>
 #include <cstdio>
 #include <string>
@@ -14,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
+#include "core/scene/generator.h"
+#include "core/scene/native_format.h"
 #include "tests/support/server_process.h"
 #include "tests/support/service_client.h"
 
@@ -219,24 +222,6 @@ TEST_F(ServiceSceneUpdateTest, GetSceneListsTheVersionAndTheUpdatesAndAStaleExpe
   EXPECT_THAT(refused.error_message(), HasSubstr("is blocked in version 2"));
 }
 
-TEST_F(ServiceSceneUpdateTest, APlanRunningWhileAnUpdateLandsFinishesOnItsOwnVersion) {
-  const v1::PlanUpdate before = Optimum();
-  const auto door = FirstPassage(before);
-  ASSERT_NE(door.first, 0u);
-  bool updated = false;
-  const PlanRun run =
-      RunPlan(*stub_, Request(), std::chrono::seconds(120), [&](const v1::PlanUpdate&, grpc::ClientContext&) {
-        if (!updated) updated = Update(Passage(door, true)).ok();
-      });
-  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
-  ASSERT_TRUE(updated);
-  for (const v1::PlanUpdate& update : run.updates) EXPECT_EQ(update.scene_version(), 0u);
-  EXPECT_NEAR(run.updates.back().cost(), before.cost(), 1e-9 * before.cost());
-  const v1::PlanUpdate next = Optimum();
-  EXPECT_EQ(next.scene_version(), 1u);
-  EXPECT_FALSE(Crosses(next, door));
-}
-
 TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTheyReport) {
   const v1::PlanUpdate open_plan = Optimum();
   const auto door = FirstPassage(open_plan);
@@ -277,6 +262,81 @@ TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTh
   done.store(true);
   updater.join();
   EXPECT_EQ(plans.load(), 60);
+}
+
+// A building large enough, and a mission long enough (6 objects in any order), that a plan is still searching when
+// its first path arrives: the update lands mid-search, not after the plan has found its optimum.
+class ServiceSceneUpdateOnALargeBuildingTest : public ServiceSceneUpdateTest {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new testing::TempDir();
+    absl::StatusOr<scene::SceneGraph> big =
+        scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(200000, 2, /*seed=*/7));
+    ASSERT_TRUE(big.ok()) << big.status();
+    ASSERT_TRUE(scene::WriteSceneFile(*big, root_->path() + "/big.pb").ok());
+    formula_ = new std::string();
+    for (size_t i = 0; i < 6; ++i) {
+      const auto& objects = big->objects();
+      absl::StrAppend(formula_, i > 0 ? " & " : "", "F reach(object_",
+                      big->entity(objects[(2 * i + 1) * objects.size() / 12]).id, ")");
+    }
+    server_ = new ServerProcess(kServer, {"--data-root", root_->path()});
+    ASSERT_TRUE(server_->Start()) << server_->output();
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+    delete formula_;
+    delete root_;
+  }
+  void SetUp() override {
+    ASSERT_NE(server_, nullptr);
+    stub_ = NewPlannerStub(server_->address());
+  }
+  // Loads the building as `scene_id` with the mission as "m"; Request() plans it from node kStart.
+  void LoadBig(const std::string& scene_id) {
+    v1::LoadSceneRequest load;
+    load.set_scene_id(scene_id);
+    load.set_path(root_->path() + "/big.pb");
+    v1::SceneInfo info;
+    ASSERT_TRUE(stub_->LoadScene(ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
+    ASSERT_TRUE(testing::CompileFormula(*stub_, scene_id, "m", *formula_).ok());
+    scene_id_ = scene_id;
+  }
+  static testing::TempDir* root_;
+  static std::string* formula_;
+};
+
+testing::TempDir* ServiceSceneUpdateOnALargeBuildingTest::root_ = nullptr;
+std::string* ServiceSceneUpdateOnALargeBuildingTest::formula_ = nullptr;
+
+TEST_F(ServiceSceneUpdateOnALargeBuildingTest, APlanStillSearchingWhenAnUpdateLandsFinishesOnItsOwnVersion) {
+  // The optimum on an identical scene of its own: what the plan below must end with, and the door it crosses.
+  ASSERT_NO_FATAL_FAILURE(LoadBig("twin"));
+  const v1::PlanUpdate expected = Optimum();
+  const auto door = FirstPassage(expected);
+  ASSERT_NE(door.first, 0u) << "the optimal path crosses no door";
+
+  ASSERT_NO_FATAL_FAILURE(LoadBig("big"));
+  bool updated = false, landed_mid_search = false;
+  const PlanRun run =
+      RunPlan(*stub_, Request(), std::chrono::seconds(120), [&](const v1::PlanUpdate& update, grpc::ClientContext&) {
+        if (updated) return;
+        landed_mid_search = update.status() != v1::OPTIMAL;
+        updated = Update(Passage(door, true)).ok();
+      });
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_TRUE(updated);
+  EXPECT_TRUE(landed_mid_search) << "the first path was already the optimum: the update landed after the search";
+  EXPECT_EQ(Scene().version(), 1u);
+  for (const v1::PlanUpdate& update : run.updates) EXPECT_EQ(update.scene_version(), 0u);
+  EXPECT_EQ(run.updates.back().status(), v1::OPTIMAL);
+  EXPECT_NEAR(run.updates.back().cost(), expected.cost(), 1e-9 * expected.cost());
+
+  const v1::PlanUpdate next = Optimum();
+  EXPECT_EQ(next.scene_version(), 1u);
+  EXPECT_FALSE(Crosses(next, door));
+  EXPECT_GT(next.cost(), expected.cost());
 }
 
 }  // namespace
