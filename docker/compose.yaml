@@ -1,13 +1,15 @@
 # sgplan scaled out: N sgplan-server replicas behind nginx (gRPC round-robin, long stream timeouts), Redis as
 # their shared workflow registry (so any replica answers any call of a workflow) and LLM response cache, and
-# optionally the replay LLM for trying it without an API key.
+# optionally the replay LLM for trying it without an API key and a Prometheus scraping every replica's /metrics.
 #
 #   docker compose -f docker/compose.yaml up --build                         # real LLM: set OPENAI_API_KEY
 #   docker compose -f docker/compose.yaml --profile mock-llm up --build      # replay LLM, no key
+#   docker compose -f docker/compose.yaml --profile metrics up --build       # + Prometheus on 127.0.0.1:9090
 #   grpcurl -plaintext 127.0.0.1:50051 list                                  # clients talk to nginx only
 #
 # Settings come from the environment (or an .env file next to this one): SGPLAN_REPLICAS, SGPLAN_PORT,
-# SGPLAN_LLM_BASE_URL, SGPLAN_LLM_MODEL, OPENAI_API_KEY, SGPLAN_SCENES_DIR, SGPLAN_MOCK_REPLIES.
+# SGPLAN_LLM_BASE_URL, SGPLAN_LLM_MODEL, OPENAI_API_KEY, SGPLAN_SCENES_DIR, SGPLAN_MOCK_REPLIES,
+# SGPLAN_PROMETHEUS_PORT.
 name: sgplan
 
 services:
@@ -25,11 +27,14 @@ services:
       SGPLAN_LLM_CACHE_URL: redis://redis:6379/0
       SGPLAN_REGISTRY_URL: redis://redis:6379/0
       SGPLAN_LOG_LEVEL: ${SGPLAN_LOG_LEVEL:-info}
+      # The HTTP door (/metrics, JSON, the viewer) on the compose network only: nginx publishes gRPC alone.
+      SGPLAN_HTTP_LISTEN: 0.0.0.0:8080
     volumes:
       # Scene files LoadScene may read, the same for every replica; each replica keeps its own /var/lib/sgplan.
       - ${SGPLAN_SCENES_DIR:-./scenes}:/data:ro
     expose:
       - "50051"
+      - "8080"
     depends_on:
       redis:
         condition: service_healthy
@@ -74,6 +79,19 @@ services:
       - ${SGPLAN_MOCK_REPLIES:-./mock-llm/demo-replies.json}:/opt/mock-llm/replies.json:ro
     expose:
       - "8000"
+    restart: unless-stopped
+
+  prometheus:
+    profiles: ["metrics"]
+    image: prom/prometheus:v2.42.0
+    command: ["--config.file=/etc/prometheus/prometheus.yml", "--storage.tsdb.path=/prometheus",
+              "--storage.tsdb.retention.time=2d", "--web.listen-address=0.0.0.0:9090"]
+    volumes:
+      - ./prometheus/prometheus.yml:/etc/prometheus/prometheus.yml:ro
+    ports:
+      - "127.0.0.1:${SGPLAN_PROMETHEUS_PORT:-9090}:9090"
+    depends_on:
+      - sgplan
     restart: unless-stopped
 
 volumes:

@@ -3,7 +3,8 @@
 # whose nginx, Redis and Python images are built here on the local Debian base, since no registry can be reached —
 # and runs a client's workflow through its nginx: LoadScene of a scene file on the shared volume, CompileMission,
 # TranslateMission with the replay LLM, plans spread over every replica, ValidatePath, ListScenes, then scales the
-# replicas up (nginx restarted, as README says), plans on the new ones, DeleteScene, and takes the stack down.
+# replicas up (nginx restarted, as README says), plans on the new ones, checks that Prometheus (the `metrics`
+# profile) scrapes every replica's /metrics, DeleteScene, and takes the stack down.
 # Needs the sgplan image (SGPLAN_IMAGE, default localhost/sgplan:dev; built by container-build.sh when missing).
 set -euo pipefail
 source "$(dirname "$0")/container-env.sh"
@@ -14,17 +15,20 @@ bash scripts/install-deps.sh --container
 bash scripts/container-base.sh
 podman image exists "$SGPLAN_IMAGE" || bash scripts/container-build.sh
 t0=$(date +%s)
-for name in nginx redis python; do
+for name in nginx redis python prometheus; do
   podman build --quiet --network=host --pull=never -f "docker/local/$name.Dockerfile" \
     -t "localhost/sgplan-local-$name:dev" docker/local >/dev/null
 done
 t_images=$(date +%s)
 
 project="sgplan-compose-$$"
-port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+port="$(free_port)"
+prometheus_port="$(free_port)"
 scenes="$(mktemp -d /tmp/sgplan-compose-scenes.XXXXXX)"
 chmod 0777 "$scenes"
-export SGPLAN_PORT="$port" SGPLAN_SCENES_DIR="$scenes" SGPLAN_REPLICAS=2 OPENAI_API_KEY=none
+export SGPLAN_PORT="$port" SGPLAN_PROMETHEUS_PORT="$prometheus_port" SGPLAN_SCENES_DIR="$scenes" SGPLAN_REPLICAS=2
+export OPENAI_API_KEY=none
 compose() { podman-compose -p "$project" -f docker/compose.yaml -f docker/compose.local.yaml "$@"; }
 failures=0
 pass() { echo "compose-test: PASS $*"; }
@@ -96,6 +100,13 @@ done
 third="$(podman logs "${project}_sgplan_3" 2>&1 | grep -c 'method=Plan.*code=OK' || true)"
 if [ "$third" -gt 0 ]; then pass "the new replica answered $third plans (after rebuilding from the registry)"; else
   fail "the new replica answered no plan"
+fi
+# Prometheus finds the replicas by the service's name: every one of the three must be scraped, with plans counted.
+if /usr/bin/python3 scripts/prometheus-targets.py "127.0.0.1:$prometheus_port" --job sgplan --up 3 \
+  --metric sgplan_plans_finished_total --timeout-s 40; then
+  pass "Prometheus scrapes the 3 replicas' /metrics"
+else
+  fail "Prometheus does not scrape the 3 replicas"
 fi
 expect "DeleteScene through nginx" "." cli scene delete d3
 if cli plan d3 m3 --start-node 0 >/dev/null 2>&1; then fail "a deleted scene still plans"; else

@@ -84,6 +84,28 @@ TEST(DeploymentManifestsTest, PodsAreScrapedOnTheHttpPortTheServerListensOn) {
   EXPECT_TRUE(http_listen) << "SGPLAN_HTTP_LISTEN does not serve the scraped port " << port;
 }
 
+// compose's Prometheus finds the replicas by the sgplan service's name and scrapes the port their HTTP door serves.
+TEST(DeploymentManifestsTest, ComposePrometheusScrapesEveryReplicasHttpDoor) {
+  const YAML::Node services = Load(kDocker + "/compose.yaml")["services"];
+  ASSERT_TRUE(services["prometheus"].IsMap()) << "compose.yaml has no prometheus service";
+  const YAML::Node job = Load(kDocker + "/prometheus/prometheus.yml")["scrape_configs"][0];
+  EXPECT_EQ(job["metrics_path"].as<std::string>(), "/metrics");
+  const YAML::Node discovery = job["dns_sd_configs"][0];
+  EXPECT_EQ(discovery["names"][0].as<std::string>(), "sgplan") << "not the replicas' service name";
+  const std::string port = discovery["port"].as<std::string>();
+  EXPECT_EQ(services["sgplan"]["environment"]["SGPLAN_HTTP_LISTEN"].as<std::string>(), "0.0.0.0:" + port);
+  bool exposed = false;
+  for (const auto& p : services["sgplan"]["expose"]) exposed = exposed || p.as<std::string>() == port;
+  EXPECT_TRUE(exposed) << "the replicas do not expose the scraped port " << port;
+  bool mounted = false;
+  for (const auto& v : services["prometheus"]["volumes"]) {
+    mounted = mounted || v.as<std::string>().rfind("./prometheus/prometheus.yml:", 0) == 0;
+  }
+  EXPECT_TRUE(mounted) << "the prometheus service does not read docker/prometheus/prometheus.yml";
+  EXPECT_TRUE(Load(kDocker + "/compose.local.yaml")["services"]["prometheus"].IsMap())
+      << "compose.local.yaml has no local prometheus image";
+}
+
 TEST(DeploymentManifestsTest, PodsRunAsTheImagesNonRootUser) {
   const YAML::Node pod = Load(kDocker + "/k8s/deployment.yaml")["spec"]["template"]["spec"];
   ASSERT_GT(ImageUid(), 0) << "no `useradd --uid N` in docker/Dockerfile";
