@@ -25,13 +25,14 @@ std::string VersionToken(const v1::SceneRecord& record, uint64_t version) {
   return absl::StrCat(record.generation(), ":", version);
 }
 
-// KEYS: scene, scene-version. ARGV: expected token, new token, new record, the token a record written without a
-// version key stands for. Returns 1 when written, else the token found.
+// KEYS: scene, scene-version, scene-updates. ARGV: expected token, new token, new record, the token a record written
+// without a version key stands for, the update. Returns 1 when written, else the token found.
 constexpr absl::string_view kConditionalSceneUpdate = R"lua(
 local found = redis.call('GET', KEYS[2]) or ARGV[4]
 if found ~= ARGV[1] then return found end
 redis.call('SET', KEYS[1], ARGV[3])
 redis.call('SET', KEYS[2], ARGV[2])
+redis.call('RPUSH', KEYS[3], ARGV[5])
 return 1
 )lua";
 
@@ -72,6 +73,7 @@ absl::Status RedisRegistry::PutScene(const v1::SceneRecord& record, const v1::Lo
       {"SET", Key("scene-request", id), request.SerializeAsString()},
       {"SET", Key("scene", id), record.SerializeAsString()},
       {"SET", Key("scene-version", id), VersionToken(record, record.info().version())},
+      {"DEL", Key("scene-updates", id)},  // a scene loaded again starts at version 0
       {"SADD", Key("scenes"), id},
       {"EXEC"},
   });
@@ -98,17 +100,42 @@ absl::StatusOr<std::vector<v1::SceneRecord>> RedisRegistry::ListScenes() {
   return records;
 }
 
-absl::Status RedisRegistry::PutSceneUpdate(const v1::SceneRecord& record, uint64_t expected_version) {
+absl::Status RedisRegistry::PutSceneUpdate(const v1::SceneRecord& record, const v1::SceneUpdate& update,
+                                           uint64_t expected_version) {
   const std::string& id = record.scene_id();
   SGPLAN_ASSIGN_OR_RETURN(
       const redis::Value written,
-      connection_->Run({"EVAL", std::string(kConditionalSceneUpdate), "2", Key("scene", id), Key("scene-version", id),
-                        VersionToken(record, expected_version), VersionToken(record, record.info().version()),
-                        record.SerializeAsString(), VersionToken(record, 0)}));
+      connection_->Run({"EVAL", std::string(kConditionalSceneUpdate), "3", Key("scene", id), Key("scene-version", id),
+                        Key("scene-updates", id), VersionToken(record, expected_version),
+                        VersionToken(record, record.info().version()), record.SerializeAsString(),
+                        VersionToken(record, 0), update.SerializeAsString()}));
   if (written.kind == redis::Value::Kind::kInteger) return absl::OkStatus();
   return absl::AbortedError(absl::StrCat("scene '", id, "' was updated by another replica or loaded again (the ",
                                          "registry holds ", written.str, ", not version ", expected_version,
                                          "); retry"));
+}
+
+absl::StatusOr<std::vector<v1::SceneUpdate>> RedisRegistry::FindSceneUpdates(const std::string& scene_id,
+                                                                             uint64_t first_version, uint64_t count) {
+  std::vector<v1::SceneUpdate> updates;
+  if (count == 0) return updates;
+  const std::string key = Key("scene-updates", scene_id);
+  SGPLAN_ASSIGN_OR_RETURN(const redis::Value values, connection_->Run({"LRANGE", key, absl::StrCat(first_version),
+                                                                       absl::StrCat(first_version + count - 1)}));
+  for (const redis::Value& value : values.elements) {
+    SGPLAN_ASSIGN_OR_RETURN(std::optional<v1::SceneUpdate> update, Decode<v1::SceneUpdate>(value, key));
+    if (update.has_value()) updates.push_back(*std::move(update));
+  }
+  size_t consecutive = 0;  // a list of another load of the scene breaks the run of versions
+  while (consecutive < updates.size() && updates[consecutive].version() == first_version + consecutive + 1) {
+    ++consecutive;
+  }
+  if (consecutive != count) {
+    return absl::AbortedError(absl::StrCat("the registry lists ", consecutive, " of the ", count, " updates of scene '",
+                                           scene_id, "' after version ", first_version,
+                                           ": it was loaded again or deleted meanwhile; retry"));
+  }
+  return updates;
 }
 
 absl::Status RedisRegistry::DeleteScene(const std::string& scene_id) {
@@ -116,7 +143,8 @@ absl::Status RedisRegistry::DeleteScene(const std::string& scene_id) {
       ->RunAll({
           {"MULTI"},
           {"DEL", Key("scene", scene_id), Key("scene-request", scene_id), Key("scene-version", scene_id),
-           Key("missions", scene_id), Key("guides", scene_id), Key("guide-generations", scene_id)},
+           Key("scene-updates", scene_id), Key("missions", scene_id), Key("guides", scene_id),
+           Key("guide-generations", scene_id)},
           {"SREM", Key("scenes"), scene_id},
           {"EXEC"},
       })

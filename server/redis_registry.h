@@ -28,7 +28,11 @@ class RedisRegistry final : public WorkflowRegistry {
   absl::Status PutScene(const sgplan::v1::SceneRecord& record, const sgplan::v1::LoadSceneRequest& request) override;
   absl::StatusOr<std::optional<sgplan::v1::LoadSceneRequest>> FindSceneRequest(const std::string& scene_id) override;
   absl::StatusOr<std::vector<sgplan::v1::SceneRecord>> ListScenes() override;
-  absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, uint64_t expected_version) override;
+  absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, const sgplan::v1::SceneUpdate& update,
+                              uint64_t expected_version) override;
+  absl::StatusOr<std::vector<sgplan::v1::SceneUpdate>> FindSceneUpdates(const std::string& scene_id,
+                                                                        uint64_t first_version,
+                                                                        uint64_t count) override;
   absl::Status DeleteScene(const std::string& scene_id) override;
   absl::Status PutMission(const std::string& scene_id, const sgplan::v1::MissionRecord& record) override;
   absl::Status PutGuide(const std::string& scene_id, const std::string& mission_id,

@@ -23,7 +23,7 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 absl::Status RegistryError(const WorkflowRegistry& registry, const absl::Status& status) {
-  if (absl::IsDataLoss(status)) return status;
+  if (absl::IsDataLoss(status) || absl::IsAborted(status)) return status;
   return absl::UnavailableError(
       absl::StrCat("the workflow registry ", registry.Describe(), " cannot be reached: ", status.message()));
 }
@@ -94,17 +94,20 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::SceneFrom
 
 absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::CatchUpWithRecord(
     std::shared_ptr<const SceneEntry> local, const v1::SceneRecord& record) {
-  const auto& updates = record.info().updates();
-  while (local->version < record.info().version()) {
-    if (local->version >= static_cast<uint64_t>(updates.size())) {
-      return absl::DataLossError(absl::StrCat("the registry's record of scene '", record.scene_id(), "' is at version ",
-                                              record.info().version(), " but lists ", updates.size(), " updates"));
-    }
-    SGPLAN_ASSIGN_OR_RETURN(
-        std::shared_ptr<SceneEntry> next,
-        ReplaySceneUpdate(*local, updates[static_cast<int>(local->version)], scenes_.planner_memory()));
+  if (local->version >= record.info().version()) return local;
+  absl::StatusOr<std::vector<v1::SceneUpdate>> updates =
+      registry_->FindSceneUpdates(record.scene_id(), local->version, record.info().version() - local->version);
+  if (!updates.ok()) return RegistryError(*registry_, updates.status());
+  for (const v1::SceneUpdate& update : *updates) {
+    SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<SceneEntry> next,
+                            ReplaySceneUpdate(*local, update, scenes_.planner_memory()));
     SGPLAN_RETURN_IF_ERROR(scenes_.Replace(*local, next));
     local = std::move(next);
+  }
+  if (local->digest != record.info().digest()) {  // the list of a later load of the scene
+    return absl::AbortedError(absl::StrCat("scene '", record.scene_id(), "': its recorded updates give digest ",
+                                           local->digest, " at version ", local->version, ", not the record's ",
+                                           record.info().digest(), ": it was loaded again meanwhile; retry"));
   }
   return local;
 }
@@ -121,10 +124,13 @@ absl::StatusOr<std::shared_ptr<const SceneEntry>> ScenePlannerService::RebuildSc
   v1::SceneInfo info;
   const std::string what = absl::StrCat("loading scene '", id, "' again from the registry's record");
   if (absl::Status s = DoLoadScene(**request, &info, stop); !s.ok()) return common::WithContext(what, s);
-  if (info.digest() != record.info().digest()) {
+  // The record's digest is its version's; the load is checked against the digest the scene was loaded with.
+  const std::string& loaded_digest =
+      record.info().loaded_digest().empty() ? record.info().digest() : record.info().loaded_digest();
+  if (info.digest() != loaded_digest) {
     scenes_.Delete(id);
     return absl::FailedPreconditionError(
-        absl::StrCat(what, ": its source now gives digest ", info.digest(), ", not the ", record.info().digest(),
+        absl::StrCat(what, ": its source now gives digest ", info.digest(), ", not the ", loaded_digest,
                      " it had when it was loaded (the file changed); DeleteScene and LoadScene it again"));
   }
   generations_.SetScene(id, record.generation());
@@ -274,9 +280,9 @@ absl::Status ScenePlannerService::RecordSceneUpdate(const SceneEntry& current, c
   if (registry_ == nullptr) return absl::OkStatus();
   v1::SceneRecord record;
   record.set_scene_id(next.scene_id);
-  FillSceneInfo(next, /*with_hierarchy=*/false, record.mutable_info());
+  FillSceneInfo(next, /*with_hierarchy=*/false, UpdatesListed::kNone, record.mutable_info());
   record.set_generation(generations_.Scene(next.scene_id));
-  if (absl::Status s = registry_->PutSceneUpdate(record, current.version); !s.ok()) {
+  if (absl::Status s = registry_->PutSceneUpdate(record, *next.updates.back(), current.version); !s.ok()) {
     return s.code() == absl::StatusCode::kAborted ? s : RegistryError(*registry_, s);
   }
   return absl::OkStatus();

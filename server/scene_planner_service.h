@@ -40,8 +40,11 @@ class LlmServiceState;
 
 // Letters, digits, '-', '_', '.', at most 128 characters (scene and mission ids).
 absl::Status CheckRequestId(absl::string_view id, absl::string_view field);
-// What LoadScene, GetScene (with the hierarchy) and ListScenes answer of a scene.
-void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, sgplan::v1::SceneInfo* info);
+// Which of a scene's updates a SceneInfo lists: GetScene all of them, UpdateScene the one it applied, LoadScene,
+// ListScenes and the registry's record none (a robot may send thousands; every version's answer would carry them).
+enum class UpdatesListed { kNone, kLast, kAll };
+// What LoadScene, GetScene (with the hierarchy), UpdateScene and ListScenes answer of a scene.
+void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, UpdatesListed updates, sgplan::v1::SceneInfo* info);
 
 class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackService {
  public:

@@ -35,12 +35,12 @@ struct SceneEntry {
   std::shared_ptr<MissionStore> missions = std::make_shared<MissionStore>();
   // UpdateScene (scene_versions.h): 0 as loaded, +1 per update; the graph as loaded, which every version is made
   // from (the same as `graph` at version 0); the edits that make this version of it (null at version 0); the
-  // updates applied, oldest first.
+  // updates applied, oldest first (shared by the versions: a new one copies pointers, not every change so far).
   uint64_t version = 0;
   std::string loaded_digest;
   std::shared_ptr<const scene::SceneGraph> loaded;
   std::shared_ptr<const scene::SceneEdits> edits;
-  std::vector<sgplan::v1::SceneUpdate> updates;
+  std::vector<std::shared_ptr<const sgplan::v1::SceneUpdate>> updates;
 };
 
 class SceneRegistry {

@@ -57,7 +57,7 @@ absl::Status CheckDistance(double value, absl::string_view field) {
 
 }  // namespace
 
-void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* info) {
+void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, UpdatesListed updates, v1::SceneInfo* info) {
   const scene::SceneGraph& graph = *entry.graph;
   info->set_scene_id(entry.scene_id);
   info->set_digest(entry.digest);
@@ -71,7 +71,11 @@ void FillSceneInfo(const SceneEntry& entry, bool with_hierarchy, v1::SceneInfo* 
   info->set_load_seconds(entry.load_seconds);
   info->set_hierarchy_tokens(entry.hierarchy.approx_tokens);
   info->set_version(entry.version);
-  for (const v1::SceneUpdate& update : entry.updates) *info->add_updates() = update;
+  if (updates == UpdatesListed::kAll) {
+    for (const auto& update : entry.updates) *info->add_updates() = *update;
+  } else if (updates == UpdatesListed::kLast && !entry.updates.empty()) {
+    *info->add_updates() = *entry.updates.back();
+  }
   info->set_loaded_digest(entry.loaded_digest);
 }
 
@@ -212,7 +216,7 @@ absl::Status ScenePlannerService::DoLoadScene(const v1::LoadSceneRequest& reques
           "LoadSceneRequest.source: set 'scene' (inline native), 'file_content' (inline file) or 'path'");
   }
   if (!entry.ok()) return entry.status();
-  FillSceneInfo(**entry, /*with_hierarchy=*/false, response);
+  FillSceneInfo(**entry, /*with_hierarchy=*/false, UpdatesListed::kNone, response);
   FillImportInfo(*(*entry)->graph, /*with_symbols=*/false, response);
   return absl::OkStatus();
 }
@@ -276,7 +280,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::ListScenes(grpc::CallbackServerCo
                                                           v1::ListScenesResponse* response) {
   const absl::Time start = absl::Now();
   if (registry_ == nullptr) {
-    for (const auto& entry : scenes_.List()) FillSceneInfo(*entry, /*with_hierarchy=*/false, response->add_scenes());
+    for (const auto& entry : scenes_.List())
+      FillSceneInfo(*entry, /*with_hierarchy=*/false, UpdatesListed::kNone, response->add_scenes());
     return Answer(context, "ListScenes", absl::OkStatus(), start);
   }
   // Every replica lists what the registry holds, as the replica that loaded each scene answered.
@@ -292,7 +297,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::GetScene(grpc::CallbackServerCont
   const absl::Time start = absl::Now();
   auto describe = [this, request, response](const common::Interrupt* stop) {
     SGPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SceneEntry> entry, FindScene(request->scene_id(), stop));
-    FillSceneInfo(*entry, /*with_hierarchy=*/true, response);
+    FillSceneInfo(*entry, /*with_hierarchy=*/true, UpdatesListed::kAll, response);
     FillImportInfo(*entry->graph, /*with_symbols=*/true, response);
     return absl::OkStatus();
   };

@@ -39,7 +39,7 @@ absl::Status ScenePlannerService::DoUpdateScene(const v1::UpdateSceneRequest& re
                           NextSceneVersion(*current, request, scenes_.planner_memory()));
   SGPLAN_RETURN_IF_ERROR(RecordSceneUpdate(*current, *next));
   SGPLAN_RETURN_IF_ERROR(scenes_.Replace(*current, next));
-  FillSceneInfo(*next, /*with_hierarchy=*/false, response);
+  FillSceneInfo(*next, /*with_hierarchy=*/false, UpdatesListed::kLast, response);
   return absl::OkStatus();
 }
 

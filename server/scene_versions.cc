@@ -58,7 +58,7 @@ std::shared_ptr<SceneEntry> MakeVersion(const SceneEntry& current, scene::SceneE
   update.set_edges_removed(totals.edges_removed);
   update.set_edges_scaled(totals.edges_scaled);
   next->updates = current.updates;
-  next->updates.push_back(std::move(update));
+  next->updates.push_back(std::make_shared<const v1::SceneUpdate>(std::move(update)));
   return next;
 }
 

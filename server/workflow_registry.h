@@ -34,10 +34,18 @@ class WorkflowRegistry {
   virtual absl::Status PutScene(const sgplan::v1::SceneRecord& record, const sgplan::v1::LoadSceneRequest& request) = 0;
   virtual absl::StatusOr<std::optional<sgplan::v1::LoadSceneRequest>> FindSceneRequest(const std::string& scene_id) = 0;
   virtual absl::StatusOr<std::vector<sgplan::v1::SceneRecord>> ListScenes() = 0;
-  // Replaces the scene's record by `record` (the same generation, the next version with its update listed) only if
-  // the stored one is still at `expected_version` of that generation: ABORTED when another replica's update (or a
-  // new load under the id) came first.
-  virtual absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, uint64_t expected_version) = 0;
+  // Replaces the scene's record by `record` (the same generation, the next version; its info lists no updates) and
+  // appends `update` to the scene's update list, only if the stored record is still at `expected_version` of that
+  // generation: ABORTED when another replica's update (or a new load under the id) came first. The updates live
+  // apart from the record because every call that names the scene reads the record, and a robot may send thousands.
+  virtual absl::Status PutSceneUpdate(const sgplan::v1::SceneRecord& record, const sgplan::v1::SceneUpdate& update,
+                                      uint64_t expected_version) = 0;
+  // The recorded updates that made versions `first_version` + 1 ... `first_version` + `count`, oldest first.
+  // ABORTED when the list does not hold them (the scene was loaded again or deleted since its record was read);
+  // DATA_LOSS for an entry that does not parse.
+  virtual absl::StatusOr<std::vector<sgplan::v1::SceneUpdate>> FindSceneUpdates(const std::string& scene_id,
+                                                                                uint64_t first_version,
+                                                                                uint64_t count) = 0;
   // Removes the scene with its missions and guides.
   virtual absl::Status DeleteScene(const std::string& scene_id) = 0;
   // Records a compiled mission; a mission recorded again under its id loses its guide.

@@ -250,6 +250,57 @@ TEST_F(SharedRegistryTest, AnUpdateThroughOneReplicaIsReplayedByEveryOther) {
   EXPECT_NEAR(fresh.cost(), before.updates.back().cost(), 1e-9 * before.updates.back().cost());
 }
 
+// The updates are a list of their own in the registry, not part of the scene's record that every call reads: no
+// listing carries them, UpdateScene answers the one it applied, GetScene all; a scene deleted and loaded again
+// starts a new list.
+TEST_F(SharedRegistryTest, UpdatesAreListedApartAndANewLoadStartsTheirListAfresh) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  const PlanRun before = Plan(0, "b", "m");
+  ASSERT_TRUE(before.status.ok());
+  const v1::UpdateSceneRequest close = CloseFirstDoor(before.updates.back(), "b");
+  ASSERT_EQ(close.changes_size(), 1) << "the optimal path crosses no door";
+  v1::UpdateSceneRequest reopen = close;
+  *reopen.mutable_changes(0)->mutable_open_passage() = close.changes(0).close_passage();
+  v1::SceneInfo updated;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(On(0).UpdateScene(ContextWithTimeout(kCallTimeout).get(), k % 2 == 0 ? close : reopen, &updated).ok());
+    ASSERT_EQ(updated.updates_size(), 1) << "UpdateScene answers the update it applied";
+    EXPECT_EQ(updated.updates(0).version(), k + 1u);
+  }
+  for (int i = 0; i < 2; ++i) {
+    v1::ListScenesResponse listed;
+    ASSERT_TRUE(On(i).ListScenes(ContextWithTimeout(kCallTimeout).get(), v1::ListScenesRequest(), &listed).ok());
+    ASSERT_EQ(listed.scenes_size(), 1);
+    EXPECT_EQ(listed.scenes(0).version(), 3u) << "replica " << i;
+    EXPECT_EQ(listed.scenes(0).updates_size(), 0) << "replica " << i;
+  }
+  v1::GetSceneRequest get;
+  get.set_scene_id("b");
+  v1::SceneInfo on1;
+  const grpc::Status got = On(1).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &on1);  // replays all three
+  ASSERT_TRUE(got.ok()) << got.error_code() << ": " << got.error_message();
+  EXPECT_EQ(on1.version(), 3u);
+  EXPECT_EQ(on1.digest(), updated.digest());
+  ASSERT_EQ(on1.updates_size(), 3);
+
+  // Deleted and loaded again through replica 1, then updated once: replica 0 replays one update onto the new load.
+  v1::DeleteSceneRequest drop;
+  drop.set_scene_id("b");
+  v1::DeleteSceneResponse dropped;
+  ASSERT_TRUE(On(1).DeleteScene(ContextWithTimeout(kCallTimeout).get(), drop, &dropped).ok());
+  ASSERT_TRUE(Load(1, "b").ok());
+  ASSERT_TRUE(Compile(1, "b", "m").ok());
+  ASSERT_TRUE(On(1).UpdateScene(ContextWithTimeout(kCallTimeout).get(), close, &updated).ok());
+  EXPECT_EQ(updated.version(), 1u);
+  v1::SceneInfo on0;
+  ASSERT_TRUE(On(0).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &on0).ok());
+  EXPECT_EQ(on0.version(), 1u);
+  EXPECT_EQ(on0.digest(), updated.digest());
+  EXPECT_EQ(on0.updates_size(), 1);
+  EXPECT_EQ(Plan(0, "b", "m").updates.back().scene_version(), 1u);
+}
+
 // Occurrences of `needle` in `text`.
 int Count(const std::string& text, const std::string& needle) {
   int n = 0;
