@@ -11,7 +11,7 @@ ARG SGPLAN_JOBS=2
 ENV DEBIAN_FRONTEND=noninteractive
 # The package list changes less often than the code: its own layer keeps rebuilds fast.
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
-RUN bash /src/scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash /src/scripts/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSGPLAN_BUILD_TESTS=OFF \
  && cmake --build /build -j"${SGPLAN_JOBS}" --target sgplan-server sgplan \

@@ -4,6 +4,8 @@
 #   install-deps.sh              build, test and runtime packages
 #   install-deps.sh --container  also what building and running the container image with rootful podman needs
 #                                (runc, its network stack, debootstrap for the base image: there is no registry)
+#   install-deps.sh --build-only  only what building the binaries needs, without the test-only packages below
+#                                (the image's build stage: it builds no tests)
 #   install-deps.sh --list [--container]  prints the package names, one a line, and installs nothing
 # scripts/check-packages.py proves that every Python import and CMake package lookup of the tree is covered here.
 set -euo pipefail
@@ -24,17 +26,25 @@ PACKAGES=(
   # tests: a real Prometheus text-format parser for the HTTP door's /metrics
   python3-prometheus-client
 )
+# Test-only, and large (a browser): the viewer in headless Chromium; the Python client package (clients/python):
+# its tests, its networkx converter, installs into a venv
+TEST_ONLY_PACKAGES=(
+  chromium chromium-driver python3-selenium python3-pytest python3-networkx python3-venv python3-pip python3-setuptools
+)
 # podman-compose and iptables (netavark's firewall driver) bring docker/compose.yaml up on a bridge network
 CONTAINER_PACKAGES=(podman runc debootstrap netavark aardvark-dns catatonit iptables podman-compose)
 
 list_only=0
+build_only=0
 for arg in "$@"; do
   case "$arg" in
     --container) PACKAGES+=("${CONTAINER_PACKAGES[@]}") ;;
+    --build-only) build_only=1 ;;
     --list) list_only=1 ;;
-    *) echo "install-deps: unknown argument $arg (only --container, --list)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown argument $arg (only --container, --build-only, --list)" >&2; exit 2 ;;
   esac
 done
+if [ "$build_only" = 0 ]; then PACKAGES+=("${TEST_ONLY_PACKAGES[@]}"); fi
 if [ "$list_only" = 1 ]; then
   printf '%s\n' "${PACKAGES[@]}"
   exit 0

@@ -39,5 +39,6 @@ echo
 echo "sgplan-server is serving on $listen (pid $server_pid); Ctrl-C stops it."
 if [ -n "$http" ]; then
   echo "HTTP: http://$http/metrics (Prometheus), /healthz, /readyz, POST http://$http/v1/<Method> (JSON)"
+  echo "Viewer: http://$http/ (pick the scene 'demo', compile a mission, click a start on the map)"
 fi
 wait "$server_pid"

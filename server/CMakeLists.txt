@@ -1,6 +1,16 @@
 # server/: process concerns over core/ and llm_client/ — the gRPC service and its executable.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The plan viewer's static files, compiled in (cmake/embed_files.cmake): the binary serves them with nothing beside it.
+set(SGPLAN_VIEWER_FILES ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.css)
+string(REPLACE ";" "," SGPLAN_VIEWER_FILE_LIST "${SGPLAN_VIEWER_FILES}")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_files_data.cc
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_files_data.cc -DFILES=${SGPLAN_VIEWER_FILE_LIST}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${SGPLAN_VIEWER_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "embedding the viewer's files"
+  VERBATIM)
 add_library(sgplan_server_lib STATIC
   admission.cc
   call_cancellation.cc
@@ -35,6 +45,7 @@ add_library(sgplan_server_lib STATIC
   scene_registry.cc
   scene_changes.cc
   scene_rpcs.cc
+  scene_map_rpcs.cc
   scene_update_rpcs.cc
   scene_versions.cc
   scene_sources.cc
@@ -45,6 +56,8 @@ add_library(sgplan_server_lib STATIC
   request_limits.cc
   rpc_log.cc
   tls_credentials.cc
+  viewer_files.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_files_data.cc
   worker_pool.cc)
 add_library(sgplan::server ALIAS sgplan_server_lib)
 target_include_directories(sgplan_server_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,18 +5,27 @@
 #include <algorithm>
 #include <ctime>
 #include <utility>
+#include <vector>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "core/common/status_macros.h"
 #include "server/http_connection_pool.h"
 #include "server/prometheus_text.h"
 #include "server/tls_credentials.h"
+#include "server/viewer_files.h"
 
 namespace sgplan::server {
 namespace {
 
 constexpr char kServicePath[] = "/sgplan.v1.ScenePlanner/";
+constexpr char kViewerContentSecurityPolicy[] =
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; connect-src 'self'; "
+    "base-uri 'none'; form-action 'none'; frame-ancestors 'none'";
 
 struct HostPort {
   std::string host;
@@ -41,6 +50,21 @@ absl::StatusOr<HostPort> ParseListen(absl::string_view listen) {
 void Answer(const HttpReply& reply, httplib::Response& res) {
   res.status = reply.status;
   res.set_content(reply.body, reply.content_type);
+}
+
+// cpp-httplib 0.11 compresses with brotli at its slowest quality whenever a client accepts it: 0.9 s for a 1 MB
+// answer, e.g. a big scene's GetSceneMap to a browser. Such answers go as gzip instead (tens of milliseconds). The
+// request is the server's own, parsed and not yet routed: the pre-routing handler only sees it as const.
+void OfferGzipNotBrotli(const httplib::Request& req) {
+  auto& headers = const_cast<httplib::Headers&>(req.headers);
+  const auto accepted = headers.find("Accept-Encoding");
+  if (accepted == headers.end()) return;
+  std::vector<std::string> kept;
+  for (absl::string_view coding : absl::StrSplit(accepted->second, ',')) {
+    const absl::string_view name = absl::StripAsciiWhitespace(coding.substr(0, coding.find(';')));
+    if (!absl::EqualsIgnoreCase(name, "br")) kept.emplace_back(absl::StripAsciiWhitespace(coding));
+  }
+  accepted->second = absl::StrJoin(kept, ", ");
 }
 
 absl::StatusOr<std::unique_ptr<httplib::Server>> MakeServer(const HttpDoorOptions& options) {
@@ -104,8 +128,16 @@ absl::Status HttpDoor::Authorize(absl::string_view resource, absl::string_view a
 }
 
 void HttpDoor::Route() {
+  RouteRefusals();
+  RouteHealthAndMetrics();
+  RouteJsonApi();
+  RouteViewer();
+}
+
+void HttpDoor::RouteRefusals() {
   httplib::Server& s = *server_;
-  s.set_pre_routing_handler([](const httplib::Request&, httplib::Response& res) {
+  s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    OfferGzipNotBrotli(req);
     if (!HttpConnectionPool::ServingOverflow()) return httplib::Server::HandlerResponse::Unhandled;
     Answer(ErrorReply(absl::UnavailableError("too many HTTP connections; retry later")), res);
     return httplib::Server::HandlerResponse::Handled;
@@ -123,6 +155,10 @@ void HttpDoor::Route() {
                         .body,
                     "application/json");
   });
+}
+
+void HttpDoor::RouteHealthAndMetrics() {
+  httplib::Server& s = *server_;
   s.Get("/healthz", [this](const httplib::Request& req, httplib::Response& res) {
     const absl::Status allowed = Authorize("/healthz", req.get_header_value("Authorization"), options_.public_metrics);
     if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
@@ -143,6 +179,10 @@ void HttpDoor::Route() {
     if (!stats.ok()) return Answer(ErrorReply(stats.status()), res);
     res.set_content(PrometheusText(*stats), kPrometheusTextType);
   });
+}
+
+void HttpDoor::RouteJsonApi() {
+  httplib::Server& s = *server_;
   // Plan as Server-Sent Events, streamed as the updates come (http_json_api.h).
   s.Post("/v1/Plan", [this](const httplib::Request& req, httplib::Response& res) {
     const std::string authorization = req.get_header_value("Authorization");
@@ -167,6 +207,26 @@ void HttpDoor::Route() {
     const absl::Status allowed = Authorize(absl::StrCat(kServicePath, method), authorization, false);
     if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
     Answer(api_.Call(method, req.body, authorization, options_.call_timeout), res);
+  });
+}
+
+void HttpDoor::RouteViewer() {
+  httplib::Server& s = *server_;
+  // Public: the page and its scripts hold nothing; every call they make carries the token the user gives.
+  const auto serve = [](const EmbeddedFile* file, httplib::Response& res) {
+    if (file == nullptr) {
+      res.status = 404;  // the error handler writes the JSON body
+      return;
+    }
+    // Nothing but this server: no script, style, image or connection from anywhere else.
+    res.set_header("Content-Security-Policy", kViewerContentSecurityPolicy);
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(file->bytes.data(), file->bytes.size(), std::string(ViewerContentType(file->name)));
+  };
+  s.Get("/", [serve](const httplib::Request&, httplib::Response& res) { serve(FindViewerFile("index.html"), res); });
+  s.Get(R"(/viewer/([A-Za-z0-9_.-]+))", [serve](const httplib::Request& req, httplib::Response& res) {
+    serve(FindViewerFile(req.matches[1].str()), res);
   });
 }
 

@@ -1,9 +1,10 @@
 // The optional HTTP door of sgplan-server (--http-listen): GET /metrics (Prometheus text, prometheus_text.h),
-// GET /healthz (the process answers) and /readyz (it serves gRPC), and POST /v1/<Method> for every unary RPC in
-// JSON (http_json_api.h). The same rules as the gRPC port: plaintext only on loopback unless allowed, TLS with the
-// same certificate and key, the same bearer tokens (header `Authorization: Bearer …`; /metrics and the health paths
-// public unless told otherwise). Bounded: the request body (413), the connections served and waiting (503 beyond),
-// the time to read a request and write an answer, and each call's deadline.
+// GET /healthz (the process answers) and /readyz (it serves gRPC), POST /v1/<Method> for every unary RPC in
+// JSON (http_json_api.h), and the plan viewer's page at GET / (viewer_files.h). The same rules as the gRPC port:
+// plaintext only on loopback unless allowed, TLS with the same certificate and key, the same bearer tokens (header
+// `Authorization: Bearer …`; /metrics and the health paths public unless told otherwise). Bounded: the request body
+// (413), the connections served and waiting (503 beyond), the time to read a request and write an answer, and each
+// call's deadline.
 #ifndef SGPLAN_SERVER_HTTP_DOOR_H_
 #define SGPLAN_SERVER_HTTP_DOOR_H_
 
@@ -59,6 +60,10 @@ class HttpDoor {
   HttpDoor(const HttpDoorOptions& options, std::shared_ptr<grpc::Channel> service,
            std::shared_ptr<TokenAuthenticatorSource> tokens, std::function<bool()> ready);
   void Route();
+  void RouteRefusals();          // too many connections; httplib's own 400/404/413 with a JSON body
+  void RouteHealthAndMetrics();  // /healthz, /readyz, /metrics
+  void RouteJsonApi();           // POST /v1/Plan (events) and /v1/<Method>
+  void RouteViewer();            // GET / and /viewer/<file>: the plan viewer (server/viewer/)
   // OK when `resource` needs no token or the request carries an accepted one.
   absl::Status Authorize(absl::string_view resource, absl::string_view authorization, bool is_public) const;
 

@@ -114,14 +114,10 @@ HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service) : stub_(v1::Sce
       {"RenderPlan", Unary(&Stub::RenderPlan)},
       {"GetStats", Unary(&Stub::GetStats)},
       {"UpdateScene", Unary(&Stub::UpdateScene)},
+      {"GetSceneMap", Unary(&Stub::GetSceneMap)},
   };
-  for (const auto& [name, method] : methods) {
-    order_.push_back(name);
-    methods_.emplace(name, method);
-  }
+  for (const auto& [name, method] : methods) methods_.emplace(name, method);
 }
-
-std::vector<std::string> HttpJsonApi::Methods() const { return order_; }
 
 namespace {
 void PrepareContext(grpc::ClientContext& context, absl::string_view authorization, absl::Duration timeout) {

@@ -9,7 +9,6 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include <grpcpp/grpcpp.h>
 
@@ -41,8 +40,6 @@ class HttpJsonApi {
  public:
   explicit HttpJsonApi(std::shared_ptr<grpc::Channel> service);
 
-  // The unary methods served, in proto order.
-  std::vector<std::string> Methods() const;
   bool Has(absl::string_view method) const { return methods_.contains(method); }
   // One call of `method` (Has() it) with `authorization` passed on as the call's metadata and `timeout` as its
   // deadline.
@@ -60,7 +57,6 @@ class HttpJsonApi {
   using Method =
       std::function<HttpReply(sgplan::v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view json_body)>;
   std::unique_ptr<sgplan::v1::ScenePlanner::Stub> stub_;
-  std::vector<std::string> order_;
   absl::flat_hash_map<std::string, Method> methods_;
 };
 

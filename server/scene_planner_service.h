@@ -89,6 +89,9 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   grpc::ServerUnaryReactor* UpdateScene(grpc::CallbackServerContext* context,
                                         const sgplan::v1::UpdateSceneRequest* request,
                                         sgplan::v1::SceneInfo* response) override;
+  grpc::ServerUnaryReactor* GetSceneMap(grpc::CallbackServerContext* context,
+                                        const sgplan::v1::GetSceneMapRequest* request,
+                                        sgplan::v1::SceneMap* response) override;  // scene_map_rpcs.cc
 
  private:
   // Runs `work` on the worker pool and finishes the call with its status; logs and counts the call, with what

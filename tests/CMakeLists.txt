@@ -57,6 +57,8 @@ add_subdirectory(render)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)
 add_subdirectory(faults)
+add_subdirectory(python_client)
+add_subdirectory(viewer)
 
 # The tree is clang-formatted (.clang-format at the root).
 add_test(NAME source_format_check COMMAND /bin/bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

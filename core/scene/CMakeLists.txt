@@ -18,6 +18,8 @@ add_library(sgplan_scene STATIC
   spark_dsg_import.cc
   scene_loader.cc
   scene_edits.cc
+  convex_outline.cc
+  scene_map.cc
   generator.cc)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(sgplan::scene ALIAS sgplan_scene)

@@ -46,3 +46,6 @@ sgplan_add_test(redis_registry_test unit SOURCES redis_registry_test.cc
 sgplan_add_test(shared_registry_test integration SOURCES shared_registry_test.cc
   LIBS sgplan_service_test_support sgplan::core sgplan_redis_test_support GTest::gmock)
 add_dependencies(shared_registry_test sgplan-server)
+sgplan_add_test(service_scene_map_test integration SOURCES service_scene_map_test.cc
+  LIBS sgplan_service_test_support sgplan::core GTest::gmock PkgConfig::HTTPLIB)
+add_dependencies(service_scene_map_test sgplan-server)

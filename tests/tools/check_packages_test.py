@@ -23,15 +23,17 @@ class PackageListCheckTest(unittest.TestCase):
     def tearDown(self):
         self.scratch.cleanup()
 
-    def install_deps_without(self, package):
-        lines, removed = [], 0
+    def install_deps_without(self, *packages):
+        lines, removed = [], {p: 0 for p in packages}
         with open(INSTALL_DEPS) as f:
             for line in f:  # comments may mention a package; only the arrays name them
                 if not line.lstrip().startswith("#"):
-                    line, n = re.subn(rf"(?<=\s){re.escape(package)}(?=\s)", "", line)
-                    removed += n
+                    for package in packages:
+                        line, n = re.subn(rf"(?<=\s){re.escape(package)}(?=\s)", "", line)
+                        removed[package] += n
                 lines.append(line)
-        self.assertEqual(removed, 1, f"{package} is named once in install-deps.sh")
+        for package in packages:
+            self.assertEqual(removed[package], 1, f"{package} is named once in install-deps.sh")
         text = "".join(lines)
         path = os.path.join(self.scratch.name, "install-deps.sh")
         with open(path, "w") as f:
@@ -76,7 +78,10 @@ class PackageListCheckTest(unittest.TestCase):
         self.assert_caught(result, "tests/tools/grpc_reflect.py:", "'grpc_tools'", "python3-grpc-tools")
 
     def test_a_module_that_an_import_loads_without_depending_on_it_is_caught(self):
-        result = run_check("--install-deps", self.install_deps_without("python3-pkg-resources"))
+        # Without the packages named for themselves that depend on it (setuptools, and through it pip; pytest;
+        # networkx), nothing named brings pkg_resources, which grpc_tools imports.
+        result = run_check("--install-deps", self.install_deps_without(
+            "python3-pkg-resources", "python3-setuptools", "python3-pip", "python3-pytest", "python3-networkx"))
         self.assert_caught(result, "from grpc_tools import protoc", "'pkg_resources'", "python3-pkg-resources")
 
     def test_an_import_of_a_module_that_no_package_installs_is_caught(self):
