@@ -21,6 +21,7 @@ add_library(sgplan_server_lib STATIC
   guide_import.cc
   http_connection_pool.cc
   http_door.cc
+  forwarded_peer.cc
   http_json_api.cc
   http_plan_events.cc
   llm_rpcs.cc
@@ -44,6 +45,7 @@ add_library(sgplan_server_lib STATIC
   mission_store.cc
   scene_registry.cc
   scene_changes.cc
+  random_ids.cc
   scene_rpcs.cc
   scene_map_rpcs.cc
   scene_update_rpcs.cc

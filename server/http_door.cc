@@ -14,6 +14,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "core/common/status_macros.h"
+#include "server/forwarded_peer.h"
 #include "server/http_connection_pool.h"
 #include "server/prometheus_text.h"
 #include "server/tls_credentials.h"
@@ -86,7 +87,10 @@ absl::StatusOr<std::unique_ptr<httplib::Server>> MakeServer(const HttpDoorOption
 
 HttpDoor::HttpDoor(const HttpDoorOptions& options, std::shared_ptr<grpc::Channel> service,
                    std::shared_ptr<TokenAuthenticatorSource> tokens, std::function<bool()> ready)
-    : options_(options), api_(std::move(service)), tokens_(std::move(tokens)), ready_(std::move(ready)) {}
+    : options_(options),
+      api_(std::move(service), options.forwarding_secret),
+      tokens_(std::move(tokens)),
+      ready_(std::move(ready)) {}
 
 absl::StatusOr<std::unique_ptr<HttpDoor>> HttpDoor::Start(const HttpDoorOptions& options,
                                                           std::shared_ptr<grpc::Channel> service,
@@ -125,6 +129,10 @@ void HttpDoor::Stop() {
 absl::Status HttpDoor::Authorize(absl::string_view resource, absl::string_view authorization, bool is_public) const {
   if (tokens_ == nullptr || is_public) return absl::OkStatus();
   return tokens_->Get()->Check(resource, authorization);
+}
+
+HttpCaller HttpDoor::CallerOf(const httplib::Request& req) {
+  return HttpCaller{req.get_header_value("Authorization"), HttpClientPeer(req.remote_addr, req.remote_port)};
 }
 
 void HttpDoor::Route() {
@@ -172,10 +180,10 @@ void HttpDoor::RouteHealthAndMetrics() {
     res.set_content(ready ? "ready\n" : "not serving\n", "text/plain");
   });
   s.Get("/metrics", [this](const httplib::Request& req, httplib::Response& res) {
-    const std::string authorization = req.get_header_value("Authorization");
-    const absl::Status allowed = Authorize("/metrics", authorization, options_.public_metrics);
+    const HttpCaller caller = CallerOf(req);
+    const absl::Status allowed = Authorize("/metrics", caller.authorization, options_.public_metrics);
     if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
-    absl::StatusOr<sgplan::v1::ServerStats> stats = api_.Stats(authorization, options_.call_timeout);
+    absl::StatusOr<sgplan::v1::ServerStats> stats = api_.Stats(caller, options_.call_timeout);
     if (!stats.ok()) return Answer(ErrorReply(stats.status()), res);
     res.set_content(PrometheusText(*stats), kPrometheusTextType);
   });
@@ -185,13 +193,13 @@ void HttpDoor::RouteJsonApi() {
   httplib::Server& s = *server_;
   // Plan as Server-Sent Events, streamed as the updates come (http_json_api.h).
   s.Post("/v1/Plan", [this](const httplib::Request& req, httplib::Response& res) {
-    const std::string authorization = req.get_header_value("Authorization");
-    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, "Plan"), authorization, false);
+    const HttpCaller caller = CallerOf(req);
+    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, "Plan"), caller.authorization, false);
     if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
     res.set_header("Cache-Control", "no-cache");
     res.set_chunked_content_provider(
-        "text/event-stream", [this, body = req.body, authorization](size_t, httplib::DataSink& sink) {
-          api_.PlanEvents(body, authorization, options_.call_timeout,
+        "text/event-stream", [this, body = req.body, caller](size_t, httplib::DataSink& sink) {
+          api_.PlanEvents(body, caller, options_.call_timeout,
                           [&sink](absl::string_view event) { return sink.write(event.data(), event.size()); });
           sink.done();
           return true;
@@ -203,10 +211,10 @@ void HttpDoor::RouteJsonApi() {
       return Answer(ErrorReply(absl::NotFoundError(absl::StrCat("no unary method '", method, "' (POST /v1/<Method>)"))),
                     res);
     }
-    const std::string authorization = req.get_header_value("Authorization");
-    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, method), authorization, false);
+    const HttpCaller caller = CallerOf(req);
+    const absl::Status allowed = Authorize(absl::StrCat(kServicePath, method), caller.authorization, false);
     if (!allowed.ok()) return Answer(ErrorReply(allowed), res);
-    Answer(api_.Call(method, req.body, authorization, options_.call_timeout), res);
+    Answer(api_.Call(method, req.body, caller, options_.call_timeout), res);
   });
 }
 

@@ -23,6 +23,7 @@
 
 namespace httplib {
 class Server;
+struct Request;
 }  // namespace httplib
 
 namespace sgplan::server {
@@ -30,6 +31,7 @@ namespace sgplan::server {
 struct HttpDoorOptions {
   std::string listen;                       // HOST:PORT, [V6]:PORT; port 0 = any free port
   std::string tls_cert_file, tls_key_file;  // both set: HTTPS
+  std::string forwarding_secret;            // the service's (forwarded_peer.h): calls carry their client's address
   bool allow_insecure_remote = false;       // plaintext on a non-loopback address
   bool public_metrics = true;               // /metrics, /healthz and /readyz need no token
   size_t max_body_bytes = 64 << 20;
@@ -59,6 +61,7 @@ class HttpDoor {
  private:
   HttpDoor(const HttpDoorOptions& options, std::shared_ptr<grpc::Channel> service,
            std::shared_ptr<TokenAuthenticatorSource> tokens, std::function<bool()> ready);
+  static HttpCaller CallerOf(const httplib::Request& req);
   void Route();
   void RouteRefusals();          // too many connections; httplib's own 400/404/413 with a JSON body
   void RouteHealthAndMetrics();  // /healthz, /readyz, /metrics

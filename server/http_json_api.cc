@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "server/forwarded_peer.h"
 #include "server/http_plan_events.h"
 
 namespace sgplan::server {
@@ -100,7 +101,8 @@ HttpReply ErrorReply(const absl::Status& status) {
   return HttpReply{HttpStatusOf(status.code()), MessageJson(body)};
 }
 
-HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service) : stub_(v1::ScenePlanner::NewStub(service)) {
+HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service, std::string forwarding_secret)
+    : stub_(v1::ScenePlanner::NewStub(service)), forwarding_secret_(std::move(forwarding_secret)) {
   using Stub = v1::ScenePlanner::Stub;
   const std::pair<std::string, Method> methods[] = {
       {"LoadScene", Unary(&Stub::LoadScene)},
@@ -119,23 +121,22 @@ HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service) : stub_(v1::Sce
   for (const auto& [name, method] : methods) methods_.emplace(name, method);
 }
 
-namespace {
-void PrepareContext(grpc::ClientContext& context, absl::string_view authorization, absl::Duration timeout) {
+void HttpJsonApi::PrepareContext(grpc::ClientContext& context, const HttpCaller& caller, absl::Duration timeout) const {
   context.set_deadline(absl::ToChronoTime(absl::Now() + timeout));
-  if (!authorization.empty()) context.AddMetadata("authorization", std::string(authorization));
+  if (!caller.authorization.empty()) context.AddMetadata("authorization", caller.authorization);
+  ForwardPeer(context, caller.peer, forwarding_secret_);
 }
-}  // namespace
 
-absl::StatusOr<v1::ServerStats> HttpJsonApi::Stats(absl::string_view authorization, absl::Duration timeout) const {
+absl::StatusOr<v1::ServerStats> HttpJsonApi::Stats(const HttpCaller& caller, absl::Duration timeout) const {
   grpc::ClientContext context;
-  PrepareContext(context, authorization, timeout);
+  PrepareContext(context, caller, timeout);
   v1::ServerStats stats;
   const grpc::Status status = stub_->GetStats(&context, v1::GetStatsRequest(), &stats);
   if (!status.ok()) return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
   return stats;
 }
 
-void HttpJsonApi::PlanEvents(absl::string_view json_body, absl::string_view authorization, absl::Duration timeout,
+void HttpJsonApi::PlanEvents(absl::string_view json_body, const HttpCaller& caller, absl::Duration timeout,
                              const std::function<bool(absl::string_view event)>& write_event) const {
   v1::PlanRequest request;
   if (absl::Status parsed = ParseRequest(json_body, &request); !parsed.ok()) {
@@ -143,18 +144,18 @@ void HttpJsonApi::PlanEvents(absl::string_view json_body, absl::string_view auth
     return;
   }
   grpc::ClientContext context;
-  PrepareContext(context, authorization, timeout);
+  PrepareContext(context, caller, timeout);
   StreamPlanEvents(*stub_, context, request, kHeartbeat, write_event);
 }
 
-HttpReply HttpJsonApi::Call(absl::string_view method, absl::string_view json_body, absl::string_view authorization,
+HttpReply HttpJsonApi::Call(absl::string_view method, absl::string_view json_body, const HttpCaller& caller,
                             absl::Duration timeout) const {
   auto it = methods_.find(method);
   if (it == methods_.end()) {
     return ErrorReply(absl::NotFoundError(absl::StrCat("no unary method '", method, "'")));
   }
   grpc::ClientContext context;
-  PrepareContext(context, authorization, timeout);
+  PrepareContext(context, caller, timeout);
   return it->second(*stub_, context, json_body);
 }
 

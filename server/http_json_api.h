@@ -36,27 +36,36 @@ int HttpStatusOf(absl::StatusCode code);
 // The JSON error body and HTTP status of a status.
 HttpReply ErrorReply(const absl::Status& status);
 
+// Who an HTTP request comes from, as its call to the service passes it on.
+struct HttpCaller {
+  std::string authorization;  // the Authorization header: the call's metadata
+  std::string peer;           // forwarded_peer.h: HttpClientPeer of the connection
+};
+
 class HttpJsonApi {
  public:
-  explicit HttpJsonApi(std::shared_ptr<grpc::Channel> service);
+  // `forwarding_secret` goes with each call's forwarded peer (forwarded_peer.h); empty: no peer is forwarded.
+  HttpJsonApi(std::shared_ptr<grpc::Channel> service, std::string forwarding_secret);
 
   bool Has(absl::string_view method) const { return methods_.contains(method); }
-  // One call of `method` (Has() it) with `authorization` passed on as the call's metadata and `timeout` as its
-  // deadline.
-  HttpReply Call(absl::string_view method, absl::string_view json_body, absl::string_view authorization,
+  // One call of `method` (Has() it) on behalf of `caller` with `timeout` as its deadline.
+  HttpReply Call(absl::string_view method, absl::string_view json_body, const HttpCaller& caller,
                  absl::Duration timeout) const;
   // Plan as Server-Sent Events (http_plan_events.h): each PlanUpdate written by `write_event` as an event `update`
   // with its JSON, heartbeat comments between them, and an event `end` holding {"code", "status", "message"} of
   // the call's status. A `write_event` that returns false (the client went away) cancels the plan.
-  void PlanEvents(absl::string_view json_body, absl::string_view authorization, absl::Duration timeout,
+  void PlanEvents(absl::string_view json_body, const HttpCaller& caller, absl::Duration timeout,
                   const std::function<bool(absl::string_view event)>& write_event) const;
   // GetStats through the same channel (for /metrics).
-  absl::StatusOr<sgplan::v1::ServerStats> Stats(absl::string_view authorization, absl::Duration timeout) const;
+  absl::StatusOr<sgplan::v1::ServerStats> Stats(const HttpCaller& caller, absl::Duration timeout) const;
 
  private:
   using Method =
       std::function<HttpReply(sgplan::v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view json_body)>;
+  void PrepareContext(grpc::ClientContext& context, const HttpCaller& caller, absl::Duration timeout) const;
+
   std::unique_ptr<sgplan::v1::ScenePlanner::Stub> stub_;
+  const std::string forwarding_secret_;
   absl::flat_hash_map<std::string, Method> methods_;
 };
 

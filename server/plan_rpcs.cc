@@ -11,6 +11,7 @@
 #include "core/plan/start_position.h"
 #include "server/auth_tokens.h"
 #include "server/enum_fields.h"
+#include "server/forwarded_peer.h"
 #include "server/grpc_status.h"
 #include "server/mission_walks.h"
 #include "server/plan_call.h"
@@ -109,7 +110,7 @@ absl::StatusOr<PlanTarget> ScenePlannerService::ResolvePlanTarget(const v1::Plan
 
 grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::CallbackServerContext* context,
                                                                     const v1::PlanRequest* request) {
-  const RpcCall call{"Plan", next_request_id_.fetch_add(1), context->peer(), absl::Now()};
+  const RpcCall call{"Plan", next_request_id_.fetch_add(1), EffectivePeer(*context, forwarding_secret_), absl::Now()};
   // With a registry, finding the scene and mission may mean rebuilding them (seconds): the plan's own thread does
   // that, before it asks for a slot. Without one they are looked up now, and a bad request starts no thread.
   std::optional<PlanTarget> target;
@@ -120,7 +121,8 @@ grpc::ServerWriteReactor<v1::PlanUpdate>* ScenePlannerService::Plan(grpc::Callba
     if (found.ok()) target = *std::move(found);
   }
   if (valid.ok()) valid = CheckPlanRequest(*request, config_.max_plan_seconds);
-  const std::string client = ClientKeyOf(AuthenticatedId(*context, AuthEnabled(config_)), context->peer());
+  const std::string client =
+      ClientKeyOf(AuthenticatedId(*context, AuthEnabled(config_)), EffectivePeer(*context, forwarding_secret_));
   absl::StatusOr<ClientQuota::Ticket> ticket =
       valid.ok() ? client_quota_.Acquire(client) : absl::StatusOr<ClientQuota::Ticket>(valid);
   if (!ticket.ok()) {

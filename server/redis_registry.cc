@@ -1,13 +1,11 @@
 #include "server/redis_registry.h"
 
-#include <openssl/rand.h>
-
 #include <utility>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
+#include "server/random_ids.h"
 
 namespace sgplan::server {
 namespace {
@@ -60,11 +58,7 @@ absl::StatusOr<std::unique_ptr<WorkflowRegistry>> OpenWorkflowRegistry(absl::str
   return std::unique_ptr<WorkflowRegistry>(std::make_unique<RedisRegistry>(std::move(connection)));
 }
 
-std::string NewRecordGeneration() {
-  unsigned char bytes[16];
-  RAND_bytes(bytes, sizeof(bytes));
-  return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(bytes), sizeof(bytes)));
-}
+std::string NewRecordGeneration() { return RandomHex128(); }
 
 absl::Status RedisRegistry::PutScene(const v1::SceneRecord& record, const v1::LoadSceneRequest& request) {
   const std::string& id = record.scene_id();

@@ -56,6 +56,9 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
 
   // Raised at shutdown: running plans stop at once (CANCELLED) so the server can drain.
   void CancelAll() { shutting_down_.store(true); }
+  // Calls that carry `secret` (the HTTP door's, forwarded_peer.h) are logged and counted per client by the peer
+  // they forward. Set before the server starts.
+  void TrustForwardedPeers(std::string secret) { forwarding_secret_ = std::move(secret); }
 
   grpc::ServerUnaryReactor* LoadScene(grpc::CallbackServerContext* context, const sgplan::v1::LoadSceneRequest* request,
                                       sgplan::v1::SceneInfo* response) override;
@@ -165,7 +168,8 @@ class ScenePlannerService final : public sgplan::v1::ScenePlanner::CallbackServi
   const absl::Time started_ = absl::Now();
   std::atomic<bool> shutting_down_{false};
   std::atomic<uint64_t> next_request_id_{1};
-  PlannerMemory planner_memory_;  // before the scenes: their missions' planners give their counts back to it
+  std::string forwarding_secret_;  // empty: no call's forwarded peer is believed
+  PlannerMemory planner_memory_;   // before the scenes: their missions' planners give their counts back to it
   SceneRegistry scenes_;
   Admission plan_admission_;
   ClientQuota client_quota_;

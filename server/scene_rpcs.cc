@@ -13,6 +13,7 @@
 #include "core/scene/scene_loader.h"
 #include "server/data_roots.h"
 #include "server/enum_fields.h"
+#include "server/forwarded_peer.h"
 #include "server/grpc_status.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
@@ -150,7 +151,7 @@ grpc::ServerUnaryReactor* ScenePlannerService::Answer(grpc::CallbackServerContex
                                                       const absl::Status& status, absl::Time start) {
   metrics_.CountCall(method, status, start);
   LogRpc(status.ok() ? LogLevel::kDebug : LogLevel::kInfo,
-         RpcCall{method, next_request_id_.fetch_add(1), context->peer(), start}, status);
+         RpcCall{method, next_request_id_.fetch_add(1), EffectivePeer(*context, forwarding_secret_), start}, status);
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(ToGrpcStatus(status));
   return reactor;
@@ -163,7 +164,8 @@ grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerConte
 
 grpc::ServerUnaryReactor* ScenePlannerService::Offload(grpc::CallbackServerContext* context, const char* method,
                                                        std::function<absl::Status(const CallCancellation&)> work) {
-  const RpcCall call_id{method, next_request_id_.fetch_add(1), context->peer(), absl::Now()};
+  const RpcCall call_id{method, next_request_id_.fetch_add(1), EffectivePeer(*context, forwarding_secret_),
+                        absl::Now()};
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const bool queued = workers_.TrySubmit([this, context, reactor, call_id, work = std::move(work)] {
     absl::Status status;

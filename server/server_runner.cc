@@ -22,6 +22,7 @@
 #include "server/http_door.h"
 #include "server/llm_service_state.h"
 #include "server/log.h"
+#include "server/random_ids.h"
 #include "server/scene_planner_service.h"
 #include "server/tls_credentials.h"
 
@@ -99,10 +100,12 @@ class ShutdownWatchdog {
 // The HTTP door when --http-listen is set (null otherwise), calling the service through an in-process channel.
 absl::StatusOr<std::unique_ptr<HttpDoor>> StartHttpDoor(const ServerConfig& config, grpc::Server& server,
                                                         std::shared_ptr<TokenAuthenticatorSource> tokens,
-                                                        const std::atomic<bool>& serving) {
+                                                        const std::atomic<bool>& serving,
+                                                        const std::string& forwarding_secret) {
   if (config.http_listen.empty()) return nullptr;
   HttpDoorOptions options;
   options.listen = config.http_listen;
+  options.forwarding_secret = forwarding_secret;
   options.tls_cert_file = config.tls_cert_file;
   options.tls_key_file = config.tls_key_file;
   options.allow_insecure_remote = config.allow_insecure_remote;
@@ -158,6 +161,8 @@ absl::Status RunServer(const ServerConfig& config) {
   const std::string registry_summary = registry != nullptr ? registry->Describe() : "none";
   ShutdownWatchdog watchdog;
   ScenePlannerService service(config, std::move(llm), std::move(registry));
+  const std::string forwarding_secret = RandomHex128();
+  service.TrustForwardedPeers(forwarding_secret);
   grpc::ServerBuilder builder;
   int selected_port = 0;
   builder.AddListeningPort(config.listen_address, credentials, &selected_port);
@@ -172,7 +177,8 @@ absl::Status RunServer(const ServerConfig& config) {
   }
   server->GetHealthCheckService()->SetServingStatus(true);
   std::atomic<bool> serving{true};
-  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<HttpDoor> http, StartHttpDoor(config, *server, tokens, serving));
+  SGPLAN_ASSIGN_OR_RETURN(std::unique_ptr<HttpDoor> http,
+                          StartHttpDoor(config, *server, tokens, serving, forwarding_secret));
 
   Log(LogLevel::kInfo, "serving",
       {{"listen", config.listen_address},

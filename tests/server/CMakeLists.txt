@@ -25,6 +25,7 @@ sgplan_add_test(llm_rpcs_test integration SOURCES llm_rpcs_test.cc
   LIBS sgplan::proto sgplan::core gRPC::grpc++ sgplan_llm_test_support sgplan_paper_llm_support)
 add_dependencies(llm_rpcs_test sgplan-server sgplan)
 sgplan_add_test(auth_tokens_test unit SOURCES auth_tokens_test.cc LIBS sgplan::server)
+sgplan_add_test(forwarded_peer_test unit SOURCES forwarded_peer_test.cc LIBS sgplan::server)
 sgplan_add_test(security_test integration SOURCES security_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(security_test sgplan-server sgplan)
 sgplan_add_test(limits_test integration SOURCES limits_test.cc

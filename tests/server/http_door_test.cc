@@ -417,6 +417,52 @@ TEST_F(HttpDoorTest, AnEventStreamClientThatGoesAwayFreesThePlan) {
       << "the plan ended cancelled, not on its own";
 }
 
+// Over the in-process channel every HTTP call would have the same peer; the door forwards its client's address, so
+// an HTTP client on this host shares the per-client plan quota with a gRPC client on it, and logs name it. Forged
+// forwarding metadata from a gRPC client (without the process's secret) is not believed.
+TEST_F(HttpDoorTest, AnHttpClientIsCountedAndLoggedByItsOwnAddress) {
+  Door door({"--data-root", root_->path(), "--max-plans-per-client", "1"});
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  auto stub = testing::NewPlannerStub(door.server.address());
+  v1::PlanRequest plan;
+  ASSERT_NO_FATAL_FAILURE(PrepareLongPlan(*stub, &plan));
+  grpc::ClientContext held;
+  std::thread holder([&] {
+    auto reader = stub->Plan(&held, plan);
+    v1::PlanUpdate update;
+    while (reader->Read(&update)) {
+    }
+    reader->Finish();
+  });
+  ASSERT_TRUE(testing::WaitForStats(
+      *stub, [](const v1::ServerStats& s) { return s.plans_running() == 1; }, std::chrono::seconds(30)))
+      << "the held plan did not start";
+
+  httplib::Result refused = Post(door, "Plan", ToJson(plan));
+  ASSERT_TRUE(refused) << "no answer";
+  const auto events = Events(refused->body);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().first, "end");
+  EXPECT_THAT(events.back().second, HasSubstr("RESOURCE_EXHAUSTED"));
+  EXPECT_THAT(events.back().second, HasSubstr("--max-plans-per-client"));
+
+  grpc::ClientContext forged;
+  forged.AddMetadata("x-sgplan-forwarded-peer", "ipv4:10.9.8.7:4242");
+  forged.AddMetadata("x-sgplan-forwarding-secret", std::string(32, '0'));
+  auto forged_reader = stub->Plan(&forged, plan);
+  v1::PlanUpdate ignored;
+  while (forged_reader->Read(&ignored)) {
+  }
+  EXPECT_EQ(forged_reader->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+      << "a forged address escaped the quota";
+  held.TryCancel();
+  holder.join();
+
+  const std::string out = door.server.output();
+  EXPECT_THAT(out, ::testing::Not(HasSubstr("peer=unknown"))) << "a call went without its client's address";
+  EXPECT_THAT(out, ::testing::Not(HasSubstr("10.9.8.7")));
+}
+
 TEST_F(HttpDoorTest, SigtermDuringAnEventStreamEndsItAndTheServerExitsPromptly) {
   Door door({"--data-root", root_->path()});
   ASSERT_TRUE(door.Start()) << door.server.output();
