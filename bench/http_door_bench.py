@@ -153,17 +153,21 @@ def plan_request_bytes(scene, mission, start):
 
 
 def stream_delays(channel, conn, args):
-    """Per update: how much later the event stream delivered it than the gRPC stream did, in ms."""
+    """Per update: how much later the event stream delivered it than the gRPC stream did, in ms; and the same for
+    the first update of each plan and for the later ones (which may wait for the one before them)."""
     post_json(conn, "/v1/CompileMission", {"sceneId": args.scene, "formula": args.formula, "missionId": "stream"})
     _, info = post_json(conn, "/v1/GetScene", {"sceneId": args.scene})
     nodes = int(json.loads(info)["numNodes"])
-    extra = []
+    extra, first, later = [], [], []
     for k in range(args.starts):
         start = (k * 7919) % nodes
         grpc_lags = grpc_plan_lags(channel, plan_request_bytes(args.scene, "stream", start))
         sse_lags = sse_plan_lags(conn, {"sceneId": args.scene, "missionId": "stream", "startNode": str(start)})
-        extra.extend(1e3 * (h - g) for g, h in zip(grpc_lags, sse_lags))
-    return extra
+        delays = [1e3 * (h - g) for g, h in zip(grpc_lags, sse_lags)]
+        extra.extend(delays)
+        first.extend(delays[:1])
+        later.extend(delays[1:])
+    return extra, first, later
 
 
 def main():
@@ -195,11 +199,15 @@ def main():
     s = percentiles(scrapes)
     print(f"/metrics after {3 * args.calls + 40} calls: {series} series, {len(text)} bytes; "
           f"scrape ms median {s[0]:.3f} p99 {s[1]:.3f} worst {s[2]:.3f}")
-    extra = stream_delays(channel, conn, args)
+    extra, first, later = stream_delays(channel, conn, args)
     if extra:
         d = percentiles(extra)
         print(f"Plan, {args.starts} starts, {len(extra)} updates: event stream minus gRPC stream delivery, ms "
               f"median {d[0]:.3f} p99 {d[1]:.3f} worst {d[2]:.3f}")
+        for name, delays in (("first update of a plan", first), ("later updates", later)):
+            if delays:
+                d = percentiles(delays)
+                print(f"  {name} ({len(delays)}): median {d[0]:.3f} worst {d[2]:.3f}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 // The optional HTTP door of sgplan-server (--http-listen): GET /metrics (Prometheus text, prometheus_text.h),
 // GET /healthz (the process answers) and /readyz (it serves gRPC), POST /v1/<Method> for every unary RPC in
 // JSON (http_json_api.h), and the plan viewer's page at GET / (viewer_files.h). The same rules as the gRPC port:
-// plaintext only on loopback unless allowed, TLS with the same certificate and key, the same bearer tokens (header
+// plaintext only on loopback unless allowed, TLS with the same certificate and key (a rotated pair is picked up by
+// new handshakes within a second of its files changing), the same bearer tokens (header
 // `Authorization: Bearer …`; /metrics and the health paths public unless told otherwise). Bounded: the request body
 // (413), the connections served and waiting (503 beyond), the time to read a request and write an answer, and each
 // call's deadline.
@@ -27,6 +28,8 @@ struct Request;
 }  // namespace httplib
 
 namespace sgplan::server {
+
+class HttpsKeyPair;
 
 struct HttpDoorOptions {
   std::string listen;                       // HOST:PORT, [V6]:PORT; port 0 = any free port
@@ -61,6 +64,8 @@ class HttpDoor {
  private:
   HttpDoor(const HttpDoorOptions& options, std::shared_ptr<grpc::Channel> service,
            std::shared_ptr<TokenAuthenticatorSource> tokens, std::function<bool()> ready);
+  // server_: plaintext, or TLS presenting the certificate files' current pair (re-read when they change).
+  absl::Status MakeServer();
   static HttpCaller CallerOf(const httplib::Request& req);
   void Route();
   void RouteRefusals();          // too many connections; httplib's own 400/404/413 with a JSON body
@@ -74,6 +79,7 @@ class HttpDoor {
   HttpJsonApi api_;
   std::shared_ptr<TokenAuthenticatorSource> tokens_;
   std::function<bool()> ready_;
+  std::shared_ptr<HttpsKeyPair> tls_keys_;  // before server_: its handshakes use it until it is gone
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   int port_ = 0;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
 #include "server/forwarded_peer.h"
 #include "server/http_plan_events.h"
 
@@ -15,18 +16,34 @@ namespace {
 namespace v1 = ::sgplan::v1;
 namespace pb = ::google::protobuf;
 
+// The stub's callback API (`class`: the stub's async() hides the type's plain name).
+using AsyncStub = class v1::ScenePlanner::Stub::async;
+// A unary method of it: it returns at once and calls back with the status.
 template <typename Request, typename Response>
-using StubMethod = grpc::Status (v1::ScenePlanner::Stub::*)(grpc::ClientContext*, const Request&, Response*);
+using AsyncMethod = void (AsyncStub::*)(grpc::ClientContext*, const Request*, Response*,
+                                        std::function<void(grpc::Status)>);
 
 constexpr absl::Duration kHeartbeat = absl::Milliseconds(250);
+// How often a running unary call looks whether its HTTP client is still there.
+constexpr absl::Duration kClientCheck = absl::Milliseconds(100);
 
 }  // namespace
 
+void AppendMessageJson(const pb::Message& message, std::string* out) {
+  static const pb::util::JsonPrintOptions options = [] {
+    pb::util::JsonPrintOptions o;
+    o.always_print_primitive_fields = true;  // a reader sees every field, zero values included
+    return o;
+  }();
+  const size_t before = out->size();
+  if (pb::util::MessageToJsonString(message, out, options).ok()) return;
+  out->resize(before);
+  out->append("{}");
+}
+
 std::string MessageJson(const pb::Message& message) {
   std::string out;
-  pb::util::JsonPrintOptions options;
-  options.always_print_primitive_fields = true;  // a reader sees every field, zero values included
-  if (!pb::util::MessageToJsonString(message, &out, options).ok()) out = "{}";
+  AppendMessageJson(message, &out);
   return out;
 }
 
@@ -43,15 +60,32 @@ absl::Status ParseRequest(absl::string_view body, pb::Message* request) {
                                                  " in JSON: ", std::string(parsed.message())));
 }
 
+// Waits for the end of a call, cancelling it (as a gRPC client's hang-up does) once its HTTP client is gone.
+void AwaitCall(absl::Notification& finished, grpc::ClientContext& context, const std::function<bool()>& client_gone) {
+  while (!finished.WaitForNotificationWithTimeout(kClientCheck)) {
+    if (client_gone == nullptr || !client_gone()) continue;
+    context.TryCancel();
+    finished.WaitForNotification();
+    return;
+  }
+}
+
 // A typed call: JSON in, the stub's method, JSON out.
 template <typename Request, typename Response>
-std::function<HttpReply(v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view)> Unary(
-    StubMethod<Request, Response> method) {
-  return [method](v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, absl::string_view body) {
+std::function<HttpReply(v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view, const std::function<bool()>&)>
+Unary(AsyncMethod<Request, Response> method) {
+  return [method](v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, absl::string_view body,
+                  const std::function<bool()>& client_gone) {
     Request request;
     if (absl::Status parsed = ParseRequest(body, &request); !parsed.ok()) return ErrorReply(parsed);
     Response response;
-    const grpc::Status status = (stub.*method)(&context, request, &response);
+    grpc::Status status;
+    absl::Notification finished;
+    (stub.async()->*method)(&context, &request, &response, [&status, &finished](grpc::Status end) {
+      status = std::move(end);
+      finished.Notify();
+    });
+    AwaitCall(finished, context, client_gone);
     if (!status.ok()) {
       return ErrorReply(absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message()));
     }
@@ -103,7 +137,7 @@ HttpReply ErrorReply(const absl::Status& status) {
 
 HttpJsonApi::HttpJsonApi(std::shared_ptr<grpc::Channel> service, std::string forwarding_secret)
     : stub_(v1::ScenePlanner::NewStub(service)), forwarding_secret_(std::move(forwarding_secret)) {
-  using Stub = v1::ScenePlanner::Stub;
+  using Stub = AsyncStub;
   const std::pair<std::string, Method> methods[] = {
       {"LoadScene", Unary(&Stub::LoadScene)},
       {"ListScenes", Unary(&Stub::ListScenes)},
@@ -149,14 +183,14 @@ void HttpJsonApi::PlanEvents(absl::string_view json_body, const HttpCaller& call
 }
 
 HttpReply HttpJsonApi::Call(absl::string_view method, absl::string_view json_body, const HttpCaller& caller,
-                            absl::Duration timeout) const {
+                            absl::Duration timeout, const std::function<bool()>& client_gone) const {
   auto it = methods_.find(method);
   if (it == methods_.end()) {
     return ErrorReply(absl::NotFoundError(absl::StrCat("no unary method '", method, "'")));
   }
   grpc::ClientContext context;
   PrepareContext(context, caller, timeout);
-  return it->second(*stub_, context, json_body);
+  return it->second(*stub_, context, json_body, client_gone);
 }
 
 }  // namespace sgplan::server

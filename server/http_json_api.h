@@ -2,7 +2,8 @@
 // (protobuf's own parser: an unknown field or a malformed body is 400 naming what is wrong), the call goes through
 // a gRPC channel to the service itself (in-process), so that its checks, limits, logs and counters are the gRPC
 // port's own, and the answer comes back in the JSON mapping, or as the status's HTTP code with a JSON body
-// {"code": <gRPC code number>, "status": "<gRPC code name>", "message": "..."}.
+// {"code": <gRPC code number>, "status": "<gRPC code name>", "message": "..."}. A client that hangs up cancels its
+// call, as on the gRPC port.
 #ifndef SGPLAN_SERVER_HTTP_JSON_API_H_
 #define SGPLAN_SERVER_HTTP_JSON_API_H_
 
@@ -29,6 +30,8 @@ struct HttpReply {
 
 // A message in the JSON mapping, every field printed (zero values included).
 std::string MessageJson(const google::protobuf::Message& message);
+// The same, appended to *out (no copy of a large message's text).
+void AppendMessageJson(const google::protobuf::Message& message, std::string* out);
 
 // The HTTP status for a gRPC status code (google.rpc's mapping: INVALID_ARGUMENT 400, UNAUTHENTICATED 401,
 // NOT_FOUND 404, ABORTED 409, RESOURCE_EXHAUSTED 429, UNAVAILABLE 503, DEADLINE_EXCEEDED 504, ...).
@@ -48,9 +51,11 @@ class HttpJsonApi {
   HttpJsonApi(std::shared_ptr<grpc::Channel> service, std::string forwarding_secret);
 
   bool Has(absl::string_view method) const { return methods_.contains(method); }
-  // One call of `method` (Has() it) on behalf of `caller` with `timeout` as its deadline.
+  // One call of `method` (Has() it) on behalf of `caller` with `timeout` as its deadline. While it runs,
+  // `client_gone` (may be null) is asked every 100 ms whether the HTTP client hung up; once it has, the call is
+  // cancelled, as a gRPC client's hang-up cancels it.
   HttpReply Call(absl::string_view method, absl::string_view json_body, const HttpCaller& caller,
-                 absl::Duration timeout) const;
+                 absl::Duration timeout, const std::function<bool()>& client_gone = nullptr) const;
   // Plan as Server-Sent Events (http_plan_events.h): each PlanUpdate written by `write_event` as an event `update`
   // with its JSON, heartbeat comments between them, and an event `end` holding {"code", "status", "message"} of
   // the call's status. A `write_event` that returns false (the client went away) cancels the plan.
@@ -60,8 +65,8 @@ class HttpJsonApi {
   absl::StatusOr<sgplan::v1::ServerStats> Stats(const HttpCaller& caller, absl::Duration timeout) const;
 
  private:
-  using Method =
-      std::function<HttpReply(sgplan::v1::ScenePlanner::Stub&, grpc::ClientContext&, absl::string_view json_body)>;
+  using Method = std::function<HttpReply(sgplan::v1::ScenePlanner::Stub&, grpc::ClientContext&,
+                                         absl::string_view json_body, const std::function<bool()>& client_gone)>;
   void PrepareContext(grpc::ClientContext& context, const HttpCaller& caller, absl::Duration timeout) const;
 
   std::unique_ptr<sgplan::v1::ScenePlanner::Stub> stub_;

@@ -1,12 +1,13 @@
 #include "server/http_plan_events.h"
 
-#include <deque>
 #include <memory>
+#include <string>
 #include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/synchronization/notification.h"
 #include "server/http_json_api.h"
 
 namespace sgplan::server {
@@ -14,38 +15,55 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 
-// What the reading thread hands the writing one.
-struct EventQueue {
-  absl::Mutex mutex;
-  std::deque<std::string> events ABSL_GUARDED_BY(mutex);
-  bool finished ABSL_GUARDED_BY(mutex) = false;
+// "event: update\ndata: JSON\n\n", the JSON printed in place (a path's JSON is tens of kilobytes).
+std::string UpdateEvent(const v1::PlanUpdate& update) {
+  std::string event = "event: update\ndata: ";
+  AppendMessageJson(update, &event);
+  event.append("\n\n");
+  return event;
+}
 
-  void Push(std::string event, bool last) {
-    absl::MutexLock lock(&mutex);
-    events.push_back(std::move(event));
-    finished = last;
+// The stream's writes, from the reading thread (events) and the waiting one (heartbeats), one at a time. The first
+// that fails (the client is gone) cancels the call; later ones are dropped.
+class EventWriter {
+ public:
+  EventWriter(grpc::ClientContext& context, const std::function<bool(absl::string_view)>& write)
+      : context_(context), write_(write) {}
+
+  void Write(absl::string_view event) ABSL_LOCKS_EXCLUDED(mutex_) {
+    absl::MutexLock lock(&mutex_);
+    last_write_ = absl::Now();
+    if (client_gone_ || write_(event)) return;
+    client_gone_ = true;
+    context_.TryCancel();  // the plan stops and gives its slot back, as on a gRPC client's cancel
   }
-  // The events so far (empty after `wait` without one); *finished once the last is among them.
-  std::deque<std::string> Take(absl::Duration wait, bool* done) {
-    absl::MutexLock lock(&mutex);
-    mutex.AwaitWithTimeout(
-        absl::Condition(
-            +[](EventQueue* q) ABSL_EXCLUSIVE_LOCKS_REQUIRED(q->mutex) { return q->finished || !q->events.empty(); },
-            this),
-        wait);
-    *done = finished;
-    return std::exchange(events, {});
+  // A heartbeat comment unless something was written within `interval`.
+  void KeepAlive(absl::Duration interval) ABSL_LOCKS_EXCLUDED(mutex_) {
+    {
+      absl::MutexLock lock(&mutex_);
+      if (absl::Now() - last_write_ < interval) return;
+    }
+    Write(": still planning\n\n");
   }
+
+ private:
+  grpc::ClientContext& context_;
+  const std::function<bool(absl::string_view)>& write_;
+  absl::Mutex mutex_;
+  absl::Time last_write_ ABSL_GUARDED_BY(mutex_) = absl::Now();
+  bool client_gone_ ABSL_GUARDED_BY(mutex_) = false;
 };
 
-void ReadPlan(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
-              EventQueue& queue) {
+// Reads the call and writes each update as it arrives, on this thread: a hand-off to another thread would cost
+// each update a wake-up, milliseconds on a busy machine.
+void StreamPlan(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
+                EventWriter& events) {
   std::unique_ptr<grpc::ClientReader<v1::PlanUpdate>> reader = stub.Plan(&context, request);
   v1::PlanUpdate update;
-  while (reader->Read(&update)) queue.Push(ServerSentEvent("update", MessageJson(update)), false);
+  while (reader->Read(&update)) events.Write(UpdateEvent(update));
   const grpc::Status status = reader->Finish();
   const absl::Status end(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
-  queue.Push(ServerSentEvent("end", ErrorReply(end).body), true);
+  events.Write(ServerSentEvent("end", ErrorReply(end).body));
 }
 
 }  // namespace
@@ -56,20 +74,13 @@ std::string ServerSentEvent(absl::string_view name, absl::string_view json) {
 
 void StreamPlanEvents(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
                       absl::Duration heartbeat, const std::function<bool(absl::string_view)>& write) {
-  EventQueue queue;
-  std::thread reading([&] { ReadPlan(stub, context, request, queue); });
-  bool client_gone = false, done = false;
-  while (!done) {
-    std::deque<std::string> events = queue.Take(heartbeat, &done);
-    if (client_gone) continue;  // drained until the cancelled call ends
-    if (events.empty()) events.push_back(": still planning\n\n");
-    for (const std::string& event : events) {
-      if (write(event)) continue;
-      client_gone = true;
-      context.TryCancel();  // the plan stops and gives its slot back, as on a gRPC client's cancel
-      break;
-    }
-  }
+  EventWriter events(context, write);
+  absl::Notification ended;
+  std::thread reading([&] {
+    StreamPlan(stub, context, request, events);
+    ended.Notify();
+  });
+  while (!ended.WaitForNotificationWithTimeout(heartbeat)) events.KeepAlive(heartbeat);
   reading.join();
 }
 

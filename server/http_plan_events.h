@@ -1,7 +1,8 @@
 // One Plan call written as Server-Sent Events for the HTTP door: an `update` event per PlanUpdate (its JSON), then
-// an `end` event with the call's status. The call is read on a thread of its own while the caller's thread writes;
-// between updates a comment line (": …") goes out every `heartbeat`, so that a client that went away is noticed
-// (a write to it fails) and the plan is cancelled within about two heartbeats, not at its next improvement.
+// an `end` event with the call's status. The call is read on a thread of its own, which writes each update as it
+// arrives; meanwhile the caller's thread writes a comment line (": …") whenever nothing was written for a
+// `heartbeat`, so that a client that went away is noticed (a write to it fails) and the plan is cancelled within
+// about two heartbeats, not at its next improvement.
 #ifndef SGPLAN_SERVER_HTTP_PLAN_EVENTS_H_
 #define SGPLAN_SERVER_HTTP_PLAN_EVENTS_H_
 

@@ -3,7 +3,8 @@
 // body and a missing or wrong token each get their HTTP code and a JSON message; /metrics is Prometheus text that
 // the Prometheus client's own parser accepts, public, with counters that move with the calls; /healthz and /readyz
 // answer; Plan streams as Server-Sent Events ending with the call's status, and a client that goes away mid-stream
-// frees the plan.
+// frees the plan, as one that hangs up during a unary call (over HTTP or HTTPS) cancels it; rotated certificate
+// files are presented by new HTTPS connections, and a bad replacement keeps the previous pair.
 #include <httplib.h>
 
 #include <google/protobuf/util/json_util.h>
@@ -12,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <regex>
 #include <string>
@@ -21,6 +23,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/scene/generator.h"
 #include "core/scene/native_format.h"
@@ -415,6 +418,150 @@ TEST_F(HttpDoorTest, AnEventStreamClientThatGoesAwayFreesThePlan) {
       << "the plan of the client that went away still holds its slot";
   EXPECT_TRUE(open_->server.WaitForOutput("method=Plan") && open_->server.WaitForOutput("code=CANCELLED"))
       << "the plan ended cancelled, not on its own";
+}
+
+// An LLM endpoint that never answers: each chat request waits until the endpoint is released (or 60 s pass).
+class HangingLlm {
+ public:
+  HangingLlm() {
+    server_.Post("/v1/chat/completions", [this](const httplib::Request&, httplib::Response& res) {
+      ++requests_;
+      for (int i = 0; i < 6000 && !released_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      res.status = 503;
+    });
+    port_ = server_.bind_to_any_port("127.0.0.1");
+    thread_ = std::thread([this] { server_.listen_after_bind(); });
+  }
+  ~HangingLlm() {
+    released_ = true;
+    server_.stop();
+    thread_.join();
+  }
+  std::string base_url() const { return absl::StrCat("http://127.0.0.1:", port_, "/v1"); }
+  int requests() const { return requests_; }
+
+ private:
+  httplib::Server server_;
+  std::atomic<bool> released_{false};
+  std::atomic<int> requests_{0};
+  int port_ = 0;
+  std::thread thread_;
+};
+
+// A self-signed certificate for 127.0.0.1 and its key, made by openssl: `dir`/`name`.pem and .key.
+void MakeCertificate(const std::string& dir, const std::string& name) {
+  std::string output;
+  const int code = testing::RunCommand(
+      {"/usr/bin/openssl", "req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes",
+       "-keyout", dir + "/" + name + ".key", "-out", dir + "/" + name + ".pem", "-days", "2", "-subj", "/CN=" + name,
+       "-addext", "subjectAltName=IP:127.0.0.1"},
+      &output);
+  ASSERT_EQ(code, 0) << output;
+}
+
+// Starts a door whose LLM never answers, with the demo scene loaded, and posts a translation from a client that
+// gives up after a second (`tls`: over HTTPS): the call is cancelled at once, as a gRPC client's hang-up cancels it,
+// instead of waiting on the LLM to its timeout.
+void ExpectHangUpCancelsTranslation(bool tls) {
+  HangingLlm llm;
+  testing::TempDir dir;
+  std::vector<std::string> args = {
+      "--llm-base-url", llm.base_url(), "--llm-timeout-s", "60", "--llm-max-attempts", "1"};
+  if (tls) {
+    ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir.path(), "door"));
+    args.insert(args.end(), {"--tls-cert", dir.path() + "/door.pem", "--tls-key", dir.path() + "/door.key"});
+  }
+  Door door(args);
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  absl::StatusOr<scene::SceneGraph> demo = scene::DemoScene();
+  ASSERT_TRUE(demo.ok()) << demo.status();
+  v1::LoadSceneRequest load;
+  load.set_scene_id("demo");
+  scene::ToProto(*demo, load.mutable_scene());
+  const std::string scheme = tls ? "https" : "http";
+  httplib::Client loader(absl::StrCat(scheme, "://127.0.0.1:", door.port));
+  loader.enable_server_certificate_verification(false);
+  httplib::Result loaded = loader.Post("/v1/LoadScene", ToJson(load), "application/json");
+  ASSERT_TRUE(loaded && loaded->status == 200) << (loaded ? loaded->body : "no answer");
+
+  v1::TranslateMissionRequest translate;
+  translate.set_scene_id("demo");
+  translate.set_text("Go to the kitchen.");
+  const auto started = std::chrono::steady_clock::now();
+  {
+    httplib::Client client(absl::StrCat(scheme, "://127.0.0.1:", door.port));
+    client.enable_server_certificate_verification(false);
+    client.set_read_timeout(1, 0);  // then the client gives up, and is gone with its connection
+    httplib::Result res = client.Post("/v1/TranslateMission", ToJson(translate), "application/json");
+    EXPECT_FALSE(res) << "the LLM answered: " << (res ? res->body : "");
+  }
+  EXPECT_EQ(llm.requests(), 1) << "the call never reached the LLM";
+  ASSERT_TRUE(door.server.WaitForOutput("stopped_by=cancelled", std::chrono::seconds(5)))
+      << "the call ran on after its client hung up:\n"
+      << door.server.output();
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(6));
+  EXPECT_THAT(door.server.output(), HasSubstr("method=TranslateMission"));
+  EXPECT_THAT(door.server.output(), HasSubstr("code=CANCELLED"));
+}
+
+TEST_F(HttpDoorTest, AUnaryCallWhoseClientHangsUpIsCancelled) { ExpectHangUpCancelsTranslation(/*tls=*/false); }
+
+TEST_F(HttpDoorTest, AUnaryCallWhoseHttpsClientHangsUpIsCancelled) { ExpectHangUpCancelsTranslation(/*tls=*/true); }
+
+void CopyFile(const std::string& from, const std::string& to) {
+  std::ifstream in(from, std::ios::binary);
+  std::ofstream out(to, std::ios::binary | std::ios::trunc);
+  out << in.rdbuf();
+}
+
+// GET /healthz over a new HTTPS connection that trusts only the certificate in `trusted`.
+bool HealthyTrusting(int port, const std::string& trusted) {
+  httplib::SSLClient client("127.0.0.1", port);
+  client.set_ca_cert_path(trusted.c_str());
+  client.enable_server_certificate_verification(true);
+  client.set_connection_timeout(5, 0);
+  httplib::Result res = client.Get("/healthz");
+  return res && res->status == 200;
+}
+
+bool Eventually(const std::function<bool()>& condition) {
+  for (int i = 0; i < 100; ++i) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// As on the gRPC port, replaced certificate files are presented by new HTTPS connections without a restart; a
+// replacement that does not load keeps the previous pair in use, says why, and the door serves on.
+TEST_F(HttpDoorTest, ARotatedCertificateIsPresentedByNewHttpsConnections) {
+  testing::TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir.path(), "first"));
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir.path(), "second"));
+  const std::string cert = dir.path() + "/live.pem", key = dir.path() + "/live.key";
+  CopyFile(dir.path() + "/first.pem", cert);
+  CopyFile(dir.path() + "/first.key", key);
+  Door door({"--tls-cert", cert, "--tls-key", key});
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  const std::string first = dir.path() + "/first.pem", second = dir.path() + "/second.pem";
+  ASSERT_TRUE(HealthyTrusting(door.port, first)) << door.server.output();
+  EXPECT_FALSE(HealthyTrusting(door.port, second)) << "a client trusting another certificate was answered";
+
+  std::ofstream(cert, std::ios::trunc) << "not a certificate\n";
+  EXPECT_TRUE(Eventually([&] {
+    return HealthyTrusting(door.port, first) && absl::StrContains(door.server.output(), "certificate not reloaded");
+  })) << "a bad certificate file was not reported, or the door stopped presenting the previous one:\n"
+      << door.server.output();
+  EXPECT_THAT(door.server.output(), HasSubstr("holds no PEM certificate"));
+
+  // Key first, then certificate: in between the pair does not match and the previous one stays in use.
+  CopyFile(dir.path() + "/second.key", key);
+  CopyFile(second, cert);
+  EXPECT_TRUE(Eventually([&] { return HealthyTrusting(door.port, second); }))
+      << "the rotated certificate was never presented:\n"
+      << door.server.output();
+  EXPECT_FALSE(HealthyTrusting(door.port, first)) << "a new connection still got the old certificate";
+  EXPECT_THAT(door.server.output(), HasSubstr("https certificate reloaded"));
 }
 
 // Over the in-process channel every HTTP call would have the same peer; the door forwards its client's address, so
