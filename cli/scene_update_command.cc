@@ -1,5 +1,5 @@
 // `sgplan scene update`: one UpdateScene call from command-line flags — each flag one change, all applied as one
-// atomic update in the order block, unblock, close, open, scale.
+// atomic update in the order block, unblock, close, open, scale, move-object, add-object, remove-object.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -82,6 +82,60 @@ absl::Status AddScale(const std::string& text, v1::CostScale* scale) {
   return absl::OkStatus();
 }
 
+absl::StatusOr<v1::Point> ParsePoint(const std::string& text, const std::string& flag, const char* what) {
+  absl::StatusOr<std::vector<double>> v = ParseDoubleList(text, flag);
+  if (!v.ok()) return v.status();
+  if (v->size() != 3) return absl::InvalidArgumentError(absl::StrCat(flag, ": ", what, " takes X,Y,Z in metres"));
+  v1::Point point;
+  point.set_x((*v)[0]);
+  point.set_y((*v)[1]);
+  point.set_z((*v)[2]);
+  return point;
+}
+
+// --move-object ID@X,Y,Z
+absl::Status AddObjectMove(const std::string& text, v1::ObjectMove* move) {
+  const std::vector<std::string> parts = absl::StrSplit(text, absl::MaxSplits('@', 1));
+  uint64_t id = 0;
+  if (parts.size() != 2 || !absl::SimpleAtoi(parts[0], &id)) {
+    return absl::InvalidArgumentError("--move-object takes OBJECT_ID@X,Y,Z");
+  }
+  move->set_object_id(id);
+  absl::StatusOr<v1::Point> position = ParsePoint(parts[1], "--move-object", "the position");
+  if (!position.ok()) return position.status();
+  *move->mutable_position() = *position;
+  return absl::OkStatus();
+}
+
+// --add-object ID:NAME@X,Y,Z[:SX,SY,SZ]
+absl::Status AddNewObject(const std::string& text, v1::NewObject* added) {
+  const std::vector<std::string> parts = absl::StrSplit(text, absl::MaxSplits('@', 1));
+  const std::vector<std::string> head = absl::StrSplit(parts[0], absl::MaxSplits(':', 1));
+  uint64_t id = 0;
+  if (parts.size() != 2 || head.size() != 2 || !absl::SimpleAtoi(head[0], &id) || head[1].empty()) {
+    return absl::InvalidArgumentError("--add-object takes OBJECT_ID:NAME@X,Y,Z or OBJECT_ID:NAME@X,Y,Z:SX,SY,SZ");
+  }
+  added->set_object_id(id);
+  added->set_name(head[1]);
+  const std::vector<std::string> place = absl::StrSplit(parts[1], absl::MaxSplits(':', 1));
+  absl::StatusOr<v1::Point> position = ParsePoint(place[0], "--add-object", "the position");
+  if (!position.ok()) return position.status();
+  *added->mutable_position() = *position;
+  if (place.size() == 2) {
+    absl::StatusOr<v1::Point> size = ParsePoint(place[1], "--add-object", "the size");
+    if (!size.ok()) return size.status();
+    *added->mutable_size() = *size;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status AddObjectRemoval(const std::string& text, v1::SceneChange* change) {
+  uint64_t id = 0;
+  if (!absl::SimpleAtoi(text, &id)) return absl::InvalidArgumentError("--remove-object takes OBJECT_ID");
+  change->set_remove_object(id);
+  return absl::OkStatus();
+}
+
 absl::Status AddChanges(const ParsedArgs& args, v1::UpdateSceneRequest& request) {
   absl::Status status;
   if (auto v = args.Get("block")) status.Update(AddNodeSet(*v, "--block", request.add_changes()->mutable_block()));
@@ -93,8 +147,15 @@ absl::Status AddChanges(const ParsedArgs& args, v1::UpdateSceneRequest& request)
   }
   if (auto v = args.Get("open")) status.Update(AddPassage(*v, "--open", request.add_changes()->mutable_open_passage()));
   if (auto v = args.Get("scale")) status.Update(AddScale(*v, request.add_changes()->mutable_scale_costs()));
+  if (auto v = args.Get("move-object")) {
+    status.Update(AddObjectMove(*v, request.add_changes()->mutable_move_object()));
+  }
+  if (auto v = args.Get("add-object")) status.Update(AddNewObject(*v, request.add_changes()->mutable_add_object()));
+  if (auto v = args.Get("remove-object")) status.Update(AddObjectRemoval(*v, request.add_changes()));
   if (status.ok() && request.changes().empty()) {
-    return absl::InvalidArgumentError("give at least one of --block, --unblock, --close, --open, --scale");
+    return absl::InvalidArgumentError(
+        "give at least one of --block, --unblock, --close, --open, --scale, --move-object, --add-object, "
+        "--remove-object");
   }
   return status;
 }
@@ -112,7 +173,10 @@ void PrintUpdate(const v1::SceneInfo& info) {
 }
 
 int SceneUpdate(const GlobalOptions& options, const std::vector<std::string>& raw) {
-  auto args = ParseArgs(raw, {"block", "unblock", "close", "open", "scale", "note", "expect-version"}, {"json"});
+  auto args = ParseArgs(raw,
+                        {"block", "unblock", "close", "open", "scale", "move-object", "add-object", "remove-object",
+                         "note", "expect-version"},
+                        {"json"});
   if (!args.ok()) return ReportUsage(kCommand, std::string(args.status().message()));
   if (args->positionals.size() != 1) return ReportUsage(kCommand, "give one SCENE_ID");
   v1::UpdateSceneRequest request;
@@ -142,7 +206,8 @@ std::vector<CliCommand> SceneUpdateCommands() {
   return {
       {{"scene", "update"},
        "SCENE_ID [--block N,..|@FLOOR:X,Y,R|@FLOOR:X0,Y0,X1,Y1] [--unblock ..] [--close ROOM,ROOM] [--open ROOM,ROOM] "
-       "[--scale F@FLOOR:..] [--note T] [--expect-version V] [--json]",
+       "[--scale F@FLOOR:..] [--move-object ID@X,Y,Z] [--add-object ID:NAME@X,Y,Z[:SX,SY,SZ]] "
+       "[--remove-object ID] [--note T] [--expect-version V] [--json]",
        "change a loaded scene (one atomic update: a new scene version)",
        SceneUpdate}};
 }

@@ -42,6 +42,9 @@ ltl::SceneIds IdsOf(const scene::SceneGraph& graph) {
   for (scene::EntityIndex e : graph.rooms()) ids.rooms.push_back(static_cast<int64_t>(graph.entity(e).id));
   for (scene::EntityIndex e : graph.objects()) ids.objects.push_back(static_cast<int64_t>(graph.entity(e).id));
   for (scene::EntityIndex e : graph.floors()) ids.floors.push_back(static_cast<int64_t>(graph.entity(e).id));
+  for (scene::EntityIndex e : graph.removed_objects()) {
+    ids.removed_objects.push_back(static_cast<int64_t>(graph.entity(e).id));
+  }
   return ids;
 }
 

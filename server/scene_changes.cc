@@ -1,6 +1,7 @@
 #include "server/scene_changes.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,134 @@ absl::Status AddCostScale(const scene::SceneGraph& graph, const v1::CostScale& s
   return absl::OkStatus();
 }
 
+// The object `id` as the edits so far have it (moved or added, present), else as loaded; nullopt when the
+// version has no such object.
+std::optional<scene::ObjectEdit> CurrentObject(const scene::SceneGraph& graph, const scene::SceneEdits& edits,
+                                               uint64_t id) {
+  if (const scene::ObjectEdit* edited = edits.FindObject(id)) {
+    if (!edited->present) return std::nullopt;
+    return *edited;
+  }
+  const std::optional<scene::EntityIndex> loaded = graph.FindEntity(scene::EntityKind::kObject, id);
+  if (!loaded) return std::nullopt;
+  return scene::ObjectEdit{*loaded, true, graph.entity(*loaded)};
+}
+
+absl::Status NoSuchObject(uint64_t id, const std::string& field) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, ": ", id, " is not an object of the scene (or an earlier update removed it)"));
+}
+
+// A position in metres on the map: finite, and within 1 m of the x-y extent of the nodes of the floor nearest
+// its height. Sets `room` to the room of the nearest node (its floor where that node is in no room).
+absl::Status PlaceOnMap(const scene::SceneGraph& graph, const v1::Point& position, const std::string& field,
+                        Eigen::Vector3d& centre, scene::EntityIndex& room) {
+  for (auto [value, name] :
+       {std::pair{position.x(), "x"}, std::pair{position.y(), "y"}, std::pair{position.z(), "z"}}) {
+    SGPLAN_RETURN_IF_ERROR(CheckFinite(value, absl::StrCat(field, ".", name)));
+  }
+  centre = {position.x(), position.y(), position.z()};
+  const std::optional<scene::NodeIndex> nearest = graph.NearestNode(centre);
+  if (!nearest) return absl::InvalidArgumentError(absl::StrCat(field, ": the scene has no node"));
+  const scene::EntityIndex floor = graph.node_floor(*nearest);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (scene::NodeIndex n : graph.members(floor)) {
+    lo = lo.cwiseMin(graph.position(n).head<2>());
+    hi = hi.cwiseMax(graph.position(n).head<2>());
+  }
+  constexpr double kMarginM = 1.0;
+  if ((centre.head<2>().array() < lo.array() - kMarginM).any() ||
+      (centre.head<2>().array() > hi.array() + kMarginM).any()) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s (%g, %g) is off the map: floor %d's nodes span x [%g, %g], y [%g, %g]", field, centre.x(),
+                        centre.y(), graph.entity(floor).id, lo.x(), hi.x(), lo.y(), hi.y()));
+  }
+  room = graph.node_room(*nearest) != scene::kNoEntity ? graph.node_room(*nearest) : floor;
+  return absl::OkStatus();
+}
+
+absl::Status AddObjectMove(const scene::SceneGraph& graph, const v1::ObjectMove& move, const std::string& field,
+                           scene::SceneEdits& edits) {
+  std::optional<scene::ObjectEdit> object = CurrentObject(graph, edits, move.object_id());
+  if (!object) return NoSuchObject(move.object_id(), absl::StrCat(field, ".object_id"));
+  if (!move.has_position()) return absl::InvalidArgumentError(absl::StrCat(field, ".position is missing"));
+  SGPLAN_RETURN_IF_ERROR(PlaceOnMap(graph, move.position(), absl::StrCat(field, ".position"), object->entity.centre,
+                                    object->entity.parent));
+  edits.SetObject(move.object_id(), *std::move(object));
+  return absl::OkStatus();
+}
+
+absl::Status CheckNewObjectText(const v1::NewObject& added, const std::string& field) {
+  if (added.name().empty() || added.name().size() > kMaxObjectTextBytes) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".name must have 1 to ", kMaxObjectTextBytes, " bytes"));
+  }
+  if (added.affordances_size() > kMaxObjectAffordances) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".affordances has ", added.affordances_size(), " entries, over ", kMaxObjectAffordances));
+  }
+  for (int i = 0; i < added.affordances_size(); ++i) {
+    if (added.affordances(i).empty() || added.affordances(i).size() > kMaxObjectTextBytes) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".affordances[", i, "] must have 1 to ", kMaxObjectTextBytes, " bytes"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The new object's entity index: a removed loaded object's id comes back at its old index.
+absl::StatusOr<scene::EntityIndex> NewObjectIndex(const scene::SceneGraph& graph, const scene::SceneEdits& edits,
+                                                  uint64_t id, const std::string& field) {
+  if (id == 0) return absl::InvalidArgumentError(absl::StrCat(field, " must not be 0"));
+  const scene::ObjectEdit* edited = edits.FindObject(id);
+  if (CurrentObject(graph, edits, id) || (edited == nullptr && graph.FindEntity(id))) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", id, " is already an entity of the scene"));
+  }
+  if (edited == nullptr && edits.AddedObjects().size() >= kMaxAddedObjects) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": the scene already has ", kMaxAddedObjects, " added objects, the most it may have"));
+  }
+  return edited != nullptr ? edited->loaded_index : scene::kNoEntity;
+}
+
+absl::Status AddNewObject(const scene::SceneGraph& graph, const v1::NewObject& added, const std::string& field,
+                          scene::SceneEdits& edits) {
+  SGPLAN_ASSIGN_OR_RETURN(const scene::EntityIndex index,
+                          NewObjectIndex(graph, edits, added.object_id(), absl::StrCat(field, ".object_id")));
+  SGPLAN_RETURN_IF_ERROR(CheckNewObjectText(added, field));
+  scene::ObjectEdit object{index, true, {}};
+  scene::Entity& e = object.entity;
+  e.id = added.object_id();
+  e.kind = scene::EntityKind::kObject;
+  e.kind_name = "object";
+  e.name = added.name();
+  e.affordances.assign(added.affordances().begin(), added.affordances().end());
+  if (!added.has_position()) return absl::InvalidArgumentError(absl::StrCat(field, ".position is missing"));
+  SGPLAN_RETURN_IF_ERROR(PlaceOnMap(graph, added.position(), absl::StrCat(field, ".position"), e.centre, e.parent));
+  const v1::Point& size = added.size();
+  for (auto [value, name] : {std::pair{size.x(), "x"}, std::pair{size.y(), "y"}, std::pair{size.z(), "z"}}) {
+    SGPLAN_RETURN_IF_ERROR(CheckFinite(value, absl::StrCat(field, ".size.", name)));
+    if (value < 0 || value > kMaxObjectSizeM) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s.size.%s is %g; it must be within [0, %g] m", field, name, value, kMaxObjectSizeM));
+    }
+  }
+  e.size = {size.x(), size.y(), size.z()};
+  if (added.room_id() != 0) {
+    SGPLAN_ASSIGN_OR_RETURN(e.parent, RoomOf(graph, added.room_id(), absl::StrCat(field, ".room_id")));
+  }
+  edits.SetObject(e.id, std::move(object));
+  return absl::OkStatus();
+}
+
+absl::Status AddObjectRemoval(const scene::SceneGraph& graph, uint64_t id, const std::string& field,
+                              scene::SceneEdits& edits) {
+  std::optional<scene::ObjectEdit> object = CurrentObject(graph, edits, id);
+  if (!object) return NoSuchObject(id, field);
+  object->present = false;
+  edits.SetObject(id, *std::move(object));
+  return absl::OkStatus();
+}
+
 absl::Status AddChange(const scene::SceneGraph& graph, const v1::SceneChange& change, const std::string& field,
                        scene::SceneEdits& edits) {
   switch (change.change_case()) {
@@ -128,6 +257,12 @@ absl::Status AddChange(const scene::SceneGraph& graph, const v1::SceneChange& ch
       return AddPassage(graph, change.open_passage(), false, absl::StrCat(field, ".open_passage"), edits);
     case v1::SceneChange::kScaleCosts:
       return AddCostScale(graph, change.scale_costs(), absl::StrCat(field, ".scale_costs"), edits);
+    case v1::SceneChange::kMoveObject:
+      return AddObjectMove(graph, change.move_object(), absl::StrCat(field, ".move_object"), edits);
+    case v1::SceneChange::kAddObject:
+      return AddNewObject(graph, change.add_object(), absl::StrCat(field, ".add_object"), edits);
+    case v1::SceneChange::kRemoveObject:
+      return AddObjectRemoval(graph, change.remove_object(), absl::StrCat(field, ".remove_object"), edits);
     case v1::SceneChange::CHANGE_NOT_SET:
       break;
   }

@@ -1,5 +1,6 @@
 // UpdateScene's changes (sgplan.v1.SceneChange) checked against a scene and added to its edits: node ids and
-// regions resolved to nodes, room ids to rooms, factors bounded. A bad change is INVALID_ARGUMENT naming its field
+// regions resolved to nodes, room ids to rooms, factors bounded, object ids to the version's objects and
+// positions to the map. A bad change is INVALID_ARGUMENT naming its field
 // (e.g. "changes[2].close_passage.room_b") and leaves the edits as they were, so an update applies whole or not
 // at all.
 #ifndef SGPLAN_SERVER_SCENE_CHANGES_H_
@@ -17,6 +18,11 @@ namespace sgplan::server {
 // At most this many changes in one update, and this large a cost factor.
 inline constexpr int kMaxSceneChanges = 10'000;
 inline constexpr double kMaxCostFactor = 1e6;
+// Added objects: at most this many per scene, names and affordances this long, boxes this large.
+inline constexpr size_t kMaxAddedObjects = 10'000;
+inline constexpr size_t kMaxObjectTextBytes = 256;
+inline constexpr int kMaxObjectAffordances = 64;
+inline constexpr double kMaxObjectSizeM = 1000;
 
 // Adds `changes`, in order, to `edits` (of `loaded`, the scene as loaded); on error `edits` is unchanged.
 absl::Status AddSceneChanges(const scene::SceneGraph& loaded,

@@ -69,11 +69,29 @@ std::string SceneDigest(const scene::SceneGraph& graph) {
   return sha.HexDigest();
 }
 
+namespace {
+
+// Edited objects by id, then the added ones' order (which fixes their entity indices).
+void AddObjectEdits(const scene::SceneEdits& edits, SceneHasher& sha) {
+  sha.Add(absl::string_view("objects"));
+  for (const auto& [id, edit] : edits.ObjectEdits()) {
+    const scene::Entity& e = edit.entity;
+    sha.Add(absl::StrCat(id, "/", edit.loaded_index, "/", edit.present, "/", e.parent, "/", e.affordances.size()));
+    sha.Add(absl::string_view(e.name));
+    for (const std::string& affordance : e.affordances) sha.Add(absl::string_view(affordance));
+    const double place[6] = {e.centre.x(), e.centre.y(), e.centre.z(), e.size.x(), e.size.y(), e.size.z()};
+    sha.Add(std::span<const double>(place));
+  }
+  sha.Add(edits.AddedObjects());
+}
+
+}  // namespace
+
 std::string SceneVersionDigest(const std::string& loaded_digest, const scene::SceneEdits& edits) {
   const std::vector<scene::NodeIndex> blocked = edits.BlockedNodes();
   const std::vector<std::pair<scene::EntityIndex, scene::EntityIndex>> closed = edits.ClosedPassages();
   const std::vector<std::pair<scene::NodeIndex, double>> factors = edits.CostFactors();
-  if (blocked.empty() && closed.empty() && factors.empty()) return loaded_digest;
+  if (blocked.empty() && closed.empty() && factors.empty() && !edits.HasObjectEdits()) return loaded_digest;
   SceneHasher sha;
   sha.Add(absl::string_view("scene version of"));
   sha.Add(absl::string_view(loaded_digest));
@@ -89,6 +107,7 @@ std::string SceneVersionDigest(const std::string& loaded_digest, const scene::Sc
     sha.Add(std::span<const scene::NodeIndex>(&node, 1));
     sha.Add(std::span<const double>(&factor, 1));
   }
+  if (edits.HasObjectEdits()) AddObjectEdits(edits, sha);
   return sha.HexDigest();
 }
 

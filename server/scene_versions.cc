@@ -1,7 +1,11 @@
 #include "server/scene_versions.h"
 
+#include <algorithm>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "core/common/status_macros.h"
@@ -13,19 +17,61 @@ namespace {
 
 namespace v1 = sgplan::v1;
 
-// The mission as compiled for the previous version, with no planners yet; they start from the previous
-// planners' h_LTL where the new version's edits make every edge cost at least what it did there.
+bool NamesAnObject(const MissionEntry& mission) {
+  return std::any_of(mission.propositions.begin(), mission.propositions.end(),
+                     [](const std::string& p) { return absl::StartsWith(p, "reach("); });
+}
+
+// The mission's labels on the next version: recomputed where objects moved, came or went (a removed object's
+// reach holds nowhere), else as they were. Whether they changed goes to `changed`.
+absl::StatusOr<scene::Labeling> CarriedLabels(const MissionEntry& previous, const SceneEntry& current,
+                                              const SceneEntry& next, bool& changed) {
+  changed = false;
+  const bool same_objects =
+      current.edits == nullptr ? !next.edits->HasObjectEdits() : current.edits->SameObjectsAs(*next.edits);
+  if (same_objects || !NamesAnObject(previous)) return previous.labeling;
+  SGPLAN_ASSIGN_OR_RETURN(scene::Labeling labeling, scene::ComputeLabeling(*next.graph, previous.propositions,
+                                                                           scene::RemovedObjects::kHoldNowhere));
+  changed = labeling.proposition_nodes != previous.labeling.proposition_nodes;
+  return labeling;
+}
+
+// Whether the automaton reads every label mask of `labeling` as it was built to (a listed alphabet sends masks it
+// does not list to a rejecting sink).
+bool AutomatonCovers(const ltl::Dfa& dfa, const scene::Labeling& labeling) {
+  if (dfa.alphabet().full) return true;
+  const std::vector<uint64_t>& listed = dfa.alphabet().listed;
+  return std::all_of(labeling.label_mask.begin(), labeling.label_mask.end(),
+                     [&](uint64_t mask) { return std::find(listed.begin(), listed.end(), mask) != listed.end(); });
+}
+
+// The mission on the next version, with no planners yet. They start from the previous planners' h_LTL where the
+// labels are the same and the new version's edits make every edge cost at least what it did there. An automaton
+// over a listed alphabet that the new labels outgrow is compiled again (then without the old guide, whose state
+// numbers were the old automaton's); null when that fails (the mission names an object the update removed).
 std::shared_ptr<MissionEntry> CarriedMission(const MissionEntry& previous, const SceneEntry& current,
-                                             const scene::SceneEdits& next_edits) {
+                                             const SceneEntry& next) {
+  bool relabeled = false;
+  absl::StatusOr<scene::Labeling> labeling = CarriedLabels(previous, current, next, relabeled);
+  if (!labeling.ok()) return nullptr;
+  if (relabeled && !AutomatonCovers(previous.dfa, *labeling)) {
+    MissionSpec spec;
+    spec.field = "mission";
+    spec.formula = previous.reply.formula_infix();
+    spec.mission_id = previous.mission_id;
+    absl::StatusOr<std::shared_ptr<MissionEntry>> recompiled = CompileMissionForScene(next, spec);
+    return recompiled.ok() ? *std::move(recompiled) : nullptr;
+  }
   auto mission = std::make_shared<MissionEntry>();
   mission->mission_id = previous.mission_id;
   mission->propositions = previous.propositions;
   mission->dfa = previous.dfa;
-  mission->labeling = previous.labeling;
+  mission->labeling = *std::move(labeling);
   mission->reply = previous.reply;
   mission->planners.SetGuide(previous.planners.guide());
+  if (relabeled) return mission;
   PlannerPool::LowerBounds bounds = previous.planners.LowerBoundsFor(current.edits);
-  if (bounds.heuristic != nullptr && (bounds.base_edits == nullptr || next_edits.CostsAtLeast(*bounds.base_edits))) {
+  if (bounds.heuristic != nullptr && (bounds.base_edits == nullptr || next.edits->CostsAtLeast(*bounds.base_edits))) {
     mission->planners.InheritLowerBounds(std::move(bounds));
   }
   return mission;
@@ -50,7 +96,9 @@ std::shared_ptr<SceneEntry> MakeVersion(const SceneEntry& current, scene::SceneE
   next->load_seconds = absl::ToDoubleSeconds(absl::Now() - start);
   next->missions = std::make_shared<MissionStore>(memory, current.scene_id);
   for (const auto& mission : current.missions->All()) {
-    next->missions->Put(CarriedMission(*mission, current, *next->edits));
+    if (std::shared_ptr<MissionEntry> carried = CarriedMission(*mission, current, *next)) {
+      next->missions->Put(std::move(carried));
+    }
   }
   update.set_version(next->version);
   update.set_digest(next->digest);

@@ -1,7 +1,8 @@
 // Scene versions (UpdateScene): the next version of a loaded scene — its graph with the update's changes added to
-// the edits so far (scene_edits.h), its digest and attribute hierarchy, and its missions carried over. Edits touch
-// edges only, so a mission's labels and automaton stay as they were; its planners are built anew for the new
-// graph on its next plan, with the guide it had. The previous version lives on for the plans that hold it.
+// the edits so far (scene_edits.h), its digest and attribute hierarchy, and its missions carried over. A mission
+// keeps its automaton, and its labels unless an object it names moved, came or went; its planners are built anew
+// for the new graph on its next plan, with the guide it had. The previous version lives on for the plans that
+// hold it.
 #ifndef SGPLAN_SERVER_SCENE_VERSIONS_H_
 #define SGPLAN_SERVER_SCENE_VERSIONS_H_
 

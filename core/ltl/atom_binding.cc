@@ -116,6 +116,12 @@ absl::Status CheckAtomsAgainstScene(const FormulaStore& store, FormulaId f, cons
     if (parsed.kind == AtomKind::kReachObject) ids = &scene.objects, kind = "object";
     if (parsed.kind == AtomKind::kEnterFloor) ids = &scene.floors, kind = "floor";
     if (std::find(ids->begin(), ids->end(), parsed.id) != ids->end()) continue;
+    const std::vector<int64_t>& removed = scene.removed_objects;
+    if (parsed.kind == AtomKind::kReachObject &&
+        std::find(removed.begin(), removed.end(), parsed.id) != removed.end()) {
+      return absl::NotFoundError(absl::StrCat("atom '", atom, "': the scene has no object with id ", parsed.id,
+                                              " (a scene update removed it)"));
+    }
     std::vector<int64_t> closest = *ids;
     std::sort(closest.begin(), closest.end());
     closest.erase(std::unique(closest.begin(), closest.end()), closest.end());

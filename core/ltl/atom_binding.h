@@ -32,6 +32,7 @@ struct SceneIds {
   std::vector<int64_t> rooms;
   std::vector<int64_t> objects;
   std::vector<int64_t> floors;
+  std::vector<int64_t> removed_objects;  // objects a scene update removed: named as such in the error
 };
 
 enum class AtomKind { kEnterRoom, kReachObject, kEnterFloor };

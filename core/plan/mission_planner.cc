@@ -152,8 +152,13 @@ absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddObjectTargets
   object_member_.assign(scene_.num_nodes(), 0);
   for (size_t i = 0; i < propositions_.size(); ++i) {
     SGPLAN_ASSIGN_OR_RETURN(auto prop, scene::ParseProposition(propositions_[i]));
+    const bool reach = prop.kind == scene::PropositionKind::kReachObject;
+    if (reach && scene_.WasRemoved(prop.entity_id)) {
+      object_targets_.push_back(proposition_fields_[i]);  // holds nowhere (labeling.h): the search says infeasible
+      continue;
+    }
     SGPLAN_ASSIGN_OR_RETURN(auto e, scene_.GetEntity(prop.entity_id));
-    if (prop.kind == scene::PropositionKind::kReachObject) {
+    if (reach) {
       object_targets_.push_back(proposition_fields_[i]);
       for (scene::NodeIndex v : labeling_.proposition_nodes[i]) object_member_[v] = 1;
       const scene::EntityIndex room = scene_.entity(e).parent;

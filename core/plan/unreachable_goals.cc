@@ -104,6 +104,11 @@ std::string DescribePropositionsHoldingNowhere(const scene::SceneGraph& graph, c
             propositions[i], " holds at no node: ", DescribeEntity(graph, *proposition, "floor"), " has no node"));
         break;
       case scene::PropositionKind::kReachObject:
+        if (graph.WasRemoved(proposition->entity_id)) {
+          parts.push_back(absl::StrCat(propositions[i], " holds at no node: a scene update removed object ",
+                                       proposition->entity_id));
+          break;
+        }
         parts.push_back(absl::StrCat(propositions[i], " holds at no node: no node lies within the reach distance of ",
                                      DescribeEntity(graph, *proposition, "object")));
         break;

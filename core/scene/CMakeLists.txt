@@ -2,6 +2,7 @@
 # labeling and the attribute hierarchy.
 add_library(sgplan_scene STATIC
   scene_graph.cc
+  scene_graph_objects.cc
   scene_graph_builder.cc
   png_gray_image.cc
   distance_transform.cc
@@ -18,6 +19,7 @@ add_library(sgplan_scene STATIC
   spark_dsg_import.cc
   scene_loader.cc
   scene_edits.cc
+  object_placement.cc
   convex_outline.cc
   scene_map.cc
   generator.cc)

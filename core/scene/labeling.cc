@@ -133,7 +133,8 @@ std::string FormatProposition(const Proposition& proposition) {
   return absl::StrCat(FormOf(proposition.kind).prefix, proposition.entity_id, ")");
 }
 
-absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const Proposition> propositions) {
+absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const Proposition> propositions,
+                                         RemovedObjects removed) {
   if (propositions.size() > 64) {
     return absl::InvalidArgumentError(
         absl::StrCat(propositions.size(), " propositions; a mission may have at most 64"));
@@ -144,9 +145,12 @@ absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<cons
     const Proposition& p = propositions[i];
     const PropositionForm& form = FormOf(p.kind);
     std::optional<EntityIndex> e = graph.FindEntity(form.entity_kind, p.entity_id);
+    const bool was_removed = !e && p.kind == PropositionKind::kReachObject && graph.WasRemoved(p.entity_id);
+    if (was_removed && removed == RemovedObjects::kHoldNowhere) continue;
     if (!e) {
       return absl::NotFoundError(absl::StrCat("proposition ", i, " '", FormatProposition(p), "': scene '", graph.name(),
-                                              "' has no ", EntityKindName(form.entity_kind), " with id ", p.entity_id));
+                                              "' has no ", EntityKindName(form.entity_kind), " with id ", p.entity_id,
+                                              was_removed ? " (a scene update removed it)" : ""));
     }
     if (p.kind == PropositionKind::kReachObject) {
       const double d =
@@ -190,14 +194,15 @@ absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<cons
   return labeling;
 }
 
-absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const std::string> propositions) {
+absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const std::string> propositions,
+                                         RemovedObjects removed) {
   std::vector<Proposition> parsed;
   parsed.reserve(propositions.size());
   for (const std::string& text : propositions) {
     SGPLAN_ASSIGN_OR_RETURN(Proposition p, ParseProposition(text));
     parsed.push_back(p);
   }
-  return ComputeLabeling(graph, std::span<const Proposition>(parsed));
+  return ComputeLabeling(graph, std::span<const Proposition>(parsed), removed);
 }
 
 }  // namespace sgplan::scene

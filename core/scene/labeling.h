@@ -52,11 +52,18 @@ struct Labeling {
   }
 };
 
+// What reach(object) means for an object a scene update removed (SceneGraph::WasRemoved): an error, as for any
+// unknown id (a mission compiled now), or a proposition that holds nowhere (a mission compiled before the removal
+// and carried to the new version: it stays, and plans needing the object are infeasible).
+enum class RemovedObjects : uint8_t { kError, kHoldNowhere };
+
 // NotFound naming the proposition for an unknown id (or an id of the wrong kind); InvalidArgument for more
 // than 64 propositions.
-absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const Proposition> propositions);
+absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const Proposition> propositions,
+                                         RemovedObjects removed = RemovedObjects::kError);
 // Convenience: parses the strings first.
-absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const std::string> propositions);
+absl::StatusOr<Labeling> ComputeLabeling(const SceneGraph& graph, std::span<const std::string> propositions,
+                                         RemovedObjects removed = RemovedObjects::kError);
 
 }  // namespace sgplan::scene
 

@@ -82,6 +82,7 @@ void ToProto(const SceneGraph& graph, sgplan::v1::SceneGraph* out) {
     }
   }
   for (size_t e = 0; e < graph.num_entities(); ++e) {
+    if (graph.removed(static_cast<EntityIndex>(e))) continue;
     const Entity& entity = graph.entity(static_cast<EntityIndex>(e));
     sgplan::v1::SceneEntity* m = out->add_entities();
     m->set_id(entity.id);

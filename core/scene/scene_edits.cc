@@ -32,6 +32,25 @@ void SceneEdits::SetCostFactor(std::span<const NodeIndex> nodes, double factor) 
   for (NodeIndex n : nodes) cost_factor_[n] = factor;
 }
 
+bool ObjectEdit::operator==(const ObjectEdit& other) const {
+  const Entity &a = entity, &b = other.entity;
+  return loaded_index == other.loaded_index && present == other.present && a.id == b.id && a.name == b.name &&
+         a.parent == b.parent && a.centre == b.centre && a.size == b.size && a.affordances == b.affordances &&
+         a.properties == b.properties;
+}
+
+void SceneEdits::SetObject(uint64_t id, ObjectEdit edit) {
+  if (edit.loaded_index == kNoEntity && std::find(added_.begin(), added_.end(), id) == added_.end()) {
+    added_.push_back(id);
+  }
+  objects_[id] = std::move(edit);
+}
+
+const ObjectEdit* SceneEdits::FindObject(uint64_t id) const {
+  auto it = objects_.find(id);
+  return it == objects_.end() ? nullptr : &it->second;
+}
+
 bool SceneEdits::CostsAtLeast(const SceneEdits& base) const {
   if (base.blocked_.size() != blocked_.size()) return false;
   for (size_t n = 0; n < blocked_.size(); ++n) {
@@ -105,8 +124,10 @@ SceneGraph ApplySceneEdits(const SceneGraph& loaded, const SceneEdits& edits, Ed
     offsets.push_back(targets.size());
   }
   if (totals != nullptr) *totals = counted;
-  return loaded.WithEdges(std::move(offsets), std::move(targets), std::move(costs),
-                          [&edits](EntityIndex a, EntityIndex b) { return !edits.PassageClosed(a, b); });
+  const std::vector<ObjectPlacement> objects = PlaceEditedObjects(loaded, edits);
+  return loaded.WithEdges(
+      std::move(offsets), std::move(targets), std::move(costs),
+      [&edits](EntityIndex a, EntityIndex b) { return !edits.PassageClosed(a, b); }, objects);
 }
 
 }  // namespace sgplan::scene

@@ -206,7 +206,8 @@ std::optional<NodeIndex> SceneGraph::NearestNode(const Eigen::Vector3d& p) const
 
 SceneGraph SceneGraph::WithEdges(common::DenseHugeVector<uint64_t> offsets, common::DenseHugeVector<NodeIndex> targets,
                                  common::DenseHugeVector<double> costs,
-                                 const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const {
+                                 const std::function<bool(EntityIndex, EntityIndex)>& keep_connection,
+                                 std::span<const ObjectPlacement> objects) const {
   // Member by member, all but the edges (which the caller brings) and the room connections (filtered below):
   // copying the old edges only to drop them was a third of an update's time. A member added to SceneGraph is
   // added here too (SceneEditsTest.AVersionKeepsEveryNodeEntityAndCellOfTheLoadedGraph checks what it can).
@@ -231,6 +232,7 @@ SceneGraph SceneGraph::WithEdges(common::DenseHugeVector<uint64_t> offsets, comm
   copy.children_offset_ = children_offset_;
   copy.children_ = children_;
   copy.index_of_id_ = index_of_id_;
+  copy.removed_ = removed_;
   copy.grid_floors_ = grid_floors_;
   copy.grid_floor_of_entity_ = grid_floor_of_entity_;
   copy.node_cell_ = node_cell_;
@@ -242,6 +244,7 @@ SceneGraph SceneGraph::WithEdges(common::DenseHugeVector<uint64_t> offsets, comm
     }
     copy.connected_offset_.push_back(static_cast<uint32_t>(copy.connected_.size()));
   }
+  if (!objects.empty()) copy.PlaceObjects(objects);
   return copy;
 }
 

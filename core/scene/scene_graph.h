@@ -8,6 +8,7 @@
 #ifndef SGPLAN_CORE_SCENE_SCENE_GRAPH_H_
 #define SGPLAN_CORE_SCENE_SCENE_GRAPH_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -91,6 +92,16 @@ struct GridCell {
   int32_t grid_floor = 0;  // index into grid_floors()
 };
 
+// An object as a scene version places it (UpdateScene: moved, added or removed; scene_edits.h). `index` is the
+// loaded graph's entity index, or for an added object the next index past the entities before it.
+struct ObjectPlacement {
+  EntityIndex index = kNoEntity;
+  bool present = true;                    // false: removed (the index stays taken, so other entities keep theirs)
+  Entity entity;                          // kind object; parent = its room
+  int32_t grid_floor = -1;                // the grid floor of its footprint, -1 for none
+  std::vector<uint32_t> footprint_cells;  // row-major, ascending
+};
+
 class SceneGraph {
  public:
   SceneGraph() = default;
@@ -145,6 +156,12 @@ class SceneGraph {
   std::span<const EntityIndex> children(EntityIndex e) const {
     return {children_.data() + children_offset_[e], children_.data() + children_offset_[e + 1]};
   }
+  // An object a scene update removed: its index stays taken but it has no id lookup, members, footprint, parent
+  // link or place in objects(). Never true on a loaded graph.
+  bool removed(EntityIndex e) const { return std::binary_search(removed_.begin(), removed_.end(), e); }
+  std::span<const EntityIndex> removed_objects() const { return removed_; }  // ascending
+  // Whether `id` was an object that a scene update removed.
+  bool WasRemoved(uint64_t id) const;
 
   // Lookup by unique id: Find* may return nothing; Get* returns NotFound (or InvalidArgument for the wrong
   // kind) naming the id.
@@ -183,10 +200,12 @@ class SceneGraph {
   size_t CountConnectedComponents() const;
 
   // This graph with other edges (CSR, over the same nodes) and the same nodes, entities and grid, its rooms listed
-  // as connected only where `keep_connection(room_a, room_b)`: a scene version after UpdateScene (scene_edits.h).
+  // as connected only where `keep_connection(room_a, room_b)`, and its objects placed as `objects` says (ascending
+  // index; each replaces or appends one object): a scene version after UpdateScene (scene_edits.h).
   SceneGraph WithEdges(common::DenseHugeVector<uint64_t> offsets, common::DenseHugeVector<NodeIndex> targets,
                        common::DenseHugeVector<double> costs,
-                       const std::function<bool(EntityIndex, EntityIndex)>& keep_connection) const;
+                       const std::function<bool(EntityIndex, EntityIndex)>& keep_connection,
+                       std::span<const ObjectPlacement> objects = {}) const;
 
  private:
   friend class SceneGraphBuilder;
@@ -195,6 +214,11 @@ class SceneGraph {
   SceneGraph(const SceneGraph&) = delete;
   const Entity* FindOfKind(EntityKind kind, uint64_t id) const;
   absl::StatusOr<const Entity*> GetOfKind(EntityKind kind, uint64_t id) const;
+  // WithEdges' object step, on its fresh copy (object_placement.cc).
+  void PlaceObjects(std::span<const ObjectPlacement> objects);
+  void RebuildMembers(std::span<const ObjectPlacement> objects);
+  void RebuildChildren();
+  void RebuildFootprints(std::span<const ObjectPlacement> objects);
 
   std::string name_;
   double default_reach_distance_ = 0.0;
@@ -217,6 +241,7 @@ class SceneGraph {
   std::vector<uint32_t> children_offset_{0};
   std::vector<EntityIndex> children_;
   absl::flat_hash_map<uint64_t, EntityIndex> index_of_id_;
+  std::vector<EntityIndex> removed_;  // ascending
 
   std::vector<GridFloor> grid_floors_;
   std::vector<int32_t> grid_floor_of_entity_;    // per entity: grid floor index or -1

@@ -15,4 +15,5 @@ sgplan_add_test(scene_hostile_grid_import_test unit SOURCES hostile_grid_import_
   LIBS sgplan::scene sgplan_scene_test_util absl::strings)
 sgplan_add_test(scene_spark_dsg_import_test unit SOURCES spark_dsg_import_test.cc LIBS sgplan::scene absl::strings)
 sgplan_add_test(scene_edits_test unit SOURCES scene_edits_test.cc LIBS sgplan::scene)
+sgplan_add_test(scene_object_edits_test unit SOURCES object_edits_test.cc LIBS sgplan::scene absl::strings)
 sgplan_add_test(scene_map_test unit SOURCES scene_map_test.cc LIBS sgplan::scene)

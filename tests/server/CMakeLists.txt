@@ -16,6 +16,7 @@ foreach(topic scene plan progress scene_update limits spark_dsg)
   add_dependencies(service_${topic}_test sgplan-server)
 endforeach()
 add_dependencies(service_spark_dsg_test sgplan)
+add_dependencies(service_scene_update_test sgplan)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 sgplan_add_test(http_door_test integration SOURCES http_door_test.cc

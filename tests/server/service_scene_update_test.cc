@@ -5,6 +5,7 @@
 // of the version they report; and, on a large building, a plan still searching when an update lands finishes on its
 // own version.
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -266,6 +267,183 @@ TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTh
 
 // A building large enough, and a mission long enough (6 objects in any order), that a plan is still searching when
 // its first path arrives: the update lands mid-search, not after the plan has found its optimum.
+// The first waypoint where `proposition` holds, or null.
+const v1::Waypoint* FirstWhere(const v1::PlanUpdate& plan, const std::string& proposition) {
+  for (const v1::Waypoint& w : plan.path()) {
+    for (const std::string& p : w.propositions()) {
+      if (p == proposition) return &w;
+    }
+  }
+  return nullptr;
+}
+
+double PlanarDistance(const v1::Point& a, const v1::Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+TEST_F(ServiceSceneUpdateTest, AMovedObjectIsReachedWhereItNowIsAndARemovedOneMakesItsMissionInfeasible) {
+  const v1::PlanUpdate before = Optimum();
+  const v1::Waypoint* reached = FirstWhere(before, "reach(object_14)");
+  ASSERT_NE(reached, nullptr);
+  // Onto the start: the mission then only has to enter room 3.
+  const v1::Point target = before.path(0).position();
+  ASSERT_GT(PlanarDistance(reached->position(), target), 3.0) << "the object is not already near the start";
+  v1::UpdateSceneRequest move;
+  move.set_scene_id(scene_id_);
+  move.add_changes()->mutable_move_object()->set_object_id(14);
+  *move.mutable_changes(0)->mutable_move_object()->mutable_position() = target;
+  v1::SceneInfo moved;
+  ASSERT_TRUE(Update(move, &moved).ok());
+  EXPECT_EQ(moved.version(), 1u);
+  EXPECT_NE(moved.digest(), moved.loaded_digest());
+  EXPECT_EQ(moved.num_objects(), Scene().num_objects());
+
+  const v1::PlanUpdate after = Optimum();
+  EXPECT_EQ(after.scene_version(), 1u);
+  const v1::Waypoint* reached_now = FirstWhere(after, "reach(object_14)");
+  ASSERT_NE(reached_now, nullptr);
+  EXPECT_LT(PlanarDistance(reached_now->position(), target), 2.0);
+  EXPECT_LT(after.cost(), before.cost());
+
+  v1::UpdateSceneRequest remove;
+  remove.set_scene_id(scene_id_);
+  remove.add_changes()->set_remove_object(14);
+  v1::SceneInfo removed;
+  ASSERT_TRUE(Update(remove, &removed).ok());
+  EXPECT_EQ(removed.num_objects() + 1, moved.num_objects());
+  const PlanRun run = RunPlan(*stub_, Request());
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_FALSE(run.updates.empty());
+  EXPECT_EQ(run.updates.back().status(), v1::INFEASIBLE);
+  EXPECT_THAT(run.updates.back().message(), HasSubstr("a scene update removed object 14"));
+  const grpc::Status compile = testing::CompileFormula(*stub_, scene_id_, "again", "F reach(object_14)");
+  EXPECT_EQ(compile.error_code(), grpc::StatusCode::NOT_FOUND) << compile.error_message();
+  EXPECT_THAT(compile.error_message(), HasSubstr("a scene update removed it"));
+}
+
+TEST_F(ServiceSceneUpdateTest, AnAddedObjectCanBePlannedToAndTheMapShowsObjectsWhereTheyNowAre) {
+  const v1::PlanUpdate before = Optimum();
+  const v1::Waypoint* reached = FirstWhere(before, "reach(object_14)");
+  ASSERT_NE(reached, nullptr);
+  v1::UpdateSceneRequest update;
+  update.set_scene_id(scene_id_);
+  v1::NewObject* added = update.add_changes()->mutable_add_object();
+  added->set_object_id(990001);
+  added->set_name("parcel");
+  *added->mutable_position() = before.path(before.path_size() / 2).position();
+  added->mutable_size()->set_x(0.4);
+  added->mutable_size()->set_y(0.4);
+  added->add_affordances("pick up");
+  v1::ObjectMove* move = update.add_changes()->mutable_move_object();
+  move->set_object_id(14);
+  *move->mutable_position() = before.path(0).position();
+  v1::SceneInfo info;
+  ASSERT_TRUE(Update(update, &info).ok());
+  EXPECT_EQ(info.num_objects(), Scene().num_objects());
+  ASSERT_TRUE(testing::CompileFormula(*stub_, scene_id_, "parcel", "F reach(object_990001) & F enter(room_3)").ok());
+  v1::PlanRequest request = Request();
+  request.set_mission_id("parcel");
+  const PlanRun run = RunPlan(*stub_, request);
+  ASSERT_TRUE(run.status.ok()) << run.status.error_message();
+  ASSERT_FALSE(run.updates.empty());
+  ASSERT_EQ(run.updates.back().status(), v1::OPTIMAL) << run.updates.back().message();
+  const v1::Waypoint* at_parcel = FirstWhere(run.updates.back(), "reach(object_990001)");
+  ASSERT_NE(at_parcel, nullptr);
+  EXPECT_LT(PlanarDistance(at_parcel->position(), added->position()), 2.0);
+
+  // The map shows both where they now are.
+  v1::GetSceneMapRequest map_request;
+  map_request.set_scene_id(scene_id_);
+  v1::SceneMap map;
+  ASSERT_TRUE(stub_->GetSceneMap(ContextWithTimeout(std::chrono::seconds(30)).get(), map_request, &map).ok());
+  int listed = 0;
+  for (const v1::FloorMap& floor : map.floors()) {
+    for (const v1::ObjectMap& object : floor.objects()) {
+      const v1::Point& expected = object.object_id() == 14 ? before.path(0).position() : added->position();
+      if (object.object_id() != 14 && object.object_id() != 990001) continue;
+      ++listed;
+      EXPECT_NEAR(object.position().x(), expected.x(), 1e-9) << "object " << object.object_id();
+      EXPECT_NEAR(object.position().y(), expected.y(), 1e-9) << "object " << object.object_id();
+    }
+  }
+  EXPECT_EQ(listed, 2);
+}
+
+TEST_F(ServiceSceneUpdateTest, ABadObjectChangeIsInvalidArgumentNamingTheFieldAndChangesNothing) {
+  const v1::PlanUpdate plan = Optimum();
+  const v1::Point on_map = plan.path(0).position();
+  const auto expect_refused = [&](const v1::SceneChange& change, const std::string& field) {
+    v1::UpdateSceneRequest request;
+    request.set_scene_id(scene_id_);
+    *request.add_changes() = change;
+    const grpc::Status status = Update(request);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field << ": " << status.error_message();
+    EXPECT_THAT(status.error_message(), HasSubstr(field));
+  };
+  v1::SceneChange change;
+  change.mutable_move_object()->set_object_id(987654321);
+  *change.mutable_move_object()->mutable_position() = on_map;
+  expect_refused(change, "changes[0].move_object.object_id");
+  change.mutable_move_object()->set_object_id(14);
+  change.mutable_move_object()->mutable_position()->set_x(1e5);
+  expect_refused(change, "changes[0].move_object.position");
+  change.mutable_move_object()->mutable_position()->set_x(std::nan(""));
+  expect_refused(change, "changes[0].move_object.position.x");
+  change.mutable_move_object()->clear_position();
+  expect_refused(change, "changes[0].move_object.position is missing");
+  change.Clear();
+  change.mutable_add_object()->set_object_id(14);
+  change.mutable_add_object()->set_name("chair");
+  *change.mutable_add_object()->mutable_position() = on_map;
+  expect_refused(change, "changes[0].add_object.object_id");
+  change.mutable_add_object()->set_object_id(990002);
+  change.mutable_add_object()->set_name("");
+  expect_refused(change, "changes[0].add_object.name");
+  change.mutable_add_object()->set_name("crate");
+  change.mutable_add_object()->mutable_size()->set_x(-1);
+  expect_refused(change, "changes[0].add_object.size.x");
+  change.mutable_add_object()->mutable_size()->set_x(1);
+  change.mutable_add_object()->set_room_id(987654321);
+  expect_refused(change, "changes[0].add_object.room_id");
+  change.Clear();
+  change.set_remove_object(987654321);
+  expect_refused(change, "changes[0].remove_object");
+
+  const v1::SceneInfo info = Scene();
+  EXPECT_EQ(info.version(), 0u);
+  EXPECT_EQ(info.digest(), info.loaded_digest());
+}
+
+std::string Xyz(const v1::Point& p) { return absl::StrCat(p.x(), ",", p.y(), ",", p.z()); }
+
+TEST_F(ServiceSceneUpdateTest, TheCliAddsMovesAndRemovesObjectsAndRefusesAMalformedFlag) {
+  const v1::PlanUpdate plan = Optimum();
+  const std::string cli = std::string(SGPLAN_BIN_DIR) + "/sgplan";
+  const std::vector<std::string> update = {cli, "--server", server_->address(), "scene", "update", scene_id_};
+  auto run = [&](std::vector<std::string> flags, std::string* out) {
+    std::vector<std::string> argv = update;
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    return testing::RunCommand(argv, out);
+  };
+  std::string out;
+  EXPECT_EQ(run({"--add-object", "990003:crate@" + Xyz(plan.path(1).position()) + ":0.5,0.5,0.5"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("version 1"));
+  EXPECT_EQ(run({"--move-object", "990003@" + Xyz(plan.path(plan.path_size() / 2).position())}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("version 2"));
+  EXPECT_EQ(run({"--remove-object", "990003"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("version 3"));
+  EXPECT_EQ(run({"--move-object", "14"}, &out), 2) << out;
+  EXPECT_THAT(out, HasSubstr("--move-object takes OBJECT_ID@X,Y,Z"));
+  EXPECT_EQ(run({"--remove-object", "990003"}, &out), 1) << out;
+  EXPECT_THAT(out, HasSubstr("changes[0].remove_object"));
+
+  const v1::SceneInfo info = Scene();
+  ASSERT_EQ(info.updates_size(), 3);
+  EXPECT_TRUE(info.updates(0).changes(0).has_add_object());
+  EXPECT_EQ(info.updates(0).changes(0).add_object().name(), "crate");
+  EXPECT_DOUBLE_EQ(info.updates(0).changes(0).add_object().size().x(), 0.5);
+  EXPECT_TRUE(info.updates(1).changes(0).has_move_object());
+  EXPECT_EQ(info.updates(2).changes(0).remove_object(), 990003u);
+}
+
 class ServiceSceneUpdateOnALargeBuildingTest : public ServiceSceneUpdateTest {
  protected:
   static void SetUpTestSuite() {

@@ -301,6 +301,61 @@ TEST_F(SharedRegistryTest, UpdatesAreListedApartAndANewLoadStartsTheirListAfresh
   EXPECT_EQ(Plan(0, "b", "m").updates.back().scene_version(), 1u);
 }
 
+// An UpdateScene change adding object `id` at `position`.
+v1::SceneChange AddObject(uint64_t id, const v1::Point& position) {
+  v1::SceneChange change;
+  change.mutable_add_object()->set_object_id(id);
+  change.mutable_add_object()->set_name("parcel");
+  *change.mutable_add_object()->mutable_position() = position;
+  return change;
+}
+
+TEST_F(SharedRegistryTest, ObjectsMovedAddedAndRemovedReplayToTheSameDigestAndOptimumOnAnotherReplica) {
+  ASSERT_TRUE(Load(0, "b").ok());
+  ASSERT_TRUE(Compile(0, "b", "m").ok());
+  const PlanRun before = Plan(0, "b", "m");
+  ASSERT_TRUE(before.status.ok());
+  const v1::PlanUpdate& path = before.updates.back();
+  ASSERT_GT(path.path_size(), 10);
+  v1::UpdateSceneRequest add;
+  add.set_scene_id("b");
+  *add.add_changes() = AddObject(990001, path.path(path.path_size() / 3).position());
+  *add.add_changes() = AddObject(990002, path.path(path.path_size() / 2).position());
+  v1::UpdateSceneRequest change;
+  change.set_scene_id("b");
+  v1::ObjectMove* move = change.add_changes()->mutable_move_object();
+  move->set_object_id(990001);
+  *move->mutable_position() = path.path(path.path_size() - 2).position();
+  change.add_changes()->set_remove_object(990002);
+  v1::SceneInfo updated;
+  ASSERT_TRUE(On(0).UpdateScene(ContextWithTimeout(kCallTimeout).get(), add, &updated).ok());
+  ASSERT_TRUE(On(0).UpdateScene(ContextWithTimeout(kCallTimeout).get(), change, &updated).ok());
+  EXPECT_EQ(updated.version(), 2u);
+
+  v1::GetSceneRequest get;
+  get.set_scene_id("b");
+  v1::SceneInfo on1;
+  const grpc::Status got = On(1).GetScene(ContextWithTimeout(kCallTimeout).get(), get, &on1);  // replays both
+  ASSERT_TRUE(got.ok()) << got.error_code() << ": " << got.error_message();
+  EXPECT_EQ(on1.digest(), updated.digest());
+  EXPECT_EQ(on1.num_objects(), updated.num_objects());
+  double optimum[2] = {-1, -1};
+  for (int i = 0; i < 2; ++i) {
+    v1::CompileMissionRequest compile;
+    compile.set_scene_id("b");
+    compile.set_mission_id("parcel");
+    compile.set_formula("F reach(object_990001)");
+    v1::Mission mission;
+    ASSERT_TRUE(On(i).CompileMission(ContextWithTimeout(kCallTimeout).get(), compile, &mission).ok());
+    optimum[i] = OptimumOn(i, "b", "parcel");
+    compile.set_formula("F reach(object_990002)");
+    const grpc::Status removed = On(i).CompileMission(ContextWithTimeout(kCallTimeout).get(), compile, &mission);
+    EXPECT_EQ(removed.error_code(), grpc::StatusCode::NOT_FOUND) << "replica " << i << ": " << removed.error_message();
+  }
+  EXPECT_GT(optimum[0], 0);
+  EXPECT_EQ(optimum[1], optimum[0]);
+}
+
 // Occurrences of `needle` in `text`.
 int Count(const std::string& text, const std::string& needle) {
   int n = 0;
