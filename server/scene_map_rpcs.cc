@@ -9,19 +9,14 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 
-// The request's bounds (0 = the defaults), INVALID_ARGUMENT naming the field out of range.
+// The request's bounds (0 = the defaults), checked by core; its error names the request's field.
 absl::StatusOr<scene::SceneMapOptions> MapOptionsOf(const v1::GetSceneMapRequest& request) {
   scene::SceneMapOptions options;
   if (request.max_raster_cells() != 0) options.max_raster_cells = request.max_raster_cells();
   if (request.max_outline_points() != 0) options.max_outline_points = request.max_outline_points();
-  if (options.max_raster_cells > scene::SceneMapOptions::kMaxRasterCellsLimit) {
-    return absl::InvalidArgumentError(absl::StrCat("GetSceneMapRequest.max_raster_cells = ", options.max_raster_cells,
-                                                   " is over ", scene::SceneMapOptions::kMaxRasterCellsLimit));
-  }
-  if (options.max_outline_points < 4 || options.max_outline_points > scene::SceneMapOptions::kMaxOutlinePointsLimit) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("GetSceneMapRequest.max_outline_points = ", options.max_outline_points, " is not in [4, ",
-                     scene::SceneMapOptions::kMaxOutlinePointsLimit, "] (0 = 32)"));
+  const absl::Status checked = scene::CheckSceneMapOptions(options);
+  if (!checked.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("GetSceneMapRequest.", checked.message(), " (0 = the default)"));
   }
   return options;
 }

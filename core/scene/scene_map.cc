@@ -12,18 +12,6 @@
 namespace sgplan::scene {
 namespace {
 
-absl::Status CheckOptions(const SceneMapOptions& options) {
-  if (options.max_raster_cells < 1 || options.max_raster_cells > SceneMapOptions::kMaxRasterCellsLimit) {
-    return absl::InvalidArgumentError(absl::StrCat("max_raster_cells = ", options.max_raster_cells, " is not in [1, ",
-                                                   SceneMapOptions::kMaxRasterCellsLimit, "]"));
-  }
-  if (options.max_outline_points < 4 || options.max_outline_points > SceneMapOptions::kMaxOutlinePointsLimit) {
-    return absl::InvalidArgumentError(absl::StrCat("max_outline_points = ", options.max_outline_points,
-                                                   " is not in [4, ", SceneMapOptions::kMaxOutlinePointsLimit, "]"));
-  }
-  return absl::OkStatus();
-}
-
 absl::Status Stopped(const common::Interrupt* stop) {
   if (stop != nullptr && stop->Stopped()) return stop->ToStatus("part of the map", "GetSceneMap");
   return absl::OkStatus();
@@ -197,9 +185,21 @@ FreeSpaceRaster RasterizeNodes(const SceneGraph& graph, std::span<const NodeInde
   return raster;
 }
 
+absl::Status CheckSceneMapOptions(const SceneMapOptions& options) {
+  if (options.max_raster_cells < 1 || options.max_raster_cells > SceneMapOptions::kMaxRasterCellsLimit) {
+    return absl::InvalidArgumentError(absl::StrCat("max_raster_cells = ", options.max_raster_cells, " is not in [1, ",
+                                                   SceneMapOptions::kMaxRasterCellsLimit, "]"));
+  }
+  if (options.max_outline_points < 4 || options.max_outline_points > SceneMapOptions::kMaxOutlinePointsLimit) {
+    return absl::InvalidArgumentError(absl::StrCat("max_outline_points = ", options.max_outline_points,
+                                                   " is not in [4, ", SceneMapOptions::kMaxOutlinePointsLimit, "]"));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<SceneMap> BuildSceneMap(const SceneGraph& graph, const SceneMapOptions& options,
                                        const common::Interrupt* stop) {
-  SGPLAN_RETURN_IF_ERROR(CheckOptions(options));
+  SGPLAN_RETURN_IF_ERROR(CheckSceneMapOptions(options));
   SceneMap map;
   absl::flat_hash_map<EntityIndex, size_t> slot;  // floor entity -> index in map.floors
   for (EntityIndex floor : graph.floors()) {

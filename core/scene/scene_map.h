@@ -61,8 +61,10 @@ struct SceneMap {
   std::vector<FloorMap> floors;  // the floors that have nodes, in floor id order
 };
 
-// InvalidArgument naming the option when one is out of range; Cancelled / DeadlineExceeded when `stop` (may be
-// null) fires first.
+// InvalidArgument starting with the option's name ("max_raster_cells = ...") when one is out of range.
+absl::Status CheckSceneMapOptions(const SceneMapOptions& options);
+
+// CheckSceneMapOptions' error, or Cancelled / DeadlineExceeded when `stop` (may be null) fires first.
 absl::StatusOr<SceneMap> BuildSceneMap(const SceneGraph& graph, const SceneMapOptions& options,
                                        const common::Interrupt* stop = nullptr);
 
