@@ -8,11 +8,15 @@
 //                [--starts 0,1,2,3,4] [--generated-sizes 10000,100000,1000000] [--generated-goals 2,4,8]
 //                [--generated-shapes seq,any,pairs]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
-//                [--no-scene-cache] [--no-walk] [--label-distances geodesic,euclidean] [--hltl-budget-mib N]
+//                [--no-scene-cache] [--no-walk] [--no-oracle] [--label-distances geodesic,euclidean]
+//                [--hltl-budget-mib N]
 //                [--hard-missions all|none|Allensville:1,Benevolence:4] [--json FILE] [--data DIR]
 //
 // --hard-missions runs ../shared/data/paper-scenes/hard-missions.json (our own LTLf automaton of each formula) and
-// also checks each cost against the file's independent optimum (0.5 %) and status.
+// also checks each cost against the file's independent optimum (0.5 %) and status. --no-oracle leaves our oracle out
+// (costs are then checked against the file alone): the process then holds what a server holds for a mission — the
+// scene, the planner, the search — so its peak RSS is one mission's, e.g.
+//   sgplan-bench --scenes none --generated-sizes none --hard-missions Benevolence:4 --no-oracle
 #include <sys/resource.h>
 #include <time.h>
 
@@ -83,6 +87,7 @@ struct Flags {
   int hltl_budget_mib = -1;  // h_LTL per-state fields' memory budget; -1: the planner's default
   bool scene_cache = true;   // share scene-only distance fields between the missions of a scene
   bool walk = true;          // PlanOptions::walk_cost_to_go (off: every plan searches)
+  bool oracle = true;        // run our plain-Dijkstra oracle beside every plan
   // h_LTL label distances to compare (one planner per mission and mode; configs get a "+euc" suffix).
   std::vector<sgplan::plan::LabelDistance> label_distances = {sgplan::plan::LabelDistance::kPerProposition};
   // hard-missions.json entries to run: {"all"}, {} (none) or "<scene>:<mission>" keys.
@@ -153,11 +158,12 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
                         {"scenes", "configs", "missions", "starts", "generated-sizes", "generated-goals",
                          "generated-shapes", "time-limit", "w1", "w2", "decay", "field-threads", "label-distances",
                          "hltl-budget-mib", "hard-missions", "json", "data"},
-                        {"paper-hltl", "no-scene-cache", "no-walk"});
+                        {"paper-hltl", "no-scene-cache", "no-walk", "no-oracle"});
   if (!flags) return false;
   if (flags->Has("paper-hltl")) f->paper_hltl = true;
   if (flags->Has("no-scene-cache")) f->scene_cache = false;
   if (flags->Has("no-walk")) f->walk = false;
+  if (flags->Has("no-oracle")) f->oracle = false;
   flags->GetString("json", &f->json_path);
   flags->GetString("data", &f->data_dir);
   return ParseLists(*flags, f) && ParseModes(*flags, f) && ParseNumbers(*flags, f);
@@ -181,6 +187,7 @@ struct Row {
   uint64_t first_expansions = 0, expansions = 0;
   double search_mib = 0, rss_mib = 0;
   bool match = true;
+  bool checked = true;              // false: neither our oracle nor the file gave a cost to check against (--no-oracle)
   std::optional<double> file_cost;  // an independent program's optimum (hard-missions.json), when known
 };
 
@@ -274,8 +281,9 @@ class Bench {
       }
       if (file != expected.end()) base.file_cost = file->second.optimal_cost;
       const double c0 = ThreadCpuSeconds();
-      const sgplan::plan::OracleResult oracle = planner.SolveWithOracle(*start);
-      base.oracle_cpu_s = ThreadCpuSeconds() - c0;
+      const sgplan::plan::OracleResult oracle =
+          flags_.oracle ? planner.SolveWithOracle(*start) : FileOracle(file, expected);
+      base.oracle_cpu_s = flags_.oracle ? ThreadCpuSeconds() - c0 : 0.0;  // 0: no CPU ratio printed
       {
         const auto& a = planner.automaton();
         base.h_start = planner.ltl_heuristic().NodeValue(*start, a.Next(a.initial, planner.graph().node_label[*start]));
@@ -317,7 +325,9 @@ class Bench {
           r.search_mib = outcome->stats.memory_bytes / 1048576.0;
           r.final_s = outcome->has_solution ? outcome->stats.elapsed_s : outcome->stats.elapsed_s;
           r.final_cost = outcome->has_solution ? outcome->best.cost : 0.0;
-          if (oracle.feasible) {
+          if (!flags_.oracle) {
+            r.checked = file != expected.end();  // checked below against the file, else not at all
+          } else if (oracle.feasible) {
             r.match = outcome->status == sgplan::search::SearchStatus::kOptimal &&
                       std::abs(r.final_cost - oracle.cost) <= 1e-9 * oracle.cost;
           } else {
@@ -338,6 +348,15 @@ class Bench {
     }
   }
 
+  // Without our oracle: the file's outcome in its place (feasible and cost; no time, no settled states).
+  static sgplan::plan::OracleResult FileOracle(ExpectedRuns::const_iterator file, const ExpectedRuns& expected) {
+    sgplan::plan::OracleResult out;
+    if (file == expected.end()) return out;
+    out.feasible = file->second.status == "ok" && file->second.optimal_cost.has_value();
+    if (out.feasible) out.cost = *file->second.optimal_cost;
+    return out;
+  }
+
   void Print(const Row& r) {
     const double ratio = r.oracle_s > 0 ? r.final_s / r.oracle_s : 0.0;
     std::printf(
@@ -348,7 +367,11 @@ class Bench {
         r.oracle_s * 1e3, static_cast<unsigned long long>(r.oracle_settled), r.status.c_str(), r.first_s * 1e3,
         r.feasible && r.final_cost > 0 ? r.first_cost / r.final_cost : 0.0, r.final_s * 1e3,
         static_cast<unsigned long long>(r.first_expansions), static_cast<unsigned long long>(r.expansions), ratio,
-        r.oracle_cpu_s > 0 ? r.plan_cpu_s / r.oracle_cpu_s : 0.0, r.match ? "ok" : "MISMATCH", r.search_mib, r.rss_mib);
+        r.oracle_cpu_s > 0 ? r.plan_cpu_s / r.oracle_cpu_s : 0.0,
+        !r.match    ? "MISMATCH"
+        : r.checked ? "ok"
+                    : "-",
+        r.search_mib, r.rss_mib);
     std::fflush(stdout);
     if (json_.is_open()) json_ << Json(r) << "\n";
   }
@@ -391,7 +414,8 @@ class Bench {
           Median(orc), Median(exp1), Median(rel), Median(cpu), Median(imp), Median(comp), Median(lab), Median(fld),
           Median(ltl), Median(tight), Median(exp_rel), Max(first), Max(rel), Max(exp_rel));
     }
-    std::printf("peak RSS %.0f MiB; %d cost mismatches against the oracle\n", PeakRssMib(), mismatches_);
+    std::printf("peak RSS %.0f MiB; %d cost mismatches against %s\n", PeakRssMib(), mismatches_,
+                flags_.oracle ? "the oracle" : "hard-missions.json (no oracle)");
   }
 
   int mismatches() const { return mismatches_; }

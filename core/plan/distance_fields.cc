@@ -19,7 +19,9 @@ struct DijkstraScratch {
   search::BucketQueue buckets;
   std::vector<uint8_t> settled;
   std::vector<uint32_t> order;                     // nodes in settling order
-  std::vector<std::pair<double, uint32_t>> seeds;  // (value, node), ascending
+  std::vector<std::pair<double, uint32_t>> seeds;  // (value, node)
+  std::vector<std::pair<double, uint32_t>> sorted_seeds;
+  std::vector<uint32_t> bucket_counts;
 };
 
 DistanceFields::Workspace::Workspace() : scratch_(std::make_unique<DijkstraScratch>()) {}
@@ -68,8 +70,38 @@ bool IsSymmetric(const ProductGraph& g) {
   return true;
 }
 
+// The seeds ordered by their bucket of `q` (the order the scan takes them in; within a bucket any order will do):
+// `seeds` itself when already so, else a counting sort by bucket into scratch.sorted_seeds — linear, where a
+// comparison sort of the many seeds of a cost-to-go row cost a few percent of it — or, for buckets far more
+// numerous than the seeds, a comparison sort.
+std::span<const std::pair<double, uint32_t>> SeedsInBucketOrder(std::span<const std::pair<double, uint32_t>> seeds,
+                                                                const search::BucketQueue& q,
+                                                                DijkstraScratch& scratch) {
+  uint64_t last = 0, max_bucket = 0;
+  bool ordered = true;
+  for (const auto& seed : seeds) {
+    const uint64_t b = q.BucketOf(seed.first);
+    ordered = ordered && b >= last;
+    last = b;
+    max_bucket = std::max(max_bucket, b);
+  }
+  if (ordered) return seeds;
+  std::vector<std::pair<double, uint32_t>>& out = scratch.sorted_seeds;
+  out.assign(seeds.begin(), seeds.end());
+  if (max_bucket > 4 * seeds.size() + 4096) {
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  std::vector<uint32_t>& start = scratch.bucket_counts;
+  start.assign(max_bucket + 2, 0);
+  for (const auto& seed : seeds) ++start[q.BucketOf(seed.first) + 1];
+  for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  for (const auto& seed : seeds) out[start[q.BucketOf(seed.first)]++] = seed;
+  return out;
+}
+
 // Exact Dijkstra on a bucket queue (see bucket_queue.h): a bucket's nodes are final when it is reached. Costs
-// come from `cost(r)` for reversed edge r; `cost_data` (the array cost() reads) is prefetched.
+// come from `cost(r)` for reversed edge r; `cost_data` (the array cost() reads) is prefetched. Seeds in any order.
 struct BucketScan {
   const uint64_t* roff;
   const uint32_t* rfrom;
@@ -78,10 +110,13 @@ struct BucketScan {
   const common::Interrupt* stop;
 
   template <typename CostFn, typename CostData, typename Gate>
-  bool Run(std::span<const std::pair<double, uint32_t>> seeds, double* d, DijkstraScratch& scratch, bool record_order,
-           CostFn cost, const CostData* cost_data, Gate gate) const {
+  bool Run(std::span<const std::pair<double, uint32_t>> unordered_seeds, double* d, DijkstraScratch& scratch,
+           bool record_order, CostFn cost, const CostData* cost_data, Gate gate) const {
     search::BucketQueue& q = scratch.buckets;
-    q.Reset(seeds.front().first, min_cost, max_cost);
+    double base = unordered_seeds.front().first;
+    for (const auto& seed : unordered_seeds) base = std::min(base, seed.first);
+    q.Reset(base, min_cost, max_cost);
+    const std::span<const std::pair<double, uint32_t>> seeds = SeedsInBucketOrder(unordered_seeds, q, scratch);
     scratch.settled.assign(num_nodes, 0);
     uint8_t* settled = scratch.settled.data();
     uint32_t polls = 0;
@@ -358,7 +393,6 @@ bool DistanceFields::SeededRun(std::span<const uint32_t> nodes, std::span<const 
   for (size_t i = 0; i < nodes.size(); ++i) {
     if (values[i] < std::numeric_limits<double>::infinity()) scratch.seeds.push_back({values[i], nodes[i]});
   }
-  std::sort(scratch.seeds.begin(), scratch.seeds.end());
   return Run(scratch.seeds, d, scratch, /*record_order=*/false, nullptr, stop, gate);
 }
 

@@ -101,7 +101,7 @@ class DistanceFields {
   void FillRunEnds(DistanceField& field, std::span<const uint32_t> order) const;
   // Null when `stop` fired.
   std::unique_ptr<DistanceField> Compute(int id, struct DijkstraScratch& scratch, const common::Interrupt* stop) const;
-  // Multi-source Dijkstra on the reversed graph from (value, node) seeds in ascending order into `d` (+inf
+  // Multi-source Dijkstra on the reversed graph from (value, node) seeds, in any order, into `d` (+inf
   // filled); records the settling order in the scratch when asked, and first edges in `next` only for the
   // comparison-queue fallback. False when `stop` fired.
   // `gate(v)`: whether v may take a value from a neighbour (PassAll: every node).

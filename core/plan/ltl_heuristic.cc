@@ -73,6 +73,26 @@ std::vector<uint32_t> PostOrder(const std::vector<uint32_t>& rows, const std::ve
   return order;
 }
 
+// The live states a run from the initial state can reach over the scene's labels. A plan from the mission's
+// start only ever meets these, so only they need a per-state field.
+std::vector<uint8_t> ReachableLiveStates(const AutomatonTable& automaton) {
+  std::vector<uint8_t> seen(automaton.num_states, 0);
+  if (automaton.num_states == 0 || automaton.dead[automaton.initial]) return seen;
+  std::vector<uint32_t> stack = {automaton.initial};
+  seen[automaton.initial] = 1;
+  while (!stack.empty()) {
+    const uint32_t q = stack.back();
+    stack.pop_back();
+    for (uint32_t l = 0; l < automaton.num_labels; ++l) {
+      const uint32_t t = automaton.Next(q, l);
+      if (seen[t] || automaton.dead[t]) continue;
+      seen[t] = 1;
+      stack.push_back(t);
+    }
+  }
+  return seen;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
@@ -252,10 +272,11 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
                                       const common::Interrupt* stop, size_t* rows_done, size_t* rows_total) {
   const uint32_t nq = automaton.num_states;
   const size_t n = graph.num_nodes();
-  std::vector<uint32_t> rows;  // live, non-accepting states: candidates for a field
+  std::vector<uint32_t> rows;  // live, non-accepting states the initial state reaches: candidates for a field
   std::vector<uint8_t> candidate(nq, 0);
+  const std::vector<uint8_t> reachable = ReachableLiveStates(automaton);
   for (uint32_t q = 0; q < nq; ++q) {
-    if (automaton.dead[q] || automaton.accepting[q]) continue;
+    if (!reachable[q] || automaton.accepting[q]) continue;
     candidate[q] = 1;
     rows.push_back(q);
   }
@@ -290,7 +311,6 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
                                               const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
                                               const common::Interrupt* stop, size_t* rows_done) {
   const uint32_t nq = automaton.num_states;
-  const size_t n = graph.num_nodes();
   std::vector<int> pending(nq, 0);
   std::vector<std::vector<uint32_t>> preds(nq);
   for (uint32_t q : rows) {
@@ -309,7 +329,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
   size_t assigned = 0, in_flight = 0;
   bool aborted = false;
   auto work = [&] {
-    RowScratch scratch(n);
+    RowScratch scratch;
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
       cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
@@ -320,7 +340,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
       ++in_flight;
       lock.unlock();
       bool row_stopped = false;
-      ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
+      ComputeProductRow(q, graph, automaton, fields, /*in_place=*/true, scratch, stop, &row_stopped);
       lock.lock();
       --in_flight;
       if (row_stopped) {
@@ -346,13 +366,13 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
 bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                                     const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
                                     size_t* rows_done) {
-  RowScratch scratch(graph.num_nodes());
+  RowScratch scratch;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
       if (product_row_[q] < 0) continue;
       bool row_stopped = false;
-      changed |= ComputeProductRow(q, graph, automaton, fields, scratch, stop, &row_stopped);
+      changed |= ComputeProductRow(q, graph, automaton, fields, /*in_place=*/passes == 1, scratch, stop, &row_stopped);
       if (row_stopped) return false;
       if (pass == 0) ++*rows_done;
     }
@@ -361,18 +381,33 @@ bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTa
   return true;
 }
 
-bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
-                                     DistanceFields& fields, RowScratch& scratch, const common::Interrupt* stop,
-                                     bool* stopped) {
+// What arriving at a node labelled l does to state q, per label: stay, die, or move on to a live state.
+void LtlHeuristic::RowScratch::SetTransitions(uint32_t q, const AutomatonTable& automaton) {
+  moves.resize(automaton.num_labels);
+  for (uint32_t l = 0; l < automaton.num_labels; ++l) {
+    const uint32_t t = automaton.Next(q, l);
+    moves[l] = t == q ? kStays : automaton.dead[t] ? kDies : t;
+  }
+}
+
+bool LtlHeuristic::CollectSeeds(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
+                                RowScratch& scratch) const {
   const size_t n = graph.num_nodes();
+  scratch.SetTransitions(q, automaton);
+  scratch.passable.resize(n);
   scratch.seed_nodes.clear();
   scratch.seed_values.clear();
+  scratch.exits.clear();
   bool kills = false;
+  const uint32_t* moves = scratch.moves.data();
+  const uint32_t* label = graph.node_label.data();
+  uint8_t* passable = scratch.passable.data();
   for (uint32_t v = 0; v < n; ++v) {
-    const uint32_t t = automaton.Next(q, graph.node_label[v]);
-    scratch.passable[v] = t == q;
-    if (t == q) continue;
-    if (automaton.dead[t]) {
+    const uint32_t t = moves[label[v]];
+    passable[v] = t == RowScratch::kStays;
+    if (t == RowScratch::kStays) continue;
+    scratch.exits.push_back(v);
+    if (t == RowScratch::kDies) {
       kills = true;
       continue;
     }
@@ -381,14 +416,28 @@ bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, cons
     const int32_t r = product_row_[t];
     scratch.seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }
-  // scratch.next[v]: the cost-to-go on arriving at v from state q. Every successor accepting (all seeds 0), no node
-  // that kills the run, over the node set of a field already computed (the last step of a sequence): that field.
-  double* arrive = scratch.next.data();
+  return kills;
+}
+
+bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
+                                     DistanceFields& fields, bool in_place, RowScratch& scratch,
+                                     const common::Interrupt* stop, bool* stopped) {
+  const size_t n = graph.num_nodes();
+  const bool kills = CollectSeeds(q, graph, automaton, scratch);
+  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+  // The cost-to-go on arriving at v from state q, written straight into the row when this is its only pass (no
+  // second work array to fill and copy); a pass over a cycle compares it with the row first.
+  if (!in_place) scratch.next.resize(n);
+  double* arrive = in_place ? row : scratch.next.data();
+  // Every successor accepting (all seeds 0), no node that kills the run, over the node set of a field already
+  // computed (the last step of a sequence): that field.
   const int same =
       !kills && std::all_of(scratch.seed_values.begin(), scratch.seed_values.end(), [](double x) { return x == 0.0; })
           ? fields.FindComputed(scratch.seed_nodes)
           : -1;
-  if (same >= 0) {
+  if (scratch.seed_nodes.empty()) {
+    std::fill(arrive, arrive + n, kInf);  // q never moves on: nothing to reach
+  } else if (same >= 0) {
     const auto& dist = fields.Get(same).dist;
     std::copy(dist.begin(), dist.end(), arrive);
   } else if (!fields.GatedSeededDistances(scratch.seed_nodes, scratch.seed_values, scratch.passable, arrive, stop,
@@ -396,24 +445,27 @@ bool LtlHeuristic::ComputeProductRow(uint32_t q, const ProductGraph& graph, cons
     *stopped = true;
     return false;
   }
-  // (v, q) itself, for a v where q does not stay (reached in q from another state): one move on, then arrive.
-  double* row = product_.data() + static_cast<size_t>(product_row_[q]) * n;
+  StepOutOfExits(graph, scratch, arrive);
+  if (in_place) return true;
+  const bool changed = !std::equal(arrive, arrive + n, row);
+  if (changed) std::copy(arrive, arrive + n, row);
+  return changed;
+}
+
+// (v, q) itself, for a v where q does not stay (reached in q from another state): one move on, then arrive. The
+// new values are gathered before any is written, since they read the arrival values of neighbouring exits.
+void LtlHeuristic::StepOutOfExits(const ProductGraph& graph, RowScratch& scratch, double* arrive) const {
   const uint64_t* off = graph.edge_offsets.data();
   const uint32_t* to = graph.edge_targets.data();
   const double* cost = graph.edge_costs.data();
-  bool changed = false;
-  for (uint32_t v = 0; v < n; ++v) {
-    double value = arrive[v];
-    if (!scratch.passable[v]) {
-      value = kInf;
-      for (uint64_t e = off[v]; e < off[v + 1]; ++e) value = std::min(value, cost[e] + arrive[to[e]]);
-    }
-    if (row[v] != value) {
-      row[v] = value;
-      changed = true;
-    }
+  scratch.exit_values.resize(scratch.exits.size());
+  for (size_t i = 0; i < scratch.exits.size(); ++i) {
+    const uint32_t v = scratch.exits[i];
+    double value = kInf;
+    for (uint64_t e = off[v]; e < off[v + 1]; ++e) value = std::min(value, cost[e] + arrive[to[e]]);
+    scratch.exit_values[i] = value;
   }
-  return changed;
+  for (size_t i = 0; i < scratch.exits.size(); ++i) arrive[scratch.exits[i]] = scratch.exit_values[i];
 }
 
 void LtlHeuristic::FillColumns(std::span<const double* const> columns, size_t n) {

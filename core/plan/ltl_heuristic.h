@@ -16,7 +16,9 @@
 // cannot cross the region that kills the run or changes the state, so on an acyclic automaton (self-loops aside)
 // the tables are exact and the optimum is a walk down them (cost_to_go_walk.h). Automaton cycles are handled by
 // passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
-// which stays consistent. Under a memory budget only a down-closed set of states (all successors included),
+// which stays consistent. Only the states a run from the initial state can reach over the scene's labels get
+// tables (a plan from any other state, given to PlanFrom, uses the label abstraction alone). Under a memory
+// budget only a down-closed set of those states (all successors included),
 // nearest acceptance first, gets tables; the rest use the label abstraction, which is consistent with them
 // (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
@@ -73,6 +75,8 @@ class LtlHeuristic : public search::Heuristic {
   double build_seconds() const { return build_seconds_; }
   double product_seconds() const { return product_seconds_; }  // of build_seconds(): the per-state fields
   bool has_product_fields() const { return !product_.empty(); }
+  // Whether state q has a per-state field (H_q); the others use the label abstraction alone.
+  bool HasProductField(uint32_t q) const { return q < product_row_.size() && product_row_[q] >= 0; }
   size_t MemoryBytes() const;
 
  private:
@@ -125,19 +129,27 @@ class LtlHeuristic : public search::Heuristic {
   bool BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                         const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
                         size_t* rows_done);
-  // One thread's work arrays for ComputeProductRow.
+  // One thread's work arrays for ComputeProductRow, reused across its rows.
   struct RowScratch {
-    explicit RowScratch(size_t num_nodes) : next(num_nodes), passable(num_nodes) {}
+    static constexpr uint32_t kStays = 0xffffffffu, kDies = 0xfffffffeu;
+    void SetTransitions(uint32_t q, const AutomatonTable& automaton);
+    std::vector<uint32_t> moves;  // per label: kStays, kDies or the live successor
     std::vector<uint32_t> seed_nodes;
     std::vector<double> seed_values;
-    std::vector<double> next;
+    std::vector<uint32_t> exits;  // nodes where q does not stay (seeds and nodes that kill the run)
+    std::vector<double> exit_values;
+    std::vector<double> next;  // only for rows computed more than once (automaton cycles)
     std::vector<uint8_t> passable;
     DistanceFields::Workspace workspace;
   };
-  // H_q from the current rows of q's successors; true when it changed. Sets *stopped (row unchanged) when `stop`
-  // fired.
+  // Fills the scratch's passable flags, seeds (with their successors' values) and exits for state q; true when
+  // some node kills the run.
+  bool CollectSeeds(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, RowScratch& scratch) const;
+  // H_q from the current rows of q's successors. `in_place`: the row's only computation (acyclic automaton), true;
+  // else true when the row changed. Sets *stopped (row unchanged unless in place) when `stop` fired.
   bool ComputeProductRow(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
-                         RowScratch& scratch, const common::Interrupt* stop, bool* stopped);
+                         bool in_place, RowScratch& scratch, const common::Interrupt* stop, bool* stopped);
+  void StepOutOfExits(const ProductGraph& graph, RowScratch& scratch, double* arrive) const;
 };
 
 }  // namespace sgplan::plan

@@ -1,8 +1,13 @@
 // h_LTL's per-automaton-state fields on a synthetic grid: consistent on every product edge (also for an automaton
 // with a cycle and under a memory budget that gives only some states a field), admissible from every start,
-// exact on a mission without avoidance, and never weaker than the label abstraction alone.
+// exact on a mission without avoidance, and never weaker than the label abstraction alone; no field for a state no
+// run reaches; every field equal to the exact product cost-to-go; and the seeded Dijkstra those fields run on, against
+// a plain one, for seeds in any order.
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <queue>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +21,7 @@ namespace {
 
 using testing::MakeGridScene;
 using testing::Rect;
+using testing::SequenceAvoidNext;
 using testing::SyntheticScene;
 
 SyntheticScene Scene() {
@@ -29,6 +35,11 @@ uint32_t SequenceNext(uint32_t q, uint64_t m) {
   if (q == 2 || (q == 1 && (m & 2))) return 2;
   if (q == 0) return (m & 1) ? ((m & 2) ? 2 : 1) : 0;
   return 1;
+}
+// As SequenceNext, plus a live state 3 that no transition enters (c there accepts).
+uint32_t UnreachableStateNext(uint32_t q, uint64_t m) {
+  if (q == 3) return (m & 4) ? 2 : 3;
+  return SequenceNext(q, m);
 }
 // As above, but entering c after a starts over (a cycle 0 -> 1 -> 0).
 uint32_t ResetNext(uint32_t q, uint64_t m) {
@@ -44,11 +55,12 @@ struct Built {
   std::unique_ptr<LtlHeuristic> h;
 };
 
-std::unique_ptr<Built> Build(uint32_t (*next)(uint32_t, uint64_t), const LtlHeuristicOptions& options) {
+std::unique_ptr<Built> Build(uint32_t (*next)(uint32_t, uint64_t), const LtlHeuristicOptions& options,
+                             uint32_t num_states = 3) {
   auto b = std::make_unique<Built>();
   b->graph = b->scene.Graph();
-  const uint8_t acc[] = {0, 0, 1};
-  b->automaton = *MakeAutomatonTable(3, 0, acc, b->scene.label_mask, next);
+  const uint8_t acc[] = {0, 0, 1, 0};  // state 2 accepts
+  b->automaton = *MakeAutomatonTable(num_states, 0, std::span(acc, num_states), b->scene.label_mask, next);
   b->fields = std::make_unique<DistanceFields>(b->graph);
   std::vector<int> prop_fields;
   for (const auto& nodes : b->scene.prop_nodes) prop_fields.push_back(b->fields->AddSource(nodes));
@@ -122,6 +134,184 @@ TEST(LtlProductFieldsTest, ConsistentWhenTheBudgetCoversOnlySomeStates) {
     auto b = Build(next, one_row);
     ASSERT_TRUE(b->h->has_product_fields());
     ExpectConsistentAndAdmissible(*b);
+  }
+}
+
+TEST(LtlProductFieldsTest, OneThreadGivesTheFieldsOfTwo) {
+  LtlHeuristicOptions one_thread;
+  one_thread.threads = 1;
+  for (auto next : {SequenceNext, ResetNext}) {
+    auto two = Build(next, {});
+    auto one = Build(next, one_thread);
+    for (uint32_t v = 0; v < two->graph.num_nodes(); ++v) {
+      for (uint32_t q = 0; q < 2; ++q) ASSERT_EQ(one->h->NodeValue(v, q), two->h->NodeValue(v, q)) << v << " " << q;
+    }
+  }
+}
+
+TEST(LtlProductFieldsTest, NoFieldForAStateNoRunReaches) {
+  auto b = Build(UnreachableStateNext, {}, 4);
+  ASSERT_FALSE(b->automaton.dead[3]);
+  EXPECT_TRUE(b->h->HasProductField(0));
+  EXPECT_TRUE(b->h->HasProductField(1));
+  EXPECT_FALSE(b->h->HasProductField(3));
+  ExpectConsistentAndAdmissible(*b);  // state 3 included: the label abstraction alone, still consistent
+}
+
+// The exact cost-to-go J(v, q) of every product state by a plain Dijkstra backwards over the product (binary heap):
+// 0 in an accepting state, else the least c(v, t) + J(t, Next(q, label(t))); +inf where no accepting state is
+// reachable. Indexed [q * n + v].
+std::vector<double> ExactProductCostToGo(const ProductGraph& g, const AutomatonTable& automaton) {
+  const size_t n = g.num_nodes();
+  const uint32_t nq = automaton.num_states;
+  std::vector<std::vector<std::pair<uint32_t, double>>> into(n);  // into[t]: (u, c) for edges u -> t
+  for (uint32_t u = 0; u < n; ++u) {
+    for (uint64_t e = g.edge_offsets[u]; e < g.edge_offsets[u + 1]; ++e)
+      into[g.edge_targets[e]].push_back({u, g.edge_costs[e]});
+  }
+  std::vector<double> j(static_cast<size_t>(nq) * n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, uint64_t>;  // (cost, q * n + v)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (uint32_t q = 0; q < nq; ++q) {
+    if (!automaton.accepting[q]) continue;
+    for (uint32_t v = 0; v < n; ++v) {
+      j[q * n + v] = 0.0;
+      heap.push({0.0, q * n + v});
+    }
+  }
+  while (!heap.empty()) {
+    const auto [d, s] = heap.top();
+    heap.pop();
+    if (d > j[s]) continue;
+    const uint32_t t = static_cast<uint32_t>(s % n), tq = static_cast<uint32_t>(s / n);
+    for (uint32_t q = 0; q < nq; ++q) {
+      if (automaton.accepting[q] || automaton.Next(q, g.node_label[t]) != tq) continue;
+      for (const auto& [u, c] : into[t]) {
+        const uint64_t from = q * n + u;
+        if (d + c < j[from]) {
+          j[from] = d + c;
+          heap.push({j[from], from});
+        }
+      }
+    }
+  }
+  return j;
+}
+
+// Every (node, state) with a field holds the exact cost-to-go (h takes the field, the label abstraction being
+// lower), on one thread and on two, with and without a region that kills the run, and with a state no run
+// reaches: the seeds a row starts from carry different values (its successor's field) in node order, so a
+// Dijkstra that took them out of order would leave values too high, and a planner trusting them as exact would
+// call a longer path optimal.
+TEST(LtlProductFieldsTest, FieldsEqualTheExactProductCostToGo) {
+  struct Case {
+    uint32_t (*next)(uint32_t, uint64_t);
+    uint32_t num_states;
+  };
+  for (const Case c : {Case{SequenceNext, 3}, Case{SequenceAvoidNext, 4}, Case{UnreachableStateNext, 4}}) {
+    for (const int threads : {1, 2}) {
+      LtlHeuristicOptions options;
+      options.threads = threads;
+      auto b = Build(c.next, options, c.num_states);
+      const std::vector<double> exact = ExactProductCostToGo(b->graph, b->automaton);
+      const size_t n = b->graph.num_nodes();
+      size_t checked = 0;
+      for (uint32_t q = 0; q < c.num_states; ++q) {
+        if (!b->h->HasProductField(q)) continue;
+        for (uint32_t v = 0; v < n; ++v) {
+          const double want = exact[q * n + v];
+          const double got = b->h->NodeValue(v, q);
+          if (std::isinf(want)) {
+            ASSERT_TRUE(std::isinf(got)) << "node " << v << " q " << q << ": " << got << " vs +inf";
+          } else {
+            ASSERT_NEAR(got, want, 1e-9 * (1 + want)) << "node " << v << " q " << q << ", " << threads << " threads";
+          }
+          ++checked;
+        }
+      }
+      EXPECT_GE(checked, 2 * n);  // states 0 and 1 at least
+    }
+  }
+}
+
+// Plain Dijkstra toward the seeds over reversed edges with a binary heap; a node with passable[v] == 0 takes no
+// value from a neighbour.
+std::vector<double> ReferenceSeededDistances(const ProductGraph& g, const std::vector<uint32_t>& nodes,
+                                             const std::vector<double>& values, const std::vector<uint8_t>& passable) {
+  const size_t n = g.num_nodes();
+  std::vector<std::vector<std::pair<uint32_t, double>>> into(n);  // into[t]: (u, c) for edges u -> t
+  for (uint32_t u = 0; u < n; ++u) {
+    for (uint64_t e = g.edge_offsets[u]; e < g.edge_offsets[u + 1]; ++e)
+      into[g.edge_targets[e]].push_back({u, g.edge_costs[e]});
+  }
+  std::vector<double> d(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (values[i] < d[nodes[i]]) {
+      d[nodes[i]] = values[i];
+      heap.push({values[i], nodes[i]});
+    }
+  }
+  while (!heap.empty()) {
+    const auto [dv, v] = heap.top();
+    heap.pop();
+    if (dv > d[v]) continue;
+    for (const auto& [u, c] : into[v]) {
+      if (passable[u] && dv + c < d[u]) {
+        d[u] = dv + c;
+        heap.push({d[u], u});
+      }
+    }
+  }
+  return d;
+}
+
+// Equal up to the rounding of sums taken in another order; +inf only as +inf.
+bool SameDistance(double a, double b) {
+  if (std::isinf(a) || std::isinf(b)) return a == b;
+  return std::abs(a - b) <= 1e-12 * (1 + std::abs(b));
+}
+
+// Seeds in shuffled order with values spread over few buckets (the counting sort) and over far more buckets than
+// seeds (the comparison sort), some nodes closed, against the plain Dijkstra.
+TEST(SeededDistancesTest, MatchAPlainDijkstraForSeedsInAnyOrder) {
+  const SyntheticScene scene = Scene();
+  const ProductGraph graph = scene.Graph();
+  const size_t n = graph.num_nodes();
+  DistanceFields fields(graph);
+  fields.PrepareReverse();
+  DistanceFields::Workspace workspace;
+  std::mt19937 rng(7);
+  for (const double spread : {0.0, 3.0, 1e5}) {
+    for (const size_t num_seeds : {size_t{1}, size_t{40}, size_t{400}}) {
+      std::vector<uint8_t> passable(n, 1);
+      for (uint32_t v = 0; v < n; ++v) passable[v] = rng() % 10 != 0;
+      std::vector<uint32_t> nodes;
+      std::vector<double> values;
+      for (size_t i = 0; i < num_seeds; ++i) {
+        const uint32_t v = static_cast<uint32_t>(rng() % n);
+        passable[v] = 0;  // as in a cost-to-go row: a seed is where the state moves on
+        nodes.push_back(v);
+        values.push_back(spread * std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+      }
+      const std::vector<double> expected = ReferenceSeededDistances(graph, nodes, values, passable);
+      std::vector<double> gated(n);
+      ASSERT_TRUE(fields.GatedSeededDistances(nodes, values, passable, gated.data(), nullptr, &workspace));
+      const std::vector<uint8_t> open(n, 1);
+      const std::vector<double> plain_expected = ReferenceSeededDistances(graph, nodes, values, open);
+      std::vector<double> plain(n);
+      ASSERT_TRUE(fields.SeededDistances(nodes, values, plain.data(), nullptr, &workspace));
+      size_t reached = 0;
+      for (uint32_t v = 0; v < n; ++v) {
+        ASSERT_TRUE(SameDistance(gated[v], expected[v]))
+            << "gated, node " << v << ": " << gated[v] << " vs " << expected[v];
+        ASSERT_TRUE(SameDistance(plain[v], plain_expected[v]))
+            << "plain, node " << v << ": " << plain[v] << " vs " << plain_expected[v];
+        reached += std::isfinite(gated[v]) ? 1 : 0;
+      }
+      EXPECT_GT(reached, num_seeds) << "spread " << spread << ", " << num_seeds << " seeds";
+    }
   }
 }
 
