@@ -32,7 +32,7 @@ TEST(LtlAtomBinding, ApDictErrors) {
 }
 
 TEST(LtlAtomBinding, SceneAtomsAreChecked) {
-  const SceneIds scene{{1, 2, 4, 10, 13, 30}, {43, 44}, {0, 1}};
+  const SceneIds scene{{1, 2, 4, 10, 13, 30}, {43, 44}, {0, 1}, {45}};
   FormulaStore store;
   EXPECT_TRUE(CheckAtomsAgainstScene(
                   store, *ParseInfix("F (enter(room_13) & reach(object_43)) & G !enter(floor_1)", store), scene)
@@ -42,6 +42,9 @@ TEST(LtlAtomBinding, SceneAtomsAreChecked) {
   EXPECT_EQ(unknown.code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(unknown.message(), HasSubstr("no room with id 12"));
   EXPECT_THAT(unknown.message(), HasSubstr("room_10, room_13"));
+  auto removed = CheckAtomsAgainstScene(store, *ParseInfix("F reach(object_45)", store), scene);
+  EXPECT_EQ(removed.code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(removed.message(), HasSubstr("no object with id 45 (a scene update removed it)"));
   auto shape = CheckAtomsAgainstScene(store, *ParseInfix("F go(room_1)", store), scene);
   ASSERT_FALSE(shape.ok());
   EXPECT_THAT(shape.message(), HasSubstr("expected enter(room_<id>)"));
