@@ -21,6 +21,7 @@ add_library(sgplan_server_lib STATIC
   guide_import.cc
   http_connection_pool.cc
   http_door.cc
+  https_credentials.cc
   forwarded_peer.cc
   http_json_api.cc
   http_plan_events.cc

@@ -1,11 +1,7 @@
 #include "server/http_door.h"
 
 #include <httplib.h>
-#include <openssl/err.h>
-#include <openssl/pem.h>
 #include <openssl/ssl.h>
-#include <openssl/x509.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <ctime>
@@ -18,10 +14,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "absl/synchronization/mutex.h"
 #include "core/common/status_macros.h"
 #include "server/forwarded_peer.h"
 #include "server/http_connection_pool.h"
+#include "server/https_credentials.h"
 #include "server/log.h"
 #include "server/prometheus_text.h"
 #include "server/tls_credentials.h"
@@ -75,146 +71,12 @@ void OfferGzipNotBrotli(const httplib::Request& req) {
   accepted->second = absl::StrJoin(kept, ", ");
 }
 
-using X509Ptr = std::unique_ptr<X509, decltype(&X509_free)>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)>;
-using BioPtr = std::unique_ptr<BIO, decltype(&BIO_free)>;
-struct ChainFree {
-  void operator()(STACK_OF(X509) * chain) const { sk_X509_pop_free(chain, X509_free); }
-};
-using ChainPtr = std::unique_ptr<STACK_OF(X509), ChainFree>;
-
-// The newest OpenSSL error, for a message; clears the queue.
-std::string OpensslError() {
-  const unsigned long code = ERR_peek_last_error();
-  char text[256] = "no detail";
-  if (code != 0) ERR_error_string_n(code, text, sizeof(text));
-  ERR_clear_error();
-  return text;
-}
-
-// An encrypted key is refused rather than prompted for on the terminal.
-int NoPassphrase(char*, int, int, void*) { return 0; }
-
-// What tells a file's new content from its old: its identity, size and times.
-struct FileStamp {
-  bool exists = false;
-  dev_t device = 0;
-  ino_t inode = 0;
-  off_t size = 0;
-  timespec modified{}, changed{};
-
-  static FileStamp Of(const std::string& path) {
-    struct stat info {};
-    if (stat(path.c_str(), &info) != 0) return FileStamp{};
-    return FileStamp{true, info.st_dev, info.st_ino, info.st_size, info.st_mtim, info.st_ctim};
-  }
-  bool operator==(const FileStamp& o) const {
-    return exists == o.exists && device == o.device && inode == o.inode && size == o.size &&
-           modified.tv_sec == o.modified.tv_sec && modified.tv_nsec == o.modified.tv_nsec &&
-           changed.tv_sec == o.changed.tv_sec && changed.tv_nsec == o.changed.tv_nsec;
-  }
-};
-
-}  // namespace
-
-// The HTTPS certificate chain and key, re-read when either file changes, so that new handshakes present a rotated
-// certificate without a restart, as the gRPC port's file watcher does. A handshake looks at the files (stat) at
-// most once a second; a new pair that does not load or match keeps the previous one in use and is logged once.
-class HttpsKeyPair {
- public:
-  // The pair now in the files; InvalidArgument naming them and what is wrong when it does not load.
-  static absl::StatusOr<std::shared_ptr<HttpsKeyPair>> Load(const std::string& cert_file, const std::string& key_file) {
-    std::shared_ptr<HttpsKeyPair> keys(new HttpsKeyPair(cert_file, key_file));
-    absl::MutexLock lock(&keys->mutex_);
-    keys->tried_ = keys->Stamps();
-    SGPLAN_ASSIGN_OR_RETURN(std::shared_ptr<const Pair> pair, keys->ReadPair());
-    keys->current_ = std::move(pair);
-    return keys;
-  }
-
-  // SSL_CTX_set_cert_cb's callback (`keys` is the HttpsKeyPair): installs the current pair on a handshake.
-  static int InstallOn(SSL* ssl, void* keys) {
-    const std::shared_ptr<const Pair> pair = static_cast<HttpsKeyPair*>(keys)->Current();
-    // The chain is copied and the certificate and key referenced: a reload may drop `pair` meanwhile.
-    return SSL_use_cert_and_key(ssl, pair->leaf.get(), pair->key.get(), pair->chain.get(), /*override=*/1) == 1 ? 1 : 0;
-  }
-
- private:
-  struct Pair {
-    X509Ptr leaf{nullptr, &X509_free};
-    KeyPtr key{nullptr, &EVP_PKEY_free};
-    ChainPtr chain;  // the certificates after the first, as SSL_CTX_use_certificate_chain_file reads them
-  };
-  static constexpr absl::Duration kLookInterval = absl::Seconds(1);
-
-  HttpsKeyPair(std::string cert_file, std::string key_file)
-      : cert_file_(std::move(cert_file)), key_file_(std::move(key_file)) {}
-
-  std::pair<FileStamp, FileStamp> Stamps() const { return {FileStamp::Of(cert_file_), FileStamp::Of(key_file_)}; }
-
-  absl::StatusOr<std::shared_ptr<const Pair>> ReadPair() const {
-    auto pair = std::make_shared<Pair>();
-    BioPtr certs(BIO_new_file(cert_file_.c_str(), "r"), &BIO_free);
-    if (certs != nullptr) pair->leaf.reset(PEM_read_bio_X509(certs.get(), nullptr, &NoPassphrase, nullptr));
-    if (pair->leaf == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--tls-cert: '", cert_file_, "' holds no PEM certificate (", OpensslError(), ")"));
-    }
-    pair->chain.reset(sk_X509_new_null());
-    while (X509* next = PEM_read_bio_X509(certs.get(), nullptr, &NoPassphrase, nullptr)) {
-      sk_X509_push(pair->chain.get(), next);
-    }
-    ERR_clear_error();  // the end of the file
-    BioPtr key(BIO_new_file(key_file_.c_str(), "r"), &BIO_free);
-    if (key != nullptr) pair->key.reset(PEM_read_bio_PrivateKey(key.get(), nullptr, &NoPassphrase, nullptr));
-    if (pair->key == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--tls-key: '", key_file_, "' holds no unencrypted PEM private key (", OpensslError(), ")"));
-    }
-    if (X509_check_private_key(pair->leaf.get(), pair->key.get()) != 1) {
-      ERR_clear_error();
-      return absl::InvalidArgumentError(
-          absl::StrCat("--tls-key: '", key_file_, "' is not the private key of --tls-cert '", cert_file_, "'"));
-    }
-    return pair;
-  }
-
-  // The pair in use, after re-reading the files when they changed since the last look.
-  std::shared_ptr<const Pair> Current() ABSL_LOCKS_EXCLUDED(mutex_) {
-    absl::MutexLock lock(&mutex_);
-    const absl::Time now = absl::Now();
-    if (now - last_look_ < kLookInterval) return current_;
-    last_look_ = now;
-    // Stamped before reading: a change made while the files are read is seen at the next look.
-    const std::pair<FileStamp, FileStamp> stamps = Stamps();
-    if (stamps == tried_) return current_;
-    tried_ = stamps;
-    absl::StatusOr<std::shared_ptr<const Pair>> next = ReadPair();
-    if (!next.ok()) {
-      Log(LogLevel::kWarning, "https certificate not reloaded",
-          {{"error", std::string(next.status().message())}, {"kept", "the previous certificate and key"}});
-      return current_;
-    }
-    current_ = *std::move(next);
-    Log(LogLevel::kInfo, "https certificate reloaded", {{"cert", cert_file_}, {"key", key_file_}});
-    return current_;
-  }
-
-  const std::string cert_file_, key_file_;
-  absl::Mutex mutex_;
-  std::shared_ptr<const Pair> current_ ABSL_GUARDED_BY(mutex_);
-  std::pair<FileStamp, FileStamp> tried_ ABSL_GUARDED_BY(mutex_);  // the files' state last read, loaded or not
-  absl::Time last_look_ ABSL_GUARDED_BY(mutex_) = absl::Now();
-};
-
-namespace {
-
-// An HTTPS server presenting `keys`' current pair: TLS 1.2 or later, no compression, no renegotiation.
-std::unique_ptr<httplib::Server> MakeTlsServer(HttpsKeyPair* keys) {
-  return std::make_unique<httplib::SSLServer>([keys](SSL_CTX& context) {
+// An HTTPS server whose handshakes use `credentials`: TLS 1.2 or later, no compression, no renegotiation.
+std::unique_ptr<httplib::Server> MakeTlsServer(HttpsCredentials* credentials) {
+  return std::make_unique<httplib::SSLServer>([credentials](SSL_CTX& context) {
     SSL_CTX_set_min_proto_version(&context, TLS1_2_VERSION);
     SSL_CTX_set_options(&context, SSL_OP_NO_COMPRESSION | SSL_OP_NO_RENEGOTIATION);
-    SSL_CTX_set_cert_cb(&context, &HttpsKeyPair::InstallOn, keys);
+    credentials->AttachTo(context);
     return true;
   });
 }
@@ -227,15 +89,20 @@ absl::Status HttpDoor::MakeServer() {
     return absl::InvalidArgumentError(absl::StrCat("refusing plaintext HTTP on non-loopback address ", options_.listen,
                                                    ": give --tls-cert and --tls-key, or --allow-insecure-remote"));
   }
+  if (!tls && !options_.tls_client_ca_file.empty()) {
+    return absl::InvalidArgumentError("--tls-client-ca needs --tls-cert and --tls-key");
+  }
   if (!tls) {
     server_ = std::make_unique<httplib::Server>();
     return absl::OkStatus();
   }
-  absl::StatusOr<std::shared_ptr<HttpsKeyPair>> keys =
-      HttpsKeyPair::Load(options_.tls_cert_file, options_.tls_key_file);
-  if (!keys.ok()) return absl::InvalidArgumentError(absl::StrCat("--http-listen: ", keys.status().message()));
-  tls_keys_ = *std::move(keys);
-  server_ = MakeTlsServer(tls_keys_.get());
+  absl::StatusOr<std::shared_ptr<HttpsCredentials>> credentials = HttpsCredentials::Load(
+      {options_.tls_cert_file, options_.tls_key_file, options_.tls_client_ca_file}, options_.tls_reload_interval);
+  if (!credentials.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--http-listen: ", credentials.status().message()));
+  }
+  tls_credentials_ = *std::move(credentials);
+  server_ = MakeTlsServer(tls_credentials_.get());
   if (!server_->is_valid()) {
     return absl::InvalidArgumentError(absl::StrCat("--http-listen: cannot set up TLS (", OpensslError(), ")"));
   }

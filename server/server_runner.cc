@@ -108,6 +108,8 @@ absl::StatusOr<std::unique_ptr<HttpDoor>> StartHttpDoor(const ServerConfig& conf
   options.forwarding_secret = forwarding_secret;
   options.tls_cert_file = config.tls_cert_file;
   options.tls_key_file = config.tls_key_file;
+  options.tls_client_ca_file = config.tls_client_ca_file;
+  options.tls_reload_interval = absl::Seconds(config.tls_reload_interval_s);
   options.allow_insecure_remote = config.allow_insecure_remote;
   options.public_metrics = config.http_public_metrics;
   options.max_body_bytes = config.max_message_bytes;
@@ -123,7 +125,9 @@ absl::StatusOr<std::unique_ptr<HttpDoor>> StartHttpDoor(const ServerConfig& conf
   Log(LogLevel::kInfo, "serving http",
       {{"listen", config.http_listen},
        {"port", absl::StrCat(door->port())},
-       {"transport", config.tls_cert_file.empty() ? "plaintext" : "tls"}});
+       {"transport", config.tls_cert_file.empty()        ? "plaintext"
+                     : config.tls_client_ca_file.empty() ? "tls"
+                                                         : "mtls"}});
   return door;
 }
 

@@ -4,8 +4,13 @@
 // the Prometheus client's own parser accepts, public, with counters that move with the calls; /healthz and /readyz
 // answer; Plan streams as Server-Sent Events ending with the call's status, and a client that goes away mid-stream
 // frees the plan, as one that hangs up during a unary call (over HTTP or HTTPS) cancels it; rotated certificate
-// files are presented by new HTTPS connections, and a bad replacement keeps the previous pair.
+// files are presented by new HTTPS connections after --tls-reload-interval-s, not before, and a bad replacement keeps
+// the previous pair; with --tls-client-ca every HTTPS connection needs a client certificate that CA signed, and a
+// rotated client CA decides new connections.
 #include <httplib.h>
+#include <openssl/bio.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -541,7 +546,7 @@ TEST_F(HttpDoorTest, ARotatedCertificateIsPresentedByNewHttpsConnections) {
   const std::string cert = dir.path() + "/live.pem", key = dir.path() + "/live.key";
   CopyFile(dir.path() + "/first.pem", cert);
   CopyFile(dir.path() + "/first.key", key);
-  Door door({"--tls-cert", cert, "--tls-key", key});
+  Door door({"--tls-cert", cert, "--tls-key", key, "--tls-reload-interval-s", "1"});
   ASSERT_TRUE(door.Start()) << door.server.output();
   const std::string first = dir.path() + "/first.pem", second = dir.path() + "/second.pem";
   ASSERT_TRUE(HealthyTrusting(door.port, first)) << door.server.output();
@@ -562,6 +567,191 @@ TEST_F(HttpDoorTest, ARotatedCertificateIsPresentedByNewHttpsConnections) {
       << door.server.output();
   EXPECT_FALSE(HealthyTrusting(door.port, first)) << "a new connection still got the old certificate";
   EXPECT_THAT(door.server.output(), HasSubstr("https certificate reloaded"));
+}
+
+// The files are looked at no more often than the gRPC port's --tls-reload-interval-s: a rotation is not presented
+// before the interval has passed.
+TEST_F(HttpDoorTest, ARotatedCertificateWaitsForTheReloadInterval) {
+  testing::TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir.path(), "first"));
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir.path(), "second"));
+  const std::string cert = dir.path() + "/live.pem", key = dir.path() + "/live.key";
+  CopyFile(dir.path() + "/first.pem", cert);
+  CopyFile(dir.path() + "/first.key", key);
+  Door door({"--tls-cert", cert, "--tls-key", key, "--tls-reload-interval-s", "30"});
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  CopyFile(dir.path() + "/second.key", key);
+  CopyFile(dir.path() + "/second.pem", cert);
+  for (int i = 0; i < 25; ++i) {
+    ASSERT_TRUE(HealthyTrusting(door.port, dir.path() + "/first.pem"))
+        << "the rotated certificate was presented " << i * 100 << " ms after the change, before the interval";
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_THAT(door.server.output(), ::testing::Not(HasSubstr("https certificate reloaded")));
+}
+
+// `dir`/`name`.pem and .key: a client certificate (clientAuth) signed by the CA `dir`/`ca`.pem and .key.
+void MakeClientCertificate(const std::string& dir, const std::string& name, const std::string& ca, int serial) {
+  std::ofstream(dir + "/client.ext") << "basicConstraints=CA:FALSE\nextendedKeyUsage=clientAuth\n";
+  std::string output;
+  int code = testing::RunCommand(
+      {"/usr/bin/openssl", "req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout",
+       dir + "/" + name + ".key", "-out", dir + "/" + name + ".csr", "-subj", "/CN=" + name},
+      &output);
+  ASSERT_EQ(code, 0) << output;
+  code = testing::RunCommand(
+      {"/usr/bin/openssl", "x509", "-req", "-in", dir + "/" + name + ".csr", "-CA", dir + "/" + ca + ".pem", "-CAkey",
+       dir + "/" + ca + ".key", "-set_serial", absl::StrCat(serial), "-days", "2", "-out", dir + "/" + name + ".pem",
+       "-extfile", dir + "/client.ext"},
+      &output);
+  ASSERT_EQ(code, 0) << output;
+}
+
+// In `dir`: the door's certificate (door.pem), two CAs (ca, other-ca; self-signed, as MakeCertificate makes them)
+// and a client certificate signed by each (client by ca, stranger by other-ca).
+void MakeMutualTlsFiles(const std::string& dir) {
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir, "door"));
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir, "ca"));
+  ASSERT_NO_FATAL_FAILURE(MakeCertificate(dir, "other-ca"));
+  ASSERT_NO_FATAL_FAILURE(MakeClientCertificate(dir, "client", "ca", 3));
+  ASSERT_NO_FATAL_FAILURE(MakeClientCertificate(dir, "stranger", "other-ca", 4));
+}
+
+// An HTTPS client of `port` presenting `dir`/`who`.pem and .key (none when `who` is empty); it does not check the
+// door's own certificate, only the door checks.
+std::unique_ptr<httplib::SSLClient> ClientPresenting(int port, const std::string& dir, const std::string& who) {
+  // In TLS 1.3 the client's side of the handshake ends first, so a refused client writes its request to a connection
+  // the door has closed: that write must fail, not end the test process.
+  std::signal(SIGPIPE, SIG_IGN);
+  auto client = who.empty() ? std::make_unique<httplib::SSLClient>("127.0.0.1", port)
+                            : std::make_unique<httplib::SSLClient>("127.0.0.1", port, dir + "/" + who + ".pem",
+                                                                   dir + "/" + who + ".key");
+  client->enable_server_certificate_verification(false);
+  client->set_connection_timeout(5, 0);
+  client->set_read_timeout(10, 0);
+  return client;
+}
+
+// The outcome of POST /v1/ListScenes over a new connection presenting `who`'s certificate: the HTTP status, or -1
+// when the connection failed; *error: the body, or the connection's error.
+int ListScenesPresenting(int port, const std::string& dir, const std::string& who, std::string* error = nullptr) {
+  httplib::Result res = ClientPresenting(port, dir, who)->Post("/v1/ListScenes", "{}", "application/json");
+  if (error != nullptr) *error = res ? res->body : httplib::to_string(res.error());
+  return res ? res->status : -1;
+}
+
+// One door for the client-certificate tests: --tls-client-ca with the CA that signed `client` only.
+class HttpDoorMutualTlsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    ASSERT_NO_FATAL_FAILURE(MakeMutualTlsFiles(dir_->path()));
+    const std::string d = dir_->path();
+    door_ = new Door({"--tls-cert", d + "/door.pem", "--tls-key", d + "/door.key", "--tls-client-ca", d + "/ca.pem"});
+    ASSERT_TRUE(door_->Start()) << door_->server.output();
+  }
+  static void TearDownTestSuite() {
+    delete door_;
+    delete dir_;
+  }
+  void SetUp() override { ASSERT_NE(door_, nullptr); }
+  void TearDown() override {
+    if (HasFailure() && door_ != nullptr) std::fprintf(stderr, "server output:\n%s\n", door_->server.output().c_str());
+  }
+  static testing::TempDir* dir_;
+  static Door* door_;
+};
+testing::TempDir* HttpDoorMutualTlsTest::dir_ = nullptr;
+Door* HttpDoorMutualTlsTest::door_ = nullptr;
+
+// As on the gRPC port, whose health service is behind the client certificate too: TLS decides per connection, before
+// a path is read, so no path is open to a client without one.
+TEST_F(HttpDoorMutualTlsTest, AClientWithoutACertificateFailsTheHandshake) {
+  std::string error;
+  EXPECT_EQ(ListScenesPresenting(door_->port, dir_->path(), "", &error), -1) << "answered: " << error;
+  for (const char* path : {"/healthz", "/readyz", "/metrics", "/"}) {
+    httplib::Result res = ClientPresenting(door_->port, dir_->path(), "")->Get(path);
+    EXPECT_FALSE(res) << path << " answered " << res->status;
+  }
+}
+
+TEST_F(HttpDoorMutualTlsTest, AClientCertificateSignedByTheClientCaIsServed) {
+  std::string body;
+  EXPECT_EQ(ListScenesPresenting(door_->port, dir_->path(), "client", &body), 200) << body;
+  httplib::Result health = ClientPresenting(door_->port, dir_->path(), "client")->Get("/healthz");
+  ASSERT_TRUE(health) << httplib::to_string(health.error());
+  EXPECT_EQ(health->status, 200);
+}
+
+TEST_F(HttpDoorMutualTlsTest, AClientCertificateSignedByAnotherCaFailsTheHandshake) {
+  std::string error;
+  EXPECT_EQ(ListScenesPresenting(door_->port, dir_->path(), "stranger", &error), -1) << "answered: " << error;
+}
+
+using SessionPtr = std::unique_ptr<SSL_SESSION, decltype(&SSL_SESSION_free)>;
+
+// A TLS 1.2 handshake with `port` presenting `dir`/client.pem, offering *session when there is one and keeping the
+// connection's own there; *reused: whether the door resumed the one offered. The OpenSSL error when it fails.
+std::string Tls12Handshake(int port, const std::string& dir, SessionPtr* session, bool* reused) {
+  std::unique_ptr<SSL_CTX, decltype(&SSL_CTX_free)> context(SSL_CTX_new(TLS_client_method()), &SSL_CTX_free);
+  SSL_CTX_set_max_proto_version(context.get(), TLS1_2_VERSION);
+  SSL_CTX_use_certificate_file(context.get(), (dir + "/client.pem").c_str(), SSL_FILETYPE_PEM);
+  SSL_CTX_use_PrivateKey_file(context.get(), (dir + "/client.key").c_str(), SSL_FILETYPE_PEM);
+  std::unique_ptr<BIO, decltype(&BIO_free_all)> connection(BIO_new_ssl_connect(context.get()), &BIO_free_all);
+  BIO_set_conn_hostname(connection.get(), absl::StrCat("127.0.0.1:", port).c_str());
+  SSL* ssl = nullptr;
+  BIO_get_ssl(connection.get(), &ssl);
+  if (*session != nullptr) SSL_set_session(ssl, session->get());
+  if (BIO_do_handshake(connection.get()) != 1) {
+    char error[256] = "no detail";
+    ERR_error_string_n(ERR_get_error(), error, sizeof(error));
+    ERR_clear_error();
+    return error;
+  }
+  *reused = SSL_session_reused(ssl) == 1;
+  session->reset(SSL_get1_session(ssl));
+  return "";
+}
+
+// A resumed session skips the client certificate, so it would outlive a client CA rotated out; and OpenSSL refuses
+// a TLS 1.2 resumption on a server that verifies peers without a session id context. So each connection is a full
+// handshake: a client offering its previous session is served, and checked again.
+TEST_F(HttpDoorMutualTlsTest, AClientOfferingItsPreviousSessionIsCheckedAgain) {
+  SessionPtr session(nullptr, &SSL_SESSION_free);
+  bool reused = false;
+  ASSERT_EQ(Tls12Handshake(door_->port, dir_->path(), &session, &reused), "");
+  ASSERT_NE(session, nullptr);
+  EXPECT_EQ(Tls12Handshake(door_->port, dir_->path(), &session, &reused), "")
+      << "a client offering its previous session was refused";
+  EXPECT_FALSE(reused) << "the session was resumed without the client certificate";
+}
+
+// As on the gRPC port, a replaced client CA decides new connections after --tls-reload-interval-s; a replacement that
+// does not load keeps the previous CA in use and says why.
+TEST_F(HttpDoorTest, ARotatedClientCaDecidesNewHttpsConnections) {
+  testing::TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(MakeMutualTlsFiles(dir.path()));
+  const std::string d = dir.path(), client_ca = d + "/live-ca.pem";
+  CopyFile(d + "/ca.pem", client_ca);
+  Door door({"--tls-cert", d + "/door.pem", "--tls-key", d + "/door.key", "--tls-client-ca", client_ca,
+             "--tls-reload-interval-s", "1"});
+  ASSERT_TRUE(door.Start()) << door.server.output();
+  ASSERT_EQ(ListScenesPresenting(door.port, d, "client"), 200) << door.server.output();
+  EXPECT_EQ(ListScenesPresenting(door.port, d, "stranger"), -1);
+
+  std::ofstream(client_ca, std::ios::trunc) << "not a certificate\n";
+  EXPECT_TRUE(Eventually([&] {
+    return ListScenesPresenting(door.port, d, "client") == 200 &&
+           absl::StrContains(door.server.output(), "https client CA not reloaded");
+  })) << "a bad client CA file was not reported, or the door stopped trusting the previous CA:\n"
+      << door.server.output();
+
+  CopyFile(d + "/other-ca.pem", client_ca);
+  EXPECT_TRUE(Eventually([&] { return ListScenesPresenting(door.port, d, "stranger") == 200; }))
+      << "the rotated client CA was never used:\n"
+      << door.server.output();
+  EXPECT_EQ(ListScenesPresenting(door.port, d, "client"), -1) << "a new connection was still checked by the old CA";
+  EXPECT_THAT(door.server.output(), HasSubstr("https client CA reloaded"));
 }
 
 // Over the in-process channel every HTTP call would have the same peer; the door forwards its client's address, so
