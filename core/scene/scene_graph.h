@@ -216,9 +216,10 @@ class SceneGraph {
   absl::StatusOr<const Entity*> GetOfKind(EntityKind kind, uint64_t id) const;
   // WithEdges' object step, on its fresh copy (object_placement.cc).
   void PlaceObjects(std::span<const ObjectPlacement> objects);
-  void RebuildMembers(std::span<const ObjectPlacement> objects);
+  // `placed[e]`: entity e is one of `objects`.
+  void RebuildMembers(const std::vector<bool>& placed);
   void RebuildChildren();
-  void RebuildFootprints(std::span<const ObjectPlacement> objects);
+  void RebuildFootprints(std::span<const ObjectPlacement> objects, const std::vector<bool>& placed);
 
   std::string name_;
   double default_reach_distance_ = 0.0;

@@ -26,8 +26,9 @@ void SceneGraph::PlaceObjects(std::span<const ObjectPlacement> objects) {
       removed_.erase(std::remove(removed_.begin(), removed_.end(), placed.index), removed_.end());
     } else {
       entities_[index].parent = kNoEntity;
-      removed_.insert(std::upper_bound(removed_.begin(), removed_.end(), placed.index), placed.index);
-      removed_.erase(std::unique(removed_.begin(), removed_.end()), removed_.end());
+      if (!removed(placed.index)) {
+        removed_.insert(std::upper_bound(removed_.begin(), removed_.end(), placed.index), placed.index);
+      }
     }
   }
   grid_floor_of_entity_.resize(entities_.size(), -1);
@@ -38,16 +39,16 @@ void SceneGraph::PlaceObjects(std::span<const ObjectPlacement> objects) {
   }
   std::sort(objects_.begin(), objects_.end(),
             [this](EntityIndex a, EntityIndex b) { return entities_[a].id < entities_[b].id; });
-  RebuildMembers(objects);
+  std::vector<bool> placed(entities_.size(), false);
+  for (const ObjectPlacement& p : objects) placed[p.index] = true;
+  RebuildMembers(placed);
   RebuildChildren();
-  RebuildFootprints(objects);
+  RebuildFootprints(objects, placed);
 }
 
 // A placed object has no member nodes: its reach follows its footprint, box or centre at its new place (the old
 // links named the places it stood).
-void SceneGraph::RebuildMembers(std::span<const ObjectPlacement> objects) {
-  std::vector<bool> placed(entities_.size(), false);
-  for (const ObjectPlacement& p : objects) placed[p.index] = true;
+void SceneGraph::RebuildMembers(const std::vector<bool>& placed) {
   std::vector<uint64_t> offsets{0};
   common::DenseHugeVector<NodeIndex> nodes;
   nodes.reserve(member_nodes_.size());
@@ -78,9 +79,7 @@ void SceneGraph::RebuildChildren() {
 }
 
 // Every grid floor's footprints without the placed objects' old ones, then the placed objects' new ones.
-void SceneGraph::RebuildFootprints(std::span<const ObjectPlacement> objects) {
-  std::vector<bool> placed(entities_.size(), false);
-  for (const ObjectPlacement& p : objects) placed[p.index] = true;
+void SceneGraph::RebuildFootprints(std::span<const ObjectPlacement> objects, const std::vector<bool>& placed) {
   for (size_t g = 0; g < grid_floors_.size(); ++g) {
     GridFloor& grid = grid_floors_[g];
     std::vector<EntityIndex> entity;
