@@ -122,21 +122,22 @@ def grpc_plan_lags(channel, request_bytes):
 
 def sse_plan_lags(conn, body):
     """The same for one event stream: each `event: update` block, timed when its last byte is read (read1: what
-    has arrived, without waiting for a line or a buffer to fill)."""
+    has arrived, without waiting for a line or a buffer to fill). The JSON is parsed after the stream ends, so
+    that parsing one update does not delay reading the next (the gRPC side reads elapsed_s without parsing)."""
     t0 = time.perf_counter()
     conn.request("POST", "/v1/Plan", body=json.dumps(body), headers={"Content-Type": "application/json"})
     response = conn.getresponse()
-    lags, pending = [], b""
+    arrived, pending = [], b""
     while True:
         data = response.read1(1 << 20)
         if not data:
-            return lags
+            break
+        arrival = time.perf_counter() - t0
         pending += data
         *blocks, pending = pending.split(b"\n\n")
-        arrival = time.perf_counter() - t0
-        for block in blocks:
-            if block.startswith(b"event: update\ndata: "):
-                lags.append(arrival - json.loads(block[len(b"event: update\ndata: "):]).get("elapsedS", 0.0))
+        arrived.extend((arrival, block) for block in blocks if block.startswith(b"event: update\ndata: "))
+    return [arrival - json.loads(block[len(b"event: update\ndata: "):]).get("elapsedS", 0.0)
+            for arrival, block in arrived]
 
 
 def plan_request_bytes(scene, mission, start):

@@ -25,6 +25,7 @@ add_library(sgplan_server_lib STATIC
   forwarded_peer.cc
   http_json_api.cc
   http_plan_events.cc
+  plan_update_json.cc
   llm_rpcs.cc
   llm_service_state.cc
   log.cc

@@ -9,6 +9,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "server/http_json_api.h"
+#include "server/plan_update_json.h"
 
 namespace sgplan::server {
 namespace {
@@ -16,9 +17,9 @@ namespace {
 namespace v1 = ::sgplan::v1;
 
 // "event: update\ndata: JSON\n\n", the JSON printed in place (a path's JSON is tens of kilobytes).
-std::string UpdateEvent(const v1::PlanUpdate& update) {
+std::string UpdateEvent(v1::PlanUpdate& update, PlanUpdateJson& printer) {
   std::string event = "event: update\ndata: ";
-  AppendMessageJson(update, &event);
+  printer.Append(update, &event);
   event.append("\n\n");
   return event;
 }
@@ -60,7 +61,8 @@ void StreamPlan(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, cons
                 EventWriter& events) {
   std::unique_ptr<grpc::ClientReader<v1::PlanUpdate>> reader = stub.Plan(&context, request);
   v1::PlanUpdate update;
-  while (reader->Read(&update)) events.Write(UpdateEvent(update));
+  PlanUpdateJson printer;
+  while (reader->Read(&update)) events.Write(UpdateEvent(update, printer));
   const grpc::Status status = reader->Finish();
   const absl::Status end(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
   events.Write(ServerSentEvent("end", ErrorReply(end).body));

@@ -3,6 +3,7 @@ sgplan_add_test(data_roots_test unit SOURCES data_roots_test.cc LIBS sgplan::ser
 sgplan_add_test(admission_test unit SOURCES admission_test.cc LIBS sgplan::server)
 sgplan_add_test(plan_budget_test unit SOURCES plan_budget_test.cc LIBS sgplan::server)
 sgplan_add_test(grpc_status_test unit SOURCES grpc_status_test.cc LIBS sgplan::server)
+sgplan_add_test(plan_update_json_test unit SOURCES plan_update_json_test.cc LIBS sgplan::server)
 sgplan_add_test(server_process_test integration SOURCES server_process_test.cc LIBS sgplan::proto gRPC::grpc++)
 add_dependencies(server_process_test sgplan-server sgplan)
 

@@ -1,0 +1,68 @@
+#include "server/plan_update_json.h"
+
+#include <utility>
+
+#include "server/http_json_api.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+// An update without a path prints its path as this: the one place the printed text changes with the path. The
+// fields before it are numbers, and a quote inside a JSON string is escaped, so its first match is the field.
+constexpr char kEmptyPath[] = "\"path\":[]";
+constexpr size_t kEmptyPathKeyLength = sizeof(kEmptyPath) - 3;  // up to the "["
+
+}  // namespace
+
+PlanUpdateJson::PlanUpdateJson() {
+  AppendMessageJson(v1::PlanUpdate(), &empty_json_);
+  path_value_at_ = empty_json_.find(kEmptyPath);
+  if (path_value_at_ != std::string::npos) path_value_at_ += kEmptyPathKeyLength;
+}
+
+void PlanUpdateJson::Append(v1::PlanUpdate& update, std::string* out) {
+  v1::PlanUpdate path_only;
+  path_only.mutable_path()->Swap(update.mutable_path());
+  std::string head;
+  AppendMessageJson(update, &head);
+  const size_t path_at = head.find(kEmptyPath);
+  const std::string* path = path_at == std::string::npos ? nullptr : PathJson(path_only);
+  update.mutable_path()->Swap(path_only.mutable_path());
+  if (path == nullptr) {  // not the text expected: print the whole update as it is
+    AppendMessageJson(update, out);
+    return;
+  }
+  out->append(head, 0, path_at + kEmptyPathKeyLength);
+  out->append(*path);
+  out->append(head, path_at + sizeof(kEmptyPath) - 1);
+}
+
+const std::string* PlanUpdateJson::PathJson(const v1::PlanUpdate& path_only) {
+  if (path_value_at_ == std::string::npos) return nullptr;
+  std::string bytes = path_only.SerializeAsString();  // no map fields, so the same path gives the same bytes
+  if (!path_json_.empty() && bytes == path_bytes_) return &path_json_;
+  if (!ArrayOf(path_only, &path_json_)) {
+    path_json_.clear();
+    return nullptr;
+  }
+  path_bytes_ = std::move(bytes);
+  ++paths_printed_;
+  return &path_json_;
+}
+
+bool PlanUpdateJson::ArrayOf(const v1::PlanUpdate& path_only, std::string* array) const {
+  std::string full;
+  AppendMessageJson(path_only, &full);
+  // `full` is the empty update's text with its "[]" replaced by the path's array; check that it is.
+  const size_t tail = empty_json_.size() - path_value_at_ - 2;
+  if (full.size() < empty_json_.size() || full.compare(0, path_value_at_, empty_json_, 0, path_value_at_) != 0 ||
+      full.compare(full.size() - tail, tail, empty_json_, empty_json_.size() - tail, tail) != 0) {
+    return false;
+  }
+  array->assign(full, path_value_at_, full.size() - empty_json_.size() + 2);
+  return true;
+}
+
+}  // namespace sgplan::server

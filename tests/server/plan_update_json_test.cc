@@ -1,0 +1,83 @@
+// The event stream's update JSON, which reuses a repeated path's text, is exactly protobuf's JSON of each update.
+#include "server/plan_update_json.h"
+
+#include <string>
+
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include "server/http_json_api.h"
+
+namespace sgplan::server {
+namespace {
+
+namespace v1 = ::sgplan::v1;
+
+// A path whose strings hold what could confuse a text splice: the path key itself, quotes, brackets, escapes.
+v1::PlanUpdate UpdateWithPath(int waypoints, const std::string& room_name) {
+  v1::PlanUpdate update;
+  for (int i = 0; i < waypoints; ++i) {
+    v1::Waypoint* w = update.add_path();
+    w->set_node(1000 + i);
+    w->mutable_position()->set_x(0.5 * i);
+    w->set_room_id(i % 3);
+    w->set_room_name(room_name);
+    w->add_propositions("\"path\":[]");
+    w->set_node_symbol(i % 2 == 0 ? "p(12)" : "");
+  }
+  return update;
+}
+
+// Prints `update` through `printer` and checks the text against protobuf's printer and the path given back.
+void ExpectPrintedAsProtobufDoes(PlanUpdateJson& printer, v1::PlanUpdate update) {
+  const v1::PlanUpdate before = update;
+  std::string out = "prefix:";
+  printer.Append(update, &out);
+  EXPECT_EQ(out, "prefix:" + MessageJson(before));
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(update, before)) << "the path was not given back";
+}
+
+TEST(PlanUpdateJsonTest, EveryUpdateOfAStreamPrintsAsProtobufsPrinterDoes) {
+  PlanUpdateJson printer;
+  v1::PlanUpdate first = UpdateWithPath(40, "kitchen \"north\" ]},\\");
+  first.set_iteration(1);
+  first.set_cost(12.5);
+  first.set_status(v1::IMPROVED);
+  ExpectPrintedAsProtobufDoes(printer, first);
+
+  v1::PlanUpdate optimal = first;  // the same path, proven optimal
+  optimal.set_status(v1::OPTIMAL);
+  optimal.set_suboptimality_bound(1.0);
+  optimal.set_message("\"path\":[] in a message");
+  optimal.set_config("ALL");
+  ExpectPrintedAsProtobufDoes(printer, optimal);
+
+  v1::PlanUpdate other = UpdateWithPath(7, "hall");
+  other.add_entities_entered(4);
+  ExpectPrintedAsProtobufDoes(printer, other);
+  ExpectPrintedAsProtobufDoes(printer, v1::PlanUpdate());  // no path at all
+  ExpectPrintedAsProtobufDoes(printer, first);             // back to the first path
+
+  v1::PlanUpdate long_path = UpdateWithPath(301, "a long \"corridor\"");
+  long_path.set_status(v1::IMPROVED);
+  ExpectPrintedAsProtobufDoes(printer, long_path);
+  long_path.set_status(v1::OPTIMAL);
+  ExpectPrintedAsProtobufDoes(printer, long_path);
+}
+
+TEST(PlanUpdateJsonTest, APathRepeatedByTheNextUpdateIsPrintedOnce) {
+  PlanUpdateJson printer;
+  v1::PlanUpdate update = UpdateWithPath(20, "hall");
+  std::string out;
+  printer.Append(update, &out);
+  update.set_status(v1::OPTIMAL);
+  printer.Append(update, &out);
+  EXPECT_EQ(printer.paths_printed(), 1u);
+
+  update.mutable_path(19)->set_automaton_state(2);  // one field of one waypoint differs: a new path
+  printer.Append(update, &out);
+  EXPECT_EQ(printer.paths_printed(), 2u);
+}
+
+}  // namespace
+}  // namespace sgplan::server
