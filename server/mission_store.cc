@@ -60,10 +60,23 @@ void PlannerPool::Attach(PlannerMemory* memory, std::string owner, uint64_t miss
                          std::weak_ptr<MissionHolder> store, std::string mission_id) {
   memory_ = memory;
   owner_ = std::move(owner);
+  mission_bytes_ = mission_bytes;
   if (memory_ != nullptr) {
-    mission_tables_ = memory_->CountMission(mission_bytes, std::move(store), std::move(mission_id), owner_);
+    mission_tables_ = memory_->CountMission(MissionBytes(), std::move(store), std::move(mission_id), owner_);
     memory_->Enforce();  // idle planners (and missions) make room for the new mission
   }
+}
+
+uint64_t PlannerPool::MissionBytes() const {
+  absl::MutexLock lock(&idle_->mutex);
+  const plan::LtlHeuristic* inherited = idle_->inherited.heuristic.get();
+  return mission_bytes_ + (inherited != nullptr ? inherited->MemoryBytes() : 0);
+}
+
+uint64_t PlannerPool::OwnBytes(const plan::MissionPlanner& planner) {
+  const plan::PreprocessStats stats = planner.preprocess_stats();
+  if (!stats.inherited_lower_bounds) return stats.memory_bytes;
+  return stats.memory_bytes - std::min(stats.memory_bytes, planner.shared_ltl_heuristic()->MemoryBytes());
 }
 
 void PlannerPool::Touch() const {
@@ -99,7 +112,7 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     lease.built = false;
     if (memory_ != nullptr && !memory_->Reuse(*reused, &lease.memory)) {
       // The planner memory was freeing it as this plan took it: count it again.
-      lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);
+      lease.memory = memory_->CountInUse(OwnBytes(*lease.planner));
     }
     return lease;
   }
@@ -113,7 +126,7 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     idle_->newest_built = lease.planner->shared_ltl_heuristic();
   }
   if (memory_ != nullptr) {
-    lease.memory = memory_->CountInUse(lease.planner->preprocess_stats().memory_bytes);
+    lease.memory = memory_->CountInUse(OwnBytes(*lease.planner));
     memory_->Enforce();  // the new planner may push the idle ones over the budget
   }
   return lease;
@@ -143,8 +156,11 @@ std::shared_ptr<const guide::GuideTable> PlannerPool::guide() const {
 }
 
 void PlannerPool::InheritLowerBounds(LowerBounds bounds) {
-  absl::MutexLock lock(&idle_->mutex);
-  idle_->inherited = std::move(bounds);
+  {
+    absl::MutexLock lock(&idle_->mutex);
+    idle_->inherited = std::move(bounds);
+  }
+  if (memory_ != nullptr) memory_->RecountMission(&mission_tables_, MissionBytes());
 }
 
 PlannerPool::LowerBounds PlannerPool::LowerBoundsFor(std::shared_ptr<const scene::SceneEdits> own_edits) const {

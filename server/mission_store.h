@@ -67,7 +67,8 @@ class PlannerPool {
   void Release(Lease lease);
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;
-  // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives.
+  // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives; the
+  // bounds count with the mission's tables.
   void InheritLowerBounds(LowerBounds bounds);
   // What the mission's next scene version may inherit: the h_LTL of this pool's newest fully precomputed planner
   // while a planner still holds it (built on `own_edits`, this pool's version's), else what this pool inherited.
@@ -77,8 +78,14 @@ class PlannerPool {
   class Idle;
   static constexpr size_t kMaxIdle = 4;
   std::shared_ptr<Idle> idle_;  // shared (weakly) with the PlannerMemory, which frees from it
+  // A planner's own bytes: an inherited h_LTL is shared by the pool's planners and counted once, with the mission.
+  static uint64_t OwnBytes(const plan::MissionPlanner& planner);
+  // The mission's own tables plus the h_LTL it inherited.
+  uint64_t MissionBytes() const;
+
   PlannerMemory* memory_ = nullptr;
   std::string owner_;
+  uint64_t mission_bytes_ = 0;  // the labeling, automaton and reply (MissionEntry::TablesBytes)
   PlannerMemory::InUse mission_tables_;
 };
 

@@ -52,6 +52,15 @@ PlannerMemory::InUse PlannerMemory::CountMission(uint64_t bytes, std::weak_ptr<M
   return InUse(this, bytes, /*mission=*/true, record);
 }
 
+void PlannerMemory::RecountMission(InUse* mission, uint64_t bytes) {
+  if (mission->memory_ != this || !mission->mission_) return;
+  absl::MutexLock lock(&mutex_);
+  mission_bytes_ = mission_bytes_ - mission->bytes_ + bytes;
+  mission->bytes_ = bytes;
+  auto it = mission_records_.find(mission->record_id_);
+  if (it != mission_records_.end()) it->second.bytes = bytes;
+}
+
 void PlannerMemory::TouchMission(uint64_t id) {
   absl::MutexLock lock(&mutex_);
   auto it = mission_records_.find(id);

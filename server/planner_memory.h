@@ -81,6 +81,8 @@ class PlannerMemory {
   // dropped from it (as `mission_id`) when the budget needs its room; `owner` ("scene/mission") names it in the log.
   InUse CountMission(uint64_t bytes, std::weak_ptr<MissionHolder> holder = {}, std::string mission_id = "",
                      std::string owner = "");
+  // The mission counted by `mission` (from CountMission) now holds `bytes`.
+  void RecountMission(InUse* mission, uint64_t bytes);
   // The mission counted as record `id` (InUse::record_id()) was just used: the last one to be dropped.
   void TouchMission(uint64_t id);
   // The planner counted by `in_use` is now idle in `holder` under `id` (from NextId()), the most recently used.
