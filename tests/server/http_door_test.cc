@@ -304,7 +304,8 @@ std::string ParsedScrape(const Door& door) {
   if (!res) return "";
   EXPECT_EQ(res->status, 200);
   EXPECT_EQ(res->get_header_value("Content-Type"), "text/plain; version=0.0.4; charset=utf-8");
-  const std::string file = ::testing::TempDir() + "/scrape.txt";
+  const testing::TempDir dir;  // a directory of its own: tests of this file run in parallel processes
+  const std::string file = dir.path() + "/scrape.txt";
   std::ofstream(file) << res->body;
   std::string parsed;
   const int code = testing::RunCommand(
