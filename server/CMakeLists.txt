@@ -26,6 +26,7 @@ add_library(sgplan_server_lib STATIC
   http_json_api.cc
   http_plan_events.cc
   plan_update_json.cc
+  waypoint_json_cache.cc
   llm_rpcs.cc
   llm_service_state.cc
   log.cc

@@ -18,6 +18,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "server/waypoint_json_cache.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 
 namespace sgplan::server {
@@ -71,6 +72,7 @@ class HttpJsonApi {
 
   std::unique_ptr<sgplan::v1::ScenePlanner::Stub> stub_;
   const std::string forwarding_secret_;
+  mutable WaypointJsonCache waypoint_json_;  // shared by the event streams (synchronised)
   absl::flat_hash_map<std::string, Method> methods_;
 };
 

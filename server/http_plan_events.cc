@@ -58,10 +58,10 @@ class EventWriter {
 // Reads the call and writes each update as it arrives, on this thread: a hand-off to another thread would cost
 // each update a wake-up, milliseconds on a busy machine.
 void StreamPlan(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
-                EventWriter& events) {
+                EventWriter& events, WaypointJsonCache* waypoints) {
   std::unique_ptr<grpc::ClientReader<v1::PlanUpdate>> reader = stub.Plan(&context, request);
   v1::PlanUpdate update;
-  PlanUpdateJson printer;
+  PlanUpdateJson printer(waypoints);
   while (reader->Read(&update)) events.Write(UpdateEvent(update, printer));
   const grpc::Status status = reader->Finish();
   const absl::Status end(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
@@ -75,11 +75,12 @@ std::string ServerSentEvent(absl::string_view name, absl::string_view json) {
 }
 
 void StreamPlanEvents(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
-                      absl::Duration heartbeat, const std::function<bool(absl::string_view)>& write) {
+                      absl::Duration heartbeat, const std::function<bool(absl::string_view)>& write,
+                      WaypointJsonCache* waypoints) {
   EventWriter events(context, write);
   absl::Notification ended;
   std::thread reading([&] {
-    StreamPlan(stub, context, request, events);
+    StreamPlan(stub, context, request, events, waypoints);
     ended.Notify();
   });
   while (!ended.WaitForNotificationWithTimeout(heartbeat)) events.KeepAlive(heartbeat);

@@ -13,6 +13,7 @@
 
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "server/waypoint_json_cache.h"
 #include "sgplan/v1/scene_planner.grpc.pb.h"
 
 namespace sgplan::server {
@@ -21,9 +22,10 @@ namespace sgplan::server {
 std::string ServerSentEvent(absl::string_view name, absl::string_view json);
 
 // `write` returns false once the client is gone; the plan is then cancelled and the rest of its stream dropped.
+// `waypoints` (may be null) keeps the JSON of waypoints across streams (plan_update_json.h).
 void StreamPlanEvents(sgplan::v1::ScenePlanner::Stub& stub, grpc::ClientContext& context,
                       const sgplan::v1::PlanRequest& request, absl::Duration heartbeat,
-                      const std::function<bool(absl::string_view)>& write);
+                      const std::function<bool(absl::string_view)>& write, WaypointJsonCache* waypoints = nullptr);
 
 }  // namespace sgplan::server
 

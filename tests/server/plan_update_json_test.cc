@@ -79,5 +79,34 @@ TEST(PlanUpdateJsonTest, APathRepeatedByTheNextUpdateIsPrintedOnce) {
   EXPECT_EQ(printer.paths_printed(), 2u);
 }
 
+// Two streams sharing a cache: the second prints only the waypoints the first did not, and its text is still
+// exactly protobuf's, strings that look like the boundary between two waypoints included.
+TEST(PlanUpdateJsonTest, AWaypointAnotherStreamPrintedComesFromTheCacheAndTheTextIsTheSame) {
+  WaypointJsonCache cache;
+  v1::PlanUpdate earlier = UpdateWithPath(30, "},{\"node\":\"7\"");
+  PlanUpdateJson first_stream(&cache);
+  ExpectPrintedAsProtobufDoes(first_stream, earlier);
+  EXPECT_EQ(first_stream.waypoints_from_cache(), 0u);
+  EXPECT_EQ(cache.size(), 30u);
+
+  v1::PlanUpdate later = UpdateWithPath(12, "hall");  // 12 new waypoints, then the last 20 of the earlier path
+  for (int i = 10; i < 30; ++i) *later.add_path() = earlier.path(i);
+  later.mutable_path(11)->set_node(earlier.path(10).node());  // one node again, in another room: a new waypoint
+  PlanUpdateJson second_stream(&cache);
+  ExpectPrintedAsProtobufDoes(second_stream, later);
+  EXPECT_EQ(second_stream.waypoints_from_cache(), 20u);
+  ExpectPrintedAsProtobufDoes(second_stream, UpdateWithPath(5, "hall"));  // from the cache alone
+  EXPECT_EQ(second_stream.waypoints_from_cache(), 25u);
+}
+
+TEST(PlanUpdateJsonTest, AFullCacheStartsOverAndStillGivesTheSameText) {
+  WaypointJsonCache cache(/*max_entries=*/8);
+  PlanUpdateJson printer(&cache);
+  ExpectPrintedAsProtobufDoes(printer, UpdateWithPath(20, "hall"));
+  EXPECT_LE(cache.size(), 8u);
+  ExpectPrintedAsProtobufDoes(printer, UpdateWithPath(21, "hall"));
+  EXPECT_LE(cache.size(), 8u);
+}
+
 }  // namespace
 }  // namespace sgplan::server
