@@ -17,7 +17,7 @@ namespace sgplan::server {
 
 class WaypointJsonCache {
  public:
-  // About 300 bytes an entry: 16 MiB at the default.
+  // About 380 bytes an entry (a 230-byte text, its 55-byte key, the strings and the map): 25 MiB at the default.
   static constexpr size_t kDefaultEntries = 1 << 16;
   explicit WaypointJsonCache(size_t max_entries = kDefaultEntries) : max_entries_(max_entries) {}
 
