@@ -179,7 +179,7 @@ void HttpJsonApi::PlanEvents(absl::string_view json_body, const HttpCaller& call
   }
   grpc::ClientContext context;
   PrepareContext(context, caller, timeout);
-  StreamPlanEvents(*stub_, context, request, kHeartbeat, write_event, &waypoint_json_);
+  StreamPlanEvents(*stub_, context, request, kHeartbeat, write_event, waypoint_json_);
 }
 
 HttpReply HttpJsonApi::Call(absl::string_view method, absl::string_view json_body, const HttpCaller& caller,

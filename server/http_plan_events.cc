@@ -58,7 +58,7 @@ class EventWriter {
 // Reads the call and writes each update as it arrives, on this thread: a hand-off to another thread would cost
 // each update a wake-up, milliseconds on a busy machine.
 void StreamPlan(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
-                EventWriter& events, WaypointJsonCache* waypoints) {
+                EventWriter& events, WaypointJsonCache& waypoints) {
   std::unique_ptr<grpc::ClientReader<v1::PlanUpdate>> reader = stub.Plan(&context, request);
   v1::PlanUpdate update;
   PlanUpdateJson printer(waypoints);
@@ -76,7 +76,7 @@ std::string ServerSentEvent(absl::string_view name, absl::string_view json) {
 
 void StreamPlanEvents(v1::ScenePlanner::Stub& stub, grpc::ClientContext& context, const v1::PlanRequest& request,
                       absl::Duration heartbeat, const std::function<bool(absl::string_view)>& write,
-                      WaypointJsonCache* waypoints) {
+                      WaypointJsonCache& waypoints) {
   EventWriter events(context, write);
   absl::Notification ended;
   std::thread reading([&] {

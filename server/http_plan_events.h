@@ -22,10 +22,10 @@ namespace sgplan::server {
 std::string ServerSentEvent(absl::string_view name, absl::string_view json);
 
 // `write` returns false once the client is gone; the plan is then cancelled and the rest of its stream dropped.
-// `waypoints` (may be null) keeps the JSON of waypoints across streams (plan_update_json.h).
+// `waypoints` keeps the JSON of waypoints across streams (plan_update_json.h).
 void StreamPlanEvents(sgplan::v1::ScenePlanner::Stub& stub, grpc::ClientContext& context,
                       const sgplan::v1::PlanRequest& request, absl::Duration heartbeat,
-                      const std::function<bool(absl::string_view)>& write, WaypointJsonCache* waypoints = nullptr);
+                      const std::function<bool(absl::string_view)>& write, WaypointJsonCache& waypoints);
 
 }  // namespace sgplan::server
 

@@ -23,7 +23,7 @@ constexpr size_t kEmptyPathKeyLength = sizeof(kEmptyPath) - 3;  // up to the "["
 std::vector<absl::string_view> WaypointElements(absl::string_view array) {
   constexpr absl::string_view kBetween = "},{\"node\":";
   std::vector<absl::string_view> elements;
-  if (array.size() < 2 || array.front() != '[' || array.back() != ']' || array.size() == 2) return elements;
+  if (array.size() <= 2 || array.front() != '[' || array.back() != ']') return elements;
   const absl::string_view inner = array.substr(1, array.size() - 2);
   size_t from = 0;
   for (size_t at; (at = inner.find(kBetween, from)) != absl::string_view::npos; from = at + 2) {
@@ -35,7 +35,7 @@ std::vector<absl::string_view> WaypointElements(absl::string_view array) {
 
 }  // namespace
 
-PlanUpdateJson::PlanUpdateJson(WaypointJsonCache* waypoints) : waypoints_(waypoints) {
+PlanUpdateJson::PlanUpdateJson(WaypointJsonCache& waypoints) : waypoints_(waypoints) {
   AppendMessageJson(v1::PlanUpdate(), &empty_json_);
   path_value_at_ = empty_json_.find(kEmptyPath);
   if (path_value_at_ != std::string::npos) path_value_at_ += kEmptyPathKeyLength;
@@ -62,9 +62,7 @@ const std::string* PlanUpdateJson::PathJson(const v1::PlanUpdate& path_only) {
   if (path_value_at_ == std::string::npos) return nullptr;
   std::string bytes = path_only.SerializeAsString();  // no map fields, so the same path gives the same bytes
   if (!path_json_.empty() && bytes == path_bytes_) return &path_json_;
-  const bool printed =
-      waypoints_ != nullptr ? ArrayThroughCache(path_only, &path_json_) : ArrayOf(path_only, &path_json_);
-  if (!printed) {
+  if (!ArrayThroughCache(path_only, &path_json_)) {
     path_json_.clear();
     return nullptr;
   }
@@ -93,7 +91,7 @@ bool PlanUpdateJson::ArrayThroughCache(const v1::PlanUpdate& path_only, std::str
   v1::PlanUpdate unseen;
   for (int i = 0; i < n; ++i) {
     keys[i] = path_only.path(i).SerializeAsString();
-    if (waypoints_->Find(keys[i], &texts[i])) continue;
+    if (waypoints_.Find(keys[i], &texts[i])) continue;
     unseen_at.push_back(i);
     *unseen.add_path() = path_only.path(i);
   }
@@ -104,7 +102,7 @@ bool PlanUpdateJson::ArrayThroughCache(const v1::PlanUpdate& path_only, std::str
     if (elements.size() != unseen_at.size()) return false;
     for (size_t k = 0; k < elements.size(); ++k) {
       texts[unseen_at[k]] = std::string(elements[k]);
-      waypoints_->Insert(std::move(keys[unseen_at[k]]), texts[unseen_at[k]]);
+      waypoints_.Insert(std::move(keys[unseen_at[k]]), texts[unseen_at[k]]);
     }
   }
   waypoints_from_cache_ += n - unseen_at.size();

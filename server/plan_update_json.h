@@ -1,9 +1,8 @@
 // The JSON of one Plan call's updates, for the event stream. A plan's updates often repeat the path of the update
 // before them (the first path, then the same path proven optimal), and the path is nearly all of an update's JSON
 // (tens of kilobytes, about a millisecond of protobuf's printer): so the printer keeps the last path's JSON and
-// reuses it while the path stays the same. With a WaypointJsonCache, shared by all streams, a new path prints only
-// the waypoints the cache has not seen. The text is exactly what protobuf's printer gives for the whole update.
-// (Printing a long path's halves on two threads was slower: protobuf's printer looks types up under one lock.)
+// reuses it while the path stays the same; a new path prints only the waypoints the WaypointJsonCache, shared by
+// all streams, has not seen. The text is exactly what protobuf's printer gives for the whole update.
 #ifndef SGPLAN_SERVER_PLAN_UPDATE_JSON_H_
 #define SGPLAN_SERVER_PLAN_UPDATE_JSON_H_
 
@@ -17,8 +16,8 @@ namespace sgplan::server {
 
 class PlanUpdateJson {
  public:
-  // `waypoints` (may be null: every new path is printed whole) must outlive this.
-  explicit PlanUpdateJson(WaypointJsonCache* waypoints = nullptr);
+  // `waypoints` must outlive this.
+  explicit PlanUpdateJson(WaypointJsonCache& waypoints);
 
   // Appends the JSON of `update` to `out`. `update`'s path is moved out while the rest is printed and given back.
   void Append(sgplan::v1::PlanUpdate& update, std::string* out);
@@ -31,13 +30,13 @@ class PlanUpdateJson {
   // The JSON array of `path_only`'s path, printed once per distinct path; null if the printer's text is not the
   // expected one (then the caller prints the whole update).
   const std::string* PathJson(const sgplan::v1::PlanUpdate& path_only);
-  // The array, cut out of protobuf's text for `path_only` (an update with nothing but a path); false if that text
+  // The array, each waypoint's text taken from the cache or printed (all those it lacks in one call) and kept there.
+  bool ArrayThroughCache(const sgplan::v1::PlanUpdate& path_only, std::string* array);
+  // The array cut out of protobuf's text for `path_only` (an update with nothing but a path); false if that text
   // is not the empty update's with the array in place of its "[]".
   bool ArrayOf(const sgplan::v1::PlanUpdate& path_only, std::string* array) const;
-  // The same, each waypoint's text taken from the cache or printed (all those it lacks in one call) and kept there.
-  bool ArrayThroughCache(const sgplan::v1::PlanUpdate& path_only, std::string* array);
 
-  WaypointJsonCache* const waypoints_;
+  WaypointJsonCache& waypoints_;
   std::string empty_json_;  // an update with every field at its default
   size_t path_value_at_;    // where its "path" value, "[]", starts (npos: not found)
   std::string path_bytes_;  // the last path, serialised: the key of path_json_

@@ -38,7 +38,8 @@ void ExpectPrintedAsProtobufDoes(PlanUpdateJson& printer, v1::PlanUpdate update)
 }
 
 TEST(PlanUpdateJsonTest, EveryUpdateOfAStreamPrintsAsProtobufsPrinterDoes) {
-  PlanUpdateJson printer;
+  WaypointJsonCache cache;
+  PlanUpdateJson printer(cache);
   v1::PlanUpdate first = UpdateWithPath(40, "kitchen \"north\" ]},\\");
   first.set_iteration(1);
   first.set_cost(12.5);
@@ -66,7 +67,8 @@ TEST(PlanUpdateJsonTest, EveryUpdateOfAStreamPrintsAsProtobufsPrinterDoes) {
 }
 
 TEST(PlanUpdateJsonTest, APathRepeatedByTheNextUpdateIsPrintedOnce) {
-  PlanUpdateJson printer;
+  WaypointJsonCache cache;
+  PlanUpdateJson printer(cache);
   v1::PlanUpdate update = UpdateWithPath(20, "hall");
   std::string out;
   printer.Append(update, &out);
@@ -84,7 +86,7 @@ TEST(PlanUpdateJsonTest, APathRepeatedByTheNextUpdateIsPrintedOnce) {
 TEST(PlanUpdateJsonTest, AWaypointAnotherStreamPrintedComesFromTheCacheAndTheTextIsTheSame) {
   WaypointJsonCache cache;
   v1::PlanUpdate earlier = UpdateWithPath(30, "},{\"node\":\"7\"");
-  PlanUpdateJson first_stream(&cache);
+  PlanUpdateJson first_stream(cache);
   ExpectPrintedAsProtobufDoes(first_stream, earlier);
   EXPECT_EQ(first_stream.waypoints_from_cache(), 0u);
   EXPECT_EQ(cache.size(), 30u);
@@ -92,7 +94,7 @@ TEST(PlanUpdateJsonTest, AWaypointAnotherStreamPrintedComesFromTheCacheAndTheTex
   v1::PlanUpdate later = UpdateWithPath(12, "hall");  // 12 new waypoints, then the last 20 of the earlier path
   for (int i = 10; i < 30; ++i) *later.add_path() = earlier.path(i);
   later.mutable_path(11)->set_node(earlier.path(10).node());  // one node again, in another room: a new waypoint
-  PlanUpdateJson second_stream(&cache);
+  PlanUpdateJson second_stream(cache);
   ExpectPrintedAsProtobufDoes(second_stream, later);
   EXPECT_EQ(second_stream.waypoints_from_cache(), 20u);
   ExpectPrintedAsProtobufDoes(second_stream, UpdateWithPath(5, "hall"));  // from the cache alone
@@ -101,7 +103,7 @@ TEST(PlanUpdateJsonTest, AWaypointAnotherStreamPrintedComesFromTheCacheAndTheTex
 
 TEST(PlanUpdateJsonTest, AFullCacheStartsOverAndStillGivesTheSameText) {
   WaypointJsonCache cache(/*max_entries=*/8);
-  PlanUpdateJson printer(&cache);
+  PlanUpdateJson printer(cache);
   ExpectPrintedAsProtobufDoes(printer, UpdateWithPath(20, "hall"));
   EXPECT_LE(cache.size(), 8u);
   ExpectPrintedAsProtobufDoes(printer, UpdateWithPath(21, "hall"));
