@@ -65,6 +65,8 @@ class PlannerPool {
                                 const common::Interrupt* stop = nullptr,
                                 std::unique_ptr<plan::MissionPlanner>* unfinished = nullptr);
   void Release(Lease lease);
+  // Where the pool's planners are accounted (null: unaccounted).
+  PlannerMemory* memory() const { return memory_; }
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;
   // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives; the

@@ -65,7 +65,15 @@ absl::Status PlanCall::Run(PlanSink& sink) {
   ticket_.reset();
   services_.metrics.CountCall("Plan", status, call_.start);
   LogEnd(status);
+  LetGoOfMission();
   return status;
+}
+
+void PlanCall::LetGoOfMission() {
+  // While this call held its mission the budget could not drop it; if the total is still over, it may go now.
+  PlannerMemory* memory = target_->mission->planners.memory();
+  target_.reset();
+  if (memory != nullptr) memory->Enforce();
 }
 
 absl::Status PlanCall::RunAdmitted(PlanSink& sink) {

@@ -158,11 +158,16 @@ void PlannerMemory::FreeIdlePlanners(std::vector<Victim> victims) {
 std::vector<PlannerMemory::MissionRecord> PlannerMemory::MissionsByAgeIfOverBudget() const {
   std::vector<MissionRecord> records;
   if (!OverBudget()) return records;
+  uint64_t newest = 0;
   for (const auto& [id, record] : mission_records_) {
+    newest = std::max(newest, record.last_use);
     if (!record.holder.expired()) records.push_back(record);
   }
   std::sort(records.begin(), records.end(),
             [](const MissionRecord& a, const MissionRecord& b) { return a.last_use < b.last_use; });
+  // The mission used last is never dropped: it is the one a client is working with, and a budget below one
+  // mission would otherwise drop each mission right after its plan.
+  if (!records.empty() && records.back().last_use == newest) records.pop_back();
   return records;
 }
 

@@ -3,7 +3,8 @@
 // it, idle planners (waiting in their mission's pool for the next plan) are freed least recently used first, and
 // the next plan of that mission builds its planner again; when no idle planner is left, whole missions that no
 // call is using are dropped from their store, least recently used first (the store answers NOT_FOUND saying so,
-// and the client compiles the mission again). Planners in use are counted but never freed. Internally
+// and the client compiles the mission again), all but the one used last. Planners in use are counted but never
+// freed; a mission in use is dropped once its last plan lets go of it, if the total is still over. Internally
 // synchronised.
 #ifndef SGPLAN_SERVER_PLANNER_MEMORY_H_
 #define SGPLAN_SERVER_PLANNER_MEMORY_H_
@@ -118,7 +119,8 @@ class PlannerMemory {
   };
   std::vector<Victim> TakeVictimsOverBudget() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void FreeIdlePlanners(std::vector<Victim> victims);
-  // The droppable missions, least recently used first; empty when the total is within the budget.
+  // The droppable missions, least recently used first, the one used last left out; empty when the total is within
+  // the budget.
   std::vector<MissionRecord> MissionsByAgeIfOverBudget() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void DropIdleMissions();
   bool OverBudget() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) {

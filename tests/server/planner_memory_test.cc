@@ -1,7 +1,7 @@
 // PlannerMemory: idle planners over the budget are freed least recently used first, never one in use; a planner
 // taken again before it is freed is counted in use, not evicted; dropped ones stop counting. Missions' tables
 // count; once no idle planner is left, missions no call uses are dropped from their store, least recently used
-// first, and MissionStore then answers NOT_FOUND saying so.
+// first but never the one used last, and MissionStore then answers NOT_FOUND saying so.
 #include "server/planner_memory.h"
 
 #include <map>
@@ -192,6 +192,18 @@ TEST(PlannerMemory, MissionInUseIsKeptAndTheNextOldestIsDropped) {
   f.memory.Enforce();
   EXPECT_EQ(f.missions->dropped, (std::vector<std::string>{"b", "a"}));
   EXPECT_EQ(f.memory.stats().mission_bytes, 200u);
+}
+
+TEST(PlannerMemory, TheMissionUsedLastIsNeverDroppedEvenOverTheBudget) {
+  Fixture f(0);  // no room at all
+  f.Compile("a", 100);
+  f.memory.Enforce();  // a's plan ended: a is alone and the one used last, so it stays
+  EXPECT_TRUE(f.missions->dropped.empty());
+  f.Compile("b", 100);
+  EXPECT_EQ(f.missions->dropped, std::vector<std::string>{"a"});
+  f.memory.Enforce();
+  EXPECT_EQ(f.missions->dropped, std::vector<std::string>{"a"});  // b, used last, stays
+  EXPECT_EQ(f.memory.stats().mission_bytes, 100u);
 }
 
 // A real store: the mission dropped is the one no call holds; its id then says it was dropped, and compiling it
