@@ -42,6 +42,16 @@ target_include_directories(sgplan_proto PUBLIC ${SGPLAN_PROTO_OUT})
 target_link_libraries(sgplan_proto PUBLIC sgplan::proto_messages gRPC::grpc++ protobuf::libprotobuf)
 target_compile_options(sgplan_proto PRIVATE -w)
 
+# TSan builds: the generated code is left uninstrumented, like Debian's libprotobuf it belongs with. gRPC's
+# in-process channel hands a message's serialised bytes from the sending thread to the receiving one through
+# libgrpc's own synchronisation, which TSan cannot see; instrumented, every field the receiver parses was a race
+# report (suppressed by scripts/tsan.supp, but each one costing the report's stack restoration: minutes for a
+# scene sent inline). Our code's own accesses to messages (the inline accessors) stay instrumented.
+if(SGPLAN_TSAN)
+  target_compile_options(sgplan_proto_messages PRIVATE -fno-sanitize=thread)
+  target_compile_options(sgplan_proto PRIVATE -fno-sanitize=thread)
+endif()
+
 # Generation on its own, so that targets needing only the headers (the precompiled-header holders) need not wait for
 # the generated code to compile. The libraries depend on it rather than run the rules themselves.
 add_custom_target(sgplan_proto_headers DEPENDS ${SCENE_SRCS} ${SERVICE_SRCS} ${REGISTRY_SRCS} ${HEALTH_SRCS})
