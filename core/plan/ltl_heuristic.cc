@@ -295,13 +295,19 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   const std::vector<uint32_t> order = PostOrder(rows, succ, candidate, &cyclic);
   product_.resize(budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
+  const bool every_row = budget_rows == rows.size();
   if (!cyclic && options.threads > 1 && order.size() > 1) {
-    return BuildAcyclicRowsInParallel(graph, automaton, fields, rows, succ, candidate, budget_rows, options.threads,
-                                      stop, rows_done);
+    const bool done = BuildAcyclicRowsInParallel(graph, automaton, fields, rows, succ, candidate, budget_rows,
+                                                 options.threads, stop, rows_done);
+    exact_on_reachable_ = done && every_row;
+    return done;
   }
   for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
   const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
-  return BuildRowsInOrder(graph, automaton, fields, order, passes, stop, rows_done);
+  bool converged = false;
+  const bool done = BuildRowsInOrder(graph, automaton, fields, order, passes, stop, rows_done, &converged);
+  exact_on_reachable_ = done && every_row && (!cyclic || converged);
+  return done;
 }
 
 // Acyclic: a state's field needs only its successors' fields; workers take states whose successors are done.
@@ -365,8 +371,9 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
 // The rows in `order` (states with a field only), repeated up to `passes` times while some row still changes.
 bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                                     const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
-                                    size_t* rows_done) {
+                                    size_t* rows_done, bool* converged) {
   RowScratch scratch;
+  *converged = false;
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
@@ -376,7 +383,10 @@ bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTa
       if (row_stopped) return false;
       if (pass == 0) ++*rows_done;
     }
-    if (!changed) break;
+    if (!changed) {
+      *converged = true;
+      break;
+    }
   }
   return true;
 }

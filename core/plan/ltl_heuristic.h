@@ -77,6 +77,10 @@ class LtlHeuristic : public search::Heuristic {
   bool has_product_fields() const { return !product_.empty(); }
   // Whether state q has a per-state field (H_q); the others use the label abstraction alone.
   bool HasProductField(uint32_t q) const { return q < product_row_.size() && product_row_[q] >= 0; }
+  // Whether every live state the initial one reaches has a per-state field and the fields are the exact
+  // cost-to-go (an acyclic automaton, or passes over its cycles that converged): then a plan from any of those
+  // states is a walk down them (cost_to_go_walk.h).
+  bool ExactOnEveryReachableState() const { return exact_on_reachable_; }
   size_t MemoryBytes() const;
 
  private:
@@ -114,6 +118,7 @@ class LtlHeuristic : public search::Heuristic {
   size_t num_nodes_ = 0;
   double build_seconds_ = 0.0;
   double product_seconds_ = 0.0;
+  bool exact_on_reachable_ = false;
 
   // False when `stop` fired; `*rows_done` counts the fields finished.
   bool BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
@@ -125,10 +130,11 @@ class LtlHeuristic : public search::Heuristic {
                                   const std::vector<uint32_t>& rows, const std::vector<std::vector<uint32_t>>& succ,
                                   const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
                                   const common::Interrupt* stop, size_t* rows_done);
-  // The rows of `order` with a field, `passes` times while some row still changes.
+  // The rows of `order` with a field, `passes` times while some row still changes; *converged: a pass changed
+  // none.
   bool BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                         const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
-                        size_t* rows_done);
+                        size_t* rows_done, bool* converged);
   // One thread's work arrays for ComputeProductRow, reused across its rows.
   struct RowScratch {
     static constexpr uint32_t kStays = 0xffffffffu, kDies = 0xfffffffeu;

@@ -90,9 +90,14 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
   if (p->options_.lower_bounds != nullptr) {
     SGPLAN_RETURN_IF_ERROR(p->InheritLowerBounds());
   } else {
-    SGPLAN_RETURN_IF_ERROR(p->AddFieldSources());
+    SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, p->AddFieldSources());
+    if (!p->options_.precompute_fields) p->AddRoomAndFloorTargets(target_rooms);  // lazy: they cost nothing unused
     SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
     SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
+    if (p->options_.precompute_fields && !p->ltl_->ExactOnEveryReachableState()) {
+      p->AddRoomAndFloorTargets(target_rooms);
+      SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
+    }
   }
   p->BuildLlmHeuristic(guide);
   p->preprocess_seconds_ = Seconds(t0);
@@ -130,8 +135,9 @@ absl::Status MissionPlanner::InheritLowerBounds() {
   return absl::OkStatus();
 }
 
-// The distance-field sources: one per proposition, then the hierarchy's targets.
-absl::Status MissionPlanner::AddFieldSources() {
+// The distance-field sources: one per proposition, which are also the object level's targets. Returns the rooms
+// the mission enters or holds its objects in, for AddRoomAndFloorTargets.
+absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddFieldSources() {
   fields_ = std::make_unique<DistanceFields>(graph_);
   if (options_.scene_cache != nullptr) {
     SGPLAN_RETURN_IF_ERROR(options_.scene_cache->Bind(graph_));
@@ -139,10 +145,7 @@ absl::Status MissionPlanner::AddFieldSources() {
   }
   for (const auto& nodes : labeling_.proposition_nodes) proposition_fields_.push_back(fields_->AddSource(nodes));
 
-  // Hierarchy targets: the mission's objects, its rooms and the rooms of its objects, and their floors.
-  SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, AddObjectTargets());
-  AddRoomAndFloorTargets(target_rooms);
-  return absl::OkStatus();
+  return AddObjectTargets();
 }
 
 // Object targets: the fields of the mission's reach propositions, with their nodes in object_member_. Returns the
@@ -203,7 +206,7 @@ absl::Status MissionPlanner::PrecomputeFields(const common::Interrupt& create_st
     return create_stop.ToStatus(
         absl::StrCat(fields_->num_computed(), " of ", fields_->num_sources(), " distance fields"));
   }
-  create_fields_seconds_ = Seconds(t_fields);
+  create_fields_seconds_ += Seconds(t_fields);
   return absl::OkStatus();
 }
 

@@ -6,6 +6,10 @@
 //
 // With precompute_fields (the default) every field is built in Create() and Plan() only reads the planner, so
 // concurrent Plan() calls are safe; without it fields are filled in lazily and one Plan() may run at a time.
+// The room and floor levels' fields are built only where a plan may search: when h_LTL's per-state tables are exact
+// on every automaton state the initial one reaches, each plan from such a state is a walk down them, and the
+// planner leaves those levels out (a search it still runs, e.g. with walk_cost_to_go off, uses the object level
+// alone, as a planner inheriting its lower bounds does).
 #ifndef SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 #define SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 
@@ -177,7 +181,7 @@ class MissionPlanner {
       : scene_(scene), labeling_(labeling), dfa_(dfa) {}
   // Create()'s phases, in order (on an error Create() hands the planner, as far as it got, to keep_unfinished).
   absl::Status BuildTables();
-  absl::Status AddFieldSources();
+  absl::StatusOr<std::vector<scene::EntityIndex>> AddFieldSources();
   absl::StatusOr<std::vector<scene::EntityIndex>> AddObjectTargets();
   void AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms);
   absl::Status PrecomputeFields(const common::Interrupt& create_stop, const common::Interrupt* stop_ptr);

@@ -1,7 +1,8 @@
 // h_LTL's per-automaton-state fields on a synthetic grid: consistent on every product edge (also for an automaton
 // with a cycle and under a memory budget that gives only some states a field), admissible from every start,
 // exact on a mission without avoidance, and never weaker than the label abstraction alone; no field for a state no
-// run reaches; every field equal to the exact product cost-to-go; and the seeded Dijkstra those fields run on, against
+// run reaches; every field equal to the exact product cost-to-go, and said exact on every reachable state only
+// when it is; and the seeded Dijkstra those fields run on, against
 // a plain one, for seeds in any order.
 #include <cmath>
 #include <limits>
@@ -230,6 +231,48 @@ TEST(LtlProductFieldsTest, FieldsEqualTheExactProductCostToGo) {
         }
       }
       EXPECT_GE(checked, 2 * n);  // states 0 and 1 at least
+    }
+  }
+}
+
+// ExactOnEveryReachableState() is what lets a planner leave out its room and floor levels (every plan a walk), so
+// it must hold only when it is true: every state a run reaches has a field, and each field is the exact
+// cost-to-go — not under a budget that leaves a state without one, nor after passes over a cycle that stopped
+// before converging.
+TEST(LtlProductFieldsTest, ExactOnEveryReachableStateOnlyWhenEveryReachedStatesFieldIsTheCostToGo) {
+  struct Case {
+    uint32_t (*next)(uint32_t, uint64_t);
+    uint32_t num_states;
+    LtlHeuristicOptions options;
+    bool exact;
+  };
+  LtlHeuristicOptions one_thread, one_row, one_pass;
+  one_thread.threads = 1;
+  one_row.product_fields_max_bytes = Scene().node_label.size() * sizeof(double);
+  one_pass.max_cycle_passes = 1;
+  const Case cases[] = {{SequenceNext, 3, {}, true},
+                        {SequenceNext, 3, one_thread, true},
+                        {UnreachableStateNext, 4, {}, true},
+                        {SequenceAvoidNext, 4, {}, true},
+                        {ResetNext, 3, {}, true},
+                        {SequenceNext, 3, one_row, false},
+                        {ResetNext, 3, one_pass, false}};
+  for (const Case& c : cases) {
+    auto b = Build(c.next, c.options, c.num_states);
+    EXPECT_EQ(b->h->ExactOnEveryReachableState(), c.exact) << "case " << (&c - cases);
+    if (!b->h->ExactOnEveryReachableState()) continue;
+    const std::vector<double> exact = ExactProductCostToGo(b->graph, b->automaton);
+    const size_t n = b->graph.num_nodes();
+    for (uint32_t q = 0; q < 2; ++q) {  // states 0 and 1: the reachable ones that do not accept
+      ASSERT_TRUE(b->h->HasProductField(q)) << "case " << (&c - cases) << " q " << q;
+      for (uint32_t v = 0; v < n; ++v) {
+        const double want = exact[q * n + v], got = b->h->NodeValue(v, q);
+        if (std::isinf(want)) {
+          ASSERT_TRUE(std::isinf(got)) << "case " << (&c - cases) << " node " << v << " q " << q;
+        } else {
+          ASSERT_NEAR(got, want, 1e-9 * (1 + want)) << "case " << (&c - cases) << " node " << v << " q " << q;
+        }
+      }
     }
   }
 }

@@ -39,7 +39,8 @@ const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 // The sanitizers' shadow memory and ASan's quarantine of freed blocks make the resident size say nothing of
 // what the server holds; the accounted figures still do.
 constexpr bool kSanitized = ::sgplan::testing::kSanitizedBuild;
-constexpr uint64_t kBudget = uint64_t{64} << 20;
+// Room for two or three planners of the missions below (about 15 MB each).
+constexpr uint64_t kBudget = uint64_t{40} << 20;
 constexpr int kMissions = 12;
 
 // Resident set of `pid` in bytes (VmRSS), -1 when unreadable.
@@ -55,7 +56,7 @@ int64_t ResidentBytes(pid_t pid) {
 class PlannerEvictionTest : public ::testing::Test {
  protected:
   void StartServer(uint64_t budget) {
-    // About 2e5 nodes: a planner holds tens of MB, so a dozen missions are several budgets' worth.
+    // About 2e5 nodes: a planner holds about 15 MB, so a dozen missions are several budgets' worth.
     absl::StatusOr<scene::SceneGraph> scene =
         scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(200000, 1, /*seed=*/11));
     ASSERT_TRUE(scene.ok()) << scene.status();

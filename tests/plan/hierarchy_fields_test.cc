@@ -1,0 +1,96 @@
+// The room and floor levels' distance fields are built only where a plan may search: a planner whose h_LTL tables
+// are exact on every reachable automaton state builds the proposition fields alone, and every plan is still the
+// oracle's optimum (walked, or searched without those levels); a planner without such tables builds the levels'
+// fields up front, as before, and plans the same optima.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/ltl/mission.h"
+#include "core/plan/mission_planner.h"
+#include "core/scene/generator.h"
+#include "core/scene/labeling.h"
+
+namespace sgplan::plan {
+namespace {
+
+// A generated two-floor building and "visit two objects in order", one object on each floor.
+struct Problem {
+  scene::SceneGraph scene;
+  ltl::FormulaStore store;
+  ltl::Dfa dfa;
+  std::vector<std::string> props;
+  scene::Labeling labeling;
+};
+
+std::unique_ptr<Problem> MakeProblem(const std::string& formula) {
+  auto p = std::make_unique<Problem>();
+  auto scene = scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(30000, 2, 11));
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  p->scene = *std::move(scene);
+  auto compiled = ltl::CompileMission(p->store, ltl::Syntax::kSpotPrefix, formula);
+  EXPECT_TRUE(compiled.ok()) << compiled.status();
+  p->dfa = compiled->dfa;
+  const auto objects = p->scene.objects();
+  for (const std::string& alias : p->dfa.propositions()) {
+    const size_t i = std::stoul(alias.substr(1)) - 1;
+    const size_t pick = i == 0 ? 0 : objects.size() - 1;  // the first and the last object: far apart
+    p->props.push_back(absl::StrCat("reach(object_", p->scene.entity(objects[pick]).id, ")"));
+  }
+  auto labeling = scene::ComputeLabeling(p->scene, p->props);
+  EXPECT_TRUE(labeling.ok()) << labeling.status();
+  p->labeling = *std::move(labeling);
+  return p;
+}
+
+std::unique_ptr<MissionPlanner> Create(const Problem& p, const MissionPlannerOptions& options) {
+  auto planner = MissionPlanner::Create(p.scene, p.labeling, p.props, p.dfa, nullptr, options);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  return planner.ok() ? *std::move(planner) : nullptr;
+}
+
+// Plans from a spread of starts, walked and searched, and checks each against the oracle.
+void ExpectOracleOptima(MissionPlanner& planner, const Problem& p) {
+  int feasible = 0;
+  for (scene::NodeIndex start = 0; start < p.scene.num_nodes(); start += p.scene.num_nodes() / 5) {
+    const OracleResult oracle = planner.SolveWithOracle(start);
+    if (!oracle.feasible) continue;
+    ++feasible;
+    for (const bool walk : {true, false}) {
+      PlanOptions options;
+      options.walk_cost_to_go = walk;
+      auto outcome = planner.Plan(start, options, nullptr);
+      ASSERT_TRUE(outcome.ok()) << outcome.status();
+      EXPECT_EQ(outcome->status, search::SearchStatus::kOptimal) << "start " << start << " walk " << walk;
+      EXPECT_NEAR(outcome->best.cost, oracle.cost, 1e-9 * oracle.cost) << "start " << start << " walk " << walk;
+    }
+  }
+  EXPECT_GE(feasible, 3);
+}
+
+TEST(HierarchyFieldsTest, ExactTablesLeaveTheRoomAndFloorFieldsUnbuilt) {
+  const auto p = MakeProblem("F & p1 F p2");
+  const auto planner = Create(*p, MissionPlannerOptions{});
+  ASSERT_NE(planner, nullptr);
+  // The two propositions' fields, nothing for the rooms and floors they lie in.
+  EXPECT_EQ(planner->preprocess_stats().fields_computed, 2u);
+  ExpectOracleOptima(*planner, *p);
+  EXPECT_EQ(planner->preprocess_stats().fields_computed, 2u);  // no plan built one either
+}
+
+TEST(HierarchyFieldsTest, WithoutExactTablesTheLevelsFieldsAreBuiltUpFront) {
+  const auto p = MakeProblem("F & p1 F p2");
+  MissionPlannerOptions no_tables;
+  no_tables.ltl.product_fields_max_bytes = 0;  // the label abstraction alone: plans search
+  const auto planner = Create(*p, no_tables);
+  ASSERT_NE(planner, nullptr);
+  // Two propositions, at least one room and one floor each (the objects are on different floors).
+  EXPECT_GE(planner->preprocess_stats().fields_computed, 2u + 2u + 2u);
+  ExpectOracleOptima(*planner, *p);
+}
+
+}  // namespace
+}  // namespace sgplan::plan
