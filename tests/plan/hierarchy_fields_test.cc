@@ -9,41 +9,21 @@
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
-#include "core/ltl/mission.h"
 #include "core/plan/mission_planner.h"
-#include "core/scene/generator.h"
-#include "core/scene/labeling.h"
+#include "tests/plan/generated_mission.h"
 
 namespace sgplan::plan {
 namespace {
 
-// A generated two-floor building and "visit two objects in order", one object on each floor.
-struct Problem {
-  scene::SceneGraph scene;
-  ltl::FormulaStore store;
-  ltl::Dfa dfa;
-  std::vector<std::string> props;
-  scene::Labeling labeling;
-};
+using Problem = testing::GeneratedMission;
 
-std::unique_ptr<Problem> MakeProblem(const std::string& formula) {
-  auto p = std::make_unique<Problem>();
-  auto scene = scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(30000, 2, 11));
-  EXPECT_TRUE(scene.ok()) << scene.status();
-  p->scene = *std::move(scene);
-  auto compiled = ltl::CompileMission(p->store, ltl::Syntax::kSpotPrefix, formula);
-  EXPECT_TRUE(compiled.ok()) << compiled.status();
-  p->dfa = compiled->dfa;
-  const auto objects = p->scene.objects();
-  for (const std::string& alias : p->dfa.propositions()) {
-    const size_t i = std::stoul(alias.substr(1)) - 1;
-    const size_t pick = i == 0 ? 0 : objects.size() - 1;  // the first and the last object: far apart
-    p->props.push_back(absl::StrCat("reach(object_", p->scene.entity(objects[pick]).id, ")"));
-  }
-  auto labeling = scene::ComputeLabeling(p->scene, p->props);
-  EXPECT_TRUE(labeling.ok()) << labeling.status();
-  p->labeling = *std::move(labeling);
-  return p;
+// A generated two-floor building and "visit two objects in order": the first object, then the last, far apart.
+std::unique_ptr<Problem> MakeProblem() {
+  return testing::MakeGeneratedMission(scene::GeneratorParams::ForNodeCount(30000, 2, 11), [](const auto& scene) {
+    const auto objects = scene.objects();
+    return absl::StrCat("F (reach(object_", scene.entity(objects.front()).id, ") & F reach(object_",
+                        scene.entity(objects.back()).id, "))");
+  });
 }
 
 std::unique_ptr<MissionPlanner> Create(const Problem& p, const MissionPlannerOptions& options) {
@@ -72,7 +52,7 @@ void ExpectOracleOptima(MissionPlanner& planner, const Problem& p) {
 }
 
 TEST(HierarchyFieldsTest, ExactTablesLeaveTheRoomAndFloorFieldsUnbuilt) {
-  const auto p = MakeProblem("F & p1 F p2");
+  const auto p = MakeProblem();
   const auto planner = Create(*p, MissionPlannerOptions{});
   ASSERT_NE(planner, nullptr);
   // The two propositions' fields, nothing for the rooms and floors they lie in.
@@ -82,7 +62,7 @@ TEST(HierarchyFieldsTest, ExactTablesLeaveTheRoomAndFloorFieldsUnbuilt) {
 }
 
 TEST(HierarchyFieldsTest, WithoutExactTablesTheLevelsFieldsAreBuiltUpFront) {
-  const auto p = MakeProblem("F & p1 F p2");
+  const auto p = MakeProblem();
   MissionPlannerOptions no_tables;
   no_tables.ltl.product_fields_max_bytes = 0;  // the label abstraction alone: plans search
   const auto planner = Create(*p, no_tables);

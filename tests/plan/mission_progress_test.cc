@@ -11,22 +11,15 @@
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
-#include "core/ltl/mission.h"
 #include "core/plan/mission_planner.h"
 #include "core/plan/path_validator.h"
-#include "core/scene/generator.h"
-#include "core/scene/labeling.h"
+#include "tests/plan/generated_mission.h"
 
 namespace sgplan::plan {
 namespace {
 
 // A three-floor building (seed 23) and "reach one object, then another, never entering a third room".
-struct Problem {
-  scene::SceneGraph scene;
-  ltl::FormulaStore store;
-  ltl::Dfa dfa;
-  std::vector<std::string> props;
-  scene::Labeling labeling;
+struct Problem : testing::GeneratedMission {
   std::unique_ptr<MissionPlanner> planner;
   std::string avoided_room;  // the G clause's room
 };
@@ -34,22 +27,17 @@ struct Problem {
 const Problem& GetProblem() {
   static const Problem* problem = [] {
     auto p = std::make_unique<Problem>();
-    auto scene = scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(60000, 3, 23));
-    EXPECT_TRUE(scene.ok()) << scene.status();
-    p->scene = *std::move(scene);
-    const auto objects = p->scene.objects();
-    const auto rooms = p->scene.rooms();
-    p->avoided_room = absl::StrCat("enter(room_", p->scene.entity(rooms[rooms.size() / 2]).id, ")");
-    const std::string first = absl::StrCat("reach(object_", p->scene.entity(objects[3]).id, ")");
-    const std::string second = absl::StrCat("reach(object_", p->scene.entity(objects[objects.size() - 5]).id, ")");
-    auto compiled = ltl::CompileMission(p->store, ltl::Syntax::kInfix,
-                                        absl::StrCat("F (", first, " & F ", second, ") & G !", p->avoided_room));
-    EXPECT_TRUE(compiled.ok()) << compiled.status();
-    p->dfa = compiled->dfa;
-    p->props = compiled->propositions;
-    auto labeling = scene::ComputeLabeling(p->scene, p->props);
-    EXPECT_TRUE(labeling.ok()) << labeling.status();
-    p->labeling = *std::move(labeling);
+    testing::BuildGeneratedMission(
+        scene::GeneratorParams::ForNodeCount(60000, 3, 23),
+        [&](const auto& scene) {
+          const auto objects = scene.objects();
+          const auto rooms = scene.rooms();
+          p->avoided_room = absl::StrCat("enter(room_", scene.entity(rooms[rooms.size() / 2]).id, ")");
+          const std::string first = absl::StrCat("reach(object_", scene.entity(objects[3]).id, ")");
+          const std::string second = absl::StrCat("reach(object_", scene.entity(objects[objects.size() - 5]).id, ")");
+          return absl::StrCat("F (", first, " & F ", second, ") & G !", p->avoided_room);
+        },
+        p.get());
     auto planner = MissionPlanner::Create(p->scene, p->labeling, p->props, p->dfa, nullptr);
     EXPECT_TRUE(planner.ok()) << planner.status();
     p->planner = *std::move(planner);

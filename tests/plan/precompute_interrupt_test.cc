@@ -12,44 +12,25 @@
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
-#include "core/ltl/mission.h"
 #include "core/plan/mission_planner.h"
-#include "core/scene/generator.h"
-#include "core/scene/labeling.h"
+#include "tests/plan/generated_mission.h"
 
 namespace sgplan::plan {
 namespace {
 
 // A generated two-floor building (about 200k nodes) and "visit four objects in order": Create() takes long
 // enough (tens of fields' worth of Dijkstra) to be interrupted midway.
-struct Problem {
-  scene::SceneGraph scene;
-  ltl::FormulaStore store;
-  ltl::Dfa dfa;
-  std::vector<std::string> props;
-  scene::Labeling labeling;
-};
+using Problem = testing::GeneratedMission;
 
 const Problem& GetProblem() {
-  static const Problem* problem = [] {
-    auto p = std::make_unique<Problem>();
-    auto scene = scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(200000, 2, 7));
-    EXPECT_TRUE(scene.ok()) << scene.status();
-    p->scene = *std::move(scene);
-    auto compiled = ltl::CompileMission(p->store, ltl::Syntax::kSpotPrefix, "F & p1 F & p2 F & p3 F p4");
-    EXPECT_TRUE(compiled.ok()) << compiled.status();
-    p->dfa = compiled->dfa;
-    const auto objects = p->scene.objects();
-    for (const std::string& alias : p->dfa.propositions()) {
-      const size_t i = std::stoul(alias.substr(1)) - 1;
-      p->props.push_back(
-          absl::StrCat("reach(object_", p->scene.entity(objects[(i * 7919 + 13) % objects.size()]).id, ")"));
-    }
-    auto labeling = scene::ComputeLabeling(p->scene, p->props);
-    EXPECT_TRUE(labeling.ok()) << labeling.status();
-    p->labeling = *std::move(labeling);
-    return p.release();
-  }();
+  static const Problem* problem =
+      testing::MakeGeneratedMission(scene::GeneratorParams::ForNodeCount(200000, 2, 7), [](const auto& scene) {
+        const auto objects = scene.objects();
+        auto reach = [&](size_t i) {
+          return absl::StrCat("reach(object_", scene.entity(objects[(i * 7919 + 13) % objects.size()]).id, ")");
+        };
+        return absl::StrCat("F (", reach(0), " & F (", reach(1), " & F (", reach(2), " & F ", reach(3), ")))");
+      }).release();
   return *problem;
 }
 
