@@ -12,7 +12,10 @@ PlanBudget::PlanBudget(absl::Time admitted, double time_limit_s, absl::Time call
       planner_deadline_(deadline_binds_ ? call_deadline - DeadlineLead(call_deadline - admitted) : call_deadline) {}
 
 absl::Duration PlanBudget::DeadlineLead(absl::Duration remaining) {
-  // One unit of the header's rounding, and a millisecond for the cancellation's way through gRPC.
+  // One unit of the header's rounding, and a margin for the request's way in: the server's deadline counts from
+  // when the request arrived, so a request that took longer to arrive than the client's cancel takes moves the
+  // server's deadline past the cancel's arrival by the difference (milliseconds to tens of them on a loaded
+  // machine). The margin is a fiftieth of the time left, 1 to 25 ms, so short calls keep most of their search.
   absl::Duration unit = absl::Seconds(1);
   if (remaining < absl::Seconds(1)) {
     unit = absl::Milliseconds(1);
@@ -21,7 +24,8 @@ absl::Duration PlanBudget::DeadlineLead(absl::Duration remaining) {
   } else if (remaining < absl::Seconds(100)) {
     unit = absl::Milliseconds(100);
   }
-  return unit + absl::Milliseconds(1);
+  const absl::Duration transit = std::clamp(remaining / 50, absl::Milliseconds(1), absl::Milliseconds(25));
+  return unit + transit;
 }
 
 double PlanBudget::PrecomputeSeconds(absl::Time now) const {

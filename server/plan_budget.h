@@ -5,7 +5,8 @@
 // DEADLINE_EXCEEDED like any call whose deadline passed. It stops a lead before the deadline: the grpc-timeout
 // header rounds the client's remaining time up to its unit (milliseconds below 1 s, 10 ms below 10 s, 100 ms
 // below 100 s, seconds beyond), so the server's deadline may be up to that much later than the client's, whose
-// own cancellation at its deadline would otherwise reach the planner first.
+// own cancellation at its deadline would otherwise reach the planner first; and the server's deadline counts
+// from the request's arrival, later than the client's by however longer the request took than its cancel will.
 #ifndef SGPLAN_SERVER_PLAN_BUDGET_H_
 #define SGPLAN_SERVER_PLAN_BUDGET_H_
 

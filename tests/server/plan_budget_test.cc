@@ -15,9 +15,10 @@ TEST(PlanBudgetTest, ADeadlineBeforeTheLimitBindsAndBoundsThePrecomputationAndTh
   const absl::Time admitted = absl::Now();
   const PlanBudget budget(admitted, 600, admitted + absl::Seconds(2));
   EXPECT_TRUE(budget.deadline_binds());
-  // 2 s left: grpc-timeout carried it in 10 ms units, so the planner stops 11 ms early.
-  EXPECT_EQ(budget.planner_deadline(), admitted + absl::Seconds(2) - absl::Milliseconds(11));
-  EXPECT_NEAR(budget.PrecomputeSeconds(admitted), 2.0 - 0.011, 1e-9);
+  // 2 s left: grpc-timeout carried it in 10 ms units, and the request's way in may take 25 ms longer than the
+  // client's cancel: the planner stops 35 ms early.
+  EXPECT_EQ(budget.planner_deadline(), admitted + absl::Seconds(2) - absl::Milliseconds(35));
+  EXPECT_NEAR(budget.PrecomputeSeconds(admitted), 2.0 - 0.035, 1e-9);
   // The search's steady-clock deadline is about 2 s away (it is read against the real clock, hence the slack).
   const auto steady = budget.SteadyDeadline(admitted);
   const double in_s = std::chrono::duration<double>(steady - std::chrono::steady_clock::now()).count();
@@ -29,11 +30,13 @@ TEST(PlanBudgetTest, ADeadlineBeforeTheLimitBindsAndBoundsThePrecomputationAndTh
   EXPECT_GT(budget.PrecomputeSeconds(admitted + absl::Seconds(3)), 0.0);
 }
 
-TEST(PlanBudgetTest, TheLeadIsOneUnitOfTheTimeoutHeaderAndAMillisecond) {
-  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(900)), absl::Milliseconds(2));
-  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(1500)), absl::Milliseconds(11));
-  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Seconds(30)), absl::Milliseconds(101));
-  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Seconds(300)), absl::Milliseconds(1001));
+TEST(PlanBudgetTest, TheLeadIsOneUnitOfTheTimeoutHeaderAndAFiftiethOfTheTimeLeftWithin1To25Ms) {
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(20)), absl::Milliseconds(2));
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(500)), absl::Milliseconds(11));
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(900)), absl::Milliseconds(19));
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Milliseconds(1500)), absl::Milliseconds(35));
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Seconds(30)), absl::Milliseconds(125));
+  EXPECT_EQ(PlanBudget::DeadlineLead(absl::Seconds(300)), absl::Milliseconds(1025));
 }
 
 TEST(PlanBudgetTest, ALaterOrNoDeadlineLeavesTheTimeLimit) {
