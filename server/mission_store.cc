@@ -169,14 +169,31 @@ PlannerPool::LowerBounds PlannerPool::LowerBoundsFor(std::shared_ptr<const scene
   return idle_->inherited;
 }
 
-void MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
+std::shared_ptr<const MissionEntry> MissionStore::Put(std::shared_ptr<const MissionEntry> mission) {
   mission->planners.Attach(memory_, absl::StrCat(scene_id_, "/", mission->mission_id), mission->TablesBytes(),
                            weak_from_this(), mission->mission_id);
+  std::shared_ptr<const MissionEntry> held = Hold(mission);
   std::shared_ptr<const MissionEntry> replaced;  // freed after the lock
   absl::MutexLock lock(&mutex_);
   dropped_.erase(std::remove(dropped_.begin(), dropped_.end(), mission->mission_id), dropped_.end());
   std::shared_ptr<const MissionEntry>& slot = missions_[mission->mission_id];
   replaced = std::exchange(slot, std::move(mission));
+  return held;
+}
+
+std::shared_ptr<const MissionEntry> MissionStore::Hold(std::shared_ptr<const MissionEntry> mission) const {
+  if (memory_ == nullptr) return mission;
+  struct Held {
+    std::shared_ptr<const MissionEntry> mission;
+    PlannerMemory* memory;
+    ~Held() {
+      mission.reset();    // first, so that the mission is no longer in use
+      memory->Enforce();  // the budget could not drop it while it was held: it may now
+    }
+  };
+  std::shared_ptr<Held> held(new Held{std::move(mission), memory_});
+  const MissionEntry* entry = held->mission.get();
+  return std::shared_ptr<const MissionEntry>(std::move(held), entry);
 }
 
 std::vector<std::shared_ptr<const MissionEntry>> MissionStore::All() const {
@@ -192,7 +209,7 @@ absl::StatusOr<std::shared_ptr<const MissionEntry>> MissionStore::Get(const std:
   auto it = missions_.find(mission_id);
   if (it != missions_.end()) {
     it->second->planners.Touch();
-    return it->second;
+    return Hold(it->second);
   }
   if (std::find(dropped_.begin(), dropped_.end(), mission_id) != dropped_.end()) {
     return absl::NotFoundError(

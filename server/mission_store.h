@@ -1,7 +1,8 @@
 // The compiled missions of one scene (and their LLM guides), kept so that Plan, GenerateGuidance,
 // ValidatePath and RenderPlan can refer to them by id. Entries are immutable once stored; the store is
 // internally synchronised. Under the service's planner memory budget a mission no call is using may be dropped,
-// least recently used first; its id then answers NOT_FOUND saying so, until it is compiled again.
+// least recently used first; its id then answers NOT_FOUND saying so, until it is compiled again. A mission a
+// call holds cannot be dropped; the call's hold enforces the budget again when it goes.
 #ifndef SGPLAN_SERVER_MISSION_STORE_H_
 #define SGPLAN_SERVER_MISSION_STORE_H_
 
@@ -65,8 +66,6 @@ class PlannerPool {
                                 const common::Interrupt* stop = nullptr,
                                 std::unique_ptr<plan::MissionPlanner>* unfinished = nullptr);
   void Release(Lease lease);
-  // Where the pool's planners are accounted (null: unaccounted).
-  PlannerMemory* memory() const { return memory_; }
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;
   // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives; the
@@ -128,8 +127,11 @@ class MissionStore final : public MissionHolder, public std::enable_shared_from_
   // `memory` (may be null) accounts the missions and their planners; `scene_id` names them in its log.
   explicit MissionStore(PlannerMemory* memory = nullptr, std::string scene_id = "")
       : memory_(memory), scene_id_(std::move(scene_id)) {}
-  void Put(std::shared_ptr<const MissionEntry> mission);
-  // NOT_FOUND naming the mission and the scene (and saying when it was dropped to stay within the budget).
+  // Stores `mission` (replacing one of its id) and returns a hold on it, as Get does.
+  std::shared_ptr<const MissionEntry> Put(std::shared_ptr<const MissionEntry> mission);
+  // A hold on the mission: while any copy of it lives, the budget cannot drop the mission, so once the last copy
+  // goes the budget is enforced again. NOT_FOUND naming the mission and the scene (and saying when it was dropped
+  // to stay within the budget). Let go of holds with no lock of the store's or the planner memory's held.
   absl::StatusOr<std::shared_ptr<const MissionEntry>> Get(const std::string& mission_id,
                                                           const std::string& scene_id) const;
   std::vector<std::string> Ids() const;
@@ -137,6 +139,10 @@ class MissionStore final : public MissionHolder, public std::enable_shared_from_
   bool DropIdleMission(const std::string& mission_id) override;
 
  private:
+  // `mission` behind a hold whose last copy enforces the budget once it has let go (`mission` itself with no
+  // planner memory).
+  std::shared_ptr<const MissionEntry> Hold(std::shared_ptr<const MissionEntry> mission) const;
+
   // Ids of dropped missions remembered for their NOT_FOUND message; beyond this many the oldest are forgotten.
   static constexpr size_t kMaxDroppedIds = 1024;
 

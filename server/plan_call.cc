@@ -65,15 +65,8 @@ absl::Status PlanCall::Run(PlanSink& sink) {
   ticket_.reset();
   services_.metrics.CountCall("Plan", status, call_.start);
   LogEnd(status);
-  LetGoOfMission();
+  target_.reset();  // the call's hold on its scene and mission: the budget may drop the mission once it goes
   return status;
-}
-
-void PlanCall::LetGoOfMission() {
-  // While this call held its mission the budget could not drop it; if the total is still over, it may go now.
-  PlannerMemory* memory = target_->mission->planners.memory();
-  target_.reset();
-  if (memory != nullptr) memory->Enforce();
 }
 
 absl::Status PlanCall::RunAdmitted(PlanSink& sink) {

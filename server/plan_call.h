@@ -71,8 +71,6 @@ class PlanCall {
   void ReleaseAfterPlan(Admission::Slot slot, const PlanSink& sink);
   absl::Status CancelledStatus(absl::string_view why) const;
   void LogEnd(const absl::Status& status) const;
-  // Drops the call's hold on its scene and mission, then lets the planner memory enforce its budget again.
-  void LetGoOfMission();
   double SinceRequest() const { return absl::ToDoubleSeconds(absl::Now() - call_.start); }
   double SinceSearch() const { return absl::ToDoubleSeconds(absl::Now() - search_start_); }
 

@@ -4,8 +4,8 @@
 // the next plan of that mission builds its planner again; when no idle planner is left, whole missions that no
 // call is using are dropped from their store, least recently used first (the store answers NOT_FOUND saying so,
 // and the client compiles the mission again), all but the one used last. Planners in use are counted but never
-// freed; a mission in use is dropped once its last plan lets go of it, if the total is still over. Internally
-// synchronised.
+// freed; a mission in use is dropped once the last call holding it lets go (MissionStore), if the total is still
+// over. Internally synchronised.
 #ifndef SGPLAN_SERVER_PLANNER_MEMORY_H_
 #define SGPLAN_SERVER_PLANNER_MEMORY_H_
 

@@ -193,10 +193,10 @@ absl::StatusOr<std::shared_ptr<const MissionEntry>> ScenePlannerService::Rebuild
                                             " automaton states, not the recorded ", record.reply().automaton_states()));
   }
   mission->reply = record.reply();  // what the compiling call answered, translation details included
-  scene.missions->Put(mission);
+  std::shared_ptr<const MissionEntry> held = scene.missions->Put(mission);
   generations_.SetMission(scene.scene_id, record.mission_id(), record.generation());
   LogRebuilt("mission", scene.scene_id, record.mission_id(), start);
-  return std::shared_ptr<const MissionEntry>(std::move(mission));
+  return held;
 }
 
 absl::Status ScenePlannerService::RefreshGuide(const SceneEntry& scene, const MissionEntry& mission,

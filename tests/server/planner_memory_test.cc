@@ -1,7 +1,8 @@
 // PlannerMemory: idle planners over the budget are freed least recently used first, never one in use; a planner
 // taken again before it is freed is counted in use, not evicted; dropped ones stop counting. Missions' tables
 // count; once no idle planner is left, missions no call uses are dropped from their store, least recently used
-// first but never the one used last, and MissionStore then answers NOT_FOUND saying so.
+// first but never the one used last, and MissionStore then answers NOT_FOUND saying so; one a call held when room
+// was needed goes when the call's last hold on it does.
 #include "server/planner_memory.h"
 
 #include <map>
@@ -206,16 +207,37 @@ TEST(PlannerMemory, TheMissionUsedLastIsNeverDroppedEvenOverTheBudget) {
   EXPECT_EQ(f.memory.stats().mission_bytes, 100u);
 }
 
+std::shared_ptr<MissionEntry> EntryWithReplyOf4000Bytes(const std::string& id) {
+  auto mission = std::make_shared<MissionEntry>();
+  mission->mission_id = id;
+  mission->reply.set_mission_id(id);
+  mission->reply.set_formula_infix(std::string(4000, 'x'));  // its tables' bytes are mostly this reply
+  return mission;
+}
+
+// Any call's hold counts, not only a plan's: a mission held when room was needed goes once its last hold does.
+TEST(MissionStoreEviction, AMissionHeldWhenRoomWasNeededIsDroppedWhenItsLastHoldGoes) {
+  PlannerMemory memory(EntryWithReplyOf4000Bytes("m0")->TablesBytes() * 3 / 2);  // room for one mission
+  auto store = std::make_shared<MissionStore>(&memory, "scene");
+  store->Put(EntryWithReplyOf4000Bytes("m0"));
+  absl::StatusOr<std::shared_ptr<const MissionEntry>> first = store->Get("m0", "scene");
+  ASSERT_TRUE(first.ok());
+  std::shared_ptr<const MissionEntry> copy = *first;  // e.g. handed on to a plan's thread
+  store->Put(EntryWithReplyOf4000Bytes("m1"));        // m0 should go, but is held
+  EXPECT_EQ(memory.stats().missions, 2u);
+  first = absl::NotFoundError("released");
+  EXPECT_EQ(memory.stats().missions, 2u);  // a copy still holds it
+  copy.reset();
+  EXPECT_EQ(memory.stats().missions, 1u);
+  EXPECT_EQ(memory.stats().missions_evicted, 1u);
+  EXPECT_THAT(store->Get("m0", "scene").status().message(), ::testing::HasSubstr("was dropped"));
+  EXPECT_TRUE(store->Get("m1", "scene").ok());
+}
+
 // A real store: the mission dropped is the one no call holds; its id then says it was dropped, and compiling it
 // again brings it back.
 TEST(MissionStoreEviction, DroppedMissionAnswersNotFoundSayingSoUntilCompiledAgain) {
-  auto entry = [](const std::string& id) {
-    auto mission = std::make_shared<MissionEntry>();
-    mission->mission_id = id;
-    mission->reply.set_mission_id(id);
-    mission->reply.set_formula_infix(std::string(4000, 'x'));  // its tables' bytes are mostly this reply
-    return mission;
-  };
+  auto entry = EntryWithReplyOf4000Bytes;
   const uint64_t bytes = entry("m0")->TablesBytes();
   PlannerMemory memory(bytes * 5 / 2);  // room for two missions
   auto store = std::make_shared<MissionStore>(&memory, "scene");
