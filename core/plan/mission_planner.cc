@@ -91,10 +91,12 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     SGPLAN_RETURN_IF_ERROR(p->InheritLowerBounds());
   } else {
     SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, p->AddFieldSources());
-    if (!p->options_.precompute_fields) p->AddRoomAndFloorTargets(target_rooms);  // lazy: they cost nothing unused
     SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
     SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
-    if (p->options_.precompute_fields && !p->ltl_->ExactOnEveryReachableState()) {
+    // AMRA*'s room and floor levels serve a search only: where h_LTL's tables are exact on every reachable state,
+    // each plan walks down them, and a search it still runs uses the object level alone. Lazy fields cost nothing
+    // unused, so a lazy planner keeps the levels.
+    if (!p->options_.precompute_fields || !p->ltl_->ExactOnEveryReachableState()) {
       p->AddRoomAndFloorTargets(target_rooms);
       SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
     }

@@ -9,7 +9,7 @@
 // The room and floor levels' fields are built only where a plan may search: when h_LTL's per-state tables are exact
 // on every automaton state the initial one reaches, each plan from such a state is a walk down them, and the
 // planner leaves those levels out (a search it still runs, e.g. with walk_cost_to_go off, uses the object level
-// alone, as a planner inheriting its lower bounds does).
+// alone, as a planner inheriting its lower bounds does). A lazy planner keeps them: unused, they cost nothing.
 #ifndef SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 #define SGPLAN_CORE_PLAN_MISSION_PLANNER_H_
 
