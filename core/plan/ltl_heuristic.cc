@@ -131,6 +131,7 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
       !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
     return StopStatus(fields, stop, rows_done, rows_total);
   }
+  if (!h->exact_on_reachable_) h->CopyColumnsNodeMajor();
   h->product_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
@@ -176,23 +177,20 @@ absl::Status LtlHeuristic::FillPropositionColumns(const ProductGraph& graph, std
     active_mask_.push_back(m);
   }
   width_ = used_props.size();
-  std::vector<const double*> columns;
-  std::vector<std::vector<double>> euclidean(mode_ == LabelDistance::kEuclidean ? used_props.size() : 0);
   const double scale = mode_ == LabelDistance::kEuclidean ? EuclideanScale(graph, options.position) : 1.0;
   for (size_t i = 0; i < used_props.size(); ++i) {
     if (mode_ == LabelDistance::kEuclidean) {
       if (stop != nullptr && stop->Stopped()) return StopStatus(fields, stop, 0, 0);
-      euclidean[i].resize(n);
-      EuclideanDistances(fields.source(proposition_fields[used_props[i]]), n, options.position, euclidean[i].data());
-      for (double& x : euclidean[i]) x *= scale;
-      columns.push_back(euclidean[i].data());
+      auto euclidean = std::make_shared<std::vector<double>>(n);
+      EuclideanDistances(fields.source(proposition_fields[used_props[i]]), n, options.position, euclidean->data());
+      for (double& x : *euclidean) x *= scale;
+      AddColumn(euclidean->data(), euclidean);
       continue;
     }
     const DistanceField* f = fields.TryGet(proposition_fields[used_props[i]], stop);
     if (f == nullptr) return StopStatus(fields, stop, 0, 0);
-    columns.push_back(f->dist.data());
+    AddColumn(f->dist.data(), f->scene);
   }
-  FillColumns(columns, n);
   return absl::OkStatus();
 }
 
@@ -207,13 +205,11 @@ absl::Status LtlHeuristic::FillLabelColumns(const ProductGraph& graph, DistanceF
     if (a >= 0) label_nodes[a].push_back(v);
   }
   width_ = na;
-  std::vector<const double*> columns;
   for (size_t a = 0; a < na; ++a) {
     const DistanceField* f = fields.TryGet(fields.AddSource(std::move(label_nodes[a])), stop);
     if (f == nullptr) return StopStatus(fields, stop, 0, 0);
-    columns.push_back(f->dist.data());
+    AddColumn(f->dist.data(), f->scene);
   }
-  FillColumns(columns, n);
   return absl::OkStatus();
 }
 
@@ -478,17 +474,30 @@ void LtlHeuristic::StepOutOfExits(const ProductGraph& graph, RowScratch& scratch
   for (size_t i = 0; i < scratch.exits.size(); ++i) arrive[scratch.exits[i]] = scratch.exit_values[i];
 }
 
-void LtlHeuristic::FillColumns(std::span<const double* const> columns, size_t n) {
-  // Node-major (one cache line per node for the search); written in node order, reading each column in order.
-  const size_t w = columns.size();
-  node_dist_.resize(n * w);
+void LtlHeuristic::AddColumn(const double* column, std::shared_ptr<const void> owner) {
+  columns_.push_back(column);
+  column_owners_.push_back(std::move(owner));
+}
+
+void LtlHeuristic::CopyColumnsNodeMajor() {
+  // Written in node order, reading each column in order.
+  const size_t w = columns_.size();
+  node_dist_.resize(num_nodes_ * w);
   double* out = node_dist_.data();
-  for (size_t v = 0; v < n; ++v) {
-    for (size_t i = 0; i < w; ++i) *out++ = columns[i][v];
+  for (size_t v = 0; v < num_nodes_; ++v) {
+    for (size_t i = 0; i < w; ++i) *out++ = columns_[i][v];
   }
+  columns_.clear();
+  column_owners_.clear();
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {
+  if (node_dist_.empty()) {  // the columns as built
+    if (mode_ == LabelDistance::kPerLabel) return columns_[a][node];
+    double d = 0.0;
+    for (uint64_t m = active_mask_[a]; m != 0; m &= m - 1) d = std::max(d, columns_[std::countr_zero(m)][node]);
+    return d;
+  }
   const double* row = node_dist_.data() + static_cast<size_t>(node) * width_;
   if (mode_ == LabelDistance::kPerLabel) return row[a];
   double d = 0.0;
@@ -519,7 +528,10 @@ double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
 }
 
 size_t LtlHeuristic::MemoryBytes() const {
-  return (node_dist_.capacity() + g_.capacity() + next_cost_.capacity() + product_.capacity()) * sizeof(double) +
+  // Columns kept as built count as their copy would: they may outlive the fields they belong to (a later scene
+  // version's planners inherit this heuristic).
+  const size_t columns = node_dist_.empty() ? columns_.size() * num_nodes_ : node_dist_.capacity();
+  return (columns + g_.capacity() + next_cost_.capacity() + product_.capacity()) * sizeof(double) +
          (active_.capacity() + active_index_.capacity()) * 4 + active_mask_.capacity() * 8;
 }
 

@@ -86,7 +86,9 @@ class LtlHeuristic : public search::Heuristic {
  private:
   LtlHeuristic() = default;
   double Dist(uint32_t node, size_t a) const;
-  void FillColumns(std::span<const double* const> columns, size_t n);
+  // node_dist_ from columns_ (node-major: one cache line per node for a search), then columns_ let go.
+  void CopyColumnsNodeMajor();
+  void AddColumn(const double* column, std::shared_ptr<const void> owner);
   // Build()'s phases. Sets active_ and active_index_: the labels that move some live automaton state.
   void FindActiveLabels(const AutomatonTable& automaton);
   // node_dist_ with one column per proposition the active labels use (kPerProposition, kEuclidean); errors when a
@@ -109,8 +111,13 @@ class LtlHeuristic : public search::Heuristic {
   std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
-  size_t width_ = 0;                      // columns of node_dist_
-  common::HugeVector<double> node_dist_;  // [node * width_ + column]: per proposition used, or per active label
+  size_t width_ = 0;  // distance columns: per proposition used, or per active label
+  // The columns as built ([column][node]), each kept alive by its owner (a distance field's scene part, or the
+  // Euclidean distances). Where every reachable state has an exact per-state field, a plan walks and rarely reads
+  // them, so they stay as they are; otherwise a search reads them at every state and they are copied node-major.
+  std::vector<const double*> columns_;
+  std::vector<std::shared_ptr<const void>> column_owners_;
+  common::HugeVector<double> node_dist_;  // [node * width_ + column], when copied
   std::vector<double> g_;                 // [a * num_q + q]: g(l_a, q)
   std::vector<double> next_cost_;         // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
   std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none)
