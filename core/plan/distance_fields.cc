@@ -346,8 +346,10 @@ std::unique_ptr<DistanceField> DistanceFields::Compute(int id, DijkstraScratch& 
   auto field = std::make_unique<DistanceField>();
   field->dist = shared->dist;
   field->next_edge = shared->next_edge;
-  FillRunEnds(*field,
-              cache_ != nullptr ? std::span<const uint32_t>(shared->order) : std::span<const uint32_t>(scratch.order));
+  if (label_stretches_) {
+    FillRunEnds(*field, cache_ != nullptr ? std::span<const uint32_t>(shared->order)
+                                          : std::span<const uint32_t>(scratch.order));
+  }
   field->scene = std::move(shared);
   return field;
 }

@@ -31,7 +31,8 @@ struct DistanceField {
   std::span<const uint32_t> next_edge;
   // Per node v outside the set: the last node u of the longest stretch of the shortest path after v whose nodes
   // all carry the label of v's successor (u = v's successor when the next label differs). A jump walks these
-  // stretches, one automaton step each where the state is stable under the label, instead of every node.
+  // stretches, one automaton step each where the state is stable under the label, instead of every node. Empty
+  // when the fields were built without label stretches.
   common::HugeVector<uint32_t> run_end;
   // The arrays that depend on the scene alone (shared with a SceneFieldCache and other missions' planners).
   std::shared_ptr<const SceneField> scene;
@@ -80,6 +81,9 @@ class DistanceFields {
   // Fields are looked up in (and added to) `cache` (may be null; must outlive this object), which must be bound
   // to this graph (SceneFieldCache::Bind).
   void set_cache(SceneFieldCache* cache) { cache_ = cache; }
+  // Off: fields computed from now on leave run_end empty (4 bytes a node each); a jump then walks node by node.
+  // For a planner whose plans walk h_LTL's tables and rarely search.
+  void set_label_stretches(bool on) { label_stretches_ = on; }
   size_t cache_hits() const { return cache_hits_.load(); }
   bool IsComputed(int id) const { return fields_[id] != nullptr; }
   // The id of a computed field over exactly `nodes` (sorted, distinct), or -1. Safe while other threads only
@@ -121,6 +125,7 @@ class DistanceFields {
   const ProductGraph& graph_;
   std::vector<std::vector<uint32_t>> sources_;
   std::vector<std::unique_ptr<DistanceField>> fields_;
+  bool label_stretches_ = true;
   // Reversed CSR: for node v, the forward edges u -> v as (u, cost, forward edge index). A symmetric graph (every
   // edge has a twin back at the same cost, as on grids) is its own reverse: the views then point at the graph
   // and nothing is built.

@@ -263,32 +263,64 @@ void LtlHeuristic::SolveLabelAbstraction(const AutomatonTable& automaton, const 
   }
 }
 
-bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
-                                      DistanceFields& fields, const LtlHeuristicOptions& options,
-                                      const common::Interrupt* stop, size_t* rows_done, size_t* rows_total) {
-  const uint32_t nq = automaton.num_states;
-  const size_t n = graph.num_nodes();
+namespace {
+
+// The states that get a per-state field and the order to build them in.
+struct RowPlan {
   std::vector<uint32_t> rows;  // live, non-accepting states the initial state reaches: candidates for a field
-  std::vector<uint8_t> candidate(nq, 0);
+  std::vector<uint8_t> candidate;
+  size_t budget_rows = 0;
+  std::vector<std::vector<uint32_t>> succ;
+  std::vector<uint32_t> order;
+  bool cyclic = false;
+};
+
+RowPlan PlanRows(const AutomatonTable& automaton, size_t n, const LtlHeuristicOptions& options) {
+  RowPlan plan;
+  const uint32_t nq = automaton.num_states;
+  plan.candidate.assign(nq, 0);
   const std::vector<uint8_t> reachable = ReachableLiveStates(automaton);
   for (uint32_t q = 0; q < nq; ++q) {
     if (!reachable[q] || automaton.accepting[q]) continue;
-    candidate[q] = 1;
-    rows.push_back(q);
+    plan.candidate[q] = 1;
+    plan.rows.push_back(q);
   }
   // Within the memory budget, fields go to a down-closed set of states (every successor of a state with a field
   // has one), nearest acceptance first; the other states keep the label abstraction alone, which is consistent
   // with them (see the header).
-  const size_t budget_rows = std::min(rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
-  product_row_.assign(nq, -1);
+  plan.budget_rows = std::min(plan.rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
+  if (plan.rows.empty() || plan.budget_rows == 0) return plan;
+  plan.succ = RowSuccessors(automaton, plan.rows);
+  plan.order = PostOrder(plan.rows, plan.succ, plan.candidate, &plan.cyclic);
+  return plan;
+}
+
+}  // namespace
+
+bool LtlHeuristic::ExactByConstruction(const AutomatonTable& automaton, size_t num_nodes,
+                                       const LtlHeuristicOptions& options) {
+  if (!options.product_fields) return false;
+  const RowPlan plan = PlanRows(automaton, num_nodes, options);
+  return !plan.rows.empty() && plan.budget_rows == plan.rows.size() && !plan.cyclic;
+}
+
+bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
+                                      DistanceFields& fields, const LtlHeuristicOptions& options,
+                                      const common::Interrupt* stop, size_t* rows_done, size_t* rows_total) {
+  const size_t n = graph.num_nodes();
+  const RowPlan plan = PlanRows(automaton, n, options);
+  const std::vector<uint32_t>& rows = plan.rows;
+  const size_t budget_rows = plan.budget_rows;
+  product_row_.assign(automaton.num_states, -1);
   *rows_total = budget_rows;
   if (rows.empty() || budget_rows == 0) {
     product_row_.clear();
     return true;
   }
-  const std::vector<std::vector<uint32_t>> succ = RowSuccessors(automaton, rows);
-  bool cyclic = false;
-  const std::vector<uint32_t> order = PostOrder(rows, succ, candidate, &cyclic);
+  const std::vector<std::vector<uint32_t>>& succ = plan.succ;
+  const std::vector<uint8_t>& candidate = plan.candidate;
+  const bool cyclic = plan.cyclic;
+  const std::vector<uint32_t>& order = plan.order;
   product_.resize(budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
   const bool every_row = budget_rows == rows.size();

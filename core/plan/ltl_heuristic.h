@@ -81,6 +81,11 @@ class LtlHeuristic : public search::Heuristic {
   // cost-to-go (an acyclic automaton, or passes over its cycles that converged): then a plan from any of those
   // states is a walk down them (cost_to_go_walk.h).
   bool ExactOnEveryReachableState() const { return exact_on_reachable_; }
+  // Before any field is built: whether Build() with `options` over `num_nodes` nodes will give
+  // ExactOnEveryReachableState() (an acyclic automaton over the reachable states, all of them within the budget),
+  // unless stopped. False says nothing: cycle passes may still converge.
+  static bool ExactByConstruction(const AutomatonTable& automaton, size_t num_nodes,
+                                  const LtlHeuristicOptions& options);
   size_t MemoryBytes() const;
 
  private:

@@ -146,6 +146,10 @@ absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddFieldSources(
     fields_->set_cache(options_.scene_cache);
   }
   for (const auto& nodes : labeling_.proposition_nodes) proposition_fields_.push_back(fields_->AddSource(nodes));
+  // A planner whose tables will be exact walks them: its fields need no label stretches for a search's jumps.
+  if (options_.precompute_fields) {
+    fields_->set_label_stretches(!LtlHeuristic::ExactByConstruction(automaton_, graph_.num_nodes(), options_.ltl));
+  }
 
   return AddObjectTargets();
 }

@@ -34,7 +34,7 @@ bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& fie
     }
     // The mission ends at its first accepting state; a state the stretch's label keeps in place lets the walk
     // skip the whole stretch of that label in one step.
-    const uint32_t u = field.run_end[v];
+    const uint32_t u = field.run_end.empty() ? w : field.run_end[v];
     if (!automaton_.accepting[qw] && u != w && automaton_.Next(qw, label) == qw) {
       if (trace != nullptr) {
         for (uint32_t x = w;; x = graph_.edge_targets[field.next_edge[x]]) {

@@ -1,7 +1,7 @@
 // The room and floor levels' distance fields are built only where a plan may search: a planner whose h_LTL tables
 // are exact on every reachable automaton state builds the proposition fields alone, and every plan is still the
-// oracle's optimum (walked, or searched without those levels); a planner without such tables builds the levels'
-// fields up front, as before, and plans the same optima.
+// oracle's optimum (walked, or searched without those levels and without label stretches); a planner without such
+// tables builds the levels' fields up front, as before, and plans the same optima.
 #include <memory>
 #include <string>
 #include <vector>

@@ -4,6 +4,7 @@
 // run reaches; every field equal to the exact product cost-to-go, and said exact on every reachable state only
 // when it is; and the seeded Dijkstra those fields run on, against
 // a plain one, for seeds in any order.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -235,6 +236,22 @@ TEST(LtlProductFieldsTest, FieldsEqualTheExactProductCostToGo) {
   }
 }
 
+// A planner whose tables are exact builds its fields without label stretches: the same distances and first
+// edges, no run ends (a jump then walks node by node).
+TEST(LtlProductFieldsTest, FieldsWithoutLabelStretchesKeepTheirDistancesAndFirstEdges) {
+  const SyntheticScene scene = Scene();
+  const ProductGraph graph = scene.Graph();
+  DistanceFields with(graph), without(graph);
+  without.set_label_stretches(false);
+  const int a = with.AddSource(scene.prop_nodes[0]), b = without.AddSource(scene.prop_nodes[0]);
+  const DistanceField& full = with.Get(a);
+  const DistanceField& lean = without.Get(b);
+  EXPECT_EQ(full.run_end.size(), graph.num_nodes());
+  EXPECT_TRUE(lean.run_end.empty());
+  EXPECT_TRUE(std::equal(full.dist.begin(), full.dist.end(), lean.dist.begin(), lean.dist.end()));
+  EXPECT_TRUE(std::equal(full.next_edge.begin(), full.next_edge.end(), lean.next_edge.begin(), lean.next_edge.end()));
+}
+
 // ExactOnEveryReachableState() is what lets a planner leave out its room and floor levels (every plan a walk), so
 // it must hold only when it is true: every state a run reaches has a field, and each field is the exact
 // cost-to-go — not under a budget that leaves a state without one, nor after passes over a cycle that stopped
@@ -245,21 +262,21 @@ TEST(LtlProductFieldsTest, ExactOnEveryReachableStateOnlyWhenEveryReachedStatesF
     uint32_t num_states;
     LtlHeuristicOptions options;
     bool exact;
+    bool by_construction;  // known before building: acyclic, every reachable state within the budget
   };
   LtlHeuristicOptions one_thread, one_row, one_pass;
   one_thread.threads = 1;
   one_row.product_fields_max_bytes = Scene().node_label.size() * sizeof(double);
   one_pass.max_cycle_passes = 1;
-  const Case cases[] = {{SequenceNext, 3, {}, true},
-                        {SequenceNext, 3, one_thread, true},
-                        {UnreachableStateNext, 4, {}, true},
-                        {SequenceAvoidNext, 4, {}, true},
-                        {ResetNext, 3, {}, true},
-                        {SequenceNext, 3, one_row, false},
-                        {ResetNext, 3, one_pass, false}};
+  const Case cases[] = {{SequenceNext, 3, {}, true, true},         {SequenceNext, 3, one_thread, true, true},
+                        {UnreachableStateNext, 4, {}, true, true}, {SequenceAvoidNext, 4, {}, true, true},
+                        {ResetNext, 3, {}, true, false},  // a cycle whose passes converge: known only after
+                        {SequenceNext, 3, one_row, false, false},  {ResetNext, 3, one_pass, false, false}};
   for (const Case& c : cases) {
     auto b = Build(c.next, c.options, c.num_states);
     EXPECT_EQ(b->h->ExactOnEveryReachableState(), c.exact) << "case " << (&c - cases);
+    EXPECT_EQ(LtlHeuristic::ExactByConstruction(b->automaton, b->graph.num_nodes(), c.options), c.by_construction)
+        << "case " << (&c - cases);
     if (!b->h->ExactOnEveryReachableState()) continue;
     const std::vector<double> exact = ExactProductCostToGo(b->graph, b->automaton);
     const size_t n = b->graph.num_nodes();
