@@ -32,6 +32,7 @@ using ::grpc::health::v1::Health;
 using ::grpc::health::v1::HealthCheckRequest;
 using ::grpc::health::v1::HealthCheckResponse;
 using ::sgplan::testing::LoopbackCluster;
+using ::sgplan::testing::ProcessRunning;
 using ::sgplan::testing::ReadFileText;
 using ::sgplan::testing::RunCommand;
 
@@ -282,7 +283,7 @@ TEST_F(ClusterTest, PlansThroughTheLoadBalancerAreAnsweredByBothReplicasWithTheS
 
 TEST_F(ClusterTest, LoadBalancerKeepsAnsweringFromTheSurvivorAfterAReplicaIsKilled) {
   ASSERT_TRUE(Check(*lb_).status.ok()) << Logs();
-  ASSERT_EQ(kill(cluster_.replica_pid(2), SIGKILL), 0);
+  ASSERT_TRUE(cluster_.KillReplica(2)) << cluster_.error();
   // The dead replica is now unreachable directly...
   auto direct = StubFor(replicas_[1]);
   EXPECT_FALSE(Check(*direct).status.ok());
@@ -295,25 +296,15 @@ TEST_F(ClusterTest, LoadBalancerKeepsAnsweringFromTheSurvivorAfterAReplicaIsKill
   }
 }
 
-// Running and not a zombie (exited, waiting to be reaped by its parent).
-bool Running(pid_t pid) {
-  if (kill(pid, 0) != 0) return false;
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  std::getline(stat, line);
-  const size_t close = line.rfind(')');
-  return close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'Z';
-}
-
 TEST(ClusterScriptsTest, DownStopsEveryProcessUpStarted) {
   LoopbackCluster cluster;
   ASSERT_TRUE(cluster.Start(2)) << cluster.error();
   const auto pids = cluster.pids();
   // Two replicas, nginx, redis, the LLM and the watchdog that ties them to this test.
   EXPECT_EQ(pids.size(), 6u);
-  for (const auto& [name, pid] : pids) EXPECT_TRUE(Running(pid)) << name << " " << pid << " not running";
+  for (const auto& [name, pid] : pids) EXPECT_TRUE(ProcessRunning(pid)) << name << " " << pid << " not running";
   ASSERT_TRUE(cluster.Stop()) << cluster.error();
-  for (const auto& [name, pid] : pids) EXPECT_FALSE(Running(pid)) << name << " " << pid << " still running";
+  for (const auto& [name, pid] : pids) EXPECT_FALSE(ProcessRunning(pid)) << name << " " << pid << " still running";
 }
 
 TEST(ClusterScriptsTest, RedisRestartedByTheScriptAnswersAndIsStoppedByDown) {
@@ -321,13 +312,13 @@ TEST(ClusterScriptsTest, RedisRestartedByTheScriptAnswersAndIsStoppedByDown) {
   ASSERT_TRUE(cluster.Start(1)) << cluster.error();
   const pid_t first = static_cast<pid_t>(std::stol(cluster.Get("SGPLAN_CLUSTER_REDIS_PID")));
   ASSERT_TRUE(cluster.RestartRedis()) << cluster.error();
-  EXPECT_FALSE(Running(first));
+  EXPECT_FALSE(ProcessRunning(first));
   const std::string restarted = cluster.Get("SGPLAN_CLUSTER_REDIS_RESTARTED_1_PID");
   ASSERT_FALSE(restarted.empty());
   const pid_t second = static_cast<pid_t>(std::stol(restarted));
-  EXPECT_TRUE(Running(second));
+  EXPECT_TRUE(ProcessRunning(second));
   ASSERT_TRUE(cluster.Stop()) << cluster.error();
-  EXPECT_FALSE(Running(second));
+  EXPECT_FALSE(ProcessRunning(second));
 }
 
 // The replicas share one Redis response cache: a translation first made on replica 1 is answered from the cache
@@ -390,8 +381,9 @@ TEST(ClusterWorkflowTest, EveryCallOfAWorkflowThroughTheLoadBalancerIsAnsweredRi
   LoopbackCluster cluster;
   ASSERT_TRUE(cluster.Start(2, replies)) << cluster.error();
   auto logs = [&cluster] {
-    return "--- replica 1\n" + ReadFileText(cluster.replica_log(1)) + "--- replica 2\n" +
-           ReadFileText(cluster.replica_log(2));
+    return "--- nginx access log\n" + ReadFileText(cluster.nginx_access_log()) + "--- nginx error log\n" +
+           ReadFileText(cluster.dir() + "/nginx/error.log") + "--- replica 1\n" + ReadFileText(cluster.replica_log(1)) +
+           "--- replica 2\n" + ReadFileText(cluster.replica_log(2));
   };
   auto lb = v1::ScenePlanner::NewStub(ChannelTo(cluster.load_balancer()));
   auto call = [](auto method) {
@@ -483,8 +475,10 @@ TEST(ClusterWorkflowTest, EveryCallOfAWorkflowThroughTheLoadBalancerIsAnsweredRi
   }
 
   // The replica that served LoadScene dies: the other, and nginx, go on answering every call.
+  // Once it has exited, nginx finds its port refusing and passes each call on; a call that nginx had already
+  // sent to the dying process is not replayed (gRPC request bodies are not buffered) and fails UNAVAILABLE.
   const int loader_number = loader == cluster.replica_address(1) ? 1 : 2;
-  ASSERT_EQ(kill(cluster.replica_pid(loader_number), SIGKILL), 0);
+  ASSERT_TRUE(cluster.KillReplica(loader_number)) << cluster.error();
   for (const char* id : {"m3", "t3"}) {
     const auto [after, by, ok] = plan(id);
     EXPECT_EQ(by, cluster.replica_address(3 - loader_number));

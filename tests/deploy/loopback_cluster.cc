@@ -1,5 +1,6 @@
 #include "tests/deploy/loopback_cluster.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "tests/support/server_process.h"
 
@@ -16,6 +18,15 @@ namespace {
 const std::string kScripts = std::string(SGPLAN_SOURCE_DIR) + "/scripts";
 
 }  // namespace
+
+bool ProcessRunning(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const size_t name_end = line.rfind(')');  // the state follows the parenthesised command name
+  return name_end == std::string::npos || name_end + 2 >= line.size() || line[name_end + 2] != 'Z';
+}
 
 std::string ReadFileText(const std::string& path) {
   std::ifstream in(path);
@@ -76,6 +87,23 @@ bool LoopbackCluster::RestartRedis() {
   ReadEnv();
   if (rc != 0) error_ = "cluster-redis-restart.sh exited " + std::to_string(rc) + ":\n" + output;
   return rc == 0;
+}
+
+bool LoopbackCluster::KillReplica(int i, std::chrono::milliseconds timeout) {
+  const pid_t pid = replica_pid(i);
+  if (pid <= 0 || kill(pid, SIGKILL) != 0) {
+    error_ = "replica " + std::to_string(i) + " (pid " + std::to_string(pid) + ") could not be killed";
+    return false;
+  }
+  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  while (ProcessRunning(pid)) {
+    if (std::chrono::steady_clock::now() > give_up) {
+      error_ = "replica " + std::to_string(i) + " (pid " + std::to_string(pid) + ") still runs after SIGKILL";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 bool LoopbackCluster::Stop() {

@@ -5,6 +5,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <map>
 #include <string>
 
@@ -25,6 +26,10 @@ class LoopbackCluster {
   bool Stop();
   // Restarts the cluster's Redis on its port and append-only file (cluster-redis-restart.sh); false if it failed.
   bool RestartRedis();
+  // SIGKILLs replica `i` and waits (up to `timeout`) until its process has exited and so closed its sockets.
+  // A process dies some time after the signal (a sanitizer build unmaps gigabytes first), and until then its
+  // ports still accept connections that nothing answers. False if it is still there after `timeout`.
+  bool KillReplica(int i, std::chrono::milliseconds timeout = std::chrono::seconds(20));
 
   const std::string& error() const { return error_; }
   const std::string& dir() const { return dir_; }
@@ -47,6 +52,9 @@ class LoopbackCluster {
   std::string error_;
   bool running_ = false;
 };
+
+// Running and not a zombie (a zombie has exited and closed its files; it waits to be reaped by its parent).
+bool ProcessRunning(pid_t pid);
 
 // The whole text of a file, "" when it cannot be read.
 std::string ReadFileText(const std::string& path);
