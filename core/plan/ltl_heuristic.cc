@@ -309,32 +309,28 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
                                       const common::Interrupt* stop, size_t* rows_done, size_t* rows_total) {
   const size_t n = graph.num_nodes();
   const RowPlan plan = PlanRows(automaton, n, options);
-  const std::vector<uint32_t>& rows = plan.rows;
-  const size_t budget_rows = plan.budget_rows;
   product_row_.assign(automaton.num_states, -1);
-  *rows_total = budget_rows;
-  if (rows.empty() || budget_rows == 0) {
+  *rows_total = plan.budget_rows;
+  if (plan.rows.empty() || plan.budget_rows == 0) {
     product_row_.clear();
     return true;
   }
-  const std::vector<std::vector<uint32_t>>& succ = plan.succ;
-  const std::vector<uint8_t>& candidate = plan.candidate;
-  const bool cyclic = plan.cyclic;
-  const std::vector<uint32_t>& order = plan.order;
-  product_.resize(budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
+  product_.resize(plan.budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
-  const bool every_row = budget_rows == rows.size();
-  if (!cyclic && options.threads > 1 && order.size() > 1) {
-    const bool done = BuildAcyclicRowsInParallel(graph, automaton, fields, rows, succ, candidate, budget_rows,
-                                                 options.threads, stop, rows_done);
+  const bool every_row = plan.budget_rows == plan.rows.size();
+  if (!plan.cyclic && options.threads > 1 && plan.order.size() > 1) {
+    const bool done = BuildAcyclicRowsInParallel(graph, automaton, fields, plan.rows, plan.succ, plan.candidate,
+                                                 plan.budget_rows, options.threads, stop, rows_done);
     exact_on_reachable_ = done && every_row;
     return done;
   }
-  for (size_t i = 0; i < order.size() && i < budget_rows; ++i) product_row_[order[i]] = static_cast<int32_t>(i);
-  const int passes = cyclic ? std::max(1, options.max_cycle_passes) : 1;
+  for (size_t i = 0; i < plan.order.size() && i < plan.budget_rows; ++i) {
+    product_row_[plan.order[i]] = static_cast<int32_t>(i);
+  }
+  const int passes = plan.cyclic ? std::max(1, options.max_cycle_passes) : 1;
   bool converged = false;
-  const bool done = BuildRowsInOrder(graph, automaton, fields, order, passes, stop, rows_done, &converged);
-  exact_on_reachable_ = done && every_row && (!cyclic || converged);
+  const bool done = BuildRowsInOrder(graph, automaton, fields, plan.order, passes, stop, rows_done, &converged);
+  exact_on_reachable_ = done && every_row && (!plan.cyclic || converged);
   return done;
 }
 
@@ -519,21 +515,16 @@ void LtlHeuristic::CopyColumnsNodeMajor() {
   for (size_t v = 0; v < num_nodes_; ++v) {
     for (size_t i = 0; i < w; ++i) *out++ = columns_[i][v];
   }
-  columns_.clear();
+  for (size_t i = 0; i < w; ++i) columns_[i] = node_dist_.data() + i;
+  column_stride_ = w;
   column_owners_.clear();
 }
 
 double LtlHeuristic::Dist(uint32_t node, size_t a) const {
-  if (node_dist_.empty()) {  // the columns as built
-    if (mode_ == LabelDistance::kPerLabel) return columns_[a][node];
-    double d = 0.0;
-    for (uint64_t m = active_mask_[a]; m != 0; m &= m - 1) d = std::max(d, columns_[std::countr_zero(m)][node]);
-    return d;
-  }
-  const double* row = node_dist_.data() + static_cast<size_t>(node) * width_;
-  if (mode_ == LabelDistance::kPerLabel) return row[a];
+  const size_t at = static_cast<size_t>(node) * column_stride_;
+  if (mode_ == LabelDistance::kPerLabel) return columns_[a][at];
   double d = 0.0;
-  for (uint64_t m = active_mask_[a]; m != 0; m &= m - 1) d = std::max(d, row[std::countr_zero(m)]);
+  for (uint64_t m = active_mask_[a]; m != 0; m &= m - 1) d = std::max(d, columns_[std::countr_zero(m)][at]);
   return d;
 }
 

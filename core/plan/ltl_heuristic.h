@@ -63,6 +63,10 @@ class LtlHeuristic : public search::Heuristic {
                                                              const LtlHeuristicOptions& options = {},
                                                              const common::Interrupt* stop = nullptr);
 
+  // Its distance columns may point into its own storage: never copied.
+  LtlHeuristic(const LtlHeuristic&) = delete;
+  LtlHeuristic& operator=(const LtlHeuristic&) = delete;
+
   // State id = node * num_states + q.
   double Value(search::StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
   double NodeValue(uint32_t node, uint32_t q) const;
@@ -91,7 +95,7 @@ class LtlHeuristic : public search::Heuristic {
  private:
   LtlHeuristic() = default;
   double Dist(uint32_t node, size_t a) const;
-  // node_dist_ from columns_ (node-major: one cache line per node for a search), then columns_ let go.
+  // node_dist_ from columns_ (node-major: one cache line per node for a search); columns_ then point into it.
   void CopyColumnsNodeMajor();
   void AddColumn(const double* column, std::shared_ptr<const void> owner);
   // Build()'s phases. Sets active_ and active_index_: the labels that move some live automaton state.
@@ -117,10 +121,12 @@ class LtlHeuristic : public search::Heuristic {
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
   size_t width_ = 0;  // distance columns: per proposition used, or per active label
-  // The columns as built ([column][node]), each kept alive by its owner (a distance field's scene part, or the
-  // Euclidean distances). Where every reachable state has an exact per-state field, a plan walks and rarely reads
-  // them, so they stay as they are; otherwise a search reads them at every state and they are copied node-major.
+  // Distance column i at node v is columns_[i][v * column_stride_]. As built, each column is a distance field's
+  // scene part (or the Euclidean distances), kept alive by its owner, with stride 1. Where every reachable state
+  // has an exact per-state field, a plan walks and rarely reads them, so they stay as they are; otherwise a search
+  // reads them at every state, and they are copied node-major into node_dist_ (stride width_).
   std::vector<const double*> columns_;
+  size_t column_stride_ = 1;
   std::vector<std::shared_ptr<const void>> column_owners_;
   common::HugeVector<double> node_dist_;  // [node * width_ + column], when copied
   std::vector<double> g_;                 // [a * num_q + q]: g(l_a, q)

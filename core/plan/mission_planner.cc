@@ -91,6 +91,11 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     SGPLAN_RETURN_IF_ERROR(p->InheritLowerBounds());
   } else {
     SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, p->AddFieldSources());
+    // A precomputing planner whose tables will be exact (known before any field) walks down them: its fields need
+    // no label stretches, which only a search's jumps read.
+    const bool walks = p->options_.precompute_fields &&
+                       LtlHeuristic::ExactByConstruction(p->automaton_, p->graph_.num_nodes(), p->options_.ltl);
+    p->fields_->set_label_stretches(!walks);
     SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
     SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
     // AMRA*'s room and floor levels serve a search only: where h_LTL's tables are exact on every reachable state,
@@ -146,11 +151,6 @@ absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddFieldSources(
     fields_->set_cache(options_.scene_cache);
   }
   for (const auto& nodes : labeling_.proposition_nodes) proposition_fields_.push_back(fields_->AddSource(nodes));
-  // A planner whose tables will be exact walks them: its fields need no label stretches for a search's jumps.
-  if (options_.precompute_fields) {
-    fields_->set_label_stretches(!LtlHeuristic::ExactByConstruction(automaton_, graph_.num_nodes(), options_.ltl));
-  }
-
   return AddObjectTargets();
 }
 
