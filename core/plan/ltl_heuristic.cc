@@ -110,20 +110,13 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   h->dead_ = automaton.dead;
   h->num_q_ = automaton.num_states;
   h->mode_ = mode;
+  h->label_bound_ = options.label_abstraction;
   h->FindActiveLabels(automaton);
-
-  // Distance columns.
-  if (mode == LabelDistance::kEuclidean && !options.position) {
-    return absl::InvalidArgumentError("label_distance EUCLIDEAN needs node positions (LtlHeuristicOptions.position)");
-  }
-  if (mode == LabelDistance::kPerProposition || mode == LabelDistance::kEuclidean) {
-    SGPLAN_RETURN_IF_ERROR(h->FillPropositionColumns(graph, label_masks, proposition_fields, fields, options, stop));
-  } else {
-    SGPLAN_RETURN_IF_ERROR(h->FillLabelColumns(graph, fields, stop));
-  }
-
-  h->SolveLabelAbstraction(automaton, h->LabelStepCosts(graph));
   h->num_nodes_ = graph.num_nodes();
+  if (h->label_bound_) {
+    SGPLAN_RETURN_IF_ERROR(
+        h->BuildLabelAbstraction(graph, automaton, label_masks, proposition_fields, fields, options, stop));
+  }
   if (stop != nullptr && stop->Stopped()) return StopStatus(fields, stop, 0, 0);
   size_t rows_done = 0, rows_total = 0;
   const auto t1 = std::chrono::steady_clock::now();
@@ -131,10 +124,26 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
       !h->BuildProductFields(graph, automaton, fields, options, stop, &rows_done, &rows_total)) {
     return StopStatus(fields, stop, rows_done, rows_total);
   }
-  if (!h->exact_on_reachable_) h->CopyColumnsNodeMajor();
+  if (!h->exact_on_reachable_ && h->label_bound_) h->CopyColumnsNodeMajor();
   h->product_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   h->build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return h;
+}
+
+absl::Status LtlHeuristic::BuildLabelAbstraction(const ProductGraph& graph, const AutomatonTable& automaton,
+                                                 std::span<const uint64_t> label_masks,
+                                                 std::span<const int> proposition_fields, DistanceFields& fields,
+                                                 const LtlHeuristicOptions& options, const common::Interrupt* stop) {
+  if (mode_ == LabelDistance::kEuclidean && !options.position) {
+    return absl::InvalidArgumentError("label_distance EUCLIDEAN needs node positions (LtlHeuristicOptions.position)");
+  }
+  if (mode_ == LabelDistance::kPerProposition || mode_ == LabelDistance::kEuclidean) {
+    SGPLAN_RETURN_IF_ERROR(FillPropositionColumns(graph, label_masks, proposition_fields, fields, options, stop));
+  } else {
+    SGPLAN_RETURN_IF_ERROR(FillLabelColumns(graph, fields, stop));
+  }
+  SolveLabelAbstraction(automaton, LabelStepCosts(graph));
+  return absl::OkStatus();
 }
 
 // Active labels: those that move some live automaton state.
@@ -528,9 +537,7 @@ double LtlHeuristic::Dist(uint32_t node, size_t a) const {
   return d;
 }
 
-double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
-  if (accepting_[q]) return 0.0;
-  if (dead_[q]) return kInf;
+double LtlHeuristic::LabelBound(uint32_t node, uint32_t q) const {
   const size_t na = active_.size();
   const double* cost = next_cost_.data() + static_cast<size_t>(q) * na;
   double best = kInf;
@@ -539,6 +546,13 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
     const double v = Dist(node, a) + cost[a];
     if (v < best) best = v;
   }
+  return best;
+}
+
+double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
+  if (accepting_[q]) return 0.0;
+  if (dead_[q]) return kInf;
+  double best = label_bound_ ? LabelBound(node, q) : 0.0;
   if (!product_row_.empty() && product_row_[q] >= 0) {
     best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
   }
@@ -547,7 +561,8 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
 
 double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
   const int32_t a = active_index_[label];
-  return a < 0 ? kInf : g_[static_cast<size_t>(a) * num_q_ + q];
+  if (a < 0 || dead_[q]) return kInf;
+  return label_bound_ ? g_[static_cast<size_t>(a) * num_q_ + q] : 0.0;
 }
 
 size_t LtlHeuristic::MemoryBytes() const {

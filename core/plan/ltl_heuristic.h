@@ -16,11 +16,11 @@
 // cannot cross the region that kills the run or changes the state, so on an acyclic automaton (self-loops aside)
 // the tables are exact and the optimum is a walk down them (cost_to_go_walk.h). Automaton cycles are handled by
 // passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
-// which stays consistent. Only the states a run from the initial state can reach over the scene's labels get
-// tables (a plan from any other state, given to PlanFrom, uses the label abstraction alone). Under a memory
-// budget only a down-closed set of those states (all successors included),
-// nearest acceptance first, gets tables; the rest use the label abstraction, which is consistent with them
-// (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
+// which stays consistent; without the label abstraction (LtlHeuristicOptions::label_abstraction), h = H_q. Only the
+// states a run from the initial state can reach over the scene's labels get tables (a plan from any other state, given
+// to PlanFrom, uses the label abstraction alone). Under a memory budget only a down-closed set of those states (all
+// successors included), nearest acceptance first, gets tables; the rest use the label abstraction, which is consistent
+// with them (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
@@ -51,6 +51,10 @@ struct LtlHeuristicOptions {
   int max_cycle_passes = 4;  // passes over the automaton's cycles (1 suffices for a DAG)
   int threads = 2;           // an acyclic automaton's fields are built in parallel
   PositionFn position;       // node positions, for LabelDistance::kEuclidean
+  // false: no label abstraction, so no distance field is read: h = H_q, and 0 for a state without a table. For a
+  // planner whose tables are exact on every reachable state (ExactByConstruction), where the label bound is
+  // never the larger term and its fields would be built for nothing.
+  bool label_abstraction = true;
 };
 
 class LtlHeuristic : public search::Heuristic {
@@ -74,8 +78,10 @@ class LtlHeuristic : public search::Heuristic {
   size_t num_active_labels() const { return active_.size(); }
   uint32_t num_states() const { return num_q_; }
   size_t num_nodes() const { return num_nodes_; }
-  // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state).
+  // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state; 0 for an active label without
+  // the label abstraction).
   double LabelCost(uint32_t label, uint32_t q) const;
+  bool has_label_abstraction() const { return label_bound_; }
   double build_seconds() const { return build_seconds_; }
   double product_seconds() const { return product_seconds_; }  // of build_seconds(): the per-state fields
   bool has_product_fields() const { return !product_.empty(); }
@@ -95,6 +101,13 @@ class LtlHeuristic : public search::Heuristic {
  private:
   LtlHeuristic() = default;
   double Dist(uint32_t node, size_t a) const;
+  // The label abstraction's bound at (node, q), q live and not accepting: min over active labels of D_l + g.
+  double LabelBound(uint32_t node, uint32_t q) const;
+  // The distance columns, then g_ and next_cost_ (LtlHeuristicOptions::label_abstraction).
+  absl::Status BuildLabelAbstraction(const ProductGraph& graph, const AutomatonTable& automaton,
+                                     std::span<const uint64_t> label_masks, std::span<const int> proposition_fields,
+                                     DistanceFields& fields, const LtlHeuristicOptions& options,
+                                     const common::Interrupt* stop);
   // node_dist_ from columns_ (node-major: one cache line per node for a search); columns_ then point into it.
   void CopyColumnsNodeMajor();
   void AddColumn(const double* column, std::shared_ptr<const void> owner);
@@ -120,7 +133,8 @@ class LtlHeuristic : public search::Heuristic {
   std::vector<int32_t> active_index_;  // label id -> index in active_, -1 inactive
   std::vector<uint64_t> active_mask_;  // per active label: its propositions, as bits of used_props_
   LabelDistance mode_ = LabelDistance::kPerProposition;
-  size_t width_ = 0;  // distance columns: per proposition used, or per active label
+  bool label_bound_ = true;  // the label abstraction was built (LtlHeuristicOptions::label_abstraction)
+  size_t width_ = 0;         // distance columns: per proposition used, or per active label
   // Distance column i at node v is columns_[i][v * column_stride_]. As built, each column is a distance field's
   // scene part (or the Euclidean distances), kept alive by its owner, with stride 1. Where every reachable state
   // has an exact per-state field, a plan walks and rarely reads them, so they stay as they are; otherwise a search

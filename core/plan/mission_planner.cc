@@ -91,12 +91,19 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     SGPLAN_RETURN_IF_ERROR(p->InheritLowerBounds());
   } else {
     SGPLAN_ASSIGN_OR_RETURN(const std::vector<scene::EntityIndex> target_rooms, p->AddFieldSources());
-    // A precomputing planner whose tables will be exact (known before any field) walks down them: its fields need
-    // no label stretches, which only a search's jumps read.
+    // A precomputing planner whose tables will be exact (known before any field) walks down them. It needs no
+    // label abstraction, whose bound never exceeds an exact table, and so no distance field up front: they stay
+    // lazy, for a search it may still run (where the tables make h exact). Fields it builds then go without
+    // label stretches, which only a search's jumps read.
     const bool walks = p->options_.precompute_fields &&
                        LtlHeuristic::ExactByConstruction(p->automaton_, p->graph_.num_nodes(), p->options_.ltl);
     p->fields_->set_label_stretches(!walks);
-    SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
+    p->exact_tables_ = walks;
+    if (walks) {
+      p->options_.ltl.label_abstraction = false;
+    } else {
+      SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));
+    }
     SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
     // AMRA*'s room and floor levels serve a search only: where h_LTL's tables are exact on every reachable state,
     // each plan walks down them, and a search it still runs uses the object level alone. Lazy fields cost nothing
@@ -432,9 +439,13 @@ absl::StatusOr<PlanOutcome> MissionPlanner::PlanFromState(scene::NodeIndex start
   const auto plan_start = std::chrono::steady_clock::now();
   const double fields_before = fields_->compute_seconds();
   std::vector<HierarchyLevel> levels;
-  if (options_.object_level && !object_targets_.empty()) levels.push_back({"object", object_member_, object_targets_});
-  if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
-  if (options_.floor_level && !floor_targets_.empty()) levels.push_back({"floor", {}, floor_targets_});
+  if (!exact_tables_) {
+    if (options_.object_level && !object_targets_.empty()) {
+      levels.push_back({"object", object_member_, object_targets_});
+    }
+    if (options_.room_level && !room_targets_.empty()) levels.push_back({"room", {}, room_targets_});
+    if (options_.floor_level && !floor_targets_.empty()) levels.push_back({"floor", {}, floor_targets_});
+  }
   ProductDomain domain(graph_, automaton_, *fields_, std::move(levels));
   if (stop != nullptr) domain.set_interrupt(stop);
 

@@ -221,6 +221,9 @@ class MissionPlanner {
   std::unique_ptr<LlmHeuristic> llm_;
   std::vector<int> object_targets_, room_targets_, floor_targets_;
   std::vector<uint8_t> object_member_;
+  // h_LTL's tables are exact on every reachable state by construction: a plan walks down them, and a search it
+  // still runs has an exact h and needs no hierarchy level (whose fields stay unbuilt).
+  bool exact_tables_ = false;
   double preprocess_seconds_ = 0.0;
   double tables_seconds_ = 0.0, create_fields_seconds_ = 0.0, ltl_seconds_ = 0.0, llm_seconds_ = 0.0;
 };

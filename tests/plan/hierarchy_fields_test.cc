@@ -1,7 +1,7 @@
-// The room and floor levels' distance fields are built only where a plan may search: a planner whose h_LTL tables
-// are exact on every reachable automaton state builds the proposition fields alone, and every plan is still the
-// oracle's optimum (walked, or searched without those levels and without label stretches); a planner without such
-// tables builds the levels' fields up front, as before, and plans the same optima.
+// Distance fields are built only where a plan may need them: a planner whose h_LTL tables are exact on every
+// reachable automaton state by construction builds none (no label abstraction, no hierarchy level), and every plan
+// is still the oracle's optimum, walked or searched on the exact tables alone; a planner without such tables builds
+// the propositions' and the levels' fields up front, as before, and plans the same optima.
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,14 +51,16 @@ void ExpectOracleOptima(MissionPlanner& planner, const Problem& p) {
   EXPECT_GE(feasible, 3);
 }
 
-TEST(HierarchyFieldsTest, ExactTablesLeaveTheRoomAndFloorFieldsUnbuilt) {
+TEST(HierarchyFieldsTest, ExactTablesLeaveEveryDistanceFieldUnbuilt) {
   const auto p = MakeProblem();
   const auto planner = Create(*p, MissionPlannerOptions{});
   ASSERT_NE(planner, nullptr);
-  // The two propositions' fields, nothing for the rooms and floors they lie in.
-  EXPECT_EQ(planner->preprocess_stats().fields_computed, 2u);
+  ASSERT_TRUE(planner->ltl_heuristic().ExactOnEveryReachableState());
+  EXPECT_FALSE(planner->ltl_heuristic().has_label_abstraction());
+  // Neither the two propositions' fields nor the rooms' and floors' they lie in.
+  EXPECT_EQ(planner->preprocess_stats().fields_computed, 0u);
   ExpectOracleOptima(*planner, *p);
-  EXPECT_EQ(planner->preprocess_stats().fields_computed, 2u);  // no plan built one either
+  EXPECT_EQ(planner->preprocess_stats().fields_computed, 0u);  // no plan built one either, walked or searched
 }
 
 TEST(HierarchyFieldsTest, WithoutExactTablesTheLevelsFieldsAreBuiltUpFront) {

@@ -1,6 +1,7 @@
 // h_LTL's per-automaton-state fields on a synthetic grid: consistent on every product edge (also for an automaton
 // with a cycle and under a memory budget that gives only some states a field), admissible from every start,
-// exact on a mission without avoidance, and never weaker than the label abstraction alone; no field for a state no
+// exact on a mission without avoidance, and never weaker than the label abstraction alone, which exact tables do
+// without; no field for a state no
 // run reaches; every field equal to the exact product cost-to-go, and said exact on every reachable state only
 // when it is; and the seeded Dijkstra those fields run on, against
 // a plain one, for seeds in any order.
@@ -121,6 +122,31 @@ TEST(LtlProductFieldsTest, ExactWithoutAvoidanceAndNeverWeakerThanTheLabelAbstra
     const uint32_t q0 = with->automaton.Next(0, with->graph.node_label[start]);
     EXPECT_NEAR(with->h->NodeValue(start, q0), oracle.cost, 1e-8 * oracle.cost) << "start " << start;
   }
+}
+
+// Where the tables are exact by construction the label abstraction never is the larger term (beyond rounding: its
+// sums may come out an ulp above the table's): without it, h is the same on every reachable state, and no distance
+// field is computed for it.
+TEST(LtlProductFieldsTest, WithoutTheLabelAbstractionExactTablesGiveTheSameHAndNoField) {
+  auto with = Build(SequenceNext, {});
+  LtlHeuristicOptions rows_only;
+  rows_only.label_abstraction = false;
+  ASSERT_TRUE(LtlHeuristic::ExactByConstruction(with->automaton, with->graph.num_nodes(), rows_only));
+  auto without = Build(SequenceNext, rows_only);
+  ASSERT_TRUE(without->h->ExactOnEveryReachableState());
+  EXPECT_TRUE(with->h->has_label_abstraction());
+  EXPECT_FALSE(without->h->has_label_abstraction());
+  EXPECT_EQ(without->fields->num_computed(), 0u);
+  EXPECT_GT(with->fields->num_computed(), 0u);
+  for (uint32_t v = 0; v < with->graph.num_nodes(); ++v) {
+    for (uint32_t q = 0; q < 3; ++q) {
+      const double rows = without->h->NodeValue(v, q), both = with->h->NodeValue(v, q);
+      ASSERT_LE(rows, both) << "node " << v << " q " << q;
+      ASSERT_GE(rows, both * (1 - 1e-12)) << "node " << v << " q " << q;
+    }
+  }
+  ExpectConsistentAndAdmissible(*without);
+  EXPECT_LT(without->h->MemoryBytes(), with->h->MemoryBytes());
 }
 
 TEST(LtlProductFieldsTest, ConsistentWithAnAutomatonCycle) {

@@ -39,7 +39,7 @@ const std::string kServer = std::string(SGPLAN_BIN_DIR) + "/sgplan-server";
 // The sanitizers' shadow memory and ASan's quarantine of freed blocks make the resident size say nothing of
 // what the server holds; the accounted figures still do.
 constexpr bool kSanitized = ::sgplan::testing::kSanitizedBuild;
-// Room for two or three planners of the missions below (about 15 MB each).
+// Room for two or three planners of the missions below (over 10 MB each: 7 tables of 1.6 MB).
 constexpr uint64_t kBudget = uint64_t{40} << 20;
 constexpr int kMissions = 12;
 
@@ -56,13 +56,13 @@ int64_t ResidentBytes(pid_t pid) {
 class PlannerEvictionTest : public ::testing::Test {
  protected:
   void StartServer(uint64_t budget) {
-    // About 2e5 nodes: a planner holds about 15 MB, so a dozen missions are several budgets' worth.
+    // About 2e5 nodes: a planner holds over 10 MB, so a dozen missions are several budgets' worth.
     absl::StatusOr<scene::SceneGraph> scene =
         scene::GenerateBuilding(scene::GeneratorParams::ForNodeCount(200000, 1, /*seed=*/11));
     ASSERT_TRUE(scene.ok()) << scene.status();
     ASSERT_TRUE(scene::WriteSceneFile(*scene, root_.path() + "/scene.pb").ok());
     for (scene::EntityIndex object : scene->objects()) object_ids_.push_back(scene->entity(object).id);
-    ASSERT_GE(object_ids_.size(), static_cast<size_t>(kMissions));
+    ASSERT_GT(object_ids_.size(), static_cast<size_t>(2 * kMissions));
     std::vector<std::string> args = {
         "--listen", "127.0.0.1:0", "--data-root", root_.path(), "--planner-memory-budget-bytes", absl::StrCat(budget)};
     std::vector<std::string> capped = {"--as=8589934592", kServer};  // 8 GiB: a runaway is bad_alloc, not swap
@@ -79,13 +79,13 @@ class PlannerEvictionTest : public ::testing::Test {
     ASSERT_TRUE(status.ok()) << status.error_message();
   }
 
-  // Mission i: reach one object, then another (distinct for every i).
+  // Mission i: reach three objects in any order, two of them its own: 8 automaton states, so 7 tables.
   void CompileMission(int i) {
     v1::CompileMissionRequest request;
     request.set_scene_id("big");
     request.set_mission_id(absl::StrCat("m", i));
-    request.set_formula(absl::StrCat("F(reach(object_", object_ids_[i], ") & F reach(object_",
-                                     object_ids_[object_ids_.size() - 1 - i], "))"));
+    request.set_formula(absl::StrCat("F reach(object_", object_ids_[i], ") & F reach(object_",
+                                     object_ids_[kMissions + i], ") & F reach(object_", object_ids_.back(), ")"));
     v1::Mission mission;
     const grpc::Status status =
         stub_->CompileMission(ContextWithTimeout(std::chrono::seconds(60)).get(), request, &mission);
