@@ -18,9 +18,9 @@
 // passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
 // which stays consistent; without the label abstraction (LtlHeuristicOptions::label_abstraction), h = H_q. Only the
 // states a run from the initial state can reach over the scene's labels get tables (a plan from any other state, given
-// to PlanFrom, uses the label abstraction alone). Under a memory budget only a down-closed set of those states (all
-// successors included), nearest acceptance first, gets tables; the rest use the label abstraction, which is consistent
-// with them (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
+// to PlanFrom, uses the label abstraction alone, or h = 0 without it). Under a memory budget only a down-closed set of
+// those states (all successors included), nearest acceptance first, gets tables; the rest use the label abstraction,
+// which is consistent with them (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
