@@ -1,12 +1,16 @@
 #include "tests/deploy/loopback_cluster.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -16,6 +20,50 @@ namespace sgplan::testing {
 namespace {
 
 const std::string kScripts = std::string(SGPLAN_SOURCE_DIR) + "/scripts";
+
+// Every thread of `pid` has exited. A multi-threaded process's leader shows as a zombie while its other threads
+// still run their exit, and the process's files close only when the last of them is done.
+bool AllThreadsExited(pid_t pid) {
+  if (kill(pid, 0) != 0) return true;
+  if (ProcessRunning(pid)) return false;
+  std::error_code error;
+  std::filesystem::directory_iterator tasks("/proc/" + std::to_string(pid) + "/task", error);
+  if (error) return true;  // reaped meanwhile
+  return std::distance(tasks, std::filesystem::directory_iterator()) <= 1;
+}
+
+// Nothing listens on 127.0.0.1:`port` any more.
+bool PortRefuses(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool refused = connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0;
+  close(fd);
+  return refused;
+}
+
+// Some socket of this network namespace is still connected to `port` (ESTABLISHED, or CLOSE_WAIT: the peer has
+// closed, the owner, here nginx's idle upstream connection, has not noticed yet).
+bool ConnectionsToPortRemain(int port) {
+  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state;
+      fields >> slot >> local >> remote >> state;
+      const size_t colon = remote.rfind(':');
+      if (colon == std::string::npos) continue;
+      const int remote_port = static_cast<int>(std::strtol(remote.c_str() + colon + 1, nullptr, 16));
+      if (remote_port == port && (state == "01" || state == "08")) return true;
+    }
+  }
+  return false;
+}
 
 }  // namespace
 
@@ -95,10 +143,14 @@ bool LoopbackCluster::KillReplica(int i, std::chrono::milliseconds timeout) {
     error_ = "replica " + std::to_string(i) + " (pid " + std::to_string(pid) + ") could not be killed";
     return false;
   }
+  const std::string address = replica_address(i);
+  const int port = std::atoi(address.substr(address.rfind(':') + 1).c_str());
   const auto give_up = std::chrono::steady_clock::now() + timeout;
-  while (ProcessRunning(pid)) {
+  while (!AllThreadsExited(pid) || !PortRefuses(port) || ConnectionsToPortRemain(port)) {
     if (std::chrono::steady_clock::now() > give_up) {
-      error_ = "replica " + std::to_string(i) + " (pid " + std::to_string(pid) + ") still runs after SIGKILL";
+      error_ = "replica " + std::to_string(i) + " (pid " + std::to_string(pid) + ", " + address +
+               ") still has a thread, its listening port or a connection " + std::to_string(timeout.count()) +
+               " ms after SIGKILL";
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

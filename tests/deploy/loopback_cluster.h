@@ -26,9 +26,11 @@ class LoopbackCluster {
   bool Stop();
   // Restarts the cluster's Redis on its port and append-only file (cluster-redis-restart.sh); false if it failed.
   bool RestartRedis();
-  // SIGKILLs replica `i` and waits (up to `timeout`) until its process has exited and so closed its sockets.
-  // A process dies some time after the signal (a sanitizer build unmaps gigabytes first), and until then its
-  // ports still accept connections that nothing answers. False if it is still there after `timeout`.
+  // SIGKILLs replica `i` and waits (up to `timeout`) until every thread of it has exited, its port refuses
+  // connections, and no connection to that port is left open, idle ones of nginx's included. A process dies some
+  // time after the signal (a sanitizer build unmaps gigabytes first); until then its port accepts connections
+  // that nothing answers, and nginx may send a call on an idle connection whose close it has not yet read.
+  // False if any of that still holds after `timeout`.
   bool KillReplica(int i, std::chrono::milliseconds timeout = std::chrono::seconds(20));
 
   const std::string& error() const { return error_; }
