@@ -5,8 +5,8 @@
 namespace sgplan::plan {
 
 double LlmHeuristic::Value(search::StateId state) {
-  const uint32_t node = state / nq_;
-  const uint32_t q = state % nq_;
+  const uint32_t node = layout_.NodeOf(state);
+  const uint32_t q = layout_.QOf(state);
   if (automaton_.accepting[q]) return 0.0;
   const int32_t room = node_room_[node];
   if (room >= 0) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/plan/automaton_table.h"
+#include "core/plan/product_state.h"
 #include "core/search/search_domain.h"
 
 namespace sgplan::plan {
@@ -23,6 +24,7 @@ class LlmHeuristic : public search::Heuristic {
         cost_(std::move(room_state_cost)),
         automaton_(automaton),
         nq_(automaton.num_states),
+        layout_{static_cast<uint32_t>(node_room.size())},
         fallback_(fallback) {}
 
   double Value(search::StateId state) override;
@@ -34,6 +36,7 @@ class LlmHeuristic : public search::Heuristic {
   std::vector<double> cost_;
   const AutomatonTable& automaton_;
   uint32_t nq_;
+  ProductStateLayout layout_;  // node_room has one entry per node
   search::Heuristic* fallback_;
 };
 

@@ -113,6 +113,7 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   h->label_bound_ = options.label_abstraction;
   h->FindActiveLabels(automaton);
   h->num_nodes_ = graph.num_nodes();
+  h->layout_.num_nodes = static_cast<uint32_t>(graph.num_nodes());
   if (h->label_bound_) {
     SGPLAN_RETURN_IF_ERROR(
         h->BuildLabelAbstraction(graph, automaton, label_masks, proposition_fields, fields, options, stop));

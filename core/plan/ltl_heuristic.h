@@ -36,6 +36,7 @@
 #include "core/plan/distance_fields.h"
 #include "core/plan/euclidean_distance.h"
 #include "core/plan/product_graph.h"
+#include "core/plan/product_state.h"
 #include "core/search/search_domain.h"
 
 namespace sgplan::plan {
@@ -71,8 +72,8 @@ class LtlHeuristic : public search::Heuristic {
   LtlHeuristic(const LtlHeuristic&) = delete;
   LtlHeuristic& operator=(const LtlHeuristic&) = delete;
 
-  // State id = node * num_states + q.
-  double Value(search::StateId state) override { return NodeValue(state / num_q_, state % num_q_); }
+  // State ids as the product domain's (product_state.h).
+  double Value(search::StateId state) override { return NodeValue(layout_.NodeOf(state), layout_.QOf(state)); }
   double NodeValue(uint32_t node, uint32_t q) const;
 
   size_t num_active_labels() const { return active_.size(); }
@@ -148,6 +149,7 @@ class LtlHeuristic : public search::Heuristic {
   std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none)
   common::HugeVector<double> product_;    // [row * num_nodes + node]: H_q
   size_t num_nodes_ = 0;
+  ProductStateLayout layout_;
   double build_seconds_ = 0.0;
   double product_seconds_ = 0.0;
   bool exact_on_reachable_ = false;

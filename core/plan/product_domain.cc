@@ -11,12 +11,13 @@ ProductDomain::ProductDomain(const ProductGraph& graph, const AutomatonTable& au
       fields_(fields),
       levels_(std::move(levels)),
       nq_(automaton.num_states),
+      layout_{static_cast<uint32_t>(graph.num_nodes())},
       blocked_(automaton.num_labels, 0) {}
 
 bool ProductDomain::InLevel(int level, search::StateId state) const {
   if (level == 0) return true;
   const HierarchyLevel& l = levels_[level - 1];
-  return l.member.empty() || l.member[state / nq_] != 0;
+  return l.member.empty() || l.member[NodeOf(state)] != 0;
 }
 
 bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& field, std::vector<search::StateId>* trace,
@@ -59,8 +60,8 @@ bool ProductDomain::WalkJump(uint32_t node, uint32_t q, const DistanceField& fie
 }
 
 void ProductDomain::Successors(int level, search::StateId state, std::vector<search::Successor>* out) {
-  const uint32_t node = state / nq_;
-  const uint32_t q = state % nq_;
+  const uint32_t node = NodeOf(state);
+  const uint32_t q = QOf(state);
   if (level == 0) {
     for (uint64_t e = graph_.edge_offsets[node]; e < graph_.edge_offsets[node + 1]; ++e) {
       const uint32_t t = graph_.edge_targets[e];
@@ -98,21 +99,21 @@ void ProductDomain::AppendActionStates(search::StateId from, uint32_t action, se
   }
   search::StateId end;
   double cost;
-  WalkJump(from / nq_, from % nq_, fields_.Get(static_cast<int>(action - 1)), out, &end, &cost);
+  WalkJump(NodeOf(from), QOf(from), fields_.Get(static_cast<int>(action - 1)), out, &end, &cost);
 }
 
 double ProductDomain::ActionCost(search::StateId from, uint32_t action, search::StateId to) {
-  const uint32_t node = from / nq_;
+  const uint32_t node = NodeOf(from);
   if (action == 0) {
     double best = std::numeric_limits<double>::infinity();
     for (uint64_t e = graph_.edge_offsets[node]; e < graph_.edge_offsets[node + 1]; ++e) {
-      if (graph_.edge_targets[e] == to / nq_ && graph_.edge_costs[e] < best) best = graph_.edge_costs[e];
+      if (graph_.edge_targets[e] == NodeOf(to) && graph_.edge_costs[e] < best) best = graph_.edge_costs[e];
     }
     return best;
   }
   search::StateId end;
   double cost;
-  WalkJump(node, from % nq_, fields_.Get(static_cast<int>(action - 1)), nullptr, &end, &cost);
+  WalkJump(node, QOf(from), fields_.Get(static_cast<int>(action - 1)), nullptr, &end, &cost);
   return cost;
 }
 

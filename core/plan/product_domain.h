@@ -1,4 +1,4 @@
-// The hierarchical product domain of paper §IV-B over V × Q (state id = node * |Q| + q).
+// The hierarchical product domain of paper §IV-B over V × Q (state ids: product_state.h).
 //   Level 0 (occupancy): along a graph edge s -> s', (s, q) -> (s', T(q, l(s'))); moves into a dead automaton
 //   state are pruned.
 //   Levels 1..K (e.g. objects, rooms, floors): from a node of the level's region, a jump along the shortest path
@@ -18,6 +18,7 @@
 #include "core/plan/automaton_table.h"
 #include "core/plan/distance_fields.h"
 #include "core/plan/product_graph.h"
+#include "core/plan/product_state.h"
 #include "core/search/search_domain.h"
 
 namespace sgplan::plan {
@@ -42,12 +43,12 @@ class ProductDomain : public search::SearchDomain {
   int NumLevels() const override { return 1 + static_cast<int>(levels_.size()); }
   bool InLevel(int level, search::StateId state) const override;
   void Successors(int level, search::StateId state, std::vector<search::Successor>* out) override;
-  bool IsGoal(search::StateId state) const override { return automaton_.accepting[state % nq_] != 0; }
+  bool IsGoal(search::StateId state) const override { return automaton_.accepting[QOf(state)] != 0; }
   double ActionCost(search::StateId from, uint32_t action, search::StateId to) override;
 
-  search::StateId Encode(uint32_t node, uint32_t q) const { return node * nq_ + q; }
-  uint32_t NodeOf(search::StateId s) const { return s / nq_; }
-  uint32_t QOf(search::StateId s) const { return s % nq_; }
+  search::StateId Encode(uint32_t node, uint32_t q) const { return layout_.Encode(node, q); }
+  uint32_t NodeOf(search::StateId s) const { return layout_.NodeOf(s); }
+  uint32_t QOf(search::StateId s) const { return layout_.QOf(s); }
   const HierarchyLevel& level(int k) const { return levels_[k - 1]; }
 
   // Appends the product states the action from `from` to `to` passes through, `from` excluded and `to` included:
@@ -75,6 +76,7 @@ class ProductDomain : public search::SearchDomain {
   DistanceFields& fields_;
   std::vector<HierarchyLevel> levels_;
   uint32_t nq_;
+  ProductStateLayout layout_;
   const common::Interrupt* stop_ = nullptr;
   std::vector<uint64_t> blocked_;
   uint64_t jumps_ = 0;
