@@ -3,6 +3,7 @@ sgplan_add_test(plan_search_engine_test unit SOURCES amra_star_synthetic_test.cc
 sgplan_add_test(plan_paper_scenes_test unit SOURCES paper_scenes_test.cc LIBS sgplan::plan sgplan_paper_mission_support)
 sgplan_add_test(plan_precompute_interrupt_test unit SOURCES precompute_interrupt_test.cc LIBS sgplan::plan)
 sgplan_add_test(plan_hierarchy_fields_test unit SOURCES hierarchy_fields_test.cc LIBS sgplan::plan absl::strings)
+sgplan_add_test(plan_exact_anchor_search_test unit SOURCES exact_anchor_search_test.cc LIBS sgplan::plan absl::strings)
 sgplan_add_test(plan_start_position_test unit SOURCES start_position_test.cc LIBS sgplan::plan)
 sgplan_add_test(plan_infeasible_reason_test unit SOURCES infeasible_reason_test.cc LIBS sgplan::plan GTest::gmock)
 sgplan_add_test(plan_hard_missions_test unit SOURCES hard_missions_test.cc LIBS sgplan::plan sgplan_paper_mission_support)

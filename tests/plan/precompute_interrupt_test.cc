@@ -135,6 +135,8 @@ TEST(PrecomputeInterrupt, TimeLimitDuringHltlFields) {
 TEST(PrecomputeInterrupt, LazyFieldsInsidePlanStopOnCancel) {
   MissionPlannerOptions o;
   o.precompute_fields = false;
+  // No h_LTL tables: over exact ones a search runs the anchor alone and needs no jump field.
+  o.ltl.product_fields_max_bytes = 0;
   auto planner = CreateWith(o);
   ASSERT_TRUE(planner.ok()) << planner.status();
   const size_t before = (*planner)->preprocess_stats().fields_computed;
