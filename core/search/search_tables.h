@@ -37,7 +37,7 @@ struct SearchTables {
   std::vector<IntrusiveHeap> open;
   std::vector<uint32_t> incons;
 
-  // Bytes held (the lazily mapped state table counted as at most one page per stored state).
+  // Bytes held (the lazily mapped state table by its touched pages).
   size_t MemoryBytes() const;
   // Frees everything now.
   void Release() { *this = SearchTables(); }
@@ -46,7 +46,7 @@ struct SearchTables {
 inline size_t SearchTables::MemoryBytes() const {
   size_t bytes = slots.capacity() * sizeof(SearchSlot) + h_cache.capacity() * sizeof(double) +
                  incons.capacity() * sizeof(uint32_t);
-  if (slot_of.ok()) bytes += std::min<uint64_t>(num_states * sizeof(uint32_t), slots.size() * uint64_t{4096});
+  bytes += slot_of.ResidentBytes();
   for (const IntrusiveHeap& h : open) bytes += h.MemoryBytes();
   return bytes;
 }

@@ -5,9 +5,11 @@
 #define SGPLAN_CORE_SEARCH_ZEROED_TABLE_H_
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cstddef>
 #include <utility>
+#include <vector>
 
 namespace sgplan::search {
 
@@ -39,6 +41,16 @@ class ZeroedTable {
   }
 
   bool ok() const { return data_ != nullptr; }
+  // The bytes of the pages touched so far (mincore): what the table really holds, not its mapped size.
+  size_t ResidentBytes() const {
+    if (data_ == nullptr) return 0;
+    const size_t page = static_cast<size_t>(sysconf(_SC_PAGESIZE));
+    std::vector<unsigned char> resident((bytes_ + page - 1) / page);
+    if (mincore(data_, bytes_, resident.data()) != 0) return bytes_;  // unknown: the whole mapping
+    size_t pages = 0;
+    for (unsigned char r : resident) pages += r & 1;
+    return pages * page;
+  }
   T* data() { return data_; }
   T& operator[](size_t i) { return data_[i]; }
   const T& operator[](size_t i) const { return data_[i]; }
