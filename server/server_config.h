@@ -30,8 +30,8 @@ struct ServerConfig {
   // Compiled missions' tables and their planners (distance fields, h_LTL tables): idle planners beyond it are
   // freed, least recently used first; mission tables and planners in use count but are never freed.
   uint64_t planner_memory_budget_bytes = 2ull << 30;
-  // What one mission's planner may spend on h_LTL's per-state cost-to-go tables (|V| doubles per automaton state,
-  // nearest acceptance first); the other states fall back to the label abstraction.
+  // What one mission's planner may spend on h_LTL's per-state cost-to-go tables (|V| doubles per reachable
+  // automaton state): a mission whose tables do not all fit gets none and searches on the label abstraction.
   uint64_t heuristic_table_budget_bytes = 256ull << 20;
   uint32_t worker_threads = 4;  // threads for scene imports, compiles, renders and LLM calls
   // The shared workflow registry (workflow_registry.h) replicas behind one load balancer read: "" = none, every

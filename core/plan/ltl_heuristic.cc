@@ -295,10 +295,11 @@ RowPlan PlanRows(const AutomatonTable& automaton, size_t n, const LtlHeuristicOp
     plan.candidate[q] = 1;
     plan.rows.push_back(q);
   }
-  // Within the memory budget, fields go to a down-closed set of states (every successor of a state with a field
-  // has one), nearest acceptance first; the other states keep the label abstraction alone, which is consistent
-  // with them (see the header).
-  plan.budget_rows = std::min(plan.rows.size(), options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8));
+  // Every reachable state gets a field, or none does. Partial sets (a down-closed set nearest acceptance first,
+  // as budgets allowed before) bought no search a measurable gain where the label abstraction is already tight
+  // near acceptance, for up to the whole budget in memory and time (docs/benchmarks.md, "No partial tables").
+  const size_t fit = options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8);
+  plan.budget_rows = fit >= plan.rows.size() ? plan.rows.size() : 0;
   if (plan.rows.empty() || plan.budget_rows == 0) return plan;
   plan.succ = RowSuccessors(automaton, plan.rows);
   plan.order = PostOrder(plan.rows, plan.succ, plan.candidate, &plan.cyclic);

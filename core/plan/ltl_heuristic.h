@@ -18,9 +18,9 @@
 // passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
 // which stays consistent; without the label abstraction (LtlHeuristicOptions::label_abstraction), h = H_q. Only the
 // states a run from the initial state can reach over the scene's labels get tables (a plan from any other state, given
-// to PlanFrom, uses the label abstraction alone, or h = 0 without it). Under a memory budget only a down-closed set of
-// those states (all successors included), nearest acceptance first, gets tables; the rest use the label abstraction,
-// which is consistent with them (an admissible h(s, q) is at most c + H_q'(s') for any exact successor value).
+// to PlanFrom, uses the label abstraction alone, or h = 0 without it). Where the memory budget cannot hold a table for
+// each of those states, none gets one (h is the label abstraction alone): the states nearest acceptance, the ones a
+// partial set would cover, are where the label abstraction is already tight.
 #ifndef SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 #define SGPLAN_CORE_PLAN_LTL_HEURISTIC_H_
 
@@ -47,7 +47,7 @@ enum class LabelDistance { kPerProposition, kPerLabel, kEuclidean };
 
 struct LtlHeuristicOptions {
   bool product_fields = true;  // build the H_q fields (see above)
-  // Memory for the fields (|V| doubles each); states beyond it, farthest from acceptance first, go without.
+  // Memory for the fields (|V| doubles each): all reachable states' fields, or none.
   size_t product_fields_max_bytes = size_t{256} << 20;
   int max_cycle_passes = 4;  // passes over the automaton's cycles (1 suffices for a DAG)
   int threads = 2;           // an acyclic automaton's fields are built in parallel

@@ -155,13 +155,18 @@ TEST(LtlProductFieldsTest, ConsistentWithAnAutomatonCycle) {
   ExpectConsistentAndAdmissible(*b);
 }
 
-TEST(LtlProductFieldsTest, ConsistentWhenTheBudgetCoversOnlySomeStates) {
+TEST(LtlProductFieldsTest, ABudgetForSomeStatesOnlyBuildsNoTableAndStaysConsistent) {
   LtlHeuristicOptions one_row;
-  one_row.product_fields_max_bytes = Scene().node_label.size() * sizeof(double);  // one field: state 1 only
+  one_row.product_fields_max_bytes = Scene().node_label.size() * sizeof(double);  // one field of the two needed
   for (auto next : {SequenceNext, ResetNext}) {
     auto b = Build(next, one_row);
-    ASSERT_TRUE(b->h->has_product_fields());
+    EXPECT_FALSE(b->h->has_product_fields());
+    EXPECT_FALSE(b->h->HasProductField(0));
+    EXPECT_FALSE(b->h->HasProductField(1));
     ExpectConsistentAndAdmissible(*b);
+    LtlHeuristicOptions two_rows = one_row;
+    two_rows.product_fields_max_bytes *= 2;
+    EXPECT_TRUE(Build(next, two_rows)->h->has_product_fields());
   }
 }
 
