@@ -1,10 +1,11 @@
-// h_LTL's per-automaton-state fields on a synthetic grid: consistent on every product edge (also for an automaton
-// with a cycle and under a memory budget that gives only some states a field), admissible from every start,
-// exact on a mission without avoidance, and never weaker than the label abstraction alone, which exact tables do
-// without; no field for a state no
-// run reaches; every field equal to the exact product cost-to-go, and said exact on every reachable state only
-// when it is; and the seeded Dijkstra those fields run on, against
-// a plain one, for seeds in any order.
+// h_LTL's per-automaton-state fields on a synthetic grid:
+// - consistent on every product edge, also for an automaton with a cycle, and under a budget too small for every
+//   reachable state's field (then none is built);
+// - admissible from every start, exact on a mission without avoidance, never weaker than the label abstraction
+//   alone, which exact tables do without;
+// - no field for a state no run reaches; every field equal to the exact product cost-to-go, and said exact on
+//   every reachable state only when it is;
+// - the seeded Dijkstra those fields run on, against a plain one, for seeds in any order.
 #include <algorithm>
 #include <cmath>
 #include <limits>
