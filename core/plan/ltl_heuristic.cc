@@ -279,7 +279,7 @@ namespace {
 struct RowPlan {
   std::vector<uint32_t> rows;  // live, non-accepting states the initial state reaches: candidates for a field
   std::vector<uint8_t> candidate;
-  size_t budget_rows = 0;
+  bool fits = false;  // a field for every row fits the budget
   std::vector<std::vector<uint32_t>> succ;
   std::vector<uint32_t> order;
   bool cyclic = false;
@@ -298,9 +298,8 @@ RowPlan PlanRows(const AutomatonTable& automaton, size_t n, const LtlHeuristicOp
   // Every reachable state gets a field, or none does. Partial sets (a down-closed set nearest acceptance first,
   // as budgets allowed before) bought no search a measurable gain where the label abstraction is already tight
   // near acceptance, for up to the whole budget in memory and time (docs/benchmarks.md, "No partial tables").
-  const size_t fit = options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8);
-  plan.budget_rows = fit >= plan.rows.size() ? plan.rows.size() : 0;
-  if (plan.rows.empty() || plan.budget_rows == 0) return plan;
+  plan.fits = options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8) >= plan.rows.size();
+  if (plan.rows.empty() || !plan.fits) return plan;
   plan.succ = RowSuccessors(automaton, plan.rows);
   plan.order = PostOrder(plan.rows, plan.succ, plan.candidate, &plan.cyclic);
   return plan;
@@ -312,7 +311,7 @@ bool LtlHeuristic::ExactByConstruction(const AutomatonTable& automaton, size_t n
                                        const LtlHeuristicOptions& options) {
   if (!options.product_fields) return false;
   const RowPlan plan = PlanRows(automaton, num_nodes, options);
-  return !plan.rows.empty() && plan.budget_rows == plan.rows.size() && !plan.cyclic;
+  return !plan.rows.empty() && plan.fits && !plan.cyclic;
 }
 
 bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const AutomatonTable& automaton,
@@ -321,27 +320,26 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   const size_t n = graph.num_nodes();
   const RowPlan plan = PlanRows(automaton, n, options);
   product_row_.assign(automaton.num_states, -1);
-  *rows_total = plan.budget_rows;
-  if (plan.rows.empty() || plan.budget_rows == 0) {
+  if (plan.rows.empty() || !plan.fits) {
     product_row_.clear();
     return true;
   }
-  product_.resize(plan.budget_rows * n);  // zeroed (HugeVector): a lower bound every pass raises
+  *rows_total = plan.rows.size();
+  product_.resize(plan.rows.size() * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
-  const bool every_row = plan.budget_rows == plan.rows.size();
   if (!plan.cyclic && options.threads > 1 && plan.order.size() > 1) {
     const bool done = BuildAcyclicRowsInParallel(graph, automaton, fields, plan.rows, plan.succ, plan.candidate,
-                                                 plan.budget_rows, options.threads, stop, rows_done);
-    exact_on_reachable_ = done && every_row;
+                                                 options.threads, stop, rows_done);
+    exact_on_reachable_ = done;
     return done;
   }
-  for (size_t i = 0; i < plan.order.size() && i < plan.budget_rows; ++i) {
+  for (size_t i = 0; i < plan.order.size(); ++i) {
     product_row_[plan.order[i]] = static_cast<int32_t>(i);
   }
   const int passes = plan.cyclic ? std::max(1, options.max_cycle_passes) : 1;
   bool converged = false;
   const bool done = BuildRowsInOrder(graph, automaton, fields, plan.order, passes, stop, rows_done, &converged);
-  exact_on_reachable_ = done && every_row && (!plan.cyclic || converged);
+  exact_on_reachable_ = done && (!plan.cyclic || converged);
   return done;
 }
 
@@ -349,7 +347,7 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
 bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const AutomatonTable& automaton,
                                               DistanceFields& fields, const std::vector<uint32_t>& rows,
                                               const std::vector<std::vector<uint32_t>>& succ,
-                                              const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
+                                              const std::vector<uint8_t>& candidate, int threads,
                                               const common::Interrupt* stop, size_t* rows_done) {
   const uint32_t nq = automaton.num_states;
   std::vector<int> pending(nq, 0);
@@ -373,8 +371,8 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
     RowScratch scratch;
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
-      cv.wait(lock, [&] { return aborted || (!ready.empty() && assigned < budget_rows) || in_flight == 0; });
-      if (aborted || ready.empty() || assigned >= budget_rows) return;
+      cv.wait(lock, [&] { return aborted || !ready.empty() || in_flight == 0; });
+      if (aborted || ready.empty()) return;
       const uint32_t q = ready.back();
       ready.pop_back();
       product_row_[q] = static_cast<int32_t>(assigned++);
@@ -403,7 +401,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
   return !aborted;
 }
 
-// The rows in `order` (states with a field only), repeated up to `passes` times while some row still changes.
+// The rows in `order`, repeated up to `passes` times while some row still changes.
 bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                                     const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
                                     size_t* rows_done, bool* converged) {
@@ -412,7 +410,6 @@ bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTa
   for (int pass = 0; pass < passes; ++pass) {
     bool changed = false;
     for (uint32_t q : order) {
-      if (product_row_[q] < 0) continue;
       bool row_stopped = false;
       changed |= ComputeProductRow(q, graph, automaton, fields, /*in_place=*/passes == 1, scratch, stop, &row_stopped);
       if (row_stopped) return false;
@@ -457,7 +454,7 @@ bool LtlHeuristic::CollectSeeds(uint32_t q, const ProductGraph& graph, const Aut
       continue;
     }
     scratch.seed_nodes.push_back(v);
-    // A successor without a field (later on a cycle) counts as 0: still a lower bound.
+    // A successor row not computed yet (later on a cycle) still holds its zeros: a lower bound.
     const int32_t r = product_row_[t];
     scratch.seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
   }

@@ -159,13 +159,12 @@ class LtlHeuristic : public search::Heuristic {
                           const LtlHeuristicOptions& options, const common::Interrupt* stop, size_t* rows_done,
                           size_t* rows_total);
   // BuildProductFields()'s schedules, false when `stop` fired. Acyclic automaton: the rows on `threads` threads,
-  // each once its successors' rows are done (up to budget_rows of them).
+  // each once its successors' rows are done.
   bool BuildAcyclicRowsInParallel(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                                   const std::vector<uint32_t>& rows, const std::vector<std::vector<uint32_t>>& succ,
-                                  const std::vector<uint8_t>& candidate, size_t budget_rows, int threads,
-                                  const common::Interrupt* stop, size_t* rows_done);
-  // The rows of `order` with a field, `passes` times while some row still changes; *converged: a pass changed
-  // none.
+                                  const std::vector<uint8_t>& candidate, int threads, const common::Interrupt* stop,
+                                  size_t* rows_done);
+  // The rows of `order`, `passes` times while some row still changes; *converged: a pass changed none.
   bool BuildRowsInOrder(const ProductGraph& graph, const AutomatonTable& automaton, DistanceFields& fields,
                         const std::vector<uint32_t>& order, int passes, const common::Interrupt* stop,
                         size_t* rows_done, bool* converged);

@@ -106,8 +106,8 @@ absl::StatusOr<std::unique_ptr<MissionPlanner>> MissionPlanner::Create(
     }
     SGPLAN_RETURN_IF_ERROR(p->BuildLtlHeuristic(stop_ptr));
     // AMRA*'s room and floor levels serve a search only: where h_LTL's tables are exact on every reachable state,
-    // each plan walks down them, and a search it still runs uses the object level alone (no level at all where the
-    // tables are exact by construction). Lazy fields cost nothing unused, so a lazy planner keeps the levels.
+    // each plan walks down them, and a search it still runs from a state with a table uses the anchor alone
+    // (Search()). Lazy fields cost nothing unused, so a lazy planner keeps the levels.
     if (!p->options_.precompute_fields || !p->ltl_->ExactOnEveryReachableState()) {
       p->AddRoomAndFloorTargets(target_rooms);
       SGPLAN_RETURN_IF_ERROR(p->PrecomputeFields(create_stop, stop_ptr));

@@ -2,7 +2,8 @@
 // and the heuristics that decode its ids. q-major (id = q * |V| + node): a search holds the states of a few
 // automaton states at a time, each around a stretch of path, so in a state-indexed table (the search's lazily
 // mapped state -> slot table) they share pages. Node-major ids put every q of a node on one page instead, and a
-// search over a many-state automaton touched a page per node it reached (10^6 nodes, 256 states: ~0.4 GiB).
+// search over a many-state automaton touched a page per few nodes it reached (10^6 nodes, 256 states: peak RSS
+// 1113-1157 MiB node-major, 979-987 q-major).
 #ifndef SGPLAN_CORE_PLAN_PRODUCT_STATE_H_
 #define SGPLAN_CORE_PLAN_PRODUCT_STATE_H_
 
