@@ -125,7 +125,10 @@ class HttpDoorTest : public ::testing::Test {
     load.set_path(root_->path() + "/big.pb");
     v1::SceneInfo info;
     ASSERT_TRUE(stub.LoadScene(testing::ContextWithTimeout(std::chrono::seconds(120)).get(), load, &info).ok());
-    ASSERT_TRUE(testing::CompileFormula(stub, "big", "long", *long_formula_).ok());
+    // Its 1024-state automaton takes a sanitizer build up to half a minute beside other tests: 120 s, as the load.
+    const grpc::Status compiled =
+        testing::CompileFormula(stub, "big", "long", *long_formula_, nullptr, std::chrono::seconds(120));
+    ASSERT_TRUE(compiled.ok()) << compiled.error_message();
     plan->set_scene_id("big");
     plan->set_mission_id("long");
     plan->set_start_node(0);

@@ -84,12 +84,12 @@ grpc::Status LoadDemoScene(v1::ScenePlanner::Stub& stub, const std::string& scen
 }
 
 grpc::Status CompileFormula(v1::ScenePlanner::Stub& stub, const std::string& scene_id, const std::string& mission_id,
-                            const std::string& formula, v1::Mission* mission) {
+                            const std::string& formula, v1::Mission* mission, std::chrono::seconds deadline) {
   v1::CompileMissionRequest compile;
   compile.set_scene_id(scene_id);
   compile.set_mission_id(mission_id);
   compile.set_formula(formula);
-  auto context = ContextWithTimeout(std::chrono::seconds(30));
+  auto context = ContextWithTimeout(deadline);
   v1::Mission reply;
   return stub.CompileMission(context.get(), compile, mission != nullptr ? mission : &reply);
 }

@@ -52,10 +52,12 @@ sgplan::v1::SceneGraph DemoSceneMessage();
 
 // LoadScene of the demo scene under `scene_id` (60 s deadline).
 grpc::Status LoadDemoScene(sgplan::v1::ScenePlanner::Stub& stub, const std::string& scene_id);
-// CompileMission of an infix `formula` as `mission_id` on `scene_id` (30 s deadline); `mission` may be null.
+// CompileMission of an infix `formula` as `mission_id` on `scene_id` (`deadline`: 30 s unless given);
+// `mission` may be null.
 grpc::Status CompileFormula(sgplan::v1::ScenePlanner::Stub& stub, const std::string& scene_id,
                             const std::string& mission_id, const std::string& formula,
-                            sgplan::v1::Mission* mission = nullptr);
+                            sgplan::v1::Mission* mission = nullptr,
+                            std::chrono::seconds deadline = std::chrono::seconds(30));
 
 // utime + stime of `pid` in clock ticks (from /proc/<pid>/stat); -1 when unreadable.
 long ProcessCpuTicks(pid_t pid);
