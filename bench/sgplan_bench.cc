@@ -9,7 +9,7 @@
 //                [--generated-shapes seq,any,pairs]
 //                [--time-limit SECONDS] [--w1 W] [--w2 W] [--decay F] [--paper-hltl] [--field-threads N]
 //                [--no-scene-cache] [--no-walk] [--no-oracle] [--label-distances geodesic,euclidean]
-//                [--hltl-budget-mib N]
+//                [--hltl-budget-mib N] [--level-budget-mib N]
 //                [--hard-missions all|none|Allensville:1,Benevolence:4] [--json FILE] [--data DIR]
 //
 // --hard-missions runs ../shared/data/paper-scenes/hard-missions.json (our own LTLf automaton of each formula) and
@@ -82,12 +82,13 @@ struct Flags {
   std::vector<std::string> generated_shapes = {"seq", "any", "pairs"};  // see GeneratedFormula
   double time_limit_s = 120.0;
   double w1 = 10.0, w2 = 10.0, decay = 0.2;
-  bool paper_hltl = false;   // h_LTL without its per-state fields, as in the paper
-  int field_threads = 2;     // threads for distance fields and h_LTL's per-state fields
-  int hltl_budget_mib = -1;  // h_LTL per-state fields' memory budget; -1: the planner's default
-  bool scene_cache = true;   // share scene-only distance fields between the missions of a scene
-  bool walk = true;          // PlanOptions::walk_cost_to_go (off: every plan searches)
-  bool oracle = true;        // run our plain-Dijkstra oracle beside every plan
+  bool paper_hltl = false;    // h_LTL without its per-state fields, as in the paper
+  int field_threads = 2;      // threads for distance fields and h_LTL's per-state fields
+  int hltl_budget_mib = -1;   // h_LTL per-state fields' memory budget; -1: the planner's default
+  int level_budget_mib = -1;  // room and floor levels' fields' memory budget; -1: the planner's default
+  bool scene_cache = true;    // share scene-only distance fields between the missions of a scene
+  bool walk = true;           // PlanOptions::walk_cost_to_go (off: every plan searches)
+  bool oracle = true;         // run our plain-Dijkstra oracle beside every plan
   // h_LTL label distances to compare (one planner per mission and mode; configs get a "+euc" suffix).
   std::vector<sgplan::plan::LabelDistance> label_distances = {sgplan::plan::LabelDistance::kPerProposition};
   // hard-missions.json entries to run: {"all"}, {} (none) or "<scene>:<mission>" keys.
@@ -142,13 +143,15 @@ bool ParseModes(const FlagValues& flags, Flags* f) {
   return true;
 }
 
-// The search's numbers: time limit, weights and their decay, h_LTL's budget, field threads.
+// The search's numbers: time limit, weights and their decay, the budgets of h_LTL's tables and of the levels'
+// fields, field threads.
 bool ParseNumbers(const FlagValues& flags, Flags* f) {
   return flags.GetDouble("time-limit", &f->time_limit_s, "a non-negative number", [](double s) { return s >= 0; }) &&
          flags.GetDouble("w1", &f->w1, "a number >= 1", [](double w) { return w >= 1.0; }) &&
          flags.GetDouble("w2", &f->w2, "a number >= 1", [](double w) { return w >= 1.0; }) &&
          flags.GetDouble("decay", &f->decay, "in (0, 1)", [](double d) { return d > 0.0 && d < 1.0; }) &&
          flags.GetInt("hltl-budget-mib", &f->hltl_budget_mib, "an integer >= 0", [](int n) { return n >= 0; }) &&
+         flags.GetInt("level-budget-mib", &f->level_budget_mib, "an integer >= 0", [](int n) { return n >= 0; }) &&
          flags.GetInt("field-threads", &f->field_threads, "an integer >= 1", [](int n) { return n >= 1; });
 }
 
@@ -157,7 +160,7 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
       FlagValues::Parse("sgplan-bench", argc, argv,
                         {"scenes", "configs", "missions", "starts", "generated-sizes", "generated-goals",
                          "generated-shapes", "time-limit", "w1", "w2", "decay", "field-threads", "label-distances",
-                         "hltl-budget-mib", "hard-missions", "json", "data"},
+                         "hltl-budget-mib", "level-budget-mib", "hard-missions", "json", "data"},
                         {"paper-hltl", "no-scene-cache", "no-walk", "no-oracle"});
   if (!flags) return false;
   if (flags->Has("paper-hltl")) f->paper_hltl = true;
@@ -435,6 +438,7 @@ sgplan::plan::MissionPlannerOptions PlannerOptions(const Flags& flags, sgplan::p
   o.ltl.product_fields = !flags.paper_hltl;
   o.field_threads = flags.field_threads;
   if (flags.hltl_budget_mib >= 0) o.ltl.product_fields_max_bytes = static_cast<size_t>(flags.hltl_budget_mib) << 20;
+  if (flags.level_budget_mib >= 0) o.level_fields_max_bytes = static_cast<size_t>(flags.level_budget_mib) << 20;
   o.ltl.threads = flags.field_threads;
   return o;
 }
@@ -468,11 +472,15 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
   std::printf(
       "%s: import %.3f s, mission %.3f s = compile %.3f + labels %.3f + create %.3f (tables %.3f, fields %.3f, "
       "h_LTL %.3f of which per-state %.3f, h_LLM %.3f); CPU %.3f s after compile; %zu distance fields (%zu from the "
-      "scene cache), %zu active labels, %.0f MiB\n",
+      "scene cache), %zu active labels, %.0f MiB%s\n",
       what.c_str(), prep->import_s, prep->compile_s + prep->labels_s + prep->create_s, prep->compile_s, prep->labels_s,
       prep->create_s, st.tables_seconds, st.create_fields_seconds, st.ltl_seconds, st.ltl_product_seconds,
       st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.fields_from_cache, st.active_labels,
-      st.memory_bytes / 1048576.0);
+      st.memory_bytes / 1048576.0,
+      st.level_fields_left_out > 0
+          ? absl::StrCat("; room and floor levels left out (", st.level_fields_left_out, " fields over their budget)")
+                .c_str()
+          : "");
   return *std::move(planner);
 }
 

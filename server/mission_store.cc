@@ -117,7 +117,10 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
     return lease;
   }
   options.keep_unfinished = unfinished;
-  if (memory_ != nullptr) options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
+  if (memory_ != nullptr) {
+    options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
+    options.level_fields_max_bytes = memory_->level_field_bytes();
+  }
   SGPLAN_ASSIGN_OR_RETURN(lease.planner, plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions,
                                                                       mission.dfa, lease.guide.get(), options, stop));
   lease.built = true;

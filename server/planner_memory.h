@@ -69,12 +69,18 @@ class PlannerMemory {
     uint64_t record_id_ = 0;
   };
 
-  // `heuristic_table_bytes`: what one planner may spend on h_LTL's per-state cost-to-go tables (the rest of its
-  // automaton states fall back to the label abstraction).
-  explicit PlannerMemory(uint64_t budget_bytes, uint64_t heuristic_table_bytes = kDefaultHeuristicTableBytes)
-      : budget_bytes_(budget_bytes), heuristic_table_bytes_(heuristic_table_bytes) {}
+  // `heuristic_table_bytes`: what one planner may spend on h_LTL's per-state cost-to-go tables (a mission whose
+  // tables do not all fit falls back to the label abstraction); `level_field_bytes`: on its room and floor levels'
+  // distance fields (a mission whose level fields do not all fit searches without those levels).
+  explicit PlannerMemory(uint64_t budget_bytes, uint64_t heuristic_table_bytes = kDefaultHeuristicTableBytes,
+                         uint64_t level_field_bytes = kDefaultLevelFieldBytes)
+      : budget_bytes_(budget_bytes),
+        heuristic_table_bytes_(heuristic_table_bytes),
+        level_field_bytes_(level_field_bytes) {}
   static constexpr uint64_t kDefaultHeuristicTableBytes = 256ull << 20;
+  static constexpr uint64_t kDefaultLevelFieldBytes = 128ull << 20;
   uint64_t heuristic_table_bytes() const { return heuristic_table_bytes_; }
+  uint64_t level_field_bytes() const { return level_field_bytes_; }
 
   // Counts a planner of `bytes` as in use (one just built, or taken while it was being freed).
   InUse CountInUse(uint64_t bytes);
@@ -129,6 +135,7 @@ class PlannerMemory {
 
   const uint64_t budget_bytes_;
   const uint64_t heuristic_table_bytes_;
+  const uint64_t level_field_bytes_;
   mutable absl::Mutex mutex_;
   absl::flat_hash_map<uint64_t, IdleEntry> idle_ ABSL_GUARDED_BY(mutex_);
   uint64_t idle_bytes_ ABSL_GUARDED_BY(mutex_) = 0;

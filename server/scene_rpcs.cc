@@ -137,7 +137,8 @@ absl::StatusOr<scene::SceneGraph> ImportSceneFile(const v1::LoadSceneRequest& re
 ScenePlannerService::ScenePlannerService(const ServerConfig& config, std::unique_ptr<LlmServiceState> llm,
                                          std::unique_ptr<WorkflowRegistry> registry)
     : config_(config),
-      planner_memory_(config.planner_memory_budget_bytes, config.heuristic_table_budget_bytes),
+      planner_memory_(config.planner_memory_budget_bytes, config.heuristic_table_budget_bytes,
+                      config.level_field_budget_bytes),
       scenes_(config.scene_memory_budget_bytes, &planner_memory_),
       plan_admission_(config.max_plans, config.max_queued_plans),
       client_quota_(static_cast<uint32_t>(config.max_plans_per_client)),

@@ -220,6 +220,12 @@ std::vector<Option> StateAndResourceOptions() {
        [](ServerConfig& c, absl::string_view v, bool) {
          return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.heuristic_table_budget_bytes);
        }},
+      {"--level-field-budget-bytes", "SGPLAN_LEVEL_FIELD_BUDGET_BYTES", "N",
+       "memory one mission's planner may spend on its room and floor levels' distance fields (|V| * 16 bytes each); "
+       "a mission whose level fields do not all fit searches without those levels (default 128 MiB)",
+       [](ServerConfig& c, absl::string_view v, bool) {
+         return ParseCount<uint64_t>(v, 0, 1ull << 50, &c.level_field_budget_bytes);
+       }},
       {"--worker-threads", "SGPLAN_WORKER_THREADS", "N",
        "threads for scene imports, compiles, renders and LLM calls (default 4)",
        [](ServerConfig& c, absl::string_view v, bool) { return ParseCount<uint32_t>(v, 1, 256, &c.worker_threads); }},

@@ -33,6 +33,9 @@ struct ServerConfig {
   // What one mission's planner may spend on h_LTL's per-state cost-to-go tables (|V| doubles per reachable
   // automaton state): a mission whose tables do not all fit gets none and searches on the label abstraction.
   uint64_t heuristic_table_budget_bytes = 256ull << 20;
+  // What one mission's planner may spend on the distance fields of its room and floor levels (|V| * 16 bytes each):
+  // a mission whose level fields do not all fit searches without those levels.
+  uint64_t level_field_budget_bytes = 128ull << 20;
   uint32_t worker_threads = 4;  // threads for scene imports, compiles, renders and LLM calls
   // The shared workflow registry (workflow_registry.h) replicas behind one load balancer read: "" = none, every
   // scene and mission lives in this process only; else redis://[:password@]host:port[/db].

@@ -35,13 +35,32 @@ void DistanceFields::JoinStopped() {
   stopped_threads_.clear();
 }
 
-int DistanceFields::AddSource(std::vector<uint32_t> nodes) {
-  JoinStopped();  // they index fields_
+namespace {
+
+void SortDistinct(std::vector<uint32_t>& nodes) {
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+}
+
+}  // namespace
+
+int DistanceFields::IndexOfSorted(const std::vector<uint32_t>& nodes) const {
   for (size_t i = 0; i < sources_.size(); ++i) {
     if (sources_[i] == nodes) return static_cast<int>(i);
   }
+  return -1;
+}
+
+int DistanceFields::FindSource(std::vector<uint32_t> nodes) const {
+  SortDistinct(nodes);
+  return IndexOfSorted(nodes);
+}
+
+int DistanceFields::AddSource(std::vector<uint32_t> nodes) {
+  JoinStopped();  // they index fields_
+  SortDistinct(nodes);
+  const int found = IndexOfSorted(nodes);
+  if (found >= 0) return found;
   sources_.push_back(std::move(nodes));
   fields_.push_back(nullptr);
   return static_cast<int>(sources_.size() - 1);

@@ -190,24 +190,53 @@ absl::StatusOr<std::vector<scene::EntityIndex>> MissionPlanner::AddObjectTargets
   return target_rooms;
 }
 
-// Room targets: the members of each target room; floor targets (on a scene of several floors): the members of
-// their floors.
-void MissionPlanner::AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms) {
+// The node sets of the room level's targets (the members of each target room) and, on a scene of several floors,
+// the floor level's (the members of their floors), each sorted; only for the levels the options ask for.
+MissionPlanner::LevelTargetSets MissionPlanner::RoomAndFloorSets(
+    const std::vector<scene::EntityIndex>& target_rooms) const {
+  LevelTargetSets sets;
+  auto& [rooms, floors] = sets;
   std::vector<scene::EntityIndex> target_floors;
   for (scene::EntityIndex r : target_rooms) {
     const auto members = scene_.members(r);
     if (members.empty()) continue;
-    room_targets_.push_back(fields_->AddSource({members.begin(), members.end()}));
+    if (options_.room_level) rooms.emplace_back(members.begin(), members.end());
     if (scene_.entity(r).parent != scene::kNoEntity) target_floors.push_back(scene_.entity(r).parent);
   }
   std::sort(target_floors.begin(), target_floors.end());
   target_floors.erase(std::unique(target_floors.begin(), target_floors.end()), target_floors.end());
-  if (scene_.floors().size() > 1) {
+  if (options_.floor_level && scene_.floors().size() > 1) {
     for (scene::EntityIndex f : target_floors) {
       const auto members = scene_.members(f);
-      if (!members.empty()) floor_targets_.push_back(fields_->AddSource({members.begin(), members.end()}));
+      if (!members.empty()) floors.emplace_back(members.begin(), members.end());
     }
   }
+  for (auto* level : {&rooms, &floors}) {
+    for (auto& set : *level) std::sort(set.begin(), set.end());
+  }
+  return sets;
+}
+
+// Room and floor targets. Their fields serve those levels' jumps alone, which shorten a search's way to its first
+// path where h is loose. All of them are registered when the fields not registered yet fit
+// options_.level_fields_max_bytes, else none: on large buildings they cost more than they save (docs/benchmarks.md,
+// "Room and floor levels within a memory budget").
+void MissionPlanner::AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms) {
+  auto [rooms, floors] = RoomAndFloorSets(target_rooms);
+  std::vector<const std::vector<uint32_t>*> unregistered;
+  for (const auto* level : {&rooms, &floors}) {
+    for (const auto& set : *level) {
+      const bool seen = std::any_of(unregistered.begin(), unregistered.end(), [&](auto* u) { return *u == set; });
+      if (!seen && fields_->FindSource(set) < 0) unregistered.push_back(&set);
+    }
+  }
+  const size_t bytes = unregistered.size() * graph_.num_nodes() * fields_->FieldBytesPerNode();
+  if (bytes > options_.level_fields_max_bytes) {
+    level_fields_left_out_ = unregistered.size();
+    return;
+  }
+  for (auto& set : rooms) room_targets_.push_back(fields_->AddSource(std::move(set)));
+  for (auto& set : floors) floor_targets_.push_back(fields_->AddSource(std::move(set)));
 }
 
 // Every field up front (with precompute_fields), so no Plan() computes one inside its search.
@@ -268,6 +297,7 @@ PreprocessStats MissionPlanner::preprocess_stats() const {
   s.memory_bytes = fields_->MemoryBytes() + ltl_->MemoryBytes() + automaton_.next.capacity() * 4 +
                    node_room_ordinal_.capacity() * 4 + object_member_.capacity();
   s.active_labels = ltl_->num_active_labels();
+  s.level_fields_left_out = level_fields_left_out_;
   return s;
 }
 

@@ -54,6 +54,9 @@ struct MissionPlannerOptions {
   bool object_level = true;
   bool room_level = true;
   bool floor_level = true;
+  // Memory for the room and floor levels' distance fields (|V| * DistanceFields::FieldBytesPerNode() each, those
+  // not already built for the propositions): all of them when they fit, else none, and those levels are left out.
+  size_t level_fields_max_bytes = size_t{128} << 20;
   // Compute every distance field in Create() (on up to `field_threads` threads) rather than on first use, so no
   // Plan() pays for one inside its search.
   bool precompute_fields = true;
@@ -133,6 +136,8 @@ struct PreprocessStats {
   size_t active_labels = 0;
   size_t fields_from_cache = 0;         // of fields_computed: copied from the scene cache
   bool inherited_lower_bounds = false;  // h_LTL came from MissionPlannerOptions::lower_bounds
+  // Room and floor fields left out with their levels: over MissionPlannerOptions::level_fields_max_bytes.
+  size_t level_fields_left_out = 0;
 };
 
 class MissionPlanner {
@@ -183,6 +188,10 @@ class MissionPlanner {
   absl::Status BuildTables();
   absl::StatusOr<std::vector<scene::EntityIndex>> AddFieldSources();
   absl::StatusOr<std::vector<scene::EntityIndex>> AddObjectTargets();
+  struct LevelTargetSets {
+    std::vector<std::vector<uint32_t>> rooms, floors;  // each sorted
+  };
+  LevelTargetSets RoomAndFloorSets(const std::vector<scene::EntityIndex>& target_rooms) const;
   void AddRoomAndFloorTargets(const std::vector<scene::EntityIndex>& target_rooms);
   absl::Status PrecomputeFields(const common::Interrupt& create_stop, const common::Interrupt* stop_ptr);
   absl::Status BuildLtlHeuristic(const common::Interrupt* stop_ptr);
@@ -220,6 +229,7 @@ class MissionPlanner {
   std::vector<int32_t> node_room_ordinal_;  // per node: index into scene.rooms(), -1 none
   std::unique_ptr<LlmHeuristic> llm_;
   std::vector<int> object_targets_, room_targets_, floor_targets_;
+  size_t level_fields_left_out_ = 0;  // room and floor fields not built: over options_.level_fields_max_bytes
   std::vector<uint8_t> object_member_;
   // h_LTL's tables are exact on every reachable state by construction: a plan walks down them, and a search it
   // still runs has an exact h and needs no hierarchy level (whose fields stay unbuilt).

@@ -10,3 +10,4 @@ sgplan_add_test(plan_hard_missions_test unit SOURCES hard_missions_test.cc LIBS 
 sgplan_add_test(plan_mission_progress_test unit SOURCES mission_progress_test.cc LIBS sgplan::plan)
 sgplan_add_test(plan_scene_update_test unit SOURCES scene_update_plans_test.cc LIBS sgplan::plan)
 sgplan_add_test(plan_object_update_test unit SOURCES object_update_plans_test.cc LIBS sgplan::plan absl::strings)
+sgplan_add_test(plan_level_field_budget_test unit SOURCES level_field_budget_test.cc LIBS sgplan::plan absl::strings)

@@ -55,6 +55,17 @@ TEST_F(ServerConfigTest, PlansPerClientDefaultsToSlotsPlusHalfTheQueue) {
   EXPECT_NE(bad.status().message().find("--max-plans-per-client"), std::string::npos) << bad.status();
 }
 
+TEST_F(ServerConfigTest, PlannerBudgetsDefaultToTheirDocumentedSizesAndTakeFlagOrEnvironment) {
+  EXPECT_EQ(Parse({})->heuristic_table_budget_bytes, 256ull << 20);
+  EXPECT_EQ(Parse({})->level_field_budget_bytes, 128ull << 20);
+  EXPECT_EQ(Parse({"--level-field-budget-bytes", "0"})->level_field_budget_bytes, 0u);
+  env_["SGPLAN_LEVEL_FIELD_BUDGET_BYTES"] = "1048576";
+  EXPECT_EQ(Parse({})->level_field_budget_bytes, 1048576u);
+  auto bad = Parse({"--level-field-budget-bytes", "-1"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("--level-field-budget-bytes"), std::string::npos) << bad.status();
+}
+
 TEST_F(ServerConfigTest, MallocArenaMaxDefaultsToOneArenaAndIsBounded) {
   EXPECT_EQ(Parse({})->malloc_arena_max, 1u);
   EXPECT_EQ(Parse({"--malloc-arena-max", "0"})->malloc_arena_max, 0u);  // glibc's own default
