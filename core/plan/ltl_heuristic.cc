@@ -112,7 +112,6 @@ absl::StatusOr<std::unique_ptr<LtlHeuristic>> LtlHeuristic::Build(
   h->mode_ = mode;
   h->label_bound_ = options.label_abstraction;
   h->FindActiveLabels(automaton);
-  h->num_nodes_ = graph.num_nodes();
   h->layout_.num_nodes = static_cast<uint32_t>(graph.num_nodes());
   if (h->label_bound_) {
     SGPLAN_RETURN_IF_ERROR(
@@ -365,7 +364,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
   }
   std::mutex mu;
   std::condition_variable cv;
-  size_t assigned = 0, in_flight = 0;
+  size_t next_row = 0, in_flight = 0;
   bool aborted = false;
   auto work = [&] {
     RowScratch scratch;
@@ -375,7 +374,7 @@ bool LtlHeuristic::BuildAcyclicRowsInParallel(const ProductGraph& graph, const A
       if (aborted || ready.empty()) return;
       const uint32_t q = ready.back();
       ready.pop_back();
-      product_row_[q] = static_cast<int32_t>(assigned++);
+      product_row_[q] = static_cast<int32_t>(next_row++);
       ++in_flight;
       lock.unlock();
       bool row_stopped = false;
@@ -454,9 +453,11 @@ bool LtlHeuristic::CollectSeeds(uint32_t q, const ProductGraph& graph, const Aut
       continue;
     }
     scratch.seed_nodes.push_back(v);
-    // A successor row not computed yet (later on a cycle) still holds its zeros: a lower bound.
-    const int32_t r = product_row_[t];
-    scratch.seed_values.push_back(automaton.accepting[t] || r < 0 ? 0.0 : product_[static_cast<size_t>(r) * n + v]);
+    // Every live successor of a row state is a row state too (reachable, not accepting), numbered before any row
+    // is computed or, in the parallel build, computed before this one. On a cycle, a row not computed yet still
+    // holds its zeros: a lower bound.
+    scratch.seed_values.push_back(automaton.accepting[t] ? 0.0
+                                                         : product_[static_cast<size_t>(product_row_[t]) * n + v]);
   }
   return kills;
 }
@@ -518,9 +519,9 @@ void LtlHeuristic::AddColumn(const double* column, std::shared_ptr<const void> o
 void LtlHeuristic::CopyColumnsNodeMajor() {
   // Written in node order, reading each column in order.
   const size_t w = columns_.size();
-  node_dist_.resize(num_nodes_ * w);
+  node_dist_.resize(layout_.num_nodes * w);
   double* out = node_dist_.data();
-  for (size_t v = 0; v < num_nodes_; ++v) {
+  for (size_t v = 0; v < layout_.num_nodes; ++v) {
     for (size_t i = 0; i < w; ++i) *out++ = columns_[i][v];
   }
   for (size_t i = 0; i < w; ++i) columns_[i] = node_dist_.data() + i;
@@ -553,7 +554,7 @@ double LtlHeuristic::NodeValue(uint32_t node, uint32_t q) const {
   if (dead_[q]) return kInf;
   double best = label_bound_ ? LabelBound(node, q) : 0.0;
   if (!product_row_.empty() && product_row_[q] >= 0) {
-    best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * num_nodes_ + node]);
+    best = std::max(best, product_[static_cast<size_t>(product_row_[q]) * layout_.num_nodes + node]);
   }
   return best * kRoundingShrink;
 }
@@ -567,7 +568,7 @@ double LtlHeuristic::LabelCost(uint32_t label, uint32_t q) const {
 size_t LtlHeuristic::MemoryBytes() const {
   // Columns kept as built count as their copy would: they may outlive the fields they belong to (a later scene
   // version's planners inherit this heuristic).
-  const size_t columns = node_dist_.empty() ? columns_.size() * num_nodes_ : node_dist_.capacity();
+  const size_t columns = node_dist_.empty() ? columns_.size() * layout_.num_nodes : node_dist_.capacity();
   return (columns + g_.capacity() + next_cost_.capacity() + product_.capacity()) * sizeof(double) +
          (active_.capacity() + active_index_.capacity()) * 4 + active_mask_.capacity() * 8;
 }

@@ -78,7 +78,7 @@ class LtlHeuristic : public search::Heuristic {
 
   size_t num_active_labels() const { return active_.size(); }
   uint32_t num_states() const { return num_q_; }
-  size_t num_nodes() const { return num_nodes_; }
+  size_t num_nodes() const { return layout_.num_nodes; }
   // g(l, q) of Eq. 4 for label id l (+inf for an inactive label or a dead state; 0 for an active label without
   // the label abstraction).
   double LabelCost(uint32_t label, uint32_t q) const;
@@ -148,7 +148,6 @@ class LtlHeuristic : public search::Heuristic {
   std::vector<double> next_cost_;         // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
   std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none)
   common::HugeVector<double> product_;    // [row * num_nodes + node]: H_q
-  size_t num_nodes_ = 0;
   ProductStateLayout layout_;
   double build_seconds_ = 0.0;
   double product_seconds_ = 0.0;

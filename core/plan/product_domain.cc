@@ -10,7 +10,6 @@ ProductDomain::ProductDomain(const ProductGraph& graph, const AutomatonTable& au
       automaton_(automaton),
       fields_(fields),
       levels_(std::move(levels)),
-      nq_(automaton.num_states),
       layout_{static_cast<uint32_t>(graph.num_nodes())},
       blocked_(automaton.num_labels, 0) {}
 

@@ -39,7 +39,7 @@ class ProductDomain : public search::SearchDomain {
   // which only drops shortcuts: the occupancy level keeps every path.
   void set_interrupt(const common::Interrupt* stop) { stop_ = stop; }
 
-  uint64_t NumStates() const override { return static_cast<uint64_t>(graph_.num_nodes()) * nq_; }
+  uint64_t NumStates() const override { return static_cast<uint64_t>(graph_.num_nodes()) * automaton_.num_states; }
   int NumLevels() const override { return 1 + static_cast<int>(levels_.size()); }
   bool InLevel(int level, search::StateId state) const override;
   void Successors(int level, search::StateId state, std::vector<search::Successor>* out) override;
@@ -75,7 +75,6 @@ class ProductDomain : public search::SearchDomain {
   const AutomatonTable& automaton_;
   DistanceFields& fields_;
   std::vector<HierarchyLevel> levels_;
-  uint32_t nq_;
   ProductStateLayout layout_;
   const common::Interrupt* stop_ = nullptr;
   std::vector<uint64_t> blocked_;
