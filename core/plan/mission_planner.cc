@@ -504,8 +504,12 @@ absl::Status MissionPlanner::Search(ProductDomain& domain, search::StateId start
   so.queues = QueuesFor(options.config, domain, ltl_.get(), UsesLlm(options.config) ? llm_.get() : nullptr);
   // Where the anchor's h is the exact cost-to-go, the anchor alone goes straight down it (its weight w1 breaks the
   // ties among equally short ways toward the deepest state): inadmissible queues could only add expansions, and an
-  // h_LLM queue runs wherever its guide points until w2 times the anchor's key stops it.
-  if (ltl_->ExactOnEveryReachableState() && ltl_->HasProductField(domain.QOf(start_state))) so.queues.clear();
+  // h_LLM queue runs wherever its guide points until w2 times the anchor's key stops it. Tables inherited from an
+  // earlier scene version are exact only where nothing changed: not here.
+  if (options_.lower_bounds == nullptr && ltl_->ExactOnEveryReachableState() &&
+      ltl_->HasProductField(domain.QOf(start_state))) {
+    so.queues.clear();
+  }
   const std::vector<search::QueueSpec> queues = so.queues;
   search::AmraStar amra(domain, std::move(so));
   // Times count from Plan()'s start, as its stop's time limit does: the walk tried first is part of it.

@@ -1,7 +1,8 @@
 // A search over h_LTL tables that are exact on every reachable automaton state runs the anchor alone, in every
 // configuration: its own order goes straight down to the optimum, and an h_LLM queue could only add expansions.
 // The guide here says "nothing left to do" in every room and state (h_LLM = 0), the worst a guide can mislead:
-// with the tables over their budget the same planner does run that queue, so the check can tell.
+// with the tables over their budget the same planner does run that queue, so the check can tell. So does a planner
+// whose tables are inherited from an earlier scene version, which are exact only where nothing changed.
 #include <memory>
 #include <string>
 
@@ -83,6 +84,27 @@ TEST(ExactAnchorSearchTest, WithoutExactTablesAllRunsItsLlmQueue) {
   uint64_t inadmissible = 0;
   for (size_t q = 1; q < all->stats.queue_expansions.size(); ++q) inadmissible += all->stats.queue_expansions[q];
   EXPECT_GT(inadmissible, 0u);
+}
+
+// Bounds inherited from a planner of an earlier scene version (MissionPlannerOptions::lower_bounds) are exact
+// only where nothing changed: a search over them keeps its h_LLM queue, as over any bound that is not exact.
+TEST(ExactAnchorSearchTest, OverInheritedBoundsAllRunsItsLlmQueue) {
+  const auto p = MakeProblem();
+  const guide::GuideTable guide = NothingLeftEverywhere(*p);
+  auto built = MissionPlanner::Create(p->scene, p->labeling, p->props, p->dfa, &guide, MissionPlannerOptions{});
+  ASSERT_TRUE(built.ok()) << built.status();
+  ASSERT_TRUE((*built)->ltl_heuristic().ExactOnEveryReachableState());
+  MissionPlannerOptions inherit;
+  inherit.lower_bounds = (*built)->shared_ltl_heuristic();
+  auto planner = MissionPlanner::Create(p->scene, p->labeling, p->props, p->dfa, &guide, inherit);
+  ASSERT_TRUE(planner.ok()) << planner.status();
+  ASSERT_TRUE((*planner)->preprocess_stats().inherited_lower_bounds);
+  const OracleResult oracle = (*planner)->SolveWithOracle(0);
+  ASSERT_TRUE(oracle.feasible);
+  auto all = Search(**planner, 0, PlannerConfig::kAll);
+  ASSERT_TRUE(all.ok()) << all.status();
+  EXPECT_NEAR(all->best.cost, oracle.cost, 1e-9 * oracle.cost);
+  EXPECT_EQ(all->stats.queue_expansions.size(), 2u) << "the anchor and occupancy/llm (no fields: no level)";
 }
 
 }  // namespace
