@@ -34,6 +34,7 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 using ::sgplan::testing::ContextWithTimeout;
+using ::sgplan::testing::NewConnectedPlannerStub;
 using ::sgplan::testing::NewPlannerStub;
 using ::sgplan::testing::PlanRun;
 using ::sgplan::testing::ProcessCpuTicks;
@@ -525,7 +526,7 @@ TEST_F(ServiceLimitsTest, SixteenConcurrentDemoStreamsAllEndOptimal) {
   std::vector<std::future<PlanRun>> runs;
   for (int i = 0; i < 16; ++i) {
     runs.push_back(std::async(std::launch::async, [] {
-      auto stub = NewPlannerStub(server_->address());
+      auto stub = NewConnectedPlannerStub(server_->address());
       return RunPlan(*stub, DemoPlan(), std::chrono::seconds(300));
     }));
   }

@@ -26,6 +26,7 @@ namespace {
 
 namespace v1 = ::sgplan::v1;
 using ::sgplan::testing::ContextWithTimeout;
+using ::sgplan::testing::NewConnectedPlannerStub;
 using ::sgplan::testing::NewPlannerStub;
 using ::sgplan::testing::PlanRun;
 using ::sgplan::testing::RunPlan;
@@ -233,7 +234,7 @@ TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTh
 
   std::atomic<bool> done{false};
   std::thread updater([&] {
-    auto stub = NewPlannerStub(server_->address());
+    auto stub = NewConnectedPlannerStub(server_->address());
     for (int i = 0; i < 40 && !done.load(); ++i) {
       v1::SceneInfo ignored;
       const grpc::Status s =
@@ -245,7 +246,7 @@ TEST_F(ServiceSceneUpdateTest, PlansRacingUpdatesEachGetTheOptimumOfTheVersionTh
   std::atomic<int> plans{0};
   for (int t = 0; t < 15; ++t) {
     planners.emplace_back([&] {
-      auto stub = NewPlannerStub(server_->address());
+      auto stub = NewConnectedPlannerStub(server_->address());
       for (int i = 0; i < 4; ++i) {
         const PlanRun run = RunPlan(*stub, Request());
         ASSERT_TRUE(run.status.ok()) << run.status.error_message();

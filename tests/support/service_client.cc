@@ -15,12 +15,27 @@ namespace sgplan::testing {
 namespace v1 = ::sgplan::v1;
 using Clock = std::chrono::steady_clock;
 
-std::unique_ptr<v1::ScenePlanner::Stub> NewPlannerStub(const std::string& address) {
+namespace {
+
+std::shared_ptr<grpc::Channel> NewPlannerChannel(const std::string& address) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(256 << 20);
   // A fresh connection per stub so that concurrent tests do not share one HTTP/2 connection by accident.
   args.SetInt("grpc.use_local_subchannel_pool", 1);
-  return v1::ScenePlanner::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+}
+
+}  // namespace
+
+std::unique_ptr<v1::ScenePlanner::Stub> NewPlannerStub(const std::string& address) {
+  return v1::ScenePlanner::NewStub(NewPlannerChannel(address));
+}
+
+std::unique_ptr<v1::ScenePlanner::Stub> NewConnectedPlannerStub(const std::string& address,
+                                                                std::chrono::milliseconds timeout) {
+  std::shared_ptr<grpc::Channel> channel = NewPlannerChannel(address);
+  channel->WaitForConnected(std::chrono::system_clock::now() + timeout);
+  return v1::ScenePlanner::NewStub(channel);
 }
 
 std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout) {

@@ -21,6 +21,12 @@ namespace sgplan::testing {
 
 // A stub on a fresh channel to `address`, allowed to receive up to 256 MiB (rendered images, long paths).
 std::unique_ptr<sgplan::v1::ScenePlanner::Stub> NewPlannerStub(const std::string& address);
+// As NewPlannerStub, once its channel is connected (up to `timeout`; after that the stub is returned as it is). For
+// tests that open many connections at once: in a burst, one connection's first attempt can fail (seen under a
+// loaded CI run: "failed to connect to all addresses ... No such file or directory"), and a call made before the
+// channel's retry would fail at once with UNAVAILABLE.
+std::unique_ptr<sgplan::v1::ScenePlanner::Stub> NewConnectedPlannerStub(
+    const std::string& address, std::chrono::milliseconds timeout = std::chrono::seconds(30));
 
 // A client context whose deadline is `timeout` from now.
 std::unique_ptr<grpc::ClientContext> ContextWithTimeout(std::chrono::milliseconds timeout);
