@@ -44,22 +44,17 @@ void SortDistinct(std::vector<uint32_t>& nodes) {
 
 }  // namespace
 
-int DistanceFields::IndexOfSorted(const std::vector<uint32_t>& nodes) const {
+int DistanceFields::FindSource(std::span<const uint32_t> nodes) const {
   for (size_t i = 0; i < sources_.size(); ++i) {
-    if (sources_[i] == nodes) return static_cast<int>(i);
+    if (std::equal(sources_[i].begin(), sources_[i].end(), nodes.begin(), nodes.end())) return static_cast<int>(i);
   }
   return -1;
-}
-
-int DistanceFields::FindSource(std::vector<uint32_t> nodes) const {
-  SortDistinct(nodes);
-  return IndexOfSorted(nodes);
 }
 
 int DistanceFields::AddSource(std::vector<uint32_t> nodes) {
   JoinStopped();  // they index fields_
   SortDistinct(nodes);
-  const int found = IndexOfSorted(nodes);
+  const int found = FindSource(nodes);
   if (found >= 0) return found;
   sources_.push_back(std::move(nodes));
   fields_.push_back(nullptr);
@@ -187,12 +182,8 @@ struct BucketScan {
 }  // namespace
 
 int DistanceFields::FindComputed(std::span<const uint32_t> nodes) const {
-  for (size_t i = 0; i < sources_.size(); ++i) {
-    if (fields_[i] != nullptr && std::equal(sources_[i].begin(), sources_[i].end(), nodes.begin(), nodes.end())) {
-      return static_cast<int>(i);
-    }
-  }
-  return -1;
+  const int id = FindSource(nodes);  // sources are distinct: at most one can match
+  return id >= 0 && fields_[id] != nullptr ? id : -1;
 }
 
 void DistanceFields::BuildReverse() {

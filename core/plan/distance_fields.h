@@ -45,8 +45,8 @@ class DistanceFields {
 
   // Registers a node set; an identical set registered before returns the same id.
   int AddSource(std::vector<uint32_t> nodes);
-  // The id of a registered set equal to `nodes` (in any order, repeats allowed), or -1.
-  int FindSource(std::vector<uint32_t> nodes) const;
+  // The id of the registered set equal to `nodes` (sorted, distinct), or -1.
+  int FindSource(std::span<const uint32_t> nodes) const;
   // What one more field holds per node of the graph, with the label stretches as set now.
   size_t FieldBytesPerNode() const { return sizeof(double) + sizeof(uint32_t) * (label_stretches_ ? 2 : 1); }
   // The field of a registered set, computed on first use.
@@ -104,7 +104,6 @@ class DistanceFields {
   size_t MemoryBytes() const;
 
  private:
-  int IndexOfSorted(const std::vector<uint32_t>& nodes) const;  // -1 when no registered set equals `nodes`
   void BuildReverse();
   void BuildCostCodes();
   void FillRunEnds(DistanceField& field, std::span<const uint32_t> order) const;
