@@ -472,11 +472,11 @@ std::unique_ptr<MissionPlanner> BuildPlanner(const Flags& flags, const sgplan::s
   std::printf(
       "%s: import %.3f s, mission %.3f s = compile %.3f + labels %.3f + create %.3f (tables %.3f, fields %.3f, "
       "h_LTL %.3f of which per-state %.3f, h_LLM %.3f); CPU %.3f s after compile; %zu distance fields (%zu from the "
-      "scene cache), %zu active labels, %.0f MiB%s\n",
+      "scene cache), %zu h_LTL per-state fields, %zu active labels, %.0f MiB%s\n",
       what.c_str(), prep->import_s, prep->compile_s + prep->labels_s + prep->create_s, prep->compile_s, prep->labels_s,
       prep->create_s, st.tables_seconds, st.create_fields_seconds, st.ltl_seconds, st.ltl_product_seconds,
-      st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.fields_from_cache, st.active_labels,
-      st.memory_bytes / 1048576.0,
+      st.llm_seconds, ProcessCpuSeconds() - cpu0, st.fields_computed, st.fields_from_cache, st.ltl_product_fields,
+      st.active_labels, st.memory_bytes / 1048576.0,
       st.level_fields_left_out > 0
           ? absl::StrCat("; room and floor levels left out (", st.level_fields_left_out, " fields over their budget)")
                 .c_str()

@@ -22,4 +22,4 @@ add_library(sgplan_plan STATIC
 add_library(sgplan::plan ALIAS sgplan_plan)
 target_include_directories(sgplan_plan PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sgplan_plan PUBLIC sgplan::common sgplan::search sgplan::scene sgplan::ltl sgplan::guide
-  absl::status absl::statusor absl::strings Eigen3::Eigen Threads::Threads)
+  absl::flat_hash_map absl::status absl::statusor absl::strings Eigen3::Eigen Threads::Threads)

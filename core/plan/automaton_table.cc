@@ -1,8 +1,40 @@
 #include "core/plan/automaton_table.h"
 
+#include <algorithm>
+
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 
 namespace sgplan::plan {
+namespace {
+
+// Moore refinement over the occurring labels, from the blocks dead / accepting / other. Accepting states are not
+// refined: a plan stops at the first. No more work than the DFA's own minimisation, over fewer letters.
+std::vector<uint32_t> CostClasses(const AutomatonTable& t) {
+  const uint32_t nq = t.num_states;
+  auto refined_here = [&t](uint32_t q) { return !t.dead[q] && !t.accepting[q]; };
+  std::vector<uint32_t> block(nq, 0);
+  size_t num_blocks = 0;
+  std::vector<uint32_t> signature(t.num_labels + 2);
+  while (true) {
+    absl::flat_hash_map<std::vector<uint32_t>, uint32_t> ids;
+    std::vector<uint32_t> refined(nq);
+    for (uint32_t q = 0; q < nq; ++q) {
+      std::fill(signature.begin(), signature.end(), 0);
+      signature[0] = t.dead[q] ? 0 : t.accepting[q] ? 1 : 2;
+      if (refined_here(q)) {
+        signature[1] = block[q];
+        for (uint32_t l = 0; l < t.num_labels; ++l) signature[l + 2] = block[t.Next(q, l)];
+      }
+      refined[q] = ids.try_emplace(signature, static_cast<uint32_t>(ids.size())).first->second;
+    }
+    block.swap(refined);
+    if (ids.size() == num_blocks) return block;
+    num_blocks = ids.size();
+  }
+}
+
+}  // namespace
 
 absl::StatusOr<AutomatonTable> MakeAutomatonTable(uint32_t num_states, uint32_t initial,
                                                   std::span<const uint8_t> accepting,
@@ -50,6 +82,7 @@ absl::StatusOr<AutomatonTable> MakeAutomatonTable(uint32_t num_states, uint32_t 
   }
   t.dead.resize(num_states);
   for (uint32_t q = 0; q < num_states; ++q) t.dead[q] = live[q] ? 0 : 1;
+  t.cost_class = CostClasses(t);
   return t;
 }
 

@@ -1,6 +1,8 @@
 // The mission automaton restricted to the labels that occur in the scene: a flat table q × label id → q, with
-// accepting flags and "dead" flags (no accepting state reachable over occurring labels — wider than the DFA's own
-// sink). Built once per (mission, scene) from any DFA through its Next(q, mask) function.
+// accepting flags, "dead" flags (no accepting state reachable over occurring labels — wider than the DFA's own
+// sink) and cost classes (states the occurring labels cannot tell apart — more than the DFA's own minimisation
+// merges, since it tells states apart by labels the scene lacks). Built once per (mission, scene) from any DFA
+// through its Next(q, mask) function.
 #ifndef SGPLAN_CORE_PLAN_AUTOMATON_TABLE_H_
 #define SGPLAN_CORE_PLAN_AUTOMATON_TABLE_H_
 
@@ -20,6 +22,10 @@ struct AutomatonTable {
   std::vector<uint32_t> next;      // [q * num_labels + label]
   std::vector<uint8_t> accepting;  // per q
   std::vector<uint8_t> dead;       // per q: no accepting state reachable
+  // Per q: states of one class have the same cost-to-go from every node (both accept, both are dead, or each
+  // occurring label takes them to one class). Numbered from 0; every dead state in one class, every accepting
+  // state in one class (a plan ends at the first).
+  std::vector<uint32_t> cost_class;
 
   uint32_t Next(uint32_t q, uint32_t label) const { return next[static_cast<size_t>(q) * num_labels + label]; }
 };

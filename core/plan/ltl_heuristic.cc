@@ -28,15 +28,16 @@ absl::Status StopStatus(const DistanceFields& fields, const common::Interrupt* s
   return stop->ToStatus(done);
 }
 
-// Successors of each row state over the occurring labels (self-loops and dead targets left out), sorted and
-// distinct.
-std::vector<std::vector<uint32_t>> RowSuccessors(const AutomatonTable& automaton, const std::vector<uint32_t>& rows) {
+// Successors of each row state over the occurring labels, as the states whose rows they read (moves within the
+// cost class and dead targets left out), sorted and distinct.
+std::vector<std::vector<uint32_t>> RowSuccessors(const AutomatonTable& automaton, const std::vector<uint32_t>& rows,
+                                                 const std::vector<uint32_t>& row_state) {
   const uint32_t nl = automaton.num_labels;
   std::vector<std::vector<uint32_t>> succ(automaton.num_states);
   for (uint32_t q : rows) {
     for (uint32_t l = 0; l < nl; ++l) {
       const uint32_t t = automaton.Next(q, l);
-      if (t != q && !automaton.dead[t]) succ[q].push_back(t);
+      if (automaton.cost_class[t] != automaton.cost_class[q] && !automaton.dead[t]) succ[q].push_back(row_state[t]);
     }
     std::sort(succ[q].begin(), succ[q].end());
     succ[q].erase(std::unique(succ[q].begin(), succ[q].end()), succ[q].end());
@@ -274,9 +275,13 @@ void LtlHeuristic::SolveLabelAbstraction(const AutomatonTable& automaton, const 
 
 namespace {
 
-// The states that get a per-state field and the order to build them in.
+// The states that get a per-state field and the order to build them in. States of one cost class share one field:
+// that of the first of them (their row state).
 struct RowPlan {
-  std::vector<uint32_t> rows;  // live, non-accepting states the initial state reaches: candidates for a field
+  // The first of each cost class among the live, non-accepting states the initial state reaches: candidates
+  // for a field.
+  std::vector<uint32_t> rows;
+  std::vector<uint32_t> row_state;  // per q: the state whose field it shares (itself when not in a row's class)
   std::vector<uint8_t> candidate;
   bool fits = false;  // a field for every row fits the budget
   std::vector<std::vector<uint32_t>> succ;
@@ -288,9 +293,18 @@ RowPlan PlanRows(const AutomatonTable& automaton, size_t n, const LtlHeuristicOp
   RowPlan plan;
   const uint32_t nq = automaton.num_states;
   plan.candidate.assign(nq, 0);
+  plan.row_state.resize(nq);
   const std::vector<uint8_t> reachable = ReachableLiveStates(automaton);
+  std::vector<int64_t> first_of_class(nq, -1);  // classes are numbered below num_states
   for (uint32_t q = 0; q < nq; ++q) {
+    plan.row_state[q] = q;
     if (!reachable[q] || automaton.accepting[q]) continue;
+    int64_t& first = first_of_class[automaton.cost_class[q]];
+    if (first >= 0) {
+      plan.row_state[q] = static_cast<uint32_t>(first);
+      continue;
+    }
+    first = q;
     plan.candidate[q] = 1;
     plan.rows.push_back(q);
   }
@@ -299,7 +313,7 @@ RowPlan PlanRows(const AutomatonTable& automaton, size_t n, const LtlHeuristicOp
   // near acceptance, for up to the whole budget in memory and time (docs/benchmarks.md, "No partial tables").
   plan.fits = options.product_fields_max_bytes / (std::max<size_t>(n, 1) * 8) >= plan.rows.size();
   if (plan.rows.empty() || !plan.fits) return plan;
-  plan.succ = RowSuccessors(automaton, plan.rows);
+  plan.succ = RowSuccessors(automaton, plan.rows, plan.row_state);
   plan.order = PostOrder(plan.rows, plan.succ, plan.candidate, &plan.cyclic);
   return plan;
 }
@@ -326,19 +340,24 @@ bool LtlHeuristic::BuildProductFields(const ProductGraph& graph, const Automaton
   *rows_total = plan.rows.size();
   product_.resize(plan.rows.size() * n);  // zeroed (HugeVector): a lower bound every pass raises
   fields.PrepareReverse();
+  row_state_ = plan.row_state;
+  bool done = false;
   if (!plan.cyclic && options.threads > 1 && plan.order.size() > 1) {
-    const bool done = BuildAcyclicRowsInParallel(graph, automaton, fields, plan.rows, plan.succ, plan.candidate,
-                                                 options.threads, stop, rows_done);
+    done = BuildAcyclicRowsInParallel(graph, automaton, fields, plan.rows, plan.succ, plan.candidate, options.threads,
+                                      stop, rows_done);
     exact_on_reachable_ = done;
-    return done;
+  } else {
+    for (size_t i = 0; i < plan.order.size(); ++i) {
+      product_row_[plan.order[i]] = static_cast<int32_t>(i);
+    }
+    const int passes = plan.cyclic ? std::max(1, options.max_cycle_passes) : 1;
+    bool converged = false;
+    done = BuildRowsInOrder(graph, automaton, fields, plan.order, passes, stop, rows_done, &converged);
+    exact_on_reachable_ = done && (!plan.cyclic || converged);
   }
-  for (size_t i = 0; i < plan.order.size(); ++i) {
-    product_row_[plan.order[i]] = static_cast<int32_t>(i);
-  }
-  const int passes = plan.cyclic ? std::max(1, options.max_cycle_passes) : 1;
-  bool converged = false;
-  const bool done = BuildRowsInOrder(graph, automaton, fields, plan.order, passes, stop, rows_done, &converged);
-  exact_on_reachable_ = done && (!plan.cyclic || converged);
+  for (uint32_t q = 0; q < automaton.num_states; ++q) product_row_[q] = product_row_[row_state_[q]];
+  row_state_.clear();
+  row_state_.shrink_to_fit();
   return done;
 }
 
@@ -422,19 +441,21 @@ bool LtlHeuristic::BuildRowsInOrder(const ProductGraph& graph, const AutomatonTa
   return true;
 }
 
-// What arriving at a node labelled l does to state q, per label: stay, die, or move on to a live state.
-void LtlHeuristic::RowScratch::SetTransitions(uint32_t q, const AutomatonTable& automaton) {
+// What arriving at a node labelled l does to state q, per label: stay (within q's cost class, which has one
+// cost-to-go), die, or move on to a live state (given as the state whose row it shares).
+void LtlHeuristic::RowScratch::SetTransitions(uint32_t q, const AutomatonTable& automaton,
+                                              std::span<const uint32_t> row_state) {
   moves.resize(automaton.num_labels);
   for (uint32_t l = 0; l < automaton.num_labels; ++l) {
     const uint32_t t = automaton.Next(q, l);
-    moves[l] = t == q ? kStays : automaton.dead[t] ? kDies : t;
+    moves[l] = automaton.cost_class[t] == automaton.cost_class[q] ? kStays : automaton.dead[t] ? kDies : row_state[t];
   }
 }
 
 bool LtlHeuristic::CollectSeeds(uint32_t q, const ProductGraph& graph, const AutomatonTable& automaton,
                                 RowScratch& scratch) const {
   const size_t n = graph.num_nodes();
-  scratch.SetTransitions(q, automaton);
+  scratch.SetTransitions(q, automaton, row_state_);
   scratch.passable.resize(n);
   scratch.seed_nodes.clear();
   scratch.seed_values.clear();

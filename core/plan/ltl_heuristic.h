@@ -15,7 +15,9 @@
 // successor's table) and passing only through nodes where q stays: unlike a distance over the whole graph it
 // cannot cross the region that kills the run or changes the state, so on an acyclic automaton (self-loops aside)
 // the tables are exact and the optimum is a walk down them (cost_to_go_walk.h). Automaton cycles are handled by
-// passes from H = 0 upwards (every pass keeps H a lower bound and consistent). h = max(label-abstraction h, H_q),
+// passes from H = 0 upwards (every pass keeps H a lower bound and consistent). States of one cost class (which the
+// scene's labels cannot tell apart, AutomatonTable::cost_class) share one table, and a move within the class counts
+// as staying: a cycle inside a class is no cycle here. h = max(label-abstraction h, H_q),
 // which stays consistent; without the label abstraction (LtlHeuristicOptions::label_abstraction), h = H_q. Only the
 // states a run from the initial state can reach over the scene's labels get tables (a plan from any other state, given
 // to PlanFrom, uses the label abstraction alone, or h = 0 without it). Where the memory budget cannot hold a table for
@@ -86,6 +88,8 @@ class LtlHeuristic : public search::Heuristic {
   double build_seconds() const { return build_seconds_; }
   double product_seconds() const { return product_seconds_; }  // of build_seconds(): the per-state fields
   bool has_product_fields() const { return !product_.empty(); }
+  // The per-state fields built: one per cost class (AutomatonTable::cost_class) of the states that have one.
+  size_t num_product_fields() const { return layout_.num_nodes == 0 ? 0 : product_.size() / layout_.num_nodes; }
   // Whether state q has a per-state field (H_q); the others use the label abstraction alone.
   bool HasProductField(uint32_t q) const { return q < product_row_.size() && product_row_[q] >= 0; }
   // Whether every live state the initial one reaches has a per-state field and the fields are the exact
@@ -146,7 +150,8 @@ class LtlHeuristic : public search::Heuristic {
   common::HugeVector<double> node_dist_;  // [node * width_ + column], when copied
   std::vector<double> g_;                 // [a * num_q + q]: g(l_a, q)
   std::vector<double> next_cost_;         // [q * |active| + a]: g(l_a, T(q, l_a)), +inf when T(q, l_a) is dead
-  std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none)
+  std::vector<int32_t> product_row_;      // per q: row of product_ (-1: none); one row per cost class
+  std::vector<uint32_t> row_state_;       // while the rows are built: per q, the state whose row it shares
   common::HugeVector<double> product_;    // [row * num_nodes + node]: H_q
   ProductStateLayout layout_;
   double build_seconds_ = 0.0;
@@ -170,7 +175,7 @@ class LtlHeuristic : public search::Heuristic {
   // One thread's work arrays for ComputeProductRow, reused across its rows.
   struct RowScratch {
     static constexpr uint32_t kStays = 0xffffffffu, kDies = 0xfffffffeu;
-    void SetTransitions(uint32_t q, const AutomatonTable& automaton);
+    void SetTransitions(uint32_t q, const AutomatonTable& automaton, std::span<const uint32_t> row_state);
     std::vector<uint32_t> moves;  // per label: kStays, kDies or the live successor
     std::vector<uint32_t> seed_nodes;
     std::vector<double> seed_values;

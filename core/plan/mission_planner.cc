@@ -298,6 +298,7 @@ PreprocessStats MissionPlanner::preprocess_stats() const {
                    node_room_ordinal_.capacity() * 4 + object_member_.capacity();
   s.active_labels = ltl_->num_active_labels();
   s.level_fields_left_out = level_fields_left_out_;
+  s.ltl_product_fields = ltl_->num_product_fields();
   return s;
 }
 

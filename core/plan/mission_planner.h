@@ -138,6 +138,8 @@ struct PreprocessStats {
   bool inherited_lower_bounds = false;  // h_LTL came from MissionPlannerOptions::lower_bounds
   // Room and floor fields left out with their levels: over MissionPlannerOptions::level_fields_max_bytes.
   size_t level_fields_left_out = 0;
+  // h_LTL's per-state fields built: one per cost class of the automaton states reached (AutomatonTable::cost_class).
+  size_t ltl_product_fields = 0;
 };
 
 class MissionPlanner {

@@ -5,6 +5,7 @@
 //   alone, which exact tables do without;
 // - no field for a state no run reaches; every field equal to the exact product cost-to-go, and said exact on
 //   every reachable state only when it is;
+// - one field for the states the scene's labels cannot tell apart (their cost class);
 // - the seeded Dijkstra those fields run on, against a plain one, for seeds in any order.
 #include <algorithm>
 #include <cmath>
@@ -51,6 +52,26 @@ uint32_t ResetNext(uint32_t q, uint64_t m) {
   return SequenceNext(q, m);
 }
 
+// F((a | c) & F b), with a & c together killing the run from the start and from "seen a" but not from "seen c":
+// 0 start, 1 seen a, 2 accepting, 3 seen c, 4 dead. On the scene, whose regions are apart, a & c never holds, so
+// states 1 and 3 cannot be told apart there, though the DFA's minimisation (over every letter) must keep both.
+uint32_t TwinStatesNext(uint32_t q, uint64_t m) {
+  const bool a = m & 1, b = m & 2, c = m & 4;
+  if (q == 2 || q == 4) return q;
+  if (a && c && q != 3) return 4;
+  if (q == 0) return (a || c) ? (b ? 2 : a ? 1 : 3) : 0;
+  return b ? 2 : q;
+}
+// As TwinStatesNext, but c after a and a after c swap states 1 and 3: a cycle, inside their one class.
+uint32_t TwinCycleNext(uint32_t q, uint64_t m) {
+  const bool a = m & 1, b = m & 2, c = m & 4;
+  if (!b && !(a && c)) {
+    if (q == 1 && c) return 3;
+    if (q == 3 && a) return 1;
+  }
+  return TwinStatesNext(q, m);
+}
+
 struct Built {
   SyntheticScene scene = Scene();
   ProductGraph graph;
@@ -63,7 +84,7 @@ std::unique_ptr<Built> Build(uint32_t (*next)(uint32_t, uint64_t), const LtlHeur
                              uint32_t num_states = 3) {
   auto b = std::make_unique<Built>();
   b->graph = b->scene.Graph();
-  const uint8_t acc[] = {0, 0, 1, 0};  // state 2 accepts
+  const uint8_t acc[] = {0, 0, 1, 0, 0};  // state 2 accepts
   b->automaton = *MakeAutomatonTable(num_states, 0, std::span(acc, num_states), b->scene.label_mask, next);
   b->fields = std::make_unique<DistanceFields>(b->graph);
   std::vector<int> prop_fields;
@@ -322,6 +343,54 @@ TEST(LtlProductFieldsTest, ExactOnEveryReachableStateOnlyWhenEveryReachedStatesF
           ASSERT_NEAR(got, want, 1e-9 * (1 + want)) << "case " << (&c - cases) << " node " << v << " q " << q;
         }
       }
+    }
+  }
+}
+
+// The classes are those of the labels that occur: with a node where a & c hold at once, states 1 and 3 of
+// TwinStatesNext part.
+TEST(AutomatonCostClassTest, MergesOnlyStatesTheOccurringLabelsCannotTellApart) {
+  const uint8_t acc[] = {0, 0, 1, 0, 0};
+  const std::vector<uint64_t> apart = {0, 1, 2, 4}, together = {0, 1, 2, 4, 5};
+  const AutomatonTable on_scene = *MakeAutomatonTable(5, 0, acc, apart, TwinStatesNext);
+  EXPECT_EQ(on_scene.cost_class[1], on_scene.cost_class[3]);
+  EXPECT_NE(on_scene.cost_class[0], on_scene.cost_class[1]);
+  EXPECT_NE(on_scene.cost_class[2], on_scene.cost_class[1]);
+  EXPECT_NE(on_scene.cost_class[4], on_scene.cost_class[1]);
+  const AutomatonTable with_both = *MakeAutomatonTable(5, 0, acc, together, TwinStatesNext);
+  EXPECT_NE(with_both.cost_class[1], with_both.cost_class[3]);
+  // Every dead state in one class, every accepting one in one class, whatever their transitions.
+  const uint8_t two_accepting[] = {0, 0, 1, 1, 0};
+  const AutomatonTable merged = *MakeAutomatonTable(5, 0, two_accepting, apart, TwinStatesNext);
+  EXPECT_EQ(merged.cost_class[2], merged.cost_class[3]);
+}
+
+// States the scene's labels cannot tell apart share one field, which is their exact cost-to-go, on one thread and
+// on two; a cycle inside their class leaves the automaton acyclic for the fields, so exact by construction.
+TEST(LtlProductFieldsTest, StatesTheSceneCannotTellApartShareOneExactField) {
+  for (auto next : {TwinStatesNext, TwinCycleNext}) {
+    for (const int threads : {1, 2}) {
+      LtlHeuristicOptions options;
+      options.threads = threads;
+      auto b = Build(next, options, 5);
+      ASSERT_EQ(b->automaton.cost_class[1], b->automaton.cost_class[3]);
+      EXPECT_EQ(b->h->num_product_fields(), 2u);  // states 0 and {1, 3}
+      EXPECT_TRUE(LtlHeuristic::ExactByConstruction(b->automaton, b->graph.num_nodes(), options));
+      EXPECT_TRUE(b->h->ExactOnEveryReachableState());
+      const std::vector<double> exact = ExactProductCostToGo(b->graph, b->automaton);
+      const size_t n = b->graph.num_nodes();
+      for (uint32_t q : {0u, 1u, 3u}) {
+        ASSERT_TRUE(b->h->HasProductField(q)) << "q " << q;
+        for (uint32_t v = 0; v < n; ++v) {
+          const double want = exact[q * n + v], got = b->h->NodeValue(v, q);
+          if (std::isinf(want)) {
+            ASSERT_TRUE(std::isinf(got)) << "node " << v << " q " << q;
+          } else {
+            ASSERT_NEAR(got, want, 1e-9 * (1 + want)) << "node " << v << " q " << q << ", " << threads << " threads";
+          }
+        }
+      }
+      ExpectConsistentAndAdmissible(*b);
     }
   }
 }
