@@ -8,21 +8,42 @@
 namespace sgplan::plan {
 namespace {
 
+// Without refinement: every live, non-accepting state its own class (dead states together, accepting ones
+// together, as those have one cost-to-go each).
+std::vector<uint32_t> UnrefinedClasses(const AutomatonTable& t) {
+  std::vector<uint32_t> cls(t.num_states);
+  int64_t dead = -1, accepting = -1;
+  uint32_t next = 0;
+  for (uint32_t q = 0; q < t.num_states; ++q) {
+    int64_t* shared = t.dead[q] ? &dead : t.accepting[q] ? &accepting : nullptr;
+    if (shared == nullptr || *shared < 0) {
+      cls[q] = next++;
+      if (shared != nullptr) *shared = cls[q];
+    } else {
+      cls[q] = static_cast<uint32_t>(*shared);
+    }
+  }
+  return cls;
+}
+
 // Moore refinement over the occurring labels, from the blocks dead / accepting / other. Accepting states are not
-// refined: a plan stops at the first. No more work than the DFA's own minimisation, over fewer letters.
-std::vector<uint32_t> CostClasses(const AutomatonTable& t) {
+// refined: a plan stops at the first. Beyond `max_work` table entries visited, UnrefinedClasses(): a refinement
+// cut short would merge states it has not told apart yet.
+std::vector<uint32_t> CostClasses(const AutomatonTable& t, uint64_t max_work) {
   const uint32_t nq = t.num_states;
-  auto refined_here = [&t](uint32_t q) { return !t.dead[q] && !t.accepting[q]; };
   std::vector<uint32_t> block(nq, 0);
   size_t num_blocks = 0;
+  uint64_t work = 0;
   std::vector<uint32_t> signature(t.num_labels + 2);
   while (true) {
+    work += uint64_t{nq} * signature.size();
+    if (work > max_work) return UnrefinedClasses(t);
     absl::flat_hash_map<std::vector<uint32_t>, uint32_t> ids;
     std::vector<uint32_t> refined(nq);
     for (uint32_t q = 0; q < nq; ++q) {
       std::fill(signature.begin(), signature.end(), 0);
       signature[0] = t.dead[q] ? 0 : t.accepting[q] ? 1 : 2;
-      if (refined_here(q)) {
+      if (signature[0] == 2) {
         signature[1] = block[q];
         for (uint32_t l = 0; l < t.num_labels; ++l) signature[l + 2] = block[t.Next(q, l)];
       }
@@ -39,7 +60,8 @@ std::vector<uint32_t> CostClasses(const AutomatonTable& t) {
 absl::StatusOr<AutomatonTable> MakeAutomatonTable(uint32_t num_states, uint32_t initial,
                                                   std::span<const uint8_t> accepting,
                                                   std::span<const uint64_t> label_masks,
-                                                  const std::function<uint32_t(uint32_t, uint64_t)>& next) {
+                                                  const std::function<uint32_t(uint32_t, uint64_t)>& next,
+                                                  uint64_t max_refinement_work) {
   if (num_states == 0) return absl::InvalidArgumentError("automaton has no states");
   if (initial >= num_states) {
     return absl::InvalidArgumentError(absl::StrCat("initial state ", initial, " outside [0, ", num_states, ")"));
@@ -82,7 +104,7 @@ absl::StatusOr<AutomatonTable> MakeAutomatonTable(uint32_t num_states, uint32_t 
   }
   t.dead.resize(num_states);
   for (uint32_t q = 0; q < num_states; ++q) t.dead[q] = live[q] ? 0 : 1;
-  t.cost_class = CostClasses(t);
+  t.cost_class = CostClasses(t, max_refinement_work);
   return t;
 }
 

@@ -363,6 +363,11 @@ TEST(AutomatonCostClassTest, MergesOnlyStatesTheOccurringLabelsCannotTellApart) 
   const uint8_t two_accepting[] = {0, 0, 1, 1, 0};
   const AutomatonTable merged = *MakeAutomatonTable(5, 0, two_accepting, apart, TwinStatesNext);
   EXPECT_EQ(merged.cost_class[2], merged.cost_class[3]);
+  // Over its work budget the refinement merges nothing it has not proven: each live state alone.
+  const AutomatonTable cut = *MakeAutomatonTable(5, 0, acc, apart, TwinStatesNext, /*max_refinement_work=*/10);
+  EXPECT_NE(cut.cost_class[1], cut.cost_class[3]);
+  EXPECT_NE(cut.cost_class[0], cut.cost_class[1]);
+  for (uint32_t q = 0; q < 5; ++q) EXPECT_LT(cut.cost_class[q], 5u);
 }
 
 // States the scene's labels cannot tell apart share one field, which is their exact cost-to-go, on one thread and
