@@ -52,6 +52,17 @@ if(SGPLAN_BENCHMARKS)
     sgplan::ltl absl::strings)
   set_target_properties(sgplan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+  # Planner pool: a fleet's cold burst of one mission, one pool (shared tables) vs one pool per call, vs the oracle.
+  add_executable(sgplan-fleet-burst-bench fleet_burst_bench.cc)
+  target_include_directories(sgplan-fleet-burst-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(sgplan-fleet-burst-bench PRIVATE sgplan::server sgplan::plan sgplan::scene sgplan::ltl
+    sgplan_bench_flags absl::strings)
+  set_target_properties(sgplan-fleet-burst-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  # A small burst, so that the bench cannot rot: it exits 1 on any cost that differs from the oracle.
+  add_test(NAME sgplan_fleet_burst_bench_smoke COMMAND $<TARGET_FILE:sgplan-fleet-burst-bench> --nodes 20000
+    --goals 3 --calls 3 --repeats 1)
+  set_tests_properties(sgplan_fleet_burst_bench_smoke PROPERTIES LABELS unit TIMEOUT 120)
+
   # Service streaming overhead vs in-process planning, and concurrent streams (starts sgplan-server itself).
   add_executable(sgplan-stream-bench stream_bench.cc)
   target_include_directories(sgplan-stream-bench PRIVATE ${PROJECT_SOURCE_DIR})

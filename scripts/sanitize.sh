@@ -18,7 +18,7 @@ which=${SGPLAN_SANITIZERS:-1}
 tsan_tests=(server_process_test service_scene_test service_plan_test service_scene_update_test security_test limits_test llm_rpcs_test
   offload_stop_test admission_test llm_response_cache_test llm_write_behind_cache_test llm_chat_client_retry_test llm_fault_test
   cache_fault_test stream_fault_test cluster_test plan_precompute_interrupt_test scene_registry_test shared_registry_test
-  http_door_test sgplan-load)
+  http_door_test shared_tables_test sgplan-load)
 
 # Left to the Release suite, which ran them just before:
 # - ServiceLimitsTest compiles a 10-goal mission (a 1024-state automaton) in its suite setup, once per test

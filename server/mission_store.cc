@@ -46,6 +46,33 @@ class PlannerPool::Idle final : public IdlePlannerHolder {
   LowerBounds inherited ABSL_GUARDED_BY(mutex);
   std::weak_ptr<plan::LtlHeuristic> newest_built ABSL_GUARDED_BY(mutex);  // of the last fully precomputed planner
   std::vector<Entry> entries ABSL_GUARDED_BY(mutex);                      // most recently released last
+  int building ABSL_GUARDED_BY(mutex) = 0;                                // full precomputations running now
+  // Once a full precomputation has finished: whether its h_LTL tables were exact (then planners share them). The
+  // same for every planner of this pool (one mission on one scene version, one budget).
+  std::optional<bool> tables_exact ABSL_GUARDED_BY(mutex);
+
+  // The h_LTL of this version's newest fully precomputed planner, while one holds it, when its tables are exact
+  // on every reachable state: a planner built over it computes nothing and plans exactly as that planner does.
+  std::shared_ptr<plan::LtlHeuristic> ExactSibling() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex) {
+    std::shared_ptr<plan::LtlHeuristic> built = newest_built.lock();
+    return built != nullptr && built->ExactOnEveryReachableState() ? built : nullptr;
+  }
+
+  // While another call builds this pool's tables and no planner is idle, waits for it, unless the tables are known
+  // not to be exact (then each call builds its own, as before): built twice at once they would share the cores and
+  // the memory, and one of them would then be freed unused. Polls `stop`.
+  absl::Status AwaitBuildInFlight(const common::Interrupt* stop) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex) {
+    while (!NoBuildToAwait()) {
+      if (stop != nullptr && stop->Stopped()) return stop->ToStatus("waiting for another call's build of its tables");
+      mutex.AwaitWithTimeout(absl::Condition(this, &Idle::NoBuildToAwait), absl::Milliseconds(2));
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  bool NoBuildToAwait() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex) {
+    return building == 0 || !entries.empty() || tables_exact == false;
+  }
 };
 
 PlannerPool::PlannerPool() : idle_(std::make_shared<Idle>()) {}
@@ -73,10 +100,10 @@ uint64_t PlannerPool::MissionBytes() const {
   return mission_bytes_ + (inherited != nullptr ? inherited->MemoryBytes() : 0);
 }
 
-uint64_t PlannerPool::OwnBytes(const plan::MissionPlanner& planner) {
+uint64_t PlannerPool::OwnBytes(const plan::MissionPlanner& planner, const plan::LtlHeuristic* counted_with_mission) {
   const plan::PreprocessStats stats = planner.preprocess_stats();
-  if (!stats.inherited_lower_bounds) return stats.memory_bytes;
-  return stats.memory_bytes - std::min(stats.memory_bytes, planner.shared_ltl_heuristic()->MemoryBytes());
+  if (planner.shared_ltl_heuristic().get() != counted_with_mission) return stats.memory_bytes;
+  return stats.memory_bytes - std::min(stats.memory_bytes, counted_with_mission->MemoryBytes());
 }
 
 void PlannerPool::Touch() const {
@@ -97,42 +124,67 @@ absl::StatusOr<PlannerPool::Lease> PlannerPool::Acquire(const scene::SceneGraph&
   Lease lease;
   std::optional<uint64_t> reused;
   plan::MissionPlannerOptions options;
+  std::shared_ptr<plan::LtlHeuristic> mission_counted;  // the inherited h_LTL, counted with the mission
   {
     absl::MutexLock lock(&idle_->mutex);
+    SGPLAN_RETURN_IF_ERROR(idle_->AwaitBuildInFlight(stop));
+    mission_counted = idle_->inherited.heuristic;
     if (!idle_->entries.empty()) {
       reused = idle_->entries.back().id;
       lease = std::move(idle_->entries.back().lease);
       idle_->entries.pop_back();
     } else {
       lease.guide = idle_->guide;
-      options.lower_bounds = idle_->inherited.heuristic;
+      options.lower_bounds = mission_counted != nullptr ? mission_counted : idle_->ExactSibling();
+      if (options.lower_bounds == nullptr) ++idle_->building;
     }
   }
   if (reused) {
     lease.built = false;
     if (memory_ != nullptr && !memory_->Reuse(*reused, &lease.memory)) {
       // The planner memory was freeing it as this plan took it: count it again.
-      lease.memory = memory_->CountInUse(OwnBytes(*lease.planner));
+      lease.memory = memory_->CountInUse(OwnBytes(*lease.planner, mission_counted.get()));
     }
     return lease;
   }
+  SGPLAN_ASSIGN_OR_RETURN(lease.planner, Build(scene, mission, lease.guide.get(), options, stop, unfinished));
+  lease.built = true;
+  if (memory_ != nullptr) {
+    // A planner over a sibling's tables counts them too (it may outlive the sibling): the budget never undercounts.
+    lease.memory = memory_->CountInUse(OwnBytes(*lease.planner, mission_counted.get()));
+    memory_->Enforce();  // the new planner may push the idle ones over the budget
+  }
+  return lease;
+}
+
+// A new planner (precomputing unless `options` carry bounds); a full precomputation, once done, is what the next
+// calls share.
+absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> PlannerPool::Build(
+    const scene::SceneGraph& scene, const MissionEntry& mission, const guide::GuideTable* guide,
+    plan::MissionPlannerOptions options, const common::Interrupt* stop,
+    std::unique_ptr<plan::MissionPlanner>* unfinished) {
+  // Acquire counted a full precomputation in `building`: uncounted however Create() ends, so no call waits on it.
+  struct BuildEnd {
+    Idle* idle;  // null: not a full precomputation
+    std::shared_ptr<plan::LtlHeuristic> built;
+    ~BuildEnd() {
+      if (idle == nullptr) return;
+      absl::MutexLock lock(&idle->mutex);
+      --idle->building;
+      if (built == nullptr) return;
+      idle->newest_built = built;
+      idle->tables_exact = built->ExactOnEveryReachableState();
+    }
+  } end{options.lower_bounds == nullptr ? idle_.get() : nullptr, nullptr};
   options.keep_unfinished = unfinished;
   if (memory_ != nullptr) {
     options.ltl.product_fields_max_bytes = memory_->heuristic_table_bytes();
     options.level_fields_max_bytes = memory_->level_field_bytes();
   }
-  SGPLAN_ASSIGN_OR_RETURN(lease.planner, plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions,
-                                                                      mission.dfa, lease.guide.get(), options, stop));
-  lease.built = true;
-  if (options.lower_bounds == nullptr) {
-    absl::MutexLock lock(&idle_->mutex);
-    idle_->newest_built = lease.planner->shared_ltl_heuristic();
-  }
-  if (memory_ != nullptr) {
-    lease.memory = memory_->CountInUse(OwnBytes(*lease.planner));
-    memory_->Enforce();  // the new planner may push the idle ones over the budget
-  }
-  return lease;
+  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> planner =
+      plan::MissionPlanner::Create(scene, mission.labeling, mission.propositions, mission.dfa, guide, options, stop);
+  if (planner.ok()) end.built = (*planner)->shared_ltl_heuristic();
+  return planner;
 }
 
 void PlannerPool::Release(Lease lease) {
@@ -144,6 +196,11 @@ void PlannerPool::Release(Lease lease) {
     idle_->entries.push_back({id, std::move(lease)});
   }
   if (memory_ != nullptr) memory_->Enforce();
+}
+
+int PlannerPool::builds_in_flight() const {
+  absl::MutexLock lock(&idle_->mutex);
+  return idle_->building;
 }
 
 void PlannerPool::SetGuide(std::shared_ptr<const guide::GuideTable> guide) {

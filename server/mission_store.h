@@ -28,7 +28,9 @@
 namespace sgplan::server {
 
 // Planners for one mission, reused between calls: a MissionPlanner's precomputation (distance fields) is
-// the expensive part, and one planner serves one plan at a time, so idle ones wait here. Setting new
+// the expensive part, and one planner serves one plan at a time, so idle ones wait here. A call that finds none
+// idle while another call is building the mission's tables waits for that build; where its h_LTL tables are exact,
+// further planners share them and compute nothing (a fleet asking one mission at once builds it once). Setting new
 // guidance drops the idle planners built with the old one. Attached to the service's PlannerMemory, its planners
 // count in the planner budget, and idle ones may be freed from here when the service is over it.
 class PlannerPool {
@@ -66,6 +68,8 @@ class PlannerPool {
                                 const common::Interrupt* stop = nullptr,
                                 std::unique_ptr<plan::MissionPlanner>* unfinished = nullptr);
   void Release(Lease lease);
+  // Full precomputations of this pool's planners running now (calls that find none idle wait for them).
+  int builds_in_flight() const;
   void SetGuide(std::shared_ptr<const guide::GuideTable> guide);
   std::shared_ptr<const guide::GuideTable> guide() const;
   // Planners this pool builds start from `bounds` instead of precomputing, for as long as the pool lives; the
@@ -79,8 +83,15 @@ class PlannerPool {
   class Idle;
   static constexpr size_t kMaxIdle = 4;
   std::shared_ptr<Idle> idle_;  // shared (weakly) with the PlannerMemory, which frees from it
-  // A planner's own bytes: an inherited h_LTL is shared by the pool's planners and counted once, with the mission.
-  static uint64_t OwnBytes(const plan::MissionPlanner& planner);
+  // A planner's own bytes: an h_LTL inherited from the last version (`counted_with_mission`, may be null) is shared
+  // by the pool's planners and counted once, with the mission; any other counts in full.
+  static uint64_t OwnBytes(const plan::MissionPlanner& planner, const plan::LtlHeuristic* counted_with_mission);
+  absl::StatusOr<std::unique_ptr<plan::MissionPlanner>> Build(const scene::SceneGraph& scene,
+                                                              const struct MissionEntry& mission,
+                                                              const guide::GuideTable* guide,
+                                                              plan::MissionPlannerOptions options,
+                                                              const common::Interrupt* stop,
+                                                              std::unique_ptr<plan::MissionPlanner>* unfinished);
   // The mission's own tables plus the h_LTL it inherited.
   uint64_t MissionBytes() const;
 

@@ -44,6 +44,7 @@ sgplan_add_test(planner_eviction_test integration SOURCES planner_eviction_test.
 add_dependencies(planner_eviction_test sgplan-server)
 sgplan_add_test(planner_memory_test unit SOURCES planner_memory_test.cc LIBS sgplan::server)
 sgplan_add_test(inherited_bounds_memory_test unit SOURCES inherited_bounds_memory_test.cc LIBS sgplan::server sgplan::core)
+sgplan_add_test(shared_tables_test unit SOURCES shared_tables_test.cc LIBS sgplan::server sgplan::core)
 sgplan_add_test(scene_registry_test unit SOURCES scene_registry_test.cc LIBS sgplan::server sgplan::scene)
 sgplan_add_test(redis_registry_test unit SOURCES redis_registry_test.cc
   LIBS sgplan::server sgplan_redis_test_support PkgConfig::HIREDIS)
