@@ -1,7 +1,9 @@
 // A mission's exact h_LTL tables are built once per scene version, however many calls plan it at once: a call
 // that finds no idle planner shares the tables of one in use, and a call arriving while another builds them waits
-// for that build (until its own stop). Planners over shared tables plan the same optima and count the tables in
-// full (the budget never undercounts). Where the tables are not exact, each call builds its own, as before.
+// for that build (until its own stop; if the build is stopped, the waiter builds the tables itself). Planners over
+// shared tables plan the same optima and count the tables in full (the budget never undercounts). Where the tables are
+// not exact, each call builds its own, as before.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -55,8 +57,9 @@ Fixture MakeFixture(uint64_t nodes, int goals) {
 }
 
 // Starts `pool`'s full build of the fixture's planner on a thread (into *lease) and returns once it is running.
-std::thread StartBuild(const Fixture& f, absl::StatusOr<PlannerPool::Lease>* lease) {
-  std::thread builder([&f, lease] { *lease = f.mission->planners.Acquire(f.scene, *f.mission); });
+std::thread StartBuild(const Fixture& f, absl::StatusOr<PlannerPool::Lease>* lease,
+                       const common::Interrupt* stop = nullptr) {
+  std::thread builder([&f, lease, stop] { *lease = f.mission->planners.Acquire(f.scene, *f.mission, stop); });
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (f.mission->planners.builds_in_flight() == 0 && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -119,8 +122,26 @@ TEST(SharedTablesTest, AWaitForAnotherCallsBuildEndsWithTheWaitersStop) {
   builder.join();
   ASSERT_TRUE(first.ok()) << first.status();
   EXPECT_TRUE(absl::IsDeadlineExceeded(waiter.status())) << waiter.status();
-  EXPECT_NE(waiter.status().message().find("waiting for another call's build"), std::string::npos)
-      << waiter.status();
+  EXPECT_NE(waiter.status().message().find("waiting for another call's build"), std::string::npos) << waiter.status();
+}
+
+TEST(SharedTablesTest, AWaiterWhoseBuilderIsStoppedBuildsTheTablesItself) {
+  const Fixture f = MakeFixture(300000, 4);
+  absl::StatusOr<PlannerPool::Lease> first, waiter;
+  std::atomic<bool> cancel_builder{false};
+  const common::Interrupt builder_stop(&cancel_builder, /*time_limit_s=*/0);
+  std::thread builder = StartBuild(f, &first, &builder_stop);
+  std::thread waiting([&f, &waiter] { waiter = f.mission->planners.Acquire(f.scene, *f.mission); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the waiter is waiting; the build takes ~200 ms
+  cancel_builder = true;                                       // the builder's client goes away mid-build
+  builder.join();
+  waiting.join();
+  EXPECT_TRUE(absl::IsCancelled(first.status())) << first.status();
+  ASSERT_TRUE(waiter.ok()) << waiter.status();
+  EXPECT_TRUE(waiter->built);
+  EXPECT_FALSE(waiter->planner->preprocess_stats().inherited_lower_bounds);
+  EXPECT_TRUE(waiter->planner->ltl_heuristic().ExactOnEveryReachableState());
+  EXPECT_EQ(f.mission->planners.builds_in_flight(), 0);
 }
 
 TEST(SharedTablesTest, TablesThatAreNotExactAreNotSharedEachCallBuildsItsOwn) {
