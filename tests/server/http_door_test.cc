@@ -490,6 +490,7 @@ void ExpectHangUpCancelsTranslation(bool tls) {
   const std::string scheme = tls ? "https" : "http";
   httplib::Client loader(absl::StrCat(scheme, "://127.0.0.1:", door.port));
   loader.enable_server_certificate_verification(false);
+  loader.set_read_timeout(60, 0);  // the demo scene's load takes seconds under the sanitizers
   httplib::Result loaded = loader.Post("/v1/LoadScene", ToJson(load), "application/json");
   ASSERT_TRUE(loaded && loaded->status == 200) << (loaded ? loaded->body : "no answer");
 
